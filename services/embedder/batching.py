@@ -1,0 +1,94 @@
+"""Micro-batching: texts from concurrent requests are coalesced into one forward pass, run off the event loop.
+
+A batch starts when the first text arrives and closes when it holds `max_batch` texts or `max_wait_s` has passed;
+while a forward pass runs, new texts pile up and form the next batch, so load itself grows the batches. Identical
+texts waiting or in flight share one computation.
+"""
+
+from __future__ import annotations
+
+import asyncio
+from collections import deque
+from collections.abc import Callable
+from concurrent.futures import Executor
+from typing import Generic, TypeVar
+
+Result = TypeVar("Result")
+
+
+class QueueFullError(RuntimeError):
+    """More texts are waiting than the service accepts (`max_queue`)."""
+
+
+class MicroBatcher(Generic[Result]):
+    def __init__(
+        self,
+        compute: Callable[[list[str]], list[Result]],
+        *,
+        executor: Executor,
+        max_batch: int,
+        max_wait_s: float,
+        max_queue: int,
+    ) -> None:
+        self._compute = compute
+        self._executor = executor
+        self.max_batch = max_batch
+        self.max_wait_s = max_wait_s
+        self.max_queue = max_queue
+        self._waiting: deque[str] = deque()
+        self._futures: dict[str, asyncio.Future[Result]] = {}  # waiting or in flight
+        self._arrived = asyncio.Event()
+        self._task: asyncio.Task[None] | None = None
+
+    @property
+    def depth(self) -> int:
+        return len(self._waiting)
+
+    def start(self) -> None:
+        self._task = asyncio.get_running_loop().create_task(self._run(), name="micro-batcher")
+
+    async def stop(self) -> None:
+        if self._task is not None:
+            self._task.cancel()
+            await asyncio.gather(self._task, return_exceptions=True)
+        for future in self._futures.values():
+            if not future.done():
+                future.set_exception(RuntimeError("the embedder is shutting down"))
+
+    async def submit(self, texts: list[str]) -> list[Result]:
+        loop = asyncio.get_running_loop()
+        new = [text for text in dict.fromkeys(texts) if text not in self._futures]
+        if len(self._waiting) + len(new) > self.max_queue:
+            raise QueueFullError(f"{len(self._waiting)} texts already waiting (limit {self.max_queue})")
+        for text in new:
+            self._futures[text] = loop.create_future()
+            self._waiting.append(text)
+        if new:
+            self._arrived.set()
+        futures = [self._futures[text] for text in texts]
+        # asyncio.wait does not cancel the shared futures when this request is cancelled (client went away).
+        await asyncio.wait(set(futures))
+        return [future.result() for future in futures]
+
+    async def _run(self) -> None:
+        loop = asyncio.get_running_loop()
+        while True:
+            if not self._waiting:
+                self._arrived.clear()
+                await self._arrived.wait()
+            deadline = loop.time() + self.max_wait_s
+            while len(self._waiting) < self.max_batch and (remaining := deadline - loop.time()) > 0:
+                self._arrived.clear()
+                try:
+                    await asyncio.wait_for(self._arrived.wait(), remaining)
+                except TimeoutError:
+                    break
+            batch = [self._waiting.popleft() for _ in range(min(self.max_batch, len(self._waiting)))]
+            try:
+                results = await loop.run_in_executor(self._executor, self._compute, batch)
+            except Exception as error:  # the encoder failed: every request waiting on this batch learns why
+                for text in batch:
+                    self._futures.pop(text).set_exception(error)
+            else:
+                for text, result in zip(batch, results, strict=True):
+                    self._futures.pop(text).set_result(result)

@@ -1,0 +1,114 @@
+"""Embedding caches: an in-memory LRU bounded in bytes, and an optional persistent store on disk.
+
+Keys are (model key, text). The model key includes the precision (`all-mpnet-base-v2@bf16`) because bf16 and fp32
+vectors differ slightly: a stored vector is only ever served by the configuration that computed it. The cache is also
+what keeps a sentence's reward stable, since this model's embeddings shift slightly with batch composition.
+
+The disk store is SQLite in WAL mode: every batch of new vectors is one transaction, so a kill -9 mid-write loses at
+most that batch and never corrupts what was committed.
+"""
+
+from __future__ import annotations
+
+import sqlite3
+import sys
+import threading
+from collections import OrderedDict
+from pathlib import Path
+
+import numpy as np
+
+_ENTRY_OVERHEAD_BYTES = 160  # dict slot, key tuple and ndarray header, measured roughly with sys.getsizeof
+
+
+class EmbeddingLRU:
+    """Least-recently-used map (model key, text) -> unit vector, bounded by an approximate byte budget."""
+
+    def __init__(self, max_bytes: int) -> None:
+        self.max_bytes = max_bytes
+        self._entries: OrderedDict[tuple[str, str], np.ndarray] = OrderedDict()
+        self._bytes = 0
+        self._lock = threading.Lock()
+
+    @staticmethod
+    def _size(key: tuple[str, str], vector: np.ndarray) -> int:
+        return vector.nbytes + sys.getsizeof(key[1]) + _ENTRY_OVERHEAD_BYTES
+
+    def get(self, model_key: str, text: str) -> np.ndarray | None:
+        key = (model_key, text)
+        with self._lock:
+            vector = self._entries.get(key)
+            if vector is not None:
+                self._entries.move_to_end(key)
+            return vector
+
+    def put(self, model_key: str, text: str, vector: np.ndarray) -> None:
+        key = (model_key, text)
+        size = self._size(key, vector)
+        if size > self.max_bytes:
+            return
+        with self._lock:
+            previous = self._entries.pop(key, None)
+            if previous is not None:
+                self._bytes -= self._size(key, previous)
+            self._entries[key] = vector
+            self._bytes += size
+            while self._bytes > self.max_bytes:
+                old_key, old_vector = self._entries.popitem(last=False)
+                self._bytes -= self._size(old_key, old_vector)
+
+    def __len__(self) -> int:
+        return len(self._entries)
+
+    @property
+    def nbytes(self) -> int:
+        return self._bytes
+
+
+class PersistentEmbeddingStore:
+    """SQLite table of float32 vectors keyed by (model key, text). Safe to share between threads."""
+
+    def __init__(self, directory: Path) -> None:
+        directory.mkdir(parents=True, exist_ok=True)
+        self.path = directory / "embeddings.sqlite3"
+        self._lock = threading.Lock()
+        self._db = sqlite3.connect(self.path, check_same_thread=False, isolation_level=None)
+        self._db.execute("PRAGMA journal_mode=WAL")
+        self._db.execute("PRAGMA synchronous=NORMAL")
+        self._db.execute(
+            "CREATE TABLE IF NOT EXISTS embeddings ("
+            " model TEXT NOT NULL, text TEXT NOT NULL, vector BLOB NOT NULL, PRIMARY KEY (model, text))"
+        )
+
+    def get_many(self, model_key: str, texts: list[str], dim: int) -> dict[str, np.ndarray]:
+        found: dict[str, np.ndarray] = {}
+        with self._lock:
+            for start in range(0, len(texts), 500):  # SQLite's bound-parameter limit
+                chunk = texts[start : start + 500]
+                marks = ",".join("?" * len(chunk))
+                rows = self._db.execute(
+                    f"SELECT text, vector FROM embeddings WHERE model = ? AND text IN ({marks})", (model_key, *chunk)
+                ).fetchall()
+                for text, blob in rows:
+                    vector = np.frombuffer(blob, dtype=np.float32)
+                    if vector.shape == (dim,):
+                        found[text] = vector
+        return found
+
+    def put_many(self, model_key: str, items: list[tuple[str, np.ndarray]]) -> None:
+        rows = [(model_key, text, np.ascontiguousarray(v, dtype=np.float32).tobytes()) for text, v in items]
+        with self._lock:
+            self._db.execute("BEGIN")
+            self._db.executemany("INSERT OR REPLACE INTO embeddings VALUES (?, ?, ?)", rows)
+            self._db.execute("COMMIT")
+
+    def count(self, model_key: str | None = None) -> int:
+        with self._lock:
+            if model_key is None:
+                return int(self._db.execute("SELECT COUNT(*) FROM embeddings").fetchone()[0])
+            query = "SELECT COUNT(*) FROM embeddings WHERE model = ?"
+            return int(self._db.execute(query, (model_key,)).fetchone()[0])
+
+    def close(self) -> None:
+        with self._lock:
+            self._db.close()

@@ -1,0 +1,66 @@
+"""Request-level checks shared by the routes: API key, model lookup, text limits."""
+
+from __future__ import annotations
+
+import hmac
+import logging
+
+import numpy as np
+from fastapi import Request
+
+from linguafluid.embedder.batching import QueueFullError
+from linguafluid.embedder.errors import ApiError
+from linguafluid.embedder.runtime import ModelRuntime
+from linguafluid.embedder.state import EmbedderState
+
+log = logging.getLogger("linguafluid.embedder")
+
+
+def get_state(request: Request) -> EmbedderState:
+    return request.app.state.embedder
+
+
+def require_api_key(request: Request) -> None:
+    expected = get_state(request).settings.api_key
+    if not expected:
+        return
+    header = request.headers.get("authorization", "")
+    scheme, _, token = header.partition(" ")
+    if scheme.lower() != "bearer" or not hmac.compare_digest(token.strip().encode(), expected.encode()):
+        raise ApiError(401, "unauthorized", "missing or wrong API key", headers={"WWW-Authenticate": "Bearer"})
+
+
+def get_runtime(state: EmbedderState, model: str | None) -> ModelRuntime:
+    """The loaded model a request names (or the default). Never loads anything: unknown names are 404."""
+    if not state.ready:
+        message = f"models failed to load: {state.load_error}" if state.load_error else "models are still loading"
+        raise ApiError(503, "not_ready", message, headers={"Retry-After": "5"})
+    name = model or state.default_model
+    runtime = state.runtimes.get(name) if name else None
+    if runtime is None:
+        raise ApiError(404, "model_not_found", f"model {model!r} is not loaded; loaded: {', '.join(state.runtimes)}")
+    return runtime
+
+
+def check_texts(state: EmbedderState, texts: list[str], field: str) -> None:
+    settings = state.settings
+    if len(texts) > settings.max_texts:
+        raise ApiError(413, "payload_too_large", f"{field}: {len(texts)} texts, limit {settings.max_texts}")
+    for index, text in enumerate(texts):
+        if not text.strip():
+            raise ApiError(422, "invalid_request", f"{field}[{index}]: empty text")
+        if len(text) > settings.max_chars:
+            raise ApiError(
+                422, "invalid_request", f"{field}[{index}]: {len(text)} characters, limit {settings.max_chars}"
+            )
+
+
+async def embed_texts(runtime: ModelRuntime, texts: list[str]) -> tuple[np.ndarray, list[bool]]:
+    """`runtime.embed`, with overload and encoder failures turned into honest HTTP errors."""
+    try:
+        return await runtime.embed(texts)
+    except QueueFullError as error:
+        raise ApiError(429, "overloaded", str(error), headers={"Retry-After": "1"}) from error
+    except Exception as error:
+        log.exception("encoder failure on model %s", runtime.name)
+        raise ApiError(503, "encoder_failed", f"model {runtime.name} failed: {type(error).__name__}") from error

@@ -1,0 +1,90 @@
+"""One sentence-transformers model behind a small, thread-confined interface: texts in, unit vectors out.
+
+bf16 on CPUs with AMX/AVX512-BF16: the Linear layers' weights are stored in bf16 and the forward pass runs under
+autocast, so no weight is re-cast on each call (about 1.2x over plain autocast at batch 64 and 2x at batch 1 here);
+LayerNorm and embeddings keep fp32 weights, and outputs are normalised in fp32.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+from pathlib import Path
+
+import numpy as np
+import torch
+from sentence_transformers import SentenceTransformer
+
+from linguafluid.embedder.settings import Precision
+
+
+@cache
+def cpu_has_fast_bf16() -> bool:
+    try:
+        flags = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        return False
+    return "amx_bf16" in flags or "avx512_bf16" in flags
+
+
+def choose_device(requested: str) -> str:
+    if requested != "auto":
+        return requested
+    return "cuda" if torch.cuda.is_available() else "cpu"
+
+
+def choose_precision(requested: Precision, device: str) -> str:
+    if requested != "auto":
+        return requested
+    return "bf16" if device.startswith("cuda") or cpu_has_fast_bf16() else "fp32"
+
+
+@dataclass(frozen=True)
+class EncoderInfo:
+    name: str
+    source: str
+    dim: int
+    dtype: str
+    device: str
+    max_tokens: int
+
+
+class SentenceEncoder:
+    """Encodes texts with one model. Not thread-safe: the service calls it from one worker thread."""
+
+    def __init__(self, name: str, source: str, *, device: str = "auto", precision: Precision = "auto") -> None:
+        self.device = choose_device(device)
+        self.precision = choose_precision(precision, self.device)
+        self.model = SentenceTransformer(source, device=self.device)
+        self.model.eval()
+        if self.precision == "bf16":
+            for module in self.model.modules():
+                if isinstance(module, torch.nn.Linear):
+                    module.to(torch.bfloat16)
+        dim = self.model.get_embedding_dimension()
+        if dim is None:
+            raise ValueError(f"model {source!r} does not report an embedding dimension")
+        self.info = EncoderInfo(
+            name=name,
+            source=source,
+            dim=int(dim),
+            dtype=self.precision,
+            device=self.device,
+            max_tokens=int(self.model.max_seq_length),
+        )
+
+    def encode(self, texts: list[str]) -> np.ndarray:
+        """(len(texts), dim) float32, rows of unit norm."""
+        device_type = "cuda" if self.device.startswith("cuda") else "cpu"
+        with torch.inference_mode(), torch.autocast(device_type, torch.bfloat16, enabled=self.precision == "bf16"):
+            vectors = self.model.encode(
+                texts, batch_size=max(len(texts), 1), convert_to_tensor=True, show_progress_bar=False
+            )
+        vectors = vectors.float()
+        vectors = torch.nn.functional.normalize(vectors, dim=1)
+        return vectors.cpu().numpy()
+
+    def count_tokens(self, texts: list[str]) -> int:
+        """Tokens the model sees (after truncation), for OpenAI-style usage reports."""
+        encoded = self.model.tokenizer(texts, truncation=True, max_length=self.info.max_tokens)
+        return sum(len(ids) for ids in encoded["input_ids"])

@@ -1,0 +1,71 @@
+"""`POST /embed` (native) and `POST /v1/embeddings` (OpenAI-compatible, so standard clients work unchanged)."""
+
+from __future__ import annotations
+
+import asyncio
+import base64
+
+import numpy as np
+from fastapi import APIRouter, Depends, Request, Response
+
+from linguafluid.embedder.deps import check_texts, embed_texts, get_runtime, get_state, require_api_key
+from linguafluid.embedder.errors import ApiError
+from linguafluid.proto.rest import (
+    EmbedRequest,
+    EmbedResponse,
+    ErrorResponse,
+    OpenAIEmbedding,
+    OpenAIEmbeddingsRequest,
+    OpenAIEmbeddingsResponse,
+    OpenAIUsage,
+)
+
+router = APIRouter(dependencies=[Depends(require_api_key)])
+ERRORS = {code: {"model": ErrorResponse} for code in (401, 404, 413, 422, 429, 503)}
+
+
+@router.post("/embed", response_model=EmbedResponse, responses=ERRORS)  # type: ignore[arg-type]
+async def embed(body: EmbedRequest, request: Request) -> Response:
+    state = get_state(request)
+    runtime = get_runtime(state, body.model)
+    check_texts(state, body.texts, "texts")
+    vectors, _ = await embed_texts(runtime, body.texts)
+    answer = EmbedResponse.model_construct(model=runtime.name, dim=runtime.dim, embeddings=vectors.tolist())
+    return Response(answer.model_dump_json(), media_type="application/json")
+
+
+@router.post("/v1/embeddings", response_model=OpenAIEmbeddingsResponse, responses=ERRORS)  # type: ignore[arg-type]
+async def openai_embeddings(body: OpenAIEmbeddingsRequest, request: Request) -> Response:
+    state = get_state(request)
+    runtime = get_runtime(state, body.model)
+    texts = [body.input] if isinstance(body.input, str) else body.input
+    if not texts:
+        raise ApiError(422, "invalid_request", "input: at least one text is required")
+    check_texts(state, texts, "input")
+    if body.dimensions is not None and body.dimensions != runtime.dim:
+        raise ApiError(
+            422, "invalid_request", f"dimensions: model {runtime.name} produces {runtime.dim}-d embeddings only"
+        )
+    vectors, _ = await embed_texts(runtime, texts)
+    # The tokenizer is not safe to share across threads: count tokens on the encoder thread.
+    loop = asyncio.get_running_loop()
+    tokens = await loop.run_in_executor(state.executor, runtime.encoder.count_tokens, texts)
+    if body.encoding_format == "base64":
+        data = [
+            OpenAIEmbedding.model_construct(
+                index=i, embedding=base64.b64encode(v.astype("<f4").tobytes()).decode(), object="embedding"
+            )
+            for i, v in enumerate(vectors)
+        ]
+    else:
+        data = [
+            OpenAIEmbedding.model_construct(index=i, embedding=v, object="embedding")
+            for i, v in enumerate(np.asarray(vectors).tolist())
+        ]
+    answer = OpenAIEmbeddingsResponse.model_construct(
+        object="list",
+        data=data,
+        model=runtime.name,
+        usage=OpenAIUsage(prompt_tokens=tokens, total_tokens=tokens),
+    )
+    return Response(answer.model_dump_json(), media_type="application/json")

@@ -1,0 +1,53 @@
+"""Operational endpoints: models, liveness, readiness, Prometheus metrics."""
+
+from __future__ import annotations
+
+from fastapi import APIRouter, Depends, Request, Response
+from prometheus_client import CONTENT_TYPE_LATEST, generate_latest
+
+from linguafluid.embedder.deps import get_state, require_api_key
+from linguafluid.embedder.errors import error_response
+from linguafluid.proto.rest import ModelInfo, ModelsResponse
+
+router = APIRouter()
+
+
+@router.get("/models", response_model=ModelsResponse, dependencies=[Depends(require_api_key)])
+async def models(request: Request) -> ModelsResponse:
+    state = get_state(request)
+    return ModelsResponse(
+        models=[
+            ModelInfo(
+                name=runtime.name,
+                source=runtime.encoder.info.source,
+                dim=runtime.dim,
+                dtype=runtime.encoder.info.dtype,
+                device=runtime.encoder.info.device,
+                max_tokens=runtime.encoder.info.max_tokens,
+                default=runtime.name == state.default_model,
+            )
+            for runtime in state.runtimes.values()
+        ]
+    )
+
+
+@router.get("/health")
+async def health() -> dict[str, str]:
+    """The process is alive and serving HTTP (models may still be loading)."""
+    return {"status": "ok"}
+
+
+@router.get("/ready", response_model=None)
+async def ready(request: Request) -> Response | dict[str, object]:
+    """Models loaded and warmed: the service answers /reward now."""
+    state = get_state(request)
+    if state.ready:
+        return {"status": "ready", "models": list(state.runtimes)}
+    if state.load_error:
+        return error_response(503, "load_failed", state.load_error)
+    return error_response(503, "not_ready", "models are still loading", headers={"Retry-After": "5"})
+
+
+@router.get("/metrics")
+async def metrics(request: Request) -> Response:
+    return Response(generate_latest(get_state(request).metrics.registry), media_type=CONTENT_TYPE_LATEST)

@@ -1,0 +1,86 @@
+"""A loaded model as the service uses it: memory cache, then the batcher (disk store, then forward pass)."""
+
+from __future__ import annotations
+
+from concurrent.futures import Executor
+from dataclasses import dataclass
+
+import numpy as np
+
+from linguafluid.embedder.batching import MicroBatcher
+from linguafluid.embedder.cache import EmbeddingLRU, PersistentEmbeddingStore
+from linguafluid.embedder.encoder import SentenceEncoder
+from linguafluid.embedder.metrics import EmbedderMetrics
+
+
+@dataclass(frozen=True)
+class _Computed:
+    vector: np.ndarray
+    from_disk: bool
+
+
+class ModelRuntime:
+    def __init__(
+        self,
+        encoder: SentenceEncoder,
+        *,
+        lru: EmbeddingLRU,
+        store: PersistentEmbeddingStore | None,
+        metrics: EmbedderMetrics,
+        executor: Executor,
+        max_batch: int,
+        max_wait_s: float,
+        max_queue: int,
+    ) -> None:
+        self.encoder = encoder
+        self.name = encoder.info.name
+        self.cache_key = f"{encoder.info.name}@{encoder.info.dtype}"
+        self._lru = lru
+        self._store = store
+        self._metrics = metrics
+        self.batcher: MicroBatcher[_Computed] = MicroBatcher(
+            self._compute, executor=executor, max_batch=max_batch, max_wait_s=max_wait_s, max_queue=max_queue
+        )
+
+    @property
+    def dim(self) -> int:
+        return self.encoder.info.dim
+
+    async def embed(self, texts: list[str]) -> tuple[np.ndarray, list[bool]]:
+        """Unit vectors for `texts` (one row each) and, per text, whether it came from a cache."""
+        vectors: list[np.ndarray | None] = [self._lru.get(self.cache_key, text) for text in texts]
+        cached = [vector is not None for vector in vectors]
+        missing = [text for text, vector in zip(texts, vectors, strict=True) if vector is None]
+        hits = len(texts) - len(missing)
+        if hits:
+            self._metrics.cache_hits.labels(self.name, "memory").inc(hits)
+        if missing:
+            self._metrics.queue_depth.labels(self.name).set(self.batcher.depth + len(missing))
+            computed = dict(zip(missing, await self.batcher.submit(missing), strict=True))
+            self._metrics.queue_depth.labels(self.name).set(self.batcher.depth)
+            for index, text in enumerate(texts):
+                if vectors[index] is None:
+                    result = computed[text]
+                    vectors[index] = result.vector
+                    cached[index] = result.from_disk
+                    self._lru.put(self.cache_key, text, result.vector)
+            self._metrics.cache_entries.labels(self.name).set(len(self._lru))
+        return np.stack(vectors), cached  # type: ignore[arg-type]
+
+    def _compute(self, texts: list[str]) -> list[_Computed]:
+        """Runs in the encoder thread: disk store first, then one forward pass for what is left."""
+        from_disk = self._store.get_many(self.cache_key, texts, self.dim) if self._store else {}
+        todo = [text for text in texts if text not in from_disk]
+        if from_disk:
+            self._metrics.cache_hits.labels(self.name, "disk").inc(len(from_disk))
+        fresh: dict[str, np.ndarray] = {}
+        if todo:
+            self._metrics.cache_misses.labels(self.name).inc(len(todo))
+            self._metrics.batch_size.labels(self.name).observe(len(todo))
+            fresh = dict(zip(todo, self.encoder.encode(todo), strict=True))
+            if self._store is not None:
+                self._store.put_many(self.cache_key, list(fresh.items()))
+        return [
+            _Computed(from_disk[text], True) if text in from_disk else _Computed(fresh[text], False)
+            for text in texts
+        ]

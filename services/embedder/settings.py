@@ -1,0 +1,64 @@
+"""Typed settings of the embedder service, read from `LF_EMBEDDER_*` environment variables."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Literal
+
+from pydantic import Field, field_validator
+from pydantic_settings import BaseSettings, SettingsConfigDict
+
+from linguafluid.embedder.models import served_name
+
+Precision = Literal["auto", "fp32", "bf16"]
+
+
+class EmbedderSettings(BaseSettings):
+    model_config = SettingsConfigDict(env_prefix="LF_EMBEDDER_", extra="ignore")
+
+    # Comma-separated model specs; the first is the default. Each is a known name, a local folder or a hub id,
+    # optionally prefixed by the name to serve it under: "mini=/models/my-minilm".
+    models: str = "all-mpnet-base-v2"
+    model_dir: Path | None = Field(default=None, description="default: $LF_MODEL_DIR or ~/.cache/linguafluid/models")
+    host: str = "0.0.0.0"
+    port: int = 8100
+    device: str = "auto"  # "auto": cuda when available, else cpu
+    precision: Precision = "auto"  # "auto": bf16 on CUDA or on CPUs with AMX / AVX512-BF16, else fp32
+    threads: int | None = Field(default=None, ge=1, description="torch intra-op threads (default: torch's)")
+
+    api_key: str | None = None  # when set, API endpoints require `Authorization: Bearer <key>`
+
+    max_texts: int = Field(default=1024, ge=1)
+    max_chars: int = Field(default=2000, ge=1)
+    max_body_bytes: int = Field(default=4 * 1024 * 1024, ge=1024)
+    max_queue: int = Field(default=8192, ge=1, description="texts waiting for the encoder before 429")
+
+    max_batch: int = Field(default=64, ge=1)
+    max_wait_ms: float = Field(default=2.0, ge=0)
+
+    cache_bytes: int = Field(default=512 * 1024 * 1024, ge=0)
+    cache_dir: Path | None = None  # persistent embedding store (SQLite); off when unset
+
+    @field_validator("models")
+    @classmethod
+    def _distinct_named_models(cls, value: str) -> str:
+        names = [name for name, _ in _parse_model_specs(value)]
+        if not names:
+            raise ValueError("LF_EMBEDDER_MODELS must name at least one model")
+        if len(set(names)) != len(names):
+            raise ValueError(f"LF_EMBEDDER_MODELS serves two models under one name: {names}; use name=spec")
+        return value
+
+    def named_model_specs(self) -> list[tuple[str, str]]:
+        """(served name, spec) per configured model, the default first."""
+        return _parse_model_specs(self.models)
+
+
+def _parse_model_specs(value: str) -> list[tuple[str, str]]:
+    pairs = []
+    for entry in (part.strip() for part in value.split(",")):
+        if not entry:
+            continue
+        name, separator, spec = entry.partition("=")
+        pairs.append((name.strip(), spec.strip()) if separator else (served_name(entry), entry))
+    return pairs

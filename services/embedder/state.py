@@ -1,0 +1,78 @@
+"""What the app holds once started: the loaded models, readiness, and the shared encoder thread."""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
+
+import torch
+
+from linguafluid.embedder.cache import EmbeddingLRU, PersistentEmbeddingStore
+from linguafluid.embedder.encoder import SentenceEncoder
+from linguafluid.embedder.metrics import EmbedderMetrics
+from linguafluid.embedder.models import resolve_model
+from linguafluid.embedder.runtime import ModelRuntime
+from linguafluid.embedder.settings import EmbedderSettings
+
+log = logging.getLogger("linguafluid.embedder")
+
+EncoderFactory = Callable[[str, str, EmbedderSettings], SentenceEncoder]
+WARMUP_TEXT = "The state is at angle = 0.00, theta_dot = 0.00"
+
+
+def load_sentence_encoder(name: str, source: str, settings: EmbedderSettings) -> SentenceEncoder:
+    return SentenceEncoder(name, source, device=settings.device, precision=settings.precision)
+
+
+class EmbedderState:
+    def __init__(self, settings: EmbedderSettings, encoder_factory: EncoderFactory = load_sentence_encoder) -> None:
+        self.settings = settings
+        self.metrics = EmbedderMetrics()
+        self.runtimes: dict[str, ModelRuntime] = {}
+        self.default_model: str | None = None
+        self.ready = False
+        self.load_error: str | None = None
+        # One encoder thread: on a CPU, concurrent forward passes only fight for the same cores.
+        self.executor = ThreadPoolExecutor(max_workers=1, thread_name_prefix="encoder")
+        self.lru = EmbeddingLRU(settings.cache_bytes)
+        self.store = PersistentEmbeddingStore(settings.cache_dir) if settings.cache_dir else None
+        self._encoder_factory = encoder_factory
+
+    def load_encoders(self) -> list[SentenceEncoder]:
+        """Runs in the encoder thread: loads every configured model and warms it with one forward pass."""
+        if self.settings.threads:
+            torch.set_num_threads(self.settings.threads)
+        encoders = []
+        for name, spec in self.settings.named_model_specs():
+            log.info("loading model %s from %s", name, spec)
+            encoder = self._encoder_factory(name, resolve_model(spec, self.settings.model_dir), self.settings)
+            encoder.encode([WARMUP_TEXT])
+            encoders.append(encoder)
+        return encoders
+
+    def install(self, encoders: list[SentenceEncoder]) -> None:
+        """Runs on the event loop: wraps each encoder in its runtime and starts its batcher."""
+        for encoder in encoders:
+            runtime = ModelRuntime(
+                encoder,
+                lru=self.lru,
+                store=self.store,
+                metrics=self.metrics,
+                executor=self.executor,
+                max_batch=self.settings.max_batch,
+                max_wait_s=self.settings.max_wait_ms / 1000,
+                max_queue=self.settings.max_queue,
+            )
+            runtime.batcher.start()
+            self.runtimes[runtime.name] = runtime
+        self.default_model = encoders[0].info.name if encoders else None
+        self.ready = True
+        log.info("embedder ready: %s", ", ".join(self.runtimes))
+
+    async def close(self) -> None:
+        for runtime in self.runtimes.values():
+            await runtime.batcher.stop()
+        self.executor.shutdown(wait=True, cancel_futures=True)
+        if self.store is not None:
+            self.store.close()
