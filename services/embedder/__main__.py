@@ -5,7 +5,6 @@ from __future__ import annotations
 import logging
 
 import uvicorn
-
 from linguafluid.embedder.app import create_app
 from linguafluid.embedder.settings import EmbedderSettings
 

@@ -9,7 +9,6 @@ from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 
 from fastapi import FastAPI
-
 from linguafluid.embedder.errors import install_error_handlers
 from linguafluid.embedder.middleware import BodySizeLimit, RequestMetrics
 from linguafluid.embedder.routes import embed, ops, reward

@@ -68,6 +68,9 @@ class MicroBatcher(Generic[Result]):
         futures = [self._futures[text] for text in texts]
         # asyncio.wait does not cancel the shared futures when this request is cancelled (client went away).
         await asyncio.wait(set(futures))
+        errors = [future.exception() for future in futures]  # marks every failure as retrieved
+        if first_error := next((error for error in errors if error is not None), None):
+            raise first_error
         return [future.result() for future in futures]
 
     async def _run(self) -> None:

@@ -87,7 +87,8 @@ class PersistentEmbeddingStore:
                 chunk = texts[start : start + 500]
                 marks = ",".join("?" * len(chunk))
                 rows = self._db.execute(
-                    f"SELECT text, vector FROM embeddings WHERE model = ? AND text IN ({marks})", (model_key, *chunk)
+                    f"SELECT text, vector FROM embeddings WHERE model = ? AND text IN ({marks})",
+                    (model_key, *chunk),
                 ).fetchall()
                 for text, blob in rows:
                     vector = np.frombuffer(blob, dtype=np.float32)

@@ -7,7 +7,6 @@ import logging
 
 import numpy as np
 from fastapi import Request
-
 from linguafluid.embedder.batching import QueueFullError
 from linguafluid.embedder.errors import ApiError
 from linguafluid.embedder.runtime import ModelRuntime
@@ -51,7 +50,9 @@ def check_texts(state: EmbedderState, texts: list[str], field: str) -> None:
             raise ApiError(422, "invalid_request", f"{field}[{index}]: empty text")
         if len(text) > settings.max_chars:
             raise ApiError(
-                422, "invalid_request", f"{field}[{index}]: {len(text)} characters, limit {settings.max_chars}"
+                422,
+                "invalid_request",
+                f"{field}[{index}]: {len(text)} characters, limit {settings.max_chars}",
             )
 
 

@@ -13,9 +13,8 @@ from pathlib import Path
 
 import numpy as np
 import torch
-from sentence_transformers import SentenceTransformer
-
 from linguafluid.embedder.settings import Precision
+from sentence_transformers import SentenceTransformer
 
 
 @cache
@@ -76,7 +75,10 @@ class SentenceEncoder:
     def encode(self, texts: list[str]) -> np.ndarray:
         """(len(texts), dim) float32, rows of unit norm."""
         device_type = "cuda" if self.device.startswith("cuda") else "cpu"
-        with torch.inference_mode(), torch.autocast(device_type, torch.bfloat16, enabled=self.precision == "bf16"):
+        with (
+            torch.inference_mode(),
+            torch.autocast(device_type, torch.bfloat16, enabled=self.precision == "bf16"),
+        ):
             vectors = self.model.encode(
                 texts, batch_size=max(len(texts), 1), convert_to_tensor=True, show_progress_bar=False
             )

@@ -5,9 +5,8 @@ from __future__ import annotations
 import json
 import time
 
-from starlette.types import ASGIApp, Message, Receive, Scope, Send
-
 from linguafluid.embedder.metrics import EmbedderMetrics
+from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 KNOWN_PATHS = frozenset({"/reward", "/embed", "/v1/embeddings", "/models", "/health", "/ready", "/metrics"})
 

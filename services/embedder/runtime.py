@@ -6,7 +6,6 @@ from concurrent.futures import Executor
 from dataclasses import dataclass
 
 import numpy as np
-
 from linguafluid.embedder.batching import MicroBatcher
 from linguafluid.embedder.cache import EmbeddingLRU, PersistentEmbeddingStore
 from linguafluid.embedder.encoder import SentenceEncoder
@@ -81,6 +80,5 @@ class ModelRuntime:
             if self._store is not None:
                 self._store.put_many(self.cache_key, list(fresh.items()))
         return [
-            _Computed(from_disk[text], True) if text in from_disk else _Computed(fresh[text], False)
-            for text in texts
+            _Computed(from_disk[text], True) if text in from_disk else _Computed(fresh[text], False) for text in texts
         ]

@@ -5,10 +5,9 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Literal
 
+from linguafluid.embedder.models import served_name
 from pydantic import Field, field_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
-
-from linguafluid.embedder.models import served_name
 
 Precision = Literal["auto", "fp32", "bf16"]
 

@@ -7,7 +7,6 @@ from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 
 import torch
-
 from linguafluid.embedder.cache import EmbeddingLRU, PersistentEmbeddingStore
 from linguafluid.embedder.encoder import SentenceEncoder
 from linguafluid.embedder.metrics import EmbedderMetrics

@@ -4,9 +4,9 @@ from collections.abc import Iterator
 
 import pytest
 from fastapi.testclient import TestClient
-
 from linguafluid.embedder.app import create_app
 from linguafluid.embedder.settings import EmbedderSettings
+
 from tests.conftest import wait_until
 
 MINILM = "all-MiniLM-L6-v2"

@@ -7,10 +7,10 @@ import base64
 import numpy as np
 import pytest
 from fastapi.testclient import TestClient
-from sentence_transformers import SentenceTransformer
-
 from linguafluid.embedder.models import resolve_model
 from linguafluid.embedder.settings import EmbedderSettings
+from sentence_transformers import SentenceTransformer
+
 from tests.embedder.conftest import MINILM, ready_client
 
 GOAL = "The state is at angle = 0.00, theta_dot = 0.00"
@@ -48,7 +48,10 @@ def test_reward_matches_in_process_cosine(client: TestClient, reference: Sentenc
 
 
 def test_repeat_is_served_from_cache(client: TestClient) -> None:
-    descriptions = ["The state is at angle = 2.22, theta_dot = 3.33", "The state is at angle = 2.22, theta_dot = 3.34"]
+    descriptions = [
+        "The state is at angle = 2.22, theta_dot = 3.33",
+        "The state is at angle = 2.22, theta_dot = 3.34",
+    ]
     first = client.post("/reward", json={"goal": GOAL, "descriptions": descriptions}).json()
     second = client.post("/reward", json={"goal": GOAL, "descriptions": [descriptions[1], descriptions[0]]}).json()
     assert first["cached"] == [False, False]
@@ -98,8 +101,13 @@ def test_ops_endpoints(client: TestClient) -> None:
         "default": True,
     }
     metrics = client.get("/metrics").text
-    for family in ("lf_embedder_requests_total", "lf_embedder_request_latency_seconds_bucket",
-                   "lf_embedder_batch_size_bucket", "lf_embedder_cache_misses_total", "lf_embedder_queue_depth"):
+    for family in (
+        "lf_embedder_requests_total",
+        "lf_embedder_request_latency_seconds_bucket",
+        "lf_embedder_batch_size_bucket",
+        "lf_embedder_cache_misses_total",
+        "lf_embedder_queue_depth",
+    ):
         assert family in metrics, family
 
 
@@ -148,8 +156,11 @@ def test_body_size_limit() -> None:
             for _ in range(10):
                 yield b" " * 1000
 
-        assert_error(client.post("/reward", content=chunks(), headers={"content-type": "application/json"}),
-                     413, "payload_too_large")
+        assert_error(
+            client.post("/reward", content=chunks(), headers={"content-type": "application/json"}),
+            413,
+            "payload_too_large",
+        )
         assert client.post("/reward", json={"goal": GOAL, "descriptions": ["small"]}).status_code == 200
     finally:
         client.__exit__(None, None, None)
@@ -160,8 +171,11 @@ def test_api_key() -> None:
     try:
         payload = {"goal": GOAL, "descriptions": ["ok"]}
         assert_error(client.post("/reward", json=payload), 401, "unauthorized")
-        assert_error(client.post("/reward", json=payload, headers={"Authorization": "Bearer wrong"}),
-                     401, "unauthorized")
+        assert_error(
+            client.post("/reward", json=payload, headers={"Authorization": "Bearer wrong"}),
+            401,
+            "unauthorized",
+        )
         assert_error(client.get("/models"), 401, "unauthorized")
         good = client.post("/reward", json=payload, headers={"Authorization": "Bearer s3cret"})
         assert good.status_code == 200

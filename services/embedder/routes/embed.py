@@ -7,7 +7,6 @@ import base64
 
 import numpy as np
 from fastapi import APIRouter, Depends, Request, Response
-
 from linguafluid.embedder.deps import check_texts, embed_texts, get_runtime, get_state, require_api_key
 from linguafluid.embedder.errors import ApiError
 from linguafluid.proto.rest import (
@@ -44,7 +43,9 @@ async def openai_embeddings(body: OpenAIEmbeddingsRequest, request: Request) -> 
     check_texts(state, texts, "input")
     if body.dimensions is not None and body.dimensions != runtime.dim:
         raise ApiError(
-            422, "invalid_request", f"dimensions: model {runtime.name} produces {runtime.dim}-d embeddings only"
+            422,
+            "invalid_request",
+            f"dimensions: model {runtime.name} produces {runtime.dim}-d embeddings only",
         )
     vectors, _ = await embed_texts(runtime, texts)
     # The tokenizer is not safe to share across threads: count tokens on the encoder thread.

@@ -3,11 +3,10 @@
 from __future__ import annotations
 
 from fastapi import APIRouter, Depends, Request, Response
-from prometheus_client import CONTENT_TYPE_LATEST, generate_latest
-
 from linguafluid.embedder.deps import get_state, require_api_key
 from linguafluid.embedder.errors import error_response
 from linguafluid.proto.rest import ModelInfo, ModelsResponse
+from prometheus_client import CONTENT_TYPE_LATEST, generate_latest
 
 router = APIRouter()
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from fastapi import APIRouter, Depends, Request, Response
-
 from linguafluid.embedder.deps import check_texts, embed_texts, get_runtime, get_state, require_api_key
 from linguafluid.embedder.similarity import cosine_rewards
 from linguafluid.proto.rest import ErrorResponse, RewardRequest, RewardResponse

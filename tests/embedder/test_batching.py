@@ -1,0 +1,109 @@
+"""Coalescing logic of the micro-batcher, with a recording compute function in place of a model."""
+
+from __future__ import annotations
+
+import asyncio
+import threading
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+import pytest
+from linguafluid.embedder.batching import MicroBatcher, QueueFullError
+
+
+class RecordingCompute:
+    def __init__(self, delay: float = 0.0, fail: bool = False) -> None:
+        self.batches: list[list[str]] = []
+        self.delay = delay
+        self.fail = fail
+        self.thread_names: set[str] = set()
+
+    def __call__(self, texts: list[str]) -> list[str]:
+        self.thread_names.add(threading.current_thread().name)
+        self.batches.append(list(texts))
+        time.sleep(self.delay)
+        if self.fail:
+            raise RuntimeError("encoder exploded")
+        return [text.upper() for text in texts]
+
+
+def run_with_batcher(compute: RecordingCompute, scenario, **limits):  # type: ignore[no-untyped-def]
+    async def main():  # type: ignore[no-untyped-def]
+        with ThreadPoolExecutor(1, thread_name_prefix="encoder") as executor:
+            options = {"max_batch": 64, "max_wait_s": 0.005, "max_queue": 1000, **limits}
+            batcher = MicroBatcher(compute, executor=executor, **options)
+            batcher.start()
+            try:
+                return await scenario(batcher)
+            finally:
+                await batcher.stop()
+
+    return asyncio.run(main())
+
+
+def test_concurrent_requests_share_one_forward_pass() -> None:
+    compute = RecordingCompute()
+
+    async def scenario(batcher):  # type: ignore[no-untyped-def]
+        return await asyncio.gather(*(batcher.submit([f"text {i}"]) for i in range(8)))
+
+    results = run_with_batcher(compute, scenario)
+    assert results == [[f"TEXT {i}"] for i in range(8)]
+    assert len(compute.batches) == 1 and len(compute.batches[0]) == 8
+    assert compute.thread_names == {"encoder_0"}  # off the event loop
+
+
+def test_batches_are_capped_and_duplicates_computed_once() -> None:
+    compute = RecordingCompute()
+
+    async def scenario(batcher):  # type: ignore[no-untyped-def]
+        first = batcher.submit([f"t{i}" for i in range(10)])
+        second = batcher.submit(["t3", "t3", "new"])
+        return await asyncio.gather(first, second)
+
+    first, second = run_with_batcher(compute, scenario, max_batch=4)
+    assert second == ["T3", "T3", "NEW"] and first[9] == "T9"
+    assert all(len(batch) <= 4 for batch in compute.batches)
+    flat = [text for batch in compute.batches for text in batch]
+    assert sorted(flat) == sorted({*(f"t{i}" for i in range(10)), "new"})
+
+
+def test_load_grows_batches_while_a_pass_runs() -> None:
+    compute = RecordingCompute(delay=0.05)
+
+    async def scenario(batcher):  # type: ignore[no-untyped-def]
+        first = asyncio.ensure_future(batcher.submit(["a"]))
+        await asyncio.sleep(0.02)  # the first pass is running now
+        rest = [batcher.submit([f"b{i}"]) for i in range(5)]
+        return await asyncio.gather(first, *rest)
+
+    run_with_batcher(compute, scenario, max_wait_s=0.0)
+    assert [len(batch) for batch in compute.batches] == [1, 5]
+
+
+def test_encoder_failure_reaches_every_waiting_request_and_batcher_survives() -> None:
+    compute = RecordingCompute(fail=True)
+
+    async def scenario(batcher):  # type: ignore[no-untyped-def]
+        outcomes = await asyncio.gather(batcher.submit(["x"]), batcher.submit(["y"]), return_exceptions=True)
+        compute.fail = False
+        return outcomes, await batcher.submit(["z"])
+
+    outcomes, after = run_with_batcher(compute, scenario)
+    assert all(isinstance(o, RuntimeError) and "exploded" in str(o) for o in outcomes)
+    assert after == ["Z"]
+
+
+def test_queue_limit() -> None:
+    compute = RecordingCompute(delay=0.05)
+
+    async def scenario(batcher):  # type: ignore[no-untyped-def]
+        running = asyncio.ensure_future(batcher.submit(["busy"]))
+        await asyncio.sleep(0.01)
+        waiting = asyncio.ensure_future(batcher.submit(["w1", "w2"]))
+        await asyncio.sleep(0)
+        with pytest.raises(QueueFullError):
+            await batcher.submit(["w3", "w4"])
+        return await asyncio.gather(running, waiting)
+
+    assert run_with_batcher(compute, scenario, max_queue=3, max_wait_s=0.0) == [["BUSY"], ["W1", "W2"]]
