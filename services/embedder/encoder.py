@@ -3,6 +3,11 @@
 bf16 on CPUs with AMX/AVX512-BF16: the Linear layers' weights are stored in bf16 and the forward pass runs under
 autocast, so no weight is re-cast on each call (about 1.2x over plain autocast at batch 64 and 2x at batch 1 here);
 LayerNorm and embeddings keep fp32 weights, and outputs are normalised in fp32.
+
+`compile=True` runs the transformer's `forward` through torch.compile (inductor, freezing, dynamic shapes): about
+1.3x more on top of bf16 here, for about a minute of compilation at start-up (cached on disk by inductor for the
+next start). The module itself cannot be compiled, since sentence-transformers calls `forward` directly. Batch size
+1 is a shape of its own to the compiler, so both it and a larger batch are warmed before the model serves.
 """
 
 from __future__ import annotations
@@ -51,7 +56,9 @@ class EncoderInfo:
 class SentenceEncoder:
     """Encodes texts with one model. Not thread-safe: the service calls it from one worker thread."""
 
-    def __init__(self, name: str, source: str, *, device: str = "auto", precision: Precision = "auto") -> None:
+    def __init__(
+        self, name: str, source: str, *, device: str = "auto", precision: Precision = "auto", compile: bool = False
+    ) -> None:
         self.device = choose_device(device)
         self.precision = choose_precision(precision, self.device)
         self.model = SentenceTransformer(source, device=self.device)
@@ -60,6 +67,14 @@ class SentenceEncoder:
             for module in self.model.modules():
                 if isinstance(module, torch.nn.Linear):
                     module.to(torch.bfloat16)
+        if compile:
+            import torch._inductor.config as inductor_config
+
+            inductor_config.freezing = True
+            transformer = self.model[0].auto_model
+            transformer.forward = torch.compile(transformer.forward, dynamic=True)
+            for warmup in (["warm-up"], ["warm-up", "a second, longer warm-up sentence"]):
+                self.encode(warmup)
         dim = self.model.get_embedding_dimension()
         if dim is None:
             raise ValueError(f"model {source!r} does not report an embedding dimension")
@@ -67,7 +82,7 @@ class SentenceEncoder:
             name=name,
             source=source,
             dim=int(dim),
-            dtype=self.precision,
+            dtype=self.precision + ("+compiled" if compile else ""),
             device=self.device,
             max_tokens=int(self.model.max_seq_length),
         )

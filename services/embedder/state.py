@@ -21,7 +21,7 @@ WARMUP_TEXT = "The state is at angle = 0.00, theta_dot = 0.00"
 
 
 def load_sentence_encoder(name: str, source: str, settings: EmbedderSettings) -> SentenceEncoder:
-    return SentenceEncoder(name, source, device=settings.device, precision=settings.precision)
+    return SentenceEncoder(name, source, device=settings.device, precision=settings.precision, compile=settings.compile)
 
 
 class EmbedderState:

@@ -1,0 +1,1 @@
+"""Simulation: pure physics cores, Gymnasium envs around them, and workers that serve envs over Zenoh."""

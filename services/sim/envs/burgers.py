@@ -1,0 +1,97 @@
+"""`LinguaFluid/Burgers-v0`: steer a 1D viscous Burgers field to zero with 8 rectangular actuators."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from linguafluid.sim.physics.burgers import (
+    BurgersConfig,
+    BurgersSolver,
+    field_l2,
+    initial_condition,
+    observation_l2,
+    observe,
+)
+from linguafluid.sim.render import colormap_image
+
+
+class BurgersEnv(gym.Env[np.ndarray, np.ndarray]):
+    """The paper's Burgers task (controlgym's Burgers env at its defaults, on our own solver).
+
+    - State: u on 256 periodic grid points, nu = 0.001; initial sech pulse of random height and width.
+    - Action: 8 actuator amplitudes in [-action_bound, action_bound], held over a 0.05 control interval.
+    - Observation: u at 10 sensors (grid indices 0, 25, ..., 225), plus optional Gaussian sensor noise. It is the
+      observation of the state *after* the action; controlgym returns the pre-action one.
+    - Reward (physical): -||observation||_2. Episodes are truncated after 100 steps (never terminated).
+    - info: `state` (the full field), `observation_l2`, `field_l2` (root-mean-square of the field), `time`.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 20}
+
+    def __init__(
+        self,
+        *,
+        max_steps: int = 100,
+        sensor_noise: float = 0.0,
+        action_bound: float = 10.0,
+        config: BurgersConfig | None = None,
+        render_mode: str | None = None,
+    ) -> None:
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode must be None or 'rgb_array', not {render_mode!r}")
+        if sensor_noise < 0:
+            raise ValueError("sensor_noise must be >= 0")
+        self.config = config or BurgersConfig()
+        self.solver = BurgersSolver(self.config)
+        self.max_steps = max_steps
+        self.sensor_noise = sensor_noise
+        self.render_mode = render_mode
+        self.action_space = spaces.Box(-action_bound, action_bound, (self.config.n_actuators,), np.float32)
+        self.observation_space = spaces.Box(-np.inf, np.inf, (self.config.n_observations,), np.float32)
+        self._u = np.zeros(self.config.n_state)
+        self._steps = 0
+        self._history: list[np.ndarray] = []
+
+    def _observation(self) -> np.ndarray:
+        clean = observe(self._u, self.config)[0]
+        if self.sensor_noise:
+            clean = clean + self.np_random.normal(0.0, self.sensor_noise, clean.shape)
+        return clean.astype(np.float32)
+
+    def _info(self, observation: np.ndarray) -> dict[str, Any]:
+        return {
+            "state": self._u.copy(),
+            "observation_l2": float(observation_l2(observation)[0]),
+            "field_l2": float(field_l2(self._u)[0]),
+            "time": self._steps * self.config.control_dt,
+        }
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):  # type: ignore[override]
+        super().reset(seed=seed)
+        self._u = initial_condition(self.config, self.np_random)
+        self._steps = 0
+        self._history = [self._u.copy()]
+        observation = self._observation()
+        return observation, self._info(observation)
+
+    def step(self, action: np.ndarray):  # type: ignore[override]
+        action = np.clip(np.asarray(action, dtype=np.float64), self.action_space.low, self.action_space.high)
+        self._u = self.solver.step(self._u, action[None, :])[0]
+        self._steps += 1
+        self._history.append(self._u.copy())
+        observation = self._observation()
+        info = self._info(observation)
+        reward = -info["observation_l2"]
+        return observation, reward, False, self._steps >= self.max_steps, info
+
+    def render(self) -> np.ndarray | None:  # type: ignore[override]
+        """Space-time image of the field so far: time runs down, space across (blue negative, red positive)."""
+        if self.render_mode != "rgb_array":
+            return None
+        field = np.array(self._history)
+        scale = max(float(np.abs(field).max()), 1e-12)
+        return colormap_image(field, -scale, scale, "RdBu_r")

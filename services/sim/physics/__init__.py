@@ -1,0 +1,1 @@
+"""Pure physics cores: no Gymnasium, Zenoh or HTTP imports."""
