@@ -16,7 +16,6 @@ from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
-
 from linguafluid.sim.physics.burgers import BurgersConfig, BurgersSolver, actuator_shapes, etdrk4_coefficients
 
 

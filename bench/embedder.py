@@ -27,9 +27,8 @@ import torch
 from sentence_transformers import SentenceTransformer
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _service import embedder_service  # noqa: E402
-
-from linguafluid.embedder.models import resolve_model  # noqa: E402
+from _service import embedder_service
+from linguafluid.embedder.models import resolve_model
 
 GOAL = "The state is at angle = 0.00, theta_dot = 0.00"
 _counter = itertools.count()
@@ -50,6 +49,14 @@ def timed_loop(seconds: float, step) -> tuple[int, float]:  # type: ignore[no-un
     return done, elapsed
 
 
+def raw_encode_rate(model_name: str, seconds: float) -> float:
+    """(a): plain sentence-transformers, fp32, batch 64, in this process (freed before the service starts)."""
+    model = SentenceTransformer(resolve_model(model_name), device="cpu")
+    model.encode(fresh_descriptions(64), batch_size=64)
+    count, elapsed = timed_loop(seconds, lambda: len(model.encode(fresh_descriptions(64), batch_size=64)))
+    return count / elapsed
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--model", default="all-mpnet-base-v2")
@@ -60,15 +67,10 @@ def main() -> None:
     results: dict[str, float] = {}
 
     mode = "eager bf16" if args.no_compile else "torch.compile + bf16"
-    print(
-        f"model {args.model}, service {mode}, {torch.get_num_threads()} threads, {platform.processor() or platform.machine()}"
-    )
-    model = SentenceTransformer(resolve_model(args.model), device="cpu")
-    model.encode(fresh_descriptions(64), batch_size=64)
-    count, elapsed = timed_loop(args.seconds, lambda: len(model.encode(fresh_descriptions(64), batch_size=64)))
-    results["a_raw_fp32_b64_sentences_per_s"] = count / elapsed
+    cpu = platform.processor() or platform.machine()
+    print(f"model {args.model}, service {mode}, {torch.get_num_threads()} threads, {cpu}")
+    results["a_raw_fp32_b64_sentences_per_s"] = raw_encode_rate(args.model, args.seconds)
     print(f"(a) raw encode fp32, batch 64:           {results['a_raw_fp32_b64_sentences_per_s']:10.1f} sentences/s")
-    del model
 
     service_settings = {"max_batch": "64", "compile": "false" if args.no_compile else "true"}
     with embedder_service(args.model, **service_settings) as url, httpx.Client(base_url=url, timeout=60) as client:

@@ -3,11 +3,10 @@
 from __future__ import annotations
 
 import gymnasium as gym
+import linguafluid.sim.envs  # noqa: F401  (registers the ids)
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
-
-import linguafluid.sim.envs  # noqa: F401  (registers the ids)
 from linguafluid.sim.physics.burgers import (
     BurgersConfig,
     BurgersSolver,

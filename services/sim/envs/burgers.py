@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, ClassVar
 
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
-
 from linguafluid.sim.physics.burgers import (
     BurgersConfig,
     BurgersSolver,
@@ -30,7 +29,7 @@ class BurgersEnv(gym.Env[np.ndarray, np.ndarray]):
     - info: `state` (the full field), `observation_l2`, `field_l2` (root-mean-square of the field), `time`.
     """
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 20}
+    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": 20}
 
     def __init__(
         self,
