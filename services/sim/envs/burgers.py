@@ -77,9 +77,22 @@ class BurgersEnv(gym.Env[np.ndarray, np.ndarray]):
         observation = self._observation()
         return observation, self._info(observation)
 
+    def _clip(self, action: np.ndarray) -> np.ndarray:
+        return np.clip(np.asarray(action, dtype=np.float64), self.action_space.low, self.action_space.high)
+
     def step(self, action: np.ndarray):  # type: ignore[override]
-        action = np.clip(np.asarray(action, dtype=np.float64), self.action_space.low, self.action_space.high)
-        self._u = self.solver.step(self._u, action[None, :])[0]
+        return self._finish_step(self.solver.step(self._u, self._clip(action)[None, :])[0])
+
+    @staticmethod
+    def step_many(envs: list[BurgersEnv], actions: np.ndarray) -> list[tuple]:
+        """Step several envs with one batched solver call; the same results as `env.step` on each."""
+        states = np.stack([env._u for env in envs])
+        clipped = np.stack([env._clip(action) for env, action in zip(envs, actions, strict=True)])
+        advanced = envs[0].solver.step(states, clipped)
+        return [env._finish_step(u) for env, u in zip(envs, advanced, strict=True)]
+
+    def _finish_step(self, u: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        self._u = u
         self._steps += 1
         self._history.append(self._u.copy())
         observation = self._observation()

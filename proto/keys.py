@@ -1,0 +1,62 @@
+"""Zenoh key expressions of LinguaFluid: the one place that spells them.
+
+lf/sim/<task>/<worker>              liveliness token: the worker is up (trainers discover workers by it)
+lf/sim/<task>/<worker>/spec         queryable: EnvSpec
+lf/sim/<task>/<worker>/reset        queryable: ResetRequest -> ResetReply
+lf/sim/<task>/<worker>/step         queryable: StepRequest -> StepReply
+lf/sim/<task>/<worker>/state        publication: StateUpdate after every step
+lf/sim/<task>/<worker>/frame        publication: optional field snapshots
+"""
+
+from __future__ import annotations
+
+import re
+
+ROOT = "lf/sim"
+OPERATIONS = ("spec", "reset", "step")
+_NAME = re.compile(r"^[A-Za-z0-9_.-]+$")
+
+
+def check_name(kind: str, value: str) -> str:
+    """Task and worker names are single key chunks: no '/', '*', '$', '?', '#' or spaces."""
+    if not _NAME.match(value):
+        raise ValueError(f"{kind} {value!r} must match {_NAME.pattern}")
+    return value
+
+
+def worker_key(task: str, worker: str) -> str:
+    return f"{ROOT}/{check_name('task', task)}/{check_name('worker', worker)}"
+
+
+def operation_key(task: str, worker: str, operation: str) -> str:
+    return f"{worker_key(task, worker)}/{operation}"
+
+
+def operations_pattern(task: str, worker: str) -> str:
+    """What a worker's single queryable answers: every operation, known or not (unknown ones get an error)."""
+    return f"{worker_key(task, worker)}/*"
+
+
+def state_key(task: str, worker: str) -> str:
+    return f"{worker_key(task, worker)}/state"
+
+
+def frame_key(task: str, worker: str) -> str:
+    return f"{worker_key(task, worker)}/frame"
+
+
+def workers_pattern(task: str | None = None) -> str:
+    """Liveliness tokens of every worker of a task (or of every task)."""
+    return f"{ROOT}/{check_name('task', task) if task else '*'}/*"
+
+
+def states_pattern(task: str | None = None) -> str:
+    return f"{workers_pattern(task)}/state"
+
+
+def parse_worker_key(key: str) -> tuple[str, str]:
+    """(task, worker) from a liveliness or state key."""
+    parts = key.split("/")
+    if len(parts) < 4 or "/".join(parts[:2]) != ROOT:
+        raise ValueError(f"not a LinguaFluid worker key: {key!r}")
+    return parts[2], parts[3]

@@ -1,0 +1,39 @@
+"""`python -m linguafluid.sim --task {pendulum,burgers} --envs N [--id W] [--listen E | --connect E]`."""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import os
+import signal
+import socket
+import threading
+
+from linguafluid.sim.tasks import TASKS, get_task
+from linguafluid.sim.transport import open_session
+from linguafluid.sim.worker import SimWorker
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(prog="python -m linguafluid.sim", description="Serve N envs over Zenoh.")
+    parser.add_argument("--task", required=True, choices=sorted(TASKS))
+    parser.add_argument("--envs", type=int, default=1, help="envs hosted by this worker (default 1)")
+    parser.add_argument("--id", default=None, help="worker id (default: <hostname>-<pid>)")
+    parser.add_argument("--listen", action="append", default=[], metavar="ENDPOINT", help="e.g. tcp/0.0.0.0:7447")
+    parser.add_argument("--connect", action="append", default=[], metavar="ENDPOINT", help="e.g. tcp/router:7447")
+    parser.add_argument("--mode", choices=("peer", "client"), default=None, help="zenoh mode (default peer)")
+    args = parser.parse_args(argv)
+    if args.envs < 1:
+        parser.error("--envs must be at least 1")
+    logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
+    worker_id = args.id or f"{socket.gethostname()}-{os.getpid()}"
+    stop = threading.Event()
+    signal.signal(signal.SIGTERM, lambda *_: stop.set())
+    signal.signal(signal.SIGINT, lambda *_: stop.set())
+    with open_session(connect=args.connect, listen=args.listen, mode=args.mode) as session:
+        SimWorker(get_task(args.task), args.envs, worker_id, session).serve(stop)
+    logging.getLogger("linguafluid.sim").info("worker %s stopped", worker_id)
+
+
+if __name__ == "__main__":
+    main()

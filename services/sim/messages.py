@@ -1,0 +1,59 @@
+"""Env data <-> proto messages: infos, spaces, error replies."""
+
+from __future__ import annotations
+
+from numbers import Number
+from typing import Any
+
+import numpy as np
+import zenoh
+from gymnasium import spaces
+from linguafluid.proto import linguafluid_pb2 as pb
+from linguafluid.proto.tensors import from_tensor, to_tensor
+
+
+def info_to_proto(info: dict[str, Any]) -> pb.Info:
+    """Numbers and bools travel as scalars, numpy arrays as tensors; anything else stays on the worker."""
+    message = pb.Info()
+    for key, value in info.items():
+        if isinstance(value, bool | np.bool_):
+            message.scalars[key] = float(value)
+        elif isinstance(value, Number | np.number):
+            message.scalars[key] = float(value)  # type: ignore[arg-type]
+        elif isinstance(value, np.ndarray) and value.dtype.kind in "fiub":
+            message.tensors[key].CopyFrom(to_tensor(value))
+    return message
+
+
+def info_from_proto(message: pb.Info) -> dict[str, Any]:
+    info: dict[str, Any] = dict(message.scalars)
+    info.update({key: from_tensor(tensor) for key, tensor in message.tensors.items()})
+    return info
+
+
+def box_to_proto(space: spaces.Space) -> pb.Box:
+    if not isinstance(space, spaces.Box):
+        raise TypeError(f"only Box spaces travel over the wire, not {type(space).__name__}")
+    return pb.Box(low=to_tensor(space.low), high=to_tensor(space.high))
+
+
+def box_from_proto(message: pb.Box) -> spaces.Box:
+    low, high = from_tensor(message.low), from_tensor(message.high)
+    return spaces.Box(low=low, high=high, dtype=low.dtype)
+
+
+# Error replies of workers carry this encoding; an error without it comes from Zenoh itself (a query timeout).
+ERROR_ENCODING = zenoh.Encoding.APPLICATION_PROTOBUF
+
+
+def error_bytes(code: str, message: str) -> bytes:
+    return pb.ErrorReply(code=code, message=message).SerializeToString()
+
+
+def error_from_bytes(payload: bytes) -> pb.ErrorReply:
+    reply = pb.ErrorReply()
+    try:
+        reply.ParseFromString(payload)
+    except Exception:  # a peer that answered with plain text
+        return pb.ErrorReply(code="unknown", message=payload.decode(errors="replace"))
+    return reply

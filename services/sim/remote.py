@@ -1,0 +1,212 @@
+"""`RemoteVecEnv`: the envs of every live sim worker of a task, as one Stable-Baselines3 VecEnv.
+
+step_async sends one Zenoh query per worker at once; step_wait gathers the replies. A worker that dies or hangs
+gives no reply at all (Zenoh reports no error for that): after `timeout` seconds this raises `WorkerError` naming
+the worker, so a trainer never hangs on a dead worker.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+import zenoh
+from linguafluid.proto import keys
+from linguafluid.proto import linguafluid_pb2 as pb
+from linguafluid.proto.tensors import from_tensor, to_tensor
+from linguafluid.sim.messages import ERROR_ENCODING, box_from_proto, error_from_bytes, info_from_proto
+from linguafluid.sim.transport import open_session
+from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvObs, VecEnvStepReturn
+
+
+class WorkerError(RuntimeError):
+    """A worker failed a request: it answered with an error, or did not answer in time."""
+
+    def __init__(self, worker: str, message: str) -> None:
+        super().__init__(f"sim worker {worker!r}: {message}")
+        self.worker = worker
+
+
+def discover_workers(session: zenoh.Session, task: str, timeout: float = 1.0) -> list[str]:
+    """Ids of the workers of `task` whose liveliness tokens are up now, sorted."""
+    found = set()
+    for reply in session.liveliness().get(keys.workers_pattern(task), timeout=timeout):
+        if reply.ok is not None:
+            found.add(keys.parse_worker_key(str(reply.ok.key_expr))[1])
+    return sorted(found)
+
+
+class RemoteVecEnv(VecEnv):
+    def __init__(
+        self,
+        task: str,
+        *,
+        connect: list[str] | None = None,
+        workers: Sequence[str] | None = None,
+        min_workers: int = 1,
+        discovery_timeout: float = 30.0,
+        timeout: float = 1.5,
+        session: zenoh.Session | None = None,
+    ) -> None:
+        """Connect to `connect` endpoints (or LF_ZENOH_CONNECT), then use `workers` or wait up to
+        `discovery_timeout` s for at least `min_workers` live workers of `task`."""
+        self.task = keys.check_name("task", task)
+        self.timeout = timeout
+        self._owns_session = session is None
+        self.session = session or open_session(connect=connect or [])
+        try:
+            self.workers = self._wait_for_workers(list(workers or []), min_workers, discovery_timeout)
+            self.specs = {w: self._fetch_spec(w, discovery_timeout) for w in self.workers}
+        except Exception:
+            self.close()
+            raise
+        first = self.specs[self.workers[0]]
+        observation_space = box_from_proto(first.observation_space)
+        action_space = box_from_proto(first.action_space)
+        for worker, spec in self.specs.items():
+            if (
+                box_from_proto(spec.observation_space) != observation_space
+                or box_from_proto(spec.action_space) != action_space
+            ):
+                raise WorkerError(worker, "its spaces differ from those of the other workers")
+        counts = [self.specs[w].num_envs for w in self.workers]
+        self._slices = dict(zip(self.workers, _slices(counts), strict=True))
+        self._seq = 0
+        self._pending: dict[str, Any] = {}
+        super().__init__(sum(counts), observation_space, action_space)
+
+    # discovery -------------------------------------------------------------------------------------------------
+
+    def _wait_for_workers(self, wanted: list[str], min_workers: int, timeout: float) -> list[str]:
+        deadline = time.monotonic() + timeout
+        while True:
+            live = discover_workers(self.session, self.task, timeout=min(1.0, timeout))
+            if wanted and set(wanted) <= set(live):
+                return wanted
+            if not wanted and len(live) >= max(min_workers, 1):
+                return live
+            if time.monotonic() > deadline:
+                missing = sorted(set(wanted) - set(live)) if wanted else []
+                detail = f"missing {missing}" if missing else f"found {len(live)} of {max(min_workers, 1)}"
+                raise TimeoutError(
+                    f"no sim workers for task {self.task!r} after {timeout:.0f}s ({detail}; live: {live})"
+                )
+            time.sleep(0.1)
+
+    def _fetch_spec(self, worker: str, timeout: float) -> pb.EnvSpec:
+        handler = self.session.get(keys.operation_key(self.task, worker, "spec"), timeout=min(timeout, 5.0))
+        return self._receive(worker, "spec", handler, pb.EnvSpec)
+
+    # requests --------------------------------------------------------------------------------------------------
+
+    def _send(self, worker: str, operation: str, message: Any) -> Any:
+        key = keys.operation_key(self.task, worker, operation)
+        return self.session.get(key, payload=message.SerializeToString(), timeout=self.timeout)
+
+    def _receive(self, worker: str, operation: str, handler: Any, reply_type: Any) -> Any:
+        for reply in handler:
+            if reply.ok is not None:
+                message = reply_type()
+                message.ParseFromString(reply.ok.payload.to_bytes())
+                return message
+            if reply.err.encoding != ERROR_ENCODING:  # Zenoh's own: the query timed out
+                break
+            error = error_from_bytes(reply.err.payload.to_bytes())
+            raise WorkerError(worker, f"{operation} failed ({error.code}): {error.message}")
+        raise WorkerError(worker, f"no reply to {operation} within {self.timeout:g}s: the worker died or hangs")
+
+    def _check_seq(self, worker: str, reply: Any) -> None:
+        if reply.seq != self._seq:
+            raise WorkerError(worker, f"reply to request {reply.seq}, expected {self._seq}")
+
+    # VecEnv ----------------------------------------------------------------------------------------------------
+
+    def reset(self) -> VecEnvObs:
+        if any(self._options):
+            raise NotImplementedError("reset options do not travel to remote workers")
+        seeds = self._seeds
+        if any(s is None for s in seeds) and not all(s is None for s in seeds):
+            raise ValueError("seed every env or none")
+        self._seq += 1
+        handlers = {}
+        for worker in self.workers:
+            part = self._slices[worker]
+            request = pb.ResetRequest(seq=self._seq, seeds=[] if seeds[0] is None else seeds[part])
+            handlers[worker] = self._send(worker, "reset", request)
+        observations = np.empty((self.num_envs, *self.observation_space.shape), self.observation_space.dtype)
+        for worker, handler in handlers.items():
+            reply = self._receive(worker, "reset", handler, pb.ResetReply)
+            self._check_seq(worker, reply)
+            part = self._slices[worker]
+            observations[part] = from_tensor(reply.observations)
+            self.reset_infos[part] = [info_from_proto(info) for info in reply.infos]
+        self._reset_seeds()
+        self._reset_options()
+        return observations
+
+    def step_async(self, actions: np.ndarray) -> None:
+        actions = np.asarray(actions)
+        if actions.shape[0] != self.num_envs:
+            raise ValueError(f"{actions.shape[0]} actions for {self.num_envs} envs")
+        self._seq += 1
+        self._pending = {
+            worker: self._send(
+                worker, "step", pb.StepRequest(seq=self._seq, actions=to_tensor(actions[self._slices[worker]]))
+            )
+            for worker in self.workers
+        }
+
+    def step_wait(self) -> VecEnvStepReturn:
+        observations = np.empty((self.num_envs, *self.observation_space.shape), self.observation_space.dtype)
+        rewards = np.empty(self.num_envs, dtype=np.float32)  # as DummyVecEnv stores them
+        dones = np.empty(self.num_envs, dtype=bool)
+        infos: list[dict[str, Any]] = [{} for _ in range(self.num_envs)]
+        pending, self._pending = self._pending, {}
+        for worker, handler in pending.items():
+            reply = self._receive(worker, "step", handler, pb.StepReply)
+            self._check_seq(worker, reply)
+            part = self._slices[worker]
+            observations[part] = from_tensor(reply.observations)
+            rewards[part] = from_tensor(reply.rewards)
+            terminal = from_tensor(reply.terminal_observations)
+            for offset, index in enumerate(range(part.start, part.stop)):
+                terminated, truncated = reply.terminated[offset], reply.truncated[offset]
+                info = info_from_proto(reply.infos[offset])
+                info["TimeLimit.truncated"] = truncated and not terminated
+                dones[index] = terminated or truncated
+                if dones[index]:
+                    info["terminal_observation"] = terminal[offset]
+                infos[index] = info
+        return observations, rewards, dones, infos
+
+    def close(self) -> None:
+        if self._owns_session and self.session is not None:
+            self.session.close()
+            self.session = None  # type: ignore[assignment]
+
+    def get_attr(self, attr_name: str, indices: Any = None) -> list[Any]:
+        if attr_name == "render_mode":
+            return [None for _ in self._indices(indices)]
+        raise AttributeError(f"RemoteVecEnv does not expose the remote envs' attribute {attr_name!r}")
+
+    def set_attr(self, attr_name: str, value: Any, indices: Any = None) -> None:
+        raise AttributeError("RemoteVecEnv cannot set attributes of remote envs")
+
+    def env_method(self, method_name: str, *args: Any, indices: Any = None, **kwargs: Any) -> list[Any]:
+        raise AttributeError("RemoteVecEnv cannot call methods of remote envs")
+
+    def env_is_wrapped(self, wrapper_class: type, indices: Any = None) -> list[bool]:
+        return [False for _ in self._indices(indices)]
+
+    def _indices(self, indices: Any) -> list[int]:
+        num_envs = getattr(self, "num_envs", 0)
+        if indices is None:
+            return list(range(num_envs))
+        return [indices] if isinstance(indices, int) else list(indices)
+
+
+def _slices(counts: list[int]) -> list[slice]:
+    bounds = np.cumsum([0, *counts])
+    return [slice(int(a), int(b)) for a, b in zip(bounds[:-1], bounds[1:], strict=True)]

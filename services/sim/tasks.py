@@ -1,0 +1,44 @@
+"""The tasks a sim worker can host: Gymnasium id and the name of the task's physical metric."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import gymnasium as gym
+import linguafluid.sim.envs  # noqa: F401  (registers LinguaFluid ids)
+
+
+@dataclass(frozen=True)
+class SimTask:
+    name: str
+    env_id: str
+    # key of the physical metric in the env's info; "reward" means the env's own reward is the metric
+    physical_metric: str
+    make_kwargs: dict[str, Any] = field(default_factory=dict)
+    # Hand workers the bare env: its own contract is exact (truncation included), and a bare env can take the
+    # batched `step_many` path. Wrapped envs (Gymnasium's TimeLimit on Pendulum) keep their wrappers.
+    unwrap: bool = False
+
+    def make(self, **overrides: Any) -> gym.Env:
+        env = gym.make(self.env_id, **{**self.make_kwargs, **overrides})
+        return env.unwrapped if self.unwrap else env
+
+    def metric(self, reward: float, info: dict[str, Any]) -> float:
+        return float(reward if self.physical_metric == "reward" else info[self.physical_metric])
+
+
+TASKS: dict[str, SimTask] = {
+    task.name: task
+    for task in (
+        SimTask("pendulum", "Pendulum-v1", physical_metric="reward"),
+        SimTask("burgers", "LinguaFluid/Burgers-v0", physical_metric="observation_l2", unwrap=True),
+    )
+}
+
+
+def get_task(name: str) -> SimTask:
+    try:
+        return TASKS[name]
+    except KeyError:
+        raise ValueError(f"unknown task {name!r}; known: {', '.join(TASKS)}") from None

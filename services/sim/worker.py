@@ -1,0 +1,184 @@
+"""A sim worker: hosts N envs of one task and serves them over Zenoh.
+
+One queryable answers `lf/sim/<task>/<worker>/*` (spec, reset, step; anything else is an error reply); every step
+is published on `.../state`; a liveliness token `lf/sim/<task>/<worker>` announces the worker. Zenoh callbacks only
+enqueue queries: the envs are stepped on the worker's own loop, never inside a Zenoh thread.
+"""
+
+from __future__ import annotations
+
+import logging
+import queue
+import threading
+import time
+from typing import Any
+
+import numpy as np
+import zenoh
+from linguafluid.proto import keys
+from linguafluid.proto import linguafluid_pb2 as pb
+from linguafluid.proto.tensors import from_tensor, to_tensor
+from linguafluid.sim.batch import EnvBatch
+from linguafluid.sim.messages import ERROR_ENCODING, box_to_proto, error_bytes, info_to_proto
+from linguafluid.sim.tasks import SimTask
+
+log = logging.getLogger("linguafluid.sim")
+
+
+class BadRequestError(ValueError):
+    def __init__(self, code: str, message: str) -> None:
+        super().__init__(message)
+        self.code = code
+
+
+class SimWorker:
+    def __init__(self, task: SimTask, num_envs: int, worker_id: str, session: zenoh.Session) -> None:
+        if num_envs < 1:
+            raise ValueError("a worker hosts at least one env")
+        self.task = task
+        self.worker_id = keys.check_name("worker", worker_id)
+        self.session = session
+        self.batch = EnvBatch([task.make() for _ in range(num_envs)])
+        self._queries: queue.Queue[zenoh.Query] = queue.Queue()
+        self._total_steps = 0
+        self._episodes = 0
+        self._returns = np.zeros(num_envs)
+        self._needs_reset = True
+        max_steps = getattr(self.batch.envs[0].spec, "max_episode_steps", None) or getattr(
+            self.batch.envs[0].unwrapped, "max_steps", 0
+        )
+        self.spec = pb.EnvSpec(
+            task=task.name,
+            env_id=task.env_id,
+            worker=self.worker_id,
+            num_envs=num_envs,
+            observation_space=box_to_proto(self.batch.observation_space),
+            action_space=box_to_proto(self.batch.action_space),
+            max_episode_steps=int(max_steps or 0),
+            physical_metric=task.physical_metric,
+        )
+
+    def serve(self, stop: threading.Event) -> None:
+        """Serve until `stop` is set; declares and undeclares everything it owns."""
+        queryable = self.session.declare_queryable(
+            keys.operations_pattern(self.task.name, self.worker_id), self._queries.put
+        )
+        publisher = self.session.declare_publisher(keys.state_key(self.task.name, self.worker_id))
+        token = self.session.liveliness().declare_token(keys.worker_key(self.task.name, self.worker_id))
+        log.info("worker %s serving %d x %s", self.worker_id, len(self.batch), self.task.env_id)
+        try:
+            while not stop.is_set():
+                try:
+                    query = self._queries.get(timeout=0.1)
+                except queue.Empty:
+                    continue
+                self._answer(query, publisher)
+        finally:
+            token.undeclare()
+            publisher.undeclare()
+            queryable.undeclare()
+            self.batch.close()
+
+    def _answer(self, query: zenoh.Query, publisher: zenoh.Publisher) -> None:
+        with query:  # always finish the query, or the caller waits for its whole timeout
+            operation = str(query.key_expr).rsplit("/", 1)[-1]
+            payload = query.payload.to_bytes() if query.payload is not None else b""
+            try:
+                reply, update = self._handle(operation, payload)
+            except BadRequestError as error:
+                log.warning("rejected %s: %s", operation, error)
+                query.reply_err(error_bytes(error.code, str(error)), encoding=ERROR_ENCODING)
+                return
+            except Exception as error:  # a bug or an env failure: report it, keep serving
+                log.exception("failed to serve %s", operation)
+                query.reply_err(error_bytes("internal", f"{type(error).__name__}: {error}"), encoding=ERROR_ENCODING)
+                return
+            query.reply(query.key_expr, reply)
+        if update is not None:
+            publisher.put(update)
+
+    def _handle(self, operation: str, payload: bytes) -> tuple[bytes, bytes | None]:
+        if operation == "spec":
+            return self.spec.SerializeToString(), None
+        if operation == "reset":
+            return self._reset(_parse(pb.ResetRequest, payload)), None
+        if operation == "step":
+            return self._step(_parse(pb.StepRequest, payload))
+        raise BadRequestError("unknown_operation", f"unknown operation {operation!r}; known: spec, reset, step")
+
+    def _reset(self, request: pb.ResetRequest) -> bytes:
+        seeds = list(request.seeds) or None
+        if seeds is not None and len(seeds) != len(self.batch):
+            raise BadRequestError("bad_request", f"{len(seeds)} seeds for {len(self.batch)} envs")
+        observations, infos = self.batch.reset(seeds)
+        self._returns[:] = 0.0
+        self._needs_reset = False
+        reply = pb.ResetReply(seq=request.seq, observations=to_tensor(observations))
+        reply.infos.extend(info_to_proto(info) for info in infos)
+        return reply.SerializeToString()
+
+    def _step(self, request: pb.StepRequest) -> tuple[bytes, bytes]:
+        if self._needs_reset:
+            raise BadRequestError("bad_request", "step before reset: call reset first")
+        actions = self._check_actions(request.actions)
+        result = self.batch.step(actions)
+        self._total_steps += len(self.batch)
+        self._returns += result.rewards
+        done = result.terminated | result.truncated
+        finished = self._returns[done].tolist()
+        self._episodes += int(done.sum())
+        self._returns[done] = 0.0
+        reply = pb.StepReply(
+            seq=request.seq,
+            observations=to_tensor(result.observations),
+            rewards=to_tensor(result.rewards),
+            terminated=result.terminated.tolist(),
+            truncated=result.truncated.tolist(),
+            terminal_observations=to_tensor(result.terminal_observations),
+        )
+        reply.infos.extend(info_to_proto(info) for info in result.infos)
+        metric = [self.task.metric(r, info) for r, info in zip(result.rewards, result.infos, strict=True)]
+        update = pb.StateUpdate(
+            task=self.task.name,
+            worker=self.worker_id,
+            seq=request.seq,
+            total_steps=self._total_steps,
+            episodes=self._episodes,
+            rewards=to_tensor(result.rewards),
+            physical_metric=to_tensor(np.asarray(metric)),
+            finished_returns=finished,
+            unix_time=time.time(),
+        )
+        return reply.SerializeToString(), update.SerializeToString()
+
+    def _check_actions(self, tensor: pb.Tensor) -> np.ndarray:
+        try:
+            actions = from_tensor(tensor)
+        except ValueError as error:
+            raise BadRequestError("bad_action", str(error)) from error
+        space = self.batch.action_space
+        expected = (len(self.batch), *space.shape)
+        if actions.shape != expected:
+            raise BadRequestError("bad_action", f"actions of shape {actions.shape}, expected {expected}")
+        if actions.dtype.kind != "f":
+            raise BadRequestError("bad_action", f"actions must be floating point, not {actions.dtype}")
+        if not np.all(np.isfinite(actions)):
+            raise BadRequestError("bad_action", "actions contain NaN or infinity")
+        low, high = space.low, space.high
+        outside = (actions < low) | (actions > high)
+        if outside.any():
+            env_index = int(np.argwhere(outside)[0][0])
+            raise BadRequestError(
+                "bad_action",
+                f"action of env {env_index} outside [{low.min():g}, {high.max():g}]: {actions[env_index].tolist()}",
+            )
+        return actions.astype(space.dtype)
+
+
+def _parse(message_type: Any, payload: bytes) -> Any:
+    message = message_type()
+    try:
+        message.ParseFromString(payload)
+    except Exception as error:
+        raise BadRequestError("bad_request", f"payload is not a {message_type.__name__}: {error}") from error
+    return message

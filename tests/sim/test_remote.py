@@ -1,0 +1,199 @@
+"""Sim workers over real Zenoh sessions between real processes, and RemoteVecEnv against DummyVecEnv."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import zenoh
+from linguafluid.proto import keys
+from linguafluid.proto import linguafluid_pb2 as pb
+from linguafluid.proto.tensors import to_tensor
+from linguafluid.sim.messages import error_from_bytes
+from linguafluid.sim.remote import RemoteVecEnv, WorkerError
+from linguafluid.sim.transport import open_session
+from stable_baselines3.common.vec_env import DummyVecEnv
+
+from tests.conftest import free_port
+from tests.sim.workers import WorkerProcess, workers
+
+
+def remote(procs: list[WorkerProcess], **options: object) -> RemoteVecEnv:
+    return RemoteVecEnv("pendulum", connect=[p.endpoint for p in procs], min_workers=len(procs), **options)
+
+
+def test_remote_matches_dummy_vec_env_bit_for_bit() -> None:
+    with workers("pendulum", [("w0", 2), ("w1", 2)]) as procs:
+        env = remote(procs)
+        local = DummyVecEnv([lambda: gym.make("Pendulum-v1") for _ in range(4)])
+        try:
+            assert env.num_envs == 4 and env.workers == ["w0", "w1"]
+            assert env.observation_space == local.observation_space and env.action_space == local.action_space
+            env.seed(123)
+            local.seed(123)
+            np.testing.assert_array_equal(env.reset(), local.reset())
+            rng = np.random.default_rng(0)
+            ended = 0
+            for _ in range(450):  # more than two 200-step episodes: auto-reset included
+                actions = rng.uniform(-2, 2, (4, 1)).astype(np.float32)
+                obs_r, rew_r, done_r, info_r = env.step(actions)
+                obs_l, rew_l, done_l, info_l = local.step(actions)
+                assert obs_r.dtype == obs_l.dtype and rew_r.dtype == rew_l.dtype
+                np.testing.assert_array_equal(obs_r, obs_l)
+                np.testing.assert_array_equal(rew_r, rew_l)
+                np.testing.assert_array_equal(done_r, done_l)
+                for a, b in zip(info_r, info_l, strict=True):
+                    assert a.keys() == b.keys()
+                    assert a["TimeLimit.truncated"] == b["TimeLimit.truncated"]
+                    if "terminal_observation" in b:
+                        np.testing.assert_array_equal(a["terminal_observation"], b["terminal_observation"])
+                        ended += 1
+            assert ended == 8
+        finally:
+            env.close()
+            local.close()
+
+
+def test_worker_killed_mid_step_is_reported_quickly() -> None:
+    with workers("pendulum", [("steady", 2), ("doomed", 2)]) as procs:
+        env = remote(procs)
+        try:
+            env.reset()
+            env.step(np.zeros((4, 1), np.float32))
+            procs[1].process.send_signal(signal.SIGKILL)
+            procs[1].process.wait()
+            start = time.monotonic()
+            with pytest.raises(WorkerError, match="doomed"):
+                env.step(np.zeros((4, 1), np.float32))
+            assert time.monotonic() - start < 2.0
+        finally:
+            env.close()
+
+
+def test_hung_worker_is_reported_quickly() -> None:
+    with workers("pendulum", [("sleepy", 1)]) as procs:
+        env = remote(procs)
+        try:
+            env.reset()
+            os.kill(procs[0].process.pid, signal.SIGSTOP)  # alive but not answering
+            start = time.monotonic()
+            with pytest.raises(WorkerError, match="sleepy.*no reply"):
+                env.step(np.zeros((1, 1), np.float32))
+            assert time.monotonic() - start < 2.0
+        finally:
+            os.kill(procs[0].process.pid, signal.SIGCONT)
+            env.close()
+
+
+def test_worker_started_after_the_client_is_discovered() -> None:
+    port = free_port()
+    endpoint = f"tcp/127.0.0.1:{port}"
+    late: WorkerProcess | None = None
+
+    def start_late() -> None:
+        nonlocal late
+        time.sleep(1.0)
+        late = WorkerProcess("pendulum", 3, "late", port=port)
+
+    import threading
+
+    starter = threading.Thread(target=start_late)
+    starter.start()
+    try:
+        env = RemoteVecEnv("pendulum", connect=[endpoint], discovery_timeout=60)
+        assert env.workers == ["late"] and env.num_envs == 3
+        assert env.reset().shape == (3, 3)
+        env.close()
+    finally:
+        starter.join()
+        if late is not None:
+            late.stop()
+
+
+def raw_query(session: zenoh.Session, key: str, payload: bytes) -> tuple[bool, bytes]:
+    for reply in session.get(key, payload=payload, timeout=5):
+        if reply.ok is not None:
+            return True, reply.ok.payload.to_bytes()
+        return False, reply.err.payload.to_bytes()
+    raise AssertionError(f"no reply on {key}")
+
+
+def test_bad_requests_get_error_replies_and_the_worker_keeps_serving() -> None:
+    with workers("pendulum", [("strict", 2)]) as procs, open_session(connect=[procs[0].endpoint]) as session:
+        env = remote(procs, session=session)
+        env.reset()
+        step_key = keys.operation_key("pendulum", "strict", "step")
+        cases = {
+            "wrong shape": to_tensor(np.zeros((3, 1), np.float32)),
+            "NaN": to_tensor(np.full((2, 1), np.nan, np.float32)),
+            "outside": to_tensor(np.full((2, 1), 5.0, np.float32)),
+            "integers": to_tensor(np.zeros((2, 1), np.int64)),
+            "truncated bytes": pb.Tensor(data=b"\x00" * 3, shape=[2, 1], dtype="float32"),
+        }
+        for what, tensor in cases.items():
+            ok, payload = raw_query(session, step_key, pb.StepRequest(seq=1, actions=tensor).SerializeToString())
+            error = error_from_bytes(payload)
+            assert not ok and error.code == "bad_action" and error.message, what
+        ok, payload = raw_query(session, step_key, b"\xff\xff not protobuf")
+        assert not ok and error_from_bytes(payload).code == "bad_request"
+        ok, payload = raw_query(session, keys.operation_key("pendulum", "strict", "explode"), b"")
+        assert not ok and error_from_bytes(payload).code == "unknown_operation"
+        with pytest.raises(WorkerError, match="bad_action"):
+            env.step(np.full((2, 1), 3.0, np.float32))
+        observations, *_ = env.step(np.zeros((2, 1), np.float32))  # still serving
+        assert observations.shape == (2, 3)
+        env.close()
+
+
+def test_state_stream_and_sigterm() -> None:
+    with workers("pendulum", [("chatty", 2)]) as procs, open_session(connect=[procs[0].endpoint]) as session:
+        updates: list[pb.StateUpdate] = []
+
+        def collect(sample: zenoh.Sample) -> None:
+            update = pb.StateUpdate()
+            update.ParseFromString(sample.payload.to_bytes())
+            updates.append(update)
+
+        subscriber = session.declare_subscriber(keys.states_pattern("pendulum"), collect)
+        env = remote(procs, session=session)
+        env.reset()
+        for _ in range(5):
+            env.step(np.zeros((2, 1), np.float32))
+        deadline = time.monotonic() + 5
+        while len(updates) < 5 and time.monotonic() < deadline:
+            time.sleep(0.05)
+        subscriber.undeclare()
+        assert [u.total_steps for u in updates] == [2, 4, 6, 8, 10]
+        assert updates[-1].worker == "chatty" and updates[-1].task == "pendulum"
+        assert procs[0].stop() == 0  # SIGTERM: clean exit
+
+
+def test_burgers_worker_steps_its_envs_in_one_batched_call() -> None:
+    with workers("burgers", [("b0", 3)]) as procs:
+        env = RemoteVecEnv("burgers", connect=[procs[0].endpoint], timeout=5.0)
+        local = DummyVecEnv([lambda: gym.make("LinguaFluid/Burgers-v0") for _ in range(3)])
+        try:
+            env.seed(5)
+            local.seed(5)
+            np.testing.assert_array_equal(env.reset(), local.reset())
+            actions = np.random.default_rng(1).uniform(-1, 1, (3, 8)).astype(np.float32)
+            obs_r, rew_r, _, info_r = env.step(actions)
+            obs_l, rew_l, _, info_l = local.step(actions)
+            np.testing.assert_allclose(obs_r, obs_l, atol=1e-6)
+            np.testing.assert_allclose(rew_r, rew_l, atol=1e-6)
+            assert info_r[0]["state"].shape == (256,)
+            assert info_r[0]["observation_l2"] == pytest.approx(info_l[0]["observation_l2"], abs=1e-9)
+        finally:
+            env.close()
+            local.close()
+
+
+def test_worker_cli_rejects_bad_arguments() -> None:
+    result = subprocess.run([sys.executable, "-m", "linguafluid.sim", "--task", "nope"], capture_output=True, text=True)
+    assert result.returncode == 2 and "invalid choice" in result.stderr
