@@ -6,14 +6,18 @@ import numpy as np
 from linguafluid.proto import linguafluid_pb2 as pb
 
 ALLOWED_DTYPES = frozenset({"float32", "float64", "int64", "int32", "bool", "uint8"})
+# dtype -> name by dict lookup: `dtype.name` costs several microseconds, and every step sends a few tensors
+_NAMES = {np.dtype(name).newbyteorder(order): name for name in ALLOWED_DTYPES for order in "<>="}
 
 
 def to_tensor(array: np.ndarray) -> pb.Tensor:
     array = np.asarray(array)
-    if array.dtype.name not in ALLOWED_DTYPES:
+    name = _NAMES.get(array.dtype)
+    if name is None:
         raise TypeError(f"dtype {array.dtype} cannot travel as a Tensor ({sorted(ALLOWED_DTYPES)})")
-    little = array.astype(array.dtype.newbyteorder("<"), copy=False)
-    return pb.Tensor(data=np.ascontiguousarray(little).tobytes(), shape=list(array.shape), dtype=array.dtype.name)
+    if array.dtype.byteorder == ">":
+        array = array.astype(array.dtype.newbyteorder("<"))
+    return pb.Tensor(data=array.tobytes(order="C"), shape=array.shape, dtype=name)
 
 
 def from_tensor(tensor: pb.Tensor) -> np.ndarray:

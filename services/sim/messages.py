@@ -15,6 +15,8 @@ from linguafluid.proto.tensors import from_tensor, to_tensor
 def info_to_proto(info: dict[str, Any]) -> pb.Info:
     """Numbers and bools travel as scalars, numpy arrays as tensors; anything else stays on the worker."""
     message = pb.Info()
+    if not info:
+        return message
     for key, value in info.items():
         if isinstance(value, bool | np.bool_):
             message.scalars[key] = float(value)

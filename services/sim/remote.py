@@ -7,6 +7,7 @@ the worker, so a trainer never hangs on a dead worker.
 
 from __future__ import annotations
 
+import itertools
 import time
 from collections.abc import Sequence
 from typing import Any
@@ -71,6 +72,14 @@ class RemoteVecEnv(VecEnv):
                 or box_from_proto(spec.action_space) != action_space
             ):
                 raise WorkerError(worker, "its spaces differ from those of the other workers")
+        # Pre-declared queriers: about 2x cheaper per request than session.get on the hot path.
+        self._queriers = {
+            (worker, operation): self.session.declare_querier(
+                keys.operation_key(self.task, worker, operation), timeout=timeout, express=True
+            )
+            for worker in self.workers
+            for operation in ("reset", "step")
+        }
         counts = [self.specs[w].num_envs for w in self.workers]
         self._slices = dict(zip(self.workers, _slices(counts), strict=True))
         self._seq = 0
@@ -102,8 +111,7 @@ class RemoteVecEnv(VecEnv):
     # requests --------------------------------------------------------------------------------------------------
 
     def _send(self, worker: str, operation: str, message: Any) -> Any:
-        key = keys.operation_key(self.task, worker, operation)
-        return self.session.get(key, payload=message.SerializeToString(), timeout=self.timeout)
+        return self._queriers[(worker, operation)].get(payload=message.SerializeToString())
 
     def _receive(self, worker: str, operation: str, handler: Any, reply_type: Any) -> Any:
         for reply in handler:
@@ -208,5 +216,5 @@ class RemoteVecEnv(VecEnv):
 
 
 def _slices(counts: list[int]) -> list[slice]:
-    bounds = np.cumsum([0, *counts])
-    return [slice(int(a), int(b)) for a, b in zip(bounds[:-1], bounds[1:], strict=True)]
+    bounds = np.cumsum([0, *counts]).tolist()
+    return [slice(a, b) for a, b in itertools.pairwise(bounds)]

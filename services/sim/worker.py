@@ -11,6 +11,7 @@ import logging
 import queue
 import threading
 import time
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -84,7 +85,7 @@ class SimWorker:
             operation = str(query.key_expr).rsplit("/", 1)[-1]
             payload = query.payload.to_bytes() if query.payload is not None else b""
             try:
-                reply, update = self._handle(operation, payload)
+                reply, after_reply = self._handle(operation, payload)
             except BadRequestError as error:
                 log.warning("rejected %s: %s", operation, error)
                 query.reply_err(error_bytes(error.code, str(error)), encoding=ERROR_ENCODING)
@@ -94,10 +95,10 @@ class SimWorker:
                 query.reply_err(error_bytes("internal", f"{type(error).__name__}: {error}"), encoding=ERROR_ENCODING)
                 return
             query.reply(query.key_expr, reply)
-        if update is not None:
-            publisher.put(update)
+        if after_reply is not None:  # the state update is built and published off the caller's round trip
+            publisher.put(after_reply())
 
-    def _handle(self, operation: str, payload: bytes) -> tuple[bytes, bytes | None]:
+    def _handle(self, operation: str, payload: bytes) -> tuple[bytes, Callable[[], bytes] | None]:
         if operation == "spec":
             return self.spec.SerializeToString(), None
         if operation == "reset":
@@ -117,7 +118,7 @@ class SimWorker:
         reply.infos.extend(info_to_proto(info) for info in infos)
         return reply.SerializeToString()
 
-    def _step(self, request: pb.StepRequest) -> tuple[bytes, bytes]:
+    def _step(self, request: pb.StepRequest) -> tuple[bytes, Callable[[], bytes]]:
         if self._needs_reset:
             raise BadRequestError("bad_request", "step before reset: call reset first")
         actions = self._check_actions(request.actions)
@@ -137,19 +138,23 @@ class SimWorker:
             terminal_observations=to_tensor(result.terminal_observations),
         )
         reply.infos.extend(info_to_proto(info) for info in result.infos)
-        metric = [self.task.metric(r, info) for r, info in zip(result.rewards, result.infos, strict=True)]
-        update = pb.StateUpdate(
-            task=self.task.name,
-            worker=self.worker_id,
-            seq=request.seq,
-            total_steps=self._total_steps,
-            episodes=self._episodes,
-            rewards=to_tensor(result.rewards),
-            physical_metric=to_tensor(np.asarray(metric)),
-            finished_returns=finished,
-            unix_time=time.time(),
-        )
-        return reply.SerializeToString(), update.SerializeToString()
+        total_steps, episodes = self._total_steps, self._episodes
+
+        def state_update() -> bytes:
+            metric = [self.task.metric(r, info) for r, info in zip(result.rewards, result.infos, strict=True)]
+            return pb.StateUpdate(
+                task=self.task.name,
+                worker=self.worker_id,
+                seq=request.seq,
+                total_steps=total_steps,
+                episodes=episodes,
+                rewards=to_tensor(result.rewards),
+                physical_metric=to_tensor(np.asarray(metric)),
+                finished_returns=finished,
+                unix_time=time.time(),
+            ).SerializeToString()
+
+        return reply.SerializeToString(), state_update
 
     def _check_actions(self, tensor: pb.Tensor) -> np.ndarray:
         try:

@@ -83,7 +83,7 @@ def test_hung_worker_is_reported_quickly() -> None:
             env.reset()
             os.kill(procs[0].process.pid, signal.SIGSTOP)  # alive but not answering
             start = time.monotonic()
-            with pytest.raises(WorkerError, match="sleepy.*no reply"):
+            with pytest.raises(WorkerError, match=r"sleepy.*no reply"):
                 env.step(np.zeros((1, 1), np.float32))
             assert time.monotonic() - start < 2.0
         finally:
@@ -197,3 +197,23 @@ def test_burgers_worker_steps_its_envs_in_one_batched_call() -> None:
 def test_worker_cli_rejects_bad_arguments() -> None:
     result = subprocess.run([sys.executable, "-m", "linguafluid.sim", "--task", "nope"], capture_output=True, text=True)
     assert result.returncode == 2 and "invalid choice" in result.stderr
+
+
+def test_watch_prints_a_live_summary_per_worker() -> None:
+    with workers("pendulum", [("seen", 2)]) as procs:
+        watch = subprocess.Popen(
+            [sys.executable, "-m", "linguafluid.sim.watch", "--task", "pendulum", "--connect", procs[0].endpoint,
+             "--interval", "0.5", "--count", "8"],
+            stdout=subprocess.PIPE, text=True,
+        )  # fmt: skip
+        env = remote(procs)
+        env.reset()
+        deadline = time.monotonic() + 3.5
+        while time.monotonic() < deadline:
+            env.step(np.zeros((2, 1), np.float32))
+        env.close()
+        output, _ = watch.communicate(timeout=30)
+    rows = [line.split() for line in output.splitlines() if line.startswith("pendulum")]
+    assert rows, output
+    task, worker, rate, steps, episodes = rows[-1][:5]
+    assert worker == "seen" and int(steps) > 400 and int(episodes) >= 2
