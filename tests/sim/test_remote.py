@@ -215,5 +215,5 @@ def test_watch_prints_a_live_summary_per_worker() -> None:
         output, _ = watch.communicate(timeout=30)
     rows = [line.split() for line in output.splitlines() if line.startswith("pendulum")]
     assert rows, output
-    task, worker, rate, steps, episodes = rows[-1][:5]
-    assert worker == "seen" and int(steps) > 400 and int(episodes) >= 2
+    _, worker, rate, steps, episodes = rows[-1][:5]
+    assert worker == "seen" and float(rate) > 0 and int(steps) > 400 and int(episodes) >= 2
