@@ -72,7 +72,7 @@ def main() -> None:
                 endpoint,
             ],
             stderr=subprocess.DEVNULL,
-        )  # fmt: skip
+        )
         for i, endpoint in enumerate(endpoints)
     ]
     try:

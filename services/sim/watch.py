@@ -44,8 +44,10 @@ class WorkerSummary:
 
     def line(self, worker: str) -> str:
         mean_return = f"{np.mean(self.returns):10.2f}" if self.returns else "         -"
-        return (f"{self.task:10s} {worker:24s} {self.steps_per_second():10.0f} {self.total_steps:12d} "
-                f"{self.episodes:9d} {mean_return} {self.metric:12.4f}")  # fmt: skip
+        return (
+            f"{self.task:10s} {worker:24s} {self.steps_per_second():10.0f} {self.total_steps:12d} "
+            f"{self.episodes:9d} {mean_return} {self.metric:12.4f}"
+        )
 
 
 class StateWatcher:
@@ -66,8 +68,10 @@ class StateWatcher:
             self.summaries.setdefault(message.worker, WorkerSummary(message.task)).update(message)
 
     def table(self) -> str:
-        header = (f"{'task':10s} {'worker':24s} {'steps/s':>10s} {'env-steps':>12s} {'episodes':>9s} "
-                  f"{'return':>10s} {'metric':>12s}")  # fmt: skip
+        header = (
+            f"{'task':10s} {'worker':24s} {'steps/s':>10s} {'env-steps':>12s} {'episodes':>9s} "
+            f"{'return':>10s} {'metric':>12s}"
+        )
         with self._lock:
             rows = [summary.line(worker) for worker, summary in sorted(self.summaries.items())]
         return "\n".join([header, *rows]) if rows else header + "\n(no state updates yet)"

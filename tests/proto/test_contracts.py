@@ -18,8 +18,15 @@ PROTO_DIR = Path(__file__).resolve().parents[2] / "proto"
 
 def test_generated_python_is_current(tmp_path: Path) -> None:
     shutil.copy(PROTO_DIR / "linguafluid.proto", tmp_path)
-    command = [sys.executable, "-m", "grpc_tools.protoc", f"-I{tmp_path}", f"--python_out={tmp_path}",
-               f"--pyi_out={tmp_path}", str(tmp_path / "linguafluid.proto")]  # fmt: skip
+    command = [
+        sys.executable,
+        "-m",
+        "grpc_tools.protoc",
+        f"-I{tmp_path}",
+        f"--python_out={tmp_path}",
+        f"--pyi_out={tmp_path}",
+        str(tmp_path / "linguafluid.proto"),
+    ]
     subprocess.run(command, check=True)
     for name in ("linguafluid_pb2.py", "linguafluid_pb2.pyi"):
         assert (tmp_path / name).read_text() == (PROTO_DIR / name).read_text(), f"regenerate proto/{name}"

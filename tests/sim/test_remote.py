@@ -202,10 +202,22 @@ def test_worker_cli_rejects_bad_arguments() -> None:
 def test_watch_prints_a_live_summary_per_worker() -> None:
     with workers("pendulum", [("seen", 2)]) as procs:
         watch = subprocess.Popen(
-            [sys.executable, "-m", "linguafluid.sim.watch", "--task", "pendulum", "--connect", procs[0].endpoint,
-             "--interval", "0.5", "--count", "8"],
-            stdout=subprocess.PIPE, text=True,
-        )  # fmt: skip
+            [
+                sys.executable,
+                "-m",
+                "linguafluid.sim.watch",
+                "--task",
+                "pendulum",
+                "--connect",
+                procs[0].endpoint,
+                "--interval",
+                "0.5",
+                "--count",
+                "8",
+            ],
+            stdout=subprocess.PIPE,
+            text=True,
+        )
         env = remote(procs)
         env.reset()
         deadline = time.monotonic() + 3.5

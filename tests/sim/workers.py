@@ -15,8 +15,19 @@ class WorkerProcess:
         self.port = port or free_port()
         self.endpoint = f"tcp/127.0.0.1:{self.port}"
         self.worker_id = worker_id
-        command = [sys.executable, "-m", "linguafluid.sim", "--task", task, "--envs", str(envs),
-                   "--id", worker_id, "--listen", self.endpoint]  # fmt: skip
+        command = [
+            sys.executable,
+            "-m",
+            "linguafluid.sim",
+            "--task",
+            task,
+            "--envs",
+            str(envs),
+            "--id",
+            worker_id,
+            "--listen",
+            self.endpoint,
+        ]
         self.process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
 
     def stop(self) -> int:
