@@ -1,0 +1,101 @@
+"""Task configs (`configs/<task>.yaml`): goal, template, env settings, PPO hyperparameters. Validated on load."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import yaml
+from linguafluid.trainer.templates import StateTemplate, TemplateError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class TemplateConfig(_Strict):
+    format: str
+    quantities: dict[str, str]
+    labels: dict[str, dict[str, Any]] = Field(default_factory=dict)
+
+    def build(self) -> StateTemplate:
+        return StateTemplate(self.format, self.quantities, self.labels)
+
+
+class EnvConfig(_Strict):
+    id: str
+    n_envs: int = Field(default=1, ge=1)
+    kwargs: dict[str, Any] = Field(default_factory=dict)
+
+
+class PPOConfig(_Strict):
+    """The paper's PPO: Adam, lr 3e-4, gamma 0.99, GAE 0.95, clip 0.2, 2 x 64 MLPs, 10 epochs, minibatch 64,
+    2048 steps per rollout, entropy 0.01, value coefficient 0.5, max grad norm 0.5."""
+
+    learning_rate: float = 3e-4
+    n_steps: int = Field(default=2048, ge=1)
+    batch_size: int = Field(default=64, ge=1)
+    n_epochs: int = Field(default=10, ge=1)
+    gamma: float = Field(default=0.99, gt=0, le=1)
+    gae_lambda: float = Field(default=0.95, ge=0, le=1)
+    clip_range: float = Field(default=0.2, gt=0)
+    ent_coef: float = 0.01
+    vf_coef: float = 0.5
+    max_grad_norm: float = 0.5
+    net_arch: list[int] = Field(default_factory=lambda: [64, 64])
+
+    def sb3_kwargs(self) -> dict[str, Any]:
+        kwargs = self.model_dump(exclude={"net_arch"})
+        kwargs["policy_kwargs"] = {"net_arch": {"pi": list(self.net_arch), "vf": list(self.net_arch)}}
+        return kwargs
+
+
+class EmbedderClientConfig(_Strict):
+    url: str = "http://127.0.0.1:8100"
+    model: str | None = None  # None: the service's default model
+    timeout_s: float = Field(default=30.0, gt=0)
+    retry_for_s: float = Field(default=60.0, ge=0)
+
+
+class TaskConfig(_Strict):
+    task: str
+    goal: str = Field(min_length=1)
+    template: TemplateConfig
+    env: EnvConfig
+    ppo: PPOConfig = Field(default_factory=PPOConfig)
+    timesteps: int = Field(default=1_000_000, ge=1)
+    embedder: EmbedderClientConfig = Field(default_factory=EmbedderClientConfig)
+    eval_episodes: int = Field(default=100, ge=1)
+
+    @field_validator("template")
+    @classmethod
+    def _template_compiles(cls, template: TemplateConfig) -> TemplateConfig:
+        try:
+            template.build()
+        except TemplateError as error:
+            raise ValueError(str(error)) from None
+        return template
+
+
+class ConfigError(ValueError):
+    pass
+
+
+def load_config(path: str | Path) -> TaskConfig:
+    path = Path(path)
+    try:
+        raw = yaml.safe_load(path.read_text())
+    except FileNotFoundError:
+        raise ConfigError(f"config {path} does not exist") from None
+    except yaml.YAMLError as error:
+        raise ConfigError(f"config {path} is not valid YAML: {error}") from None
+    if not isinstance(raw, dict):
+        raise ConfigError(f"config {path} must be a mapping")
+    try:
+        return TaskConfig.model_validate(raw)
+    except ValidationError as error:
+        problems = "; ".join(
+            f"{'.'.join(str(p) for p in item['loc']) or 'config'}: {item['msg']}" for item in error.errors()
+        )
+        raise ConfigError(f"config {path}: {problems}") from None

@@ -1,0 +1,128 @@
+"""`evaluate RUN`: seeded rollouts of a trained policy, scored on the physical metric and the semantic reward.
+
+Per rollout: the physical episode return, and Kendall tau and Spearman rho between the per-step semantic and
+physical rewards (positive when the semantic reward rises with the physical one). Writes eval.json, eval.md (the
+run's table row) and the rollout and scatter plots.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import linguafluid.sim.envs  # noqa: F401  (registers LinguaFluid ids)
+import numpy as np
+from linguafluid.trainer.config import load_config
+from linguafluid.trainer.reward import RewardClient
+from scipy.stats import kendalltau, spearmanr
+from stable_baselines3 import PPO
+
+MAX_TEXTS_PER_REQUEST = 1024
+
+
+def rollout(model: PPO, env: gym.Env, seed: int) -> dict[str, Any]:
+    """One deterministic episode: observations, actions, physical rewards and the infos after each step."""
+    obs, _ = env.reset(seed=seed)
+    trace: dict[str, list[Any]] = {"obs": [], "action": [], "physical": [], "info": []}
+    done = False
+    while not done:
+        action, _ = model.predict(obs, deterministic=True)
+        obs, reward, terminated, truncated, info = env.step(action)
+        trace["obs"].append(np.asarray(obs))
+        trace["action"].append(np.asarray(action))
+        trace["physical"].append(float(reward))
+        trace["info"].append(info)
+        done = terminated or truncated
+    return trace
+
+
+def semantic_rewards(client: RewardClient, goal: str, descriptions: list[str]) -> np.ndarray:
+    parts = [
+        client.rewards(goal, descriptions[i : i + MAX_TEXTS_PER_REQUEST])
+        for i in range(0, len(descriptions), MAX_TEXTS_PER_REQUEST)
+    ]
+    return np.concatenate(parts)
+
+
+def rank_correlations(semantic: np.ndarray, physical: np.ndarray) -> tuple[float, float]:
+    """(tau, rho); NaN where either series is constant (no ranking to agree with)."""
+    if np.ptp(semantic) == 0 or np.ptp(physical) == 0:
+        return math.nan, math.nan
+    return float(kendalltau(semantic, physical).statistic), float(spearmanr(semantic, physical).statistic)
+
+
+def evaluate(
+    run_dir: Path, *, episodes: int | None = None, embedder_url: str | None = None, seed_base: int = 10_000
+) -> dict[str, Any]:
+    config = load_config(run_dir / "config.yaml")
+    meta = json.loads((run_dir / "run.json").read_text())
+    template = config.template.build()
+    model = PPO.load(run_dir / "model.zip", device="cpu")
+    env = gym.make(config.env.id, **config.env.kwargs)
+    client = RewardClient(embedder_url or config.embedder.url, model=config.embedder.model)
+    count = episodes or config.eval_episodes
+    returns, semantic_returns, taus, rhos = [], [], [], []
+    first: dict[str, Any] | None = None
+    try:
+        for episode in range(count):
+            trace = rollout(model, env, seed_base + episode)
+            descriptions = [template.describe(o, i) for o, i in zip(trace["obs"], trace["info"], strict=True)]
+            semantic = semantic_rewards(client, config.goal, descriptions)
+            physical = np.asarray(trace["physical"])
+            tau, rho = rank_correlations(semantic, physical)
+            returns.append(float(physical.sum()))
+            semantic_returns.append(float(semantic.sum()))
+            taus.append(tau)
+            rhos.append(rho)
+            if first is None:
+                first = {**trace, "semantic": semantic, "descriptions": descriptions}
+    finally:
+        env.close()
+        client.close()
+    result = {
+        "run": run_dir.name,
+        "task": config.task,
+        "reward": meta["reward"],
+        "seed": meta["seed"],
+        "timesteps": meta.get("timesteps"),
+        "episodes": count,
+        "physical_return_mean": float(np.mean(returns)),
+        "physical_return_std": float(np.std(returns)),
+        "semantic_return_mean": float(np.mean(semantic_returns)),
+        "kendall_tau_mean": _nanmean(taus),
+        "spearman_rho_mean": _nanmean(rhos),
+        "kendall_tau_first_rollout": taus[0],
+        "spearman_rho_first_rollout": rhos[0],
+        "rollouts_without_ranking": int(np.isnan(taus).sum()),
+        "returns": returns,
+        "kendall_tau": taus,
+        "spearman_rho": rhos,
+    }
+    (run_dir / "eval.json").write_text(json.dumps(result, indent=2))
+    (run_dir / "eval.md").write_text(markdown_row(result) + "\n")
+    if first is not None:
+        from linguafluid.trainer.plots import plot_rollout, plot_scatter
+
+        plot_rollout(config.task, first, run_dir / "plots")
+        plot_scatter(first["semantic"], np.asarray(first["physical"]), taus[0], rhos[0], run_dir / "plots")
+    return result
+
+
+def _nanmean(values: list[float]) -> float | None:
+    finite = [v for v in values if not math.isnan(v)]
+    return float(np.mean(finite)) if finite else None
+
+
+def _fmt(value: float | None) -> str:
+    return "n/a" if value is None else f"{value:.2f}"
+
+
+def markdown_row(result: dict[str, Any]) -> str:
+    return (
+        f"| {result['task']} | {result['reward']} | {_fmt(result['kendall_tau_mean'])} | "
+        f"{_fmt(result['spearman_rho_mean'])} | {result['physical_return_mean']:.1f} ± "
+        f"{result['physical_return_std']:.1f} | {result['episodes']} | {result['timesteps']} |"
+    )

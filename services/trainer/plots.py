@@ -1,0 +1,99 @@
+"""PNG plots of a run: training curves, one evaluation rollout, and semantic vs physical reward."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+
+def plot_training_curves(run_dir: Path) -> Path | None:
+    """Mean episode return (physical), mean semantic reward per step, and explained variance per rollout."""
+    progress = run_dir / "progress.csv"
+    if not progress.exists():
+        return None
+    with progress.open() as handle:
+        rows = list(csv.DictReader(handle))
+    if not rows:
+        return None
+
+    def column(name: str) -> tuple[np.ndarray, np.ndarray]:
+        pairs = [(float(r["time/total_timesteps"]), float(r[name])) for r in rows if r.get(name) not in (None, "")]
+        return (np.array([p[0] for p in pairs]), np.array([p[1] for p in pairs])) if pairs else (np.array([]),) * 2
+
+    panels = [
+        ("rollout/ep_rew_mean", "episode return (physical)"),
+        ("rollout/semantic_reward_mean", "semantic reward per step"),
+        ("train/explained_variance", "explained variance"),
+    ]
+    figure, axes = plt.subplots(len(panels), 1, figsize=(7, 7), sharex=True)
+    for axis, (name, label) in zip(axes, panels, strict=True):
+        x, y = column(name)
+        axis.plot(x, y, marker="." if len(x) < 30 else None)
+        axis.set_ylabel(label)
+        axis.grid(alpha=0.3)
+        if not len(x):
+            axis.text(0.5, 0.5, "not logged in this run", ha="center", va="center", transform=axis.transAxes)
+    axes[-1].set_xlabel("timesteps")
+    figure.suptitle(run_dir.name, fontsize=9)
+    return _save(figure, run_dir / "plots" / "training.png")
+
+
+def plot_rollout(task: str, trace: dict[str, Any], out_dir: Path) -> Path:
+    semantic = np.asarray(trace["semantic"])
+    physical = np.asarray(trace["physical"])
+    steps = np.arange(1, len(physical) + 1)
+    if task == "pendulum":
+        obs = np.asarray(trace["obs"])
+        figure, axes = plt.subplots(4, 1, figsize=(7, 8), sharex=True)
+        axes[0].plot(steps, np.arctan2(obs[:, 1], obs[:, 0]))
+        axes[0].set_ylabel("theta")
+        axes[1].plot(steps, obs[:, 2])
+        axes[1].set_ylabel("theta_dot")
+        axes[2].plot(steps, np.asarray(trace["action"])[:, 0])
+        axes[2].set_ylabel("torque")
+        reward_axis = axes[3]
+    elif task == "burgers":
+        field = np.array([info["state"] for info in trace["info"]])
+        figure, axes = plt.subplots(3, 1, figsize=(7, 8), sharex=False)
+        image = axes[0].imshow(field.T, aspect="auto", origin="lower", cmap="RdBu_r", extent=(1, len(steps), 0, 1))
+        figure.colorbar(image, ax=axes[0], label="u")
+        axes[0].set_ylabel("x")
+        axes[1].plot(steps, np.asarray(trace["action"]))
+        axes[1].set_ylabel("actuators")
+        reward_axis = axes[2]
+    else:
+        figure, axes = plt.subplots(1, 1, figsize=(7, 3))
+        reward_axis = axes
+    reward_axis.plot(steps, physical, label="physical", color="tab:blue")
+    reward_axis.set_ylabel("physical reward", color="tab:blue")
+    twin = reward_axis.twinx()
+    twin.plot(steps, semantic, label="semantic", color="tab:orange")
+    twin.set_ylabel("semantic reward", color="tab:orange")
+    reward_axis.set_xlabel("step")
+    figure.suptitle(f"{task}: one evaluation rollout", fontsize=10)
+    return _save(figure, out_dir / "rollout.png")
+
+
+def plot_scatter(semantic: np.ndarray, physical: np.ndarray, tau: float, rho: float, out_dir: Path) -> Path:
+    figure, axis = plt.subplots(figsize=(5, 4))
+    axis.scatter(physical, semantic, s=8, alpha=0.6)
+    axis.set_xlabel("physical reward")
+    axis.set_ylabel("semantic reward (cosine)")
+    axis.set_title(f"Kendall tau {tau:.2f}, Spearman rho {rho:.2f}", fontsize=10)
+    axis.grid(alpha=0.3)
+    return _save(figure, out_dir / "scatter.png")
+
+
+def _save(figure: Any, path: Path) -> Path:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+    return path

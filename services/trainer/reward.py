@@ -1,0 +1,196 @@
+"""Rewards for training: the HTTP client of the embedder and the VecEnv wrapper that swaps rewards.
+
+One interface: a `RewardSource` maps a vector step's observations and infos to rewards. The physical reward is the
+env's own (no wrapper); the semantic one describes each env's new state with the task's template and asks the
+embedder for all of a vector step's rewards in one `/reward` call.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections.abc import Sequence
+from concurrent.futures import Future, ThreadPoolExecutor
+from typing import Any
+
+import httpx
+import numpy as np
+from linguafluid.proto.rest import RewardRequest, RewardResponse
+from linguafluid.trainer.templates import StateTemplate
+from stable_baselines3.common.buffers import RolloutBuffer
+from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
+
+log = logging.getLogger("linguafluid.trainer")
+
+
+class EmbedderUnavailableError(RuntimeError):
+    """The embedder did not answer within the retry budget."""
+
+
+class RewardRequestError(RuntimeError):
+    """The embedder refused a request (a client-side bug: bad template output, unknown model...)."""
+
+
+class RewardClient:
+    """`POST /reward` with retries: connection failures, 429 and 503 are retried with exponential backoff for up to
+    `retry_for_s` seconds, then `EmbedderUnavailableError` says so. Other errors raise at once. Never a zero."""
+
+    def __init__(
+        self,
+        url: str,
+        *,
+        model: str | None = None,
+        api_key: str | None = None,
+        timeout_s: float = 30.0,
+        retry_for_s: float = 60.0,
+    ) -> None:
+        headers = {"Authorization": f"Bearer {api_key}"} if api_key else {}
+        self.url = url.rstrip("/")
+        self.model = model
+        self.retry_for_s = retry_for_s
+        self._http = httpx.Client(base_url=self.url, timeout=timeout_s, headers=headers)
+        self.calls = 0
+        self.descriptions = 0
+        self.cached = 0
+
+    def rewards(self, goal: str, descriptions: Sequence[str]) -> np.ndarray:
+        body = RewardRequest(goal=goal, descriptions=list(descriptions), model=self.model).model_dump(exclude_none=True)
+        deadline = time.monotonic() + self.retry_for_s
+        delay = 0.1
+        while True:
+            try:
+                response = self._http.post("/reward", json=body)
+            except httpx.TransportError as error:
+                problem = f"{type(error).__name__}: {error}"
+            else:
+                if response.status_code == 200:
+                    return self._parse(response, len(descriptions))
+                if response.status_code not in (429, 503):
+                    raise RewardRequestError(
+                        f"embedder at {self.url} refused /reward: {response.status_code} {response.text[:500]}"
+                    )
+                problem = f"HTTP {response.status_code}: {response.text[:200]}"
+            if time.monotonic() + delay > deadline:
+                raise EmbedderUnavailableError(
+                    f"embedder at {self.url} unavailable for {self.retry_for_s:.0f}s (last: {problem}); "
+                    "is it running? (python -m linguafluid.embedder)"
+                )
+            log.warning("embedder not answering (%s); retrying in %.1fs", problem, delay)
+            time.sleep(delay)
+            delay = min(delay * 2, 5.0)
+
+    def _parse(self, response: httpx.Response, expected: int) -> np.ndarray:
+        answer = RewardResponse.model_validate_json(response.content)
+        rewards = np.asarray(answer.rewards, dtype=np.float64)
+        if rewards.shape != (expected,) or not np.all(np.isfinite(rewards)):
+            raise RewardRequestError(f"embedder answered {rewards.shape} rewards for {expected} descriptions")
+        self.calls += 1
+        self.descriptions += expected
+        self.cached += sum(answer.cached)
+        return rewards
+
+    def close(self) -> None:
+        self._http.close()
+
+
+def describe_batch(
+    template: StateTemplate, observations: np.ndarray, dones: np.ndarray, infos: Sequence[dict[str, Any]]
+) -> list[str]:
+    """One sentence per env about the state each step reached (the terminal one where an episode just ended)."""
+    sentences = []
+    for i, info in enumerate(infos):
+        obs = info["terminal_observation"] if dones[i] and "terminal_observation" in info else observations[i]
+        sentences.append(template.describe(np.asarray(obs), info))
+    return sentences
+
+
+class SemanticRewardVecEnv(VecEnvWrapper):
+    """Replaces the env's reward by cos(phi(goal), phi(description of the new state)).
+
+    The physical reward stays in `info["physical_reward"]`, the state's sentence in `info["description"]`.
+    With `deferred=True` a step returns a placeholder 0 and its descriptions join a queue that a background thread
+    sends to the embedder in chunks of `chunk` descriptions; `DeferredRewardBuffer` adds the real rewards when the
+    rollout ends. PPO needs rewards only then, so embedding overlaps simulation and the policy's forward passes,
+    and the embedder sees large batches instead of one sentence per call.
+    """
+
+    def __init__(
+        self,
+        venv: VecEnv,
+        template: StateTemplate,
+        goal: str,
+        client: RewardClient,
+        *,
+        deferred: bool,
+        chunk: int = 256,
+    ) -> None:
+        super().__init__(venv)
+        self.template = template
+        self.goal = goal
+        self.client = client
+        self.deferred = deferred
+        self.chunk = max(chunk, self.num_envs)
+        self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="reward") if deferred else None
+        self._queued: list[str] = []
+        self._pending: list[Future[np.ndarray]] = []
+        self._steps = 0
+
+    def reset(self) -> Any:
+        return self.venv.reset()
+
+    def step_wait(self) -> Any:
+        observations, physical, dones, infos = self.venv.step_wait()
+        descriptions = describe_batch(self.template, observations, dones, infos)
+        for info, reward, description in zip(infos, physical, descriptions, strict=True):
+            info["physical_reward"] = float(reward)
+            info["description"] = description
+        if self._pool is not None:
+            self._queued.extend(descriptions)
+            self._steps += 1
+            if len(self._queued) >= self.chunk:
+                self._submit()
+            return observations, np.zeros_like(physical), dones, infos
+        semantic = self.client.rewards(self.goal, descriptions)
+        for info, reward in zip(infos, semantic, strict=True):
+            info["semantic_reward"] = float(reward)
+        return observations, semantic.astype(physical.dtype), dones, infos
+
+    def _submit(self) -> None:
+        assert self._pool is not None
+        queued, self._queued = self._queued, []
+        self._pending.append(self._pool.submit(self.client.rewards, self.goal, queued))
+
+    def drain(self) -> np.ndarray:
+        """(steps, n_envs) semantic rewards of every step since the last drain, in order (waits for them)."""
+        if self._queued:
+            self._submit()
+        pending, self._pending = self._pending, []
+        steps, self._steps = self._steps, 0
+        if not pending:
+            return np.zeros((0, self.num_envs))
+        return np.concatenate([future.result() for future in pending]).reshape(steps, self.num_envs)
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
+        self.client.close()
+        self.venv.close()
+
+
+class DeferredRewardBuffer(RolloutBuffer):
+    """A RolloutBuffer that adds the deferred semantic rewards before computing returns.
+
+    SB3 stores the step's reward (our placeholder 0) plus, on time-limit truncation, gamma * V(terminal obs);
+    adding the semantic reward afterwards gives exactly what a synchronous reward would have stored.
+    """
+
+    reward_source: SemanticRewardVecEnv | None = None
+
+    def compute_returns_and_advantage(self, last_values: Any, dones: np.ndarray) -> None:
+        if self.reward_source is not None:
+            semantic = self.reward_source.drain()
+            if semantic.shape != self.rewards.shape:
+                raise RuntimeError(f"{semantic.shape} deferred rewards for a buffer of {self.rewards.shape}")
+            self.rewards += semantic.astype(self.rewards.dtype)
+            self.semantic_rewards = semantic
+        super().compute_returns_and_advantage(last_values, dones)

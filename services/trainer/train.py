@@ -1,0 +1,199 @@
+"""`train`: PPO on the semantic or the physical reward, into a run folder.
+
+runs/<task>__<reward>__<seed>__<stamp>/
+    config.yaml      the task config as used        run.json     what was run, and how long it took
+    model.zip        the final policy               checkpoints/ periodic checkpoints (for --resume)
+    progress.csv     SB3's logger, one row a rollout tb/          TensorBoard logs
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import time
+from dataclasses import dataclass
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+import yaml
+from linguafluid.trainer.config import TaskConfig, load_config
+from linguafluid.trainer.envs import make_vec_env
+from linguafluid.trainer.reward import DeferredRewardBuffer, RewardClient, SemanticRewardVecEnv
+from stable_baselines3 import PPO
+from stable_baselines3.common.callbacks import BaseCallback, CallbackList, CheckpointCallback
+from stable_baselines3.common.logger import configure
+from stable_baselines3.common.vec_env import VecEnv
+
+log = logging.getLogger("linguafluid.trainer")
+REWARDS = ("semantic", "physical")
+
+
+@dataclass
+class TrainOptions:
+    config_path: Path
+    reward: str = "semantic"
+    timesteps: int | None = None
+    seed: int = 0
+    n_envs: int | None = None
+    local: bool = False
+    connect: list[str] | None = None
+    min_workers: int = 1
+    runs_dir: Path = Path("runs")
+    resume: Path | None = None
+    checkpoint_every: int = 50_000
+    progress_bar: bool = True
+    embedder_url: str | None = None
+    embedder_model: str | None = None
+    net_arch: list[int] | None = None  # overrides the config (tests use tiny nets)
+    n_steps: int | None = None
+
+
+class RolloutLogger(BaseCallback):
+    """Logs, each rollout, the mean semantic reward per step and the embedder cache hit rate."""
+
+    def __init__(self, wrapper: SemanticRewardVecEnv | None) -> None:
+        super().__init__()
+        self.wrapper = wrapper
+
+    def _on_step(self) -> bool:
+        return True
+
+    def _on_rollout_end(self) -> None:
+        buffer = self.model.rollout_buffer
+        semantic = getattr(buffer, "semantic_rewards", None)
+        if semantic is not None:
+            self.logger.record("rollout/semantic_reward_mean", float(semantic.mean()))
+        if self.wrapper is not None and self.wrapper.client.descriptions:
+            client = self.wrapper.client
+            self.logger.record("embedder/cache_hit_rate", client.cached / client.descriptions)
+
+
+def run_name(config: TaskConfig, reward: str, seed: int) -> str:
+    stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
+    return f"{config.task}__{reward}__{seed}__{stamp}"
+
+
+def build_env(config: TaskConfig, options: TrainOptions) -> tuple[VecEnv, SemanticRewardVecEnv | None]:
+    venv = make_vec_env(
+        config, local=options.local, n_envs=options.n_envs, connect=options.connect, min_workers=options.min_workers
+    )
+    if options.reward == "physical":
+        return venv, None
+    client = RewardClient(
+        options.embedder_url or config.embedder.url,
+        model=options.embedder_model or config.embedder.model,
+        timeout_s=config.embedder.timeout_s,
+        retry_for_s=config.embedder.retry_for_s,
+    )
+    wrapper = SemanticRewardVecEnv(venv, config.template.build(), config.goal, client, deferred=True)
+    return wrapper, wrapper
+
+
+def train(options: TrainOptions) -> Path:
+    """Train and save; returns the run folder."""
+    if options.reward not in REWARDS:
+        raise ValueError(f"reward must be one of {REWARDS}, not {options.reward!r}")
+    if options.resume is not None:
+        run_dir = options.resume
+        config = load_config(run_dir / "config.yaml")
+        meta = json.loads((run_dir / "run.json").read_text())
+        options.reward, options.seed = meta["reward"], meta["seed"]
+    else:
+        config = load_config(options.config_path)
+        run_dir = options.runs_dir / run_name(config, options.reward, options.seed)
+        run_dir.mkdir(parents=True, exist_ok=False)
+        (run_dir / "config.yaml").write_text(yaml.safe_dump(config.model_dump(), sort_keys=False))
+        started_record = {"task": config.task, "reward": options.reward, "seed": options.seed, "timesteps": 0}
+        (run_dir / "run.json").write_text(json.dumps(started_record, indent=2))
+    total = options.timesteps or config.timesteps
+    env, wrapper = build_env(config, options)
+    ppo_kwargs = config.ppo.sb3_kwargs()
+    if options.net_arch:
+        ppo_kwargs["policy_kwargs"] = {"net_arch": {"pi": options.net_arch, "vf": options.net_arch}}
+    if options.n_steps:
+        ppo_kwargs["n_steps"] = options.n_steps
+    try:
+        model = _load_or_create(run_dir, env, wrapper, options, ppo_kwargs)
+        model.set_logger(configure(str(run_dir), ["csv", "tensorboard"]))
+        remaining = total - model.num_timesteps
+        started = time.perf_counter()
+        checkpoints = CheckpointCallback(
+            save_freq=max(options.checkpoint_every // env.num_envs, 1), save_path=str(run_dir / "checkpoints")
+        )
+        if remaining > 0:
+            model.learn(
+                remaining,
+                callback=CallbackList([checkpoints, RolloutLogger(wrapper)]),
+                reset_num_timesteps=False,
+                progress_bar=options.progress_bar,
+            )
+        wall = time.perf_counter() - started
+        model.save(run_dir / "model.zip")
+    finally:
+        env.close()
+    _write_run_json(run_dir, config, options, model.num_timesteps, wall, wrapper)
+    log.info("run saved in %s (%d timesteps, %.0f s)", run_dir, model.num_timesteps, wall)
+    return run_dir
+
+
+def _load_or_create(
+    run_dir: Path, env: VecEnv, wrapper: SemanticRewardVecEnv | None, options: TrainOptions, ppo_kwargs: dict
+) -> PPO:
+    if options.resume is not None:
+        checkpoint = latest_checkpoint(run_dir)
+        model = PPO.load(checkpoint, env=env, device="cpu")
+        log.info("resuming %s from %s at %d timesteps", run_dir, checkpoint.name, model.num_timesteps)
+    else:
+        model = PPO(
+            "MlpPolicy",
+            env,
+            seed=options.seed,
+            device="cpu",
+            verbose=0,
+            rollout_buffer_class=DeferredRewardBuffer if wrapper is not None else None,
+            **ppo_kwargs,
+        )
+    if wrapper is not None:
+        if not isinstance(model.rollout_buffer, DeferredRewardBuffer):
+            raise RuntimeError("a semantic run needs the DeferredRewardBuffer")
+        model.rollout_buffer.reward_source = wrapper
+    return model
+
+
+def latest_checkpoint(run_dir: Path) -> Path:
+    """The newest checkpoint of a run (by step count), else its final model."""
+    checkpoints = sorted(
+        (run_dir / "checkpoints").glob("rl_model_*_steps.zip"), key=lambda p: int(p.stem.split("_")[-2])
+    )
+    if checkpoints:
+        return checkpoints[-1]
+    if (run_dir / "model.zip").exists():
+        return run_dir / "model.zip"
+    raise FileNotFoundError(f"{run_dir} has no checkpoint to resume from")
+
+
+def _write_run_json(
+    run_dir: Path,
+    config: TaskConfig,
+    options: TrainOptions,
+    timesteps: int,
+    wall: float,
+    wrapper: SemanticRewardVecEnv | None,
+) -> None:
+    previous: dict[str, Any] = {}
+    if (run_dir / "run.json").exists():
+        previous = json.loads((run_dir / "run.json").read_text())
+    client = wrapper.client if wrapper else None
+    record = {
+        "task": config.task,
+        "reward": options.reward,
+        "seed": options.seed,
+        "timesteps": timesteps,
+        "wall_time_s": previous.get("wall_time_s", 0.0) + wall,
+        "env_steps_per_s": (timesteps - previous.get("timesteps", 0)) / wall if wall > 0 else None,
+        "local": options.local,
+        "embedder_cache_hit_rate": (client.cached / client.descriptions) if client and client.descriptions else None,
+        "finished": datetime.now(UTC).isoformat(timespec="seconds"),
+    }
+    (run_dir / "run.json").write_text(json.dumps(record, indent=2))

@@ -1,0 +1,36 @@
+"""Task configs load and validate with clear errors."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from linguafluid.trainer.config import ConfigError, load_config
+
+CONFIGS = sorted(Path("configs").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("path", CONFIGS, ids=lambda p: p.stem)
+def test_shipped_configs_load_with_the_papers_ppo(path: Path) -> None:
+    config = load_config(path)
+    assert config.task == path.stem and config.goal
+    ppo = config.ppo
+    assert (ppo.learning_rate, ppo.gamma, ppo.gae_lambda, ppo.clip_range) == (3e-4, 0.99, 0.95, 0.2)
+    assert (ppo.n_steps, ppo.batch_size, ppo.n_epochs, ppo.net_arch) == (2048, 64, 10, [64, 64])
+    assert (ppo.ent_coef, ppo.vf_coef, ppo.max_grad_norm) == (0.01, 0.5, 0.5)
+    assert config.timesteps == 1_000_000
+
+
+def test_errors_name_the_problem(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(Path("configs/pendulum.yaml").read_text().replace("batch_size: 64", "batch_sise: 64"))
+    with pytest.raises(ConfigError, match="ppo.batch_sise"):
+        load_config(bad)
+    bad.write_text(Path("configs/pendulum.yaml").read_text().replace("obs[2]", "obs[2"))
+    with pytest.raises(ConfigError, match="cannot parse"):
+        load_config(bad)
+    with pytest.raises(ConfigError, match="does not exist"):
+        load_config(tmp_path / "missing.yaml")
+    bad.write_text("- just\n- a list\n")
+    with pytest.raises(ConfigError, match="mapping"):
+        load_config(bad)

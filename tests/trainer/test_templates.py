@@ -1,0 +1,76 @@
+"""The template engine: the paper's sentences, bin edges, NaN, out of range, and malformed templates."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from linguafluid.trainer.config import load_config
+from linguafluid.trainer.templates import StateTemplate, TemplateError
+
+
+def test_pendulum_sentence_is_the_papers() -> None:
+    template = load_config("configs/pendulum.yaml").template.build()
+    theta, theta_dot = 1.2, 4.0
+    obs = np.array([math.cos(theta), math.sin(theta), theta_dot], dtype=np.float32)
+    assert template.describe(obs, {}) == "The state is at angle = 1.20, theta_dot = 4.00"
+
+
+@pytest.mark.parametrize(
+    ("l2", "sentence"),
+    [
+        (0.0, "Level A L2 = 0.00"),
+        (0.1999, "Level A L2 = 0.20"),  # the label follows the value, the number is rounded for reading
+        (0.2, "Level B L2 = 0.20"),
+        (0.25, "Level B L2 = 0.25"),
+        (0.6, "excellent L2 = 0.60"),
+        (1.0999, "bad L2 = 1.10"),
+        (1.1, "collapse L2 = 1.10"),
+        (57.0, "collapse L2 = 57.00"),
+        (-0.5, "Level A L2 = -0.50"),  # below the first edge: the first, open-ended bin
+    ],
+)
+def test_burgers_bins(l2: float, sentence: str) -> None:
+    template = load_config("configs/burgers.yaml").template.build()
+    assert template.describe(np.zeros(10), {"observation_l2": l2}) == sentence
+
+
+def test_non_finite_quantities_are_errors_not_sentences() -> None:
+    template = load_config("configs/burgers.yaml").template.build()
+    for bad in (math.nan, math.inf):
+        with pytest.raises(TemplateError, match="cannot be described"):
+            template.describe(np.zeros(10), {"observation_l2": bad})
+
+
+def test_missing_info_key_is_a_clear_error() -> None:
+    template = load_config("configs/burgers.yaml").template.build()
+    with pytest.raises(TemplateError, match="observation_l2"):
+        template.describe(np.zeros(10), {})
+
+
+@pytest.mark.parametrize(
+    ("format", "quantities", "labels", "message"),
+    [
+        ("{x:.2f}", {"x": "obs[0"}, None, "cannot parse"),
+        ("{x:.2f}", {"x": "__import__('os')"}, None, "only"),
+        ("{x:.2f}", {"x": "obs.__class__"}, None, "Attribute is not allowed"),
+        ("{x:.2f}", {"x": "state[0]"}, None, "unknown name 'state'"),
+        ("{y:.2f}", {"x": "obs[0]"}, None, "unknown fields"),
+        ("no fields", {"x": "obs[0]"}, None, "at least one"),
+        ("{lab}", {"x": "obs[0]"}, {"lab": {"of": "x", "edges": [1, 1], "names": ["a", "b", "c"]}}, "increase"),
+        ("{lab}", {"x": "obs[0]"}, {"lab": {"of": "x", "edges": [1], "names": ["a"]}}, "need 2 names"),
+        ("{lab}", {"x": "obs[0]"}, {"lab": {"of": "z", "edges": [1], "names": ["a", "b"]}}, "unknown quantity"),
+        ("{lab}", {"x": "obs[0]"}, {"lab": {"edges": [1], "names": ["a", "b"]}}, "needs 'of'"),
+    ],
+)
+def test_malformed_templates_are_rejected(format: str, quantities: dict, labels: dict | None, message: str) -> None:
+    with pytest.raises(TemplateError, match=message):
+        StateTemplate(format, quantities, labels)
+
+
+def test_functions_and_arithmetic() -> None:
+    template = StateTemplate(
+        "{a:.1f} {b:.1f} {c:.3f}", {"a": "norm(obs)", "b": "-obs[0] ** 2 + 1", "c": 'info["k"] / 4'}
+    )
+    assert template.describe(np.array([3.0, 4.0]), {"k": 1.0}) == "5.0 -8.0 0.250"

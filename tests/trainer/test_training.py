@@ -1,0 +1,99 @@
+"""Training end to end at tiny budgets: real embedder (MiniLM), real Zenoh workers, real eval files."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from linguafluid.trainer.compare import load_evals, paper_table
+from linguafluid.trainer.config import load_config
+from linguafluid.trainer.envs import make_vec_env
+from linguafluid.trainer.evaluate import evaluate
+from linguafluid.trainer.reward import DeferredRewardBuffer, RewardClient, SemanticRewardVecEnv
+from linguafluid.trainer.train import TrainOptions, train
+from stable_baselines3 import PPO
+
+from tests.sim.workers import workers
+
+PENDULUM = Path("configs/pendulum.yaml")
+TINY = {"net_arch": [8], "n_steps": 128, "progress_bar": False, "checkpoint_every": 128}
+
+
+def tiny_options(tmp_path: Path, embedder_url: str, **overrides: object) -> TrainOptions:
+    options = {"config_path": PENDULUM, "timesteps": 256, "runs_dir": tmp_path, "embedder_url": embedder_url, **TINY}
+    return TrainOptions(**{**options, **overrides})  # type: ignore[arg-type]
+
+
+def collect_one_rollout(embedder_url: str, deferred: bool) -> PPO:
+    config = load_config(PENDULUM)
+    venv = make_vec_env(config, local=True, n_envs=2)
+    client = RewardClient(embedder_url)
+    wrapper = SemanticRewardVecEnv(venv, config.template.build(), config.goal, client, deferred=deferred, chunk=64)
+    buffer_class = DeferredRewardBuffer if deferred else None
+    model = PPO(
+        "MlpPolicy",
+        wrapper,
+        n_steps=128,
+        batch_size=64,
+        seed=3,
+        device="cpu",
+        rollout_buffer_class=buffer_class,
+        policy_kwargs={"net_arch": [8]},
+    )
+    if deferred:
+        model.rollout_buffer.reward_source = wrapper
+    model.learn(256)  # two rollouts of 128 steps x 2 envs: episode ends (truncation bootstrap) included at 200
+    wrapper.close()
+    return model
+
+
+def test_deferred_rewards_equal_synchronous_ones(embedder_url: str) -> None:
+    synchronous = collect_one_rollout(embedder_url, deferred=False)
+    deferred = collect_one_rollout(embedder_url, deferred=True)
+    np.testing.assert_allclose(deferred.rollout_buffer.rewards, synchronous.rollout_buffer.rewards, atol=1e-6)
+    np.testing.assert_allclose(deferred.rollout_buffer.returns, synchronous.rollout_buffer.returns, atol=1e-5)
+    assert np.all(deferred.rollout_buffer.rewards > 0.5)  # real cosines, not placeholders
+
+
+def test_remote_semantic_training_evaluation_and_table(tmp_path: Path, embedder_url: str) -> None:
+    with workers("pendulum", [("t0", 2), ("t1", 2)]) as procs:
+        options = tiny_options(
+            tmp_path, embedder_url, connect=[p.endpoint for p in procs], min_workers=2, timesteps=1024
+        )
+        run = train(options)
+    assert run.name.startswith("pendulum__semantic__0__")
+    meta = json.loads((run / "run.json").read_text())
+    assert meta["timesteps"] >= 1024 and meta["reward"] == "semantic" and not meta["local"]
+    assert (run / "model.zip").exists() and (run / "config.yaml").exists()
+    progress = (run / "progress.csv").read_text()
+    assert "rollout/semantic_reward_mean" in progress and "rollout/ep_rew_mean" in progress
+    physical = train(tiny_options(tmp_path, embedder_url, reward="physical", local=True))
+    results = [evaluate(r, episodes=2, embedder_url=embedder_url) for r in (run, physical)]
+    for result, folder in zip(results, (run, physical), strict=True):
+        assert result["episodes"] == 2 and len(result["returns"]) == 2
+        assert -2000 < result["physical_return_mean"] < 0
+        assert -1 <= result["kendall_tau_mean"] <= 1 and -1 <= result["spearman_rho_mean"] <= 1
+        assert (folder / "eval.json").exists() and (folder / "plots" / "rollout.png").exists()
+    table = paper_table(load_evals([run, physical]))
+    row = table.splitlines()[2]
+    assert row.startswith("| pendulum |") and f"{results[0]['physical_return_mean']:.1f}" in row
+    assert f"{results[1]['physical_return_mean']:.1f}" in row
+
+
+def test_resume_continues_from_the_last_checkpoint(tmp_path: Path, embedder_url: str) -> None:
+    run = train(tiny_options(tmp_path, embedder_url, local=True, timesteps=256))
+    checkpoints = sorted((run / "checkpoints").glob("*.zip"))
+    assert checkpoints, "checkpoints are written during training"
+    resumed = train(tiny_options(tmp_path, embedder_url, local=True, timesteps=512, resume=run))
+    assert resumed == run
+    meta = json.loads((run / "run.json").read_text())
+    assert meta["timesteps"] == 512
+    assert PPO.load(run / "model.zip").num_timesteps == 512
+
+
+def test_compare_refuses_runs_without_evaluation(tmp_path: Path) -> None:
+    (tmp_path / "run").mkdir()
+    with pytest.raises(FileNotFoundError, match="evaluate"):
+        load_evals([tmp_path / "run"])
