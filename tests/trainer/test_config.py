@@ -24,7 +24,7 @@ def test_shipped_configs_load_with_the_papers_ppo(path: Path) -> None:
 def test_errors_name_the_problem(tmp_path: Path) -> None:
     bad = tmp_path / "bad.yaml"
     bad.write_text(Path("configs/pendulum.yaml").read_text().replace("batch_size: 64", "batch_sise: 64"))
-    with pytest.raises(ConfigError, match="ppo.batch_sise"):
+    with pytest.raises(ConfigError, match=r"ppo\.batch_sise"):
         load_config(bad)
     bad.write_text(Path("configs/pendulum.yaml").read_text().replace("obs[2]", "obs[2"))
     with pytest.raises(ConfigError, match="cannot parse"):
