@@ -56,7 +56,7 @@ class RemoteVecEnv(VecEnv):
         self.task = keys.check_name("task", task)
         self.timeout = timeout
         self._owns_session = session is None
-        self.session = session or open_session(connect=connect or [])
+        self.session = session or open_session(connect=connect or [], wait_s=discovery_timeout)
         try:
             self.workers = self._wait_for_workers(list(workers or []), min_workers, discovery_timeout)
             self.specs = {w: self._fetch_spec(w, discovery_timeout) for w in self.workers}

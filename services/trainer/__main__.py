@@ -1,4 +1,4 @@
-"""`python -m linguafluid.trainer {train,evaluate,compare}`."""
+"""`python -m linguafluid.trainer {train,run,evaluate,compare}`."""
 
 from __future__ import annotations
 
@@ -45,6 +45,36 @@ def _evaluate(args: argparse.Namespace) -> None:
     print(f"eval.json and plots in {args.run}")
 
 
+def _run(args: argparse.Namespace) -> None:
+    """The main job: train, evaluate, plot, and print the table row."""
+    from linguafluid.trainer.evaluate import evaluate, markdown_row
+    from linguafluid.trainer.plots import plot_training_curves
+    from linguafluid.trainer.train import TrainOptions, train
+
+    run_dir = train(
+        TrainOptions(
+            config_path=args.config,
+            reward=args.reward,
+            timesteps=args.timesteps,
+            seed=args.seed,
+            n_envs=args.envs,
+            local=args.local,
+            connect=args.connect,
+            min_workers=args.min_workers,
+            runs_dir=args.runs,
+            progress_bar=not args.no_progress,
+            embedder_url=args.embedder,
+        )
+    )
+    plot_training_curves(run_dir)
+    result = evaluate(run_dir, episodes=args.episodes, embedder_url=args.embedder)
+    print()
+    print("| task | reward | tau | rho | physical return | episodes | timesteps |")
+    print("|---|---|---|---|---|---|---|")
+    print(markdown_row(result))
+    print(f"\nrun folder: {run_dir}\nplots: {', '.join(str(p) for p in sorted((run_dir / 'plots').glob('*.png')))}")
+
+
 def _compare(args: argparse.Namespace) -> None:
     from linguafluid.trainer.compare import load_evals, paper_table
 
@@ -55,20 +85,28 @@ def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(prog="python -m linguafluid.trainer")
     sub = parser.add_subparsers(dest="command", required=True)
 
+    def add_training_arguments(command: argparse.ArgumentParser) -> None:
+        command.add_argument("--config", type=Path, help="configs/<task>.yaml")
+        command.add_argument("--reward", choices=("semantic", "physical"), default="semantic")
+        command.add_argument("--timesteps", type=int, default=None, help="default: the config's")
+        command.add_argument("--seed", type=int, default=0)
+        command.add_argument("--envs", type=int, default=None, help="in-process envs with --local (default: config)")
+        command.add_argument("--local", action="store_true", help="in-process envs instead of Zenoh workers")
+        command.add_argument("--connect", action="append", default=[], metavar="ENDPOINT", help="Zenoh endpoint")
+        command.add_argument("--min-workers", type=int, default=1, help="wait for this many workers")
+        command.add_argument("--runs", type=Path, default=Path("runs"), help="folder of run folders")
+        command.add_argument("--embedder", default=None, help="embedder URL (default: $LF_EMBEDDER_URL or config)")
+        command.add_argument("--no-progress", action="store_true", help="no progress bar")
+
     train_cmd = sub.add_parser("train", help="PPO on the semantic or physical reward")
-    train_cmd.add_argument("--config", type=Path, help="configs/<task>.yaml (not needed with --resume)")
-    train_cmd.add_argument("--reward", choices=("semantic", "physical"), default="semantic")
-    train_cmd.add_argument("--timesteps", type=int, default=None, help="default: the config's")
-    train_cmd.add_argument("--seed", type=int, default=0)
-    train_cmd.add_argument("--envs", type=int, default=None, help="in-process envs with --local (default: config)")
-    train_cmd.add_argument("--local", action="store_true", help="in-process envs instead of Zenoh workers")
-    train_cmd.add_argument("--connect", action="append", default=[], metavar="ENDPOINT", help="Zenoh endpoint")
-    train_cmd.add_argument("--min-workers", type=int, default=1, help="wait for this many workers")
-    train_cmd.add_argument("--runs", type=Path, default=Path("runs"), help="folder of run folders")
+    add_training_arguments(train_cmd)
     train_cmd.add_argument("--resume", type=Path, default=None, metavar="RUN", help="continue a run")
-    train_cmd.add_argument("--embedder", default=None, help="embedder URL (default: the config's)")
-    train_cmd.add_argument("--no-progress", action="store_true", help="no progress bar")
     train_cmd.set_defaults(handler=_train)
+
+    run_cmd = sub.add_parser("run", help="the main job: train, evaluate, print the table row")
+    add_training_arguments(run_cmd)
+    run_cmd.add_argument("--episodes", type=int, default=None, help="evaluation episodes (default: config's)")
+    run_cmd.set_defaults(handler=_run)
 
     evaluate_cmd = sub.add_parser("evaluate", help="seeded rollouts of a trained policy")
     evaluate_cmd.add_argument("run", type=Path)
@@ -81,8 +119,8 @@ def main(argv: list[str] | None = None) -> None:
     compare_cmd.set_defaults(handler=_compare)
 
     args = parser.parse_args(argv)
-    if args.command == "train" and args.config is None and args.resume is None:
-        parser.error("train needs --config (or --resume RUN)")
+    if args.command in ("train", "run") and args.config is None and getattr(args, "resume", None) is None:
+        parser.error(f"{args.command} needs --config" + (" (or --resume RUN)" if args.command == "train" else ""))
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
     logging.getLogger("httpx").setLevel(logging.WARNING)  # one line per reward request otherwise
     try:

@@ -62,7 +62,7 @@ def evaluate(
     template = config.template.build()
     model = PPO.load(run_dir / "model.zip", device="cpu")
     env = gym.make(config.env.id, **config.env.kwargs)
-    client = RewardClient(embedder_url or config.embedder.url, model=config.embedder.model)
+    client = RewardClient.from_config(config.embedder, url=embedder_url)
     count = episodes or config.eval_episodes
     returns, semantic_returns, taus, rhos = [], [], [], []
     first: dict[str, Any] | None = None

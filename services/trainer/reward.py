@@ -8,6 +8,7 @@ embedder for all of a vector step's rewards in one `/reward` call.
 from __future__ import annotations
 
 import logging
+import os
 import time
 from collections.abc import Sequence
 from concurrent.futures import Future, ThreadPoolExecutor
@@ -16,6 +17,7 @@ from typing import Any
 import httpx
 import numpy as np
 from linguafluid.proto.rest import RewardRequest, RewardResponse
+from linguafluid.trainer.config import EmbedderClientConfig
 from linguafluid.trainer.templates import StateTemplate
 from stable_baselines3.common.buffers import RolloutBuffer
 from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
@@ -52,6 +54,17 @@ class RewardClient:
         self.calls = 0
         self.descriptions = 0
         self.cached = 0
+
+    @classmethod
+    def from_config(cls, config: EmbedderClientConfig, url: str | None = None) -> RewardClient:
+        """URL: the argument, else $LF_EMBEDDER_URL, else the config's; API key from $LF_EMBEDDER_API_KEY."""
+        return cls(
+            url or os.environ.get("LF_EMBEDDER_URL") or config.url,
+            model=config.model,
+            api_key=os.environ.get("LF_EMBEDDER_API_KEY"),
+            timeout_s=config.timeout_s,
+            retry_for_s=config.retry_for_s,
+        )
 
     def rewards(self, goal: str, descriptions: Sequence[str]) -> np.ndarray:
         body = RewardRequest(goal=goal, descriptions=list(descriptions), model=self.model).model_dump(exclude_none=True)

@@ -44,7 +44,6 @@ class TrainOptions:
     checkpoint_every: int = 50_000
     progress_bar: bool = True
     embedder_url: str | None = None
-    embedder_model: str | None = None
     net_arch: list[int] | None = None  # overrides the config (tests use tiny nets)
     n_steps: int | None = None
 
@@ -80,12 +79,7 @@ def build_env(config: TaskConfig, options: TrainOptions) -> tuple[VecEnv, Semant
     )
     if options.reward == "physical":
         return venv, None
-    client = RewardClient(
-        options.embedder_url or config.embedder.url,
-        model=options.embedder_model or config.embedder.model,
-        timeout_s=config.embedder.timeout_s,
-        retry_for_s=config.embedder.retry_for_s,
-    )
+    client = RewardClient.from_config(config.embedder, url=options.embedder_url)
     wrapper = SemanticRewardVecEnv(venv, config.template.build(), config.goal, client, deferred=True)
     return wrapper, wrapper
 

@@ -1,0 +1,16 @@
+# GPU override: `docker compose -f docker-compose.yml -f docker-compose.gpu.yml up`.
+# The embedder picks CUDA and bf16 by itself (LF_EMBEDDER_DEVICE=auto, LF_EMBEDDER_PRECISION=auto).
+services:
+  embedder:
+    build:
+      args:
+        TORCH_INDEX: https://download.pytorch.org/whl/cu128
+    deploy:
+      resources:
+        reservations:
+          devices: [{driver: nvidia, count: 1, capabilities: [gpu]}]
+  trainer:
+    deploy:
+      resources:
+        reservations:
+          devices: [{driver: nvidia, count: 1, capabilities: [gpu]}]
