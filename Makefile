@@ -7,9 +7,19 @@ STAMP := $(VENV)/.installed
 MODELS ?= all-mpnet-base-v2 all-MiniLM-L6-v2
 TORCH_VERSION := 2.13.0
 
-.PHONY: setup models test test-all lint run bench clean
+TASK ?= pendulum
+TIMESTEPS ?= 200000
+EVAL_EPISODES ?= 20
 
-setup: $(STAMP) models
+.PHONY: setup models tools test test-all lint run bench clean
+
+setup: $(STAMP) models tools
+
+# Debian's docker-compose validates docker-compose.yml in the tests (no Docker engine is needed for that).
+tools:
+	@command -v docker-compose >/dev/null || { \
+	  if [ "$$(id -u)" = 0 ]; then apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq docker-compose; \
+	  else echo "install docker-compose (Debian package) to validate docker-compose.yml" >&2; exit 1; fi; }
 
 # torch first and pinned: any unpinned torch request pulls a multi-GB CUDA build on these machines.
 $(STAMP): pyproject.toml
@@ -34,11 +44,16 @@ lint: $(STAMP)
 	$(PY) -m ruff check .
 	$(PY) -m ruff format --check .
 
+# The main job: the docker-compose.yml topology as local processes (router, embedder, workers, trainer);
+# semantic-reward PPO on $(TASK) for $(TIMESTEPS) steps, then evaluation and the table row.
 run: setup
-	$(PY) -m linguafluid.demo
+	LF_TASK=$(TASK) LF_TIMESTEPS=$(TIMESTEPS) LF_EVAL_EPISODES=$(EVAL_EPISODES) \
+	  $(VENV)/bin/linguafluid up --exit-code-from trainer $(if $(filter-out pendulum,$(TASK)),--profile $(TASK))
 
 bench: setup
 	$(PY) bench/embedder.py
+	$(PY) bench/burgers.py
+	$(PY) bench/sim.py
 
 clean:
 	rm -rf $(VENV) .pytest_cache .ruff_cache

@@ -59,7 +59,8 @@ services:
     build: {context: ., dockerfile: services/trainer/Dockerfile}
     image: linguafluid-trainer
     command: ["python", "-m", "linguafluid.trainer", "run", "--config", "configs/${LF_TASK:-pendulum}.yaml",
-              "--timesteps", "${LF_TIMESTEPS:-200000}", "--episodes", "${LF_EVAL_EPISODES:-20}", "--no-progress"]
+              "--timesteps", "${LF_TIMESTEPS:-200000}", "--episodes", "${LF_EVAL_EPISODES:-20}",
+              "--runs", "${LF_RUNS_DIR:-runs}", "--no-progress"]
     environment:
       LF_ZENOH_CONNECT: tcp/zenoh-router:${LF_ZENOH_PORT:-7447}
       LF_EMBEDDER_URL: http://embedder:${LF_EMBEDDER_PORT:-8100}

@@ -1,6 +1,6 @@
 """The `linguafluid` command.
 
-    linguafluid up [SERVICE...] [--scale SERVICE=N] [--profile P] [--exit-code-from SERVICE] [-f FILE]
+linguafluid up [SERVICE...] [--scale SERVICE=N] [--profile P] [--exit-code-from SERVICE] [-f FILE]
 """
 
 from __future__ import annotations

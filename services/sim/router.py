@@ -16,8 +16,7 @@ from linguafluid.sim.transport import open_session
 
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(prog="python -m linguafluid.sim.router", description=__doc__.split("\n")[0])
-    parser.add_argument("--listen", action="append", default=[], metavar="ENDPOINT",
-                        help="default: tcp/0.0.0.0:7447")
+    parser.add_argument("--listen", action="append", default=[], metavar="ENDPOINT", help="default: tcp/0.0.0.0:7447")
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
     stop = threading.Event()

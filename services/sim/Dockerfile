@@ -1,0 +1,13 @@
+# Sim workers and the Zenoh router. Build from the repository root:
+#   docker build -f services/sim/Dockerfile -t linguafluid-sim .
+FROM python:3.11-slim
+ENV PYTHONUNBUFFERED=1 PIP_NO_CACHE_DIR=1 PIP_DISABLE_PIP_VERSION_CHECK=1 NUMBA_CACHE_DIR=/tmp/numba
+WORKDIR /app
+COPY pyproject.toml README.md ./
+COPY proto proto
+COPY services services
+RUN pip install '.[sim]'
+RUN useradd --create-home --uid 10001 linguafluid && chown -R linguafluid /app
+USER linguafluid
+EXPOSE 7447
+CMD ["python", "-m", "linguafluid.sim", "--task", "pendulum", "--envs", "1"]

@@ -1,0 +1,139 @@
+"""The stack: docker-compose.yml is valid and consistent with the code, and runs natively with `linguafluid up`."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+import tomllib
+from pathlib import Path
+
+import pytest
+import yaml
+from linguafluid.stack import interpolate, load_services, select, to_loopback
+
+from tests.conftest import free_port
+
+ROOT = Path(__file__).resolve().parents[1]
+COMPOSE = ROOT / "docker-compose.yml"
+EXTRAS = set(tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["optional-dependencies"])
+
+
+def test_compose_files_are_valid() -> None:
+    compose = shutil.which("docker-compose")
+    assert compose, "docker-compose (Debian's package) validates the file; `make setup` installs it"
+    for files in (["docker-compose.yml"], ["docker-compose.yml", "docker-compose.gpu.yml"]):
+        arguments = [part for name in files for part in ("-f", name)]
+        result = subprocess.run([compose, *arguments, "config", "-q"], cwd=ROOT, capture_output=True, text=True)
+        assert result.returncode == 0, result.stderr
+
+
+def python_module(command: list[str]) -> str | None:
+    return command[2] if command[:2] == ["python", "-m"] else None
+
+
+def test_every_service_command_and_image_exists() -> None:
+    raw = yaml.safe_load(COMPOSE.read_text())
+    for name, service in load_services(COMPOSE, environ={}).items():
+        module = python_module(service.command)
+        if module:
+            assert importlib.util.find_spec(module), f"{name}: no module {module}"
+        else:
+            assert service.command[0] == "tensorboard", name
+        dockerfile = ROOT / raw["services"][name]["build"]["dockerfile"]
+        assert dockerfile.exists(), f"{name}: {dockerfile} is missing"
+
+
+@pytest.mark.parametrize("dockerfile", sorted(ROOT.glob("services/*/Dockerfile")), ids=lambda p: p.parent.name)
+def test_dockerfiles_install_an_extra_that_exists_and_run_as_non_root(dockerfile: Path) -> None:
+    text = dockerfile.read_text()
+    extras = re.findall(r"pip install '\.\[(\w+)\]'", text)
+    assert extras and set(extras) <= EXTRAS, (extras, EXTRAS)
+    assert extras == [dockerfile.parent.name], "each image installs its own service's extra only"
+    assert re.search(r"^USER (?!root)\w+", text, re.MULTILINE), "images run as a non-root user"
+    command = json.loads(re.search(r"^CMD (\[.*\])$", text, re.MULTILINE).group(1))  # type: ignore[union-attr]
+    assert importlib.util.find_spec(python_module(command) or "")
+
+
+def test_interpolation_and_loopback_mapping() -> None:
+    environ = {"SET": "x", "EMPTY": ""}
+    tree = {"a": "${SET}-${MISSING:-d}-${EMPTY:-e}-${EMPTY-f}-$$-$SET", "b": ["${SET}"]}
+    assert interpolate(tree, environ) == {"a": "x-d-e--$-x", "b": ["x"]}
+    names = ["embedder", "zenoh-router"]
+    assert to_loopback("http://embedder:8100", names) == "http://127.0.0.1:8100"
+    assert to_loopback("tcp/zenoh-router:7447", names) == "tcp/127.0.0.1:7447"
+    assert to_loopback("tcp/0.0.0.0:7447", names) == "tcp/127.0.0.1:7447"
+    assert to_loopback("0.0.0.0", names) == "127.0.0.1"
+    assert to_loopback("configs/embedder.yaml", names) == "configs/embedder.yaml"
+
+
+def test_selection_follows_dependencies_and_profiles() -> None:
+    services = load_services(COMPOSE, environ={})
+    order = select(services, [], [])
+    assert order.index("zenoh-router") < order.index("sim-pendulum") < order.index("trainer")
+    assert order.index("embedder") < order.index("trainer")
+    assert "tensorboard" not in order and "sim-burgers" not in order
+    assert "tensorboard" in select(services, [], ["tools"])
+    assert select(services, ["sim-pendulum"], []) == ["zenoh-router", "sim-pendulum"]
+
+
+def stack_env(tmp_path: Path, **extra: str) -> dict[str, str]:
+    return {
+        **os.environ,
+        "LF_EMBEDDER_PORT": str(free_port()),
+        "LF_ZENOH_PORT": str(free_port()),
+        "LF_EMBEDDER_MODELS": "all-MiniLM-L6-v2",
+        "LF_EMBEDDER_COMPILE": "false",
+        "LF_EMBEDDER_CACHE_DIR": str(tmp_path / "cache"),
+        "LF_RUNS_DIR": str(tmp_path / "runs"),
+        **extra,
+    }
+
+
+def test_native_stack_trains_and_evaluates(tmp_path: Path) -> None:
+    env = stack_env(tmp_path, LF_TIMESTEPS="512", LF_EVAL_EPISODES="2")
+    command = [sys.executable, "-m", "linguafluid.cli", "up", "--exit-code-from", "trainer"]
+    result = subprocess.run(command, cwd=ROOT, env=env, capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-2000:]
+    (run,) = (tmp_path / "runs").iterdir()
+    evaluation = json.loads((run / "eval.json").read_text())
+    assert evaluation["task"] == "pendulum" and evaluation["reward"] == "semantic" and evaluation["episodes"] == 2
+    assert not json.loads((run / "run.json").read_text())["local"]  # trained on the Zenoh worker
+    for service in ("zenoh-router", "embedder", "sim-pendulum", "trainer"):
+        assert f"\n{service}" in result.stdout, f"no log lines of {service}"
+    assert "| pendulum | semantic |" in result.stdout
+
+
+def test_a_killed_worker_is_reported_and_restarted(tmp_path: Path) -> None:
+    command = [sys.executable, "-m", "linguafluid.cli", "up", "sim-pendulum", "--scale", "sim-pendulum=2"]
+    up = subprocess.Popen(command, cwd=ROOT, env=stack_env(tmp_path), stdout=subprocess.PIPE, text=True)
+    assert up.stdout is not None
+    lines: list[str] = []
+    try:
+        pid = None
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:
+            lines.append(up.stdout.readline())
+            if match := re.search(r"started sim-pendulum-2 \(pid (\d+)\)", lines[-1]):
+                pid = int(match.group(1))
+            if pid and "serving" in lines[-1] and lines[-1].startswith("sim-pendulum-2"):
+                break
+        assert pid, "".join(lines)
+        os.kill(pid, signal.SIGKILL)
+        while time.monotonic() < deadline:
+            lines.append(up.stdout.readline())
+            if "sim-pendulum-2 exited with code -9; restarting" in lines[-1]:
+                break
+        else:
+            pytest.fail("the death was not reported:\n" + "".join(lines))
+    finally:
+        up.send_signal(signal.SIGTERM)
+        rest, _ = up.communicate(timeout=60)
+    assert up.returncode == 130
+    assert "stopping" in rest
