@@ -3,7 +3,7 @@
 runs/<task>__<reward>__<seed>__<stamp>/
     config.yaml      the task config as used        run.json     what was run, and how long it took
     model.zip        the final policy               checkpoints/ periodic checkpoints (for --resume)
-    progress.csv     SB3's logger, one row a rollout tb/          TensorBoard logs
+    progress.csv     SB3's logger, one row a rollout events.*     TensorBoard logs
 """
 
 from __future__ import annotations
