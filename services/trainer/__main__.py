@@ -1,4 +1,4 @@
-"""`python -m linguafluid.trainer {train,run,evaluate,compare}`."""
+"""`python -m linguafluid.trainer {train,run,evaluate,compare,prompts}`."""
 
 from __future__ import annotations
 
@@ -75,6 +75,30 @@ def _run(args: argparse.Namespace) -> None:
     print(f"\nrun folder: {run_dir}\nplots: {', '.join(str(p) for p in sorted((run_dir / 'plots').glob('*.png')))}")
 
 
+def _prompts(args: argparse.Namespace) -> None:
+    from datetime import UTC, datetime
+
+    from linguafluid.trainer.config import load_config
+    from linguafluid.trainer.prompts import collect_states, evaluate_prompts, load_goals, load_templates, write_report
+
+    config = load_config(args.config)
+    samples = collect_states(config, args.states, run=args.policy, seed=args.seed)
+    models = [m.strip() for m in args.models.split(",")] if args.models else [None]
+    candidates = evaluate_prompts(
+        config,
+        embedder_url=args.embedder,
+        models=models,  # type: ignore[arg-type]
+        goals=load_goals(config, args.goals),
+        templates=load_templates(config, args.templates),
+        samples=samples,
+        baseline=args.baseline,
+    )
+    stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
+    out = write_report(args.out or Path("prompts") / f"{config.task}__{stamp}", config, candidates, samples)
+    print((out / "report.md").read_text())
+    print(f"report, JSON and plots in {out}")
+
+
 def _compare(args: argparse.Namespace) -> None:
     from linguafluid.trainer.compare import load_evals, paper_table
 
@@ -114,6 +138,23 @@ def main(argv: list[str] | None = None) -> None:
     evaluate_cmd.add_argument("--embedder", default=None, help="embedder URL (default: the config's)")
     evaluate_cmd.set_defaults(handler=_evaluate)
 
+    prompts_cmd = sub.add_parser("prompts", help="judge goals, templates, models and transforms before training")
+    prompts_cmd.add_argument("--config", type=Path, required=True)
+    prompts_cmd.add_argument("--models", default=None, help="comma list of served models (default: the config's)")
+    prompts_cmd.add_argument("--goals", type=Path, default=None, help="file of goal sentences, one per line")
+    prompts_cmd.add_argument("--templates", type=Path, default=None, help="YAML: name -> template")
+    prompts_cmd.add_argument("--states", type=int, default=2000, help="states to score (default 2000)")
+    prompts_cmd.add_argument("--policy", type=Path, default=None, metavar="RUN", help="add a trained policy's states")
+    prompts_cmd.add_argument(
+        "--baseline",
+        default="A description of the state of the system",
+        help="baseline prompt of the projection transform",
+    )
+    prompts_cmd.add_argument("--seed", type=int, default=0)
+    prompts_cmd.add_argument("--out", type=Path, default=None, help="default: prompts/<task>__<stamp>")
+    prompts_cmd.add_argument("--embedder", default=None, help="embedder URL (default: $LF_EMBEDDER_URL or config)")
+    prompts_cmd.set_defaults(handler=_prompts)
+
     compare_cmd = sub.add_parser("compare", help="the paper's table from evaluated runs")
     compare_cmd.add_argument("runs", type=Path, nargs="+")
     compare_cmd.set_defaults(handler=_compare)
@@ -125,7 +166,14 @@ def main(argv: list[str] | None = None) -> None:
     logging.getLogger("httpx").setLevel(logging.WARNING)  # one line per reward request otherwise
     try:
         args.handler(args)
-    except (ConfigError, EmbedderUnavailableError, RewardRequestError, FileNotFoundError, TimeoutError) as error:
+    except (
+        ConfigError,
+        EmbedderUnavailableError,
+        RewardRequestError,
+        FileNotFoundError,
+        TimeoutError,
+        ValueError,
+    ) as error:
         print(f"error: {error}", file=sys.stderr)
         raise SystemExit(1) from None
 

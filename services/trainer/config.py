@@ -7,6 +7,7 @@ from typing import Any
 
 import yaml
 from linguafluid.trainer.templates import StateTemplate, TemplateError
+from linguafluid.trainer.transforms import TransformConfig
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 
@@ -67,6 +68,7 @@ class TaskConfig(_Strict):
     timesteps: int = Field(default=1_000_000, ge=1)
     embedder: EmbedderClientConfig = Field(default_factory=EmbedderClientConfig)
     eval_episodes: int = Field(default=100, ge=1)
+    reward_transform: TransformConfig = Field(default_factory=TransformConfig)
 
     @field_validator("template")
     @classmethod
@@ -76,6 +78,12 @@ class TaskConfig(_Strict):
         except TemplateError as error:
             raise ValueError(str(error)) from None
         return template
+
+    @field_validator("reward_transform")
+    @classmethod
+    def _transform_builds(cls, transform: TransformConfig) -> TransformConfig:
+        transform.build()
+        return transform
 
 
 class ConfigError(ValueError):

@@ -17,6 +17,7 @@ import linguafluid.sim.envs  # noqa: F401  (registers LinguaFluid ids)
 import numpy as np
 from linguafluid.trainer.config import load_config
 from linguafluid.trainer.reward import RewardClient
+from linguafluid.trainer.transforms import RawCosine, RewardTransform
 from scipy.stats import kendalltau, spearmanr
 from stable_baselines3 import PPO
 
@@ -39,11 +40,13 @@ def rollout(model: PPO, env: gym.Env, seed: int) -> dict[str, Any]:
     return trace
 
 
-def semantic_rewards(client: RewardClient, goal: str, descriptions: list[str]) -> np.ndarray:
-    parts = [
-        client.rewards(goal, descriptions[i : i + MAX_TEXTS_PER_REQUEST])
-        for i in range(0, len(descriptions), MAX_TEXTS_PER_REQUEST)
-    ]
+def semantic_rewards(
+    client: RewardClient, goal: str, descriptions: list[str], transform: RewardTransform | None = None
+) -> np.ndarray:
+    """Rewards for any number of descriptions, in requests the embedder accepts (leaving room for anchors)."""
+    transform = transform or RawCosine()
+    step = MAX_TEXTS_PER_REQUEST - 8
+    parts = [transform(client, goal, descriptions[i : i + step]) for i in range(0, len(descriptions), step)]
     return np.concatenate(parts)
 
 
@@ -63,6 +66,7 @@ def evaluate(
     model = PPO.load(run_dir / "model.zip", device="cpu")
     env = gym.make(config.env.id, **config.env.kwargs)
     client = RewardClient.from_config(config.embedder, url=embedder_url)
+    transform = config.reward_transform.build()
     count = episodes or config.eval_episodes
     returns, semantic_returns, taus, rhos = [], [], [], []
     first: dict[str, Any] | None = None
@@ -70,7 +74,7 @@ def evaluate(
         for episode in range(count):
             trace = rollout(model, env, seed_base + episode)
             descriptions = [template.describe(o, i) for o, i in zip(trace["obs"], trace["info"], strict=True)]
-            semantic = semantic_rewards(client, config.goal, descriptions)
+            semantic = semantic_rewards(client, config.goal, descriptions, transform)
             physical = np.asarray(trace["physical"])
             tau, rho = rank_correlations(semantic, physical)
             returns.append(float(physical.sum()))

@@ -97,3 +97,23 @@ def _save(figure: Any, path: Path) -> Path:
     figure.savefig(path, dpi=110)
     plt.close(figure)
     return path
+
+
+def plot_prompt_candidates(candidates: list[Any], path: Path, limit: int = 12) -> Path:
+    """Semantic vs physical reward per candidate (best first), flat ranges shaded: the paper's relationship figure."""
+    shown = candidates[:limit]
+    columns = min(3, len(shown))
+    rows = -(-len(shown) // columns)
+    figure, axes = plt.subplots(rows, columns, figsize=(4.2 * columns, 3.3 * rows), squeeze=False)
+    for axis, candidate in zip(axes.flat, shown, strict=False):
+        axis.scatter(candidate.physical, candidate.semantic, s=4, alpha=0.4)
+        for low, high in candidate.analysis.flat_ranges:
+            axis.axvspan(low, high, color="tab:red", alpha=0.15)
+        tau = candidate.analysis.kendall_tau
+        axis.set_title(f"{candidate.model} / {candidate.template} / {candidate.transform}\ntau {tau:.2f}", fontsize=8)
+        axis.set_xlabel("physical reward", fontsize=8)
+        axis.set_ylabel("semantic reward", fontsize=8)
+        axis.tick_params(labelsize=7)
+    for axis in list(axes.flat)[len(shown) :]:
+        axis.axis("off")
+    return _save(figure, path)

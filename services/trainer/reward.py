@@ -16,9 +16,10 @@ from typing import Any
 
 import httpx
 import numpy as np
-from linguafluid.proto.rest import RewardRequest, RewardResponse
+from linguafluid.proto.rest import EmbedRequest, EmbedResponse, RewardRequest, RewardResponse
 from linguafluid.trainer.config import EmbedderClientConfig
 from linguafluid.trainer.templates import StateTemplate
+from linguafluid.trainer.transforms import RawCosine, RewardTransform
 from stable_baselines3.common.buffers import RolloutBuffer
 from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
 
@@ -51,6 +52,7 @@ class RewardClient:
         self.model = model
         self.retry_for_s = retry_for_s
         self._http = httpx.Client(base_url=self.url, timeout=timeout_s, headers=headers)
+        self.served_model: str | None = None  # the model the embedder answered with
         self.calls = 0
         self.descriptions = 0
         self.cached = 0
@@ -68,19 +70,22 @@ class RewardClient:
 
     def rewards(self, goal: str, descriptions: Sequence[str]) -> np.ndarray:
         body = RewardRequest(goal=goal, descriptions=list(descriptions), model=self.model).model_dump(exclude_none=True)
+        return self._parse(self._post("/reward", body), len(descriptions))
+
+    def _post(self, path: str, body: dict[str, Any]) -> httpx.Response:
         deadline = time.monotonic() + self.retry_for_s
         delay = 0.1
         while True:
             try:
-                response = self._http.post("/reward", json=body)
+                response = self._http.post(path, json=body)
             except httpx.TransportError as error:
                 problem = f"{type(error).__name__}: {error}"
             else:
                 if response.status_code == 200:
-                    return self._parse(response, len(descriptions))
+                    return response
                 if response.status_code not in (429, 503):
                     raise RewardRequestError(
-                        f"embedder at {self.url} refused /reward: {response.status_code} {response.text[:500]}"
+                        f"embedder at {self.url} refused {path}: {response.status_code} {response.text[:500]}"
                     )
                 problem = f"HTTP {response.status_code}: {response.text[:200]}"
             if time.monotonic() + delay > deadline:
@@ -92,8 +97,19 @@ class RewardClient:
             time.sleep(delay)
             delay = min(delay * 2, 5.0)
 
+    def embed(self, texts: Sequence[str]) -> np.ndarray:
+        """Unit embeddings from `/embed` (same retry policy as `rewards`), for transforms that need vectors."""
+        body = EmbedRequest(texts=list(texts), model=self.model).model_dump(exclude_none=True)
+        response = self._post("/embed", body)
+        answer = EmbedResponse.model_validate_json(response.content)
+        vectors = np.asarray(answer.embeddings, dtype=np.float32)
+        if vectors.shape[0] != len(texts):
+            raise RewardRequestError(f"embedder answered {vectors.shape[0]} embeddings for {len(texts)} texts")
+        return vectors
+
     def _parse(self, response: httpx.Response, expected: int) -> np.ndarray:
         answer = RewardResponse.model_validate_json(response.content)
+        self.served_model = answer.model
         rewards = np.asarray(answer.rewards, dtype=np.float64)
         if rewards.shape != (expected,) or not np.all(np.isfinite(rewards)):
             raise RewardRequestError(f"embedder answered {rewards.shape} rewards for {expected} descriptions")
@@ -118,7 +134,7 @@ def describe_batch(
 
 
 class SemanticRewardVecEnv(VecEnvWrapper):
-    """Replaces the env's reward by cos(phi(goal), phi(description of the new state)).
+    """Replaces the env's reward by cos(phi(goal), phi(description of the new state)), or a transform of it.
 
     The physical reward stays in `info["physical_reward"]`, the state's sentence in `info["description"]`.
     With `deferred=True` a step returns a placeholder 0 and its descriptions join a queue that a background thread
@@ -136,11 +152,13 @@ class SemanticRewardVecEnv(VecEnvWrapper):
         *,
         deferred: bool,
         chunk: int = 256,
+        transform: RewardTransform | None = None,
     ) -> None:
         super().__init__(venv)
         self.template = template
         self.goal = goal
         self.client = client
+        self.transform = transform or RawCosine()
         self.deferred = deferred
         self.chunk = max(chunk, self.num_envs)
         self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="reward") if deferred else None
@@ -163,7 +181,7 @@ class SemanticRewardVecEnv(VecEnvWrapper):
             if len(self._queued) >= self.chunk:
                 self._submit()
             return observations, np.zeros_like(physical), dones, infos
-        semantic = self.client.rewards(self.goal, descriptions)
+        semantic = self.transform(self.client, self.goal, descriptions)
         for info, reward in zip(infos, semantic, strict=True):
             info["semantic_reward"] = float(reward)
         return observations, semantic.astype(physical.dtype), dones, infos
@@ -171,7 +189,7 @@ class SemanticRewardVecEnv(VecEnvWrapper):
     def _submit(self) -> None:
         assert self._pool is not None
         queued, self._queued = self._queued, []
-        self._pending.append(self._pool.submit(self.client.rewards, self.goal, queued))
+        self._pending.append(self._pool.submit(self.transform, self.client, self.goal, queued))
 
     def drain(self) -> np.ndarray:
         """(steps, n_envs) semantic rewards of every step since the last drain, in order (waits for them)."""

@@ -80,7 +80,9 @@ def build_env(config: TaskConfig, options: TrainOptions) -> tuple[VecEnv, Semant
     if options.reward == "physical":
         return venv, None
     client = RewardClient.from_config(config.embedder, url=options.embedder_url)
-    wrapper = SemanticRewardVecEnv(venv, config.template.build(), config.goal, client, deferred=True)
+    wrapper = SemanticRewardVecEnv(
+        venv, config.template.build(), config.goal, client, deferred=True, transform=config.reward_transform.build()
+    )
     return wrapper, wrapper
 
 

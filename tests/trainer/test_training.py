@@ -97,3 +97,31 @@ def test_compare_refuses_runs_without_evaluation(tmp_path: Path) -> None:
     (tmp_path / "run").mkdir()
     with pytest.raises(FileNotFoundError, match="evaluate"):
         load_evals([tmp_path / "run"])
+
+
+def test_a_transform_chosen_in_the_config_shapes_the_training_reward(embedder_url: str, tmp_path: Path) -> None:
+    text = PENDULUM.read_text() + (
+        "reward_transform:\n  kind: minmax\n"
+        '  best: "The state is at angle = 0.00, theta_dot = 0.00"\n'
+        '  worst: "The state is at angle = 3.14, theta_dot = 8.00"\n'
+    )
+    path = tmp_path / "pendulum-minmax.yaml"
+    path.write_text(text)
+    config = load_config(path)
+    transform = config.reward_transform.build()
+    venv = make_vec_env(config, local=True, n_envs=2)
+    client = RewardClient(embedder_url)
+    wrapper = SemanticRewardVecEnv(
+        venv, config.template.build(), config.goal, client, deferred=False, transform=transform
+    )
+    wrapper.seed(0)
+    wrapper.reset()
+    _, rewards, _, infos = wrapper.step(np.zeros((2, 1), np.float32))
+    expected = transform(client, config.goal, [info["description"] for info in infos])
+    np.testing.assert_allclose(rewards, expected, rtol=1e-6)
+    raw = client.rewards(config.goal, [info["description"] for info in infos])
+    assert not np.allclose(rewards, raw)  # rescaled, not the raw cosine
+    wrapper.close()
+    path.write_text(PENDULUM.read_text() + "reward_transform:\n  kind: projection\n")
+    with pytest.raises(ValueError, match="baseline"):
+        load_config(path)
