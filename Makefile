@@ -54,6 +54,7 @@ bench: setup
 	$(PY) bench/embedder.py
 	$(PY) bench/burgers.py
 	$(PY) bench/sim.py
+	$(PY) bench/train.py
 
 clean:
 	rm -rf $(VENV) .pytest_cache .ruff_cache

@@ -74,3 +74,19 @@ def test_functions_and_arithmetic() -> None:
         "{a:.1f} {b:.1f} {c:.3f}", {"a": "norm(obs)", "b": "-obs[0] ** 2 + 1", "c": 'info["k"] / 4'}
     )
     assert template.describe(np.array([3.0, 4.0]), {"k": 1.0}) == "5.0 -8.0 0.250"
+
+
+@pytest.mark.parametrize(
+    ("cp", "sentence"),
+    [
+        (0.0, "Drag is negligible, well done, C_P^2 = 0.000"),
+        (0.1, "Drag is minimal with slight resistance, C_P^2 = 0.010"),  # C_P^2 = 0.01 opens the second bin
+        (-0.3, "Drag is mild but noticeable, C_P^2 = 0.090"),
+        (0.4, "Drag is moderate and affecting motion, C_P^2 = 0.160"),
+        (0.5, "Drag is strong and significantly slowing flow, C_P^2 = 0.250"),
+        (2.0, "Severe drag condition detected, flow heavily impeded, C_P^2 = 4.000"),
+    ],
+)
+def test_cylinder_bins(cp: float, sentence: str) -> None:
+    template = load_config("configs/cylinder.yaml").template.build()
+    assert template.describe(np.zeros(4), {"C_P": cp}) == sentence
