@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import socket
 import statistics
 import subprocess
 import sys
@@ -21,13 +20,10 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 from linguafluid.sim.remote import RemoteVecEnv
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _service import free_port
 from stable_baselines3.common.vec_env import DummyVecEnv
-
-
-def free_port() -> int:
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return int(sock.getsockname()[1])
 
 
 def drive(env, steps: int) -> tuple[float, list[float]]:  # type: ignore[no-untyped-def]

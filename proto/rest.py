@@ -71,13 +71,20 @@ class OpenAIEmbeddingsResponse(BaseModel):
     usage: OpenAIUsage
 
 
-class ModelInfo(BaseModel):
+class EncoderInfo(BaseModel):
+    """What a loaded model is: its served name, where it came from, and how it runs."""
+
+    model_config = ConfigDict(frozen=True)
+
     name: str
     source: str
     dim: int
     dtype: str
     device: str
     max_tokens: int
+
+
+class ModelInfo(EncoderInfo):
     default: bool
 
 

@@ -11,8 +11,14 @@ from linguafluid.embedder.batching import QueueFullError
 from linguafluid.embedder.errors import ApiError
 from linguafluid.embedder.runtime import ModelRuntime
 from linguafluid.embedder.state import EmbedderState
+from linguafluid.proto.rest import ErrorResponse
 
 log = logging.getLogger("linguafluid.embedder")
+
+# OpenAPI documentation of the error answers the API endpoints can give.
+ERROR_RESPONSES: dict[int | str, dict[str, object]] = {
+    code: {"model": ErrorResponse} for code in (401, 404, 413, 422, 429, 503)
+}
 
 
 def get_state(request: Request) -> EmbedderState:

@@ -12,13 +12,13 @@ next start). The module itself cannot be compiled, since sentence-transformers c
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 
 import numpy as np
 import torch
 from linguafluid.embedder.settings import Precision
+from linguafluid.proto.rest import EncoderInfo
 from sentence_transformers import SentenceTransformer
 
 
@@ -41,16 +41,6 @@ def choose_precision(requested: Precision, device: str) -> str:
     if requested != "auto":
         return requested
     return "bf16" if device.startswith("cuda") or cpu_has_fast_bf16() else "fp32"
-
-
-@dataclass(frozen=True)
-class EncoderInfo:
-    name: str
-    source: str
-    dim: int
-    dtype: str
-    device: str
-    max_tokens: int
 
 
 class SentenceEncoder:

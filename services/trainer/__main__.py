@@ -6,31 +6,39 @@ import argparse
 import logging
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from linguafluid.trainer.config import ConfigError
 from linguafluid.trainer.reward import EmbedderUnavailableError, RewardRequestError
 
+if TYPE_CHECKING:
+    from linguafluid.trainer.train import TrainOptions
+
+
+def _train_options(args: argparse.Namespace) -> TrainOptions:
+    from linguafluid.trainer.train import TrainOptions
+
+    return TrainOptions(
+        config_path=args.config,
+        reward=args.reward,
+        timesteps=args.timesteps,
+        seed=args.seed,
+        n_envs=args.envs,
+        local=args.local,
+        connect=args.connect,
+        min_workers=args.min_workers,
+        runs_dir=args.runs,
+        resume=getattr(args, "resume", None),
+        progress_bar=not args.no_progress,
+        embedder_url=args.embedder,
+    )
+
 
 def _train(args: argparse.Namespace) -> None:
     from linguafluid.trainer.plots import plot_training_curves
-    from linguafluid.trainer.train import TrainOptions, train
+    from linguafluid.trainer.train import train
 
-    run_dir = train(
-        TrainOptions(
-            config_path=args.config,
-            reward=args.reward,
-            timesteps=args.timesteps,
-            seed=args.seed,
-            n_envs=args.envs,
-            local=args.local,
-            connect=args.connect,
-            min_workers=args.min_workers,
-            runs_dir=args.runs,
-            resume=args.resume,
-            progress_bar=not args.no_progress,
-            embedder_url=args.embedder,
-        )
-    )
+    run_dir = train(_train_options(args))
     plot_training_curves(run_dir)
     print(run_dir)
 
@@ -49,23 +57,9 @@ def _run(args: argparse.Namespace) -> None:
     """The main job: train, evaluate, plot, and print the table row."""
     from linguafluid.trainer.evaluate import evaluate, markdown_row
     from linguafluid.trainer.plots import plot_training_curves
-    from linguafluid.trainer.train import TrainOptions, train
+    from linguafluid.trainer.train import train
 
-    run_dir = train(
-        TrainOptions(
-            config_path=args.config,
-            reward=args.reward,
-            timesteps=args.timesteps,
-            seed=args.seed,
-            n_envs=args.envs,
-            local=args.local,
-            connect=args.connect,
-            min_workers=args.min_workers,
-            runs_dir=args.runs,
-            progress_bar=not args.no_progress,
-            embedder_url=args.embedder,
-        )
-    )
+    run_dir = train(_train_options(args))
     plot_training_curves(run_dir)
     result = evaluate(run_dir, episodes=args.episodes, embedder_url=args.embedder)
     print()

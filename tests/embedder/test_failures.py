@@ -5,8 +5,8 @@ from __future__ import annotations
 import threading
 
 import numpy as np
-from linguafluid.embedder.encoder import EncoderInfo
 from linguafluid.embedder.settings import EmbedderSettings
+from linguafluid.proto.rest import EncoderInfo
 
 from tests.embedder.conftest import ready_client
 

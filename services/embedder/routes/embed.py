@@ -7,12 +7,11 @@ import base64
 
 import numpy as np
 from fastapi import APIRouter, Depends, Request, Response
-from linguafluid.embedder.deps import check_texts, embed_texts, get_runtime, get_state, require_api_key
+from linguafluid.embedder.deps import ERROR_RESPONSES, check_texts, embed_texts, get_runtime, get_state, require_api_key
 from linguafluid.embedder.errors import ApiError
 from linguafluid.proto.rest import (
     EmbedRequest,
     EmbedResponse,
-    ErrorResponse,
     OpenAIEmbedding,
     OpenAIEmbeddingsRequest,
     OpenAIEmbeddingsResponse,
@@ -20,10 +19,9 @@ from linguafluid.proto.rest import (
 )
 
 router = APIRouter(dependencies=[Depends(require_api_key)])
-ERRORS = {code: {"model": ErrorResponse} for code in (401, 404, 413, 422, 429, 503)}
 
 
-@router.post("/embed", response_model=EmbedResponse, responses=ERRORS)  # type: ignore[arg-type]
+@router.post("/embed", response_model=EmbedResponse, responses=ERROR_RESPONSES)  # type: ignore[arg-type]
 async def embed(body: EmbedRequest, request: Request) -> Response:
     state = get_state(request)
     runtime = get_runtime(state, body.model)
@@ -33,7 +31,7 @@ async def embed(body: EmbedRequest, request: Request) -> Response:
     return Response(answer.model_dump_json(), media_type="application/json")
 
 
-@router.post("/v1/embeddings", response_model=OpenAIEmbeddingsResponse, responses=ERRORS)  # type: ignore[arg-type]
+@router.post("/v1/embeddings", response_model=OpenAIEmbeddingsResponse, responses=ERROR_RESPONSES)  # type: ignore[arg-type]
 async def openai_embeddings(body: OpenAIEmbeddingsRequest, request: Request) -> Response:
     state = get_state(request)
     runtime = get_runtime(state, body.model)

@@ -16,15 +16,7 @@ async def models(request: Request) -> ModelsResponse:
     state = get_state(request)
     return ModelsResponse(
         models=[
-            ModelInfo(
-                name=runtime.name,
-                source=runtime.encoder.info.source,
-                dim=runtime.dim,
-                dtype=runtime.encoder.info.dtype,
-                device=runtime.encoder.info.device,
-                max_tokens=runtime.encoder.info.max_tokens,
-                default=runtime.name == state.default_model,
-            )
+            ModelInfo(**runtime.encoder.info.model_dump(), default=runtime.name == state.default_model)
             for runtime in state.runtimes.values()
         ]
     )

@@ -3,15 +3,14 @@
 from __future__ import annotations
 
 from fastapi import APIRouter, Depends, Request, Response
-from linguafluid.embedder.deps import check_texts, embed_texts, get_runtime, get_state, require_api_key
+from linguafluid.embedder.deps import ERROR_RESPONSES, check_texts, embed_texts, get_runtime, get_state, require_api_key
 from linguafluid.embedder.similarity import cosine_rewards
-from linguafluid.proto.rest import ErrorResponse, RewardRequest, RewardResponse
+from linguafluid.proto.rest import RewardRequest, RewardResponse
 
 router = APIRouter(dependencies=[Depends(require_api_key)])
-ERRORS = {code: {"model": ErrorResponse} for code in (401, 404, 413, 422, 429, 503)}
 
 
-@router.post("/reward", response_model=RewardResponse, responses=ERRORS)  # type: ignore[arg-type]
+@router.post("/reward", response_model=RewardResponse, responses=ERROR_RESPONSES)  # type: ignore[arg-type]
 async def reward(body: RewardRequest, request: Request) -> Response:
     state = get_state(request)
     runtime = get_runtime(state, body.model)
