@@ -72,3 +72,30 @@ def test_not_ready_while_loading_and_load_failure_is_reported() -> None:
         assert failed.status_code == 503 and "weights are corrupt" in failed.json()["error"]["message"]
         answer = client.post("/reward", json={"goal": "g", "descriptions": ["d"]})
         assert answer.status_code == 503 and "weights are corrupt" in answer.json()["error"]["message"]
+
+
+def test_a_full_queue_is_a_429_and_nothing_is_lost() -> None:
+    import time
+    from concurrent.futures import ThreadPoolExecutor
+
+    class SlowEncoder(ScriptedEncoder):
+        def encode(self, texts: list[str]) -> np.ndarray:
+            time.sleep(0.5)
+            return super().encode(texts)
+
+    client = ready_client(
+        EmbedderSettings(models="slow", max_queue=2, max_wait_ms=0),
+        encoder_factory=lambda name, source, settings: SlowEncoder(name),
+    )
+    try:
+        with ThreadPoolExecutor(2) as pool:
+            busy = pool.submit(client.post, "/reward", json={"goal": "g", "descriptions": ["first"]})
+            time.sleep(0.1)  # "g" and "first" are in the forward pass now
+            crowded = client.post("/reward", json={"goal": "g", "descriptions": ["a", "b", "c"]})
+            assert crowded.status_code == 429 and crowded.json()["error"]["type"] == "overloaded"
+            assert crowded.headers["retry-after"]
+            assert busy.result().status_code == 200
+        retried = client.post("/reward", json={"goal": "g", "descriptions": ["a", "b"]})
+        assert retried.status_code == 200 and len(retried.json()["rewards"]) == 2
+    finally:
+        client.__exit__(None, None, None)
