@@ -95,12 +95,19 @@ def train(options: TrainOptions) -> Path:
         config = load_config(run_dir / "config.yaml")
         meta = json.loads((run_dir / "run.json").read_text())
         options.reward, options.seed = meta["reward"], meta["seed"]
+        options.local = meta.get("local", options.local)  # resume on the same kind of envs
     else:
         config = load_config(options.config_path)
         run_dir = options.runs_dir / run_name(config, options.reward, options.seed)
         run_dir.mkdir(parents=True, exist_ok=False)
         (run_dir / "config.yaml").write_text(yaml.safe_dump(config.model_dump(), sort_keys=False))
-        started_record = {"task": config.task, "reward": options.reward, "seed": options.seed, "timesteps": 0}
+        started_record = {
+            "task": config.task,
+            "reward": options.reward,
+            "seed": options.seed,
+            "timesteps": 0,
+            "local": options.local,
+        }
         (run_dir / "run.json").write_text(json.dumps(started_record, indent=2))
     total = options.timesteps or config.timesteps
     env, wrapper = build_env(config, options)
