@@ -10,12 +10,14 @@ Usage: python bench/burgers.py [--steps 40]
 from __future__ import annotations
 
 import argparse
-import json
+import sys
 import time
-from datetime import UTC, datetime
 from pathlib import Path
 
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _results import save_results
 from linguafluid.sim.physics.burgers import BurgersConfig, BurgersSolver, actuator_shapes, etdrk4_coefficients
 
 
@@ -90,8 +92,7 @@ def main() -> None:
         f"ours, batched B = {batch}:        {results['ours_batched16_env_steps_per_s']:8.1f} env-steps/s   "
         f"{results['ours_batched16_env_steps_per_s'] / base:5.2f}x   target >= 10x"
     )
-    args.json.parent.mkdir(parents=True, exist_ok=True)
-    args.json.write_text(json.dumps({"date": datetime.now(UTC).isoformat(timespec="seconds"), **results}, indent=2))
+    save_results(args.json, **results)
 
 
 if __name__ == "__main__":

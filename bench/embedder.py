@@ -13,13 +13,11 @@ from __future__ import annotations
 
 import argparse
 import itertools
-import json
 import platform
 import statistics
 import sys
 import threading
 import time
-from datetime import UTC, datetime
 from pathlib import Path
 
 import httpx
@@ -27,6 +25,7 @@ import torch
 from sentence_transformers import SentenceTransformer
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _results import save_results
 from _service import embedder_service
 from linguafluid.embedder.models import resolve_model
 
@@ -147,14 +146,7 @@ def main() -> None:
     if count_line and sum_line:
         mean_batch = float(sum_line.split()[-1]) / max(float(count_line.split()[-1]), 1)
         print(f"    mean texts per forward pass over the run: {mean_batch:.1f}")
-    args.json.parent.mkdir(parents=True, exist_ok=True)
-    record = {
-        "date": datetime.now(UTC).isoformat(timespec="seconds"),
-        "model": args.model,
-        "compile": not args.no_compile,
-        **results,
-    }
-    args.json.write_text(json.dumps(record, indent=2))
+    save_results(args.json, model=args.model, compile=not args.no_compile, **results)
     print(f"wrote {args.json}")
 
 

@@ -9,12 +9,10 @@ Usage: python bench/sim.py [--steps 3000]
 from __future__ import annotations
 
 import argparse
-import json
 import statistics
 import subprocess
 import sys
 import time
-from datetime import UTC, datetime
 from pathlib import Path
 
 import gymnasium as gym
@@ -22,6 +20,7 @@ import numpy as np
 from linguafluid.sim.remote import RemoteVecEnv
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _results import save_results
 from _service import free_port
 from stable_baselines3.common.vec_env import DummyVecEnv
 
@@ -95,16 +94,14 @@ def main() -> None:
         f"p99 {remote_p99:.3f} ms   ({remote_rate / local_rate:.2f}x in-process)"
     )
     print("targets: remote >= 10,000 env-steps/s, round trip p50 <= 0.5 ms")
-    args.json.parent.mkdir(parents=True, exist_ok=True)
-    record = {
-        "date": datetime.now(UTC).isoformat(timespec="seconds"),
-        "local_env_steps_per_s": local_rate,
-        "remote_env_steps_per_s": remote_rate,
-        "local_step_p50_ms": local_p50,
-        "remote_round_trip_p50_ms": remote_p50,
-        "remote_round_trip_p99_ms": remote_p99,
-    }
-    args.json.write_text(json.dumps(record, indent=2))
+    save_results(
+        args.json,
+        local_env_steps_per_s=local_rate,
+        remote_env_steps_per_s=remote_rate,
+        local_step_p50_ms=local_p50,
+        remote_round_trip_p50_ms=remote_p50,
+        remote_round_trip_p99_ms=remote_p99,
+    )
 
 
 if __name__ == "__main__":

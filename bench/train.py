@@ -12,10 +12,10 @@ import argparse
 import json
 import sys
 import tempfile
-from datetime import UTC, datetime
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _results import save_results
 from _service import embedder_service
 from linguafluid.trainer.train import TrainOptions, train
 
@@ -58,15 +58,7 @@ def main() -> None:
             f"{record['wall_time_s'] / physical['wall_time_s']:5.2f}x physical  "
             f"cache hits {'-' if hit is None else f'{hit:.0%}'}"
         )
-    args.json.parent.mkdir(parents=True, exist_ok=True)
-    record = {
-        "date": datetime.now(UTC).isoformat(timespec="seconds"),
-        "timesteps": args.timesteps,
-        "physical": physical,
-        "semantic_cold": cold,
-        "semantic_warm": warm,
-    }
-    args.json.write_text(json.dumps(record, indent=2))
+    save_results(args.json, timesteps=args.timesteps, physical=physical, semantic_cold=cold, semantic_warm=warm)
 
 
 if __name__ == "__main__":
