@@ -10,6 +10,8 @@ import json
 from pathlib import Path
 from typing import Any
 
+from linguafluid.trainer.evaluate import format_correlation, mean_defined
+
 
 def load_evals(run_dirs: list[Path]) -> list[dict[str, Any]]:
     evals = []
@@ -30,9 +32,9 @@ def paper_table(evals: list[dict[str, Any]]) -> str:
         semantic = [e for e in evals if e["task"] == task and e["reward"] == "semantic"]
         physical = [e for e in evals if e["task"] == task and e["reward"] == "physical"]
         correlations = semantic or physical
-        tau = _mean(e["kendall_tau_mean"] for e in correlations)
-        rho = _mean(e["spearman_rho_mean"] for e in correlations)
-        rows.append(f"| {task} | {_fmt(tau)} | {_fmt(rho)} | {_returns(semantic)} | {_returns(physical)} |")
+        tau = format_correlation(mean_defined(e["kendall_tau_mean"] for e in correlations))
+        rho = format_correlation(mean_defined(e["spearman_rho_mean"] for e in correlations))
+        rows.append(f"| {task} | {tau} | {rho} | {_returns(semantic)} | {_returns(physical)} |")
     return "\n".join([header, *rows])
 
 
@@ -41,12 +43,3 @@ def _returns(evals: list[dict[str, Any]]) -> str:
         return "-"
     parts = [f"{e['physical_return_mean']:.1f} ± {e['physical_return_std']:.1f}" for e in evals]
     return "; ".join(parts) + (f" ({len(evals)} seeds)" if len(evals) > 1 else "")
-
-
-def _mean(values: Any) -> float | None:
-    finite = [v for v in values if v is not None]
-    return sum(finite) / len(finite) if finite else None
-
-
-def _fmt(value: float | None) -> str:
-    return "n/a" if value is None else f"{value:.2f}"

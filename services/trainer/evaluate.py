@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
@@ -96,8 +97,8 @@ def evaluate(
         "physical_return_mean": float(np.mean(returns)),
         "physical_return_std": float(np.std(returns)),
         "semantic_return_mean": float(np.mean(semantic_returns)),
-        "kendall_tau_mean": _nanmean(taus),
-        "spearman_rho_mean": _nanmean(rhos),
+        "kendall_tau_mean": mean_defined(taus),
+        "spearman_rho_mean": mean_defined(rhos),
         "kendall_tau_first_rollout": taus[0],
         "spearman_rho_first_rollout": rhos[0],
         "rollouts_without_ranking": int(np.isnan(taus).sum()),
@@ -115,18 +116,19 @@ def evaluate(
     return result
 
 
-def _nanmean(values: list[float]) -> float | None:
-    finite = [v for v in values if not math.isnan(v)]
-    return float(np.mean(finite)) if finite else None
+def mean_defined(values: Iterable[float | None]) -> float | None:
+    """Mean of the values that are neither None nor NaN (rollouts without a ranking); None when there are none."""
+    defined = [v for v in values if v is not None and not math.isnan(v)]
+    return float(np.mean(defined)) if defined else None
 
 
-def _fmt(value: float | None) -> str:
+def format_correlation(value: float | None) -> str:
     return "n/a" if value is None else f"{value:.2f}"
 
 
 def markdown_row(result: dict[str, Any]) -> str:
     return (
-        f"| {result['task']} | {result['reward']} | {_fmt(result['kendall_tau_mean'])} | "
-        f"{_fmt(result['spearman_rho_mean'])} | {result['physical_return_mean']:.1f} ± "
+        f"| {result['task']} | {result['reward']} | {format_correlation(result['kendall_tau_mean'])} | "
+        f"{format_correlation(result['spearman_rho_mean'])} | {result['physical_return_mean']:.1f} ± "
         f"{result['physical_return_std']:.1f} | {result['episodes']} | {result['timesteps']} |"
     )
