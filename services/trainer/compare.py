@@ -42,4 +42,4 @@ def _returns(evals: list[dict[str, Any]]) -> str:
     if not evals:
         return "-"
     parts = [f"{e['physical_return_mean']:.1f} ± {e['physical_return_std']:.1f}" for e in evals]
-    return "; ".join(parts) + (f" ({len(evals)} seeds)" if len(evals) > 1 else "")
+    return "; ".join(parts) + (f" ({len(evals)} runs)" if len(evals) > 1 else "")
