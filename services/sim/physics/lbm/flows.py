@@ -1,0 +1,103 @@
+"""Flow set-ups: a domain, its edges, its bodies and its initial state, in lattice units (dx = dt = 1).
+
+Node (j, i) of the grid sits at x = i, y = j. Halfway walls on y edges lie half a cell outside the outer nodes, so
+a wall-bounded channel of ny nodes has height H = ny.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .boundary import Body, Disk, HalfDisk, XEdges, YEdges
+
+
+@dataclass(frozen=True)
+class Flow:
+    nx: int
+    ny: int
+    x_edges: XEdges = XEdges.PERIODIC
+    y_edges: YEdges = YEdges.PERIODIC
+    bodies: tuple[Body, ...] = ()
+    # CHANNEL edges: inflow u_x per row (uniform if a scalar) and the convective outlet's speed
+    inlet_velocity: float | tuple[float, ...] = 0.0
+    outlet_velocity: float = 0.0
+    # WALL y edges: the bottom and top walls' speeds along x
+    wall_velocity: tuple[float, float] = (0.0, 0.0)
+    # initial velocity field (ny, nx) each, or None for rest
+    initial_velocity: tuple[np.ndarray, np.ndarray] | None = field(default=None, compare=False)
+
+    def __post_init__(self) -> None:
+        if self.nx < 2 or self.ny < 2:
+            raise ValueError(f"the grid needs at least 2 x 2 nodes, got {self.nx} x {self.ny}")
+
+    def inlet_profile(self) -> np.ndarray:
+        profile = np.broadcast_to(np.asarray(self.inlet_velocity, dtype=np.float64), (self.ny,))
+        return np.ascontiguousarray(profile)
+
+
+def parabolic_profile(ny: int, u_max: float) -> np.ndarray:
+    """Poiseuille profile across a channel of height ny with halfway walls (node j at distance j + 1/2)."""
+    y = np.arange(ny) + 0.5
+    return 4 * u_max * y * (ny - y) / ny**2
+
+
+def schafer_turek(diameter: int, reynolds: float, u_mean: float) -> tuple[Flow, float]:
+    """Schaefer & Turek (1996) 2D-1/2D-2: a cylinder of diameter D = 0.1 m in a 2.2 m x 0.41 m channel, its centre
+    0.2 m from the inlet and 0.2 m above the bottom wall; parabolic inflow of mean speed u_mean. Returns the flow
+    and tau for the requested Reynolds number (u_mean D / nu)."""
+    cells_per_metre = diameter / 0.1
+    nx, ny = round(2.2 * cells_per_metre), round(0.41 * cells_per_metre)
+    u_max = 1.5 * u_mean
+    nu = u_mean * diameter / reynolds
+    centre = (0.2 * cells_per_metre - 1.0, 0.2 * cells_per_metre - 0.5)  # inlet at x = -1, bottom wall at -1/2
+    profile = parabolic_profile(ny, u_max)
+    flow = Flow(
+        nx=nx,
+        ny=ny,
+        x_edges=XEdges.CHANNEL,
+        y_edges=YEdges.WALL,
+        bodies=(Disk(centre, diameter / 2),),
+        inlet_velocity=tuple(profile),
+        outlet_velocity=u_mean,
+        initial_velocity=(np.broadcast_to(profile[:, None], (ny, nx)).copy(), np.zeros((ny, nx))),
+    )
+    return flow, 3 * nu + 0.5
+
+
+def channel(nx: int, ny: int, u_max: float) -> Flow:
+    """Plane Poiseuille flow: parabolic inflow, no-slip walls, convective outlet, started from rest."""
+    profile = parabolic_profile(ny, u_max)
+    return Flow(nx=nx, ny=ny, x_edges=XEdges.CHANNEL, y_edges=YEdges.WALL, inlet_velocity=tuple(profile),
+                outlet_velocity=2 * u_max / 3)
+
+
+def shear_wave(n: int, amplitude: float) -> Flow:
+    """u_x = A sin(2 pi y / n) on a periodic n x n box; it decays as exp(-nu k^2 t) with k = 2 pi / n."""
+    y = np.arange(n)[:, None] * np.ones((1, n))
+    ux = amplitude * np.sin(2 * np.pi * y / n)
+    return Flow(nx=n, ny=n, initial_velocity=(ux, np.zeros_like(ux)))
+
+
+def lid_driven_box(n: int, lid_velocity: float) -> Flow:
+    """A closed square box whose top wall slides along x: no fluid leaves, so mass must be conserved."""
+    return Flow(nx=n, ny=n, x_edges=XEdges.WALL, y_edges=YEdges.WALL, wall_velocity=(0.0, lid_velocity))
+
+
+def taylor_couette(outer_radius: float, inner_radius: float) -> Flow:
+    """Fluid between a rotating inner cylinder and a fixed outer one, centred in a periodic box (the box never
+    sees fluid: everything beyond the outer radius is solid)."""
+    n = int(np.ceil(2 * outer_radius)) + 4
+    centre = ((n - 1) / 2, (n - 1) / 2)
+    return Flow(nx=n, ny=n, bodies=(Disk(centre, inner_radius), Disk(centre, outer_radius, solid_outside=True)))
+
+
+def taylor_couette_velocity(r: np.ndarray, inner_radius: float, outer_radius: float, omega: float) -> np.ndarray:
+    """Analytic azimuthal speed u_theta(r) = A r + B / r with the inner wall at Omega R1 and the outer at rest."""
+    a = -omega * inner_radius**2 / (outer_radius**2 - inner_radius**2)
+    b = omega * inner_radius**2 * outer_radius**2 / (outer_radius**2 - inner_radius**2)
+    return a * r + b / r
+
+
+__all__ = ["Disk", "Flow", "HalfDisk"]

@@ -1,0 +1,224 @@
+"""Fused numba kernels: one pass streams (pull), collides (TRT) and writes each node; a small second pass redoes
+the nodes next to bodies with interpolated bounce-back and sums their momentum exchange.
+
+Arrays are padded by one ghost layer: g[q, y, x] with the fluid in [1, ny] x [1, nx]. The kernels are generic in
+the float type: every constant comes in through `k` (in the array's dtype), so float32 grids compute in float32
+(Python literals would promote them to float64 and halve the SIMD width). error_model="numpy" matters as much:
+Python's division semantics add a zero-division branch per node, and that branch alone stops LLVM vectorising the
+loop (5x slower).
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+from .boundary import XEdges, YEdges
+from .lattice import CX, CY, MIRROR_Y, OPPOSITE, W
+
+# Layout of the constants vector `k`.
+K_ONE, K_THREE, K_C45, K_C15, K_HALF, K_OMEGA_P, K_OMEGA_M = range(7)
+K_W = 7  # k[7:16] are the weights, k[16:25] c_x, k[25:34] c_y (as floats)
+K_CX, K_CY = 16, 25
+K_SIZE = 34
+
+_X_PERIODIC, _X_WALL, _X_CHANNEL = int(XEdges.PERIODIC), int(XEdges.WALL), int(XEdges.CHANNEL)
+_Y_PERIODIC, _Y_FREE_SLIP, _Y_WALL = int(YEdges.PERIODIC), int(YEdges.FREE_SLIP), int(YEdges.WALL)
+_CX, _CY, _OPP, _MIRROR_Y = CX, CY, OPPOSITE, MIRROR_Y
+
+
+def constants(dtype: np.dtype, omega_plus: float, omega_minus: float) -> np.ndarray:
+    k = np.zeros(K_SIZE, dtype=dtype)
+    k[:K_W] = [1.0, 3.0, 4.5, 1.5, 0.5, omega_plus, omega_minus]
+    k[K_W : K_W + 9] = W
+    k[K_CX : K_CX + 9] = CX
+    k[K_CY : K_CY + 9] = CY
+    return k
+
+
+@numba.njit(inline="always", fastmath=True, error_model="numpy")
+def _scalars(k):
+    """The collision's constants as a tuple of scalars: values the loop can keep in registers (LLVM must reload
+    array elements after every store, since the output grid might alias `k`)."""
+    return k[K_ONE], k[K_THREE], k[K_C45], k[K_C15], k[K_HALF], k[K_OMEGA_P], k[K_OMEGA_M], k[K_W], k[K_W + 1], k[
+        K_W + 5]
+
+
+@numba.njit(inline="always", fastmath=True, error_model="numpy")
+def _relax_pair(gi, gj, w, cu, base, rho, s):
+    """TRT on one pair of opposite directions: symmetric part at omega+, antisymmetric at omega-."""
+    three, c45, half, omega_p, omega_m = s[1], s[2], s[4], s[5], s[6]
+    eq_sym = w * (base + rho * c45 * cu * cu)
+    eq_anti = w * rho * three * cu
+    d_sym = omega_p * (half * (gi + gj) - eq_sym)
+    d_anti = omega_m * (half * (gi - gj) - eq_anti)
+    return gi - d_sym - d_anti, gj - d_sym + d_anti
+
+
+@numba.njit(inline="always", fastmath=True, error_model="numpy")
+def _collide(g0, g1, g2, g3, g4, g5, g6, g7, g8, s):
+    """TRT on one node's shifted populations (see collision.py); s = _scalars(k)."""
+    one, c15, omega_p, w0, w1, w5 = s[0], s[3], s[5], s[7], s[8], s[9]
+    drho = g0 + g1 + g2 + g3 + g4 + g5 + g6 + g7 + g8
+    rho = one + drho
+    inv = one / rho
+    ux = (g1 - g3 + g5 - g6 - g7 + g8) * inv
+    uy = (g2 - g4 + g5 + g6 - g7 - g8) * inv
+    base = drho - rho * c15 * (ux * ux + uy * uy)
+    r0 = g0 - omega_p * (g0 - w0 * base)
+    r1, r3 = _relax_pair(g1, g3, w1, ux, base, rho, s)
+    r2, r4 = _relax_pair(g2, g4, w1, uy, base, rho, s)
+    r5, r7 = _relax_pair(g5, g7, w5, ux + uy, base, rho, s)
+    r6, r8 = _relax_pair(g6, g8, w5, uy - ux, base, rho, s)
+    return r0, r1, r2, r3, r4, r5, r6, r7, r8
+
+
+@numba.njit(fastmath=True, error_model="numpy", cache=True)
+def _stream_collide(src, dst, k):
+    ny, nx = src.shape[1] - 2, src.shape[2] - 2
+    s = _scalars(k)
+    for y in range(1, ny + 1):
+        for x in range(1, nx + 1):
+            r0, r1, r2, r3, r4, r5, r6, r7, r8 = _collide(
+                src[0, y, x], src[1, y, x - 1], src[2, y - 1, x], src[3, y, x + 1], src[4, y + 1, x],
+                src[5, y - 1, x - 1], src[6, y - 1, x + 1], src[7, y + 1, x + 1], src[8, y + 1, x - 1], s,
+            )
+            # explicit stores: a loop over the result tuple would index it dynamically and stop vectorisation
+            dst[0, y, x], dst[1, y, x], dst[2, y, x], dst[3, y, x], dst[4, y, x] = r0, r1, r2, r3, r4
+            dst[5, y, x], dst[6, y, x], dst[7, y, x], dst[8, y, x] = r5, r6, r7, r8
+
+
+@numba.njit(fastmath=True, error_model="numpy", cache=True)
+def _node_moments(g, y, x):
+    drho = numba.float64(0.0)
+    jx = numba.float64(0.0)
+    jy = numba.float64(0.0)
+    for i in range(9):
+        drho += g[i, y, x]
+        jx += _CX[i] * g[i, y, x]
+        jy += _CY[i] * g[i, y, x]
+    return drho, jx / (1.0 + drho), jy / (1.0 + drho)
+
+
+@numba.njit(fastmath=True, error_model="numpy", cache=True)
+def _equilibrium_i(i, drho, ux, uy):
+    cu = _CX[i] * ux + _CY[i] * uy
+    wi = (4.0 / 9.0) if i == 0 else ((1.0 / 9.0) if i < 5 else (1.0 / 36.0))
+    return wi * (drho + (1.0 + drho) * (3.0 * cu + 4.5 * cu * cu - 1.5 * (ux * ux + uy * uy)))
+
+
+@numba.njit(fastmath=True, error_model="numpy", cache=True)
+def _fill_ghosts(g, outlet, x_edges, y_edges, inlet, outlet_velocity, wall_bottom, wall_top):
+    """Ghost values the next pull reads (post-collision populations, like the rest of the grid). Edges along y
+    (left/right) go first; the bottom/top rows then cover the corners."""
+    ny, nx = g.shape[1] - 2, g.shape[2] - 2
+    for y in range(1, ny + 1):
+        if x_edges == _X_PERIODIC:
+            for i in range(9):
+                g[i, y, 0] = g[i, y, nx]
+                g[i, y, nx + 1] = g[i, y, 1]
+        elif x_edges == _X_WALL:
+            for i in range(9):
+                if _CX[i] == 1 and 1 <= y + _CY[i] <= ny:
+                    g[i, y, 0] = g[_OPP[i], y + _CY[i], 1]
+                elif _CX[i] == -1 and 1 <= y + _CY[i] <= ny:
+                    g[i, y, nx + 1] = g[_OPP[i], y + _CY[i], nx]
+        else:  # channel: non-equilibrium extrapolation at the inlet, implicit convective outlet
+            drho, ux, uy = _node_moments(g, y, 1)
+            for i in range(9):
+                g[i, y, 0] = g[i, y, 1] + _equilibrium_i(i, drho, inlet[y - 1], 0.0) - _equilibrium_i(i, drho, ux, uy)
+                outlet[i, y - 1] = (outlet[i, y - 1] + outlet_velocity * g[i, y, nx]) / (1.0 + outlet_velocity)
+                g[i, y, nx + 1] = outlet[i, y - 1]
+    for x in range(0, nx + 2):
+        if y_edges == _Y_PERIODIC:
+            for i in range(9):
+                g[i, 0, x] = g[i, ny, x]
+                g[i, ny + 1, x] = g[i, 1, x]
+        elif y_edges == _Y_FREE_SLIP:
+            for i in range(9):
+                g[i, 0, x] = g[_MIRROR_Y[i], 1, x]
+                g[i, ny + 1, x] = g[_MIRROR_Y[i], ny, x]
+        else:  # halfway bounce-back from walls sliding along x
+            for i in range(9):
+                xs = min(max(x + _CX[i], 0), nx + 1)
+                wi = (1.0 / 9.0) if i < 5 else (1.0 / 36.0)
+                if _CY[i] == 1:
+                    g[i, 0, x] = g[_OPP[i], 1, xs] + 6.0 * wi * _CX[i] * wall_bottom
+                elif _CY[i] == -1:
+                    g[i, ny + 1, x] = g[_OPP[i], ny, xs] + 6.0 * wi * _CX[i] * wall_top
+
+
+@numba.njit(fastmath=True, error_model="numpy", cache=True)
+def _body_nodes(src, dst, node_y, node_x, start, direction, q, body, arm_x, arm_y, far_fluid, omega, forces, k):
+    """Redo the nodes next to bodies: Bouzidi bounce-back for the links, then TRT; add their momentum exchange
+    to forces[body] = (F_x, F_y, torque)."""
+    pulled = np.empty(9, dtype=src.dtype)
+    s = _scalars(k)
+    for n in range(len(node_y)):
+        y, x = node_y[n] + 1, node_x[n] + 1
+        for i in range(9):
+            pulled[i] = src[i, y - _CY[i], x - _CX[i]]
+        for link in range(start[n], start[n + 1]):
+            i = direction[link]
+            o = _OPP[i]
+            b = body[link]
+            qi = q[link]
+            # wall velocity Omega x r, and the moving-wall term 2 w_i rho_w (c_i . u_w) / c_s^2 with rho_w = 1
+            uwx = -omega[b] * arm_y[link]
+            uwy = omega[b] * arm_x[link]
+            moving = 6.0 * k[K_W + i] * (k[K_CX + i] * uwx + k[K_CY + i] * uwy)
+            outgoing = src[o, y, x]
+            if qi < 0.5 and far_fluid[link]:
+                incoming = 2.0 * qi * outgoing + (1.0 - 2.0 * qi) * src[o, y + _CY[i], x + _CX[i]] + moving
+            elif qi < 0.5:  # no second fluid node to interpolate from: plain bounce-back
+                incoming = outgoing + moving
+            else:
+                incoming = (outgoing + (2.0 * qi - 1.0) * src[i, y, x] + moving) / (2.0 * qi)
+            pulled[i] = incoming
+            # momentum exchange: (c_o - u_w) f_o(out) - (c_i - u_w) f_i(in), with f = g + w
+            f_out = outgoing + k[K_W + o]
+            f_in = incoming + k[K_W + i]
+            fx = (k[K_CX + o] - uwx) * f_out - (k[K_CX + i] - uwx) * f_in
+            fy = (k[K_CY + o] - uwy) * f_out - (k[K_CY + i] - uwy) * f_in
+            forces[b, 0] += fx
+            forces[b, 1] += fy
+            forces[b, 2] += arm_x[link] * fy - arm_y[link] * fx
+        r = _collide(pulled[0], pulled[1], pulled[2], pulled[3], pulled[4], pulled[5], pulled[6], pulled[7],
+                     pulled[8], s)
+        for i in range(9):
+            dst[i, y, x] = r[i]
+
+
+@numba.njit(fastmath=True, error_model="numpy", cache=True)
+def _clear_solids(g, solid_y, solid_x):
+    for n in range(len(solid_y)):
+        for i in range(9):
+            g[i, solid_y[n] + 1, solid_x[n] + 1] = 0.0
+
+
+@numba.njit(fastmath=True, error_model="numpy", cache=True)
+def _advance_one(g, tmp, outlet, n_steps, k, x_edges, y_edges, inlet, outlet_velocity, wall_bottom, wall_top,
+                 node_y, node_x, start, direction, q, body, arm_x, arm_y, far_fluid, solid_y, solid_x, omega,
+                 forces):
+    forces[:] = 0.0
+    src, dst = g, tmp
+    for _ in range(n_steps):
+        _fill_ghosts(src, outlet, x_edges, y_edges, inlet, outlet_velocity, wall_bottom, wall_top)
+        _stream_collide(src, dst, k)
+        _body_nodes(src, dst, node_y, node_x, start, direction, q, body, arm_x, arm_y, far_fluid, omega, forces, k)
+        _clear_solids(dst, solid_y, solid_x)
+        src, dst = dst, src
+    if n_steps % 2 == 1:
+        g[:] = tmp
+    forces /= max(n_steps, 1)
+
+
+@numba.njit(parallel=True, error_model="numpy", cache=True)
+def advance(g, tmp, outlet, n_steps, k, x_edges, y_edges, inlet, outlet_velocity, wall_bottom, wall_top,
+            node_y, node_x, start, direction, q, body, arm_x, arm_y, far_fluid, solid_y, solid_x, omega, forces):
+    """Advance every env of the batch (axis 0) by n_steps, one env per thread; forces[e] gets the mean over the
+    steps of (F_x, F_y, torque) per body."""
+    for e in numba.prange(g.shape[0]):
+        _advance_one(g[e], tmp[e], outlet[e], n_steps, k, x_edges, y_edges, inlet, outlet_velocity, wall_bottom,
+                     wall_top, node_y, node_x, start, direction, q, body, arm_x, arm_y, far_fluid, solid_y,
+                     solid_x, omega[e], forces[e])

@@ -1,0 +1,115 @@
+"""A batch of identical LBM simulations (one flow set-up, one tau), advanced by the fused kernels or the numpy
+reference. State per env: the padded shifted distributions and the convective outlet's memory."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+from . import kernels, reference
+from .boundary import build_links
+from .collision import TRT
+from .equilibrium import equilibrium, moments
+from .flows import Flow
+
+Backend = Literal["numba", "numpy"]
+
+
+@dataclass
+class SimulationState:
+    """One env's state, detached from the batch (for caching warm-ups and resetting)."""
+
+    g: np.ndarray
+    outlet: np.ndarray
+    time: int
+
+
+class Simulation:
+    def __init__(
+        self,
+        flow: Flow,
+        tau: float,
+        *,
+        magic: float = 0.25,
+        n_envs: int = 1,
+        dtype: type = np.float32,
+        backend: Backend = "numba",
+    ) -> None:
+        if backend not in ("numba", "numpy"):
+            raise ValueError(f"backend must be 'numba' or 'numpy', not {backend!r}")
+        if np.dtype(dtype) not in (np.dtype(np.float32), np.dtype(np.float64)):
+            raise ValueError(f"dtype must be float32 or float64, not {np.dtype(dtype)}")
+        if n_envs < 1:
+            raise ValueError("n_envs must be >= 1")
+        self.flow, self.trt, self.backend = flow, TRT(tau, magic), backend
+        self.dtype = np.dtype(dtype)
+        self.links = build_links(flow.bodies, flow.nx, flow.ny)
+        self.n_envs = n_envs
+        self.g = np.zeros((n_envs, 9, flow.ny + 2, flow.nx + 2), dtype=self.dtype)
+        self.outlet = np.zeros((n_envs, 9, flow.ny), dtype=self.dtype)
+        self.omega = np.zeros((n_envs, len(flow.bodies)))  # angular velocity of each body (counter-clockwise > 0)
+        self.time = np.zeros(n_envs, dtype=np.int64)
+        self._tmp = np.zeros_like(self.g)
+        self._forces = np.zeros((n_envs, len(flow.bodies), 3))
+        self._k = kernels.constants(self.dtype, self.trt.omega_plus, self.trt.omega_minus)
+        self._inlet = flow.inlet_profile()
+        self.reset()
+
+    @property
+    def solid(self) -> np.ndarray:
+        mask = np.zeros((self.flow.ny, self.flow.nx), dtype=bool)
+        mask[self.links.solid_y, self.links.solid_x] = True
+        return mask
+
+    def initial_state(self) -> SimulationState:
+        ny, nx = self.flow.ny, self.flow.nx
+        ux, uy = self.flow.initial_velocity or (np.zeros((ny, nx)), np.zeros((ny, nx)))
+        g = np.zeros((9, ny + 2, nx + 2), dtype=self.dtype)
+        g[:, 1:-1, 1:-1] = equilibrium(np.zeros((ny, nx)), ux, uy)
+        g[:, self.links.solid_y + 1, self.links.solid_x + 1] = 0
+        return SimulationState(g=g, outlet=g[:, 1:-1, nx].copy(), time=0)
+
+    def reset(self, env: int | None = None) -> None:
+        for e in range(self.n_envs) if env is None else (env,):
+            self.load(e, self.initial_state())
+
+    def state(self, env: int = 0) -> SimulationState:
+        return SimulationState(g=self.g[env].copy(), outlet=self.outlet[env].copy(), time=int(self.time[env]))
+
+    def load(self, env: int, state: SimulationState) -> None:
+        if state.g.shape != self.g.shape[1:]:
+            raise ValueError(f"state of shape {state.g.shape} does not fit this grid {self.g.shape[1:]}")
+        self.g[env] = state.g
+        self.outlet[env] = state.outlet
+        self.time[env] = state.time
+
+    def advance(self, n_steps: int) -> np.ndarray:
+        """Advance every env by n_steps; returns the mean over the steps of (F_x, F_y, torque) on each body, shape
+        (n_envs, n_bodies, 3), in lattice units (force per unit depth)."""
+        if n_steps < 1:
+            raise ValueError("n_steps must be >= 1")
+        if self.backend == "numpy":
+            self._forces[:] = 0
+            for e in range(self.n_envs):
+                for _ in range(n_steps):
+                    self.g[e], forces = reference.step(self.g[e], self.outlet[e], self.flow, self.links, self.trt,
+                                                       self.omega[e])
+                    self._forces[e] += forces
+            self._forces /= n_steps
+        else:
+            links, flow = self.links, self.flow
+            kernels.advance(
+                self.g, self._tmp, self.outlet, n_steps, self._k, int(flow.x_edges), int(flow.y_edges),
+                self._inlet, float(flow.outlet_velocity), float(flow.wall_velocity[0]), float(flow.wall_velocity[1]),
+                links.node_y, links.node_x, links.start, links.direction, links.q, links.body, links.arm_x,
+                links.arm_y, links.far_fluid, links.solid_y, links.solid_x, self.omega, self._forces,
+            )
+        self.time += n_steps
+        return self._forces.copy()
+
+    def macroscopic(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(delta_rho, u_x, u_y) on the fluid grid, each (n_envs, ny, nx), in float64."""
+        delta_rho, ux, uy = moments(np.moveaxis(self.g[:, :, 1:-1, 1:-1], 1, 0).astype(np.float64))
+        return delta_rho, ux, uy
