@@ -143,4 +143,3 @@ def build_links(bodies: tuple[Body, ...], nx: int, ny: int) -> Links:
         solid_y=solid_y.astype(np.int64),
         solid_x=solid_x.astype(np.int64),
     )
-

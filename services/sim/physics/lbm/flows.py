@@ -69,8 +69,14 @@ def schafer_turek(diameter: int, reynolds: float, u_mean: float) -> tuple[Flow, 
 def channel(nx: int, ny: int, u_max: float) -> Flow:
     """Plane Poiseuille flow: parabolic inflow, no-slip walls, convective outlet, started from rest."""
     profile = parabolic_profile(ny, u_max)
-    return Flow(nx=nx, ny=ny, x_edges=XEdges.CHANNEL, y_edges=YEdges.WALL, inlet_velocity=tuple(profile),
-                outlet_velocity=2 * u_max / 3)
+    return Flow(
+        nx=nx,
+        ny=ny,
+        x_edges=XEdges.CHANNEL,
+        y_edges=YEdges.WALL,
+        inlet_velocity=tuple(profile),
+        outlet_velocity=2 * u_max / 3,
+    )
 
 
 def shear_wave(n: int, amplitude: float) -> Flow:

@@ -40,8 +40,18 @@ def constants(dtype: np.dtype, omega_plus: float, omega_minus: float) -> np.ndar
 def _scalars(k):
     """The collision's constants as a tuple of scalars: values the loop can keep in registers (LLVM must reload
     array elements after every store, since the output grid might alias `k`)."""
-    return k[K_ONE], k[K_THREE], k[K_C45], k[K_C15], k[K_HALF], k[K_OMEGA_P], k[K_OMEGA_M], k[K_W], k[K_W + 1], k[
-        K_W + 5]
+    return (
+        k[K_ONE],
+        k[K_THREE],
+        k[K_C45],
+        k[K_C15],
+        k[K_HALF],
+        k[K_OMEGA_P],
+        k[K_OMEGA_M],
+        k[K_W],
+        k[K_W + 1],
+        k[K_W + 5],
+    )
 
 
 @numba.njit(inline="always", fastmath=True, error_model="numpy")
@@ -80,8 +90,16 @@ def _stream_collide(src, dst, k):
     for y in range(1, ny + 1):
         for x in range(1, nx + 1):
             r0, r1, r2, r3, r4, r5, r6, r7, r8 = _collide(
-                src[0, y, x], src[1, y, x - 1], src[2, y - 1, x], src[3, y, x + 1], src[4, y + 1, x],
-                src[5, y - 1, x - 1], src[6, y - 1, x + 1], src[7, y + 1, x + 1], src[8, y + 1, x - 1], s,
+                src[0, y, x],
+                src[1, y, x - 1],
+                src[2, y - 1, x],
+                src[3, y, x + 1],
+                src[4, y + 1, x],
+                src[5, y - 1, x - 1],
+                src[6, y - 1, x + 1],
+                src[7, y + 1, x + 1],
+                src[8, y + 1, x - 1],
+                s,
             )
             # explicit stores: a loop over the result tuple would index it dynamically and stop vectorisation
             dst[0, y, x], dst[1, y, x], dst[2, y, x], dst[3, y, x], dst[4, y, x] = r0, r1, r2, r3, r4
@@ -183,8 +201,9 @@ def _body_nodes(src, dst, node_y, node_x, start, direction, q, body, arm_x, arm_
             forces[b, 0] += fx
             forces[b, 1] += fy
             forces[b, 2] += arm_x[link] * fy - arm_y[link] * fx
-        r = _collide(pulled[0], pulled[1], pulled[2], pulled[3], pulled[4], pulled[5], pulled[6], pulled[7],
-                     pulled[8], s)
+        r = _collide(
+            pulled[0], pulled[1], pulled[2], pulled[3], pulled[4], pulled[5], pulled[6], pulled[7], pulled[8], s
+        )
         for i in range(9):
             dst[i, y, x] = r[i]
 
@@ -197,9 +216,9 @@ def _clear_solids(g, solid_y, solid_x):
 
 
 @numba.njit(fastmath=True, error_model="numpy", cache=True)
-def _advance_one(g, tmp, outlet, n_steps, k, x_edges, y_edges, inlet, outlet_velocity, wall_bottom, wall_top,
-                 node_y, node_x, start, direction, q, body, arm_x, arm_y, far_fluid, solid_y, solid_x, omega,
-                 forces):
+def _advance_one(g, tmp, outlet, n_steps, k, edges, links, omega, forces):
+    x_edges, y_edges, inlet, outlet_velocity, wall_bottom, wall_top = edges
+    node_y, node_x, start, direction, q, body, arm_x, arm_y, far_fluid, solid_y, solid_x = links
     forces[:] = 0.0
     src, dst = g, tmp
     for _ in range(n_steps):
@@ -214,11 +233,8 @@ def _advance_one(g, tmp, outlet, n_steps, k, x_edges, y_edges, inlet, outlet_vel
 
 
 @numba.njit(parallel=True, error_model="numpy", cache=True)
-def advance(g, tmp, outlet, n_steps, k, x_edges, y_edges, inlet, outlet_velocity, wall_bottom, wall_top,
-            node_y, node_x, start, direction, q, body, arm_x, arm_y, far_fluid, solid_y, solid_x, omega, forces):
+def advance(g, tmp, outlet, n_steps, k, edges, links, omega, forces):
     """Advance every env of the batch (axis 0) by n_steps, one env per thread; forces[e] gets the mean over the
-    steps of (F_x, F_y, torque) per body."""
+    steps of (F_x, F_y, torque) per body. `edges` and `links` are the tuples Simulation packs."""
     for e in numba.prange(g.shape[0]):
-        _advance_one(g[e], tmp[e], outlet[e], n_steps, k, x_edges, y_edges, inlet, outlet_velocity, wall_bottom,
-                     wall_top, node_y, node_x, start, direction, q, body, arm_x, arm_y, far_fluid, solid_y,
-                     solid_x, omega[e], forces[e])
+        _advance_one(g[e], tmp[e], outlet[e], n_steps, k, edges, links, omega[e], forces[e])

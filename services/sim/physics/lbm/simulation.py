@@ -54,7 +54,28 @@ class Simulation:
         self._tmp = np.zeros_like(self.g)
         self._forces = np.zeros((n_envs, len(flow.bodies), 3))
         self._k = kernels.constants(self.dtype, self.trt.omega_plus, self.trt.omega_minus)
-        self._inlet = flow.inlet_profile()
+        self._edges = (
+            int(flow.x_edges),
+            int(flow.y_edges),
+            flow.inlet_profile(),
+            float(flow.outlet_velocity),
+            float(flow.wall_velocity[0]),
+            float(flow.wall_velocity[1]),
+        )
+        links = self.links
+        self._links = (
+            links.node_y,
+            links.node_x,
+            links.start,
+            links.direction,
+            links.q,
+            links.body,
+            links.arm_x,
+            links.arm_y,
+            links.far_fluid,
+            links.solid_y,
+            links.solid_x,
+        )
         self.reset()
 
     @property
@@ -94,17 +115,14 @@ class Simulation:
             self._forces[:] = 0
             for e in range(self.n_envs):
                 for _ in range(n_steps):
-                    self.g[e], forces = reference.step(self.g[e], self.outlet[e], self.flow, self.links, self.trt,
-                                                       self.omega[e])
+                    self.g[e], forces = reference.step(
+                        self.g[e], self.outlet[e], self.flow, self.links, self.trt, self.omega[e]
+                    )
                     self._forces[e] += forces
             self._forces /= n_steps
         else:
-            links, flow = self.links, self.flow
             kernels.advance(
-                self.g, self._tmp, self.outlet, n_steps, self._k, int(flow.x_edges), int(flow.y_edges),
-                self._inlet, float(flow.outlet_velocity), float(flow.wall_velocity[0]), float(flow.wall_velocity[1]),
-                links.node_y, links.node_x, links.start, links.direction, links.q, links.body, links.arm_x,
-                links.arm_y, links.far_fluid, links.solid_y, links.solid_x, self.omega, self._forces,
+                self.g, self._tmp, self.outlet, n_steps, self._k, self._edges, self._links, self.omega, self._forces
             )
         self.time += n_steps
         return self._forces.copy()
