@@ -36,12 +36,38 @@ class TRT:
         return 1.0 / (0.5 + self.magic / (self.tau - 0.5))
 
 
-def collide(g: np.ndarray, trt: TRT) -> np.ndarray:
-    """Post-collision shifted distributions (directions on axis 0); the numpy reference of the fused kernel."""
+@dataclass(frozen=True)
+class Sponge:
+    """Layers along the left and right edges where tau rises smoothly (quadratically) to `tau`: they absorb the
+    pressure waves an impulsive start sends out, which at tau ~ 0.51 would otherwise bounce between the inlet and
+    the body, steepen and blow the run up."""
+
+    inlet_cells: int = 0
+    outlet_cells: int = 0
+    tau: float = 0.8
+
+
+def column_rates(trt: TRT, nx: int, sponge: Sponge | None, dtype: type) -> tuple[np.ndarray, np.ndarray]:
+    """omega+ and omega- for each padded column 0..nx+1 (the fluid is 1..nx)."""
+    tau = np.full(nx + 2, trt.tau)
+    if sponge is not None:
+        x = np.arange(nx + 2) - 1.0
+        for width, depth in ((sponge.inlet_cells, -x), (sponge.outlet_cells, x - (nx - 1))):
+            if width > 0:
+                ramp = np.clip(1 + depth / width, 0.0, 1.0)
+                tau = np.maximum(tau, trt.tau + (sponge.tau - trt.tau) * ramp**2)
+    omega_plus = 1.0 / tau
+    omega_minus = 1.0 / (0.5 + trt.magic / (tau - 0.5))
+    return omega_plus.astype(dtype), omega_minus.astype(dtype)
+
+
+def collide(g: np.ndarray, omega_plus: np.ndarray, omega_minus: np.ndarray) -> np.ndarray:
+    """Post-collision shifted distributions (directions on axis 0, x last); rates per column (or scalars). The
+    numpy reference of the fused kernel."""
     delta_rho, ux, uy = moments(g)
     geq = equilibrium(delta_rho, ux, uy)
     dtype = g.dtype.type
-    omega_p, omega_m = dtype(trt.omega_plus), dtype(trt.omega_minus)
+    omega_p, omega_m = np.asarray(omega_plus, dtype=dtype), np.asarray(omega_minus, dtype=dtype)
     g_opp, geq_opp = g[OPPOSITE], geq[OPPOSITE]
     symmetric = dtype(0.5) * (g + g_opp) - dtype(0.5) * (geq + geq_opp)
     antisymmetric = dtype(0.5) * (g - g_opp) - dtype(0.5) * (geq - geq_opp)

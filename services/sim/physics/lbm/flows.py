@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .boundary import Body, Disk, HalfDisk, XEdges, YEdges
+from .collision import Sponge
 
 
 @dataclass(frozen=True)
@@ -25,6 +26,7 @@ class Flow:
     outlet_velocity: float = 0.0
     # WALL y edges: the bottom and top walls' speeds along x
     wall_velocity: tuple[float, float] = (0.0, 0.0)
+    sponge: Sponge | None = None
     # initial velocity field (ny, nx) each, or None for rest
     initial_velocity: tuple[np.ndarray, np.ndarray] | None = field(default=None, compare=False)
 
@@ -35,6 +37,64 @@ class Flow:
     def inlet_profile(self) -> np.ndarray:
         profile = np.broadcast_to(np.asarray(self.inlet_velocity, dtype=np.float64), (self.ny,))
         return np.ascontiguousarray(profile)
+
+
+WAKE_SPONGE = Sponge(inlet_cells=48, outlet_cells=96, tau=0.6)
+
+
+@dataclass(frozen=True)
+class WakeGeometry:
+    """A semi-cylinder (curved side upstream, flat base downstream) with a small control cylinder just behind its
+    upper shoulder, in uniform inflow between free-slip walls. Lengths in body diameters D unless named cells."""
+
+    diameter: int = 48  # D, in cells
+    reynolds: float = 500.0  # U D / nu
+    inflow: float = 0.04  # U in lattice units (Mach 0.07; a control surface at xi = 6 moves at 3 U = 0.12)
+    length: float = 16.0  # domain, in D
+    height: float = 6.0
+    base_x: float = 4.0  # distance from the inlet to the flat base
+    control_diameter: float = 0.25  # d / D
+    control_gap: float = 1 / 16  # gap between the base and the control cylinder, over D
+    sponge: Sponge | None = WAKE_SPONGE
+
+    @property
+    def tau(self) -> float:
+        return 3 * self.inflow * self.diameter / self.reynolds + 0.5
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return round(self.length * self.diameter), round(self.height * self.diameter)
+
+    @property
+    def body(self) -> HalfDisk:
+        ny = self.shape[1]
+        return HalfDisk((self.base_x * self.diameter, (ny - 1) / 2), self.diameter / 2)
+
+    @property
+    def control(self) -> Disk:
+        base_x, axis_y = self.body.center
+        radius = self.control_diameter * self.diameter / 2
+        centre = (base_x + self.control_gap * self.diameter + radius, axis_y + self.diameter / 2 - radius)
+        return Disk(centre, radius)
+
+    @property
+    def steps_per_time_unit(self) -> float:
+        """Lattice steps per convective time D / U."""
+        return self.diameter / self.inflow
+
+    def flow(self) -> Flow:
+        nx, ny = self.shape
+        return Flow(
+            nx=nx,
+            ny=ny,
+            x_edges=XEdges.CHANNEL,
+            y_edges=YEdges.FREE_SLIP,
+            bodies=(self.body, self.control),
+            inlet_velocity=self.inflow,
+            outlet_velocity=self.inflow,
+            sponge=self.sponge,
+            initial_velocity=(np.full((ny, nx), self.inflow), np.zeros((ny, nx))),
+        )
 
 
 def parabolic_profile(ny: int, u_max: float) -> np.ndarray:

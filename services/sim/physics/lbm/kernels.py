@@ -17,19 +17,19 @@ from .boundary import XEdges, YEdges
 from .lattice import CX, CY, MIRROR_Y, OPPOSITE, W
 
 # Layout of the constants vector `k`.
-K_ONE, K_THREE, K_C45, K_C15, K_HALF, K_OMEGA_P, K_OMEGA_M = range(7)
-K_W = 7  # k[7:16] are the weights, k[16:25] c_x, k[25:34] c_y (as floats)
-K_CX, K_CY = 16, 25
-K_SIZE = 34
+K_ONE, K_THREE, K_C45, K_C15, K_HALF = range(5)
+K_W = 5  # k[5:14] are the weights, k[14:23] c_x, k[23:32] c_y (as floats)
+K_CX, K_CY = 14, 23
+K_SIZE = 32
 
 _X_PERIODIC, _X_WALL, _X_CHANNEL = int(XEdges.PERIODIC), int(XEdges.WALL), int(XEdges.CHANNEL)
 _Y_PERIODIC, _Y_FREE_SLIP, _Y_WALL = int(YEdges.PERIODIC), int(YEdges.FREE_SLIP), int(YEdges.WALL)
 _CX, _CY, _OPP, _MIRROR_Y = CX, CY, OPPOSITE, MIRROR_Y
 
 
-def constants(dtype: np.dtype, omega_plus: float, omega_minus: float) -> np.ndarray:
+def constants(dtype: np.dtype) -> np.ndarray:
     k = np.zeros(K_SIZE, dtype=dtype)
-    k[:K_W] = [1.0, 3.0, 4.5, 1.5, 0.5, omega_plus, omega_minus]
+    k[:K_W] = [1.0, 3.0, 4.5, 1.5, 0.5]
     k[K_W : K_W + 9] = W
     k[K_CX : K_CX + 9] = CX
     k[K_CY : K_CY + 9] = CY
@@ -46,8 +46,6 @@ def _scalars(k):
         k[K_C45],
         k[K_C15],
         k[K_HALF],
-        k[K_OMEGA_P],
-        k[K_OMEGA_M],
         k[K_W],
         k[K_W + 1],
         k[K_W + 5],
@@ -55,9 +53,9 @@ def _scalars(k):
 
 
 @numba.njit(inline="always", fastmath=True, error_model="numpy")
-def _relax_pair(gi, gj, w, cu, base, rho, s):
+def _relax_pair(gi, gj, w, cu, base, rho, s, omega_p, omega_m):
     """TRT on one pair of opposite directions: symmetric part at omega+, antisymmetric at omega-."""
-    three, c45, half, omega_p, omega_m = s[1], s[2], s[4], s[5], s[6]
+    three, c45, half = s[1], s[2], s[4]
     eq_sym = w * (base + rho * c45 * cu * cu)
     eq_anti = w * rho * three * cu
     d_sym = omega_p * (half * (gi + gj) - eq_sym)
@@ -66,9 +64,9 @@ def _relax_pair(gi, gj, w, cu, base, rho, s):
 
 
 @numba.njit(inline="always", fastmath=True, error_model="numpy")
-def _collide(g0, g1, g2, g3, g4, g5, g6, g7, g8, s):
+def _collide(g0, g1, g2, g3, g4, g5, g6, g7, g8, s, omega_p, omega_m):
     """TRT on one node's shifted populations (see collision.py); s = _scalars(k)."""
-    one, c15, omega_p, w0, w1, w5 = s[0], s[3], s[5], s[7], s[8], s[9]
+    one, c15, w0, w1, w5 = s[0], s[3], s[5], s[6], s[7]
     drho = g0 + g1 + g2 + g3 + g4 + g5 + g6 + g7 + g8
     rho = one + drho
     inv = one / rho
@@ -76,15 +74,16 @@ def _collide(g0, g1, g2, g3, g4, g5, g6, g7, g8, s):
     uy = (g2 - g4 + g5 + g6 - g7 - g8) * inv
     base = drho - rho * c15 * (ux * ux + uy * uy)
     r0 = g0 - omega_p * (g0 - w0 * base)
-    r1, r3 = _relax_pair(g1, g3, w1, ux, base, rho, s)
-    r2, r4 = _relax_pair(g2, g4, w1, uy, base, rho, s)
-    r5, r7 = _relax_pair(g5, g7, w5, ux + uy, base, rho, s)
-    r6, r8 = _relax_pair(g6, g8, w5, uy - ux, base, rho, s)
+    r1, r3 = _relax_pair(g1, g3, w1, ux, base, rho, s, omega_p, omega_m)
+    r2, r4 = _relax_pair(g2, g4, w1, uy, base, rho, s, omega_p, omega_m)
+    r5, r7 = _relax_pair(g5, g7, w5, ux + uy, base, rho, s, omega_p, omega_m)
+    r6, r8 = _relax_pair(g6, g8, w5, uy - ux, base, rho, s, omega_p, omega_m)
     return r0, r1, r2, r3, r4, r5, r6, r7, r8
 
 
 @numba.njit(fastmath=True, error_model="numpy", cache=True)
-def _stream_collide(src, dst, k):
+def _stream_collide(src, dst, k, omega_p, omega_m):
+    """Bulk pass; the relaxation rates vary along x only (sponge layers), one value per padded column."""
     ny, nx = src.shape[1] - 2, src.shape[2] - 2
     s = _scalars(k)
     for y in range(1, ny + 1):
@@ -100,6 +99,8 @@ def _stream_collide(src, dst, k):
                 src[7, y + 1, x + 1],
                 src[8, y + 1, x - 1],
                 s,
+                omega_p[x],
+                omega_m[x],
             )
             # explicit stores: a loop over the result tuple would index it dynamically and stop vectorisation
             dst[0, y, x], dst[1, y, x], dst[2, y, x], dst[3, y, x], dst[4, y, x] = r0, r1, r2, r3, r4
@@ -167,9 +168,10 @@ def _fill_ghosts(g, outlet, x_edges, y_edges, inlet, outlet_velocity, wall_botto
 
 
 @numba.njit(fastmath=True, error_model="numpy", cache=True)
-def _body_nodes(src, dst, node_y, node_x, start, direction, q, body, arm_x, arm_y, far_fluid, omega, forces, k):
+def _body_nodes(src, dst, k, omega_p, omega_m, links, spin, forces):
     """Redo the nodes next to bodies: Bouzidi bounce-back for the links, then TRT; add their momentum exchange
-    to forces[body] = (F_x, F_y, torque)."""
+    to forces[body] = (F_x, F_y, torque). spin[body] is each body's angular velocity (counter-clockwise > 0)."""
+    node_y, node_x, start, direction, q, body, arm_x, arm_y, far_fluid, _, _ = links
     pulled = np.empty(9, dtype=src.dtype)
     s = _scalars(k)
     for n in range(len(node_y)):
@@ -182,8 +184,8 @@ def _body_nodes(src, dst, node_y, node_x, start, direction, q, body, arm_x, arm_
             b = body[link]
             qi = q[link]
             # wall velocity Omega x r, and the moving-wall term 2 w_i rho_w (c_i . u_w) / c_s^2 with rho_w = 1
-            uwx = -omega[b] * arm_y[link]
-            uwy = omega[b] * arm_x[link]
+            uwx = -spin[b] * arm_y[link]
+            uwy = spin[b] * arm_x[link]
             moving = 6.0 * k[K_W + i] * (k[K_CX + i] * uwx + k[K_CY + i] * uwy)
             outgoing = src[o, y, x]
             if qi < 0.5 and far_fluid[link]:
@@ -202,7 +204,18 @@ def _body_nodes(src, dst, node_y, node_x, start, direction, q, body, arm_x, arm_
             forces[b, 1] += fy
             forces[b, 2] += arm_x[link] * fy - arm_y[link] * fx
         r = _collide(
-            pulled[0], pulled[1], pulled[2], pulled[3], pulled[4], pulled[5], pulled[6], pulled[7], pulled[8], s
+            pulled[0],
+            pulled[1],
+            pulled[2],
+            pulled[3],
+            pulled[4],
+            pulled[5],
+            pulled[6],
+            pulled[7],
+            pulled[8],
+            s,
+            omega_p[x],
+            omega_m[x],
         )
         for i in range(9):
             dst[i, y, x] = r[i]
@@ -216,15 +229,21 @@ def _clear_solids(g, solid_y, solid_x):
 
 
 @numba.njit(fastmath=True, error_model="numpy", cache=True)
-def _advance_one(g, tmp, outlet, n_steps, k, edges, links, omega, forces):
+def _advance_one(g, tmp, outlet, n_steps, k, rates, edges, links, spin_from, spin_to, ramp_steps, forces):
     x_edges, y_edges, inlet, outlet_velocity, wall_bottom, wall_top = edges
-    node_y, node_x, start, direction, q, body, arm_x, arm_y, far_fluid, solid_y, solid_x = links
+    omega_p, omega_m = rates
+    solid_y, solid_x = links[9], links[10]
     forces[:] = 0.0
+    spin = spin_from.copy()
     src, dst = g, tmp
-    for _ in range(n_steps):
+    for step in range(n_steps):
+        # bodies change speed linearly over the first ramp_steps (a sudden jump sends out pressure waves)
+        blend = min(1.0, (step + 1) / max(ramp_steps, 1))
+        for b in range(len(spin)):
+            spin[b] = spin_from[b] + (spin_to[b] - spin_from[b]) * blend
         _fill_ghosts(src, outlet, x_edges, y_edges, inlet, outlet_velocity, wall_bottom, wall_top)
-        _stream_collide(src, dst, k)
-        _body_nodes(src, dst, node_y, node_x, start, direction, q, body, arm_x, arm_y, far_fluid, omega, forces, k)
+        _stream_collide(src, dst, k, omega_p, omega_m)
+        _body_nodes(src, dst, k, omega_p, omega_m, links, spin, forces)
         _clear_solids(dst, solid_y, solid_x)
         src, dst = dst, src
     if n_steps % 2 == 1:
@@ -233,8 +252,12 @@ def _advance_one(g, tmp, outlet, n_steps, k, edges, links, omega, forces):
 
 
 @numba.njit(parallel=True, error_model="numpy", cache=True)
-def advance(g, tmp, outlet, n_steps, k, edges, links, omega, forces):
+def advance(g, tmp, outlet, n_steps, k, rates, edges, links, spin_from, spin_to, ramp_steps, forces):
     """Advance every env of the batch (axis 0) by n_steps, one env per thread; forces[e] gets the mean over the
-    steps of (F_x, F_y, torque) per body. `edges` and `links` are the tuples Simulation packs."""
+    steps of (F_x, F_y, torque) per body. `rates` (omega+ and omega- per padded column), `edges` and `links`
+    are the tuples Simulation packs; the bodies' angular velocities go from spin_from[e] to spin_to[e] over
+    ramp_steps."""
     for e in numba.prange(g.shape[0]):
-        _advance_one(g[e], tmp[e], outlet[e], n_steps, k, edges, links, omega[e], forces[e])
+        _advance_one(
+            g[e], tmp[e], outlet[e], n_steps, k, rates, edges, links, spin_from[e], spin_to[e], ramp_steps, forces[e]
+        )

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from .boundary import Links, XEdges, YEdges
-from .collision import TRT, collide
+from .collision import collide
 from .equilibrium import equilibrium, moments
 from .flows import Flow
 from .lattice import CX, CY, MIRROR_Y, OPPOSITE, W
@@ -50,8 +50,9 @@ def fill_ghosts(g: np.ndarray, outlet: np.ndarray, flow: Flow) -> None:
                 g[i, ny + 1, :] = g[OPPOSITE[i], ny, source] + 6 * W[i] * CX[i] * top
 
 
-def step(g: np.ndarray, outlet: np.ndarray, flow: Flow, links: Links, trt: TRT, omega: np.ndarray):
-    """One step of one env: returns the new padded grid and (n_bodies, 3) momentum exchange (F_x, F_y, torque)."""
+def step(g: np.ndarray, outlet: np.ndarray, flow: Flow, links: Links, rates: tuple[np.ndarray, np.ndarray], spin):
+    """One step of one env: returns the new padded grid and (n_bodies, 3) momentum exchange (F_x, F_y, torque).
+    rates: omega+ and omega- per padded column; spin: each body's angular velocity."""
     fill_ghosts(g, outlet, flow)
     ny, nx = flow.ny, flow.nx
     pulled = np.empty((9, ny, nx), dtype=g.dtype)
@@ -63,7 +64,7 @@ def step(g: np.ndarray, outlet: np.ndarray, flow: Flow, links: Links, trt: TRT, 
         ly, lx = np.repeat(links.node_y, per_node), np.repeat(links.node_x, per_node)
         i, o, q, b = links.direction, OPPOSITE[links.direction], links.q, links.body
         y, x = ly + 1, lx + 1
-        uwx, uwy = -omega[b] * links.arm_y, omega[b] * links.arm_x
+        uwx, uwy = -spin[b] * links.arm_y, spin[b] * links.arm_x
         moving = 6 * W[i] * (CX[i] * uwx + CY[i] * uwy)
         outgoing = g[o, y, x].astype(np.float64)
         far_y, far_x = np.clip(y + CY[i], 0, ny + 1), np.clip(x + CX[i], 0, nx + 1)
@@ -80,6 +81,6 @@ def step(g: np.ndarray, outlet: np.ndarray, flow: Flow, links: Links, trt: TRT, 
         for column, values in enumerate((fx, fy, torque)):
             np.add.at(forces[:, column], b, values)
     new = np.zeros_like(g)
-    new[:, 1:-1, 1:-1] = collide(pulled, trt)
+    new[:, 1:-1, 1:-1] = collide(pulled, rates[0][1:-1], rates[1][1:-1])
     new[:, links.solid_y + 1, links.solid_x + 1] = 0
     return new, forces

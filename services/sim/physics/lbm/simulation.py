@@ -10,7 +10,7 @@ import numpy as np
 
 from . import kernels, reference
 from .boundary import build_links
-from .collision import TRT
+from .collision import TRT, column_rates
 from .equilibrium import equilibrium, moments
 from .flows import Flow
 
@@ -49,11 +49,12 @@ class Simulation:
         self.n_envs = n_envs
         self.g = np.zeros((n_envs, 9, flow.ny + 2, flow.nx + 2), dtype=self.dtype)
         self.outlet = np.zeros((n_envs, 9, flow.ny), dtype=self.dtype)
-        self.omega = np.zeros((n_envs, len(flow.bodies)))  # angular velocity of each body (counter-clockwise > 0)
+        self.spin = np.zeros((n_envs, len(flow.bodies)))  # angular velocity of each body (counter-clockwise > 0)
         self.time = np.zeros(n_envs, dtype=np.int64)
         self._tmp = np.zeros_like(self.g)
         self._forces = np.zeros((n_envs, len(flow.bodies), 3))
-        self._k = kernels.constants(self.dtype, self.trt.omega_plus, self.trt.omega_minus)
+        self._k = kernels.constants(self.dtype)
+        self._rates = column_rates(self.trt, flow.nx, flow.sponge, self.dtype)
         self._edges = (
             int(flow.x_edges),
             int(flow.y_edges),
@@ -106,24 +107,41 @@ class Simulation:
         self.outlet[env] = state.outlet
         self.time[env] = state.time
 
-    def advance(self, n_steps: int) -> np.ndarray:
+    def advance(self, n_steps: int, spin: np.ndarray | None = None, ramp_steps: int = 0) -> np.ndarray:
         """Advance every env by n_steps; returns the mean over the steps of (F_x, F_y, torque) on each body, shape
-        (n_envs, n_bodies, 3), in lattice units (force per unit depth)."""
+        (n_envs, n_bodies, 3), in lattice units (force per unit depth). `spin` (n_envs, n_bodies), if given, is the
+        bodies' new angular velocity, reached linearly over the first ramp_steps."""
         if n_steps < 1:
             raise ValueError("n_steps must be >= 1")
+        start = self.spin.copy()
+        target = start if spin is None else np.broadcast_to(np.asarray(spin, dtype=np.float64), start.shape).copy()
         if self.backend == "numpy":
             self._forces[:] = 0
             for e in range(self.n_envs):
-                for _ in range(n_steps):
+                for step in range(n_steps):
+                    blend = min(1.0, (step + 1) / max(ramp_steps, 1))
+                    spin_now = start[e] + (target[e] - start[e]) * blend
                     self.g[e], forces = reference.step(
-                        self.g[e], self.outlet[e], self.flow, self.links, self.trt, self.omega[e]
+                        self.g[e], self.outlet[e], self.flow, self.links, self._rates, spin_now
                     )
                     self._forces[e] += forces
             self._forces /= n_steps
         else:
             kernels.advance(
-                self.g, self._tmp, self.outlet, n_steps, self._k, self._edges, self._links, self.omega, self._forces
+                self.g,
+                self._tmp,
+                self.outlet,
+                n_steps,
+                self._k,
+                self._rates,
+                self._edges,
+                self._links,
+                start,
+                target,
+                ramp_steps,
+                self._forces,
             )
+        self.spin[:] = target
         self.time += n_steps
         return self._forces.copy()
 
