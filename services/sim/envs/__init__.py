@@ -4,7 +4,10 @@ from __future__ import annotations
 
 from gymnasium.envs.registration import register, registry
 
-ENV_IDS = {"LinguaFluid/Burgers-v0": "linguafluid.sim.envs.burgers:BurgersEnv"}
+ENV_IDS = {
+    "LinguaFluid/Burgers-v0": "linguafluid.sim.envs.burgers:BurgersEnv",
+    "LinguaFluid/CylinderWake-v0": "linguafluid.sim.envs.cylinder:CylinderWakeEnv",
+}
 
 
 def register_envs() -> None:

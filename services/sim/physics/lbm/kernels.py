@@ -82,29 +82,34 @@ def _collide(g0, g1, g2, g3, g4, g5, g6, g7, g8, s, omega_p, omega_m):
 
 
 @numba.njit(fastmath=True, error_model="numpy", cache=True)
-def _stream_collide(src, dst, k, omega_p, omega_m):
-    """Bulk pass; the relaxation rates vary along x only (sponge layers), one value per padded column."""
-    ny, nx = src.shape[1] - 2, src.shape[2] - 2
+def _stream_collide(src, dst, k, seg_start, seg_end, seg_omega_p, seg_omega_m):
+    """Bulk pass. The relaxation rates are constant on each segment of columns (sponge layers step them in
+    blocks): loaded once per segment they stay scalars, and the inner loop vectorises (a per-column rate array
+    read inside the loop does not)."""
+    ny = src.shape[1] - 2
     s = _scalars(k)
-    for y in range(1, ny + 1):
-        for x in range(1, nx + 1):
-            r0, r1, r2, r3, r4, r5, r6, r7, r8 = _collide(
-                src[0, y, x],
-                src[1, y, x - 1],
-                src[2, y - 1, x],
-                src[3, y, x + 1],
-                src[4, y + 1, x],
-                src[5, y - 1, x - 1],
-                src[6, y - 1, x + 1],
-                src[7, y + 1, x + 1],
-                src[8, y + 1, x - 1],
-                s,
-                omega_p[x],
-                omega_m[x],
-            )
-            # explicit stores: a loop over the result tuple would index it dynamically and stop vectorisation
-            dst[0, y, x], dst[1, y, x], dst[2, y, x], dst[3, y, x], dst[4, y, x] = r0, r1, r2, r3, r4
-            dst[5, y, x], dst[6, y, x], dst[7, y, x], dst[8, y, x] = r5, r6, r7, r8
+    one = np.uint64(1)  # unsigned indices: numba skips the negative-index wraparound branch that blocks SIMD
+    for y in range(one, ny + one):
+        for segment in range(len(seg_start)):
+            omega_p, omega_m = seg_omega_p[segment], seg_omega_m[segment]
+            for x in range(np.uint64(seg_start[segment]), np.uint64(seg_end[segment])):
+                r0, r1, r2, r3, r4, r5, r6, r7, r8 = _collide(
+                    src[0, y, x],
+                    src[1, y, x - one],
+                    src[2, y - one, x],
+                    src[3, y, x + one],
+                    src[4, y + one, x],
+                    src[5, y - one, x - one],
+                    src[6, y - one, x + one],
+                    src[7, y + one, x + one],
+                    src[8, y + one, x - one],
+                    s,
+                    omega_p,
+                    omega_m,
+                )
+                # explicit stores: a loop over the result tuple would index it dynamically and stop vectorisation
+                dst[0, y, x], dst[1, y, x], dst[2, y, x], dst[3, y, x], dst[4, y, x] = r0, r1, r2, r3, r4
+                dst[5, y, x], dst[6, y, x], dst[7, y, x], dst[8, y, x] = r5, r6, r7, r8
 
 
 @numba.njit(fastmath=True, error_model="numpy", cache=True)
@@ -231,7 +236,7 @@ def _clear_solids(g, solid_y, solid_x):
 @numba.njit(fastmath=True, error_model="numpy", cache=True)
 def _advance_one(g, tmp, outlet, n_steps, k, rates, edges, links, spin_from, spin_to, ramp_steps, forces):
     x_edges, y_edges, inlet, outlet_velocity, wall_bottom, wall_top = edges
-    omega_p, omega_m = rates
+    omega_p, omega_m, seg_start, seg_end, seg_omega_p, seg_omega_m = rates
     solid_y, solid_x = links[9], links[10]
     forces[:] = 0.0
     spin = spin_from.copy()
@@ -242,7 +247,7 @@ def _advance_one(g, tmp, outlet, n_steps, k, rates, edges, links, spin_from, spi
         for b in range(len(spin)):
             spin[b] = spin_from[b] + (spin_to[b] - spin_from[b]) * blend
         _fill_ghosts(src, outlet, x_edges, y_edges, inlet, outlet_velocity, wall_bottom, wall_top)
-        _stream_collide(src, dst, k, omega_p, omega_m)
+        _stream_collide(src, dst, k, seg_start, seg_end, seg_omega_p, seg_omega_m)
         _body_nodes(src, dst, k, omega_p, omega_m, links, spin, forces)
         _clear_solids(dst, solid_y, solid_x)
         src, dst = dst, src
@@ -254,7 +259,8 @@ def _advance_one(g, tmp, outlet, n_steps, k, rates, edges, links, spin_from, spi
 @numba.njit(parallel=True, error_model="numpy", cache=True)
 def advance(g, tmp, outlet, n_steps, k, rates, edges, links, spin_from, spin_to, ramp_steps, forces):
     """Advance every env of the batch (axis 0) by n_steps, one env per thread; forces[e] gets the mean over the
-    steps of (F_x, F_y, torque) per body. `rates` (omega+ and omega- per padded column), `edges` and `links`
+    steps of (F_x, F_y, torque) per body. `rates` (omega+ and omega- per padded column, then the
+    segments of equal rates), `edges` and `links`
     are the tuples Simulation packs; the bodies' angular velocities go from spin_from[e] to spin_to[e] over
     ramp_steps."""
     for e in numba.prange(g.shape[0]):

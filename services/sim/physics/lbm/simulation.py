@@ -10,7 +10,7 @@ import numpy as np
 
 from . import kernels, reference
 from .boundary import build_links
-from .collision import TRT, column_rates
+from .collision import TRT, column_rates, rate_segments
 from .equilibrium import equilibrium, moments
 from .flows import Flow
 
@@ -55,6 +55,7 @@ class Simulation:
         self._forces = np.zeros((n_envs, len(flow.bodies), 3))
         self._k = kernels.constants(self.dtype)
         self._rates = column_rates(self.trt, flow.nx, flow.sponge, self.dtype)
+        self._kernel_rates = (*self._rates, *rate_segments(*self._rates))
         self._edges = (
             int(flow.x_edges),
             int(flow.y_edges),
@@ -133,7 +134,7 @@ class Simulation:
                 self.outlet,
                 n_steps,
                 self._k,
-                self._rates,
+                self._kernel_rates,
                 self._edges,
                 self._links,
                 start,

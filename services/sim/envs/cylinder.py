@@ -1,0 +1,230 @@
+"""`LinguaFluid/CylinderWake-v0`: cut the drag of a semi-cylinder by spinning a small cylinder in its wake.
+
+Geometry (lattice units, x downstream, y up; see `WakeGeometry`):
+- Domain 16 D x 6 D (768 x 288 cells, D = 48): uniform inflow U on the left (non-equilibrium extrapolation),
+  convective outlet on the right, free-slip top and bottom (blockage D/H = 1/6); sponge layers of 1 D at the inlet
+  and 2 D at the outlet absorb the start-up pressure waves.
+- Main body: a semi-cylinder of diameter D, curved side upstream, flat base facing downstream, base 4 D from the
+  inlet, on the centre line. A D-section sheds a wake from fixed corners, so the control acts on a well-defined
+  shear layer.
+- Control cylinder: diameter d = D/4 (12 cells: the smallest that Bouzidi walls resolve well), its surface D/16
+  behind the base, its top flush with the upper shoulder, so it sits in the upper separating shear layer.
+- Re = U D / nu = 500 with U = 0.04 (tau = 0.5115, TRT with Lambda = 1/4).
+
+Control: the action is xi in [-6, 6]; the control cylinder turns at theta_dot = xi U / (2 r) (r = d/2, so its
+surface moves at xi U / 2). xi > 0 turns it clockwise: its top, in the shear layer, moves downstream. A new xi is
+reached linearly over 0.01 D/U (12 lattice steps) so that jumps do not launch pressure waves.
+
+Episode: from rest, a warm-up with xi = xi0 (the spin ramps up over the first 0.5 D/U) runs to tU/D = 2.1, with the
+result cached on disk (and in memory) per configuration; then 30 control steps of 0.05 D/U (60 lattice steps) from
+tU/D = 2.1 to 3.6, after which the episode is truncated.
+
+Observation (21 float32): the pressure coefficient (p - p_inf) / (rho U^2 / 2) at 20 probes in the near wake, on a
+grid of x = 0.5, 1, 1.5, 2, 3 D behind the base and y = -0.75, -0.25, 0.25, 0.75 D about the axis, then xi / 6.
+
+Reward: -|C_P|, where C_P = F_x U / (rho U^3 D) = F_x / (rho U^2 D) is the propulsive power coefficient of the whole
+configuration (net streamwise force on both bodies, positive for drag), averaged over the control step.
+info: C_P, C_P_body and C_P_control (each body's share), forces ((2, 2): [body, control] x [F_x, F_y] over
+rho U^2 D), torque (on the control cylinder, over rho U^2 D^2), control_power (power the motor supplies, over
+rho U^3 D), xi, time (tU/D).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+from pathlib import Path
+from typing import Any, ClassVar
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+from linguafluid.sim.physics.lbm import Simulation, SimulationState
+from linguafluid.sim.physics.lbm.flows import WakeGeometry
+from linguafluid.sim.render import colormap_image
+
+XI_MAX = 6.0
+WARMUP_END = 2.1  # tU/D where control starts
+CONTROL_INTERVAL = 0.05  # in D/U
+CONTROL_STEPS = 30
+SPIN_UP = 0.5  # D/U over which the warm-up spin ramps up from rest
+ACTION_RAMP = 0.01  # D/U over which a new xi is reached
+PROBE_X = (0.5, 1.0, 1.5, 2.0, 3.0)  # D behind the base
+PROBE_Y = (-0.75, -0.25, 0.25, 0.75)  # D about the axis
+CACHE_VERSION = 1  # bump when the scheme changes what a warm-up computes
+
+
+def cache_dir() -> Path:
+    return Path(os.environ.get("LF_LBM_CACHE_DIR", Path.home() / ".cache" / "linguafluid" / "lbm"))
+
+
+class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
+    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": 20}
+    _warmups: ClassVar[dict[str, SimulationState]] = {}  # in-memory copies of the on-disk cache
+
+    def __init__(
+        self,
+        *,
+        xi0: float = 0.0,
+        geometry: WakeGeometry | None = None,
+        dtype: str = "float32",
+        render_mode: str | None = None,
+    ) -> None:
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode must be None or 'rgb_array', not {render_mode!r}")
+        self.geometry = geometry or WakeGeometry()
+        self.xi0 = self._check_xi(xi0, "xi0")
+        self.sim = Simulation(self.geometry.flow(), self.geometry.tau, dtype=np.dtype(dtype).type)
+        self.render_mode = render_mode
+        self.action_space = spaces.Box(-XI_MAX, XI_MAX, (1,), np.float32)
+        n_probes = len(PROBE_X) * len(PROBE_Y)
+        self.observation_space = spaces.Box(-np.inf, np.inf, (n_probes + 1,), np.float32)
+        g = self.geometry
+        base_x, axis_y = g.body.center
+        px, py = np.meshgrid(np.array(PROBE_X) * g.diameter + base_x, np.array(PROBE_Y) * g.diameter + axis_y)
+        self._probes = (np.rint(py.ravel()).astype(int), np.rint(px.ravel()).astype(int))
+        self._steps_per_control = round(CONTROL_INTERVAL * g.steps_per_time_unit)
+        self._ramp_steps = round(ACTION_RAMP * g.steps_per_time_unit)
+        self._xi = self.xi0
+        self._steps = 0
+
+    @staticmethod
+    def _check_xi(value: float, name: str) -> float:
+        value = float(value)
+        if not np.isfinite(value) or abs(value) > XI_MAX:
+            raise ValueError(f"{name} must be a finite number in [-{XI_MAX}, {XI_MAX}], got {value}")
+        return value
+
+    def spin_of(self, xi: float) -> float:
+        """Angular velocity (lattice units, counter-clockwise > 0) for rotation rate xi; xi > 0 is clockwise."""
+        return -xi * self.geometry.inflow / (2 * self.geometry.control.radius)
+
+    # --- warm-up -------------------------------------------------------------------------------------------
+    def _warmup_key(self, xi0: float) -> str:
+        text = f"v{CACHE_VERSION} {self.geometry!r} xi0={xi0!r} {self.sim.dtype} end={WARMUP_END} spin_up={SPIN_UP}"
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+    def _warmup(self, xi0: float) -> SimulationState:
+        key = self._warmup_key(xi0)
+        if key in self._warmups:
+            return self._warmups[key]
+        path = cache_dir() / f"cylinder-wake-{key}.npz"
+        state = None
+        if path.exists():
+            try:
+                with np.load(path) as data:
+                    state = SimulationState(g=data["g"], outlet=data["outlet"], time=int(data["time"]))
+            except (OSError, ValueError, KeyError):
+                state = None  # a torn or foreign file: compute it again
+        if state is None or state.g.shape != self.sim.g.shape[1:] or state.g.dtype != self.sim.dtype:
+            state = self._compute_warmup(xi0)
+            path.parent.mkdir(parents=True, exist_ok=True)
+            partial = path.with_suffix(f".{os.getpid()}.tmp.npz")
+            np.savez(partial, g=state.g, outlet=state.outlet, time=state.time)
+            os.replace(partial, path)  # atomic: concurrent workers never read half a file
+        self._warmups[key] = state
+        return state
+
+    def _compute_warmup(self, xi0: float) -> SimulationState:
+        sim, g = self.sim, self.geometry
+        sim.reset()
+        sim.spin[:] = 0.0
+        spin_up = round(SPIN_UP * g.steps_per_time_unit)
+        total = round(WARMUP_END * g.steps_per_time_unit)
+        sim.advance(spin_up, spin=np.array([[0.0, self.spin_of(xi0)]]), ramp_steps=spin_up)
+        sim.advance(total - spin_up)
+        return sim.state()
+
+    # --- gym API -------------------------------------------------------------------------------------------
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):  # type: ignore[override]
+        """options: {"xi0": value} starts this episode from the warm-up at that rotation rate."""
+        super().reset(seed=seed)
+        xi0 = self._check_xi((options or {}).get("xi0", self.xi0), "xi0")
+        self.sim.load(0, self._warmup(xi0))
+        self.sim.spin[0] = [0.0, self.spin_of(xi0)]
+        self._xi, self._steps = xi0, 0
+        self._last = self._measure(None)
+        return self._observation(), self._last
+
+    def _observation(self) -> np.ndarray:
+        g = self.sim.g[0, :, 1:-1, 1:-1]
+        delta_rho = g[:, self._probes[0], self._probes[1]].sum(axis=0, dtype=np.float64)
+        pressure = (delta_rho / 3) / (0.5 * self.geometry.inflow**2)
+        return np.append(pressure, self._xi / XI_MAX).astype(np.float32)
+
+    def _measure(self, forces: np.ndarray | None) -> dict[str, Any]:
+        g = self.geometry
+        scale = g.inflow**2 * g.diameter  # rho U^2 D with rho = 1
+        if forces is None:  # at reset: no control step has been taken yet
+            forces = np.zeros((2, 3))
+        coefficients = forces[:, :2] / scale
+        torque = forces[1, 2] / (scale * g.diameter)
+        power = -forces[1, 2] * self.spin_of(self._xi) / (scale * g.inflow)
+        return {
+            "C_P": float(coefficients[:, 0].sum()),
+            "C_P_body": float(coefficients[0, 0]),
+            "C_P_control": float(coefficients[1, 0]),
+            "forces": coefficients,
+            "torque": float(torque),
+            "control_power": float(power),
+            "xi": self._xi,
+            "time": float(self.sim.time[0] / g.steps_per_time_unit),
+        }
+
+    def _target(self, action: np.ndarray) -> float:
+        value = float(np.asarray(action, dtype=np.float64).reshape(-1)[0])
+        if not np.isfinite(value):
+            raise ValueError(f"action must be finite, got {value}")
+        return float(np.clip(value, -XI_MAX, XI_MAX))
+
+    def step(self, action: np.ndarray):  # type: ignore[override]
+        self._xi = self._target(action)
+        forces = self.sim.advance(
+            self._steps_per_control, spin=np.array([[0.0, self.spin_of(self._xi)]]), ramp_steps=self._ramp_steps
+        )
+        return self._finish_step(forces[0])
+
+    def _finish_step(self, forces: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        self._steps += 1
+        self._last = self._measure(forces)
+        if not np.isfinite(self._last["C_P"]):
+            raise FloatingPointError(f"the flow diverged at tU/D = {self._last['time']:.2f} (xi = {self._xi})")
+        return self._observation(), -abs(self._last["C_P"]), False, self._steps >= CONTROL_STEPS, self._last
+
+    @staticmethod
+    def step_many(envs: list[CylinderWakeEnv], actions: np.ndarray) -> list[tuple]:
+        """Step several envs in one batched solver call, one env per thread: the same results as `env.step`."""
+        batch = _batch_simulation(envs[0], len(envs))
+        for e, env in enumerate(envs):
+            batch.load(e, env.sim.state())
+            batch.spin[e] = env.sim.spin[0]
+            env._xi = env._target(actions[e])
+        target = np.array([[0.0, env.spin_of(env._xi)] for env in envs])
+        forces = batch.advance(envs[0]._steps_per_control, spin=target, ramp_steps=envs[0]._ramp_steps)
+        results = []
+        for e, env in enumerate(envs):
+            env.sim.load(0, batch.state(e))
+            env.sim.spin[0] = target[e]
+            results.append(env._finish_step(forces[e]))
+        return results
+
+    def render(self) -> np.ndarray | None:  # type: ignore[override]
+        """Vorticity (in U/D, blue clockwise, red counter-clockwise, clipped at +-10) with the bodies in grey."""
+        if self.render_mode != "rgb_array":
+            return None
+        _, ux, uy = self.sim.macroscopic()
+        vorticity = (np.gradient(uy[0], axis=1) - np.gradient(ux[0], axis=0)) * self.geometry.steps_per_time_unit
+        image = colormap_image(vorticity[::-1], -10.0, 10.0, "RdBu_r", min_size=0)
+        image[self.sim.solid[::-1]] = (90, 90, 90)
+        return image
+
+
+_batches: dict[tuple, Simulation] = {}
+
+
+def _batch_simulation(env: CylinderWakeEnv, n: int) -> Simulation:
+    key = (env.geometry, env.sim.dtype, n)
+    if key not in _batches:
+        _batches.clear()  # one batch size at a time; each holds n full grids
+        _batches[key] = Simulation(env.geometry.flow(), env.geometry.tau, n_envs=n, dtype=env.sim.dtype.type)
+    return _batches[key]
