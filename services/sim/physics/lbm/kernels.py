@@ -113,14 +113,15 @@ def _stream_collide(src, dst, k, seg_start, seg_end, seg_omega_p, seg_omega_m):
 
 
 @numba.njit(fastmath=True, error_model="numpy", cache=True)
-def _node_moments(g, y, x):
+def _moments(populations):
+    """(delta_rho, u_x, u_y) of one node's 9 shifted populations, in float64."""
     drho = numba.float64(0.0)
     jx = numba.float64(0.0)
     jy = numba.float64(0.0)
     for i in range(9):
-        drho += g[i, y, x]
-        jx += _CX[i] * g[i, y, x]
-        jy += _CY[i] * g[i, y, x]
+        drho += populations[i]
+        jx += _CX[i] * populations[i]
+        jy += _CY[i] * populations[i]
     return drho, jx / (1.0 + drho), jy / (1.0 + drho)
 
 
@@ -148,10 +149,15 @@ def _fill_ghosts(g, outlet, x_edges, y_edges, inlet, outlet_velocity, wall_botto
                 elif _CX[i] == -1 and 1 <= y + _CY[i] <= ny:
                     g[i, y, nx + 1] = g[_OPP[i], y + _CY[i], nx]
         else:  # channel: non-equilibrium extrapolation at the inlet, implicit convective outlet
-            drho, ux, uy = _node_moments(g, y, 1)
+            drho, ux, uy = _moments(g[:, y, 1])
             for i in range(9):
                 g[i, y, 0] = g[i, y, 1] + _equilibrium_i(i, drho, inlet[y - 1], 0.0) - _equilibrium_i(i, drho, ux, uy)
                 outlet[i, y - 1] = (outlet[i, y - 1] + outlet_velocity * g[i, y, nx]) / (1.0 + outlet_velocity)
+            # the outlet holds the far-field pressure (rho = 1): with a velocity inlet nothing else fixes the
+            # density level, and it would drift (5% over a Schaefer-Turek run)
+            drho, ux, uy = _moments(outlet[:, y - 1])
+            for i in range(9):
+                outlet[i, y - 1] += _equilibrium_i(i, 0.0, ux, uy) - _equilibrium_i(i, drho, ux, uy)
                 g[i, y, nx + 1] = outlet[i, y - 1]
     for x in range(0, nx + 2):
         if y_edges == _Y_PERIODIC:

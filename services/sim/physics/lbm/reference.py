@@ -32,6 +32,8 @@ def fill_ghosts(g: np.ndarray, outlet: np.ndarray, flow: Flow) -> None:
         g[:, rows, 0] = g[:, rows, 1] + equilibrium(delta_rho, inlet, 0.0) - equilibrium(delta_rho, ux, uy)
         u = flow.outlet_velocity
         outlet[:] = (outlet + u * g[:, rows, nx]) / (1 + u)
+        delta_rho, ux, uy = moments(outlet)
+        outlet += equilibrium(np.zeros_like(delta_rho), ux, uy) - equilibrium(delta_rho, ux, uy)
         g[:, rows, nx + 1] = outlet
     if flow.y_edges == YEdges.PERIODIC:
         g[:, 0, :] = g[:, ny, :]
