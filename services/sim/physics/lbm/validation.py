@@ -145,8 +145,12 @@ def schafer_turek_unsteady(diameter: int = 20, u_mean: float = 0.05, periods: in
     for _ in range(int(periods * period / chunk)):
         history.append(_drag_lift(sim.advance(chunk), u_mean, diameter))
     drag, lift = np.array(history).T
+    if not np.isfinite(lift).all():
+        raise FloatingPointError(f"the run diverged (D = {diameter}, tau = {tau:.4f})")
     times = start + chunk * (np.arange(len(lift)) + 0.5)
     rising = np.flatnonzero((lift[:-1] < 0) & (lift[1:] >= 0))
+    if len(rising) < 2:
+        raise RuntimeError(f"no periodic shedding after {sim.time[0]} steps (D = {diameter})")
     crossings = times[rising] - chunk * lift[rising] / (lift[rising + 1] - lift[rising])  # linear interpolation
     frequency = (len(crossings) - 1) / (crossings[-1] - crossings[0])
     return Measured(
