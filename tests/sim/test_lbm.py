@@ -3,8 +3,6 @@ validation cases (the full-size ones run from bench/lbm_validation.py)."""
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 import pytest
 from linguafluid.sim.physics.lbm import TRT, Simulation, flows, validation
@@ -45,14 +43,7 @@ def test_trt_magic_parameter_sets_omega_minus() -> None:
 
 
 def _small_wake() -> flows.Flow:
-    geometry = flows.WakeGeometry(
-        diameter=12,
-        length=8,
-        height=4,
-        base_x=2,
-        control_diameter=0.34,
-        sponge=dataclasses.replace(flows.WAKE_SPONGE, inlet_cells=8, outlet_cells=16),
-    )
+    geometry = flows.WakeGeometry(diameter=12, length=8, height=4, base_x=2, control_diameter=0.34)
     return geometry.flow(), geometry.tau
 
 

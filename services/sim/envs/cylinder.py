@@ -2,8 +2,9 @@
 
 Geometry (lattice units, x downstream, y up; see `WakeGeometry`):
 - Domain 16 D x 6 D (768 x 288 cells, D = 48): uniform inflow U on the left (non-equilibrium extrapolation),
-  convective outlet on the right, free-slip top and bottom (blockage D/H = 1/6); sponge layers of 1 D at the inlet
-  and 2 D at the outlet absorb the start-up pressure waves.
+  convective outlet holding the far-field pressure on the right, free-slip top and bottom (blockage D/H = 1/6);
+  absorbing layers (1 D at the inlet, 2 D at the outlet, D/2 along the walls; see lbm/sponge.py) take up the
+  start-up pressure waves, which would otherwise swing the drag by several times its mean.
 - Main body: a semi-cylinder of diameter D, curved side upstream, flat base facing downstream, base 4 D from the
   inlet, on the centre line. A D-section sheds a wake from fixed corners, so the control acts on a well-defined
   shear layer.
@@ -11,9 +12,11 @@ Geometry (lattice units, x downstream, y up; see `WakeGeometry`):
   behind the base, its top flush with the upper shoulder, so it sits in the upper separating shear layer.
 - Re = U D / nu = 500 with U = 0.04 (tau = 0.5115, TRT with Lambda = 1/4).
 
-Control: the action is xi in [-6, 6]; the control cylinder turns at theta_dot = xi U / (2 r) (r = d/2, so its
+Control: the action is xi in [-4, 6]; the control cylinder turns at theta_dot = xi U / (2 r) (r = d/2, so its
 surface moves at xi U / 2). xi > 0 turns it clockwise: its top, in the shear layer, moves downstream. A new xi is
-reached linearly over 0.01 D/U (12 lattice steps) so that jumps do not launch pressure waves.
+reached linearly over 0.01 D/U (12 lattice steps) so that jumps do not launch pressure waves. Reversed spin
+stops at -4: sustained xi = -5, whose surface runs upstream at 2.5 U against the shear layer, diverges at this
+resolution (tau = 0.5115).
 
 Episode: from rest, a warm-up with xi = xi0 (the spin ramps up over the first 0.5 D/U) runs to tU/D = 2.1, with the
 result cached on disk (and in memory) per configuration; then 30 control steps of 0.05 D/U (60 lattice steps) from
@@ -43,7 +46,8 @@ from linguafluid.sim.physics.lbm import Simulation, SimulationState
 from linguafluid.sim.physics.lbm.flows import WakeGeometry
 from linguafluid.sim.render import colormap_image
 
-XI_MAX = 6.0
+XI_MAX = 6.0  # the paper's largest rotation rate
+XI_MIN = -4.0  # reversed spin: sustained xi below about -5 diverges at this resolution (measured), so -4
 WARMUP_END = 2.1  # tU/D where control starts
 CONTROL_INTERVAL = 0.05  # in D/U
 CONTROL_STEPS = 30
@@ -76,7 +80,7 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
         self.xi0 = self._check_xi(xi0, "xi0")
         self.sim = Simulation(self.geometry.flow(), self.geometry.tau, dtype=np.dtype(dtype).type)
         self.render_mode = render_mode
-        self.action_space = spaces.Box(-XI_MAX, XI_MAX, (1,), np.float32)
+        self.action_space = spaces.Box(XI_MIN, XI_MAX, (1,), np.float32)
         n_probes = len(PROBE_X) * len(PROBE_Y)
         self.observation_space = spaces.Box(-np.inf, np.inf, (n_probes + 1,), np.float32)
         g = self.geometry
@@ -91,8 +95,8 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
     @staticmethod
     def _check_xi(value: float, name: str) -> float:
         value = float(value)
-        if not np.isfinite(value) or abs(value) > XI_MAX:
-            raise ValueError(f"{name} must be a finite number in [-{XI_MAX}, {XI_MAX}], got {value}")
+        if not np.isfinite(value) or not XI_MIN <= value <= XI_MAX:
+            raise ValueError(f"{name} must be a finite number in [{XI_MIN}, {XI_MAX}], got {value}")
         return value
 
     def spin_of(self, xi: float) -> float:
@@ -175,7 +179,7 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
         value = float(np.asarray(action, dtype=np.float64).reshape(-1)[0])
         if not np.isfinite(value):
             raise ValueError(f"action must be finite, got {value}")
-        return float(np.clip(value, -XI_MAX, XI_MAX))
+        return float(np.clip(value, XI_MIN, XI_MAX))
 
     def step(self, action: np.ndarray):  # type: ignore[override]
         self._xi = self._target(action)

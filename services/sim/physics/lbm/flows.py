@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .boundary import Body, Disk, HalfDisk, XEdges, YEdges
-from .collision import Sponge
+from .sponge import Sponge
 
 
 @dataclass(frozen=True)
@@ -39,9 +39,6 @@ class Flow:
         return np.ascontiguousarray(profile)
 
 
-WAKE_SPONGE = Sponge(inlet_cells=48, outlet_cells=96, tau=0.6)
-
-
 @dataclass(frozen=True)
 class WakeGeometry:
     """A semi-cylinder (curved side upstream, flat base downstream) with a small control cylinder just behind its
@@ -55,7 +52,15 @@ class WakeGeometry:
     base_x: float = 4.0  # distance from the inlet to the flat base
     control_diameter: float = 0.25  # d / D
     control_gap: float = 1 / 16  # gap between the base and the control cylinder, over D
-    sponge: Sponge | None = WAKE_SPONGE
+    # absorbing layers, in D: inlet, outlet, top and bottom; their tau and far-field relaxation rate
+    sponge_widths: tuple[float, float, float] = (1.0, 2.0, 0.5)
+    sponge_tau: float = 0.6
+    sponge_strength: float = 0.05
+
+    @property
+    def sponge(self) -> Sponge:
+        inlet, outlet, lateral = (round(w * self.diameter) for w in self.sponge_widths)
+        return Sponge(inlet, outlet, lateral, self.sponge_tau, self.sponge_strength, self.inflow)
 
     @property
     def tau(self) -> float:

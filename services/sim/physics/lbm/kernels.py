@@ -20,16 +20,18 @@ from .lattice import CX, CY, MIRROR_Y, OPPOSITE, W
 K_ONE, K_THREE, K_C45, K_C15, K_HALF = range(5)
 K_W = 5  # k[5:14] are the weights, k[14:23] c_x, k[23:32] c_y (as floats)
 K_CX, K_CY = 14, 23
-K_SIZE = 32
+K_FAR = 32  # k[32:41]: the far-field equilibrium the absorbing layers relax to
+K_SIZE = 41
 
 _X_PERIODIC, _X_WALL, _X_CHANNEL = int(XEdges.PERIODIC), int(XEdges.WALL), int(XEdges.CHANNEL)
 _Y_PERIODIC, _Y_FREE_SLIP, _Y_WALL = int(YEdges.PERIODIC), int(YEdges.FREE_SLIP), int(YEdges.WALL)
 _CX, _CY, _OPP, _MIRROR_Y = CX, CY, OPPOSITE, MIRROR_Y
 
 
-def constants(dtype: np.dtype) -> np.ndarray:
+def constants(dtype: np.dtype, far_field: np.ndarray) -> np.ndarray:
     k = np.zeros(K_SIZE, dtype=dtype)
     k[:K_W] = [1.0, 3.0, 4.5, 1.5, 0.5]
+    k[K_FAR : K_FAR + 9] = far_field
     k[K_W : K_W + 9] = W
     k[K_CX : K_CX + 9] = CX
     k[K_CY : K_CY + 9] = CY
@@ -82,16 +84,20 @@ def _collide(g0, g1, g2, g3, g4, g5, g6, g7, g8, s, omega_p, omega_m):
 
 
 @numba.njit(fastmath=True, error_model="numpy", cache=True)
-def _stream_collide(src, dst, k, seg_start, seg_end, seg_omega_p, seg_omega_m):
+def _stream_collide(src, dst, k, sigma_y, seg_start, seg_end, seg_omega_p, seg_omega_m, seg_sigma):
     """Bulk pass. The relaxation rates are constant on each segment of columns (sponge layers step them in
     blocks): loaded once per segment they stay scalars, and the inner loop vectorises (a per-column rate array
-    read inside the loop does not)."""
+    read inside the loop does not). sigma (absorbing layers) is the larger of the segment's and the row's."""
     ny = src.shape[1] - 2
     s = _scalars(k)
     one = np.uint64(1)  # unsigned indices: numba skips the negative-index wraparound branch that blocks SIMD
+    e0, e1, e2, e3, e4 = k[K_FAR], k[K_FAR + 1], k[K_FAR + 2], k[K_FAR + 3], k[K_FAR + 4]
+    e5, e6, e7, e8 = k[K_FAR + 5], k[K_FAR + 6], k[K_FAR + 7], k[K_FAR + 8]
     for y in range(one, ny + one):
+        row_sigma = sigma_y[y]
         for segment in range(len(seg_start)):
             omega_p, omega_m = seg_omega_p[segment], seg_omega_m[segment]
+            sigma = max(seg_sigma[segment], row_sigma)
             for x in range(np.uint64(seg_start[segment]), np.uint64(seg_end[segment])):
                 r0, r1, r2, r3, r4, r5, r6, r7, r8 = _collide(
                     src[0, y, x],
@@ -107,9 +113,17 @@ def _stream_collide(src, dst, k, seg_start, seg_end, seg_omega_p, seg_omega_m):
                     omega_p,
                     omega_m,
                 )
-                # explicit stores: a loop over the result tuple would index it dynamically and stop vectorisation
-                dst[0, y, x], dst[1, y, x], dst[2, y, x], dst[3, y, x], dst[4, y, x] = r0, r1, r2, r3, r4
-                dst[5, y, x], dst[6, y, x], dst[7, y, x], dst[8, y, x] = r5, r6, r7, r8
+                # explicit stores (a loop over the result tuple would index it dynamically and stop vectorisation),
+                # each relaxed towards the far field by sigma (zero outside the absorbing layers)
+                dst[0, y, x] = r0 - sigma * (r0 - e0)
+                dst[1, y, x] = r1 - sigma * (r1 - e1)
+                dst[2, y, x] = r2 - sigma * (r2 - e2)
+                dst[3, y, x] = r3 - sigma * (r3 - e3)
+                dst[4, y, x] = r4 - sigma * (r4 - e4)
+                dst[5, y, x] = r5 - sigma * (r5 - e5)
+                dst[6, y, x] = r6 - sigma * (r6 - e6)
+                dst[7, y, x] = r7 - sigma * (r7 - e7)
+                dst[8, y, x] = r8 - sigma * (r8 - e8)
 
 
 @numba.njit(fastmath=True, error_model="numpy", cache=True)
@@ -179,7 +193,7 @@ def _fill_ghosts(g, outlet, x_edges, y_edges, inlet, outlet_velocity, wall_botto
 
 
 @numba.njit(fastmath=True, error_model="numpy", cache=True)
-def _body_nodes(src, dst, k, omega_p, omega_m, links, spin, forces):
+def _body_nodes(src, dst, k, omega_p, omega_m, sigma_x, sigma_y, links, spin, forces):
     """Redo the nodes next to bodies: Bouzidi bounce-back for the links, then TRT; add their momentum exchange
     to forces[body] = (F_x, F_y, torque). spin[body] is each body's angular velocity (counter-clockwise > 0)."""
     node_y, node_x, start, direction, q, body, arm_x, arm_y, far_fluid, _, _ = links
@@ -228,8 +242,9 @@ def _body_nodes(src, dst, k, omega_p, omega_m, links, spin, forces):
             omega_p[x],
             omega_m[x],
         )
+        sigma = max(sigma_x[x], sigma_y[y])
         for i in range(9):
-            dst[i, y, x] = r[i]
+            dst[i, y, x] = r[i] - sigma * (r[i] - k[K_FAR + i])
 
 
 @numba.njit(fastmath=True, error_model="numpy", cache=True)
@@ -242,7 +257,7 @@ def _clear_solids(g, solid_y, solid_x):
 @numba.njit(fastmath=True, error_model="numpy", cache=True)
 def _advance_one(g, tmp, outlet, n_steps, k, rates, edges, links, spin_from, spin_to, ramp_steps, forces):
     x_edges, y_edges, inlet, outlet_velocity, wall_bottom, wall_top = edges
-    omega_p, omega_m, seg_start, seg_end, seg_omega_p, seg_omega_m = rates
+    omega_p, omega_m, sigma_x, sigma_y, seg_start, seg_end, seg_omega_p, seg_omega_m, seg_sigma = rates
     solid_y, solid_x = links[9], links[10]
     forces[:] = 0.0
     spin = spin_from.copy()
@@ -253,8 +268,8 @@ def _advance_one(g, tmp, outlet, n_steps, k, rates, edges, links, spin_from, spi
         for b in range(len(spin)):
             spin[b] = spin_from[b] + (spin_to[b] - spin_from[b]) * blend
         _fill_ghosts(src, outlet, x_edges, y_edges, inlet, outlet_velocity, wall_bottom, wall_top)
-        _stream_collide(src, dst, k, seg_start, seg_end, seg_omega_p, seg_omega_m)
-        _body_nodes(src, dst, k, omega_p, omega_m, links, spin, forces)
+        _stream_collide(src, dst, k, sigma_y, seg_start, seg_end, seg_omega_p, seg_omega_m, seg_sigma)
+        _body_nodes(src, dst, k, omega_p, omega_m, sigma_x, sigma_y, links, spin, forces)
         _clear_solids(dst, solid_y, solid_x)
         src, dst = dst, src
     if n_steps % 2 == 1:
@@ -265,8 +280,8 @@ def _advance_one(g, tmp, outlet, n_steps, k, rates, edges, links, spin_from, spi
 @numba.njit(parallel=True, error_model="numpy", cache=True)
 def advance(g, tmp, outlet, n_steps, k, rates, edges, links, spin_from, spin_to, ramp_steps, forces):
     """Advance every env of the batch (axis 0) by n_steps, one env per thread; forces[e] gets the mean over the
-    steps of (F_x, F_y, torque) per body. `rates` (omega+ and omega- per padded column, then the
-    segments of equal rates), `edges` and `links`
+    steps of (F_x, F_y, torque) per body. `rates` (omega+, omega-, sigma per padded column, sigma per
+    padded row, then the segments of equal column values), `edges` and `links`
     are the tuples Simulation packs; the bodies' angular velocities go from spin_from[e] to spin_to[e] over
     ramp_steps."""
     for e in numba.prange(g.shape[0]):

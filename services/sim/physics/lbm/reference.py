@@ -10,6 +10,7 @@ from .collision import collide
 from .equilibrium import equilibrium, moments
 from .flows import Flow
 from .lattice import CX, CY, MIRROR_Y, OPPOSITE, W
+from .sponge import far_field
 
 
 def fill_ghosts(g: np.ndarray, outlet: np.ndarray, flow: Flow) -> None:
@@ -52,9 +53,9 @@ def fill_ghosts(g: np.ndarray, outlet: np.ndarray, flow: Flow) -> None:
                 g[i, ny + 1, :] = g[OPPOSITE[i], ny, source] + 6 * W[i] * CX[i] * top
 
 
-def step(g: np.ndarray, outlet: np.ndarray, flow: Flow, links: Links, rates: tuple[np.ndarray, np.ndarray], spin):
+def step(g: np.ndarray, outlet: np.ndarray, flow: Flow, links: Links, rates: tuple[np.ndarray, ...], spin):
     """One step of one env: returns the new padded grid and (n_bodies, 3) momentum exchange (F_x, F_y, torque).
-    rates: omega+ and omega- per padded column; spin: each body's angular velocity."""
+    rates: omega+, omega- and sigma per padded column, sigma per padded row; spin: each body's angular velocity."""
     fill_ghosts(g, outlet, flow)
     ny, nx = flow.ny, flow.nx
     pulled = np.empty((9, ny, nx), dtype=g.dtype)
@@ -83,6 +84,9 @@ def step(g: np.ndarray, outlet: np.ndarray, flow: Flow, links: Links, rates: tup
         for column, values in enumerate((fx, fy, torque)):
             np.add.at(forces[:, column], b, values)
     new = np.zeros_like(g)
-    new[:, 1:-1, 1:-1] = collide(pulled, rates[0][1:-1], rates[1][1:-1])
+    omega_p, omega_m, sigma_x, sigma_y = rates
+    post = collide(pulled, omega_p[1:-1], omega_m[1:-1])
+    sigma = np.maximum(sigma_x[None, 1:-1], sigma_y[1:-1, None])
+    new[:, 1:-1, 1:-1] = post - sigma * (post - far_field(flow.sponge, g.dtype)[:, None, None])
     new[:, links.solid_y + 1, links.solid_x + 1] = 0
     return new, forces

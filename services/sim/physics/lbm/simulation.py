@@ -10,9 +10,10 @@ import numpy as np
 
 from . import kernels, reference
 from .boundary import build_links
-from .collision import TRT, column_rates, rate_segments
+from .collision import TRT
 from .equilibrium import equilibrium, moments
 from .flows import Flow
+from .sponge import column_rates, far_field, rate_segments, row_sigma
 
 Backend = Literal["numba", "numpy"]
 
@@ -53,9 +54,11 @@ class Simulation:
         self.time = np.zeros(n_envs, dtype=np.int64)
         self._tmp = np.zeros_like(self.g)
         self._forces = np.zeros((n_envs, len(flow.bodies), 3))
-        self._k = kernels.constants(self.dtype)
-        self._rates = column_rates(self.trt, flow.nx, flow.sponge, self.dtype)
-        self._kernel_rates = (*self._rates, *rate_segments(*self._rates))
+        self._k = kernels.constants(self.dtype, far_field(flow.sponge, self.dtype))
+        omega_p, omega_m, sigma_x = column_rates(self.trt, flow.nx, flow.sponge, self.dtype)
+        sigma_y = row_sigma(flow.sponge, flow.ny).astype(self.dtype)
+        self._rates = (omega_p, omega_m, sigma_x, sigma_y)
+        self._kernel_rates = (*self._rates, *rate_segments(omega_p, omega_m, sigma_x))
         self._edges = (
             int(flow.x_edges),
             int(flow.y_edges),

@@ -1,0 +1,116 @@
+"""LinguaFluid/CylinderWake-v0: the episode contract, the warm-up cache, the physics it reports, bad input."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import gymnasium as gym
+import linguafluid  # noqa: F401  (registers the ids)
+import numpy as np
+import pytest
+from linguafluid.sim.envs.cylinder import CONTROL_STEPS, XI_MAX, XI_MIN, CylinderWakeEnv
+
+
+@pytest.fixture(scope="module")
+def env() -> CylinderWakeEnv:
+    return gym.make("LinguaFluid/CylinderWake-v0", render_mode="rgb_array").unwrapped
+
+
+def test_episode_runs_thirty_steps_from_tU_over_D_2_1_to_3_6(env: CylinderWakeEnv) -> None:
+    observation, info = env.reset(seed=0)
+    assert info["time"] == pytest.approx(2.1) and observation.shape == (21,)
+    for step in range(CONTROL_STEPS):
+        observation, _, terminated, truncated, info = env.step(np.array([1.0], dtype=np.float32))
+        assert not terminated and truncated == (step == CONTROL_STEPS - 1)
+    assert info["time"] == pytest.approx(3.6)
+    assert observation[-1] == pytest.approx(1.0 / XI_MAX)
+
+
+def test_info_reports_coefficients_that_add_up(env: CylinderWakeEnv) -> None:
+    env.reset()
+    _, reward, _, _, info = env.step(np.array([3.0], dtype=np.float32))
+    assert info["C_P"] == pytest.approx(info["C_P_body"] + info["C_P_control"])
+    assert info["C_P"] == pytest.approx(info["forces"][:, 0].sum())
+    assert reward == pytest.approx(-abs(info["C_P"]))
+    assert info["xi"] == 3.0 and info["forces"].shape == (2, 2)
+    assert 0.2 < info["C_P"] < 1.5  # a bluff body's drag: C_D = 2 C_P of order one
+
+
+def test_spinning_the_control_cylinder_costs_power(env: CylinderWakeEnv) -> None:
+    # the fluid resists rotation either way: the motor must supply power (second law), none when at rest
+    powers = {}
+    for xi in (XI_MIN, 0.0, XI_MAX):
+        env.reset()
+        for _ in range(3):
+            _, _, _, _, info = env.step(np.array([xi], dtype=np.float32))
+        powers[xi] = info["control_power"]
+        if xi != 0:  # the fluid's torque opposes the spin (xi > 0 is clockwise, i.e. negative)
+            assert np.sign(info["torque"]) == np.sign(xi)
+    assert powers[XI_MAX] > 0 and powers[XI_MIN] > 0 and powers[0.0] == 0.0
+
+
+def test_resets_start_from_the_same_cached_warm_up(env: CylinderWakeEnv, lbm_cache_dir: str) -> None:
+    first, _ = env.reset()
+    env.step(np.array([6.0], dtype=np.float32))
+    again, _ = env.reset()
+    np.testing.assert_array_equal(first, again)
+    files = list(Path(lbm_cache_dir).glob("cylinder-wake-*.npz"))
+    assert files, "the warm-up was not written to LF_LBM_CACHE_DIR"
+    CylinderWakeEnv._warmups.clear()  # a new process: only the file remains
+    fresh, _ = CylinderWakeEnv().reset()
+    np.testing.assert_array_equal(first, fresh)
+
+
+def test_a_torn_cache_file_is_recomputed(lbm_cache_dir: str) -> None:
+    env = CylinderWakeEnv()
+    reference, _ = env.reset()
+    for path in Path(lbm_cache_dir).glob("cylinder-wake-*.npz"):
+        path.write_bytes(b"not an npz file")
+    CylinderWakeEnv._warmups.clear()
+    recomputed, _ = CylinderWakeEnv().reset()
+    np.testing.assert_array_equal(reference, recomputed)
+
+
+def test_xi0_option_starts_from_another_warm_up(env: CylinderWakeEnv) -> None:
+    still, _ = env.reset()
+    spun, info = env.reset(options={"xi0": 6.0})
+    assert info["xi"] == 6.0 and spun[-1] == pytest.approx(1.0)
+    assert not np.allclose(still[:-1], spun[:-1])  # the wake is different after a spun-up warm-up
+
+
+def test_step_many_matches_stepping_one_by_one() -> None:
+    envs = [CylinderWakeEnv(), CylinderWakeEnv()]
+    singles = [CylinderWakeEnv(), CylinderWakeEnv()]
+    for e in (*envs, *singles):
+        e.reset()
+    actions = np.array([[-4.0], [5.0]], dtype=np.float32)
+    batched = CylinderWakeEnv.step_many(envs, actions)
+    one_by_one = [e.step(a) for e, a in zip(singles, actions, strict=True)]
+    for (obs_b, rew_b, *_), (obs_s, rew_s, *_) in zip(batched, one_by_one, strict=True):
+        np.testing.assert_array_equal(obs_b, obs_s)
+        assert rew_b == rew_s
+
+
+def test_bad_input_is_refused(env: CylinderWakeEnv) -> None:
+    env.reset()
+    with pytest.raises(ValueError, match="finite"):
+        env.step(np.array([np.nan], dtype=np.float32))
+    with pytest.raises(ValueError, match="xi0"):
+        CylinderWakeEnv(xi0=7.0)
+    with pytest.raises(ValueError, match="xi0"):
+        env.reset(options={"xi0": float("inf")})
+    _, _, _, _, info = env.step(np.array([100.0], dtype=np.float32))
+    assert info["xi"] == XI_MAX  # out-of-range actions are clipped to the box, as Box spaces imply
+    _, _, _, _, info = env.step(np.array([-100.0], dtype=np.float32))
+    assert info["xi"] == XI_MIN
+
+
+def test_render_draws_vorticity_and_bodies(env: CylinderWakeEnv) -> None:
+    env.reset()
+    env.step(np.array([0.0], dtype=np.float32))
+    image = env.render()
+    assert image.shape == (288, 768, 3) and image.dtype == np.uint8
+    solid = env.sim.solid[::-1]
+    assert (image[solid] == 90).all()
+    fluid = image[~solid].astype(int)
+    assert (np.abs(fluid[:, 0] - fluid[:, 2]) > 60).any()  # some strongly red or blue (vortical) pixels
