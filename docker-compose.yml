@@ -4,6 +4,7 @@
 #   docker compose up                          # router, embedder, workers, and a pendulum training run
 #   docker compose up --scale sim-pendulum=4   # four pendulum workers: the trainer finds them by discovery
 #   docker compose --profile tools up          # plus TensorBoard on http://localhost:6006
+#   LF_TASK=cylinder docker compose --profile cylinder up   # the LBM cylinder task (likewise burgers)
 #   docker compose -f docker-compose.yml -f docker-compose.gpu.yml up   # embedder and trainer on a GPU
 
 
@@ -55,6 +56,17 @@ services:
     command: ["python", "-m", "linguafluid.sim", "--task", "burgers", "--envs", "4"]
     profiles: [burgers]
 
+  sim-cylinder:
+    <<: *sim
+    command: ["python", "-m", "linguafluid.sim", "--task", "cylinder", "--envs", "2"]
+    environment:
+      LF_ZENOH_CONNECT: tcp/zenoh-router:${LF_ZENOH_PORT:-7447}
+      LF_LBM_CACHE_DIR: .cache/lbm  # the warm-up flow, computed once per configuration
+      NUMBA_NUM_THREADS: "2"  # one env per thread
+    volumes:
+      - lbm-cache:/app/.cache
+    profiles: [cylinder]
+
   trainer:
     build: {context: ., dockerfile: services/trainer/Dockerfile}
     image: linguafluid-trainer
@@ -82,3 +94,4 @@ services:
 
 volumes:
   embedding-cache:
+  lbm-cache:

@@ -1,10 +1,11 @@
-"""Shared test helpers: free ports, waiting for services."""
+"""Shared test helpers: free ports, waiting for services; the LBM warm-up cache kept out of ~/.cache."""
 
 from __future__ import annotations
 
+import os
 import socket
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 
 import pytest
 
@@ -22,3 +23,15 @@ def wait_until(condition: Callable[[], bool], timeout: float, what: str) -> None
             return
         time.sleep(0.05)
     pytest.fail(f"timed out after {timeout:.0f}s waiting for {what}")
+
+
+@pytest.fixture(autouse=True, scope="session")
+def lbm_cache_dir(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
+    path = str(tmp_path_factory.mktemp("lbm-cache"))
+    previous = os.environ.get("LF_LBM_CACHE_DIR")
+    os.environ["LF_LBM_CACHE_DIR"] = path
+    yield path
+    if previous is None:
+        os.environ.pop("LF_LBM_CACHE_DIR", None)
+    else:
+        os.environ["LF_LBM_CACHE_DIR"] = previous

@@ -33,6 +33,7 @@ TASKS: dict[str, SimTask] = {
     for task in (
         SimTask("pendulum", "Pendulum-v1", physical_metric="reward"),
         SimTask("burgers", "LinguaFluid/Burgers-v0", physical_metric="observation_l2", unwrap=True),
+        SimTask("cylinder", "LinguaFluid/CylinderWake-v0", physical_metric="C_P", unwrap=True),
     )
 }
 

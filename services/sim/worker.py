@@ -40,6 +40,9 @@ class SimWorker:
         self.worker_id = keys.check_name("worker", worker_id)
         self.session = session
         self.batch = EnvBatch([task.make() for _ in range(num_envs)])
+        # Reset once before serving: slow first resets (the LBM warm-up, JIT compiles) then happen before the
+        # worker announces itself, not inside a client's request timeout.
+        self.batch.reset()
         self._queries: queue.Queue[zenoh.Query] = queue.Queue()
         self._total_steps = 0
         self._episodes = 0

@@ -68,6 +68,19 @@ def plot_rollout(task: str, trace: dict[str, Any], out_dir: Path) -> Path:
         axes[1].plot(steps, np.asarray(trace["action"]))
         axes[1].set_ylabel("actuators")
         reward_axis = axes[2]
+    elif task == "cylinder":
+        infos = trace["info"]
+        figure, axes = plt.subplots(4, 1, figsize=(7, 9), sharex=True)
+        for key, label in (("C_P", "total"), ("C_P_body", "semi-cylinder"), ("C_P_control", "control cylinder")):
+            axes[0].plot(steps, [info[key] for info in infos], label=label)
+        axes[0].axhline(0.0, color="grey", lw=0.8)
+        axes[0].set_ylabel("C_P (drag > 0)")
+        axes[0].legend(fontsize=8)
+        axes[1].plot(steps, np.asarray(trace["action"])[:, 0])
+        axes[1].set_ylabel("xi")
+        axes[2].plot(steps, [info["control_power"] for info in infos])
+        axes[2].set_ylabel("control power")
+        reward_axis = axes[3]
     else:
         figure, axes = plt.subplots(1, 1, figsize=(7, 3))
         reward_axis = axes

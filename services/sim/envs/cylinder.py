@@ -91,6 +91,7 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
         self._ramp_steps = round(ACTION_RAMP * g.steps_per_time_unit)
         self._xi = self.xi0
         self._steps = 0
+        self.max_steps = CONTROL_STEPS
 
     @staticmethod
     def _check_xi(value: float, name: str) -> float:
