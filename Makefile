@@ -11,7 +11,7 @@ TASK ?= pendulum
 TIMESTEPS ?= 200000
 EVAL_EPISODES ?= 20
 
-.PHONY: setup models tools test test-all lint run bench clean
+.PHONY: setup models tools test test-all lint run bench validate clean
 
 setup: $(STAMP) models tools
 
@@ -53,8 +53,13 @@ run: setup
 bench: setup
 	$(PY) bench/embedder.py
 	$(PY) bench/burgers.py
+	$(PY) bench/lbm.py
 	$(PY) bench/sim.py
 	$(PY) bench/train.py
+
+# The LBM solver's full-size validation (Schaefer-Turek, Taylor-Couette, ...), stability map and xi sweep.
+validate: setup
+	$(PY) bench/lbm_validation.py
 
 clean:
 	rm -rf $(VENV) .pytest_cache .ruff_cache

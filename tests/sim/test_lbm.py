@@ -129,3 +129,12 @@ def test_schafer_turek_shedding() -> None:
     measured = validation.schafer_turek_unsteady(diameter=20, periods=4)
     assert measured.value == pytest.approx(0.30, rel=0.03)
     assert measured.detail["max_drag"] == pytest.approx(3.23, rel=0.03)
+
+
+@pytest.mark.slow
+def test_schafer_turek_benchmarks_at_full_resolution() -> None:
+    steady = validation.schafer_turek_steady(diameter=40)
+    unsteady = validation.schafer_turek_unsteady(diameter=40)
+    assert steady.value == pytest.approx(5.58, rel=0.03)
+    assert unsteady.value == pytest.approx(0.30, rel=0.03)
+    assert unsteady.detail["max_drag"] == pytest.approx(3.23, rel=0.03)
