@@ -6,8 +6,9 @@ import argparse
 import logging
 import sys
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
+import yaml
 from linguafluid.trainer.config import ConfigError
 from linguafluid.trainer.reward import EmbedderUnavailableError, RewardRequestError
 
@@ -43,10 +44,19 @@ def _train(args: argparse.Namespace) -> None:
     print(run_dir)
 
 
+def _parse_setting(text: str) -> tuple[str, Any]:
+    """KEY=VALUE with VALUE read as YAML (6 -> int, 6.5 -> float, true -> bool, else a string)."""
+    key, sep, value = text.partition("=")
+    if not sep or not key.isidentifier():
+        raise SystemExit(f"--env takes KEY=VALUE (e.g. xi0=6), got {text!r}")
+    return key, yaml.safe_load(value)
+
+
 def _evaluate(args: argparse.Namespace) -> None:
     from linguafluid.trainer.evaluate import evaluate, markdown_row
 
-    result = evaluate(args.run, episodes=args.episodes, embedder_url=args.embedder)
+    overrides = dict(_parse_setting(item) for item in args.env)
+    result = evaluate(args.run, episodes=args.episodes, embedder_url=args.embedder, env_overrides=overrides)
     print("| task | reward | tau | rho | physical return | episodes | timesteps |")
     print("|---|---|---|---|---|---|---|")
     print(markdown_row(result))
@@ -130,6 +140,9 @@ def main(argv: list[str] | None = None) -> None:
     evaluate_cmd.add_argument("run", type=Path)
     evaluate_cmd.add_argument("--episodes", type=int, default=None, help="default: the config's (100)")
     evaluate_cmd.add_argument("--embedder", default=None, help="embedder URL (default: the config's)")
+    evaluate_cmd.add_argument(
+        "--env", action="append", default=[], metavar="KEY=VALUE", help="env make argument, e.g. xi0=6 (repeatable)"
+    )
     evaluate_cmd.set_defaults(handler=_evaluate)
 
     prompts_cmd = sub.add_parser("prompts", help="judge goals, templates, models and transforms before training")

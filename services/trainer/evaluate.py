@@ -59,13 +59,23 @@ def rank_correlations(semantic: np.ndarray, physical: np.ndarray) -> tuple[float
 
 
 def evaluate(
-    run_dir: Path, *, episodes: int | None = None, embedder_url: str | None = None, seed_base: int = 10_000
+    run_dir: Path,
+    *,
+    episodes: int | None = None,
+    embedder_url: str | None = None,
+    seed_base: int = 10_000,
+    env_overrides: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
+    """Seeded rollouts of the run's policy. env_overrides (e.g. {"xi0": 6.0}: the cylinder from a warm-up it never
+    trained from) change the env's make arguments; such an evaluation is saved as eval-<key>-<value>.json/.md with
+    its plots in plots/<key>-<value>/, next to the plain one."""
     config = load_config(run_dir / "config.yaml")
     meta = json.loads((run_dir / "run.json").read_text())
     template = config.template.build()
     model = PPO.load(run_dir / "model.zip", device="cpu")
-    env = gym.make(config.env.id, **config.env.kwargs)
+    overrides = dict(env_overrides or {})
+    env = gym.make(config.env.id, **{**config.env.kwargs, **overrides})
+    name = "-".join(f"{key}-{value}" for key, value in sorted(overrides.items()))
     client = RewardClient.from_config(config.embedder, url=embedder_url)
     transform = config.reward_transform.build()
     count = episodes or config.eval_episodes
@@ -94,6 +104,7 @@ def evaluate(
         "seed": meta["seed"],
         "timesteps": meta.get("timesteps"),
         "episodes": count,
+        "env_overrides": overrides,
         "physical_return_mean": float(np.mean(returns)),
         "physical_return_std": float(np.std(returns)),
         "semantic_return_mean": float(np.mean(semantic_returns)),
@@ -106,13 +117,15 @@ def evaluate(
         "kendall_tau": taus,
         "spearman_rho": rhos,
     }
-    (run_dir / "eval.json").write_text(json.dumps(result, indent=2))
-    (run_dir / "eval.md").write_text(markdown_row(result) + "\n")
+    stem = f"eval-{name}" if name else "eval"
+    (run_dir / f"{stem}.json").write_text(json.dumps(result, indent=2))
+    (run_dir / f"{stem}.md").write_text(markdown_row(result) + "\n")
     if first is not None:
         from linguafluid.trainer.plots import plot_rollout, plot_scatter
 
-        plot_rollout(config.task, first, run_dir / "plots")
-        plot_scatter(first["semantic"], np.asarray(first["physical"]), taus[0], rhos[0], run_dir / "plots")
+        plots = run_dir / "plots" / name if name else run_dir / "plots"
+        plot_rollout(config.task, first, plots)
+        plot_scatter(first["semantic"], np.asarray(first["physical"]), taus[0], rhos[0], plots)
     return result
 
 

@@ -125,3 +125,18 @@ def test_a_transform_chosen_in_the_config_shapes_the_training_reward(embedder_ur
     path.write_text(PENDULUM.read_text() + "reward_transform:\n  kind: projection\n")
     with pytest.raises(ValueError, match="baseline"):
         load_config(path)
+
+
+def test_evaluation_with_env_overrides_is_saved_beside_the_plain_one(tmp_path: Path, embedder_url: str) -> None:
+    from linguafluid.trainer.__main__ import _parse_setting
+
+    run = train(tiny_options(tmp_path, embedder_url, reward="physical", local=True))
+    plain = evaluate(run, episodes=1, embedder_url=embedder_url)
+    heavy = evaluate(run, episodes=1, embedder_url=embedder_url, env_overrides=dict([_parse_setting("g=20.0")]))
+    assert heavy["env_overrides"] == {"g": 20.0} and plain["env_overrides"] == {}
+    assert json.loads((run / "eval.json").read_text())["env_overrides"] == {}
+    assert json.loads((run / "eval-g-20.0.json").read_text())["returns"] == heavy["returns"]
+    assert (run / "plots" / "g-20.0" / "rollout.png").exists()
+    assert heavy["returns"] != plain["returns"]  # the override reached the env
+    with pytest.raises(SystemExit, match="KEY=VALUE"):
+        _parse_setting("xi0")
