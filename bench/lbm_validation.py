@@ -35,7 +35,7 @@ def check(label: str, value: float, low: float, high: float, tolerance: float) -
     error = abs(value - nearest) / nearest
     ok = error <= tolerance
     print(f"  {label:<44} {value:9.4f}  ref {low:g}-{high:g}  off {error:6.2%}  {'ok' if ok else 'FAIL'}", flush=True)
-    return {"value": value, "reference": [low, high], "relative_error": error, "ok": ok}
+    return {"value": float(value), "reference": [low, high], "relative_error": float(error), "ok": bool(ok)}
 
 
 def schafer_turek(diameters: list[int]) -> dict:
@@ -66,7 +66,7 @@ def analytic_cases() -> dict:
     out = {
         "poiseuille nu ratio": check("Poiseuille: nu from dp/dx over nominal", poiseuille.value, 1, 1, 0.01),
         "shear wave nu ratio": check("shear wave: fitted nu over nominal", shear.value, 1, 1, 0.01),
-        "closed box mass drift": mass.value,
+        "closed box mass drift": float(mass.value),
     }
     print(
         f"  {'closed box (lid-driven, 20000 steps): mass drift':<44} {mass.value:9.2e}  limit 1e-6  "
