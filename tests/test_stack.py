@@ -80,6 +80,7 @@ def test_selection_follows_dependencies_and_profiles() -> None:
     assert order.index("embedder") < order.index("trainer")
     assert "tensorboard" not in order and "sim-burgers" not in order
     assert "tensorboard" in select(services, [], ["tools"])
+    assert "sim-cylinder" not in order and "sim-cylinder" in select(services, [], ["cylinder"])
     assert select(services, ["sim-pendulum"], []) == ["zenoh-router", "sim-pendulum"]
 
 
