@@ -29,7 +29,7 @@ Reward: -|C_P|, where C_P = F_x U / (rho U^3 D) = F_x / (rho U^2 D) is the propu
 configuration (net streamwise force on both bodies, positive for drag), averaged over the control step.
 info: C_P, C_P_body and C_P_control (each body's share), forces ((2, 2): [body, control] x [F_x, F_y] over
 rho U^2 D), torque (on the control cylinder, over rho U^2 D^2), control_power (power the motor supplies, over
-rho U^3 D), xi, time (tU/D).
+rho U^3 D; slightly negative at small |xi|, where the shear layer itself turns the cylinder), xi, time (tU/D).
 """
 
 from __future__ import annotations
