@@ -37,7 +37,8 @@ def test_info_reports_coefficients_that_add_up(env: CylinderWakeEnv) -> None:
 
 
 def test_spinning_the_control_cylinder_costs_power(env: CylinderWakeEnv) -> None:
-    # the fluid resists rotation either way: the motor must supply power (second law), none when at rest
+    # at the bounds the fluid resists the spin either way, so the motor supplies power; none when at rest
+    # (at small |xi| the shear layer can turn the cylinder itself and the power dips slightly below zero)
     powers = {}
     for xi in (XI_MIN, 0.0, XI_MAX):
         env.reset()
