@@ -23,8 +23,9 @@ K_CX, K_CY = 14, 23
 K_FAR = 32  # k[32:41]: the far-field equilibrium the absorbing layers relax to
 K_SIZE = 41
 
-_X_PERIODIC, _X_WALL, _X_CHANNEL = int(XEdges.PERIODIC), int(XEdges.WALL), int(XEdges.CHANNEL)
-_Y_PERIODIC, _Y_FREE_SLIP, _Y_WALL = int(YEdges.PERIODIC), int(YEdges.FREE_SLIP), int(YEdges.WALL)
+# edge kinds as plain ints for numba (the CHANNEL and WALL cases are the `else` branches)
+_X_PERIODIC, _X_WALL = int(XEdges.PERIODIC), int(XEdges.WALL)
+_Y_PERIODIC, _Y_FREE_SLIP = int(YEdges.PERIODIC), int(YEdges.FREE_SLIP)
 _CX, _CY, _OPP, _MIRROR_Y = CX, CY, OPPOSITE, MIRROR_Y
 
 
