@@ -111,8 +111,11 @@ def _drag_lift(forces: np.ndarray, u_mean: float, diameter: int) -> tuple[float,
     return float(forces[0, 0, 0] / scale), float(forces[0, 0, 1] / scale)
 
 
-def schafer_turek_steady(diameter: int = 20, u_mean: float = 0.05) -> Measured:
-    """2D-1 (Re = 20): the steady drag coefficient 2 F_x / (rho U_mean^2 D); reference 5.57-5.59."""
+def schafer_turek_steady(diameter: int = 20, u_mean: float | None = None) -> Measured:
+    """2D-1 (Re = 20): the steady drag coefficient 2 F_x / (rho U_mean^2 D); reference 5.57-5.59. The default
+    u_mean = 0.5 / D keeps tau at 0.575 and makes the Mach number fall with the grid spacing (diffusive scaling):
+    at a fixed u_mean = 0.05 the drag stays about 2% high on every grid, a compressibility error."""
+    u_mean = 0.5 / diameter if u_mean is None else u_mean
     flow, tau = flows.schafer_turek(diameter, 20.0, u_mean)
     sim = Simulation(flow, tau)
     flow_through = int(flow.nx / u_mean)
@@ -125,9 +128,11 @@ def schafer_turek_steady(diameter: int = 20, u_mean: float = 0.05) -> Measured:
     return Measured(drag, {"lift": lift, "tau": tau, "steps": int(sim.time[0])})
 
 
-def schafer_turek_unsteady(diameter: int = 20, u_mean: float = 0.05, periods: int = 8) -> Measured:
+def schafer_turek_unsteady(diameter: int = 20, u_mean: float | None = None, periods: int = 8) -> Measured:
     """2D-2 (Re = 100): Strouhal number f D / U_mean from the lift signal once shedding is periodic, and the
-    maximum drag coefficient; references St 0.295-0.305, max C_D 3.22-3.24. Returns St; detail has max C_D."""
+    maximum drag coefficient; references St 0.295-0.305, max C_D 3.22-3.24. Returns St; detail has max C_D. The
+    default u_mean = 1 / D keeps tau at 0.53 (diffusive scaling, as for 2D-1)."""
+    u_mean = 1.0 / diameter if u_mean is None else u_mean
     flow, tau = flows.schafer_turek(diameter, 100.0, u_mean)
     sim = Simulation(flow, tau)
     period = diameter / (0.3 * u_mean)
