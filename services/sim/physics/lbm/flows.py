@@ -169,6 +169,3 @@ def taylor_couette_velocity(r: np.ndarray, inner_radius: float, outer_radius: fl
     a = -omega * inner_radius**2 / (outer_radius**2 - inner_radius**2)
     b = omega * inner_radius**2 * outer_radius**2 / (outer_radius**2 - inner_radius**2)
     return a * r + b / r
-
-
-__all__ = ["Disk", "Flow", "HalfDisk"]
