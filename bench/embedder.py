@@ -26,8 +26,8 @@ from sentence_transformers import SentenceTransformer
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _results import save_results
-from _service import embedder_service
 from linguafluid.embedder.models import resolve_model
+from linguafluid.local import local_embedder
 
 GOAL = "The state is at angle = 0.00, theta_dot = 0.00"
 _counter = itertools.count()
@@ -72,7 +72,7 @@ def main() -> None:
     print(f"(a) raw encode fp32, batch 64:           {results['a_raw_fp32_b64_sentences_per_s']:10.1f} sentences/s")
 
     service_settings = {"max_batch": "64", "compile": "false" if args.no_compile else "true"}
-    with embedder_service(args.model, **service_settings) as url, httpx.Client(base_url=url, timeout=60) as client:
+    with local_embedder(args.model, **service_settings) as url, httpx.Client(base_url=url, timeout=60) as client:
         client.post("/reward", json={"goal": GOAL, "descriptions": fresh_descriptions(64)})
 
         def uncached_64() -> int:

@@ -21,7 +21,7 @@ from linguafluid.sim.remote import RemoteVecEnv
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _results import save_results
-from _service import free_port
+from linguafluid.local import free_port
 from stable_baselines3.common.vec_env import DummyVecEnv
 
 

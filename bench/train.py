@@ -16,7 +16,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _results import save_results
-from _service import embedder_service
+from linguafluid.local import local_embedder
 from linguafluid.trainer.train import TrainOptions, train
 
 
@@ -46,7 +46,7 @@ def main() -> None:
         runs = Path(scratch) / "runs"
         physical = run(runs, "physical", args.timesteps, None)
         settings = {"compile": "false" if args.no_compile else "true", "cache_dir": str(Path(scratch) / "cache")}
-        with embedder_service(args.model, **settings) as url:
+        with local_embedder(args.model, **settings) as url:
             cold = run(runs, "semantic", args.timesteps, url)
             warm = run(runs, "semantic", args.timesteps, url)
     rows = [("physical reward", physical), ("semantic, cold cache", cold), ("semantic, warm cache", warm)]

@@ -1,19 +1,12 @@
-"""Shared test helpers: free ports, waiting for services; the LBM warm-up cache kept out of ~/.cache."""
+"""Shared test helpers: waiting for services; the LBM warm-up cache kept out of ~/.cache."""
 
 from __future__ import annotations
 
 import os
-import socket
 import time
 from collections.abc import Callable, Iterator
 
 import pytest
-
-
-def free_port() -> int:
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return int(sock.getsockname()[1])
 
 
 def wait_until(condition: Callable[[], bool], timeout: float, what: str) -> None:

@@ -16,9 +16,8 @@ from pathlib import Path
 
 import pytest
 import yaml
+from linguafluid.local import free_port
 from linguafluid.stack import interpolate, load_services, select, to_loopback
-
-from tests.conftest import free_port
 
 ROOT = Path(__file__).resolve().parents[1]
 COMPOSE = ROOT / "docker-compose.yml"

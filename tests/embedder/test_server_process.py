@@ -11,8 +11,9 @@ from contextlib import contextmanager
 from pathlib import Path
 
 import httpx
+from linguafluid.local import free_port
 
-from tests.conftest import free_port, wait_until
+from tests.conftest import wait_until
 
 GOAL = "The state is at angle = 0.00, theta_dot = 0.00"
 

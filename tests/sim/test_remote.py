@@ -12,6 +12,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 import zenoh
+from linguafluid.local import free_port
 from linguafluid.proto import keys
 from linguafluid.proto import linguafluid_pb2 as pb
 from linguafluid.proto.tensors import to_tensor
@@ -20,7 +21,6 @@ from linguafluid.sim.remote import RemoteVecEnv, WorkerError
 from linguafluid.sim.transport import open_session
 from stable_baselines3.common.vec_env import DummyVecEnv
 
-from tests.conftest import free_port
 from tests.sim.workers import WorkerProcess, workers
 
 

@@ -7,7 +7,7 @@ import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
 
-from tests.conftest import free_port
+from linguafluid.local import free_port
 
 
 class WorkerProcess:
