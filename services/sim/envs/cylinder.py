@@ -201,14 +201,14 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
         """Step several envs in one batched solver call, one env per thread: the same results as `env.step`."""
         batch = _batch_simulation(envs[0], len(envs))
         for e, env in enumerate(envs):
-            batch.load(e, env.sim.state())
+            batch.load(e, env.sim.view())
             batch.spin[e] = env.sim.spin[0]
             env._xi = env._target(actions[e])
         target = np.array([[0.0, env.spin_of(env._xi)] for env in envs])
         forces = batch.advance(envs[0]._steps_per_control, spin=target, ramp_steps=envs[0]._ramp_steps)
         results = []
         for e, env in enumerate(envs):
-            env.sim.load(0, batch.state(e))
+            env.sim.load(0, batch.view(e))
             env.sim.spin[0] = target[e]
             results.append(env._finish_step(forces[e]))
         return results

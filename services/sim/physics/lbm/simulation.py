@@ -98,11 +98,16 @@ class Simulation:
         return SimulationState(g=g, outlet=g[:, 1:-1, nx].copy(), time=0)
 
     def reset(self, env: int | None = None) -> None:
+        initial = self.initial_state()
         for e in range(self.n_envs) if env is None else (env,):
-            self.load(e, self.initial_state())
+            self.load(e, initial)
 
     def state(self, env: int = 0) -> SimulationState:
         return SimulationState(g=self.g[env].copy(), outlet=self.outlet[env].copy(), time=int(self.time[env]))
+
+    def view(self, env: int = 0) -> SimulationState:
+        """Like `state`, without the copy: valid until this simulation advances (for handing state to `load`)."""
+        return SimulationState(g=self.g[env], outlet=self.outlet[env], time=int(self.time[env]))
 
     def load(self, env: int, state: SimulationState) -> None:
         if state.g.shape != self.g.shape[1:]:
