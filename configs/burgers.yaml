@@ -1,4 +1,6 @@
-# 1D viscous Burgers control (LinguaFluid/Burgers-v0) on the paper's binned L2 template.
+# 1D viscous Burgers control (LinguaFluid/Burgers-v0) on the paper's binned L2 template (configs/paper/burgers.yaml),
+# with the policy acting in [-1, 1]^8 (env.rescale_actions): PPO's initial Gaussian (std 1) otherwise explores a
+# tenth of the actuators' [-10, 10]. Both rewards train in the same rescaled space; docs/results/table.md has both.
 task: burgers
 goal: "Level A L2 = 0.00"
 template:
@@ -14,6 +16,7 @@ template:
 env:
   id: LinguaFluid/Burgers-v0
   n_envs: 1
+  rescale_actions: true
 ppo:
   learning_rate: 3.0e-4
   n_steps: 2048

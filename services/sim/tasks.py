@@ -7,6 +7,8 @@ from typing import Any
 
 import gymnasium as gym
 import linguafluid.sim.envs  # noqa: F401  (registers LinguaFluid ids)
+from linguafluid.sim import state_boxes
+from linguafluid.sim.state_boxes import StateBox
 
 
 @dataclass(frozen=True)
@@ -19,6 +21,7 @@ class SimTask:
     # Hand workers the bare env: its own contract is exact (truncation included), and a bare env can take the
     # batched `step_many` path. Wrapped envs (Gymnasium's TimeLimit on Pendulum) keep their wrappers.
     unwrap: bool = False
+    state_box: StateBox | None = None  # the prompt lab's sampler, rest state and goal
 
     def make(self, **overrides: Any) -> gym.Env:
         env = gym.make(self.env_id, **{**self.make_kwargs, **overrides})
@@ -31,9 +34,21 @@ class SimTask:
 TASKS: dict[str, SimTask] = {
     task.name: task
     for task in (
-        SimTask("pendulum", "Pendulum-v1", physical_metric="reward"),
-        SimTask("burgers", "LinguaFluid/Burgers-v0", physical_metric="observation_l2", unwrap=True),
-        SimTask("cylinder", "LinguaFluid/CylinderWake-v0", physical_metric="C_P", unwrap=True),
+        SimTask("pendulum", "Pendulum-v1", physical_metric="reward", state_box=state_boxes.PENDULUM),
+        SimTask(
+            "burgers",
+            "LinguaFluid/Burgers-v0",
+            physical_metric="observation_l2",
+            unwrap=True,
+            state_box=state_boxes.BURGERS,
+        ),
+        SimTask(
+            "cylinder",
+            "LinguaFluid/CylinderWake-v0",
+            physical_metric="C_P",
+            unwrap=True,
+            state_box=state_boxes.CYLINDER,
+        ),
     )
 }
 

@@ -82,21 +82,29 @@ def _run(args: argparse.Namespace) -> None:
 def _prompts(args: argparse.Namespace) -> None:
     from datetime import UTC, datetime
 
+    from linguafluid.sim.tasks import get_task
     from linguafluid.trainer.config import load_config
-    from linguafluid.trainer.prompts import collect_states, evaluate_prompts, load_goals, load_templates, write_report
+    from linguafluid.trainer.prompts import (
+        box_samples,
+        collect_states,
+        cross_candidates,
+        evaluate_candidates,
+        load_candidates,
+        load_goals,
+        load_templates,
+        write_report,
+    )
 
     config = load_config(args.config)
-    samples = collect_states(config, args.states, run=args.policy, seed=args.seed)
-    models = [m.strip() for m in args.models.split(",")] if args.models else [None]
-    candidates = evaluate_prompts(
-        config,
-        embedder_url=args.embedder,
-        models=models,  # type: ignore[arg-type]
-        goals=load_goals(config, args.goals),
-        templates=load_templates(config, args.templates),
-        samples=samples,
-        baseline=args.baseline,
-    )
+    if args.candidates:
+        specs = load_candidates(args.candidates)
+    else:
+        models = [m.strip() for m in args.models.split(",")] if args.models else [config.embedder.model]
+        specs = cross_candidates(config, models, load_goals(config, args.goals), load_templates(config, args.templates))
+    box = get_task(config.task).state_box
+    samples = box_samples(box, args.grid) if box is not None and args.grid > 1 else []
+    samples += collect_states(config, args.states, run=args.policy, seed=args.seed)
+    candidates = evaluate_candidates(config, specs, samples, embedder_url=args.embedder)
     stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
     out = write_report(args.out or Path("prompts") / f"{config.task}__{stamp}", config, candidates, samples)
     print((out / "report.md").read_text())
@@ -145,18 +153,21 @@ def main(argv: list[str] | None = None) -> None:
     )
     evaluate_cmd.set_defaults(handler=_evaluate)
 
-    prompts_cmd = sub.add_parser("prompts", help="judge goals, templates, models and transforms before training")
-    prompts_cmd.add_argument("--config", type=Path, required=True)
+    prompts_cmd = sub.add_parser(
+        "prompts", help="judge semantic rewards (model, goal, template, transform) before training"
+    )
+    prompts_cmd.add_argument(
+        "--config", type=Path, required=True, help="the task; its own reward is the first candidate"
+    )
+    prompts_cmd.add_argument(
+        "--candidates", type=Path, default=None, help="YAML list of candidates (instead of the below)"
+    )
     prompts_cmd.add_argument("--models", default=None, help="comma list of served models (default: the config's)")
     prompts_cmd.add_argument("--goals", type=Path, default=None, help="file of goal sentences, one per line")
     prompts_cmd.add_argument("--templates", type=Path, default=None, help="YAML: name -> template")
-    prompts_cmd.add_argument("--states", type=int, default=2000, help="states to score (default 2000)")
+    prompts_cmd.add_argument("--states", type=int, default=2000, help="rollout states to score (default 2000)")
+    prompts_cmd.add_argument("--grid", type=int, default=41, help="grid points per state-box coordinate (default 41)")
     prompts_cmd.add_argument("--policy", type=Path, default=None, metavar="RUN", help="add a trained policy's states")
-    prompts_cmd.add_argument(
-        "--baseline",
-        default="A description of the state of the system",
-        help="baseline prompt of the projection transform",
-    )
     prompts_cmd.add_argument("--seed", type=int, default=0)
     prompts_cmd.add_argument("--out", type=Path, default=None, help="default: prompts/<task>__<stamp>")
     prompts_cmd.add_argument("--embedder", default=None, help="embedder URL (default: $LF_EMBEDDER_URL or config)")

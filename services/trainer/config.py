@@ -28,6 +28,8 @@ class EnvConfig(_Strict):
     id: str
     n_envs: int = Field(default=1, ge=1)
     kwargs: dict[str, Any] = Field(default_factory=dict)
+    # The policy acts in [-1, 1]^n, mapped affinely onto the env's action box (the env keeps physical units).
+    rescale_actions: bool = False
 
 
 class PPOConfig(_Strict):

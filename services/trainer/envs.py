@@ -1,12 +1,65 @@
-"""The vector envs a run trains on: in-process (`--local`) or the task's remote Zenoh workers."""
+"""The vector envs a run trains on: in-process (`--local`) or the task's remote Zenoh workers.
+
+With `env.rescale_actions` the policy acts in [-1, 1]^n and the envs keep their physical units: PPO's initial
+Gaussian (mean 0, std 1) then explores the whole action box instead of a tenth of Burgers' [-10, 10]. Training and
+evaluation apply the same affine map (`unit_to_box`).
+"""
 
 from __future__ import annotations
 
+from typing import Any
+
 import gymnasium as gym
 import linguafluid.sim.envs  # noqa: F401  (registers LinguaFluid ids)
+import numpy as np
 from linguafluid.sim.remote import RemoteVecEnv
 from linguafluid.trainer.config import TaskConfig
-from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecMonitor
+from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecEnvWrapper, VecMonitor
+
+
+def unit_box(space: gym.spaces.Box) -> gym.spaces.Box:
+    return gym.spaces.Box(-1.0, 1.0, shape=space.shape, dtype=np.float32)
+
+
+def unit_to_box(action: np.ndarray, space: gym.spaces.Box) -> np.ndarray:
+    """[-1, 1] -> [low, high], affinely; out-of-range inputs are clipped first."""
+    unit = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)
+    return (space.low + (unit + 1.0) * 0.5 * (space.high - space.low)).astype(space.dtype)
+
+
+class UnitActionVecEnv(VecEnvWrapper):
+    """Presents the action box as [-1, 1]^n and maps each action back to the env's own box."""
+
+    def __init__(self, venv: VecEnv) -> None:
+        self.env_space = venv.action_space
+        super().__init__(venv, action_space=unit_box(venv.action_space))
+
+    def step_async(self, actions: np.ndarray) -> None:
+        self.venv.step_async(unit_to_box(actions, self.env_space))
+
+    def reset(self) -> Any:
+        return self.venv.reset()
+
+    def step_wait(self) -> Any:
+        return self.venv.step_wait()
+
+
+class UnitActionWrapper(gym.ActionWrapper):
+    """The single-env form of `UnitActionVecEnv`, for evaluation rollouts."""
+
+    def __init__(self, env: gym.Env) -> None:
+        super().__init__(env)
+        self.env_space = env.action_space
+        self.action_space = unit_box(env.action_space)
+
+    def action(self, action: np.ndarray) -> np.ndarray:
+        return unit_to_box(action, self.env_space)
+
+
+def make_env(config: TaskConfig, **overrides: Any) -> gym.Env:
+    """One in-process env as the policy sees it (make arguments from the config, then `overrides`)."""
+    env = gym.make(config.env.id, **{**config.env.kwargs, **overrides})
+    return UnitActionWrapper(env) if config.env.rescale_actions else env
 
 
 def make_vec_env(
@@ -24,4 +77,6 @@ def make_vec_env(
         venv: VecEnv = DummyVecEnv([lambda: gym.make(config.env.id, **config.env.kwargs) for _ in range(count)])
     else:
         venv = RemoteVecEnv(config.task, connect=connect, min_workers=min_workers, discovery_timeout=discovery_timeout)
+    if config.env.rescale_actions:
+        venv = UnitActionVecEnv(venv)
     return VecMonitor(venv)

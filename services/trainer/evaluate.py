@@ -17,6 +17,8 @@ import gymnasium as gym
 import linguafluid.sim.envs  # noqa: F401  (registers LinguaFluid ids)
 import numpy as np
 from linguafluid.trainer.config import load_config
+from linguafluid.trainer.envs import UnitActionWrapper, make_env
+from linguafluid.trainer.records import write_json
 from linguafluid.trainer.reward import RewardClient
 from linguafluid.trainer.transforms import RawCosine, RewardTransform
 from scipy.stats import kendalltau, spearmanr
@@ -26,7 +28,8 @@ MAX_TEXTS_PER_REQUEST = 1024
 
 
 def rollout(model: PPO, env: gym.Env, seed: int) -> dict[str, Any]:
-    """One deterministic episode: observations, actions, physical rewards and the infos after each step."""
+    """One deterministic episode: observations, actions (in the env's units), physical rewards and the infos
+    after each step."""
     obs, _ = env.reset(seed=seed)
     trace: dict[str, list[Any]] = {"obs": [], "action": [], "physical": [], "info": []}
     done = False
@@ -34,7 +37,7 @@ def rollout(model: PPO, env: gym.Env, seed: int) -> dict[str, Any]:
         action, _ = model.predict(obs, deterministic=True)
         obs, reward, terminated, truncated, info = env.step(action)
         trace["obs"].append(np.asarray(obs))
-        trace["action"].append(np.asarray(action))
+        trace["action"].append(np.asarray(env.action(action) if isinstance(env, UnitActionWrapper) else action))
         trace["physical"].append(float(reward))
         trace["info"].append(info)
         done = terminated or truncated
@@ -74,7 +77,7 @@ def evaluate(
     template = config.template.build()
     model = PPO.load(run_dir / "model.zip", device="cpu")
     overrides = dict(env_overrides or {})
-    env = gym.make(config.env.id, **{**config.env.kwargs, **overrides})
+    env = make_env(config, **overrides)
     name = "-".join(f"{key}-{value}" for key, value in sorted(overrides.items()))
     client = RewardClient.from_config(config.embedder, url=embedder_url)
     transform = config.reward_transform.build()
@@ -118,7 +121,7 @@ def evaluate(
         "spearman_rho": rhos,
     }
     stem = f"eval-{name}" if name else "eval"
-    (run_dir / f"{stem}.json").write_text(json.dumps(result, indent=2))
+    write_json(run_dir / f"{stem}.json", result)
     (run_dir / f"{stem}.md").write_text(markdown_row(result) + "\n")
     if first is not None:
         from linguafluid.trainer.plots import plot_rollout, plot_scatter

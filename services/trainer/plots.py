@@ -123,10 +123,34 @@ def plot_prompt_candidates(candidates: list[Any], path: Path, limit: int = 12) -
         for low, high in candidate.analysis.flat_ranges:
             axis.axvspan(low, high, color="tab:red", alpha=0.15)
         tau = candidate.analysis.kendall_tau
-        axis.set_title(f"{candidate.model} / {candidate.template} / {candidate.transform}\ntau {tau:.2f}", fontsize=8)
+        axis.set_title(
+            f"{candidate.spec.name} ({candidate.served_model}, {candidate.spec.reward_transform.kind})\n"
+            f"tau {tau:.2f}, {candidate.verdict}",
+            fontsize=8,
+        )
         axis.set_xlabel("physical reward", fontsize=8)
         axis.set_ylabel("semantic reward", fontsize=8)
         axis.tick_params(labelsize=7)
     for axis in list(axes.flat)[len(shown) :]:
         axis.axis("off")
+    return _save(figure, path)
+
+
+def plot_prompt_profiles(candidates: list[Any], path: Path, limit: int = 12) -> Path:
+    """Reward against each state coordinate with the others at the goal, one line per candidate (each scaled to its
+    own range over the profile, so shapes compare); the rest state marked."""
+    shown = [c for c in candidates if c.profiles][:limit]
+    coordinates = [p.coordinate for p in shown[0].profiles]
+    figure, axes = plt.subplots(1, len(coordinates), figsize=(6 * len(coordinates), 4), squeeze=False)
+    for axis, coordinate in zip(axes[0], coordinates, strict=True):
+        for candidate in shown:
+            profile = next(p for p in candidate.profiles if p.coordinate == coordinate)
+            rewards = np.asarray(profile.rewards)
+            span = np.ptp(rewards) or 1.0
+            axis.plot(profile.values, (rewards - rewards.min()) / span, label=f"{candidate.spec.name}", lw=1.2)
+        axis.set_xlabel(coordinate)
+        axis.set_ylabel("reward (scaled to its range)")
+        axis.grid(alpha=0.3)
+    axes[0][0].legend(fontsize=7)
+    figure.suptitle("one-dimensional reward profiles, other coordinates at the goal", fontsize=10)
     return _save(figure, path)

@@ -1,32 +1,51 @@
-"""`prompts`: judge goals, templates, models and reward transforms before spending a training run on them.
+"""`prompts`: judge a semantic reward (model, goal, template, transform) before spending a training run on it.
 
-States come from rollouts of random and zero-action policies (and a trained one with `--policy RUN`); each state
-keeps its physical reward. For every (model, goal, template, transform): Kendall tau and Spearman rho against the
-physical reward, the share of monotonicity violations, the flat ranges of the physical reward (where the semantic
-reward changes less than a threshold), and the spread; a ranked table, a recommendation, and plots.
+States come from the task's whole state box (a grid over its physical coordinates) and from rollouts of random,
+zero-action and, with `--policy RUN`, trained policies; each state keeps its physical reward. Per candidate:
+
+- rank agreement with the physical reward (Kendall tau, Spearman rho) over the box and over the rollouts, flat
+  ranges and monotonicity violations;
+- the attractor check: the reward of the passive rest state (pendulum hanging still, Burgers under zero control,
+  cylinder at xi = 0) against the goal's neighbourhood, and the share of states that score above the rest state
+  while far from the goal. A reward that ranks rollouts well can still make the rest state a trap;
+- one-dimensional profiles (reward against each coordinate, the others at their goal values), plotted;
+- distinct sentences per 1e5 rollout steps (cache pressure and embedding cost);
+- a verdict: `ok`, or the words naming what fails (`trapped`, `flat`, `weak`), with the reasons.
 """
 
 from __future__ import annotations
 
-import json
+import itertools
 import math
 from dataclasses import asdict, dataclass, field
 from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
-import gymnasium as gym
-import linguafluid.sim.envs  # noqa: F401  (registers LinguaFluid ids)
 import numpy as np
 import yaml
+from linguafluid.sim.state_boxes import StateBox
+from linguafluid.sim.tasks import get_task
 from linguafluid.trainer.config import TaskConfig, TemplateConfig
+from linguafluid.trainer.envs import make_env
 from linguafluid.trainer.evaluate import semantic_rewards
+from linguafluid.trainer.records import write_json
 from linguafluid.trainer.reward import RewardClient
-from linguafluid.trainer.templates import StateTemplate
-from linguafluid.trainer.transforms import GoalBaselineProjection, MinMaxBetweenAnchors, RawCosine, RewardTransform
+from linguafluid.trainer.transforms import TransformConfig
+from pydantic import BaseModel, ConfigDict, ValidationError
 from scipy.stats import kendalltau, spearmanr
 
-DEFAULT_BASELINE = "A description of the state of the system"
+ROLLOUT_POLICIES = ("random", "zero")
+# Verdict thresholds (see docs/results/prompt-search.md for how they separate rewards that train from those that do
+# not): the goal's neighbourhood must beat the rest state by this share of the reward's range over the box ...
+MIN_REST_MARGIN = 0.2
+# ... at most this share of the states that beat the rest state may lie far (distance > 1) from the goal ...
+MAX_FAR_HIGH_SHARE = 0.15
+# ... and the reward must rank the box's states with at least this Kendall tau, and vary at all.
+MIN_BOX_TAU = 0.3
+MIN_SPREAD = 1e-4
+FAR = 1.0  # distance from the goal (StateBox.distance) beyond which a state is far
+NEAR = 0.4  # and within which it is the goal's neighbourhood
 
 
 @dataclass
@@ -34,19 +53,104 @@ class StateSample:
     obs: np.ndarray
     info: dict[str, Any]
     physical: float
-    policy: str
+    policy: str  # "grid", "random", "zero", "trained"
+    point: dict[str, float] | None = None  # the state box coordinates, for grid states
+
+
+class CandidateSpec(BaseModel):
+    """One semantic reward to judge: the four things a config's reward is made of."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    name: str
+    model: str | None = None  # None: the embedder's default
+    goal: str
+    template: TemplateConfig
+    reward_transform: TransformConfig = TransformConfig()
+
+    @classmethod
+    def of_config(cls, config: TaskConfig, name: str = "config", model: str | None = None) -> CandidateSpec:
+        return cls(
+            name=name,
+            model=model or config.embedder.model,
+            goal=config.goal,
+            template=config.template,
+            reward_transform=config.reward_transform,
+        )
+
+
+def load_candidates(path: Path) -> list[CandidateSpec]:
+    """A YAML list of candidates: {name, goal, template: {format, quantities, labels}, reward_transform?, model?}."""
+    raw = yaml.safe_load(path.read_text())
+    if not isinstance(raw, list) or not raw:
+        raise ValueError(f"{path}: expected a list of candidates (name, goal, template, reward_transform, model)")
+    try:
+        specs = [CandidateSpec.model_validate(item) for item in raw]
+    except ValidationError as error:
+        raise ValueError(f"{path}: {error}") from None
+    for spec in specs:
+        spec.template.build()
+        spec.reward_transform.build()
+    return specs
+
+
+def load_templates(config: TaskConfig, path: Path | None) -> dict[str, TemplateConfig]:
+    if path is None:
+        return {"config": config.template}
+    raw = yaml.safe_load(path.read_text())
+    if not isinstance(raw, dict) or not raw:
+        raise ValueError(f"{path}: expected a mapping of template name -> template (format, quantities, labels)")
+    templates = {name: TemplateConfig.model_validate(spec) for name, spec in raw.items()}
+    for template in templates.values():
+        template.build()
+    return templates
+
+
+def load_goals(config: TaskConfig, path: Path | None) -> list[str]:
+    if path is None:
+        return [config.goal]
+    goals = [line.strip() for line in path.read_text().splitlines() if line.strip() and not line.startswith("#")]
+    if not goals:
+        raise ValueError(f"{path} holds no goal sentences (one per line)")
+    return goals
+
+
+def cross_candidates(
+    config: TaskConfig, models: list[str | None], goals: list[str], templates: dict[str, TemplateConfig]
+) -> list[CandidateSpec]:
+    """The config's own reward first, then every other (model, goal, template) with the config's transform."""
+    own = CandidateSpec.of_config(config)
+    specs = [own]
+    for model, goal, (name, template) in itertools.product(models, goals, templates.items()):
+        spec = CandidateSpec(
+            name=name, model=model, goal=goal, template=template, reward_transform=config.reward_transform
+        )
+        if (spec.model or own.model, spec.goal, spec.template) != (own.model, own.goal, own.template):
+            specs.append(spec)
+    return specs
+
+
+def box_samples(box: StateBox, per_axis: int) -> list[StateSample]:
+    """A regular grid of `per_axis` points per coordinate over the box (41 x 41 for the pendulum by default)."""
+    axes = {name: np.linspace(low, high, per_axis) for name, (low, high) in box.ranges.items()}
+    samples = []
+    for values in itertools.product(*axes.values()):
+        point = {name: float(v) for name, v in zip(axes, values, strict=True)}
+        obs, info, physical = box.point(point)
+        samples.append(StateSample(obs, info, physical, "grid", point))
+    return samples
 
 
 def collect_states(
     config: TaskConfig,
     count: int,
     *,
-    policies: tuple[str, ...] = ("random", "zero"),
+    policies: tuple[str, ...] = ROLLOUT_POLICIES,
     run: Path | None = None,
     seed: int = 0,
 ) -> list[StateSample]:
     """About `count` states, shared among the policies, from seeded episodes."""
-    env = gym.make(config.env.id, **config.env.kwargs)
+    env = make_env(config)
     env.action_space.seed(seed)
     actors: dict[str, Any] = {
         "random": lambda obs: env.action_space.sample(),
@@ -128,127 +232,193 @@ def analyse(physical: np.ndarray, semantic: np.ndarray, *, bins: int = 20, flat_
 
 
 @dataclass
+class AttractorCheck:
+    rest_reward: float  # the zero-action fixed point
+    goal_reward: float  # the goal state itself
+    neighbourhood_reward: float  # mean over box states within NEAR of the goal
+    rest_margin: float  # (neighbourhood - rest) / the reward's range over the box
+    far_high_share: float  # of the box states scoring above the rest state, the share farther than FAR from the goal
+
+
+def attractor_check(box: StateBox, grid: list[StateSample], grid_rewards: np.ndarray, rest: float, goal: float):
+    distances = np.array([box.distance(s.point or {}, box.goal) for s in grid])
+    near = distances <= NEAR
+    neighbourhood = float(grid_rewards[near].mean()) if near.any() else goal
+    span = float(np.ptp(grid_rewards)) or math.inf
+    above = grid_rewards > rest
+    far_high = float(np.mean(distances[above] > FAR)) if above.any() else 0.0
+    return AttractorCheck(rest, goal, neighbourhood, (neighbourhood - rest) / span, far_high)
+
+
+@dataclass
+class Profile:
+    coordinate: str
+    values: list[float]
+    rewards: list[float]
+
+
+@dataclass
 class Candidate:
-    model: str
-    goal: str
-    template: str
-    transform: str
-    analysis: Analysis
+    spec: CandidateSpec
+    served_model: str
+    analysis: Analysis  # over every sampled state
+    box_tau: float
+    rollout_tau: float
+    attractor: AttractorCheck | None
+    profiles: list[Profile]
+    sentences_per_1e5_steps: float  # distinct sentences in the rollouts, scaled to 1e5 steps
+    verdict: str = "ok"
+    reasons: list[str] = field(default_factory=list)
     physical: np.ndarray = field(repr=False, default_factory=lambda: np.zeros(0))
     semantic: np.ndarray = field(repr=False, default_factory=lambda: np.zeros(0))
 
     def summary(self) -> dict[str, Any]:
         return {
-            "model": self.model,
-            "goal": self.goal,
-            "template": self.template,
-            "transform": self.transform,
+            "name": self.spec.name,
+            "model": self.served_model,
+            "goal": self.spec.goal,
+            "template": self.spec.template.model_dump(),
+            "reward_transform": self.spec.reward_transform.model_dump(exclude_none=True),
+            "verdict": self.verdict,
+            "reasons": self.reasons,
+            "box_kendall_tau": self.box_tau,
+            "rollout_kendall_tau": self.rollout_tau,
+            "attractor": asdict(self.attractor) if self.attractor else None,
+            "sentences_per_1e5_steps": self.sentences_per_1e5_steps,
             "analysis": asdict(self.analysis),
+            "profiles": [asdict(p) for p in self.profiles],
         }
 
-    def score(self) -> tuple[float, float, int]:
-        tau = self.analysis.kendall_tau
-        return (
-            -1.0 if math.isnan(tau) else tau,
-            -self.analysis.monotonicity_violations,
-            -len(self.analysis.flat_ranges),
-        )
+
+def judge(candidate: Candidate) -> tuple[str, list[str]]:
+    """`ok`, or the failing checks joined by '+', with one reason per failed check."""
+    failures: dict[str, str] = {}
+    a = candidate.attractor
+    if a is not None:
+        if a.rest_margin < MIN_REST_MARGIN:
+            failures["trapped"] = (
+                f"the rest state scores {a.rest_reward:.4f} against {a.neighbourhood_reward:.4f} near the goal: a "
+                f"margin of {a.rest_margin:.0%} of the reward's range (needs {MIN_REST_MARGIN:.0%})"
+            )
+        if a.far_high_share > MAX_FAR_HIGH_SHARE:
+            message = f"{a.far_high_share:.0%} of the states scoring above the rest state are far from the goal"
+            failures["trapped"] = "; ".join(filter(None, [failures.get("trapped"), message]))
+    if candidate.analysis.spread < MIN_SPREAD:
+        failures["flat"] = f"the reward hardly varies (std {candidate.analysis.spread:.2e})"
+    if not math.isnan(candidate.box_tau) and candidate.box_tau < MIN_BOX_TAU:
+        failures["weak"] = f"it ranks the box's states with tau {candidate.box_tau:.2f} (needs {MIN_BOX_TAU})"
+    if not failures:
+        return "ok", []
+    return "+".join(failures), list(failures.values())
 
 
-def transforms_for(samples: list[StateSample], template: StateTemplate, baseline: str) -> list[RewardTransform]:
-    best = max(samples, key=lambda s: s.physical)
-    worst = min(samples, key=lambda s: s.physical)
-    anchors = MinMaxBetweenAnchors(template.describe(best.obs, best.info), template.describe(worst.obs, worst.info))
-    return [RawCosine(), anchors, GoalBaselineProjection(baseline, alpha=0.5)]
+def _tau(physical: np.ndarray, semantic: np.ndarray) -> float:
+    if len(physical) < 2 or np.ptp(semantic) == 0 or np.ptp(physical) == 0:
+        return math.nan
+    return float(kendalltau(semantic, physical).statistic)
 
 
-def load_templates(config: TaskConfig, path: Path | None) -> dict[str, StateTemplate]:
-    if path is None:
-        return {"config": config.template.build()}
-    raw = yaml.safe_load(path.read_text())
-    if not isinstance(raw, dict) or not raw:
-        raise ValueError(f"{path}: expected a mapping of template name -> template (format, quantities, labels)")
-    return {name: TemplateConfig.model_validate(spec).build() for name, spec in raw.items()}
+def _profiles(box: StateBox, spec: CandidateSpec, client: RewardClient, points: int = 61) -> list[Profile]:
+    template, transform = spec.template.build(), spec.reward_transform.build()
+    profiles = []
+    for name, (low, high) in box.ranges.items():
+        values = np.linspace(low, high, points)
+        states = [box.point({**box.goal, name: float(v)}) for v in values]
+        descriptions = [template.describe(obs, info) for obs, info, _ in states]
+        rewards = semantic_rewards(client, spec.goal, descriptions, transform)
+        profiles.append(Profile(name, values.tolist(), rewards.tolist()))
+    return profiles
 
 
-def load_goals(config: TaskConfig, path: Path | None) -> list[str]:
-    if path is None:
-        return [config.goal]
-    goals = [line.strip() for line in path.read_text().splitlines() if line.strip() and not line.startswith("#")]
-    if not goals:
-        raise ValueError(f"{path} holds no goal sentences (one per line)")
-    return goals
-
-
-def evaluate_prompts(
+def evaluate_candidates(
     config: TaskConfig,
+    specs: list[CandidateSpec],
+    samples: list[StateSample],
     *,
     embedder_url: str | None,
-    models: list[str | None],
-    goals: list[str],
-    templates: dict[str, StateTemplate],
-    samples: list[StateSample],
-    baseline: str = DEFAULT_BASELINE,
     flat_fraction: float = 0.01,
 ) -> list[Candidate]:
+    """Every candidate over the same states; in the order given (the config's own first)."""
+    box = get_task(config.task).state_box
     physical = np.array([s.physical for s in samples])
+    is_grid = np.array([s.policy == "grid" for s in samples])
+    grid = [s for s in samples if s.policy == "grid"]
+    rollout_steps = int((~is_grid).sum())
     candidates = []
-    for model in models:
-        client = RewardClient.from_config(config.embedder.model_copy(update={"model": model}), url=embedder_url)
+    for spec in specs:
+        client = RewardClient.from_config(config.embedder.model_copy(update={"model": spec.model}), url=embedder_url)
         try:
-            for template_name, template in templates.items():
-                descriptions = [template.describe(s.obs, s.info) for s in samples]
-                distinct = sorted(set(descriptions))
-                index = {text: i for i, text in enumerate(distinct)}
-                for goal in goals:
-                    for transform in transforms_for(samples, template, baseline):
-                        scores = semantic_rewards(client, goal, distinct, transform)
-                        semantic = scores[[index[d] for d in descriptions]]
-                        analysis = analyse(physical, semantic, flat_fraction=flat_fraction)
-                        analysis.distinct_sentences = len(distinct)
-                        name = client.served_model or model or "default"
-                        candidates.append(
-                            Candidate(name, goal, template_name, transform.name, analysis, physical, semantic)
-                        )
+            template, transform = spec.template.build(), spec.reward_transform.build()
+            extra = []
+            if box is not None:
+                rest_obs, rest_info, _ = box.point(box.rest)
+                goal_obs, goal_info, _ = box.point(box.goal)
+                extra = [template.describe(rest_obs, rest_info), template.describe(goal_obs, goal_info)]
+            descriptions = [template.describe(s.obs, s.info) for s in samples]
+            distinct = sorted(set(descriptions) | set(extra))
+            index = {text: i for i, text in enumerate(distinct)}
+            scores = semantic_rewards(client, spec.goal, distinct, transform)
+            semantic = scores[[index[d] for d in descriptions]]
+            analysis = analyse(physical, semantic, flat_fraction=flat_fraction)
+            analysis.distinct_sentences = len(set(descriptions))
+            rollout_sentences = {d for d, g in zip(descriptions, is_grid, strict=True) if not g}
+            attractor, profiles = None, []
+            if box is not None and grid:
+                rest, goal = (float(scores[index[text]]) for text in extra)
+                attractor = attractor_check(box, grid, semantic[is_grid], rest, goal)
+                profiles = _profiles(box, spec, client)
+            candidate = Candidate(
+                spec=spec,
+                served_model=client.served_model or spec.model or "default",
+                analysis=analysis,
+                box_tau=_tau(physical[is_grid], semantic[is_grid]),
+                rollout_tau=_tau(physical[~is_grid], semantic[~is_grid]),
+                attractor=attractor,
+                profiles=profiles,
+                sentences_per_1e5_steps=len(rollout_sentences) * 1e5 / rollout_steps if rollout_steps else 0.0,
+                physical=physical,
+                semantic=semantic,
+            )
+            candidate.verdict, candidate.reasons = judge(candidate)
+            candidates.append(candidate)
         finally:
             client.close()
-    return sorted(candidates, key=Candidate.score, reverse=True)
+    return candidates
 
 
-def _fmt(value: float) -> str:
-    return "n/a" if math.isnan(value) else f"{value:.3f}"
+def _fmt(value: float | None, digits: int = 3) -> str:
+    return "n/a" if value is None or math.isnan(value) else f"{value:.{digits}f}"
 
 
 def report_markdown(config: TaskConfig, candidates: list[Candidate], samples: list[StateSample]) -> str:
-    policies = sorted({s.policy for s in samples})
+    sources = ", ".join(f"{sum(s.policy == p for s in samples)} {p}" for p in dict.fromkeys(s.policy for s in samples))
     lines = [
         f"# Prompt lab: {config.task}",
         "",
-        f"{len(samples)} states from {', '.join(policies)} rollouts; physical metric: the env's reward.",
+        f"{len(samples)} states ({sources}); physical metric: the env's reward.",
         "",
-        "| rank | model | goal | template | transform | tau | rho | violations | flat ranges | spread | sentences |",
+        "| candidate | model | transform | verdict | tau box | tau rollouts | rest | near goal | margin | "
+        "far & high | sentences / 1e5 steps |",
         "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for rank, c in enumerate(candidates, 1):
-        a = c.analysis
-        flat = "; ".join(f"[{lo:.2f}, {hi:.2f}]" for lo, hi in a.flat_ranges) or "none"
+    for c in candidates:
+        a = c.attractor
         lines.append(
-            f"| {rank} | {c.model} | {c.goal} | {c.template} | {c.transform} | {_fmt(a.kendall_tau)} | "
-            f"{_fmt(a.spearman_rho)} | {a.monotonicity_violations:.0%} | {flat} | {a.spread:.4f} | "
-            f"{a.distinct_sentences} |"
+            f"| {c.spec.name} | {c.served_model} | {c.spec.reward_transform.kind} | **{c.verdict}** | "
+            f"{_fmt(c.box_tau, 2)} | {_fmt(c.rollout_tau, 2)} | {_fmt(a.rest_reward if a else None)} | "
+            f"{_fmt(a.neighbourhood_reward if a else None)} | {f'{a.rest_margin:.0%}' if a else 'n/a'} | "
+            f"{f'{a.far_high_share:.0%}' if a else 'n/a'} | {c.sentences_per_1e5_steps:,.0f} |"
         )
-    best = candidates[0]
-    lines += [
-        "",
-        "## Recommendation",
-        "",
-        f'Use model `{best.model}`, goal "{best.goal}", template '
-        f"`{best.template}` with the `{best.transform}` transform (tau {_fmt(best.analysis.kendall_tau)}).",
-    ]
-    if best.analysis.flat_ranges:
-        lines.append("Its flat ranges give PPO no signal there: consider finer bins or numbers in the sentence.")
-    if not math.isnan(best.analysis.kendall_tau) and best.analysis.kendall_tau < 0.3:
-        lines.append("Even the best candidate ranks states poorly (tau < 0.3): rewrite the template first.")
+    lines += ["", "## Verdicts", ""]
+    for c in candidates:
+        lines.append(f"- **{c.spec.name}**: {c.verdict}" + (": " + "; ".join(c.reasons) if c.reasons else ""))
+    usable = [c for c in candidates if c.verdict == "ok"]
+    lines += ["", "## Recommendation", ""]
+    if usable:
+        best = max(usable, key=lambda c: c.box_tau if not math.isnan(c.box_tau) else -1.0)
+        lines.append(f"`{best.spec.name}` passes every check with the best tau over the box ({_fmt(best.box_tau, 2)}).")
+    else:
+        lines.append("No candidate passes: rewrite the template or contrast it with the rest state before training.")
     return "\n".join(lines) + "\n"
 
 
@@ -263,9 +433,11 @@ def write_report(
         "states": len(samples),
         "candidates": [c.summary() for c in candidates],
     }
-    (out / "report.json").write_text(json.dumps(record, indent=2, allow_nan=True))
+    write_json(out / "report.json", record)
     if plots:
-        from linguafluid.trainer.plots import plot_prompt_candidates
+        from linguafluid.trainer.plots import plot_prompt_candidates, plot_prompt_profiles
 
         plot_prompt_candidates(candidates, out / "relationships.png")
+        if any(c.profiles for c in candidates):
+            plot_prompt_profiles(candidates, out / "profiles.png")
     return out

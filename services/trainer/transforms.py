@@ -3,6 +3,8 @@
 - raw:        cos(phi(g), phi(s)), the paper's reward.
 - minmax:     (cos(g, s) - cos(g, worst)) / (cos(g, best) - cos(g, worst)), between two anchor sentences that
               describe the best and the worst states: a monotone rescaling that spreads the useful range to [0, 1].
+- contrast:   cos(g, s) - cos(a, s), against an anti-goal sentence a (`baseline`, e.g. the rest state): a
+              sentence earns reward for being like the goal *and* unlike the state to leave.
 - projection: VLM-RM's goal-baseline regularisation (Rocamonde et al. 2023): with unit embeddings g (goal) and
               b (baseline prompt), d = g - b, P = alpha d d^T / |d|^2 + (1 - alpha) I, r = 1 - |(x - g) P|^2 / 2;
               alpha = 0 gives back the raw cosine (up to the factor 1 - |x - g|^2 / 2 = cos).
@@ -24,10 +26,10 @@ class RewardBackend(Protocol):
 class TransformConfig(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
-    kind: Literal["raw", "minmax", "projection"] = "raw"
+    kind: Literal["raw", "minmax", "contrast", "projection"] = "raw"
     best: str | None = None  # minmax: a sentence of the best state
     worst: str | None = None  # minmax: a sentence of the worst state
-    baseline: str | None = None  # projection: the baseline prompt
+    baseline: str | None = None  # projection: the baseline prompt; contrast: the anti-goal sentence
     alpha: float = Field(default=0.5, ge=0, le=1)
 
     def build(self) -> RewardTransform:
@@ -38,7 +40,9 @@ class TransformConfig(BaseModel):
                 raise ValueError("the minmax transform needs 'best' and 'worst' anchor sentences")
             return MinMaxBetweenAnchors(self.best, self.worst)
         if not self.baseline:
-            raise ValueError("the projection transform needs a 'baseline' prompt")
+            raise ValueError(f"the {self.kind} transform needs a 'baseline' sentence")
+        if self.kind == "contrast":
+            return ContrastWithAntiGoal(self.baseline)
         return GoalBaselineProjection(self.baseline, self.alpha)
 
 
@@ -66,6 +70,17 @@ class MinMaxBetweenAnchors:
         if high <= low:
             raise ValueError(f"anchor {self.best!r} does not score above {self.worst!r} for this goal and model")
         return (raw - low) / (high - low)
+
+
+class ContrastWithAntiGoal:
+    def __init__(self, anti_goal: str) -> None:
+        self.anti_goal = anti_goal
+        self.name = "contrast"
+
+    def __call__(self, backend: RewardBackend, goal: str, descriptions: list[str]) -> np.ndarray:
+        towards = backend.rewards(goal, descriptions)
+        away = backend.rewards(self.anti_goal, descriptions)
+        return towards - away
 
 
 class GoalBaselineProjection:

@@ -8,13 +8,29 @@ import sys
 from pathlib import Path
 
 import numpy as np
-from linguafluid.trainer.config import load_config
-from linguafluid.trainer.prompts import analyse, collect_states, evaluate_prompts
+from linguafluid.sim.state_boxes import PENDULUM
+from linguafluid.trainer.config import TemplateConfig, load_config
+from linguafluid.trainer.prompts import (
+    CandidateSpec,
+    analyse,
+    box_samples,
+    collect_states,
+    evaluate_candidates,
+    judge,
+    load_candidates,
+)
 from linguafluid.trainer.reward import RewardClient
-from linguafluid.trainer.templates import StateTemplate
-from linguafluid.trainer.transforms import GoalBaselineProjection, MinMaxBetweenAnchors, RawCosine
+from linguafluid.trainer.transforms import (
+    ContrastWithAntiGoal,
+    GoalBaselineProjection,
+    MinMaxBetweenAnchors,
+    RawCosine,
+)
 
-BURGERS = load_config("configs/burgers.yaml")
+ROOT = Path(__file__).resolve().parents[2]
+BURGERS = load_config(ROOT / "configs" / "burgers.yaml")
+PAPER_PENDULUM = load_config(ROOT / "configs" / "paper" / "pendulum.yaml")
+PENDULUM_DEFAULT = load_config(ROOT / "configs" / "pendulum.yaml")
 
 
 def test_monotone_relationship_has_tau_one_and_no_flat_range() -> None:
@@ -33,29 +49,20 @@ def test_reversed_relationship_is_all_violations() -> None:
 
 def test_repeated_sentence_over_a_range_is_reported_flat(embedder_url: str) -> None:
     samples = collect_states(BURGERS, 300)
-    coarse = {
-        "coarse": StateTemplate(
-            "The flow is {size}",
-            {"l2": 'info["observation_l2"]'},
-            {"size": {"of": "l2", "edges": [0.5, 1.0], "names": ["calm", "wavy", "wild"]}},
-        )
-    }
-    (raw, *_) = [
-        c
-        for c in evaluate_prompts(
-            BURGERS,
-            embedder_url=embedder_url,
-            models=[None],
-            goals=["The flow is calm"],
-            templates=coarse,
-            samples=samples,
-        )
-        if c.transform == "raw"
-    ]
-    assert raw.analysis.distinct_sentences == 3
+    coarse = CandidateSpec(
+        name="coarse",
+        goal="The flow is calm",
+        template=TemplateConfig(
+            format="The flow is {size}",
+            quantities={"l2": 'info["observation_l2"]'},
+            labels={"size": {"of": "l2", "edges": [0.5, 1.0], "names": ["calm", "wavy", "wild"]}},
+        ),
+    )
+    (candidate,) = evaluate_candidates(BURGERS, [coarse], samples, embedder_url=embedder_url)
+    assert candidate.analysis.distinct_sentences == 3
     # the physical reward is -L2, so "wavy" holds every state with physical reward in (-1.0, -0.5]
-    wavy = [(lo, hi) for lo, hi in raw.analysis.flat_ranges if lo >= -1.0 - 1e-9 and hi <= -0.5 + 1e-9]
-    assert wavy, raw.analysis.flat_ranges
+    wavy = [(lo, hi) for lo, hi in candidate.analysis.flat_ranges if lo >= -1.0 - 1e-9 and hi <= -0.5 + 1e-9]
+    assert wavy, candidate.analysis.flat_ranges
 
 
 def test_transforms_preserve_ranking_where_they_should(embedder_url: str) -> None:
@@ -71,7 +78,67 @@ def test_transforms_preserve_ranking_where_they_should(embedder_url: str) -> Non
     assert projected.shape == raw.shape and np.all(projected <= 1.0 + 1e-9)
 
 
-def test_prompts_command_writes_a_ranked_report(tmp_path: Path, embedder_url: str) -> None:
+def test_contrast_is_the_difference_of_two_cosines(embedder_url: str) -> None:
+    client = RewardClient(embedder_url)
+    texts = ["The pendulum is upright", "The pendulum hangs down", "A cat"]
+    towards = RawCosine()(client, "The pendulum is upright", texts)
+    away = RawCosine()(client, "The pendulum hangs down", texts)
+    contrast = ContrastWithAntiGoal("The pendulum hangs down")(client, "The pendulum is upright", texts)
+    np.testing.assert_allclose(contrast, towards - away, atol=1e-6)
+    assert contrast[0] > 0 > contrast[1]  # like the goal scores up, like the anti-goal scores down
+
+
+def test_box_grid_covers_the_pendulum_box_and_knows_its_physics() -> None:
+    grid = box_samples(PENDULUM, 5)
+    assert len(grid) == 25 and {s.policy for s in grid} == {"grid"}
+    upright = next(s for s in grid if s.point == {"theta": 0.0, "theta_dot": 0.0})
+    assert upright.physical == 0.0 and np.allclose(upright.obs, [1.0, 0.0, 0.0])
+    hanging_fast = next(s for s in grid if abs(s.point["theta"] - np.pi) < 1e-9 and s.point["theta_dot"] == 8.0)
+    assert np.isclose(hanging_fast.physical, -(np.pi**2 + 0.1 * 64.0), atol=1e-6)
+
+
+def _judged(config, embedder_url: str):
+    samples = box_samples(PENDULUM, 21) + collect_states(config, 200)
+    (candidate,) = evaluate_candidates(config, [CandidateSpec.of_config(config)], samples, embedder_url=embedder_url)
+    return candidate
+
+
+def test_the_lab_calls_the_papers_pendulum_template_trapped(embedder_url: str) -> None:
+    """The paper's numeric template: hanging still scores nearly as well as upright (the policy PPO then learns)."""
+    candidate = _judged(PAPER_PENDULUM, embedder_url)
+    assert "trapped" in candidate.verdict, candidate.summary()
+    assert candidate.attractor is not None and candidate.attractor.rest_margin < 0.2
+    assert candidate.reasons and all(isinstance(r, str) and r for r in candidate.reasons)
+
+
+def test_the_lab_passes_the_shipped_pendulum_default(embedder_url: str) -> None:
+    candidate = _judged(PENDULUM_DEFAULT, embedder_url)
+    assert candidate.verdict == "ok", candidate.reasons
+    profile = {p.coordinate: p for p in candidate.profiles}["theta"]
+    rewards = np.asarray(profile.rewards)
+    assert rewards[np.argmin(np.abs(profile.values))] > rewards[0]  # upright beats hanging on the theta profile
+
+
+def test_judge_names_every_failure() -> None:
+    from linguafluid.trainer.prompts import Analysis, AttractorCheck, Candidate
+
+    flat = Analysis(kendall_tau=0.1, spearman_rho=0.1, monotonicity_violations=0.0, flat_ranges=[], spread=1e-6)
+    trap = AttractorCheck(
+        rest_reward=0.9, goal_reward=0.9, neighbourhood_reward=0.9, rest_margin=0.0, far_high_share=0.5
+    )
+    spec = CandidateSpec(name="x", goal="g", template=PAPER_PENDULUM.template)
+    verdict, reasons = judge(Candidate(spec, "m", flat, 0.1, 0.1, trap, [], 0.0))
+    assert verdict == "trapped+flat+weak" and len(reasons) == 3
+
+
+def test_search_candidates_parse() -> None:
+    specs = load_candidates(ROOT / "configs" / "prompt-search" / "pendulum.yaml")
+    assert specs[0].name == "paper" and specs[0].template == PAPER_PENDULUM.template
+    kinds = {s.reward_transform.kind for s in specs}
+    assert {"raw", "contrast", "projection"} <= kinds and {s.model for s in specs} >= {None, "all-MiniLM-L6-v2"}
+
+
+def test_prompts_command_writes_a_report_with_verdicts(tmp_path: Path, embedder_url: str) -> None:
     goals = tmp_path / "goals.txt"
     goals.write_text("The state is at angle = 0.00, theta_dot = 0.00\nThe pendulum stands upright and still\n")
     command = [
@@ -80,9 +147,11 @@ def test_prompts_command_writes_a_ranked_report(tmp_path: Path, embedder_url: st
         "linguafluid.trainer",
         "prompts",
         "--config",
-        "configs/pendulum.yaml",
+        str(ROOT / "configs" / "paper" / "pendulum.yaml"),
         "--states",
         "200",
+        "--grid",
+        "11",
         "--goals",
         str(goals),
         "--embedder",
@@ -94,8 +163,20 @@ def test_prompts_command_writes_a_ranked_report(tmp_path: Path, embedder_url: st
     assert result.returncode == 0, result.stderr[-2000:]
     report = json.loads((tmp_path / "out" / "report.json").read_text())
     candidates = report["candidates"]
-    assert len(candidates) == 2 * 3 and candidates[0]["model"] == "all-MiniLM-L6-v2"
-    taus = [c["analysis"]["kendall_tau"] for c in candidates]
-    assert taus == sorted(taus, reverse=True)
-    assert "## Recommendation" in (tmp_path / "out" / "report.md").read_text()
-    assert (tmp_path / "out" / "relationships.png").stat().st_size > 10_000
+    # the config's own reward first, then the other goal with the config's template
+    assert len(candidates) == 2 and candidates[0]["goal"] == PAPER_PENDULUM.goal
+    for candidate in candidates:
+        assert candidate["verdict"] == "ok" or candidate["reasons"]
+        assert {"rest_reward", "neighbourhood_reward", "far_high_share"} <= set(candidate["attractor"])
+        assert candidate["sentences_per_1e5_steps"] > 0
+    assert "## Verdicts" in (tmp_path / "out" / "report.md").read_text()
+    for name in ("relationships.png", "profiles.png"):
+        assert_not_blank(tmp_path / "out" / name)
+
+
+def assert_not_blank(path: Path) -> None:
+    import matplotlib.image
+
+    pixels = matplotlib.image.imread(path)
+    assert pixels.shape[0] > 100 and pixels.shape[1] > 100
+    assert pixels[..., :3].std() > 0.05, f"{path} is blank"

@@ -1,0 +1,31 @@
+# Bluff-body drag control by a rotating cylinder (LinguaFluid/CylinderWake-v0, the lattice-Boltzmann task), on the
+# paper's binned C_P^2 template, as the paper writes it.
+task: cylinder
+goal: "Drag is negligible, well done, C_P^2 = 0.000"
+template:
+  format: "{drag}, C_P^2 = {cp2:.3f}"
+  quantities:
+    cp2: 'info["C_P"] ** 2'
+  labels:
+    drag:
+      of: cp2
+      edges: [0.01, 0.05, 0.10, 0.20, 0.35]
+      names: ["Drag is negligible, well done", "Drag is minimal with slight resistance",
+              "Drag is mild but noticeable", "Drag is moderate and affecting motion",
+              "Drag is strong and significantly slowing flow", "Severe drag condition detected, flow heavily impeded"]
+env:
+  id: LinguaFluid/CylinderWake-v0
+  n_envs: 1
+ppo:
+  learning_rate: 3.0e-4
+  n_steps: 2048
+  batch_size: 64
+  n_epochs: 10
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.01
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+  net_arch: [64, 64]
+timesteps: 1000000
