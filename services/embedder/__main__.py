@@ -1,17 +1,42 @@
-"""`python -m linguafluid.embedder`: serve the embedder with uvicorn (settings from `LF_EMBEDDER_*`)."""
+"""`python -m linguafluid.embedder [--port 9000 --models all-MiniLM-L6-v2 ...]`: serve the embedder with uvicorn.
+
+Every setting is an `LF_EMBEDDER_*` environment variable and, with the same name in kebab case, a flag; a flag
+wins over the environment. Unknown arguments are refused.
+"""
 
 from __future__ import annotations
 
+import argparse
 import logging
 
 import uvicorn
 from linguafluid.embedder.app import create_app
 from linguafluid.embedder.settings import EmbedderSettings
+from pydantic import ValidationError
 
 
-def main() -> None:
+def parse_settings(argv: list[str] | None = None) -> EmbedderSettings:
+    parser = argparse.ArgumentParser(prog="python -m linguafluid.embedder", description=__doc__.splitlines()[0])
+    for name, field in EmbedderSettings.model_fields.items():
+        parser.add_argument(
+            f"--{name.replace('_', '-')}",
+            dest=name,
+            default=None,
+            metavar=name.upper(),
+            help=f"{field.description or ''} (env LF_EMBEDDER_{name.upper()})".strip(),
+        )
+    given = {name: value for name, value in vars(parser.parse_args(argv)).items() if value is not None}
+    try:
+        return EmbedderSettings(**given)
+    except ValidationError as error:
+        problems = "; ".join(f"--{'.'.join(map(str, e['loc'])).replace('_', '-')}: {e['msg']}" for e in error.errors())
+        parser.error(problems)
+        raise  # unreachable: parser.error exits
+
+
+def main(argv: list[str] | None = None) -> None:
+    settings = parse_settings(argv)
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
-    settings = EmbedderSettings()
     uvicorn.run(create_app(settings), host=settings.host, port=settings.port, log_level="info", access_log=False)
 
 

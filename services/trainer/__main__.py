@@ -9,11 +9,28 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import yaml
+from linguafluid.sim.remote import WorkerError
 from linguafluid.trainer.config import ConfigError
 from linguafluid.trainer.reward import EmbedderUnavailableError, RewardRequestError
+from linguafluid.trainer.templates import TemplateError
+from linguafluid.trainer.transforms import TransformError
 
 if TYPE_CHECKING:
     from linguafluid.trainer.train import TrainOptions
+
+# Failures of the setting, not of the code: one clear line and exit status 1. Anything else (a numpy or SB3 error)
+# is a bug and keeps its traceback.
+OPERATIONAL_ERRORS = (
+    ConfigError,
+    TemplateError,
+    TransformError,
+    EmbedderUnavailableError,
+    RewardRequestError,
+    WorkerError,
+    ConnectionError,
+    TimeoutError,
+    FileNotFoundError,
+)
 
 
 def _train_options(args: argparse.Namespace) -> TrainOptions:
@@ -184,14 +201,7 @@ def main(argv: list[str] | None = None) -> None:
     logging.getLogger("httpx").setLevel(logging.WARNING)  # one line per reward request otherwise
     try:
         args.handler(args)
-    except (
-        ConfigError,
-        EmbedderUnavailableError,
-        RewardRequestError,
-        FileNotFoundError,
-        TimeoutError,
-        ValueError,
-    ) as error:
+    except OPERATIONAL_ERRORS as error:
         print(f"error: {error}", file=sys.stderr)
         raise SystemExit(1) from None
 

@@ -6,9 +6,10 @@ from pathlib import Path
 from typing import Any
 
 import yaml
+from linguafluid.sim.state_boxes import StateBox
 from linguafluid.trainer.templates import StateTemplate, TemplateError
 from linguafluid.trainer.transforms import TransformConfig
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 
 class _Strict(BaseModel):
@@ -81,11 +82,36 @@ class TaskConfig(_Strict):
             raise ValueError(str(error)) from None
         return template
 
+    @model_validator(mode="after")
+    def _template_describes_the_tasks_states(self) -> TaskConfig:
+        """Describe the task's rest state once, so a quantity that is not a scalar (`obs`) or overflows fails on
+        load, not mid-training. Info keys the state box does not model read as 1.0 here."""
+        box = state_box_of(self.task)
+        if box is not None:
+            obs, info, _ = box.point(box.rest)
+            try:
+                self.template.build().describe(obs, _AnyInfo(info))
+            except TemplateError as error:
+                raise ValueError(f"template: {error}") from None
+        return self
+
     @field_validator("reward_transform")
     @classmethod
     def _transform_builds(cls, transform: TransformConfig) -> TransformConfig:
         transform.build()
         return transform
+
+
+class _AnyInfo(dict):
+    def __missing__(self, key: str) -> float:
+        return 1.0
+
+
+def state_box_of(task: str) -> StateBox | None:
+    from linguafluid.sim.tasks import TASKS
+
+    known = TASKS.get(task)
+    return known.state_box if known else None
 
 
 class ConfigError(ValueError):

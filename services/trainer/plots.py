@@ -136,21 +136,27 @@ def plot_prompt_candidates(candidates: list[Any], path: Path, limit: int = 12) -
     return _save(figure, path)
 
 
-def plot_prompt_profiles(candidates: list[Any], path: Path, limit: int = 12) -> Path:
-    """Reward against each state coordinate with the others at the goal, one line per candidate (each scaled to its
-    own range over the profile, so shapes compare); the rest state marked."""
+def plot_prompt_profiles(candidates: list[Any], path: Path, limit: int = 24) -> Path:
+    """One panel per candidate: its reward against each state coordinate (the others at the goal), over the
+    coordinate's range; the goal's reward dashed, the rest state's dotted."""
     shown = [c for c in candidates if c.profiles][:limit]
-    coordinates = [p.coordinate for p in shown[0].profiles]
-    figure, axes = plt.subplots(1, len(coordinates), figsize=(6 * len(coordinates), 4), squeeze=False)
-    for axis, coordinate in zip(axes[0], coordinates, strict=True):
-        for candidate in shown:
-            profile = next(p for p in candidate.profiles if p.coordinate == coordinate)
-            rewards = np.asarray(profile.rewards)
-            span = np.ptp(rewards) or 1.0
-            axis.plot(profile.values, (rewards - rewards.min()) / span, label=f"{candidate.spec.name}", lw=1.2)
-        axis.set_xlabel(coordinate)
-        axis.set_ylabel("reward (scaled to its range)")
+    columns = min(4, len(shown))
+    rows = -(-len(shown) // columns)
+    figure, axes = plt.subplots(rows, columns, figsize=(3.6 * columns, 2.7 * rows), squeeze=False)
+    for axis, candidate in zip(axes.flat, shown, strict=False):
+        for profile in candidate.profiles:
+            values = np.asarray(profile.values)
+            position = (values - values.min()) / (np.ptp(values) or 1.0)
+            axis.plot(position, profile.rewards, lw=1.0, label=profile.coordinate)
+        if candidate.attractor is not None:
+            axis.axhline(candidate.attractor.goal_reward, color="tab:green", ls="--", lw=0.8)
+            axis.axhline(candidate.attractor.rest_reward, color="tab:red", ls=":", lw=1.0)
+        axis.set_title(f"{candidate.spec.name}: {candidate.verdict}", fontsize=8)
+        axis.tick_params(labelsize=7)
         axis.grid(alpha=0.3)
+    for axis in list(axes.flat)[len(shown) :]:
+        axis.axis("off")
     axes[0][0].legend(fontsize=7)
-    figure.suptitle("one-dimensional reward profiles, other coordinates at the goal", fontsize=10)
+    figure.supxlabel("coordinate, from the low to the high end of its range (others at the goal)", fontsize=9)
+    figure.suptitle("reward profiles; dashed: the goal's reward, dotted: the rest state's", fontsize=10)
     return _save(figure, path)

@@ -26,7 +26,7 @@ import numpy as np
 import yaml
 from linguafluid.sim.state_boxes import StateBox
 from linguafluid.sim.tasks import get_task
-from linguafluid.trainer.config import TaskConfig, TemplateConfig
+from linguafluid.trainer.config import ConfigError, TaskConfig, TemplateConfig
 from linguafluid.trainer.envs import make_env
 from linguafluid.trainer.evaluate import semantic_rewards
 from linguafluid.trainer.records import write_json
@@ -36,11 +36,13 @@ from pydantic import BaseModel, ConfigDict, ValidationError
 from scipy.stats import kendalltau, spearmanr
 
 ROLLOUT_POLICIES = ("random", "zero")
-# Verdict thresholds (see docs/results/prompt-search.md for how they separate rewards that train from those that do
-# not): the goal's neighbourhood must beat the rest state by this share of the reward's range over the box ...
+# Verdict thresholds (docs/results/prompt-search.md shows how they separate the rewards that trained from those that
+# did not): the rest state may score above at most this share of the box ...
+MAX_REST_PERCENTILE = 0.5
+# ... the goal's neighbourhood must beat it by this share of the reward's range over the box ...
 MIN_REST_MARGIN = 0.2
-# ... at most this share of the states that beat the rest state may lie far (distance > 1) from the goal ...
-MAX_FAR_HIGH_SHARE = 0.15
+# ... and at most this share of the states that score like the goal's neighbourhood may lie far from the goal ...
+MAX_FAR_HIGH_SHARE = 0.5
 # ... and the reward must rank the box's states with at least this Kendall tau, and vary at all.
 MIN_BOX_TAU = 0.3
 MIN_SPREAD = 1e-4
@@ -83,14 +85,14 @@ def load_candidates(path: Path) -> list[CandidateSpec]:
     """A YAML list of candidates: {name, goal, template: {format, quantities, labels}, reward_transform?, model?}."""
     raw = yaml.safe_load(path.read_text())
     if not isinstance(raw, list) or not raw:
-        raise ValueError(f"{path}: expected a list of candidates (name, goal, template, reward_transform, model)")
+        raise ConfigError(f"{path}: expected a list of candidates (name, goal, template, reward_transform, model)")
     try:
         specs = [CandidateSpec.model_validate(item) for item in raw]
-    except ValidationError as error:
-        raise ValueError(f"{path}: {error}") from None
-    for spec in specs:
-        spec.template.build()
-        spec.reward_transform.build()
+        for spec in specs:
+            spec.template.build()
+            spec.reward_transform.build()
+    except (ValidationError, ValueError) as error:
+        raise ConfigError(f"{path}: {error}") from None
     return specs
 
 
@@ -99,7 +101,7 @@ def load_templates(config: TaskConfig, path: Path | None) -> dict[str, TemplateC
         return {"config": config.template}
     raw = yaml.safe_load(path.read_text())
     if not isinstance(raw, dict) or not raw:
-        raise ValueError(f"{path}: expected a mapping of template name -> template (format, quantities, labels)")
+        raise ConfigError(f"{path}: expected a mapping of template name -> template (format, quantities, labels)")
     templates = {name: TemplateConfig.model_validate(spec) for name, spec in raw.items()}
     for template in templates.values():
         template.build()
@@ -111,7 +113,7 @@ def load_goals(config: TaskConfig, path: Path | None) -> list[str]:
         return [config.goal]
     goals = [line.strip() for line in path.read_text().splitlines() if line.strip() and not line.startswith("#")]
     if not goals:
-        raise ValueError(f"{path} holds no goal sentences (one per line)")
+        raise ConfigError(f"{path} holds no goal sentences (one per line)")
     return goals
 
 
@@ -236,18 +238,32 @@ class AttractorCheck:
     rest_reward: float  # the zero-action fixed point
     goal_reward: float  # the goal state itself
     neighbourhood_reward: float  # mean over box states within NEAR of the goal
+    rest_percentile: float  # share of the box's states that score below the rest state
     rest_margin: float  # (neighbourhood - rest) / the reward's range over the box
-    far_high_share: float  # of the box states scoring above the rest state, the share farther than FAR from the goal
+    far_high_share: float  # of the box states scoring at least the neighbourhood's mean, the share farther than FAR
+    above_rest_far_share: float  # of the box states scoring above the rest state, the share farther than FAR
 
 
-def attractor_check(box: StateBox, grid: list[StateSample], grid_rewards: np.ndarray, rest: float, goal: float):
+def attractor_check(
+    box: StateBox, grid: list[StateSample], grid_rewards: np.ndarray, rest: float, goal: float
+) -> AttractorCheck:
     distances = np.array([box.distance(s.point or {}, box.goal) for s in grid])
     near = distances <= NEAR
     neighbourhood = float(grid_rewards[near].mean()) if near.any() else goal
     span = float(np.ptp(grid_rewards)) or math.inf
-    above = grid_rewards > rest
-    far_high = float(np.mean(distances[above] > FAR)) if above.any() else 0.0
-    return AttractorCheck(rest, goal, neighbourhood, (neighbourhood - rest) / span, far_high)
+
+    def far_share(selected: np.ndarray) -> float:
+        return float(np.mean(distances[selected] > FAR)) if selected.any() else 0.0
+
+    return AttractorCheck(
+        rest_reward=rest,
+        goal_reward=goal,
+        neighbourhood_reward=neighbourhood,
+        rest_percentile=float(np.mean(grid_rewards < rest)),
+        rest_margin=(neighbourhood - rest) / span,
+        far_high_share=far_share(grid_rewards >= neighbourhood),
+        above_rest_far_share=far_share(grid_rewards > rest),
+    )
 
 
 @dataclass
@@ -295,14 +311,23 @@ def judge(candidate: Candidate) -> tuple[str, list[str]]:
     failures: dict[str, str] = {}
     a = candidate.attractor
     if a is not None:
+        trap = []
+        if a.rest_percentile > MAX_REST_PERCENTILE:
+            trap.append(
+                f"the rest state scores above {a.rest_percentile:.0%} of the box (at most {MAX_REST_PERCENTILE:.0%})"
+            )
         if a.rest_margin < MIN_REST_MARGIN:
-            failures["trapped"] = (
-                f"the rest state scores {a.rest_reward:.4f} against {a.neighbourhood_reward:.4f} near the goal: a "
+            trap.append(
+                f"the rest state scores {a.rest_reward:.4f} against {a.neighbourhood_reward:.4f} near the goal, a "
                 f"margin of {a.rest_margin:.0%} of the reward's range (needs {MIN_REST_MARGIN:.0%})"
             )
+        if trap:
+            failures["trapped"] = "; ".join(trap)
         if a.far_high_share > MAX_FAR_HIGH_SHARE:
-            message = f"{a.far_high_share:.0%} of the states scoring above the rest state are far from the goal"
-            failures["trapped"] = "; ".join(filter(None, [failures.get("trapped"), message]))
+            failures["spurious"] = (
+                f"{a.far_high_share:.0%} of the states that score like the goal's neighbourhood are far from the goal "
+                f"(at most {MAX_FAR_HIGH_SHARE:.0%})"
+            )
     if candidate.analysis.spread < MIN_SPREAD:
         failures["flat"] = f"the reward hardly varies (std {candidate.analysis.spread:.2e})"
     if not math.isnan(candidate.box_tau) and candidate.box_tau < MIN_BOX_TAU:
@@ -397,16 +422,17 @@ def report_markdown(config: TaskConfig, candidates: list[Candidate], samples: li
         "",
         f"{len(samples)} states ({sources}); physical metric: the env's reward.",
         "",
-        "| candidate | model | transform | verdict | tau box | tau rollouts | rest | near goal | margin | "
-        "far & high | sentences / 1e5 steps |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        "| candidate | model | transform | verdict | tau box | tau rollouts | rest | near goal | rest above | "
+        "margin | far & high | sentences / 1e5 steps |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for c in candidates:
         a = c.attractor
         lines.append(
             f"| {c.spec.name} | {c.served_model} | {c.spec.reward_transform.kind} | **{c.verdict}** | "
             f"{_fmt(c.box_tau, 2)} | {_fmt(c.rollout_tau, 2)} | {_fmt(a.rest_reward if a else None)} | "
-            f"{_fmt(a.neighbourhood_reward if a else None)} | {f'{a.rest_margin:.0%}' if a else 'n/a'} | "
+            f"{_fmt(a.neighbourhood_reward if a else None)} | {f'{a.rest_percentile:.0%}' if a else 'n/a'} | "
+            f"{f'{a.rest_margin:.0%}' if a else 'n/a'} | "
             f"{f'{a.far_high_share:.0%}' if a else 'n/a'} | {c.sentences_per_1e5_steps:,.0f} |"
         )
     lines += ["", "## Verdicts", ""]

@@ -102,6 +102,7 @@ class RewardClient:
         body = EmbedRequest(texts=list(texts), model=self.model).model_dump(exclude_none=True)
         response = self._post("/embed", body)
         answer = EmbedResponse.model_validate_json(response.content)
+        self.served_model = answer.model
         vectors = np.asarray(answer.embeddings, dtype=np.float32)
         if vectors.shape[0] != len(texts):
             raise RewardRequestError(f"embedder answered {vectors.shape[0]} embeddings for {len(texts)} texts")

@@ -73,16 +73,31 @@ def compile_expression(name: str, source: str) -> Callable[[np.ndarray, Mapping[
             raise TemplateError(f"quantity {name!r}: unknown name {node.id!r} (use obs, info, {', '.join(_FUNCTIONS)})")
         if isinstance(node, ast.Call) and not (isinstance(node.func, ast.Name) and node.func.id in _FUNCTIONS):
             raise TemplateError(f"quantity {name!r}: only {', '.join(_FUNCTIONS)} may be called")
-    code = compile(tree, f"<quantity {name}>", "eval")
+    code = compile(ast.fix_missing_locations(_FloatPower().visit(tree)), f"<quantity {name}>", "eval")
 
     def evaluate(obs: np.ndarray, info: Mapping[str, Any]) -> float:
         try:
-            value = eval(code, {"__builtins__": {}}, {**_FUNCTIONS, "obs": obs, "info": info})
-        except (KeyError, IndexError, TypeError, ValueError, ZeroDivisionError) as error:
+            value = eval(code, {"__builtins__": {}}, {**_FUNCTIONS, "_pow": _float_power, "obs": obs, "info": info})
+            if np.ndim(value) != 0:
+                raise TypeError(f"the value has shape {np.shape(value)}, not a scalar")
+            return float(value)
+        except (KeyError, IndexError, TypeError, ValueError, ZeroDivisionError, OverflowError) as error:
             raise TemplateError(f"quantity {name!r} = {source}: {type(error).__name__}: {error}") from None
-        return float(value)
 
     return evaluate
+
+
+def _float_power(base: Any, exponent: Any) -> float:
+    """`**` in floating point: an overflow raises at once instead of building a huge integer (9**9**9 would hang)."""
+    return math.pow(float(base), float(exponent))
+
+
+class _FloatPower(ast.NodeTransformer):
+    def visit_BinOp(self, node: ast.BinOp) -> ast.AST:
+        self.generic_visit(node)
+        if isinstance(node.op, ast.Pow):
+            return ast.Call(func=ast.Name(id="_pow", ctx=ast.Load()), args=[node.left, node.right], keywords=[])
+        return node
 
 
 @dataclass(frozen=True)

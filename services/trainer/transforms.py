@@ -23,6 +23,10 @@ class RewardBackend(Protocol):
     def embed(self, texts: list[str]) -> np.ndarray: ...
 
 
+class TransformError(ValueError):
+    """A transform cannot score with this goal and model (anchors in the wrong order, goal == baseline)."""
+
+
 class TransformConfig(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
@@ -68,7 +72,7 @@ class MinMaxBetweenAnchors:
         scored = backend.rewards(goal, [self.best, self.worst, *descriptions])
         high, low, raw = scored[0], scored[1], scored[2:]
         if high <= low:
-            raise ValueError(f"anchor {self.best!r} does not score above {self.worst!r} for this goal and model")
+            raise TransformError(f"anchor {self.best!r} does not score above {self.worst!r} for this goal and model")
         return (raw - low) / (high - low)
 
 
@@ -94,7 +98,7 @@ class GoalBaselineProjection:
         direction = g - b
         norm2 = float(direction @ direction)
         if norm2 == 0:
-            raise ValueError("the goal and the baseline embed identically: no direction to project on")
+            raise TransformError("the goal and the baseline embed identically: no direction to project on")
         residual = x - g
         along = (residual @ direction)[:, None] * direction[None, :] / norm2
         projected = self.alpha * along + (1 - self.alpha) * residual  # (x - g) P, P symmetric

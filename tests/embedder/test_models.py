@@ -95,3 +95,24 @@ def test_split_zip_is_assembled_and_checked(tmp_path: Path, monkeypatch: pytest.
         folder = fetch("tiny", target_dir, quiet=True)
         assert (folder / "model.safetensors").read_bytes() == weights and is_complete(folder)
         assert resolve_model("tiny", target_dir) == str(folder)
+
+
+def test_command_line_flags_override_the_environment(monkeypatch) -> None:
+    from linguafluid.embedder.__main__ import parse_settings
+
+    monkeypatch.setenv("LF_EMBEDDER_PORT", "8100")
+    settings = parse_settings(["--port", "9000", "--max-batch", "32", "--models", "all-MiniLM-L6-v2"])
+    assert (settings.port, settings.max_batch, settings.models) == (9000, 32, "all-MiniLM-L6-v2")
+    assert parse_settings([]).port == 8100
+
+
+def test_unknown_or_invalid_flags_are_refused(capsys) -> None:
+    import pytest
+    from linguafluid.embedder.__main__ import parse_settings
+
+    with pytest.raises(SystemExit):
+        parse_settings(["--prot", "9000"])
+    assert "unrecognized arguments: --prot" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        parse_settings(["--port", "nine"])
+    assert "--port" in capsys.readouterr().err

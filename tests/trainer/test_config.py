@@ -7,10 +7,12 @@ from pathlib import Path
 import pytest
 from linguafluid.trainer.config import ConfigError, load_config
 
-CONFIGS = sorted(Path("configs").glob("*.yaml"))
+ROOT = Path(__file__).resolve().parents[2]
+CONFIGS = sorted((ROOT / "configs").glob("*.yaml")) + sorted((ROOT / "configs" / "paper").glob("*.yaml"))
+PENDULUM = ROOT / "configs" / "pendulum.yaml"
 
 
-@pytest.mark.parametrize("path", CONFIGS, ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", CONFIGS, ids=lambda p: f"{p.parent.name}/{p.stem}")
 def test_shipped_configs_load_with_the_papers_ppo(path: Path) -> None:
     config = load_config(path)
     assert config.task == path.stem and config.goal
@@ -23,10 +25,10 @@ def test_shipped_configs_load_with_the_papers_ppo(path: Path) -> None:
 
 def test_errors_name_the_problem(tmp_path: Path) -> None:
     bad = tmp_path / "bad.yaml"
-    bad.write_text(Path("configs/pendulum.yaml").read_text().replace("batch_size: 64", "batch_sise: 64"))
+    bad.write_text(PENDULUM.read_text().replace("batch_size: 64", "batch_sise: 64"))
     with pytest.raises(ConfigError, match=r"ppo\.batch_sise"):
         load_config(bad)
-    bad.write_text(Path("configs/pendulum.yaml").read_text().replace("obs[2]", "obs[2"))
+    bad.write_text(PENDULUM.read_text().replace("obs[2]", "obs[2"))
     with pytest.raises(ConfigError, match="cannot parse"):
         load_config(bad)
     with pytest.raises(ConfigError, match="does not exist"):
@@ -34,3 +36,21 @@ def test_errors_name_the_problem(tmp_path: Path) -> None:
     bad.write_text("- just\n- a list\n")
     with pytest.raises(ConfigError, match="mapping"):
         load_config(bad)
+
+
+@pytest.mark.parametrize(
+    ("quantity", "problem"),
+    [("obs", "not a scalar"), ("10.0**400", "OverflowError"), ("9**9**9", "OverflowError"), ("obs[7]", "IndexError")],
+)
+def test_quantities_that_cannot_describe_a_state_fail_on_load(tmp_path: Path, quantity: str, problem: str) -> None:
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(PENDULUM.read_text().replace('theta_dot: "obs[2]"', f'theta_dot: "{quantity}"'))
+    with pytest.raises(ConfigError, match=problem):
+        load_config(bad)
+
+
+def test_paper_configs_hold_the_papers_templates() -> None:
+    paper = load_config(ROOT / "configs" / "paper" / "pendulum.yaml")
+    assert paper.goal == "The state is at angle = 0.00, theta_dot = 0.00"
+    assert paper.template.format == "The state is at angle = {theta:.2f}, theta_dot = {theta_dot:.2f}"
+    assert paper.reward_transform.kind == "raw"

@@ -107,7 +107,7 @@ def test_the_lab_calls_the_papers_pendulum_template_trapped(embedder_url: str) -
     """The paper's numeric template: hanging still scores nearly as well as upright (the policy PPO then learns)."""
     candidate = _judged(PAPER_PENDULUM, embedder_url)
     assert "trapped" in candidate.verdict, candidate.summary()
-    assert candidate.attractor is not None and candidate.attractor.rest_margin < 0.2
+    assert candidate.attractor is not None and candidate.attractor.rest_percentile > 0.5
     assert candidate.reasons and all(isinstance(r, str) and r for r in candidate.reasons)
 
 
@@ -128,7 +128,7 @@ def test_judge_names_every_failure() -> None:
     )
     spec = CandidateSpec(name="x", goal="g", template=PAPER_PENDULUM.template)
     verdict, reasons = judge(Candidate(spec, "m", flat, 0.1, 0.1, trap, [], 0.0))
-    assert verdict == "trapped+flat+weak" and len(reasons) == 3
+    assert verdict == "trapped+spurious+flat+weak" and len(reasons) == 4
 
 
 def test_search_candidates_parse() -> None:
