@@ -19,6 +19,7 @@ ROOT = Path(__file__).resolve().parents[1]
 SEARCH = ROOT / "configs" / "prompt-search"
 MODELS = "all-mpnet-base-v2,all-MiniLM-L6-v2"
 ROLLOUT_STATES = {"pendulum": 2000, "burgers": 2000, "cylinder": 300}
+SENTENCE_STEPS = {"pendulum": 100_000}  # long rollouts only where steps are cheap
 
 
 def main() -> None:
@@ -38,6 +39,8 @@ def main() -> None:
                     str(SEARCH / f"{task}.yaml"),
                     "--states",
                     str(ROLLOUT_STATES.get(task, 2000)),
+                    "--sentence-steps",
+                    str(SENTENCE_STEPS.get(task, 0)),
                     "--embedder",
                     url,
                     "--out",

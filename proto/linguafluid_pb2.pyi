@@ -25,7 +25,7 @@ class Box(_message.Message):
     def __init__(self, low: _Optional[_Union[Tensor, _Mapping]] = ..., high: _Optional[_Union[Tensor, _Mapping]] = ...) -> None: ...
 
 class EnvSpec(_message.Message):
-    __slots__ = ("task", "env_id", "worker", "num_envs", "observation_space", "action_space", "max_episode_steps", "physical_metric")
+    __slots__ = ("task", "env_id", "worker", "num_envs", "observation_space", "action_space", "max_episode_steps", "physical_metric", "make_kwargs_json")
     TASK_FIELD_NUMBER: _ClassVar[int]
     ENV_ID_FIELD_NUMBER: _ClassVar[int]
     WORKER_FIELD_NUMBER: _ClassVar[int]
@@ -34,6 +34,7 @@ class EnvSpec(_message.Message):
     ACTION_SPACE_FIELD_NUMBER: _ClassVar[int]
     MAX_EPISODE_STEPS_FIELD_NUMBER: _ClassVar[int]
     PHYSICAL_METRIC_FIELD_NUMBER: _ClassVar[int]
+    MAKE_KWARGS_JSON_FIELD_NUMBER: _ClassVar[int]
     task: str
     env_id: str
     worker: str
@@ -42,7 +43,8 @@ class EnvSpec(_message.Message):
     action_space: Box
     max_episode_steps: int
     physical_metric: str
-    def __init__(self, task: _Optional[str] = ..., env_id: _Optional[str] = ..., worker: _Optional[str] = ..., num_envs: _Optional[int] = ..., observation_space: _Optional[_Union[Box, _Mapping]] = ..., action_space: _Optional[_Union[Box, _Mapping]] = ..., max_episode_steps: _Optional[int] = ..., physical_metric: _Optional[str] = ...) -> None: ...
+    make_kwargs_json: str
+    def __init__(self, task: _Optional[str] = ..., env_id: _Optional[str] = ..., worker: _Optional[str] = ..., num_envs: _Optional[int] = ..., observation_space: _Optional[_Union[Box, _Mapping]] = ..., action_space: _Optional[_Union[Box, _Mapping]] = ..., max_episode_steps: _Optional[int] = ..., physical_metric: _Optional[str] = ..., make_kwargs_json: _Optional[str] = ...) -> None: ...
 
 class Info(_message.Message):
     __slots__ = ("scalars", "tensors")

@@ -1,4 +1,5 @@
-"""`python -m linguafluid.sim --task {pendulum,burgers} --envs N [--id W] [--listen E | --connect E]`."""
+"""`python -m linguafluid.sim --task {pendulum,burgers,cylinder} --envs N [--id W] [--listen E | --connect E]
+[--env KEY=VALUE ...]`."""
 
 from __future__ import annotations
 
@@ -9,7 +10,7 @@ import signal
 import socket
 import threading
 
-from linguafluid.sim.tasks import TASKS, get_task
+from linguafluid.sim.tasks import TASKS, get_task, parse_make_argument
 from linguafluid.sim.transport import open_session
 from linguafluid.sim.worker import SimWorker
 
@@ -22,16 +23,23 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--listen", action="append", default=[], metavar="ENDPOINT", help="e.g. tcp/0.0.0.0:7447")
     parser.add_argument("--connect", action="append", default=[], metavar="ENDPOINT", help="e.g. tcp/router:7447")
     parser.add_argument("--mode", choices=("peer", "client"), default=None, help="zenoh mode (default peer)")
+    parser.add_argument(
+        "--env", action="append", default=[], metavar="KEY=VALUE", help="env make argument, e.g. xi0=6 (repeatable)"
+    )
     args = parser.parse_args(argv)
     if args.envs < 1:
         parser.error("--envs must be at least 1")
+    try:
+        make_kwargs = dict(parse_make_argument(item) for item in args.env)
+    except ValueError as error:
+        parser.error(str(error))
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
     worker_id = args.id or f"{socket.gethostname()}-{os.getpid()}"
     stop = threading.Event()
     signal.signal(signal.SIGTERM, lambda *_: stop.set())
     signal.signal(signal.SIGINT, lambda *_: stop.set())
     with open_session(connect=args.connect, listen=args.listen, mode=args.mode) as session:
-        SimWorker(get_task(args.task), args.envs, worker_id, session).serve(stop)
+        SimWorker(get_task(args.task), args.envs, worker_id, session, make_kwargs).serve(stop)
     logging.getLogger("linguafluid.sim").info("worker %s stopped", worker_id)
 
 

@@ -8,6 +8,7 @@ the worker, so a trainer never hangs on a dead worker.
 from __future__ import annotations
 
 import itertools
+import json
 import time
 from collections.abc import Sequence
 from typing import Any
@@ -50,9 +51,11 @@ class RemoteVecEnv(VecEnv):
         discovery_timeout: float = 30.0,
         timeout: float = 1.5,
         session: zenoh.Session | None = None,
+        make_kwargs: dict[str, Any] | None = None,
     ) -> None:
         """Connect to `connect` endpoints (or LF_ZENOH_CONNECT), then use `workers` or wait up to
-        `discovery_timeout` s for at least `min_workers` live workers of `task`."""
+        `discovery_timeout` s for at least `min_workers` live workers of `task`. With `make_kwargs`, every worker
+        must host envs made with exactly those arguments (a trainer's config and its workers must agree)."""
         self.task = keys.check_name("task", task)
         self.timeout = timeout
         self._owns_session = session is None
@@ -80,6 +83,8 @@ class RemoteVecEnv(VecEnv):
             for worker in self.workers
             for operation in ("reset", "step")
         }
+        if make_kwargs is not None:
+            self._check_make_kwargs(make_kwargs)
         counts = [self.specs[w].num_envs for w in self.workers]
         self._slices = dict(zip(self.workers, _slices(counts), strict=True))
         self._seq = 0
@@ -87,6 +92,17 @@ class RemoteVecEnv(VecEnv):
         super().__init__(sum(counts), observation_space, action_space)
 
     # discovery -------------------------------------------------------------------------------------------------
+
+    def _check_make_kwargs(self, wanted: dict[str, Any]) -> None:
+        for worker, spec in self.specs.items():
+            served = json.loads(spec.make_kwargs_json or "{}")
+            if served != wanted:
+                flags = " ".join(f"--env {key}={value}" for key, value in sorted(wanted.items())) or "no --env flags"
+                self.close()
+                raise WorkerError(
+                    worker,
+                    f"hosts {spec.env_id} made with {served}, but this run needs {wanted}: start it with {flags}",
+                )
 
     def _wait_for_workers(self, wanted: list[str], min_workers: int, timeout: float) -> list[str]:
         deadline = time.monotonic() + timeout

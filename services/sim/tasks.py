@@ -7,6 +7,7 @@ from typing import Any
 
 import gymnasium as gym
 import linguafluid.sim.envs  # noqa: F401  (registers LinguaFluid ids)
+import yaml
 from linguafluid.sim import state_boxes
 from linguafluid.sim.state_boxes import StateBox
 
@@ -51,6 +52,15 @@ TASKS: dict[str, SimTask] = {
         ),
     )
 }
+
+
+def parse_make_argument(text: str) -> tuple[str, Any]:
+    """`KEY=VALUE` with VALUE read as YAML (6 -> int, 6.5 -> float, true -> bool, else a string): one env make
+    argument, as the worker's and the trainer's `--env` flags take it."""
+    key, sep, value = text.partition("=")
+    if not sep or not key.isidentifier():
+        raise ValueError(f"--env takes KEY=VALUE (e.g. xi0=6), got {text!r}")
+    return key, yaml.safe_load(value)
 
 
 def get_task(name: str) -> SimTask:

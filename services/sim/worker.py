@@ -7,6 +7,7 @@ enqueue queries: the envs are stepped on the worker's own loop, never inside a Z
 
 from __future__ import annotations
 
+import json
 import logging
 import queue
 import threading
@@ -33,13 +34,21 @@ class BadRequestError(ValueError):
 
 
 class SimWorker:
-    def __init__(self, task: SimTask, num_envs: int, worker_id: str, session: zenoh.Session) -> None:
+    def __init__(
+        self,
+        task: SimTask,
+        num_envs: int,
+        worker_id: str,
+        session: zenoh.Session,
+        make_kwargs: dict[str, Any] | None = None,
+    ) -> None:
         if num_envs < 1:
             raise ValueError("a worker hosts at least one env")
         self.task = task
         self.worker_id = keys.check_name("worker", worker_id)
         self.session = session
-        self.batch = EnvBatch([task.make() for _ in range(num_envs)])
+        self.make_kwargs = dict(make_kwargs or {})
+        self.batch = EnvBatch([task.make(**self.make_kwargs) for _ in range(num_envs)])
         # Reset once before serving: slow first resets (the LBM warm-up, JIT compiles) then happen before the
         # worker announces itself, not inside a client's request timeout.
         self.batch.reset()
@@ -60,6 +69,7 @@ class SimWorker:
             action_space=box_to_proto(self.batch.action_space),
             max_episode_steps=int(max_steps or 0),
             physical_metric=task.physical_metric,
+            make_kwargs_json=json.dumps(self.make_kwargs, sort_keys=True),
         )
 
     def serve(self, stop: threading.Event) -> None:

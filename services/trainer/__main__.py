@@ -6,9 +6,8 @@ import argparse
 import logging
 import sys
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
-import yaml
 from linguafluid.sim.remote import WorkerError
 from linguafluid.trainer.config import ConfigError
 from linguafluid.trainer.reward import EmbedderUnavailableError, RewardRequestError
@@ -61,18 +60,14 @@ def _train(args: argparse.Namespace) -> None:
     print(run_dir)
 
 
-def _parse_setting(text: str) -> tuple[str, Any]:
-    """KEY=VALUE with VALUE read as YAML (6 -> int, 6.5 -> float, true -> bool, else a string)."""
-    key, sep, value = text.partition("=")
-    if not sep or not key.isidentifier():
-        raise SystemExit(f"--env takes KEY=VALUE (e.g. xi0=6), got {text!r}")
-    return key, yaml.safe_load(value)
-
-
 def _evaluate(args: argparse.Namespace) -> None:
+    from linguafluid.sim.tasks import parse_make_argument
     from linguafluid.trainer.evaluate import evaluate, markdown_row
 
-    overrides = dict(_parse_setting(item) for item in args.env)
+    try:
+        overrides = dict(parse_make_argument(item) for item in args.env)
+    except ValueError as error:
+        raise SystemExit(str(error)) from None
     result = evaluate(args.run, episodes=args.episodes, embedder_url=args.embedder, env_overrides=overrides)
     print("| task | reward | tau | rho | physical return | episodes | timesteps |")
     print("|---|---|---|---|---|---|---|")
@@ -121,7 +116,8 @@ def _prompts(args: argparse.Namespace) -> None:
     box = get_task(config.task).state_box
     samples = box_samples(box, args.grid) if box is not None and args.grid > 1 else []
     samples += collect_states(config, args.states, run=args.policy, seed=args.seed)
-    candidates = evaluate_candidates(config, specs, samples, embedder_url=args.embedder)
+    counted = collect_states(config, args.sentence_steps, seed=args.seed + 1) if args.sentence_steps else None
+    candidates = evaluate_candidates(config, specs, samples, embedder_url=args.embedder, sentence_samples=counted)
     stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
     out = write_report(args.out or Path("prompts") / f"{config.task}__{stamp}", config, candidates, samples)
     print((out / "report.md").read_text())
@@ -184,6 +180,12 @@ def main(argv: list[str] | None = None) -> None:
     prompts_cmd.add_argument("--templates", type=Path, default=None, help="YAML: name -> template")
     prompts_cmd.add_argument("--states", type=int, default=2000, help="rollout states to score (default 2000)")
     prompts_cmd.add_argument("--grid", type=int, default=41, help="grid points per state-box coordinate (default 41)")
+    prompts_cmd.add_argument(
+        "--sentence-steps",
+        type=int,
+        default=0,
+        help="count distinct sentences over this many rollout steps (e.g. 100000; default: the scored rollouts)",
+    )
     prompts_cmd.add_argument("--policy", type=Path, default=None, metavar="RUN", help="add a trained policy's states")
     prompts_cmd.add_argument("--seed", type=int, default=0)
     prompts_cmd.add_argument("--out", type=Path, default=None, help="default: prompts/<task>__<stamp>")

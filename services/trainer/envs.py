@@ -76,7 +76,13 @@ def make_vec_env(
         count = n_envs or config.env.n_envs
         venv: VecEnv = DummyVecEnv([lambda: gym.make(config.env.id, **config.env.kwargs) for _ in range(count)])
     else:
-        venv = RemoteVecEnv(config.task, connect=connect, min_workers=min_workers, discovery_timeout=discovery_timeout)
+        venv = RemoteVecEnv(
+            config.task,
+            connect=connect,
+            min_workers=min_workers,
+            discovery_timeout=discovery_timeout,
+            make_kwargs=config.env.kwargs,
+        )
     if config.env.rescale_actions:
         venv = UnitActionVecEnv(venv)
     return VecMonitor(venv)

@@ -362,13 +362,18 @@ def evaluate_candidates(
     *,
     embedder_url: str | None,
     flat_fraction: float = 0.01,
+    sentence_samples: list[StateSample] | None = None,
 ) -> list[Candidate]:
-    """Every candidate over the same states; in the order given (the config's own first)."""
+    """Every candidate over the same states; in the order given (the config's own first).
+
+    Distinct sentences per 1e5 steps are counted over `sentence_samples` (long rollouts, described but not embedded)
+    where given, else over the rollout states among `samples`; fewer than 1e5 steps are scaled up linearly, which
+    overstates the count of a template whose sentences repeat."""
     box = get_task(config.task).state_box
     physical = np.array([s.physical for s in samples])
     is_grid = np.array([s.policy == "grid" for s in samples])
     grid = [s for s in samples if s.policy == "grid"]
-    rollout_steps = int((~is_grid).sum())
+    counted = sentence_samples if sentence_samples is not None else [s for s in samples if s.policy != "grid"]
     candidates = []
     for spec in specs:
         client = RewardClient.from_config(config.embedder.model_copy(update={"model": spec.model}), url=embedder_url)
@@ -386,7 +391,7 @@ def evaluate_candidates(
             semantic = scores[[index[d] for d in descriptions]]
             analysis = analyse(physical, semantic, flat_fraction=flat_fraction)
             analysis.distinct_sentences = len(set(descriptions))
-            rollout_sentences = {d for d, g in zip(descriptions, is_grid, strict=True) if not g}
+            sentences = {template.describe(s.obs, s.info) for s in counted}
             attractor, profiles = None, []
             if box is not None and grid:
                 rest, goal = (float(scores[index[text]]) for text in extra)
@@ -400,7 +405,7 @@ def evaluate_candidates(
                 rollout_tau=_tau(physical[~is_grid], semantic[~is_grid]),
                 attractor=attractor,
                 profiles=profiles,
-                sentences_per_1e5_steps=len(rollout_sentences) * 1e5 / rollout_steps if rollout_steps else 0.0,
+                sentences_per_1e5_steps=len(sentences) * 1e5 / len(counted) if counted else 0.0,
                 physical=physical,
                 semantic=semantic,
             )

@@ -194,6 +194,25 @@ def test_burgers_worker_steps_its_envs_in_one_batched_call() -> None:
             local.close()
 
 
+def test_workers_build_the_envs_the_config_asks_for() -> None:
+    """Train and evaluate must build the same env: a worker made with other make arguments is refused by name."""
+    with workers("burgers", [("noisy", 1)], extra=["--env", "sensor_noise=0.5"]) as procs:
+        env = RemoteVecEnv("burgers", connect=[procs[0].endpoint], timeout=5.0, make_kwargs={"sensor_noise": 0.5})
+        noisy = DummyVecEnv([lambda: gym.make("LinguaFluid/Burgers-v0", sensor_noise=0.5)])
+        clean = DummyVecEnv([lambda: gym.make("LinguaFluid/Burgers-v0")])
+        try:
+            for venv in (env, noisy, clean):
+                venv.seed(1)
+            served = env.reset()
+            np.testing.assert_allclose(served, noisy.reset(), atol=1e-6)  # the argument reached the env
+            assert not np.allclose(served, clean.reset(), atol=1e-3)
+        finally:
+            for venv in (env, noisy, clean):
+                venv.close()
+        with pytest.raises(WorkerError, match=r"'noisy'.*sensor_noise.*start it with no --env flags"):
+            RemoteVecEnv("burgers", connect=[procs[0].endpoint], timeout=5.0, make_kwargs={})
+
+
 def test_worker_cli_rejects_bad_arguments() -> None:
     result = subprocess.run([sys.executable, "-m", "linguafluid.sim", "--task", "nope"], capture_output=True, text=True)
     assert result.returncode == 2 and "invalid choice" in result.stderr

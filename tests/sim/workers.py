@@ -11,7 +11,9 @@ from linguafluid.local import free_port
 
 
 class WorkerProcess:
-    def __init__(self, task: str, envs: int, worker_id: str, port: int | None = None) -> None:
+    def __init__(
+        self, task: str, envs: int, worker_id: str, port: int | None = None, extra: list[str] | None = None
+    ) -> None:
         self.port = port or free_port()
         self.endpoint = f"tcp/127.0.0.1:{self.port}"
         self.worker_id = worker_id
@@ -27,6 +29,7 @@ class WorkerProcess:
             worker_id,
             "--listen",
             self.endpoint,
+            *(extra or []),
         ]
         self.process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
 
@@ -41,8 +44,8 @@ class WorkerProcess:
 
 
 @contextmanager
-def workers(task: str, specs: list[tuple[str, int]]) -> Iterator[list[WorkerProcess]]:
-    started = [WorkerProcess(task, envs, worker_id) for worker_id, envs in specs]
+def workers(task: str, specs: list[tuple[str, int]], extra: list[str] | None = None) -> Iterator[list[WorkerProcess]]:
+    started = [WorkerProcess(task, envs, worker_id, extra=extra) for worker_id, envs in specs]
     try:
         yield started
     finally:
