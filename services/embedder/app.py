@@ -11,6 +11,7 @@ from contextlib import asynccontextmanager
 from fastapi import FastAPI
 from linguafluid.embedder.errors import install_error_handlers
 from linguafluid.embedder.middleware import BodySizeLimit, RequestMetrics
+from linguafluid.embedder.openapi import install_openapi
 from linguafluid.embedder.routes import embed, ops, reward
 from linguafluid.embedder.settings import EmbedderSettings
 from linguafluid.embedder.state import EmbedderState, EncoderFactory, load_sentence_encoder
@@ -51,6 +52,7 @@ def create_app(
     )
     app.state.embedder = state
     install_error_handlers(app)
+    install_openapi(app, settings)
     app.include_router(reward.router)
     app.include_router(embed.router)
     app.include_router(ops.router)

@@ -17,7 +17,7 @@ log = logging.getLogger("linguafluid.embedder")
 
 # OpenAPI documentation of the error answers the API endpoints can give.
 ERROR_RESPONSES: dict[int | str, dict[str, object]] = {
-    code: {"model": ErrorResponse} for code in (401, 404, 413, 422, 429, 503)
+    code: {"model": ErrorResponse} for code in (400, 401, 404, 413, 422, 429, 503)
 }
 
 

@@ -52,6 +52,8 @@ def install_error_handlers(app: FastAPI) -> None:
 
     @app.exception_handler(RequestValidationError)
     async def _validation(_: Request, error: RequestValidationError) -> JSONResponse:
+        if any(item.get("type") == "json_invalid" for item in error.errors()):  # not JSON at all: malformed
+            return error_response(400, "bad_request", f"the body is not valid JSON ({_describe_validation(error)})")
         return error_response(422, "invalid_request", _describe_validation(error))
 
     @app.exception_handler(StarletteHTTPException)

@@ -134,7 +134,7 @@ def test_reward_rejects_bad_input(client: TestClient, payload: dict, status: int
 
 def test_other_bad_requests(client: TestClient) -> None:
     headers = {"content-type": "application/json"}
-    assert_error(client.post("/reward", content=b"{not json", headers=headers), 422, "invalid_request")
+    assert_error(client.post("/reward", content=b"{not json", headers=headers), 400, "bad_request")
     assert_error(client.post("/embed", json={"texts": [None]}), 422, "invalid_request")
     assert_error(client.post("/v1/embeddings", json={"input": [1, 2, 3]}), 422, "invalid_request")
     assert_error(client.post("/v1/embeddings", json={"input": []}), 422, "invalid_request")
@@ -201,3 +201,16 @@ def test_two_models_served_side_by_side(client: TestClient) -> None:
 def test_same_name_twice_is_a_configuration_error() -> None:
     with pytest.raises(ValueError, match="two models under one name"):
         EmbedderSettings(models=f"{MINILM},{resolve_model(MINILM)}")
+
+
+def test_openapi_documents_what_the_service_enforces(client: TestClient) -> None:
+    schema = client.get("/openapi.json").json()
+    settings = client.app.state.embedder.settings
+    for path in ("/reward", "/embed", "/v1/embeddings"):
+        assert {"400", "413", "422", "429", "503"} <= set(schema["paths"][path]["post"]["responses"])
+    reward = schema["components"]["schemas"]["RewardRequest"]["properties"]
+    assert reward["descriptions"]["maxItems"] == settings.max_texts
+    assert reward["descriptions"]["items"]["maxLength"] == settings.max_chars
+    assert reward["goal"]["maxLength"] == settings.max_chars and reward["goal"]["pattern"] == r"\S"
+    openai_input = schema["components"]["schemas"]["OpenAIEmbeddingsRequest"]["properties"]["input"]
+    assert all("maxLength" in option or "maxItems" in option for option in openai_input["anyOf"])
