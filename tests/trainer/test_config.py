@@ -44,7 +44,8 @@ def test_errors_name_the_problem(tmp_path: Path) -> None:
 )
 def test_quantities_that_cannot_describe_a_state_fail_on_load(tmp_path: Path, quantity: str, problem: str) -> None:
     bad = tmp_path / "bad.yaml"
-    bad.write_text(PENDULUM.read_text().replace('theta_dot: "obs[2]"', f'theta_dot: "{quantity}"'))
+    paper = ROOT / "configs" / "paper" / "pendulum.yaml"
+    bad.write_text(paper.read_text().replace('theta_dot: "obs[2]"', f'theta_dot: "{quantity}"'))
     with pytest.raises(ConfigError, match=problem):
         load_config(bad)
 
