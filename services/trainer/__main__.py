@@ -76,7 +76,8 @@ def _evaluate(args: argparse.Namespace) -> None:
 
 
 def _run(args: argparse.Namespace) -> None:
-    """The main job: train, evaluate, plot, and print the table row."""
+    """The main job: train, evaluate, plot, and print the table row beside the committed physical baseline."""
+    from linguafluid.trainer.compare import committed_baseline
     from linguafluid.trainer.evaluate import evaluate, markdown_row
     from linguafluid.trainer.plots import plot_training_curves
     from linguafluid.trainer.train import train
@@ -88,6 +89,9 @@ def _run(args: argparse.Namespace) -> None:
     print("| task | reward | tau | rho | physical return | episodes | timesteps |")
     print("|---|---|---|---|---|---|---|")
     print(markdown_row(result))
+    baseline = committed_baseline(result["task"])
+    if baseline:
+        print(f"\nfor comparison, {baseline}")
     print(f"\nrun folder: {run_dir}\nplots: {', '.join(str(p) for p in sorted((run_dir / 'plots').glob('*.png')))}")
 
 

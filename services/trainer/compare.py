@@ -1,7 +1,10 @@
 """`compare RUN...`: the paper's table from evaluated runs.
 
-Per task: Kendall tau and Spearman rho (semantic vs physical reward, from the semantic run's rollouts), the
-physical return of semantic-reward PPO (the paper's "R. Reward") and of physical-reward PPO ("T. PPO Reward").
+One row per task and semantic reward (the paper's template and our default are separate rows of one task): Kendall
+tau and Spearman rho between the semantic and the physical reward on the semantic runs' rollouts, the physical
+return of semantic-reward PPO (the paper's "R. Reward") and of physical-reward PPO ("T. PPO Reward"). Each return is
+the mean over seeds of each seed's mean evaluation return, +- the standard deviation across seeds; the per-seed
+means follow, so a reader can check a per-seed target.
 """
 
 from __future__ import annotations
@@ -10,10 +13,17 @@ import json
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+import yaml
 from linguafluid.trainer.evaluate import format_correlation, mean_defined
+
+ROOT = Path(__file__).resolve().parents[2]
+CONFIGS = ROOT / "configs"
+RESULTS = ROOT / "docs" / "results"
 
 
 def load_evals(run_dirs: list[Path]) -> list[dict[str, Any]]:
+    """Each run's eval.json, with `reward_label` added: which semantic reward the run trained on."""
     evals = []
     for run_dir in run_dirs:
         path = run_dir / "eval.json"
@@ -21,25 +31,76 @@ def load_evals(run_dirs: list[Path]) -> list[dict[str, Any]]:
             raise FileNotFoundError(
                 f"{run_dir} has no eval.json: run `python -m linguafluid.trainer evaluate {run_dir}`"
             )
-        evals.append(json.loads(path.read_text()))
+        record = json.loads(path.read_text())
+        record["reward_label"] = reward_label(run_dir / "config.yaml", record["task"])
+        evals.append(record)
     return evals
 
 
+def _reward_of(config: dict[str, Any]) -> tuple[Any, ...]:
+    transform = {k: v for k, v in (config.get("reward_transform") or {"kind": "raw"}).items() if v is not None}
+    if transform.get("kind", "raw") == "raw":
+        transform = {"kind": "raw"}  # the defaults of the other fields do not matter then
+    labels = config["template"].get("labels") or {}
+    return (config["goal"], config["template"]["format"], config["template"]["quantities"], labels, transform)
+
+
+def reward_label(config_path: Path, task: str) -> str:
+    """ "paper's template" or "default" where the run's semantic reward is that of configs/paper/<task>.yaml or
+    configs/<task>.yaml as they are now, else "custom"."""
+    if not config_path.exists():
+        return "custom"
+    own = _reward_of(yaml.safe_load(config_path.read_text()))
+    for label, shipped in (
+        ("paper's template", CONFIGS / "paper" / f"{task}.yaml"),
+        ("default", CONFIGS / f"{task}.yaml"),
+    ):
+        if shipped.exists() and _reward_of(yaml.safe_load(shipped.read_text())) == own:
+            return label
+    return "custom"
+
+
 def paper_table(evals: list[dict[str, Any]]) -> str:
-    header = "| task | tau | rho | semantic-PPO return | physical-PPO return |\n|---|---|---|---|---|"
+    header = (
+        "| task | semantic reward | tau | rho | semantic-PPO return | physical-PPO return | seeds (sem / phys) |\n"
+        "|---|---|---|---|---|---|---|"
+    )
     rows = []
     for task in sorted({e["task"] for e in evals}):
-        semantic = [e for e in evals if e["task"] == task and e["reward"] == "semantic"]
         physical = [e for e in evals if e["task"] == task and e["reward"] == "physical"]
-        correlations = semantic or physical
-        tau = format_correlation(mean_defined(e["kendall_tau_mean"] for e in correlations))
-        rho = format_correlation(mean_defined(e["spearman_rho_mean"] for e in correlations))
-        rows.append(f"| {task} | {tau} | {rho} | {_returns(semantic)} | {_returns(physical)} |")
+        semantic = [e for e in evals if e["task"] == task and e["reward"] == "semantic"]
+        labels = sorted({e["reward_label"] for e in semantic}, key=lambda label: label != "default") or ["-"]
+        for label in labels:
+            runs = [e for e in semantic if e["reward_label"] == label]
+            correlations = runs or physical
+            tau = format_correlation(mean_defined(e["kendall_tau_mean"] for e in correlations))
+            rho = format_correlation(mean_defined(e["spearman_rho_mean"] for e in correlations))
+            rows.append(
+                f"| {task} | {label} | {tau} | {rho} | {_returns(runs)} | {_returns(physical)} | "
+                f"{len(runs)} / {len(physical)} |"
+            )
     return "\n".join([header, *rows])
 
 
 def _returns(evals: list[dict[str, Any]]) -> str:
     if not evals:
         return "-"
-    parts = [f"{e['physical_return_mean']:.1f} ± {e['physical_return_std']:.1f}" for e in evals]
-    return "; ".join(parts) + (f" ({len(evals)} runs)" if len(evals) > 1 else "")
+    means = np.array([e["physical_return_mean"] for e in sorted(evals, key=lambda e: e["seed"])])
+    if len(means) == 1:
+        return f"{means[0]:.1f} ± {evals[0]['physical_return_std']:.1f} (1 seed, std over episodes)"
+    per_seed = ", ".join(f"{m:.1f}" for m in means)
+    return f"{means.mean():.1f} ± {means.std():.1f} ({per_seed})"
+
+
+def committed_baseline(task: str, results: Path = RESULTS) -> str | None:
+    """A line on the physical-reward PPO runs of `task` committed in docs/results (what a new run is compared with),
+    or None where there are none (an installed package without the repository's docs)."""
+    folders = sorted(p.parent for p in results.glob(f"{task}__physical__*/eval.json"))
+    if not folders:
+        return None
+    evals = load_evals(folders)
+    steps = sorted({e["timesteps"] for e in evals})
+    return (
+        f"physical-reward PPO on {task}, committed in docs/results ({len(evals)} seed{'s' * (len(evals) != 1)}, "
+        f"{', '.join(f'{s:,}' for s in steps)} steps): {_returns(evals)}"
+    )

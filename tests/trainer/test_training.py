@@ -17,7 +17,9 @@ from stable_baselines3 import PPO
 
 from tests.sim.workers import workers
 
-PENDULUM = Path("configs/pendulum.yaml")
+ROOT = Path(__file__).resolve().parents[2]
+PENDULUM = ROOT / "configs" / "pendulum.yaml"
+PAPER_PENDULUM = ROOT / "configs" / "paper" / "pendulum.yaml"
 TINY = {"net_arch": [8], "n_steps": 128, "progress_bar": False, "checkpoint_every": 128}
 
 
@@ -78,7 +80,7 @@ def test_remote_semantic_training_evaluation_and_table(tmp_path: Path, embedder_
         assert (folder / "eval.json").exists() and (folder / "plots" / "rollout.png").exists()
     table = paper_table(load_evals([run, physical]))
     row = table.splitlines()[2]
-    assert row.startswith("| pendulum |") and f"{results[0]['physical_return_mean']:.1f}" in row
+    assert row.startswith("| pendulum | default |") and f"{results[0]['physical_return_mean']:.1f}" in row
     assert f"{results[1]['physical_return_mean']:.1f}" in row
 
 
@@ -100,7 +102,7 @@ def test_compare_refuses_runs_without_evaluation(tmp_path: Path) -> None:
 
 
 def test_a_transform_chosen_in_the_config_shapes_the_training_reward(embedder_url: str, tmp_path: Path) -> None:
-    text = PENDULUM.read_text() + (
+    text = PAPER_PENDULUM.read_text() + (
         "reward_transform:\n  kind: minmax\n"
         '  best: "The state is at angle = 0.00, theta_dot = 0.00"\n'
         '  worst: "The state is at angle = 3.14, theta_dot = 8.00"\n'
@@ -122,21 +124,21 @@ def test_a_transform_chosen_in_the_config_shapes_the_training_reward(embedder_ur
     raw = client.rewards(config.goal, [info["description"] for info in infos])
     assert not np.allclose(rewards, raw)  # rescaled, not the raw cosine
     wrapper.close()
-    path.write_text(PENDULUM.read_text() + "reward_transform:\n  kind: projection\n")
+    path.write_text(PAPER_PENDULUM.read_text() + "reward_transform:\n  kind: projection\n")
     with pytest.raises(ValueError, match="baseline"):
         load_config(path)
 
 
 def test_evaluation_with_env_overrides_is_saved_beside_the_plain_one(tmp_path: Path, embedder_url: str) -> None:
-    from linguafluid.trainer.__main__ import _parse_setting
+    from linguafluid.sim.tasks import parse_make_argument
 
     run = train(tiny_options(tmp_path, embedder_url, reward="physical", local=True))
     plain = evaluate(run, episodes=1, embedder_url=embedder_url)
-    heavy = evaluate(run, episodes=1, embedder_url=embedder_url, env_overrides=dict([_parse_setting("g=20.0")]))
+    heavy = evaluate(run, episodes=1, embedder_url=embedder_url, env_overrides=dict([parse_make_argument("g=20.0")]))
     assert heavy["env_overrides"] == {"g": 20.0} and plain["env_overrides"] == {}
     assert json.loads((run / "eval.json").read_text())["env_overrides"] == {}
     assert json.loads((run / "eval-g-20.0.json").read_text())["returns"] == heavy["returns"]
     assert (run / "plots" / "g-20.0" / "rollout.png").exists()
     assert heavy["returns"] != plain["returns"]  # the override reached the env
-    with pytest.raises(SystemExit, match="KEY=VALUE"):
-        _parse_setting("xi0")
+    with pytest.raises(ValueError, match="KEY=VALUE"):
+        parse_make_argument("xi0")
