@@ -1,9 +1,10 @@
 """Training cost of the semantic reward on the pendulum, side by side in one run:
 
-physical reward; semantic reward (all-mpnet-base-v2) with a cold embedder cache; the same run again with a warm one.
-Prints wall time, env-steps/s, the embedder cache hit rate, and the ratios to the physical run.
+physical reward; semantic reward (all-mpnet-base-v2, the default config's template) with a cold embedder cache;
+with --warm, the same run again with the cache warm. Prints wall time, env-steps/s, the embedder cache hit rate,
+and the ratios to the physical run.
 
-Usage: python bench/train.py [--timesteps 20000] [--model all-mpnet-base-v2] [--no-compile]
+Usage: python bench/train.py [--timesteps 1000000] [--config configs/pendulum.yaml] [--warm] [--no-compile]
 """
 
 from __future__ import annotations
@@ -19,10 +20,12 @@ from _results import save_results
 from linguafluid.local import local_embedder
 from linguafluid.trainer.train import TrainOptions, train
 
+ROOT = Path(__file__).resolve().parents[1]
 
-def run(runs: Path, reward: str, timesteps: int, url: str | None) -> dict:
+
+def run(config: Path, runs: Path, reward: str, timesteps: int, url: str | None) -> dict:
     options = TrainOptions(
-        config_path=Path("configs/pendulum.yaml"),
+        config_path=config,
         reward=reward,
         timesteps=timesteps,
         seed=0,
@@ -37,20 +40,24 @@ def run(runs: Path, reward: str, timesteps: int, url: str | None) -> dict:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--timesteps", type=int, default=20_000)
+    parser.add_argument("--timesteps", type=int, default=1_000_000)
+    parser.add_argument("--config", type=Path, default=ROOT / "configs" / "pendulum.yaml")
+    parser.add_argument("--warm", action="store_true", help="also a second semantic run on the warm cache")
     parser.add_argument("--model", default="all-mpnet-base-v2")
     parser.add_argument("--no-compile", action="store_true")
-    parser.add_argument("--json", type=Path, default=Path("bench/results/train.json"))
+    parser.add_argument("--json", type=Path, default=ROOT / "bench" / "results" / "train.json")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as scratch:
         runs = Path(scratch) / "runs"
-        physical = run(runs, "physical", args.timesteps, None)
+        physical = run(args.config, runs, "physical", args.timesteps, None)
         settings = {"compile": "false" if args.no_compile else "true", "cache_dir": str(Path(scratch) / "cache")}
         with local_embedder(args.model, **settings) as url:
-            cold = run(runs, "semantic", args.timesteps, url)
-            warm = run(runs, "semantic", args.timesteps, url)
-    rows = [("physical reward", physical), ("semantic, cold cache", cold), ("semantic, warm cache", warm)]
-    print(f"pendulum PPO, {args.timesteps} steps, semantic reward from {args.model}")
+            cold = run(args.config, runs, "semantic", args.timesteps, url)
+            warm = run(args.config, runs, "semantic", args.timesteps, url) if args.warm else None
+    rows = [("physical reward", physical), ("semantic, cold cache", cold)] + (
+        [("semantic, warm cache", warm)] if warm else []
+    )
+    print(f"pendulum PPO, {args.timesteps} steps, {args.config.name}, semantic reward from {args.model}")
     for label, record in rows:
         hit = record["embedder_cache_hit_rate"]
         print(
@@ -58,7 +65,15 @@ def main() -> None:
             f"{record['wall_time_s'] / physical['wall_time_s']:5.2f}x physical  "
             f"cache hits {'-' if hit is None else f'{hit:.0%}'}"
         )
-    save_results(args.json, timesteps=args.timesteps, physical=physical, semantic_cold=cold, semantic_warm=warm)
+    save_results(
+        args.json,
+        config=str(args.config.relative_to(ROOT) if args.config.is_relative_to(ROOT) else args.config),
+        timesteps=args.timesteps,
+        physical=physical,
+        semantic_cold=cold,
+        semantic_warm=warm,
+        cold_over_physical=cold["wall_time_s"] / physical["wall_time_s"],
+    )
 
 
 if __name__ == "__main__":

@@ -15,7 +15,9 @@ from typing import Any
 
 import numpy as np
 import yaml
+from linguafluid.trainer.config import TemplateConfig
 from linguafluid.trainer.evaluate import format_correlation, mean_defined
+from linguafluid.trainer.transforms import TransformConfig
 
 ROOT = Path(__file__).resolve().parents[2]
 CONFIGS = ROOT / "configs"
@@ -38,11 +40,12 @@ def load_evals(run_dirs: list[Path]) -> list[dict[str, Any]]:
 
 
 def _reward_of(config: dict[str, Any]) -> tuple[Any, ...]:
-    transform = {k: v for k, v in (config.get("reward_transform") or {"kind": "raw"}).items() if v is not None}
-    if transform.get("kind", "raw") == "raw":
-        transform = {"kind": "raw"}  # the defaults of the other fields do not matter then
-    labels = config["template"].get("labels") or {}
-    return (config["goal"], config["template"]["format"], config["template"]["quantities"], labels, transform)
+    """What defines a config's semantic reward, normalised (defaults filled in) so that a run's saved config and
+    the YAML it came from compare equal."""
+    template = TemplateConfig.model_validate(config["template"]).model_dump()
+    transform = TransformConfig.model_validate(config.get("reward_transform") or {}).model_dump()
+    model = (config.get("embedder") or {}).get("model")
+    return (config["goal"], template, transform, model)
 
 
 def reward_label(config_path: Path, task: str) -> str:

@@ -137,11 +137,12 @@ def describe_batch(
 class SemanticRewardVecEnv(VecEnvWrapper):
     """Replaces the env's reward by cos(phi(goal), phi(description of the new state)), or a transform of it.
 
-    The physical reward stays in `info["physical_reward"]`, the state's sentence in `info["description"]`.
-    With `deferred=True` a step returns a placeholder 0 and its descriptions join a queue that a background thread
-    sends to the embedder in chunks of `chunk` descriptions; `DeferredRewardBuffer` adds the real rewards when the
-    rollout ends. PPO needs rewards only then, so embedding overlaps simulation and the policy's forward passes,
-    and the embedder sees large batches instead of one sentence per call.
+    The physical reward stays in `info["physical_reward"]`, the state's sentence in `info["description"]`, the
+    semantic reward in `info["semantic_reward"]`. With `deferred=True` a step returns a placeholder 0 (and
+    `info["semantic_reward"]` is None: it is not known yet) and its descriptions join a queue that a background
+    thread sends to the embedder in chunks of `chunk` descriptions; `DeferredRewardBuffer` adds the real rewards
+    when the rollout ends. PPO needs rewards only then, so embedding overlaps simulation and the policy's forward
+    passes, and the embedder sees large batches instead of one sentence per call.
     """
 
     def __init__(
@@ -176,6 +177,7 @@ class SemanticRewardVecEnv(VecEnvWrapper):
         for info, reward, description in zip(infos, physical, descriptions, strict=True):
             info["physical_reward"] = float(reward)
             info["description"] = description
+            info["semantic_reward"] = None
         if self._pool is not None:
             self._queued.extend(descriptions)
             self._steps += 1
@@ -210,19 +212,27 @@ class SemanticRewardVecEnv(VecEnvWrapper):
 
 
 class DeferredRewardBuffer(RolloutBuffer):
-    """A RolloutBuffer that adds the deferred semantic rewards before computing returns.
+    """A RolloutBuffer that adds the deferred semantic rewards of its `reward_source` before computing returns.
 
     SB3 stores the step's reward (our placeholder 0) plus, on time-limit truncation, gamma * V(terminal obs);
-    adding the semantic reward afterwards gives exactly what a synchronous reward would have stored.
+    adding the semantic reward afterwards gives exactly what a synchronous reward would have stored. SB3 builds the
+    buffer itself: pass `rollout_buffer_class=DeferredRewardBuffer, rollout_buffer_kwargs={"reward_source": env}`.
     """
 
-    reward_source: SemanticRewardVecEnv | None = None
+    def __init__(self, *args: Any, reward_source: SemanticRewardVecEnv, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self.reward_source = reward_source
+        self.semantic_rewards: np.ndarray | None = None  # (n_steps, n_envs) of the latest rollout
 
     def compute_returns_and_advantage(self, last_values: Any, dones: np.ndarray) -> None:
-        if self.reward_source is not None:
-            semantic = self.reward_source.drain()
-            if semantic.shape != self.rewards.shape:
-                raise RuntimeError(f"{semantic.shape} deferred rewards for a buffer of {self.rewards.shape}")
-            self.rewards += semantic.astype(self.rewards.dtype)
-            self.semantic_rewards = semantic
+        semantic = self.reward_source.drain()
+        if semantic.shape != self.rewards.shape:
+            raise RuntimeError(f"{semantic.shape} deferred rewards for a buffer of {self.rewards.shape}")
+        self.rewards += semantic.astype(self.rewards.dtype)
+        self.semantic_rewards = semantic
         super().compute_returns_and_advantage(last_values, dones)
+
+
+def deferred_reward_kwargs(wrapper: SemanticRewardVecEnv) -> dict[str, Any]:
+    """PPO keyword arguments that make its rollout buffer add `wrapper`'s deferred rewards."""
+    return {"rollout_buffer_class": DeferredRewardBuffer, "rollout_buffer_kwargs": {"reward_source": wrapper}}

@@ -19,7 +19,12 @@ from typing import Any
 import yaml
 from linguafluid.trainer.config import TaskConfig, load_config
 from linguafluid.trainer.envs import make_vec_env
-from linguafluid.trainer.reward import DeferredRewardBuffer, RewardClient, SemanticRewardVecEnv
+from linguafluid.trainer.reward import (
+    DeferredRewardBuffer,
+    RewardClient,
+    SemanticRewardVecEnv,
+    deferred_reward_kwargs,
+)
 from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList, CheckpointCallback
 from stable_baselines3.common.logger import configure
@@ -60,7 +65,7 @@ class RolloutLogger(BaseCallback):
 
     def _on_rollout_end(self) -> None:
         buffer = self.model.rollout_buffer
-        semantic = getattr(buffer, "semantic_rewards", None)
+        semantic = buffer.semantic_rewards if isinstance(buffer, DeferredRewardBuffer) else None
         if semantic is not None:
             self.logger.record("rollout/semantic_reward_mean", float(semantic.mean()))
         if self.wrapper is not None and self.wrapper.client.descriptions:
@@ -140,28 +145,24 @@ def train(options: TrainOptions) -> Path:
     return run_dir
 
 
+class TrainingPPO(PPO):
+    """PPO whose saved files leave out the rollout buffer's class and arguments: they hold the live reward
+    source (threads, an HTTP client), and a saved policy is evaluated without any buffer."""
+
+    def _excluded_save_params(self) -> list[str]:
+        return [*super()._excluded_save_params(), "rollout_buffer_class", "rollout_buffer_kwargs"]
+
+
 def _load_or_create(
     run_dir: Path, env: VecEnv, wrapper: SemanticRewardVecEnv | None, options: TrainOptions, ppo_kwargs: dict
 ) -> PPO:
+    buffer = deferred_reward_kwargs(wrapper) if wrapper is not None else {}
     if options.resume is not None:
         checkpoint = latest_checkpoint(run_dir)
-        model = PPO.load(checkpoint, env=env, device="cpu")
+        model = TrainingPPO.load(checkpoint, env=env, device="cpu", **buffer)
         log.info("resuming %s from %s at %d timesteps", run_dir, checkpoint.name, model.num_timesteps)
-    else:
-        model = PPO(
-            "MlpPolicy",
-            env,
-            seed=options.seed,
-            device="cpu",
-            verbose=0,
-            rollout_buffer_class=DeferredRewardBuffer if wrapper is not None else None,
-            **ppo_kwargs,
-        )
-    if wrapper is not None:
-        if not isinstance(model.rollout_buffer, DeferredRewardBuffer):
-            raise RuntimeError("a semantic run needs the DeferredRewardBuffer")
-        model.rollout_buffer.reward_source = wrapper
-    return model
+        return model
+    return TrainingPPO("MlpPolicy", env, seed=options.seed, device="cpu", verbose=0, **buffer, **ppo_kwargs)
 
 
 def latest_checkpoint(run_dir: Path) -> Path:

@@ -11,7 +11,7 @@ from linguafluid.trainer.compare import load_evals, paper_table
 from linguafluid.trainer.config import load_config
 from linguafluid.trainer.envs import make_vec_env
 from linguafluid.trainer.evaluate import evaluate
-from linguafluid.trainer.reward import DeferredRewardBuffer, RewardClient, SemanticRewardVecEnv
+from linguafluid.trainer.reward import DeferredRewardBuffer, RewardClient, SemanticRewardVecEnv, deferred_reward_kwargs
 from linguafluid.trainer.train import TrainOptions, train
 from stable_baselines3 import PPO
 
@@ -33,7 +33,7 @@ def collect_one_rollout(embedder_url: str, deferred: bool) -> PPO:
     venv = make_vec_env(config, local=True, n_envs=2)
     client = RewardClient(embedder_url)
     wrapper = SemanticRewardVecEnv(venv, config.template.build(), config.goal, client, deferred=deferred, chunk=64)
-    buffer_class = DeferredRewardBuffer if deferred else None
+    buffer = deferred_reward_kwargs(wrapper) if deferred else {}
     model = PPO(
         "MlpPolicy",
         wrapper,
@@ -41,11 +41,9 @@ def collect_one_rollout(embedder_url: str, deferred: bool) -> PPO:
         batch_size=64,
         seed=3,
         device="cpu",
-        rollout_buffer_class=buffer_class,
         policy_kwargs={"net_arch": [8]},
+        **buffer,
     )
-    if deferred:
-        model.rollout_buffer.reward_source = wrapper
     model.learn(256)  # two rollouts of 128 steps x 2 envs: episode ends (truncation bootstrap) included at 200
     wrapper.close()
     return model
@@ -57,6 +55,9 @@ def test_deferred_rewards_equal_synchronous_ones(embedder_url: str) -> None:
     np.testing.assert_allclose(deferred.rollout_buffer.rewards, synchronous.rollout_buffer.rewards, atol=1e-6)
     np.testing.assert_allclose(deferred.rollout_buffer.returns, synchronous.rollout_buffer.returns, atol=1e-5)
     assert np.all(deferred.rollout_buffer.rewards > 0.5)  # real cosines, not placeholders
+    assert isinstance(deferred.rollout_buffer, DeferredRewardBuffer)
+    # the buffer keeps the rollout's semantic rewards (no time-limit truncation in these 128 steps to add to them)
+    np.testing.assert_array_equal(deferred.rollout_buffer.semantic_rewards, deferred.rollout_buffer.rewards)
 
 
 def test_remote_semantic_training_evaluation_and_table(tmp_path: Path, embedder_url: str) -> None:
