@@ -7,6 +7,7 @@ import linguafluid.sim.envs  # noqa: F401  (registers the ids)
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
+from linguafluid.sim.envs.burgers import BurgersEnv
 from linguafluid.sim.physics.burgers import (
     BurgersConfig,
     BurgersSolver,
@@ -156,3 +157,25 @@ def test_bench_agrees_with_the_controlgym_transcription(tmp_path) -> None:  # ty
     )
     assert result.returncode == 0, result.stderr
     assert "env-steps/s" in result.stdout
+
+
+def test_a_blow_up_terminates_on_the_last_finite_state_and_never_pays() -> None:
+    """Sustained full forcing drives the explicit nonlinear term unstable within 10 control steps."""
+    env = gym.make("LinguaFluid/Burgers-v0")
+    env.reset(seed=0)
+    push = np.full(8, 10.0, np.float32)
+    rewards, terminated, step = [], False, 0
+    while not terminated:
+        obs, reward, terminated, truncated, info = env.step(push)
+        rewards.append(reward)
+        step += 1
+        assert not truncated and step < 100
+    assert info["diverged"] and np.all(np.isfinite(obs)) and np.isfinite(reward)
+    assert reward == pytest.approx(-info["observation_l2"] * (100 - step + 1))  # charged for every step left
+    assert sum(rewards) < -info["observation_l2"] * 100 * 0.9  # worse than sitting at that state all episode
+    batch = [gym.make("LinguaFluid/Burgers-v0").unwrapped for _ in range(2)]
+    for e in batch:
+        e.reset(seed=0)
+    for _ in range(step):
+        results = BurgersEnv.step_many(batch, np.stack([push, push]))
+    assert all(r[2] and r[4]["diverged"] for r in results)  # the batched path agrees

@@ -25,7 +25,8 @@ class BurgersEnv(gym.Env[np.ndarray, np.ndarray]):
     - Action: 8 actuator amplitudes in [-action_bound, action_bound], held over a 0.05 control interval.
     - Observation: u at 10 sensors (grid indices 0, 25, ..., 225), plus optional Gaussian sensor noise. It is the
       observation of the state *after* the action; controlgym returns the pre-action one.
-    - Reward (physical): -||observation||_2. Episodes are truncated after 100 steps (never terminated).
+    - Reward (physical): -||observation||_2. Episodes are truncated after 100 steps; they terminate only if the
+      solver diverges (`info["diverged"]`; see `_diverged`).
     - info: `state` (the full field), `observation_l2`, `field_l2` (root-mean-square of the field), `time`.
     """
 
@@ -81,24 +82,39 @@ class BurgersEnv(gym.Env[np.ndarray, np.ndarray]):
         return np.clip(np.asarray(action, dtype=np.float64), self.action_space.low, self.action_space.high)
 
     def step(self, action: np.ndarray):  # type: ignore[override]
-        return self._finish_step(self.solver.step(self._u, self._clip(action)[None, :])[0])
+        with np.errstate(over="ignore", invalid="ignore"):  # a blow-up is detected and handled in _finish_step
+            advanced = self.solver.step(self._u, self._clip(action)[None, :])[0]
+        return self._finish_step(advanced)
 
     @staticmethod
     def step_many(envs: list[BurgersEnv], actions: np.ndarray) -> list[tuple]:
         """Step several envs with one batched solver call; the same results as `env.step` on each."""
         states = np.stack([env._u for env in envs])
         clipped = np.stack([env._clip(action) for env, action in zip(envs, actions, strict=True)])
-        advanced = envs[0].solver.step(states, clipped)
+        with np.errstate(over="ignore", invalid="ignore"):
+            advanced = envs[0].solver.step(states, clipped)
         return [env._finish_step(u) for env, u in zip(envs, advanced, strict=True)]
 
     def _finish_step(self, u: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        self._u = u
         self._steps += 1
+        if not np.all(np.isfinite(u)):
+            return self._diverged()
+        self._u = u
         self._history.append(self._u.copy())
         observation = self._observation()
         info = self._info(observation)
         reward = -info["observation_l2"]
         return observation, reward, False, self._steps >= self.max_steps, info
+
+    def _diverged(self) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """The solver blew up (sustained same-sign forcing near the bounds drives |u| past the explicit nonlinear
+        term's stability limit, about |u| = 4 at the internal step 0.001). The episode terminates on the last
+        finite state, which counts as absorbing: its cost is charged for every step the episode had left, so
+        diverging never pays."""
+        observation = self._observation()
+        info = {**self._info(observation), "diverged": True}
+        remaining = self.max_steps - self._steps + 1
+        return observation, -info["observation_l2"] * remaining, True, False, info
 
     def render(self) -> np.ndarray | None:  # type: ignore[override]
         """Space-time image of the field so far: time runs down, space across (blue negative, red positive)."""
