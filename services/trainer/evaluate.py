@@ -27,6 +27,12 @@ from stable_baselines3 import PPO
 MAX_TEXTS_PER_REQUEST = 1024
 
 
+def load_policy(path: Path) -> PPO:
+    """A saved policy, for inference only: whatever rollout buffer it was trained with is replaced by SB3's plain
+    one (files written before the reward source was left out of saves name a buffer class that needs it)."""
+    return PPO.load(path, device="cpu", custom_objects={"rollout_buffer_class": None, "rollout_buffer_kwargs": {}})
+
+
 def rollout(model: PPO, env: gym.Env, seed: int) -> dict[str, Any]:
     """One deterministic episode: observations, actions (in the env's units), physical rewards and the infos
     after each step."""
@@ -75,7 +81,7 @@ def evaluate(
     config = load_config(run_dir / "config.yaml")
     meta = json.loads((run_dir / "run.json").read_text())
     template = config.template.build()
-    model = PPO.load(run_dir / "model.zip", device="cpu")
+    model = load_policy(run_dir / "model.zip")
     overrides = dict(env_overrides or {})
     env = make_env(config, **overrides)
     name = "-".join(f"{key}-{value}" for key, value in sorted(overrides.items()))

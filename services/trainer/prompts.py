@@ -28,7 +28,7 @@ from linguafluid.sim.state_boxes import StateBox
 from linguafluid.sim.tasks import get_task
 from linguafluid.trainer.config import ConfigError, TaskConfig, TemplateConfig
 from linguafluid.trainer.envs import make_env
-from linguafluid.trainer.evaluate import semantic_rewards
+from linguafluid.trainer.evaluate import load_policy, semantic_rewards
 from linguafluid.trainer.records import write_json
 from linguafluid.trainer.reward import RewardClient
 from linguafluid.trainer.transforms import TransformConfig
@@ -160,9 +160,7 @@ def collect_states(
     }
     chosen = list(policies)
     if run is not None:
-        from stable_baselines3 import PPO
-
-        model = PPO.load(run / "model.zip", device="cpu")
+        model = load_policy(run / "model.zip")
         actors["trained"] = lambda obs: model.predict(obs, deterministic=True)[0]
         chosen.append("trained")
     samples: list[StateSample] = []

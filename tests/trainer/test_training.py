@@ -143,3 +143,25 @@ def test_evaluation_with_env_overrides_is_saved_beside_the_plain_one(tmp_path: P
     assert heavy["returns"] != plain["returns"]  # the override reached the env
     with pytest.raises(ValueError, match="KEY=VALUE"):
         parse_make_argument("xi0")
+
+
+def test_policies_load_for_evaluation_whatever_buffer_they_trained_with(tmp_path: Path) -> None:
+    """A file saved with the deferred-reward buffer named in it (as plain PPO saves it) still loads for inference,
+    and TrainingPPO's own saves leave the buffer and its live reward source out."""
+    import gymnasium as gym
+    from linguafluid.trainer.evaluate import load_policy
+    from linguafluid.trainer.train import TrainingPPO
+
+    env = gym.make("Pendulum-v1")
+    buffer = {"rollout_buffer_class": DeferredRewardBuffer, "rollout_buffer_kwargs": {"reward_source": "a source"}}
+    PPO("MlpPolicy", env, n_steps=64, batch_size=64, device="cpu", **buffer).save(tmp_path / "old.zip")
+    TrainingPPO("MlpPolicy", env, n_steps=64, batch_size=64, device="cpu", **buffer).save(tmp_path / "new.zip")
+    for name in ("old.zip", "new.zip"):
+        policy = load_policy(tmp_path / name)
+        assert type(policy.rollout_buffer) is not DeferredRewardBuffer
+        action, _ = policy.predict(env.observation_space.sample(), deterministic=True)
+        assert env.action_space.contains(action)
+    import zipfile
+
+    saved = zipfile.ZipFile(tmp_path / "new.zip").read("data").decode()
+    assert "rollout_buffer_kwargs" not in saved and "a source" not in saved
