@@ -5,7 +5,8 @@ vectors differ slightly: a stored vector is only ever served by the configuratio
 what keeps a sentence's reward stable, since this model's embeddings shift slightly with batch composition.
 
 The disk store is SQLite in WAL mode: every batch of new vectors is one transaction, so a kill -9 mid-write loses at
-most that batch and never corrupts what was committed.
+most that batch and never corrupts what was committed; a failed write is rolled back; the store is bounded in bytes
+(`LF_EMBEDDER_DISK_CACHE_BYTES`) and evicts the least recently used vectors.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from __future__ import annotations
 import sqlite3
 import sys
 import threading
+import time
 from collections import OrderedDict
 from pathlib import Path
 
@@ -66,11 +68,16 @@ class EmbeddingLRU:
 
 
 class PersistentEmbeddingStore:
-    """SQLite table of float32 vectors keyed by (model key, text). Safe to share between threads."""
+    """SQLite table of float32 vectors keyed by (model key, text), bounded in bytes. Safe to share between threads.
 
-    def __init__(self, directory: Path) -> None:
+    Every entry records when it was last written or read; a write that takes the store past `max_bytes` evicts the
+    least recently used entries down to 90% of it. A write that fails is rolled back, so the store stays usable.
+    """
+
+    def __init__(self, directory: Path, max_bytes: int = 2 * 1024**3) -> None:
         directory.mkdir(parents=True, exist_ok=True)
         self.path = directory / "embeddings.sqlite3"
+        self.max_bytes = max_bytes
         self._lock = threading.Lock()
         self._db = sqlite3.connect(self.path, check_same_thread=False, isolation_level=None)
         self._db.execute("PRAGMA journal_mode=WAL")
@@ -79,10 +86,22 @@ class PersistentEmbeddingStore:
             "CREATE TABLE IF NOT EXISTS embeddings ("
             " model TEXT NOT NULL, text TEXT NOT NULL, vector BLOB NOT NULL, PRIMARY KEY (model, text))"
         )
+        columns = {row[1] for row in self._db.execute("PRAGMA table_info(embeddings)")}
+        if "used" not in columns:  # stores written before the bound: every entry starts equally old
+            self._db.execute("ALTER TABLE embeddings ADD COLUMN used INTEGER NOT NULL DEFAULT 0")
+        self._db.execute("CREATE INDEX IF NOT EXISTS embeddings_used ON embeddings (used)")
+        row = self._db.execute("SELECT COALESCE(SUM(length(vector) + length(text)), 0) FROM embeddings").fetchone()
+        self._bytes = int(row[0])
+
+    @property
+    def nbytes(self) -> int:
+        """Bytes of vectors and texts held (SQLite's own overhead comes on top)."""
+        return self._bytes
 
     def get_many(self, model_key: str, texts: list[str], dim: int) -> dict[str, np.ndarray]:
         found: dict[str, np.ndarray] = {}
         with self._lock:
+            now = time.time_ns()
             for start in range(0, len(texts), 500):  # SQLite's bound-parameter limit
                 chunk = texts[start : start + 500]
                 marks = ",".join("?" * len(chunk))
@@ -94,14 +113,60 @@ class PersistentEmbeddingStore:
                     vector = np.frombuffer(blob, dtype=np.float32)
                     if vector.shape == (dim,):
                         found[text] = vector
+                if rows:
+                    hits = [text for text, _ in rows]
+                    self._db.execute(
+                        f"UPDATE embeddings SET used = ? WHERE model = ? AND text IN ({','.join('?' * len(hits))})",
+                        (now, model_key, *hits),
+                    )
         return found
 
     def put_many(self, model_key: str, items: list[tuple[str, np.ndarray]]) -> None:
-        rows = [(model_key, text, np.ascontiguousarray(v, dtype=np.float32).tobytes()) for text, v in items]
+        now = time.time_ns()
+        rows = [(model_key, text, np.ascontiguousarray(v, dtype=np.float32).tobytes(), now) for text, v in items]
         with self._lock:
             self._db.execute("BEGIN")
-            self._db.executemany("INSERT OR REPLACE INTO embeddings VALUES (?, ?, ?)", rows)
-            self._db.execute("COMMIT")
+            try:
+                replaced = self._stored_bytes(model_key, [text for text, _ in items])
+                self._db.executemany("INSERT OR REPLACE INTO embeddings VALUES (?, ?, ?, ?)", rows)
+                added = sum(len(blob) + len(text) for _, text, blob, _ in rows) - replaced
+                evicted = self._evict(self._bytes + added)
+                self._db.execute("COMMIT")
+            except BaseException:
+                self._db.execute("ROLLBACK")
+                raise
+            self._bytes += added - evicted
+
+    def _stored_bytes(self, model_key: str, texts: list[str]) -> int:
+        total = 0
+        for start in range(0, len(texts), 500):
+            chunk = texts[start : start + 500]
+            row = self._db.execute(
+                "SELECT COALESCE(SUM(length(vector) + length(text)), 0) FROM embeddings"
+                f" WHERE model = ? AND text IN ({','.join('?' * len(chunk))})",
+                (model_key, *chunk),
+            ).fetchone()
+            total += int(row[0])
+        return total
+
+    def _evict(self, size: int) -> int:
+        """Within the open transaction: drop least recently used rows until `size` fits in 90% of the bound."""
+        if size <= self.max_bytes:
+            return 0
+        target = int(0.9 * self.max_bytes)
+        evicted = 0
+        while size - evicted > target:
+            rows = self._db.execute(
+                "SELECT rowid, length(vector) + length(text) FROM embeddings ORDER BY used LIMIT 500"
+            ).fetchall()
+            if not rows:
+                break
+            for rowid, nbytes in rows:
+                if size - evicted <= target:
+                    break
+                self._db.execute("DELETE FROM embeddings WHERE rowid = ?", (rowid,))
+                evicted += int(nbytes)
+        return evicted
 
     def count(self, model_key: str | None = None) -> int:
         with self._lock:

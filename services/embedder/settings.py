@@ -38,6 +38,7 @@ class EmbedderSettings(BaseSettings):
 
     cache_bytes: int = Field(default=512 * 1024 * 1024, ge=0)
     cache_dir: Path | None = None  # persistent embedding store (SQLite); off when unset
+    disk_cache_bytes: int = Field(default=2 * 1024**3, ge=1024 * 1024, description="bound of the disk store")
 
     @field_validator("models")
     @classmethod

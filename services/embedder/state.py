@@ -35,7 +35,9 @@ class EmbedderState:
         # One encoder thread: on a CPU, concurrent forward passes only fight for the same cores.
         self.executor = ThreadPoolExecutor(max_workers=1, thread_name_prefix="encoder")
         self.lru = EmbeddingLRU(settings.cache_bytes)
-        self.store = PersistentEmbeddingStore(settings.cache_dir) if settings.cache_dir else None
+        self.store = (
+            PersistentEmbeddingStore(settings.cache_dir, settings.disk_cache_bytes) if settings.cache_dir else None
+        )
         self._encoder_factory = encoder_factory
 
     def load_encoders(self) -> list[SentenceEncoder]:

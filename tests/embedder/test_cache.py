@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import signal
+import sqlite3
 import subprocess
 import sys
 import textwrap
@@ -11,6 +12,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+import pytest
 from linguafluid.embedder.cache import EmbeddingLRU, PersistentEmbeddingStore
 
 
@@ -84,3 +86,27 @@ def test_store_survives_kill_9_mid_write(tmp_path: Path) -> None:
     last = count // 200 - 1
     found = store.get_many("m", [f"b{last}-{i}" for i in range(200)], dim=64)
     assert len(found) == 200 and all(np.all(v == last) for v in found.values())
+
+
+def test_store_is_bounded_and_evicts_the_least_recently_used(tmp_path: Path) -> None:
+    entry = 8 * 4 + len("text 000")  # vector bytes + text characters, as the store counts them
+    store = PersistentEmbeddingStore(tmp_path, max_bytes=100 * entry)
+    store.put_many("m", [(f"text {i:03d}", vector(i)) for i in range(60)])
+    assert store.get_many("m", ["text 000"], dim=8)  # read: now the most recently used
+    store.put_many("m", [(f"text {i:03d}", vector(i)) for i in range(60, 120)])
+    assert store.nbytes <= 100 * entry and store.count("m") <= 100
+    assert "text 000" in store.get_many("m", ["text 000"], dim=8)  # recently read: kept
+    assert store.get_many("m", ["text 001", "text 002"], dim=8) == {}  # oldest unread: evicted
+    assert len(store.get_many("m", [f"text {i:03d}" for i in range(100, 120)], dim=8)) == 20
+    store.close()
+    assert PersistentEmbeddingStore(tmp_path, max_bytes=100 * entry).nbytes == store.nbytes  # counted on reopen
+
+
+def test_a_failed_write_is_rolled_back_and_the_store_keeps_working(tmp_path: Path) -> None:
+    store = PersistentEmbeddingStore(tmp_path)
+    store.put_many("m", [("kept", vector(1))])
+    with pytest.raises(sqlite3.Error):
+        store.put_many("m", [("bad", vector(2)), (["not", "a text"], vector(3))])  # type: ignore[list-item]
+    assert store.get_many("m", ["bad"], dim=8) == {}  # nothing of the failed batch was committed
+    store.put_many("m", [("after", vector(3))])  # and the next write goes through
+    assert set(store.get_many("m", ["kept", "after"], dim=8)) == {"kept", "after"}
