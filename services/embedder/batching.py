@@ -8,12 +8,14 @@ texts waiting or in flight share one computation.
 from __future__ import annotations
 
 import asyncio
+import logging
 from collections import deque
 from collections.abc import Callable
 from concurrent.futures import Executor
 from typing import Generic, TypeVar
 
 Result = TypeVar("Result")
+log = logging.getLogger("linguafluid.embedder")
 
 
 class QueueFullError(RuntimeError):
@@ -39,15 +41,38 @@ class MicroBatcher(Generic[Result]):
         self._futures: dict[str, asyncio.Future[Result]] = {}  # waiting or in flight
         self._arrived = asyncio.Event()
         self._task: asyncio.Task[None] | None = None
+        self._stopping = False
+        self.restarts = 0  # times the watchdog restarted a dead loop
 
     @property
     def depth(self) -> int:
         return len(self._waiting)
 
     def start(self) -> None:
+        self._stopping = False
         self._task = asyncio.get_running_loop().create_task(self._run(), name="micro-batcher")
+        self._task.add_done_callback(self._watchdog)
+
+    def _watchdog(self, task: asyncio.Task[None]) -> None:
+        """The batching loop never ends by itself: if it died (a bug, not an encoder failure, which the loop turns
+        into request errors), fail every waiting request with the reason instead of leaving it hanging forever,
+        and start a new loop."""
+        if self._stopping or task.cancelled():
+            return
+        error = task.exception()
+        log.error(
+            "the micro-batcher stopped (%r); failing %d waiting texts and restarting it", error, len(self._futures)
+        )
+        self._waiting.clear()
+        for future in self._futures.values():
+            if not future.done():
+                future.set_exception(RuntimeError(f"the micro-batcher failed: {error!r}"))
+        self._futures.clear()
+        self.restarts += 1
+        self.start()
 
     async def stop(self) -> None:
+        self._stopping = True
         if self._task is not None:
             self._task.cancel()
             await asyncio.gather(self._task, return_exceptions=True)

@@ -107,3 +107,22 @@ def test_queue_limit() -> None:
         return await asyncio.gather(running, waiting)
 
     assert run_with_batcher(compute, scenario, max_queue=3, max_wait_s=0.0) == [["BUSY"], ["W1", "W2"]]
+
+
+def test_a_dead_batching_loop_fails_its_requests_and_restarts() -> None:
+    """A compute that answers the wrong number of results breaks the loop itself (not an encoder error): the
+    watchdog fails the waiting request instead of letting it hang, and the next request is served."""
+    calls = {"n": 0}
+
+    def wrong_once(texts: list[str]) -> list[str]:
+        calls["n"] += 1
+        return [] if calls["n"] == 1 else [text.upper() for text in texts]
+
+    async def scenario(batcher: MicroBatcher) -> tuple[str, list[str], int]:
+        with pytest.raises(RuntimeError, match="micro-batcher failed") as failed:
+            await asyncio.wait_for(batcher.submit(["a", "b"]), timeout=5)
+        again = await asyncio.wait_for(batcher.submit(["c"]), timeout=5)
+        return str(failed.value), again, batcher.restarts
+
+    message, again, restarts = run_with_batcher(wrong_once, scenario)  # type: ignore[arg-type]
+    assert "ValueError" in message and again == ["C"] and restarts == 1
