@@ -15,6 +15,7 @@ error, never a sentence: a broken state must not earn a reward.
 from __future__ import annotations
 
 import ast
+import bisect
 import math
 import string
 from collections.abc import Callable, Mapping
@@ -73,12 +74,20 @@ def compile_expression(name: str, source: str) -> Callable[[np.ndarray, Mapping[
             raise TemplateError(f"quantity {name!r}: unknown name {node.id!r} (use obs, info, {', '.join(_FUNCTIONS)})")
         if isinstance(node, ast.Call) and not (isinstance(node.func, ast.Name) and node.func.id in _FUNCTIONS):
             raise TemplateError(f"quantity {name!r}: only {', '.join(_FUNCTIONS)} may be called")
-    code = compile(ast.fix_missing_locations(_FloatPower().visit(tree)), f"<quantity {name}>", "eval")
+    # One function per quantity, compiled once: `lambda obs, info: <expression>`, with only the allowed functions
+    # in its globals (no builtins). Calling it costs a few microseconds; eval() per state cost about ten times more.
+    body = _FloatPower().visit(tree).body
+    arguments = ast.arguments(
+        posonlyargs=[], args=[ast.arg("obs"), ast.arg("info")], kwonlyargs=[], kw_defaults=[], defaults=[]
+    )
+    function_tree = ast.fix_missing_locations(ast.Expression(body=ast.Lambda(args=arguments, body=body)))
+    scope: dict[str, Any] = {"__builtins__": {}, **_FUNCTIONS, "_pow": _float_power}
+    function = eval(compile(function_tree, f"<quantity {name}>", "eval"), scope)
 
     def evaluate(obs: np.ndarray, info: Mapping[str, Any]) -> float:
         try:
-            value = eval(code, {"__builtins__": {}}, {**_FUNCTIONS, "_pow": _float_power, "obs": obs, "info": info})
-            if np.ndim(value) != 0:
+            value = function(obs, info)
+            if not isinstance(value, float | int) and np.ndim(value) != 0:  # plain numbers skip numpy's dispatch
                 raise TypeError(f"the value has shape {np.shape(value)}, not a scalar")
             return float(value)
         except (KeyError, IndexError, TypeError, ValueError, ZeroDivisionError, OverflowError) as error:
@@ -113,7 +122,7 @@ class BinnedLabel:
             raise TemplateError(f"label over {self.of!r}: edges must increase strictly, got {list(self.edges)}")
 
     def label(self, value: float) -> str:
-        return self.names[int(np.searchsorted(self.edges, value, side="right"))]
+        return self.names[bisect.bisect_right(self.edges, value)]
 
 
 class StateTemplate:
