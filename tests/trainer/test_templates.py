@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -10,11 +11,30 @@ from linguafluid.trainer.config import load_config
 from linguafluid.trainer.templates import StateTemplate, TemplateError
 
 
+ROOT = Path(__file__).resolve().parents[2]
+
+
 def test_pendulum_sentence_is_the_papers() -> None:
-    template = load_config("configs/pendulum.yaml").template.build()
+    template = load_config(ROOT / "configs" / "paper" / "pendulum.yaml").template.build()
     theta, theta_dot = 1.2, 4.0
     obs = np.array([math.cos(theta), math.sin(theta), theta_dot], dtype=np.float32)
     assert template.describe(obs, {}) == "The state is at angle = 1.20, theta_dot = 4.00"
+
+
+@pytest.mark.parametrize(
+    ("theta", "theta_dot", "sentence"),
+    [
+        (0.0, 0.0, "The pendulum is upright and still"),
+        (-0.1, 0.5, "The pendulum is nearly upright and moving slowly"),  # 5.7 degrees from upright
+        (1.2, -3.0, "The pendulum is leaning far over and swinging fast"),  # 68.8 degrees
+        (1.6, 2.5, "The pendulum is below horizontal and swinging fast"),  # 2.5 rad/s: the bin above
+        (3.1, 6.0, "The pendulum is hanging straight down and spinning wildly"),
+    ],
+)
+def test_default_pendulum_sentences_name_position_and_motion(theta: float, theta_dot: float, sentence: str) -> None:
+    template = load_config(ROOT / "configs" / "pendulum.yaml").template.build()
+    obs = np.array([math.cos(theta), math.sin(theta), theta_dot], dtype=np.float32)
+    assert template.describe(obs, {}) == sentence
 
 
 @pytest.mark.parametrize(
