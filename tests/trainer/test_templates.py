@@ -10,7 +10,6 @@ import pytest
 from linguafluid.trainer.config import load_config
 from linguafluid.trainer.templates import StateTemplate, TemplateError
 
-
 ROOT = Path(__file__).resolve().parents[2]
 
 
