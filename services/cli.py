@@ -1,15 +1,33 @@
-"""The `linguafluid` command.
+"""The `linguafluid` command: one entry point for every service and tool.
 
-linguafluid up [SERVICE...] [--scale SERVICE=N] [--profile P] [--exit-code-from SERVICE] [-f FILE]
+    linguafluid up [SERVICE...] [--scale S=N] [--profile P] [--exit-code-from S]   docker-compose.yml as processes
+    linguafluid embedder [--port 8100 ...]          the reward service        (python -m linguafluid.embedder)
+    linguafluid sim --task pendulum --envs 8 ...    a simulation worker       (python -m linguafluid.sim)
+    linguafluid router --listen tcp/0.0.0.0:7447    a Zenoh router            (python -m linguafluid.sim.router)
+    linguafluid watch                               live per-worker summary   (python -m linguafluid.sim.watch)
+    linguafluid train | evaluate | compare | prompts | run    the trainer     (python -m linguafluid.trainer ...)
+
+Each command hands the rest of the line to that module's own `main(argv)`, so `linguafluid sim --help` and
+`python -m linguafluid.sim --help` say the same.
 """
 
 from __future__ import annotations
 
 import argparse
+import importlib
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
-from linguafluid.stack import Stack, StackError
+TRAINER_COMMANDS = ("train", "run", "evaluate", "compare", "prompts")
+COMMANDS: dict[str, tuple[str, str]] = {  # command -> (module whose main(argv) runs it, one line of help)
+    "up": ("linguafluid.cli", "run docker-compose.yml's services natively as processes"),
+    "embedder": ("linguafluid.embedder.__main__", "serve semantic rewards over HTTP"),
+    "sim": ("linguafluid.sim.__main__", "serve a batch of envs over Zenoh"),
+    "router": ("linguafluid.sim.router", "a Zenoh router for workers and trainers on several hosts"),
+    "watch": ("linguafluid.sim.watch", "a live summary of every worker's state stream"),
+    **{command: ("linguafluid.trainer.__main__", f"trainer: {command}") for command in TRAINER_COMMANDS},
+}
 
 
 def _scale(text: str) -> tuple[str, int]:
@@ -19,16 +37,16 @@ def _scale(text: str) -> tuple[str, int]:
     return name, int(count)
 
 
-def main(argv: list[str] | None = None) -> None:
-    parser = argparse.ArgumentParser(prog="linguafluid")
-    sub = parser.add_subparsers(dest="command", required=True)
-    up = sub.add_parser("up", help="run docker-compose.yml's services natively as processes")
-    up.add_argument("services", nargs="*", help="services to start (with their dependencies); default: all")
-    up.add_argument("-f", "--file", type=Path, default=Path("docker-compose.yml"))
-    up.add_argument("--scale", type=_scale, action="append", default=[], metavar="SERVICE=N")
-    up.add_argument("--profile", action="append", default=[], help="also start services of this profile")
-    up.add_argument("--exit-code-from", default=None, metavar="SERVICE", help="stop all when it exits; its code")
-    up.add_argument("--abort-on-container-exit", action="store_true", help="stop all when any service exits")
+def up(argv: list[str]) -> None:
+    from linguafluid.stack import Stack, StackError
+
+    parser = argparse.ArgumentParser(prog="linguafluid up", description=COMMANDS["up"][1])
+    parser.add_argument("services", nargs="*", help="services to start (with their dependencies); default: all")
+    parser.add_argument("-f", "--file", type=Path, default=Path("docker-compose.yml"))
+    parser.add_argument("--scale", type=_scale, action="append", default=[], metavar="SERVICE=N")
+    parser.add_argument("--profile", action="append", default=[], help="also start services of this profile")
+    parser.add_argument("--exit-code-from", default=None, metavar="SERVICE", help="stop all when it exits; its code")
+    parser.add_argument("--abort-on-container-exit", action="store_true", help="stop all when any service exits")
     args = parser.parse_args(argv)
     try:
         stack = Stack(args.file, scale=dict(args.scale), profiles=args.profile)
@@ -37,6 +55,30 @@ def main(argv: list[str] | None = None) -> None:
         print(f"linguafluid up: error: {error}", file=sys.stderr)
         raise SystemExit(1) from None
     raise SystemExit(code)
+
+
+def _usage() -> str:
+    width = max(map(len, COMMANDS))
+    lines = [f"  {name:{width}s}  {help_}" for name, (_, help_) in COMMANDS.items()]
+    return "usage: linguafluid COMMAND [ARGS...]   (linguafluid COMMAND --help for its options)\n\n" + "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> None:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if not argv or argv[0] in ("-h", "--help"):
+        print(_usage())
+        raise SystemExit(0 if argv else 2)
+    command, rest = argv[0], argv[1:]
+    if command not in COMMANDS:
+        print(f"linguafluid: unknown command {command!r}\n\n{_usage()}", file=sys.stderr)
+        raise SystemExit(2)
+    if command == "up":
+        up(rest)
+        return
+    entry: Callable[[list[str]], object] = importlib.import_module(COMMANDS[command][0]).main
+    result = entry([command, *rest] if command in TRAINER_COMMANDS else rest)
+    if isinstance(result, int):
+        raise SystemExit(result)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,42 @@
+"""`linguafluid COMMAND`: one entry point that hands each command to its module's own main."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from linguafluid.cli import COMMANDS, main
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_the_installed_command_lists_every_command() -> None:
+    result = subprocess.run(
+        [Path(sys.executable).parent / "linguafluid", "--help"], capture_output=True, text=True, timeout=120
+    )
+    assert result.returncode == 0
+    for command in ("up", "embedder", "sim", "router", "train", "evaluate", "compare", "prompts", "watch"):
+        assert f"  {command} " in result.stdout
+
+
+@pytest.mark.parametrize("command", sorted(COMMANDS))
+def test_every_command_has_help(command: str, capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as stopped:
+        main([command, "--help"])
+    assert stopped.value.code == 0
+    out = capsys.readouterr().out
+    assert "usage:" in out and "--" in out
+
+
+def test_commands_reach_their_modules(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit):
+        main(["sim", "--task", "nope"])
+    assert "invalid choice: 'nope'" in capsys.readouterr().err  # the worker's own parser
+    with pytest.raises(SystemExit) as stopped:
+        main(["compare", "/no/such/run"])
+    assert stopped.value.code == 1 and "has no eval.json" in capsys.readouterr().err  # the trainer's error line
+    with pytest.raises(SystemExit) as stopped:
+        main(["fly"])
+    assert stopped.value.code == 2 and "unknown command 'fly'" in capsys.readouterr().err
