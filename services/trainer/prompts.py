@@ -10,7 +10,8 @@ zero-action and, with `--policy RUN`, trained policies; each state keeps its phy
   while far from the goal. A reward that ranks rollouts well can still make the rest state a trap;
 - one-dimensional profiles (reward against each coordinate, the others at their goal values), plotted;
 - distinct sentences per 1e5 rollout steps (cache pressure and embedding cost);
-- a verdict: `ok`, or the words naming what fails (`trapped`, `flat`, `weak`), with the reasons.
+- a verdict: `ok`, or the words naming what fails (`trapped`, `flat`, `weak`), with the reasons; the shares of far
+  states that score high are reported beside it.
 """
 
 from __future__ import annotations
@@ -37,16 +38,18 @@ from scipy.stats import kendalltau, spearmanr
 
 ROLLOUT_POLICIES = ("random", "zero")
 # Verdict thresholds (docs/results/prompt-search.md shows how they separate the rewards that trained from those that
-# did not): the rest state may score above at most this share of the box ...
-MAX_REST_PERCENTILE = 0.5
-# ... the goal's neighbourhood must beat it by this share of the reward's range over the box ...
-MIN_REST_MARGIN = 0.2
-# ... and at most this share of the states that score like the goal's neighbourhood may lie far from the goal ...
-MAX_FAR_HIGH_SHARE = 0.5
-# ... and the reward must rank the box's states with at least this Kendall tau, and vary at all.
+# did not). Compared with the physical reward over the box: the reward may rank the rest state at most this share
+# of the box higher than the physics does ...
+MAX_REST_EXCESS = 0.25
+# ... the goal's neighbourhood must lead the rest state by at least this fraction of the physical reward's lead ...
+MIN_MARGIN_RATIO = 0.3
+# ... and the reward must rank the box's states with at least this Kendall tau, and vary at all. The shares of
+# far states scoring high are reported but judge nothing: the default pendulum reward has 76% of its near-top states
+# far from the goal (upright but fast: states no policy can stay in) and trains as well as physical PPO.
 MIN_BOX_TAU = 0.3
 MIN_SPREAD = 1e-4
 FAR = 1.0  # distance from the goal (StateBox.distance) beyond which a state is far
+HIGH = 0.1  # a state scoring within this share of the reward's range below the goal's own reward scores like it
 NEAR = 0.4  # and within which it is the goal's neighbourhood
 
 
@@ -133,11 +136,14 @@ def cross_candidates(
 
 
 def box_samples(box: StateBox, per_axis: int) -> list[StateSample]:
-    """A regular grid of `per_axis` points per coordinate over the box (41 x 41 for the pendulum by default)."""
+    """A regular grid of `per_axis` points per coordinate over the box (41 x 41 for the pendulum by default),
+    then the rest state and the goal, in that order (the attractor check reads them there)."""
     axes = {name: np.linspace(low, high, per_axis) for name, (low, high) in box.ranges.items()}
+    points = [
+        {name: float(v) for name, v in zip(axes, values, strict=True)} for values in itertools.product(*axes.values())
+    ]
     samples = []
-    for values in itertools.product(*axes.values()):
-        point = {name: float(v) for name, v in zip(axes, values, strict=True)}
+    for point in [*points, dict(box.rest), dict(box.goal)]:
         obs, info, physical = box.point(point)
         samples.append(StateSample(obs, info, physical, "grid", point))
     return samples
@@ -233,33 +239,55 @@ def analyse(physical: np.ndarray, semantic: np.ndarray, *, bins: int = 20, flat_
 
 @dataclass
 class AttractorCheck:
+    """Where the reward puts the passive rest state, next to where the physical reward puts it (over the box)."""
+
     rest_reward: float  # the zero-action fixed point
     goal_reward: float  # the goal state itself
     neighbourhood_reward: float  # mean over box states within NEAR of the goal
     rest_percentile: float  # share of the box's states that score below the rest state
+    rest_physical_percentile: float  # the same share by the physical reward
     rest_margin: float  # (neighbourhood - rest) / the reward's range over the box
-    far_high_share: float  # of the box states scoring at least the neighbourhood's mean, the share farther than FAR
+    physical_margin: float  # the same by the physical reward
+    far_high_share: float  # of the box states scoring within HIGH of the goal's own reward, the share beyond FAR
     above_rest_far_share: float  # of the box states scoring above the rest state, the share farther than FAR
 
+    @property
+    def rest_excess(self) -> float:
+        """How much higher the reward ranks the rest state than the physics does (share of the box)."""
+        return self.rest_percentile - self.rest_physical_percentile
 
-def attractor_check(
-    box: StateBox, grid: list[StateSample], grid_rewards: np.ndarray, rest: float, goal: float
-) -> AttractorCheck:
+    @property
+    def margin_ratio(self) -> float:
+        """The goal's lead over the rest state, as a fraction of the lead the physical reward gives it."""
+        return self.rest_margin / self.physical_margin if self.physical_margin > 0 else math.inf
+
+
+def attractor_check(box: StateBox, grid: list[StateSample], grid_rewards: np.ndarray) -> AttractorCheck:
     distances = np.array([box.distance(s.point or {}, box.goal) for s in grid])
+    physical = np.array([s.physical for s in grid])
     near = distances <= NEAR
-    neighbourhood = float(grid_rewards[near].mean()) if near.any() else goal
-    span = float(np.ptp(grid_rewards)) or math.inf
+
+    def standing(values: np.ndarray, rest: float, goal: float) -> tuple[float, float, float]:
+        """(neighbourhood mean, rest percentile, rest margin) of one reward over the box."""
+        neighbourhood = float(values[near].mean()) if near.any() else goal
+        span = float(np.ptp(values)) or math.inf
+        return neighbourhood, float(np.mean(values < rest)), (neighbourhood - rest) / span
 
     def far_share(selected: np.ndarray) -> float:
         return float(np.mean(distances[selected] > FAR)) if selected.any() else 0.0
 
+    rest, goal = (float(v) for v in grid_rewards[-2:])  # the rest and goal states close the grid (box_samples)
+    neighbourhood, percentile, margin = standing(grid_rewards, rest, goal)
+    _, physical_percentile, physical_margin = standing(physical, physical[-2], physical[-1])
     return AttractorCheck(
         rest_reward=rest,
         goal_reward=goal,
         neighbourhood_reward=neighbourhood,
-        rest_percentile=float(np.mean(grid_rewards < rest)),
-        rest_margin=(neighbourhood - rest) / span,
-        far_high_share=far_share(grid_rewards >= neighbourhood),
+        rest_percentile=percentile,
+        rest_physical_percentile=physical_percentile,
+        rest_margin=margin,
+        physical_margin=physical_margin,
+        far_high_share=far_share(grid_rewards >= goal - HIGH * (float(np.ptp(grid_rewards)) or math.inf)),
         above_rest_far_share=far_share(grid_rewards > rest),
     )
 
@@ -310,22 +338,18 @@ def judge(candidate: Candidate) -> tuple[str, list[str]]:
     a = candidate.attractor
     if a is not None:
         trap = []
-        if a.rest_percentile > MAX_REST_PERCENTILE:
+        if a.rest_excess > MAX_REST_EXCESS:
             trap.append(
-                f"the rest state scores above {a.rest_percentile:.0%} of the box (at most {MAX_REST_PERCENTILE:.0%})"
+                f"the rest state scores above {a.rest_percentile:.0%} of the box, the physics puts it above "
+                f"{a.rest_physical_percentile:.0%} (at most {MAX_REST_EXCESS:.0%} more)"
             )
-        if a.rest_margin < MIN_REST_MARGIN:
+        if a.margin_ratio < MIN_MARGIN_RATIO:
             trap.append(
-                f"the rest state scores {a.rest_reward:.4f} against {a.neighbourhood_reward:.4f} near the goal, a "
-                f"margin of {a.rest_margin:.0%} of the reward's range (needs {MIN_REST_MARGIN:.0%})"
+                f"the goal's neighbourhood leads the rest state by {a.rest_margin:.0%} of the reward's range, "
+                f"{a.margin_ratio:.2f} of the physical reward's lead (needs {MIN_MARGIN_RATIO})"
             )
         if trap:
             failures["trapped"] = "; ".join(trap)
-        if a.far_high_share > MAX_FAR_HIGH_SHARE:
-            failures["spurious"] = (
-                f"{a.far_high_share:.0%} of the states that score like the goal's neighbourhood are far from the goal "
-                f"(at most {MAX_FAR_HIGH_SHARE:.0%})"
-            )
     if candidate.analysis.spread < MIN_SPREAD:
         failures["flat"] = f"the reward hardly varies (std {candidate.analysis.spread:.2e})"
     if not math.isnan(candidate.box_tau) and candidate.box_tau < MIN_BOX_TAU:
@@ -377,13 +401,8 @@ def evaluate_candidates(
         client = RewardClient.from_config(config.embedder.model_copy(update={"model": spec.model}), url=embedder_url)
         try:
             template, transform = spec.template.build(), spec.reward_transform.build()
-            extra = []
-            if box is not None:
-                rest_obs, rest_info, _ = box.point(box.rest)
-                goal_obs, goal_info, _ = box.point(box.goal)
-                extra = [template.describe(rest_obs, rest_info), template.describe(goal_obs, goal_info)]
             descriptions = [template.describe(s.obs, s.info) for s in samples]
-            distinct = sorted(set(descriptions) | set(extra))
+            distinct = sorted(set(descriptions))
             index = {text: i for i, text in enumerate(distinct)}
             scores = semantic_rewards(client, spec.goal, distinct, transform)
             semantic = scores[[index[d] for d in descriptions]]
@@ -392,8 +411,7 @@ def evaluate_candidates(
             sentences = {template.describe(s.obs, s.info) for s in counted}
             attractor, profiles = None, []
             if box is not None and grid:
-                rest, goal = (float(scores[index[text]]) for text in extra)
-                attractor = attractor_check(box, grid, semantic[is_grid], rest, goal)
+                attractor = attractor_check(box, grid, semantic[is_grid])
                 profiles = _profiles(box, spec, client)
             candidate = Candidate(
                 spec=spec,
@@ -425,8 +443,8 @@ def report_markdown(config: TaskConfig, candidates: list[Candidate], samples: li
         "",
         f"{len(samples)} states ({sources}); physical metric: the env's reward.",
         "",
-        "| candidate | model | transform | verdict | tau box | tau rollouts | rest | near goal | rest above | "
-        "margin | far & high | sentences / 1e5 steps |",
+        "| candidate | model | transform | verdict | tau box | tau rollouts | rest | near goal | "
+        "rest above (physics) | margin (of physics') | far & high | sentences / 1e5 steps |",
         "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for c in candidates:
@@ -434,8 +452,9 @@ def report_markdown(config: TaskConfig, candidates: list[Candidate], samples: li
         lines.append(
             f"| {c.spec.name} | {c.served_model} | {c.spec.reward_transform.kind} | **{c.verdict}** | "
             f"{_fmt(c.box_tau, 2)} | {_fmt(c.rollout_tau, 2)} | {_fmt(a.rest_reward if a else None)} | "
-            f"{_fmt(a.neighbourhood_reward if a else None)} | {f'{a.rest_percentile:.0%}' if a else 'n/a'} | "
-            f"{f'{a.rest_margin:.0%}' if a else 'n/a'} | "
+            f"{_fmt(a.neighbourhood_reward if a else None)} | "
+            f"{f'{a.rest_percentile:.0%} ({a.rest_physical_percentile:.0%})' if a else 'n/a'} | "
+            f"{f'{a.rest_margin:.0%} ({a.margin_ratio:.2f})' if a else 'n/a'} | "
             f"{f'{a.far_high_share:.0%}' if a else 'n/a'} | {c.sentences_per_1e5_steps:,.0f} |"
         )
     lines += ["", "## Verdicts", ""]

@@ -12,3 +12,10 @@ from linguafluid.local import local_embedder
 def embedder_url() -> Iterator[str]:
     with local_embedder("all-MiniLM-L6-v2", timeout=120) as url:
         yield url
+
+
+@pytest.fixture(scope="session")
+def mpnet_embedder_url() -> Iterator[str]:
+    """The paper's model, for the checks whose verdict is about it."""
+    with local_embedder("all-mpnet-base-v2", timeout=300) as url:
+        yield url

@@ -90,7 +90,8 @@ def test_contrast_is_the_difference_of_two_cosines(embedder_url: str) -> None:
 
 def test_box_grid_covers_the_pendulum_box_and_knows_its_physics() -> None:
     grid = box_samples(PENDULUM, 5)
-    assert len(grid) == 25 and {s.policy for s in grid} == {"grid"}
+    assert len(grid) == 25 + 2 and {s.policy for s in grid} == {"grid"}
+    assert grid[-2].point == PENDULUM.rest and grid[-1].point == PENDULUM.goal  # the attractor check reads them there
     upright = next(s for s in grid if s.point == {"theta": 0.0, "theta_dot": 0.0})
     assert upright.physical == 0.0 and np.allclose(upright.obs, [1.0, 0.0, 0.0])
     hanging_fast = next(s for s in grid if abs(s.point["theta"] - np.pi) < 1e-9 and s.point["theta_dot"] == 8.0)
@@ -103,16 +104,17 @@ def _judged(config, embedder_url: str):
     return candidate
 
 
-def test_the_lab_calls_the_papers_pendulum_template_trapped(embedder_url: str) -> None:
-    """The paper's numeric template: hanging still scores nearly as well as upright (the policy PPO then learns)."""
-    candidate = _judged(PAPER_PENDULUM, embedder_url)
+def test_the_lab_calls_the_papers_pendulum_template_trapped(mpnet_embedder_url: str) -> None:
+    """The paper's numeric template with the paper's model: hanging still scores above almost every state of the
+    box, nearly as well as upright (the policy PPO then learns: docs/results)."""
+    candidate = _judged(PAPER_PENDULUM, mpnet_embedder_url)
     assert "trapped" in candidate.verdict, candidate.summary()
-    assert candidate.attractor is not None and candidate.attractor.rest_percentile > 0.5
+    assert candidate.attractor is not None and candidate.attractor.rest_excess > 0.5
     assert candidate.reasons and all(isinstance(r, str) and r for r in candidate.reasons)
 
 
-def test_the_lab_passes_the_shipped_pendulum_default(embedder_url: str) -> None:
-    candidate = _judged(PENDULUM_DEFAULT, embedder_url)
+def test_the_lab_passes_the_shipped_pendulum_default(mpnet_embedder_url: str) -> None:
+    candidate = _judged(PENDULUM_DEFAULT, mpnet_embedder_url)
     assert candidate.verdict == "ok", candidate.reasons
     profile = {p.coordinate: p for p in candidate.profiles}["theta"]
     rewards = np.asarray(profile.rewards)
@@ -128,7 +130,7 @@ def test_judge_names_every_failure() -> None:
     )
     spec = CandidateSpec(name="x", goal="g", template=PAPER_PENDULUM.template)
     verdict, reasons = judge(Candidate(spec, "m", flat, 0.1, 0.1, trap, [], 0.0))
-    assert verdict == "trapped+spurious+flat+weak" and len(reasons) == 4
+    assert verdict == "trapped+flat+weak" and len(reasons) == 3
 
 
 def test_search_candidates_parse() -> None:
