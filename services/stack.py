@@ -76,6 +76,7 @@ class Service:
     depends_on: dict[str, str]
     healthcheck: list[str] | None = None
     health_interval: float = 5.0
+    health_timeout: float = 30.0
     health_retries: int = 3
     health_start_period: float = 0.0
     restart: str = "no"
@@ -90,16 +91,49 @@ def _as_command(value: Any, name: str) -> list[str]:
     raise StackError(f"service {name!r} has no command to run natively")
 
 
+def _scalar(value: Any) -> str:
+    """A YAML scalar as compose passes it on: true/false in lower case, numbers as written."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return str(value)
+
+
+def parse_environment(value: Any, service: str, environ: dict[str, str]) -> dict[str, str]:
+    """Compose's `environment`, as a mapping or a list of `KEY=VALUE`. A bare `KEY` (list) or `KEY:` with no value
+    (mapping) passes the variable through from the environment `up` runs in, and is left out where that lacks it."""
+    if value is None:
+        return {}
+    if isinstance(value, list):
+        pairs: dict[str, Any] = {}
+        for item in value:
+            if not isinstance(item, str) or not item or item.startswith("="):
+                raise StackError(f"service {service!r}: environment entry {item!r} is not KEY=VALUE or KEY")
+            key, sep, text = item.partition("=")
+            pairs[key] = text if sep else None
+        value = pairs
+    if not isinstance(value, dict):
+        raise StackError(f"service {service!r}: environment must be a mapping or a list, not {type(value).__name__}")
+    result = {}
+    for key, item in value.items():
+        if item is None:
+            if key in environ:
+                result[str(key)] = environ[key]
+        elif isinstance(item, dict | list):
+            raise StackError(f"service {service!r}: environment {key} must be a single value, not {item!r}")
+        else:
+            result[str(key)] = _scalar(item)
+    return result
+
+
 def load_services(path: Path, environ: dict[str, str] | None = None) -> dict[str, Service]:
     raw = yaml.safe_load(path.read_text())
     if not isinstance(raw, dict) or not isinstance(raw.get("services"), dict):
         raise StackError(f"{path} has no services")
-    tree = interpolate(raw, dict(os.environ if environ is None else environ))
+    environ = dict(os.environ if environ is None else environ)
+    tree = interpolate(raw, environ)
     services = {}
     for name, spec in tree["services"].items():
-        environment = spec.get("environment") or {}
-        if isinstance(environment, list):
-            environment = dict(item.split("=", 1) for item in environment)
+        environment = parse_environment(spec.get("environment"), name, environ)
         depends = spec.get("depends_on") or {}
         if isinstance(depends, list):
             depends = {dep: "service_started" for dep in depends}
@@ -112,13 +146,14 @@ def load_services(path: Path, environ: dict[str, str] | None = None) -> dict[str
         services[name] = Service(
             name=name,
             command=_as_command(spec.get("command"), name),
-            environment={key: str(value) for key, value in environment.items()},
+            environment=environment,
             depends_on=depends,
             healthcheck=None if not test or test[0] == "NONE" else list(test),
             health_interval=parse_duration(health.get("interval"), 5.0),
+            health_timeout=parse_duration(health.get("timeout"), 30.0),
             health_retries=int(health.get("retries", 3)),
             health_start_period=parse_duration(health.get("start_period"), 0.0),
-            restart=str(spec.get("restart", "no")),
+            restart=_restart_policy(spec.get("restart", "no"), name),
             profiles=list(spec.get("profiles") or []),
         )
     for service in services.values():
@@ -126,6 +161,16 @@ def load_services(path: Path, environ: dict[str, str] | None = None) -> dict[str
             if dependency not in services:
                 raise StackError(f"service {service.name!r} depends on unknown service {dependency!r}")
     return services
+
+
+def _restart_policy(value: Any, service: str) -> str:
+    policy = "no" if value is False else str(value)
+    kind, sep, limit = policy.partition(":")
+    if kind not in ("no", "always", "unless-stopped", "on-failure") or (
+        sep and (kind != "on-failure" or not limit.isdigit())
+    ):
+        raise StackError(f"service {service!r}: restart {policy!r} is not no, always, unless-stopped or on-failure[:N]")
+    return policy
 
 
 def select(services: dict[str, Service], wanted: list[str], profiles: list[str]) -> list[str]:
@@ -154,9 +199,21 @@ def select(services: dict[str, Service], wanted: list[str], profiles: list[str])
 
 
 def to_loopback(text: str, hostnames: list[str]) -> str:
-    """Service host names and 0.0.0.0, before a port or as a whole value, become 127.0.0.1."""
-    pattern = r"(?<![\w.-])(" + "|".join(re.escape(h) for h in [*hostnames, "0.0.0.0"]) + r")(?=:\d|$)"
-    return re.sub(pattern, "127.0.0.1", text)
+    """Service host names before a port (`embedder:8100`, `tcp/zenoh-router:7447`) and 0.0.0.0 (before a port or
+    as a whole value) become 127.0.0.1. A bare service name is left alone: it may be a program or an argument
+    (`tensorboard`, `linguafluid embedder`), and a host without a port is not how this file names one."""
+    hosts = r"(?<![\w.-])(" + "|".join(re.escape(h) for h in [*hostnames, "0.0.0.0"]) + r")(?=:\d)"
+    return "127.0.0.1" if text == "0.0.0.0" else re.sub(hosts, "127.0.0.1", text)
+
+
+def should_restart(policy: str, code: int, restarts: int) -> bool:
+    """Compose's restart policies: no, always, unless-stopped, on-failure[:max-retries]."""
+    kind, _, limit = policy.partition(":")
+    if kind in ("always", "unless-stopped"):
+        return True
+    if kind == "on-failure" and code != 0:
+        return not limit or restarts < int(limit)
+    return False
 
 
 def resolve_executable(program: str) -> str:
@@ -174,13 +231,14 @@ class Child:
     def __init__(self, label: str, service: Service, hostnames: list[str], cwd: Path, width: int) -> None:
         self.label = label
         self.service = service
-        self.argv = [to_loopback(arg, hostnames) for arg in service.command]
-        self.argv[0] = resolve_executable(self.argv[0])
+        program, *arguments = service.command
+        self.argv = [resolve_executable(program), *(to_loopback(arg, hostnames) for arg in arguments)]
         self.env = {**os.environ, **{k: to_loopback(v, hostnames) for k, v in service.environment.items()}}
         self.env["PYTHONUNBUFFERED"] = "1"
         self.cwd = cwd
         self.prefix = f"{label:<{width}} | "
         self.restarts = 0
+        self.restart_at: float | None = None  # when a scheduled restart is due (monotonic clock)
         self.reported = False  # its exit has been announced and it will not be restarted
         self.process: subprocess.Popen[bytes] | None = None
 
@@ -266,8 +324,12 @@ class Stack:
             for child in replicas:
                 if child.poll() is not None:
                     raise StackError(f"{child.label} exited with {child.poll()} before it became healthy")
-            probe = subprocess.run(argv, cwd=self.cwd, capture_output=True, timeout=60)
-            if probe.returncode == 0:
+            try:
+                healthy = subprocess.run(argv, cwd=self.cwd, capture_output=True, timeout=service.health_timeout)
+                passed = healthy.returncode == 0
+            except subprocess.TimeoutExpired:  # a hung probe is a failed probe, as compose counts it
+                passed = False
+            if passed:
                 self.log(f"{service.name} is healthy ({time.monotonic() - started:.0f} s)")
                 return
             if time.monotonic() - started > service.health_start_period:
@@ -280,18 +342,22 @@ class Stack:
         while not self._stopping.is_set():
             for child in self.children:
                 code = child.poll()
-                if code is None:
+                if code is None or child.reported:
                     continue
                 name = child.service.name
                 if exit_code_from == name:
                     self.log(f"{child.label} exited with code {code}; stopping the stack")
                     return code
-                restart = child.service.restart
-                if restart in ("always", "unless-stopped") or (restart == "on-failure" and code != 0):
+                if child.restart_at is not None:  # waiting out its back-off, without blocking the others
+                    if time.monotonic() >= child.restart_at:
+                        child.restart_at = None
+                        child.start()
+                    continue
+                if should_restart(child.service.restart, code, child.restarts):
                     child.restarts += 1
-                    self.log(f"{child.label} exited with code {code}; restarting (restart #{child.restarts})")
-                    time.sleep(min(child.restarts, 5))
-                    child.start()
+                    delay = min(child.restarts, 5)
+                    self.log(f"{child.label} exited with code {code}; restarting in {delay} s (#{child.restarts})")
+                    child.restart_at = time.monotonic() + delay
                     continue
                 if not child.reported:
                     self.log(f"{child.label} exited with code {code}")

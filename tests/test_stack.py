@@ -17,7 +17,17 @@ from pathlib import Path
 import pytest
 import yaml
 from linguafluid.local import free_port
-from linguafluid.stack import interpolate, load_services, select, to_loopback
+from linguafluid.stack import (
+    Service,
+    Stack,
+    StackError,
+    interpolate,
+    load_services,
+    parse_environment,
+    select,
+    should_restart,
+    to_loopback,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 COMPOSE = ROOT / "docker-compose.yml"
@@ -70,6 +80,85 @@ def test_interpolation_and_loopback_mapping() -> None:
     assert to_loopback("tcp/0.0.0.0:7447", names) == "tcp/127.0.0.1:7447"
     assert to_loopback("0.0.0.0", names) == "127.0.0.1"
     assert to_loopback("configs/embedder.yaml", names) == "configs/embedder.yaml"
+    # a bare service name is a program or an argument, never a host: `tensorboard`, `linguafluid embedder`
+    assert to_loopback("tensorboard", [*names, "tensorboard"]) == "tensorboard"
+    assert to_loopback("embedder", names) == "embedder"
+
+
+def test_the_tools_profile_keeps_its_program(tmp_path: Path) -> None:
+    from linguafluid.stack import Child
+
+    services = load_services(COMPOSE, environ={})
+    child = Child("tensorboard", services["tensorboard"], list(services), tmp_path, 10)
+    assert Path(child.argv[0]).name == "tensorboard" and "127.0.0.1" in child.argv  # --host 0.0.0.0 mapped
+
+
+def test_environment_entries_follow_compose() -> None:
+    environ = {"PASSED": "from the host"}
+    listed = ["A=1", "B=x=y", "PASSED", "ABSENT", "EMPTY="]
+    assert parse_environment(listed, "s", environ) == {"A": "1", "B": "x=y", "PASSED": "from the host", "EMPTY": ""}
+    mapping = {"FLAG": True, "OFF": False, "N": 3, "PASSED": None, "ABSENT": None}
+    assert parse_environment(mapping, "s", environ) == {
+        "FLAG": "true",
+        "OFF": "false",
+        "N": "3",
+        "PASSED": "from the host",
+    }
+    for bad in (["=x"], [3], {"NESTED": {"a": 1}}, "A=1"):
+        with pytest.raises(StackError, match="environment"):
+            parse_environment(bad, "s", environ)
+
+
+def test_restart_policies() -> None:
+    assert should_restart("always", 0, 99) and should_restart("unless-stopped", 1, 0)
+    assert should_restart("on-failure", 1, 50) and not should_restart("on-failure", 0, 0)
+    assert should_restart("on-failure:2", 1, 1) and not should_restart("on-failure:2", 1, 2)
+    assert not should_restart("no", 1, 0)
+
+
+def test_a_hung_healthcheck_counts_as_a_failed_probe(tmp_path: Path) -> None:
+    service = Service(
+        "slow",
+        ["true"],
+        {},
+        {},
+        healthcheck=["CMD-SHELL", "sleep 30"],
+        health_interval=0.1,
+        health_timeout=0.3,
+        health_retries=2,
+    )
+    stack = Stack.__new__(Stack)
+    stack.services, stack.cwd, stack._stopping = {"slow": service}, tmp_path, __import__("threading").Event()
+    started = time.monotonic()
+    with pytest.raises(StackError, match="failed its healthcheck 2 times"):
+        stack._wait_healthy(service, [])
+    assert time.monotonic() - started < 5
+
+
+def test_on_failure_restarts_up_to_its_limit_without_blocking_the_others(tmp_path: Path, capsys) -> None:
+    compose = tmp_path / "compose.yml"
+    compose.write_text(
+        yaml.safe_dump(
+            {
+                "services": {
+                    "flaky": {"command": ["python", "-c", "import sys; sys.exit(3)"], "restart": "on-failure:2"},
+                    "ticker": {
+                        "command": [
+                            "python",
+                            "-c",
+                            "import time\nfor i in range(30): print('tick', flush=True); time.sleep(0.1)",
+                        ]
+                    },
+                }
+            }
+        )
+    )
+    started = time.monotonic()
+    assert Stack(compose).up([]) == 0
+    out = capsys.readouterr().out
+    assert out.count("restarting in") == 2 and "flaky exited with code 3" in out
+    assert out.count("tick") >= 25  # the ticker kept running (and being relayed) through flaky's back-off
+    assert time.monotonic() - started < 20
 
 
 def test_selection_follows_dependencies_and_profiles() -> None:
