@@ -60,8 +60,13 @@ class RemoteVecEnv(VecEnv):
         self.timeout = timeout
         self._owns_session = session is None
         self.session = session or open_session(connect=connect or [], wait_s=discovery_timeout)
+        self._lost: set[str] = set()  # workers whose liveliness token went away (written by Zenoh's thread)
+        self._liveliness = None
         try:
             self.workers = self._wait_for_workers(list(workers or []), min_workers, discovery_timeout)
+            self._liveliness = self.session.liveliness().declare_subscriber(
+                keys.workers_pattern(self.task), self._on_liveliness
+            )
             self.specs = {w: self._fetch_spec(w, discovery_timeout) for w in self.workers}
         except Exception:
             self.close()
@@ -92,6 +97,16 @@ class RemoteVecEnv(VecEnv):
         super().__init__(sum(counts), observation_space, action_space)
 
     # discovery -------------------------------------------------------------------------------------------------
+
+    def _on_liveliness(self, sample: zenoh.Sample) -> None:
+        """A worker's token is undeclared when it stops or its session drops (kill -9 closes its connections at
+        once): the next request to it fails at once, naming it, instead of waiting out a query timeout."""
+        if sample.kind == zenoh.SampleKind.DELETE:
+            self._lost.add(keys.parse_worker_key(str(sample.key_expr))[1])
+
+    def _check_alive(self) -> None:
+        if lost := sorted(set(self.workers) & self._lost):
+            raise WorkerError(lost[0], "its liveliness token is gone: the worker stopped or died")
 
     def _check_make_kwargs(self, wanted: dict[str, Any]) -> None:
         for worker, spec in self.specs.items():
@@ -139,6 +154,8 @@ class RemoteVecEnv(VecEnv):
                 break
             error = error_from_bytes(reply.err.payload.to_bytes())
             raise WorkerError(worker, f"{operation} failed ({error.code}): {error.message}")
+        if worker in self._lost:
+            raise WorkerError(worker, f"no reply to {operation}: its liveliness token is gone, the worker died")
         raise WorkerError(worker, f"no reply to {operation} within {self.timeout:g}s: the worker died or hangs")
 
     def _check_seq(self, worker: str, reply: Any) -> None:
@@ -153,6 +170,7 @@ class RemoteVecEnv(VecEnv):
         seeds = self._seeds
         if any(s is None for s in seeds) and not all(s is None for s in seeds):
             raise ValueError("seed every env or none")
+        self._check_alive()
         self._seq += 1
         handlers = {}
         for worker in self.workers:
@@ -174,6 +192,7 @@ class RemoteVecEnv(VecEnv):
         actions = np.asarray(actions)
         if actions.shape[0] != self.num_envs:
             raise ValueError(f"{actions.shape[0]} actions for {self.num_envs} envs")
+        self._check_alive()
         self._seq += 1
         self._pending = {
             worker: self._send(
@@ -206,6 +225,9 @@ class RemoteVecEnv(VecEnv):
         return observations, rewards, dones, infos
 
     def close(self) -> None:
+        if self._liveliness is not None:
+            self._liveliness.undeclare()
+            self._liveliness = None
         if self._owns_session and self.session is not None:
             self.session.close()
             self.session = None  # type: ignore[assignment]

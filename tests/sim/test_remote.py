@@ -76,6 +76,25 @@ def test_worker_killed_mid_step_is_reported_quickly() -> None:
             env.close()
 
 
+def test_a_dead_worker_is_noticed_through_its_liveliness_token() -> None:
+    """Killed between two steps: the token's removal, not a query timeout, fails the next step at once."""
+    with workers("pendulum", [("steady", 1), ("gone", 1)]) as procs:
+        env = remote(procs)
+        try:
+            env.reset()
+            procs[1].process.send_signal(signal.SIGKILL)
+            procs[1].process.wait()
+            deadline = time.monotonic() + 5
+            while "gone" not in env._lost and time.monotonic() < deadline:
+                time.sleep(0.01)
+            start = time.monotonic()
+            with pytest.raises(WorkerError, match=r"'gone'.*liveliness token is gone"):
+                env.step(np.zeros((2, 1), np.float32))
+            assert time.monotonic() - start < 0.2  # no query was sent, so none timed out
+        finally:
+            env.close()
+
+
 def test_hung_worker_is_reported_quickly() -> None:
     with workers("pendulum", [("sleepy", 1)]) as procs:
         env = remote(procs)
