@@ -93,13 +93,14 @@ def test_ops_endpoints(client: TestClient) -> None:
     (info,) = client.get("/models").json()["models"]
     assert info == {
         "name": MINILM,
-        "source": info["source"],
+        "source": resolve_model(MINILM),  # the provisioned folder it was loaded from
         "dim": 384,
         "dtype": "fp32",
         "device": "cpu",
         "max_tokens": 256,
         "default": True,
     }
+    client.post("/reward", json={"goal": GOAL, "descriptions": ["fills the batch histogram"]})
     metrics = client.get("/metrics").text
     for family in (
         "lf_embedder_requests_total",

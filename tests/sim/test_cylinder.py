@@ -37,17 +37,16 @@ def test_info_reports_coefficients_that_add_up(env: CylinderWakeEnv) -> None:
 
 
 def test_spinning_the_control_cylinder_costs_power(env: CylinderWakeEnv) -> None:
-    # at the bounds the fluid resists the spin either way, so the motor supplies power; none when at rest
+    # at the bounds the fluid resists the spin either way, so the motor supplies power, and more the faster it spins
     # (at small |xi| the shear layer can turn the cylinder itself and the power dips slightly below zero)
     powers = {}
-    for xi in (XI_MIN, 0.0, XI_MAX):
+    for xi in (XI_MIN, XI_MAX / 2, XI_MAX):
         env.reset()
         for _ in range(3):
             _, _, _, _, info = env.step(np.array([xi], dtype=np.float32))
         powers[xi] = info["control_power"]
-        if xi != 0:  # the fluid's torque opposes the spin (xi > 0 is clockwise, i.e. negative)
-            assert np.sign(info["torque"]) == np.sign(xi)
-    assert powers[XI_MAX] > 0 and powers[XI_MIN] > 0 and powers[0.0] == 0.0
+        assert np.sign(info["torque"]) == np.sign(xi)  # the fluid's torque opposes the spin (xi > 0 is clockwise)
+    assert powers[XI_MAX] > powers[XI_MAX / 2] > 0 and powers[XI_MIN] > 0
 
 
 def test_resets_start_from_the_same_cached_warm_up(env: CylinderWakeEnv, lbm_cache_dir: str) -> None:

@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 from linguafluid.sim.state_boxes import PENDULUM
 from linguafluid.trainer.config import TemplateConfig, load_config
 from linguafluid.trainer.prompts import (
@@ -74,8 +75,12 @@ def test_transforms_preserve_ranking_where_they_should(embedder_url: str) -> Non
     assert np.array_equal(np.argsort(raw, kind="stable"), np.argsort(rescaled, kind="stable"))  # affine, monotone
     unprojected = GoalBaselineProjection("A description of the state", alpha=0.0)(client, goal, texts)
     np.testing.assert_allclose(unprojected, raw, atol=1e-5)  # alpha = 0 is the cosine itself
-    projected = GoalBaselineProjection("A description of the state", alpha=1.0)(client, goal, texts)
-    assert projected.shape == raw.shape and np.all(projected <= 1.0 + 1e-9)
+    baseline = "A description of the state"
+    projected = GoalBaselineProjection(baseline, alpha=1.0)(client, goal, [goal, baseline, *texts])
+    g, b = client.embed([goal, baseline]).astype(np.float64)
+    assert projected[0] == pytest.approx(1.0)  # the goal itself: no residual
+    assert projected[1] == pytest.approx(1.0 - 0.5 * float((g - b) @ (g - b)), abs=1e-5)  # the whole direction
+    assert np.all(projected[2:] > projected[1])  # every state sentence lies nearer the goal, along g - b
 
 
 def test_contrast_is_the_difference_of_two_cosines(embedder_url: str) -> None:
@@ -126,7 +131,15 @@ def test_judge_names_every_failure() -> None:
 
     flat = Analysis(kendall_tau=0.1, spearman_rho=0.1, monotonicity_violations=0.0, flat_ranges=[], spread=1e-6)
     trap = AttractorCheck(
-        rest_reward=0.9, goal_reward=0.9, neighbourhood_reward=0.9, rest_margin=0.0, far_high_share=0.5
+        rest_reward=0.9,
+        goal_reward=0.9,
+        neighbourhood_reward=0.9,
+        rest_percentile=0.9,
+        rest_physical_percentile=0.2,
+        rest_margin=0.0,
+        physical_margin=0.5,
+        far_high_share=0.8,
+        above_rest_far_share=0.5,
     )
     spec = CandidateSpec(name="x", goal="g", template=PAPER_PENDULUM.template)
     verdict, reasons = judge(Candidate(spec, "m", flat, 0.1, 0.1, trap, [], 0.0))
