@@ -54,11 +54,15 @@ class TrainOptions:
 
 
 class RolloutLogger(BaseCallback):
-    """Logs, each rollout, the mean semantic reward per step and the embedder cache hit rate."""
+    """Records, each rollout, the mean semantic reward per step and the embedder cache hit rate, and logs a progress
+    line (steps, steps/s, return, ETA): what a person watching `make run` sees while the progress bar is off."""
 
-    def __init__(self, wrapper: SemanticRewardVecEnv | None) -> None:
+    def __init__(self, wrapper: SemanticRewardVecEnv | None, total: int) -> None:
         super().__init__()
         self.wrapper = wrapper
+        self.total = total
+        self._started = time.perf_counter()
+        self._first_step: int | None = None
 
     def _on_step(self) -> bool:
         return True
@@ -66,11 +70,33 @@ class RolloutLogger(BaseCallback):
     def _on_rollout_end(self) -> None:
         buffer = self.model.rollout_buffer
         semantic = buffer.semantic_rewards if isinstance(buffer, DeferredRewardBuffer) else None
+        parts = []
         if semantic is not None:
             self.logger.record("rollout/semantic_reward_mean", float(semantic.mean()))
         if self.wrapper is not None and self.wrapper.client.descriptions:
             client = self.wrapper.client
-            self.logger.record("embedder/cache_hit_rate", client.cached / client.descriptions)
+            hit_rate = client.cached / client.descriptions
+            self.logger.record("embedder/cache_hit_rate", hit_rate)
+            parts.append(f"cache hits {hit_rate:.0%}")
+        steps = self.model.num_timesteps
+        if self._first_step is None:
+            self._first_step = steps - self.model.n_steps * self.training_env.num_envs
+        rate = (steps - self._first_step) / max(time.perf_counter() - self._started, 1e-9)
+        returns = [info["r"] for info in self.model.ep_info_buffer] if self.model.ep_info_buffer else []
+        if returns:
+            parts.insert(0, f"return {sum(returns) / len(returns):.1f} (last {len(returns)} episodes)")
+        if semantic is not None:
+            parts.insert(1, f"semantic reward {float(semantic.mean()):.3f}/step")
+        eta = (self.total - steps) / rate if rate > 0 else float("inf")
+        log.info(
+            "step %d/%d (%.0f%%), %.0f steps/s, %s, ETA %s",
+            steps,
+            self.total,
+            100 * steps / self.total,
+            rate,
+            ", ".join(parts) or "no episode finished yet",
+            f"{eta / 60:.0f} min" if eta != float("inf") else "?",
+        )
 
 
 def run_name(config: TaskConfig, reward: str, seed: int) -> str:
@@ -132,7 +158,7 @@ def train(options: TrainOptions) -> Path:
         if remaining > 0:
             model.learn(
                 remaining,
-                callback=CallbackList([checkpoints, RolloutLogger(wrapper)]),
+                callback=CallbackList([checkpoints, RolloutLogger(wrapper, total)]),
                 reset_num_timesteps=False,
                 progress_bar=options.progress_bar,
             )

@@ -85,8 +85,11 @@ def test_remote_semantic_training_evaluation_and_table(tmp_path: Path, embedder_
     assert f"{results[1]['physical_return_mean']:.1f}" in row
 
 
-def test_resume_continues_from_the_last_checkpoint(tmp_path: Path, embedder_url: str) -> None:
+def test_resume_continues_from_the_last_checkpoint(tmp_path: Path, embedder_url: str, caplog) -> None:
+    caplog.set_level("INFO", logger="linguafluid.trainer")
     run = train(tiny_options(tmp_path, embedder_url, local=True, timesteps=256))
+    progress = [r.getMessage() for r in caplog.records if r.getMessage().startswith("step ")]
+    assert progress and progress[-1].startswith("step 256/256 (100%)") and "steps/s" in progress[-1]
     checkpoints = sorted((run / "checkpoints").glob("*.zip"))
     assert checkpoints, "checkpoints are written during training"
     resumed = train(tiny_options(tmp_path, embedder_url, local=True, timesteps=512, resume=run))
