@@ -1,6 +1,8 @@
-# 1D viscous Burgers control (LinguaFluid/Burgers-v0) on the paper's binned L2 template (configs/paper/burgers.yaml),
-# with the policy acting in [-1, 1]^8 (env.rescale_actions): PPO's initial Gaussian (std 1) otherwise explores a
-# tenth of the actuators' [-10, 10]. Both rewards train in the same rescaled space; docs/results/table.md has both.
+# 1D viscous Burgers control (LinguaFluid/Burgers-v0) on the paper's binned L2 template (the prompt lab finds no
+# better: docs/results/prompt-search.md). Actions stay in the env's [-10, 10]: rescaling them to [-1, 1]
+# (env.rescale_actions) was measured and hurts both rewards at 1e5 steps (physical -18.8 vs -4.1, semantic -52.8 vs
+# -4.7; docs/results/burgers-rescaled/): PPO's std-1 exploration then spans the whole box, drives the field hard,
+# and still has not narrowed at 1e5 steps. Exploring a tenth of the box is the right start for this task.
 task: burgers
 goal: "Level A L2 = 0.00"
 template:
@@ -16,7 +18,6 @@ template:
 env:
   id: LinguaFluid/Burgers-v0
   n_envs: 1
-  rescale_actions: true
 ppo:
   learning_rate: 3.0e-4
   n_steps: 2048
