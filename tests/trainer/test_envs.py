@@ -9,7 +9,8 @@ from linguafluid.trainer.config import load_config
 from linguafluid.trainer.envs import UnitActionWrapper, make_env, make_vec_env, unit_to_box
 
 ROOT = Path(__file__).resolve().parents[2]
-BURGERS = load_config(ROOT / "configs" / "burgers.yaml")
+PLAIN = load_config(ROOT / "configs" / "burgers.yaml")
+BURGERS = PLAIN.model_copy(update={"env": PLAIN.env.model_copy(update={"rescale_actions": True})})
 
 
 def test_unit_actions_map_affinely_onto_the_box() -> None:
@@ -37,8 +38,7 @@ def test_training_and_evaluation_envs_step_the_same_physics() -> None:
         np.testing.assert_allclose(vec_obs[0], obs, rtol=1e-6)
     assert venv.action_space == single.action_space
     # a unit action of 0.5 is the physical 5.0 of the env without rescaling
-    plain = load_config(ROOT / "configs" / "paper" / "burgers.yaml")
-    unrescaled = make_env(plain)
+    unrescaled = make_env(PLAIN)
     unrescaled.reset(seed=4)
     single.reset(seed=4)
     np.testing.assert_allclose(single.step(np.full(8, 0.5))[0], unrescaled.step(np.full(8, 5.0))[0])
