@@ -105,7 +105,7 @@ class RemoteVecEnv(VecEnv):
             self._lost.add(keys.parse_worker_key(str(sample.key_expr))[1])
 
     def _check_alive(self) -> None:
-        if lost := sorted(set(self.workers) & self._lost):
+        if self._lost and (lost := sorted(set(self.workers) & self._lost)):  # an empty set costs nothing per step
             raise WorkerError(lost[0], "its liveliness token is gone: the worker stopped or died")
 
     def _check_make_kwargs(self, wanted: dict[str, Any]) -> None:

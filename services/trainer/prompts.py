@@ -29,10 +29,11 @@ from linguafluid.sim.state_boxes import StateBox
 from linguafluid.sim.tasks import get_task
 from linguafluid.trainer.config import ConfigError, TaskConfig, TemplateConfig
 from linguafluid.trainer.envs import make_env
-from linguafluid.trainer.evaluate import load_policy, semantic_rewards
+from linguafluid.trainer.evaluate import load_policy, rank_correlations, semantic_rewards
 from linguafluid.trainer.records import write_json
 from linguafluid.trainer.reward import RewardClient
-from linguafluid.trainer.transforms import TransformConfig
+from linguafluid.trainer.templates import StateTemplate
+from linguafluid.trainer.transforms import RewardTransform, TransformConfig
 from pydantic import BaseModel, ConfigDict, ValidationError
 from scipy.stats import kendalltau, spearmanr
 
@@ -360,19 +361,24 @@ def judge(candidate: Candidate) -> tuple[str, list[str]]:
 
 
 def _tau(physical: np.ndarray, semantic: np.ndarray) -> float:
-    if len(physical) < 2 or np.ptp(semantic) == 0 or np.ptp(physical) == 0:
-        return math.nan
-    return float(kendalltau(semantic, physical).statistic)
+    """Kendall tau as the evaluation computes it; NaN with fewer than two states (no ranking)."""
+    return rank_correlations(semantic, physical)[0] if len(physical) >= 2 else math.nan
 
 
-def _profiles(box: StateBox, spec: CandidateSpec, client: RewardClient, points: int = 61) -> list[Profile]:
-    template, transform = spec.template.build(), spec.reward_transform.build()
+def _profiles(
+    box: StateBox,
+    goal: str,
+    template: StateTemplate,
+    transform: RewardTransform,
+    client: RewardClient,
+    points: int = 61,
+) -> list[Profile]:
     profiles = []
     for name, (low, high) in box.ranges.items():
         values = np.linspace(low, high, points)
         states = [box.point({**box.goal, name: float(v)}) for v in values]
         descriptions = [template.describe(obs, info) for obs, info, _ in states]
-        rewards = semantic_rewards(client, spec.goal, descriptions, transform)
+        rewards = semantic_rewards(client, goal, descriptions, transform)
         profiles.append(Profile(name, values.tolist(), rewards.tolist()))
     return profiles
 
@@ -412,7 +418,7 @@ def evaluate_candidates(
             attractor, profiles = None, []
             if box is not None and grid:
                 attractor = attractor_check(box, grid, semantic[is_grid])
-                profiles = _profiles(box, spec, client)
+                profiles = _profiles(box, spec.goal, template, transform, client)
             candidate = Candidate(
                 spec=spec,
                 served_model=client.served_model or spec.model or "default",
