@@ -104,6 +104,19 @@ def run_name(config: TaskConfig, reward: str, seed: int) -> str:
     return f"{config.task}__{reward}__{seed}__{stamp}"
 
 
+def new_run_dir(runs_dir: Path, name: str) -> Path:
+    """Create and return a fresh run folder; runs started in the same second get -2, -3, ... suffixes."""
+    runs_dir.mkdir(parents=True, exist_ok=True)
+    for attempt in range(1, 1000):
+        run_dir = runs_dir / (name if attempt == 1 else f"{name}-{attempt}")
+        try:
+            run_dir.mkdir()  # atomic: two trainers never share a folder
+            return run_dir
+        except FileExistsError:
+            continue
+    raise FileExistsError(f"no free run folder for {name} in {runs_dir}")
+
+
 def build_env(config: TaskConfig, options: TrainOptions) -> tuple[VecEnv, SemanticRewardVecEnv | None]:
     venv = make_vec_env(
         config, local=options.local, n_envs=options.n_envs, connect=options.connect, min_workers=options.min_workers
@@ -129,8 +142,7 @@ def train(options: TrainOptions) -> Path:
         options.local = meta.get("local", options.local)  # resume on the same kind of envs
     else:
         config = load_config(options.config_path)
-        run_dir = options.runs_dir / run_name(config, options.reward, options.seed)
-        run_dir.mkdir(parents=True, exist_ok=False)
+        run_dir = new_run_dir(options.runs_dir, run_name(config, options.reward, options.seed))
         (run_dir / "config.yaml").write_text(yaml.safe_dump(config.model_dump(), sort_keys=False))
         started_record = {
             "task": config.task,

@@ -12,7 +12,7 @@ from linguafluid.trainer.config import load_config
 from linguafluid.trainer.envs import make_vec_env
 from linguafluid.trainer.evaluate import evaluate
 from linguafluid.trainer.reward import DeferredRewardBuffer, RewardClient, SemanticRewardVecEnv, deferred_reward_kwargs
-from linguafluid.trainer.train import TrainOptions, train
+from linguafluid.trainer.train import TrainOptions, new_run_dir, train
 from stable_baselines3 import PPO
 
 from tests.sim.workers import workers
@@ -168,3 +168,10 @@ def test_policies_load_for_evaluation_whatever_buffer_they_trained_with(tmp_path
 
     saved = zipfile.ZipFile(tmp_path / "new.zip").read("data").decode()
     assert "rollout_buffer_kwargs" not in saved and "a source" not in saved
+
+
+def test_runs_started_in_the_same_second_get_their_own_folders(tmp_path: Path) -> None:
+    name = "burgers__semantic__0__20261213-115930"
+    folders = [new_run_dir(tmp_path / "runs", name) for _ in range(3)]
+    assert [f.name for f in folders] == [name, f"{name}-2", f"{name}-3"]
+    assert all(f.is_dir() for f in folders)
