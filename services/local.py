@@ -12,6 +12,7 @@ import urllib.error
 import urllib.request
 from collections.abc import Iterator
 from contextlib import contextmanager
+from pathlib import Path
 
 
 def free_port() -> int:
@@ -29,24 +30,69 @@ def _ready(url: str) -> bool:
         return False
 
 
+class EmbedderProcess:
+    """One `python -m linguafluid.embedder` child on a loopback port that stays the same across restarts, so a
+    client keeps its URL while the service is killed and started again (the fault tests do exactly that).
+    settings: other LF_EMBEDDER_* variables, e.g. compile="true"; log: a file for the service's stderr."""
+
+    def __init__(self, models: str, *, port: int | None = None, log: Path | None = None, **settings: str) -> None:
+        self.port = port or free_port()
+        self.url = f"http://127.0.0.1:{self.port}"
+        self.log = log
+        self.env = {
+            **os.environ,
+            "LF_EMBEDDER_MODELS": models,
+            "LF_EMBEDDER_HOST": "127.0.0.1",
+            "LF_EMBEDDER_PORT": str(self.port),
+            **{f"LF_EMBEDDER_{key.upper()}": value for key, value in settings.items()},
+        }
+        self.process: subprocess.Popen[bytes] | None = None
+
+    @property
+    def pid(self) -> int:
+        assert self.process is not None, "not started"
+        return self.process.pid
+
+    def start(self, timeout: float = 300.0) -> str:
+        """Start the service and return its URL once /ready answers 200."""
+        stderr = self.log.open("ab") if self.log else subprocess.DEVNULL
+        try:
+            self.process = subprocess.Popen([sys.executable, "-m", "linguafluid.embedder"], env=self.env, stderr=stderr)
+        finally:
+            if self.log:
+                stderr.close()  # type: ignore[union-attr]  # the child holds its own descriptor
+        deadline = time.monotonic() + timeout
+        while not _ready(self.url):
+            if self.process.poll() is not None:
+                raise RuntimeError(f"the embedder exited with status {self.process.returncode}")
+            if time.monotonic() > deadline:
+                self.kill()
+                raise RuntimeError(f"the embedder did not become ready in {timeout:.0f} s")
+            time.sleep(0.2)
+        return self.url
+
+    def kill(self) -> None:
+        """SIGKILL: no shutdown handlers run, as when a container is OOM-killed."""
+        if self.process is not None and self.process.poll() is None:
+            self.process.kill()
+            self.process.wait(timeout=60)
+
+    def stop(self) -> int | None:
+        """SIGTERM (a graceful shutdown); returns the exit status."""
+        if self.process is None:
+            return None
+        if self.process.poll() is None:
+            self.process.send_signal(signal.SIGTERM)
+            self.process.wait(timeout=60)
+        return self.process.returncode
+
+
 @contextmanager
 def local_embedder(models: str, *, timeout: float = 300.0, **settings: str) -> Iterator[str]:
     """`python -m linguafluid.embedder` serving `models` on a free loopback port; yields its URL once /ready answers
     200 and stops it (SIGTERM) afterwards. settings: other LF_EMBEDDER_* variables, e.g. compile="true"."""
-    port = free_port()
-    env = {**os.environ, "LF_EMBEDDER_MODELS": models, "LF_EMBEDDER_HOST": "127.0.0.1", "LF_EMBEDDER_PORT": str(port)}
-    env.update({f"LF_EMBEDDER_{key.upper()}": value for key, value in settings.items()})
-    process = subprocess.Popen([sys.executable, "-m", "linguafluid.embedder"], env=env, stderr=subprocess.DEVNULL)
-    url = f"http://127.0.0.1:{port}"
+    service = EmbedderProcess(models, **settings)
     try:
-        deadline = time.monotonic() + timeout
-        while not _ready(url):
-            if process.poll() is not None:
-                raise RuntimeError(f"the embedder exited with status {process.returncode}")
-            if time.monotonic() > deadline:
-                raise RuntimeError(f"the embedder did not become ready in {timeout:.0f} s")
-            time.sleep(0.2)
-        yield url
+        yield service.start(timeout)
     finally:
-        process.send_signal(signal.SIGTERM)
-        process.wait(timeout=60)
+        service.stop()

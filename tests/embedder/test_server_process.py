@@ -2,55 +2,29 @@
 
 from __future__ import annotations
 
-import os
 import signal
-import subprocess
-import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
 import httpx
-from linguafluid.local import free_port
-
-from tests.conftest import wait_until
+from linguafluid.local import EmbedderProcess, free_port
 
 GOAL = "The state is at angle = 0.00, theta_dot = 0.00"
 
 
 @contextmanager
 def embedder_process(cache_dir: Path, port: int) -> Iterator[str]:
-    env = {
-        **os.environ,
-        "LF_EMBEDDER_MODELS": "all-MiniLM-L6-v2",
-        "LF_EMBEDDER_PORT": str(port),
-        "LF_EMBEDDER_HOST": "127.0.0.1",
-        "LF_EMBEDDER_CACHE_DIR": str(cache_dir),
-    }
-    process = subprocess.Popen(
-        [sys.executable, "-m", "linguafluid.embedder"],
-        env=env,
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.PIPE,
-    )
-    url = f"http://127.0.0.1:{port}"
-
-    def ready() -> bool:
-        assert process.poll() is None, process.stderr.read().decode() if process.stderr else "exited"
-        try:
-            return httpx.get(f"{url}/ready", timeout=1).status_code == 200
-        except httpx.HTTPError:
-            return False
-
+    log = cache_dir / "embedder.log"
+    log.write_bytes(b"")
+    service = EmbedderProcess("all-MiniLM-L6-v2", port=port, log=log, cache_dir=str(cache_dir))
     try:
-        wait_until(ready, 120, "the embedder process to become ready")
-        yield url
+        yield service.start(120)
     finally:
-        process.send_signal(signal.SIGTERM)
-        _, log = process.communicate(timeout=30)
+        status = service.stop()
         # uvicorn shuts down gracefully, then re-raises SIGTERM so the exit status tells how it ended
-        assert process.returncode in (0, -signal.SIGTERM)
-        assert b"Application shutdown complete" in log
+        assert status in (0, -signal.SIGTERM)
+        assert b"Application shutdown complete" in log.read_bytes()
 
 
 def test_rewards_over_http_and_warm_start_after_restart(tmp_path: Path) -> None:
