@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import base64
+import re
 
 import numpy as np
 import pytest
 from fastapi.testclient import TestClient
 from linguafluid.embedder.models import resolve_model
+from linguafluid.embedder.openapi import NOT_BLANK
 from linguafluid.embedder.settings import EmbedderSettings
 from sentence_transformers import SentenceTransformer
 
@@ -139,7 +141,7 @@ def test_other_bad_requests(client: TestClient) -> None:
     assert_error(client.post("/embed", json={"texts": [None]}), 422, "invalid_request")
     assert_error(client.post("/v1/embeddings", json={"input": [1, 2, 3]}), 422, "invalid_request")
     assert_error(client.post("/v1/embeddings", json={"input": []}), 422, "invalid_request")
-    assert_error(client.post("/v1/embeddings", json={"input": "a", "dimensions": 7}), 422, "invalid_request")
+    assert_error(client.post("/v1/embeddings", json={"input": "a", "dimensions": 385}), 422, "invalid_request")
     assert_error(client.get("/reward"), 405, "method_not_allowed")
     assert_error(client.get("/no/such/route"), 404, "not_found")
     # after all that, the service still serves
@@ -212,6 +214,25 @@ def test_openapi_documents_what_the_service_enforces(client: TestClient) -> None
     reward = schema["components"]["schemas"]["RewardRequest"]["properties"]
     assert reward["descriptions"]["maxItems"] == settings.max_texts
     assert reward["descriptions"]["items"]["maxLength"] == settings.max_chars
-    assert reward["goal"]["maxLength"] == settings.max_chars and reward["goal"]["pattern"] == r"\S"
+    assert reward["goal"]["maxLength"] == settings.max_chars and reward["goal"]["pattern"] == NOT_BLANK
     openai_input = schema["components"]["schemas"]["OpenAIEmbeddingsRequest"]["properties"]["input"]
     assert all("maxLength" in option or "maxItems" in option for option in openai_input["anyOf"])
+    dimensions = schema["components"]["schemas"]["OpenAIEmbeddingsRequest"]["properties"]["dimensions"]
+    assert {"type": "integer", "exclusiveMinimum": 0, "maximum": 384} in dimensions["anyOf"]
+    # the not-blank pattern means what the service's blank check means, Python's whitespace included
+    assert [bool(re.search(NOT_BLANK, t)) for t in ("a", " \t", "\x1d", "\u3000", "\ufeff")] == [
+        True,
+        False,
+        False,
+        False,
+        True,
+    ]
+
+
+def test_openai_dimensions_shorten_to_unit_vectors(client: TestClient) -> None:
+    full = client.post("/v1/embeddings", json={"input": "The pendulum is upright"}).json()["data"][0]["embedding"]
+    short = client.post("/v1/embeddings", json={"input": "The pendulum is upright", "dimensions": 64}).json()
+    vector = np.array(short["data"][0]["embedding"])
+    assert vector.shape == (64,)
+    np.testing.assert_allclose(np.linalg.norm(vector), 1.0, atol=1e-5)
+    np.testing.assert_allclose(vector, np.array(full[:64]) / np.linalg.norm(full[:64]), atol=1e-6)

@@ -31,6 +31,13 @@ async def embed(body: EmbedRequest, request: Request) -> Response:
     return Response(answer.model_dump_json(), media_type="application/json")
 
 
+def shorten(vectors: np.ndarray, dimensions: int) -> np.ndarray:
+    """OpenAI's `dimensions`: the first components, scaled back to unit length (cosines stay cosines)."""
+    head = np.asarray(vectors, dtype=np.float32)[:, :dimensions]
+    norms = np.linalg.norm(head, axis=1, keepdims=True)
+    return head / np.where(norms > 0, norms, 1.0)
+
+
 @router.post("/v1/embeddings", response_model=OpenAIEmbeddingsResponse, responses=ERROR_RESPONSES)  # type: ignore[arg-type]
 async def openai_embeddings(body: OpenAIEmbeddingsRequest, request: Request) -> Response:
     state = get_state(request)
@@ -39,13 +46,15 @@ async def openai_embeddings(body: OpenAIEmbeddingsRequest, request: Request) -> 
     if not texts:
         raise ApiError(422, "invalid_request", "input: at least one text is required")
     check_texts(state, texts, "input")
-    if body.dimensions is not None and body.dimensions != runtime.dim:
+    if body.dimensions is not None and body.dimensions > runtime.dim:
         raise ApiError(
             422,
             "invalid_request",
-            f"dimensions: model {runtime.name} produces {runtime.dim}-d embeddings only",
+            f"dimensions: at most {runtime.dim} for model {runtime.name}",
         )
     vectors, _ = await embed_texts(runtime, texts)
+    if body.dimensions is not None and body.dimensions < runtime.dim:
+        vectors = shorten(vectors, body.dimensions)
     # The tokenizer is not safe to share across threads: count tokens on the encoder thread.
     loop = asyncio.get_running_loop()
     tokens = await loop.run_in_executor(state.executor, runtime.encoder.count_tokens, texts)

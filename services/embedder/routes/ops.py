@@ -3,15 +3,21 @@
 from __future__ import annotations
 
 from fastapi import APIRouter, Depends, Request, Response
+from fastapi.responses import PlainTextResponse
 from linguafluid.embedder.deps import get_state, require_api_key
 from linguafluid.embedder.errors import error_response
-from linguafluid.proto.rest import ModelInfo, ModelsResponse
+from linguafluid.proto.rest import ErrorResponse, ModelInfo, ModelsResponse
 from prometheus_client import CONTENT_TYPE_LATEST, generate_latest
 
 router = APIRouter()
 
 
-@router.get("/models", response_model=ModelsResponse, dependencies=[Depends(require_api_key)])
+@router.get(
+    "/models",
+    response_model=ModelsResponse,
+    dependencies=[Depends(require_api_key)],
+    responses={401: {"model": ErrorResponse}},
+)
 async def models(request: Request) -> ModelsResponse:
     state = get_state(request)
     return ModelsResponse(
@@ -28,7 +34,7 @@ async def health() -> dict[str, str]:
     return {"status": "ok"}
 
 
-@router.get("/ready", response_model=None)
+@router.get("/ready", response_model=None, responses={503: {"model": ErrorResponse, "description": "still loading"}})
 async def ready(request: Request) -> Response | dict[str, object]:
     """Models loaded and warmed: the service answers /reward now."""
     state = get_state(request)
@@ -39,6 +45,7 @@ async def ready(request: Request) -> Response | dict[str, object]:
     return error_response(503, "not_ready", "models are still loading", headers={"Retry-After": "5"})
 
 
-@router.get("/metrics")
+@router.get("/metrics", response_class=PlainTextResponse)
 async def metrics(request: Request) -> Response:
+    """Prometheus text exposition."""
     return Response(generate_latest(get_state(request).metrics.registry), media_type=CONTENT_TYPE_LATEST)
