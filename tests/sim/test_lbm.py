@@ -8,7 +8,7 @@ import pytest
 from linguafluid.sim.physics.lbm import TRT, Simulation, flows, validation
 from linguafluid.sim.physics.lbm.collision import collide
 from linguafluid.sim.physics.lbm.equilibrium import equilibrium, moments
-from linguafluid.sim.physics.lbm.lattice import CS2, MIRROR_Y, OPPOSITE, C, W
+from linguafluid.sim.physics.lbm.lattice import CS2, CX, CY, MIRROR_Y, OPPOSITE, C, W
 
 
 def test_lattice_moments_are_isotropic() -> None:
@@ -35,6 +35,25 @@ def test_trt_conserves_mass_and_momentum() -> None:
         np.testing.assert_allclose(got, want, atol=1e-14)
 
 
+def test_regularized_collision_conserves_mass_and_momentum_and_relaxes_the_stress() -> None:
+    rng = np.random.default_rng(2)
+    g = equilibrium(np.zeros(40), rng.normal(0, 0.05, 40), rng.normal(0, 0.05, 40)) + rng.normal(0, 1e-3, (9, 40))
+    omega = 1 / 0.51
+    after = collide(g, omega, 1.0, regularized=True)
+    for got, want in zip(moments(after), moments(g), strict=True):
+        np.testing.assert_allclose(got, want, atol=1e-14)
+
+    def stress_and_ghosts(h: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        neq = h - equilibrium(*moments(h))
+        stress = np.stack([np.tensordot(a * b, neq, axes=1) for a, b in ((CX, CX), (CY, CY), (CX, CY))])
+        return stress, np.tensordot(CX * CX * CY, neq, axes=1)  # a third-order (odd) moment
+
+    (stress_before, ghost_before), (stress_after, ghost_after) = stress_and_ghosts(g), stress_and_ghosts(after)
+    np.testing.assert_allclose(stress_after, (1 - omega) * stress_before, atol=1e-14)
+    assert np.abs(ghost_before).max() > 1e-4 and np.abs(ghost_after).max() < 1e-14  # ghosts filtered out
+    assert not np.allclose(after, collide(g, omega, TRT(0.51).omega_minus))  # a different operator than TRT
+
+
 def test_trt_magic_parameter_sets_omega_minus() -> None:
     trt = TRT(0.52, magic=0.25)
     assert (1 / trt.omega_plus - 0.5) * (1 / trt.omega_minus - 0.5) == pytest.approx(0.25)
@@ -56,12 +75,13 @@ CASES = {
 }
 
 
+@pytest.mark.parametrize("collision", ["trt", "regularized"])
 @pytest.mark.parametrize("case", sorted(CASES))
 @pytest.mark.parametrize(("dtype", "tolerance"), [(np.float64, 1e-12), (np.float32, 1e-5)])
-def test_fused_kernels_match_the_numpy_reference(case: str, dtype: type, tolerance: float) -> None:
+def test_fused_kernels_match_the_numpy_reference(case: str, dtype: type, tolerance: float, collision: str) -> None:
     flow, tau, spin = CASES[case]()
-    fused = Simulation(flow, tau, dtype=dtype)
-    reference = Simulation(flow, tau, dtype=dtype, backend="numpy")
+    fused = Simulation(flow, tau, dtype=dtype, collision=collision)  # type: ignore[arg-type]
+    reference = Simulation(flow, tau, dtype=dtype, backend="numpy", collision=collision)  # type: ignore[arg-type]
     for _ in range(3):  # several calls: state carried between them (outlet memory, spin ramps) must agree too
         forces = [sim.advance(100, spin=spin, ramp_steps=20) for sim in (fused, reference)]
     interior = np.s_[:, :, 1:-1, 1:-1]
@@ -100,8 +120,10 @@ def test_poiseuille_viscosity_from_the_pressure_gradient() -> None:
     assert measured.detail["profile_error"] < 0.01
 
 
-def test_decaying_shear_wave_gives_the_viscosity_of_tau() -> None:
-    assert validation.shear_wave_viscosity(n=32).value == pytest.approx(1.0, abs=0.01)
+@pytest.mark.parametrize("collision", ["trt", "regularized"])
+def test_decaying_shear_wave_gives_the_viscosity_of_tau(collision: str) -> None:
+    measured = validation.shear_wave_viscosity(n=32, collision=collision)  # type: ignore[arg-type]
+    assert measured.value == pytest.approx(1.0, abs=0.01)
 
 
 def test_closed_box_conserves_mass() -> None:
@@ -127,6 +149,12 @@ def test_schafer_turek_steady_drag_on_a_coarse_grid() -> None:
 def test_schafer_turek_shedding() -> None:
     # D = 20 is the coarsest grid that stays stable at tau = 0.53 (the inlet/wall corner diverges below it)
     measured = validation.schafer_turek_unsteady(diameter=20, periods=4)
+    assert measured.value == pytest.approx(0.30, rel=0.03)
+    assert measured.detail["max_drag"] == pytest.approx(3.23, rel=0.03)
+
+
+def test_schafer_turek_shedding_with_the_regularized_collision() -> None:
+    measured = validation.schafer_turek_unsteady(diameter=20, periods=4, collision="regularized")
     assert measured.value == pytest.approx(0.30, rel=0.03)
     assert measured.detail["max_drag"] == pytest.approx(3.23, rel=0.03)
 

@@ -78,14 +78,16 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
             raise ValueError(f"render_mode must be None or 'rgb_array', not {render_mode!r}")
         self.geometry = geometry or WakeGeometry()
         self.xi0 = self._check_xi(xi0, "xi0")
-        self.sim = Simulation(self.geometry.flow(), self.geometry.tau, dtype=np.dtype(dtype).type)
+        self.sim = Simulation(
+            self.geometry.flow(), self.geometry.tau, dtype=np.dtype(dtype).type, collision=self.geometry.collision
+        )
         self.render_mode = render_mode
         self.action_space = spaces.Box(XI_MIN, XI_MAX, (1,), np.float32)
         n_probes = len(PROBE_X) * len(PROBE_Y)
         self.observation_space = spaces.Box(-np.inf, np.inf, (n_probes + 1,), np.float32)
         g = self.geometry
-        base_x, axis_y = g.body.center
-        px, py = np.meshgrid(np.array(PROBE_X) * g.diameter + base_x, np.array(PROBE_Y) * g.diameter + axis_y)
+        axis_y = g.body.center[1]
+        px, py = np.meshgrid(np.array(PROBE_X) * g.diameter + g.rear_x, np.array(PROBE_Y) * g.diameter + axis_y)
         self._probes = (np.rint(py.ravel()).astype(int), np.rint(px.ravel()).astype(int))
         self._steps_per_control = round(CONTROL_INTERVAL * g.steps_per_time_unit)
         self._ramp_steps = round(ACTION_RAMP * g.steps_per_time_unit)
@@ -231,5 +233,7 @@ def _batch_simulation(env: CylinderWakeEnv, n: int) -> Simulation:
     key = (env.geometry, env.sim.dtype, n)
     if key not in _batches:
         _batches.clear()  # one batch size at a time; each holds n full grids
-        _batches[key] = Simulation(env.geometry.flow(), env.geometry.tau, n_envs=n, dtype=env.sim.dtype.type)
+        _batches[key] = Simulation(
+            env.geometry.flow(), env.geometry.tau, n_envs=n, dtype=env.sim.dtype.type, collision=env.geometry.collision
+        )
     return _batches[key]

@@ -51,14 +51,21 @@ class Disk:
 
 @dataclass(frozen=True)
 class HalfDisk:
-    """A semi-cylinder: its curved side faces the inflow (-x), its flat base (at x = center x) faces downstream."""
+    """A semi-cylinder with its flat face at x = center x: curved side upstream (-x, a D-section shedding from its
+    base corners) or downstream (+x, the flat face meeting the flow)."""
 
     center: tuple[float, float]
     radius: float
+    curved_side: str = "upstream"
+
+    def __post_init__(self) -> None:
+        if self.curved_side not in ("upstream", "downstream"):
+            raise ValueError(f"curved_side must be 'upstream' or 'downstream', not {self.curved_side!r}")
 
     def contains(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         dx, dy = x - self.center[0], y - self.center[1]
-        return (dx * dx + dy * dy <= self.radius**2) & (dx <= 0)
+        half = dx <= 0 if self.curved_side == "upstream" else dx >= 0
+        return (dx * dx + dy * dy <= self.radius**2) & half
 
 
 @dataclass(frozen=True)

@@ -41,8 +41,10 @@ class Flow:
 
 @dataclass(frozen=True)
 class WakeGeometry:
-    """A semi-cylinder (curved side upstream, flat base downstream) with a small control cylinder just behind its
-    upper shoulder, in uniform inflow between free-slip walls. Lengths in body diameters D unless named cells."""
+    """A semi-cylinder with a small rotating control cylinder, in uniform inflow between free-slip walls. Lengths in
+    body diameters D unless named cells. By default (CylinderWake-v0) the curved side is upstream and the control
+    cylinder sits just behind the flat base, its top flush with the upper shoulder; `control_at` places its centre
+    anywhere else, relative to the body's centre (the middle of the flat face), and `curved_side` turns the body."""
 
     diameter: int = 48  # D, in cells
     reynolds: float = 500.0  # U D / nu
@@ -52,6 +54,9 @@ class WakeGeometry:
     base_x: float = 4.0  # distance from the inlet to the flat base
     control_diameter: float = 0.25  # d / D
     control_gap: float = 1 / 16  # gap between the base and the control cylinder, over D
+    control_at: tuple[float, float] | None = None  # the control cylinder's centre from the body's centre, in D
+    curved_side: str = "upstream"  # the semi-cylinder's curved side: "upstream" or "downstream"
+    collision: str = "trt"  # "trt" or "regularized" (collision.py): the scheme is part of the set-up
     # absorbing layers, in D: inlet, outlet, top and bottom; their tau and far-field relaxation rate
     sponge_widths: tuple[float, float, float] = (1.0, 2.0, 0.5)
     sponge_tau: float = 0.6
@@ -73,12 +78,21 @@ class WakeGeometry:
     @property
     def body(self) -> HalfDisk:
         ny = self.shape[1]
-        return HalfDisk((self.base_x * self.diameter, (ny - 1) / 2), self.diameter / 2)
+        return HalfDisk((self.base_x * self.diameter, (ny - 1) / 2), self.diameter / 2, self.curved_side)
+
+    @property
+    def rear_x(self) -> float:
+        """The body's most downstream x (cells): where the wake, and the probe grid, begin."""
+        centre_x = self.body.center[0]
+        return centre_x if self.curved_side == "upstream" else centre_x + self.diameter / 2
 
     @property
     def control(self) -> Disk:
         base_x, axis_y = self.body.center
         radius = self.control_diameter * self.diameter / 2
+        if self.control_at is not None:
+            dx, dy = self.control_at
+            return Disk((base_x + dx * self.diameter, axis_y + dy * self.diameter), radius)
         centre = (base_x + self.control_gap * self.diameter + radius, axis_y + self.diameter / 2 - radius)
         return Disk(centre, radius)
 

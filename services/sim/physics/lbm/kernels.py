@@ -21,7 +21,9 @@ K_ONE, K_THREE, K_C45, K_C15, K_HALF = range(5)
 K_W = 5  # k[5:14] are the weights, k[14:23] c_x, k[23:32] c_y (as floats)
 K_CX, K_CY = 14, 23
 K_FAR = 32  # k[32:41]: the far-field equilibrium the absorbing layers relax to
-K_SIZE = 41
+K_REGULARIZED = 41  # 1: regularized collision (see collision.py), 0: TRT
+K_SIXTH, K_TWELFTH, K_QUARTER = 42, 43, 44  # the regularized projection's coefficients
+K_SIZE = 45
 
 # edge kinds as plain ints for numba (the CHANNEL and WALL cases are the `else` branches)
 _X_PERIODIC, _X_WALL = int(XEdges.PERIODIC), int(XEdges.WALL)
@@ -29,9 +31,11 @@ _Y_PERIODIC, _Y_FREE_SLIP = int(YEdges.PERIODIC), int(YEdges.FREE_SLIP)
 _CX, _CY, _OPP, _MIRROR_Y = CX, CY, OPPOSITE, MIRROR_Y
 
 
-def constants(dtype: np.dtype, far_field: np.ndarray) -> np.ndarray:
+def constants(dtype: np.dtype, far_field: np.ndarray, regularized: bool = False) -> np.ndarray:
     k = np.zeros(K_SIZE, dtype=dtype)
     k[:K_W] = [1.0, 3.0, 4.5, 1.5, 0.5]
+    k[K_REGULARIZED] = float(regularized)
+    k[K_SIXTH], k[K_TWELFTH], k[K_QUARTER] = 1 / 6, 1 / 12, 0.25
     k[K_FAR : K_FAR + 9] = far_field
     k[K_W : K_W + 9] = W
     k[K_CX : K_CX + 9] = CX
@@ -52,6 +56,10 @@ def _scalars(k):
         k[K_W],
         k[K_W + 1],
         k[K_W + 5],
+        k[K_REGULARIZED],
+        k[K_SIXTH],
+        k[K_TWELFTH],
+        k[K_QUARTER],
     )
 
 
@@ -67,8 +75,44 @@ def _relax_pair(gi, gj, w, cu, base, rho, s, omega_p, omega_m):
 
 
 @numba.njit(inline="always", fastmath=True, error_model="numpy")
+def _equilibrium_pair(w, cu, base, rho, s):
+    """Shifted equilibria of one pair of opposite directions."""
+    eq_sym = w * (base + rho * s[2] * cu * cu)
+    eq_anti = w * rho * s[1] * cu
+    return eq_sym + eq_anti, eq_sym - eq_anti
+
+
+@numba.njit(inline="always", fastmath=True, error_model="numpy")
+def _regularized(g0, g1, g2, g3, g4, g5, g6, g7, g8, ux, uy, base, rho, s, omega_p):
+    """Regularized collision (see collision.py): equilibrium plus the non-equilibrium part's second-order Hermite
+    projection, relaxed at omega+; the odd (ghost) non-equilibrium moments are dropped."""
+    one, w0, w1, w5 = s[0], s[5], s[6], s[7]
+    sixth, twelfth, quarter = s[9], s[10], s[11]
+    e0 = w0 * base
+    e1, e3 = _equilibrium_pair(w1, ux, base, rho, s)
+    e2, e4 = _equilibrium_pair(w1, uy, base, rho, s)
+    e5, e7 = _equilibrium_pair(w5, ux + uy, base, rho, s)
+    e6, e8 = _equilibrium_pair(w5, uy - ux, base, rho, s)
+    n5, n6, n7, n8 = g5 - e5, g6 - e6, g7 - e7, g8 - e8
+    diagonal = n5 + n6 + n7 + n8
+    pxx = g1 - e1 + g3 - e3 + diagonal
+    pyy = g2 - e2 + g4 - e4 + diagonal
+    pxy = n5 - n6 + n7 - n8
+    keep = one - omega_p
+    trace = pxx + pyy
+    third = sixth + sixth  # sums, not integer literals: those would promote float32 to float64
+    a1 = keep * (third * pxx - sixth * pyy)
+    a2 = keep * (third * pyy - sixth * pxx)
+    a5 = keep * (twelfth * trace + quarter * pxy)
+    a6 = keep * (twelfth * trace - quarter * pxy)
+    a0 = -(keep * (third + third) * trace)
+    return e0 + a0, e1 + a1, e2 + a2, e3 + a1, e4 + a2, e5 + a5, e6 + a6, e7 + a5, e8 + a6
+
+
+@numba.njit(inline="always", fastmath=True, error_model="numpy")
 def _collide(g0, g1, g2, g3, g4, g5, g6, g7, g8, s, omega_p, omega_m):
-    """TRT on one node's shifted populations (see collision.py); s = _scalars(k)."""
+    """TRT (or, when k says so, the regularized collision) on one node's shifted populations (see collision.py);
+    s = _scalars(k). The choice is one loop-invariant branch: LLVM unswitches it and both loops vectorise."""
     one, c15, w0, w1, w5 = s[0], s[3], s[5], s[6], s[7]
     drho = g0 + g1 + g2 + g3 + g4 + g5 + g6 + g7 + g8
     rho = one + drho
@@ -76,6 +120,8 @@ def _collide(g0, g1, g2, g3, g4, g5, g6, g7, g8, s, omega_p, omega_m):
     ux = (g1 - g3 + g5 - g6 - g7 + g8) * inv
     uy = (g2 - g4 + g5 + g6 - g7 - g8) * inv
     base = drho - rho * c15 * (ux * ux + uy * uy)
+    if s[8] != 0:
+        return _regularized(g0, g1, g2, g3, g4, g5, g6, g7, g8, ux, uy, base, rho, s, omega_p)
     r0 = g0 - omega_p * (g0 - w0 * base)
     r1, r3 = _relax_pair(g1, g3, w1, ux, base, rho, s, omega_p, omega_m)
     r2, r4 = _relax_pair(g2, g4, w1, uy, base, rho, s, omega_p, omega_m)

@@ -53,9 +53,18 @@ def fill_ghosts(g: np.ndarray, outlet: np.ndarray, flow: Flow) -> None:
                 g[i, ny + 1, :] = g[OPPOSITE[i], ny, source] + 6 * W[i] * CX[i] * top
 
 
-def step(g: np.ndarray, outlet: np.ndarray, flow: Flow, links: Links, rates: tuple[np.ndarray, ...], spin):
+def step(
+    g: np.ndarray,
+    outlet: np.ndarray,
+    flow: Flow,
+    links: Links,
+    rates: tuple[np.ndarray, ...],
+    spin,
+    regularized: bool = False,
+):
     """One step of one env: returns the new padded grid and (n_bodies, 3) momentum exchange (F_x, F_y, torque).
-    rates: omega+, omega- and sigma per padded column, sigma per padded row; spin: each body's angular velocity."""
+    rates: omega+, omega- and sigma per padded column, sigma per padded row; spin: each body's angular velocity;
+    regularized: the regularized collision instead of TRT."""
     fill_ghosts(g, outlet, flow)
     ny, nx = flow.ny, flow.nx
     pulled = np.empty((9, ny, nx), dtype=g.dtype)
@@ -85,7 +94,7 @@ def step(g: np.ndarray, outlet: np.ndarray, flow: Flow, links: Links, rates: tup
             np.add.at(forces[:, column], b, values)
     new = np.zeros_like(g)
     omega_p, omega_m, sigma_x, sigma_y = rates
-    post = collide(pulled, omega_p[1:-1], omega_m[1:-1])
+    post = collide(pulled, omega_p[1:-1], omega_m[1:-1], regularized=regularized)
     sigma = np.maximum(sigma_x[None, 1:-1], sigma_y[1:-1, None])
     new[:, 1:-1, 1:-1] = post - sigma * (post - far_field(flow.sponge, g.dtype)[:, None, None])
     new[:, links.solid_y + 1, links.solid_x + 1] = 0

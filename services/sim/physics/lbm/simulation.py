@@ -16,6 +16,7 @@ from .flows import Flow
 from .sponge import column_rates, far_field, rate_segments, row_sigma
 
 Backend = Literal["numba", "numpy"]
+Collision = Literal["trt", "regularized"]
 
 
 @dataclass
@@ -37,9 +38,13 @@ class Simulation:
         n_envs: int = 1,
         dtype: type = np.float32,
         backend: Backend = "numba",
+        collision: Collision = "trt",
     ) -> None:
         if backend not in ("numba", "numpy"):
             raise ValueError(f"backend must be 'numba' or 'numpy', not {backend!r}")
+        if collision not in ("trt", "regularized"):
+            raise ValueError(f"collision must be 'trt' or 'regularized', not {collision!r}")
+        self.collision = collision
         if np.dtype(dtype) not in (np.dtype(np.float32), np.dtype(np.float64)):
             raise ValueError(f"dtype must be float32 or float64, not {np.dtype(dtype)}")
         if n_envs < 1:
@@ -54,7 +59,7 @@ class Simulation:
         self.time = np.zeros(n_envs, dtype=np.int64)
         self._tmp = np.zeros_like(self.g)
         self._forces = np.zeros((n_envs, len(flow.bodies), 3))
-        self._k = kernels.constants(self.dtype, far_field(flow.sponge, self.dtype))
+        self._k = kernels.constants(self.dtype, far_field(flow.sponge, self.dtype), collision == "regularized")
         omega_p, omega_m, sigma_x = column_rates(self.trt, flow.nx, flow.sponge, self.dtype)
         sigma_y = row_sigma(flow.sponge, flow.ny).astype(self.dtype)
         self._rates = (omega_p, omega_m, sigma_x, sigma_y)
@@ -131,7 +136,13 @@ class Simulation:
                     blend = min(1.0, (step + 1) / max(ramp_steps, 1))
                     spin_now = start[e] + (target[e] - start[e]) * blend
                     self.g[e], forces = reference.step(
-                        self.g[e], self.outlet[e], self.flow, self.links, self._rates, spin_now
+                        self.g[e],
+                        self.outlet[e],
+                        self.flow,
+                        self.links,
+                        self._rates,
+                        spin_now,
+                        regularized=self.collision == "regularized",
                     )
                     self._forces[e] += forces
             self._forces /= n_steps

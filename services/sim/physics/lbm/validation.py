@@ -9,7 +9,7 @@ import numpy as np
 
 from . import flows
 from .lattice import viscosity_from_tau
-from .simulation import Simulation
+from .simulation import Collision, Simulation
 
 
 @dataclass(frozen=True)
@@ -46,9 +46,11 @@ def poiseuille_viscosity(height: int = 20, tau: float = 0.8, u_max: float = 0.02
     )
 
 
-def shear_wave_viscosity(n: int = 32, tau: float = 0.6, amplitude: float = 0.01) -> Measured:
+def shear_wave_viscosity(
+    n: int = 32, tau: float = 0.6, amplitude: float = 0.01, collision: Collision = "trt"
+) -> Measured:
     """A decaying shear wave u_x = A sin(k y) exp(-nu k^2 t): fitted nu over the nominal."""
-    sim = Simulation(flows.shear_wave(n, amplitude), tau, dtype=np.float64)
+    sim = Simulation(flows.shear_wave(n, amplitude), tau, dtype=np.float64, collision=collision)
     nu = viscosity_from_tau(tau)
     k = 2 * np.pi / n
     mode = np.sin(k * np.arange(n))
@@ -128,13 +130,15 @@ def schafer_turek_steady(diameter: int = 20, u_mean: float | None = None) -> Mea
     return Measured(drag, {"lift": lift, "tau": tau, "steps": int(sim.time[0])})
 
 
-def schafer_turek_unsteady(diameter: int = 20, u_mean: float | None = None, periods: int = 8) -> Measured:
+def schafer_turek_unsteady(
+    diameter: int = 20, u_mean: float | None = None, periods: int = 8, collision: Collision = "trt"
+) -> Measured:
     """2D-2 (Re = 100): Strouhal number f D / U_mean from the lift signal once shedding is periodic, and the
     maximum drag coefficient; references St 0.295-0.305, max C_D 3.22-3.24. Returns St; detail has max C_D. The
     default u_mean = 1 / D keeps tau at 0.53 (diffusive scaling, as for 2D-1)."""
     u_mean = 1.0 / diameter if u_mean is None else u_mean
     flow, tau = flows.schafer_turek(diameter, 100.0, u_mean)
-    sim = Simulation(flow, tau)
+    sim = Simulation(flow, tau, collision=collision)
     period = diameter / (0.3 * u_mean)
     chunk = 4
     history: list[tuple[float, float]] = []
