@@ -16,6 +16,7 @@ best constant-xi episodes).
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import os
 import sys
@@ -209,37 +210,67 @@ def table(results: list[dict]) -> str:
     return "\n".join(lines)
 
 
+SHOWN = ("v0", "shoulder-45 (regularized)", "surface-105 (regularized)")  # the vorticity figure's rows
+
+
+def slug(name: str) -> str:
+    return name.replace(" (", "-").replace(")", "")
+
+
+def save_snapshots(result: dict) -> None:
+    """The near wake at xi = 0 and at the best constant xi, side by side: one PNG per candidate."""
+    import matplotlib.image
+
+    images = [image[:, : image.shape[1] // 2] for image in result.pop("_images") if image is not None]
+    if images:
+        folder = FIGURES / "vorticity"
+        folder.mkdir(parents=True, exist_ok=True)
+        matplotlib.image.imsave(folder / f"{slug(result['name'])}.png", np.hstack(images))
+
+
 def figures(results: list[dict]) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
+    import matplotlib.image
     import matplotlib.pyplot as plt
 
-    FIGURES.mkdir(parents=True, exist_ok=True)
-    figure, axis = plt.subplots(figsize=(7, 4.5))
-    for r in results:
-        points = [(row["xi"], row["C_P"]) for row in r["sweep"] if row["diverged_at"] is None]
-        axis.plot(*zip(*points, strict=True), marker="o", label=r["name"])
-    axis.axhline(0, color="grey", lw=0.8)
-    axis.set_xlabel("xi (constant over the control window)")
-    axis.set_ylabel("C_P, mean over the last 10 control steps")
-    axis.legend(fontsize=7, ncol=2)
-    axis.grid(alpha=0.3)
+    collisions = sorted({r["collision"] for r in results}, key=["trt", "regularized"].index)
+    figure, axes = plt.subplots(1, len(collisions), figsize=(6 * len(collisions), 4.5), squeeze=False, sharey=True)
+    for axis, collision in zip(axes[0], collisions, strict=True):
+        for r in (r for r in results if r["collision"] == collision):
+            points = [(row["xi"], row["C_P"]) for row in r["sweep"] if row["diverged_at"] is None]
+            if points:
+                axis.plot(*zip(*points, strict=True), marker="o", label=r["name"].split(" (")[0])
+        axis.axhline(0, color="grey", lw=0.8)
+        axis.set_title(f"{collision} collision (missing points: diverged)", fontsize=9)
+        axis.set_xlabel("xi (constant over the control window)")
+        axis.grid(alpha=0.3)
+        axis.legend(fontsize=6, ncol=2)
+    axes[0][0].set_ylabel("C_P, mean over the last 10 control steps")
     figure.tight_layout()
     figure.savefig(FIGURES / "cp_against_xi.png", dpi=110)
     plt.close(figure)
-    figure, axes = plt.subplots(len(results), 2, figsize=(9, 1.6 * len(results)), squeeze=False)
-    for row, r in zip(axes, results, strict=True):
-        labels = ("xi = 0", f"best xi = {r['best_xi']:g}" if r["best_xi"] is not None else "no stable xi")
-        for axis, image, label in zip(row, r["_images"], labels, strict=True):
-            if image is not None:
-                width = image.shape[1]
-                axis.imshow(image[:, : width // 2])  # the body and near wake
-            axis.set_title(f"{r['name']}, {label}", fontsize=7)
+    shown = [r for r in results if r["name"] in SHOWN and (FIGURES / "vorticity" / f"{slug(r['name'])}.png").exists()]
+    if shown:
+        figure, axes = plt.subplots(len(shown), 1, figsize=(9, 2.2 * len(shown)), squeeze=False)
+        for (axis,), r in zip(axes, shown, strict=True):
+            axis.imshow(matplotlib.image.imread(FIGURES / "vorticity" / f"{slug(r['name'])}.png"))
+            axis.set_title(f"{r['name']}: xi = 0 (left), best constant xi = {r['best_xi']:g} (right)", fontsize=8)
             axis.axis("off")
-    figure.tight_layout()
-    figure.savefig(FIGURES / "vorticity.png", dpi=100)
-    plt.close(figure)
+        figure.tight_layout()
+        figure.savefig(FIGURES / "vorticity.png", dpi=100)
+        plt.close(figure)
+
+
+def merged(fresh: list[dict], path: Path) -> list[dict]:
+    """Earlier results from `path` with the fresh ones replacing those of the same name, in the study's order."""
+    by_name = {}
+    if path.exists():
+        by_name = {r["name"]: r for r in json.loads(path.read_text())["candidates"]}
+    by_name.update({r["name"]: r for r in fresh})
+    order = [replace(c, collision=k).label for k in ("trt", "regularized") for c in CANDIDATES]
+    return sorted(by_name.values(), key=lambda r: order.index(r["name"]) if r["name"] in order else len(order))
 
 
 def main() -> None:
@@ -253,6 +284,7 @@ def main() -> None:
         default="trt,regularized",
         help="comma-separated collision operators to study each candidate with",
     )
+    parser.add_argument("--fresh", action="store_true", help="forget earlier results (default: merge into them)")
     args = parser.parse_args()
     chosen = CANDIDATES
     if args.only:
@@ -263,17 +295,19 @@ def main() -> None:
         chosen = [c for c in CANDIDATES if c.name in names]
     chosen = [replace(c, collision=collision) for collision in args.collision.split(",") for c in chosen]
     os.environ.setdefault("LF_LBM_CACHE_DIR", tempfile.mkdtemp(prefix="lf-cylinder-geometry-"))
-    print(f"{len(chosen)} candidates, xi in {XIS}, {args.random} random episodes each", flush=True)
+    print(f"{len(chosen)} studies, xi in {XIS}, {args.random} random episodes each", flush=True)
     with ProcessPoolExecutor(args.processes) as pool:
-        results = list(pool.map(study, chosen, [args.random] * len(chosen), [args.seed] * len(chosen)))
+        fresh = list(pool.map(study, chosen, [args.random] * len(chosen), [args.seed] * len(chosen)))
+    FIGURES.mkdir(parents=True, exist_ok=True)
+    for result in fresh:
+        save_snapshots(result)
+    path = RESULTS / "cylinder_geometry.json"
+    results = fresh if args.fresh else merged(fresh, path)
     figures(results)
     text = table(results)
     print(text)
-    FIGURES.mkdir(parents=True, exist_ok=True)
     (FIGURES / "table.md").write_text(text + "\n")
-    save_results(
-        RESULTS / "cylinder_geometry.json", candidates=[{k: v for k, v in r.items() if k != "_images"} for r in results]
-    )
+    save_results(path, candidates=results)
 
 
 if __name__ == "__main__":

@@ -1,4 +1,4 @@
-# Bluff-body drag control by a rotating cylinder (LinguaFluid/CylinderWake-v0, the lattice-Boltzmann task), on the
+# Bluff-body drag control by a rotating cylinder (LinguaFluid/CylinderWake-v1, the lattice-Boltzmann task), on the
 # paper's binned C_P^2 template, as the paper writes it.
 task: cylinder
 goal: "Drag is negligible, well done, C_P^2 = 0.000"
@@ -14,18 +14,21 @@ template:
               "Drag is mild but noticeable", "Drag is moderate and affecting motion",
               "Drag is strong and significantly slowing flow", "Severe drag condition detected, flow heavily impeded"]
 env:
-  id: LinguaFluid/CylinderWake-v0
+  id: LinguaFluid/CylinderWake-v1
   n_envs: 1
+  rescale_actions: true   # the policy acts in [-1, 1]; the env keeps xi in [-4, 6] (PPO's std-1 start reaches xi = 6)
+# 30-step episodes: a rollout of 512 steps is 17 episodes, so 6e4 steps make ~117 updates (2048 would make 29);
+# no entropy bonus (SB3's default for continuous actions), the rest as the other tasks.
 ppo:
   learning_rate: 3.0e-4
-  n_steps: 2048
+  n_steps: 512
   batch_size: 64
   n_epochs: 10
   gamma: 0.99
   gae_lambda: 0.95
   clip_range: 0.2
-  ent_coef: 0.01
+  ent_coef: 0.0
   vf_coef: 0.5
   max_grad_norm: 0.5
   net_arch: [64, 64]
-timesteps: 1000000
+timesteps: 60000

@@ -64,10 +64,11 @@ BURGERS = StateBox(
     distance_scale={"observation_l2": 0.4},
     point=_burgers_point,
 )
-# The cylinder at xi = 0 (CylinderWake-v0): C_P about 0.62.
+# The cylinder at xi = 0 (CylinderWake-v1): C_P about 1.11 (mean over the last 10 control steps; 1.46 at xi = -2,
+# 0.34 at xi = 6: docs/results/cylinder-geometry.md).
 CYLINDER = StateBox(
-    ranges={"C_P": (-0.3, 1.6)},
-    rest={"C_P": 0.62},
+    ranges={"C_P": (-0.3, 2.2)},
+    rest={"C_P": 1.11},
     goal={"C_P": 0.0},
     distance_scale={"C_P": 0.3},
     point=_cylinder_point,

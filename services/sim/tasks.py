@@ -45,7 +45,7 @@ TASKS: dict[str, SimTask] = {
         ),
         SimTask(
             "cylinder",
-            "LinguaFluid/CylinderWake-v0",
+            "LinguaFluid/CylinderWake-v1",
             physical_metric="C_P",
             unwrap=True,
             state_box=state_boxes.CYLINDER,

@@ -114,3 +114,19 @@ def test_render_draws_vorticity_and_bodies(env: CylinderWakeEnv) -> None:
     assert (image[solid] == 90).all()
     fluid = image[~solid].astype(int)
     assert (np.abs(fluid[:, 0] - fluid[:, 2]) > 60).any()  # some strongly red or blue (vortical) pixels
+
+
+def test_v1_is_the_geometry_study_choice_with_authority_over_the_whole_range() -> None:
+    from linguafluid.sim.envs.cylinder import GEOMETRIES
+    from linguafluid.sim.physics.lbm.flows import WakeGeometry
+
+    assert gym.make("LinguaFluid/CylinderWake-v0").unwrapped.geometry == WakeGeometry()  # v0 unchanged
+    env = gym.make("LinguaFluid/CylinderWake-v1").unwrapped
+    assert env.geometry == GEOMETRIES["v1"] and env.geometry.collision == "regularized"
+    tail = {}
+    for xi in (0.0, XI_MAX):  # XI_MAX: TRT diverges there at this placement; the regularized collision holds
+        env.reset()
+        infos = [env.step(np.array([xi], dtype=np.float32))[4] for _ in range(CONTROL_STEPS)]
+        tail[xi] = np.mean([info["C_P"] for info in infos[-10:]])
+    assert 0.9 < tail[0.0] < 1.3  # measured 1.11 (docs/results/cylinder-geometry.md)
+    assert tail[XI_MAX] < 0.5 * tail[0.0]  # the control halves the drag at least (measured 0.34)

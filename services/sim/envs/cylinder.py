@@ -62,6 +62,17 @@ def cache_dir() -> Path:
     return Path(os.environ.get("LF_LBM_CACHE_DIR", Path.home() / ".cache" / "linguafluid" / "lbm"))
 
 
+# The configurations behind the registered ids (Gymnasium's rule: changed dynamics, new version). v1 is the choice
+# of the geometry study (bench/cylinder_geometry.py, docs/results/cylinder-geometry.md: candidate "surface-105"):
+# the control cylinder beside the curved upstream surface, 105 deg from the front stagnation point and D/16 off it,
+# just upstream of the upper shoulder, with the regularized collision, which keeps the whole action range stable
+# there (TRT diverges at xi = 6 next to the curved surface).
+GEOMETRIES: dict[str, WakeGeometry] = {
+    "v0": WakeGeometry(),
+    "v1": WakeGeometry(control_at=(-0.1779, 0.6641), collision="regularized"),
+}
+
+
 class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
     metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": 20}
     _warmups: ClassVar[dict[str, SimulationState]] = {}  # in-memory copies of the on-disk cache
@@ -70,13 +81,18 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
         self,
         *,
         xi0: float = 0.0,
-        geometry: WakeGeometry | None = None,
+        geometry: WakeGeometry | str = "v0",
         dtype: str = "float32",
         render_mode: str | None = None,
     ) -> None:
+        """geometry: a WakeGeometry, or the name of a registered one ("v0", "v1")."""
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode must be None or 'rgb_array', not {render_mode!r}")
-        self.geometry = geometry or WakeGeometry()
+        if isinstance(geometry, str):
+            if geometry not in GEOMETRIES:
+                raise ValueError(f"unknown geometry {geometry!r}; known: {', '.join(GEOMETRIES)}")
+            geometry = GEOMETRIES[geometry]
+        self.geometry = geometry
         self.xi0 = self._check_xi(xi0, "xi0")
         self.sim = Simulation(
             self.geometry.flow(), self.geometry.tau, dtype=np.dtype(dtype).type, collision=self.geometry.collision
