@@ -48,7 +48,7 @@ lint: $(STAMP)
 # semantic-reward PPO on $(TASK) for $(TIMESTEPS) steps, then evaluation and the table row.
 run: setup
 	LF_TASK=$(TASK) LF_TIMESTEPS=$(TIMESTEPS) LF_EVAL_EPISODES=$(EVAL_EPISODES) \
-	  $(VENV)/bin/linguafluid up --exit-code-from trainer $(if $(filter-out pendulum,$(TASK)),--profile $(TASK))
+	  $(VENV)/bin/linguafluid up --exit-code-from trainer --task $(TASK)
 
 bench: setup
 	$(PY) bench/embedder.py

@@ -1,6 +1,7 @@
 """The `linguafluid` command: one entry point for every service and tool.
 
-    linguafluid up [SERVICE...] [--scale S=N] [--profile P] [--exit-code-from S]   docker-compose.yml as processes
+    linguafluid up [SERVICE...] [--task T] [--scale S=N] [--profile P] [--exit-code-from S]   docker-compose.yml
+                                                    as processes (--task: train T, with its worker's profile)
     linguafluid embedder [--port 8100 ...]          the reward service        (python -m linguafluid.embedder)
     linguafluid sim --task pendulum --envs 8 ...    a simulation worker       (python -m linguafluid.sim)
     linguafluid router --listen tcp/0.0.0.0:7447    a Zenoh router            (python -m linguafluid.sim.router)
@@ -15,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from collections.abc import Callable
 from pathlib import Path
@@ -45,9 +47,20 @@ def up(argv: list[str]) -> None:
     parser.add_argument("-f", "--file", type=Path, default=Path("docker-compose.yml"))
     parser.add_argument("--scale", type=_scale, action="append", default=[], metavar="SERVICE=N")
     parser.add_argument("--profile", action="append", default=[], help="also start services of this profile")
+    parser.add_argument(
+        "--task", default=None, help="the task to train (sets LF_TASK, adds its worker's profile); default: pendulum"
+    )
     parser.add_argument("--exit-code-from", default=None, metavar="SERVICE", help="stop all when it exits; its code")
     parser.add_argument("--abort-on-container-exit", action="store_true", help="stop all when any service exits")
     args = parser.parse_args(argv)
+    if args.task is not None:
+        from linguafluid.sim.tasks import TASKS
+
+        if args.task not in TASKS:
+            parser.error(f"unknown task {args.task!r}; known: {', '.join(TASKS)}")
+        os.environ["LF_TASK"] = args.task  # docker-compose.yml's trainer reads configs/${LF_TASK}.yaml
+        profile = TASKS[args.task].compose_profile
+        args.profile += [profile] if profile else []
     try:
         stack = Stack(args.file, scale=dict(args.scale), profiles=args.profile)
         code = stack.up(args.services, exit_code_from=args.exit_code_from, abort_on_exit=args.abort_on_container_exit)

@@ -40,3 +40,28 @@ def test_commands_reach_their_modules(capsys: pytest.CaptureFixture[str]) -> Non
     with pytest.raises(SystemExit) as stopped:
         main(["fly"])
     assert stopped.value.code == 2 and "unknown command 'fly'" in capsys.readouterr().err
+
+
+def test_up_task_sets_the_trainer_config_and_the_worker_profile(monkeypatch: pytest.MonkeyPatch, capsys) -> None:
+    import linguafluid.stack
+
+    started: dict[str, object] = {}
+
+    class RecordingStack:
+        def __init__(self, compose_file: Path, *, scale: dict, profiles: list[str]) -> None:
+            started["profiles"] = profiles
+            started["services"] = linguafluid.stack.load_services(compose_file)  # interpolated now, as Stack does
+
+        def up(self, services: list[str], **_: object) -> int:
+            return 0
+
+    monkeypatch.setattr(linguafluid.stack, "Stack", RecordingStack)
+    monkeypatch.setenv("LF_TASK", "pendulum")  # recorded, so the value `up` sets is undone after the test
+    with pytest.raises(SystemExit) as stopped:
+        main(["up", "--task", "cylinder", "-f", str(ROOT / "docker-compose.yml")])
+    assert stopped.value.code == 0 and started["profiles"] == ["cylinder"]
+    trainer = started["services"]["trainer"]  # type: ignore[index]
+    assert "configs/cylinder.yaml" in trainer.command
+    with pytest.raises(SystemExit) as stopped:
+        main(["up", "--task", "juggling"])
+    assert stopped.value.code == 2 and "unknown task 'juggling'" in capsys.readouterr().err

@@ -17,7 +17,7 @@ from linguafluid.embedder.settings import EmbedderSettings
 log = logging.getLogger("linguafluid.embedder")
 
 EncoderFactory = Callable[[str, str, EmbedderSettings], SentenceEncoder]
-WARMUP_TEXT = "The state is at angle = 0.00, theta_dot = 0.00"
+WARMUP_TEXT = "A sentence to warm the model up."  # task-neutral: the service knows no task
 
 
 def load_sentence_encoder(name: str, source: str, settings: EmbedderSettings) -> SentenceEncoder:

@@ -1,5 +1,5 @@
-"""`python -m linguafluid.sim --task {pendulum,burgers,cylinder} --envs N [--id W] [--listen E | --connect E]
-[--env KEY=VALUE ...]`."""
+"""`python -m linguafluid.sim --task TASK [--envs N] [--id W] [--listen E | --connect E] [--env KEY=VALUE ...]`:
+a worker hosting N envs of one task of the registry (linguafluid.sim.tasks)."""
 
 from __future__ import annotations
 
@@ -18,7 +18,7 @@ from linguafluid.sim.worker import SimWorker
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(prog="python -m linguafluid.sim", description="Serve N envs over Zenoh.")
     parser.add_argument("--task", required=True, choices=sorted(TASKS))
-    parser.add_argument("--envs", type=int, default=1, help="envs hosted by this worker (default 1)")
+    parser.add_argument("--envs", type=int, default=None, help="envs hosted by this worker (default: the task's)")
     parser.add_argument("--id", default=None, help="worker id (default: <hostname>-<pid>)")
     parser.add_argument("--listen", action="append", default=[], metavar="ENDPOINT", help="e.g. tcp/0.0.0.0:7447")
     parser.add_argument("--connect", action="append", default=[], metavar="ENDPOINT", help="e.g. tcp/router:7447")
@@ -27,6 +27,8 @@ def main(argv: list[str] | None = None) -> None:
         "--env", action="append", default=[], metavar="KEY=VALUE", help="env make argument, e.g. xi0=6 (repeatable)"
     )
     args = parser.parse_args(argv)
+    task = get_task(args.task)
+    args.envs = task.worker_envs if args.envs is None else args.envs
     if args.envs < 1:
         parser.error("--envs must be at least 1")
     try:
@@ -39,7 +41,7 @@ def main(argv: list[str] | None = None) -> None:
     signal.signal(signal.SIGTERM, lambda *_: stop.set())
     signal.signal(signal.SIGINT, lambda *_: stop.set())
     with open_session(connect=args.connect, listen=args.listen, mode=args.mode) as session:
-        SimWorker(get_task(args.task), args.envs, worker_id, session, make_kwargs).serve(stop)
+        SimWorker(task, args.envs, worker_id, session, make_kwargs).serve(stop)
     logging.getLogger("linguafluid.sim").info("worker %s stopped", worker_id)
 
 

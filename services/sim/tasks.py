@@ -1,14 +1,17 @@
-"""The tasks a sim worker can host: Gymnasium id and the name of the task's physical metric."""
+"""The task registry: one record per task, read by everything else that needs to know a task (the worker, the
+trainer's env builder and plots, the prompt lab, `linguafluid up --task`); tests/test_registry.py checks that the
+configs and docker-compose.yml agree with it."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
 import gymnasium as gym
 import linguafluid.sim.envs  # noqa: F401  (registers LinguaFluid ids)
 import yaml
-from linguafluid.sim import state_boxes
+from linguafluid.sim import panels, state_boxes
 from linguafluid.sim.state_boxes import StateBox
 
 
@@ -23,6 +26,13 @@ class SimTask:
     # batched `step_many` path. Wrapped envs (Gymnasium's TimeLimit on Pendulum) keep their wrappers.
     unwrap: bool = False
     state_box: StateBox | None = None  # the prompt lab's sampler, rest state and goal
+    rollout_panels: Callable[[dict[str, Any]], panels.Panels] = panels.rewards_only  # evaluation plot
+    worker_envs: int = 1  # envs per worker by default (docker-compose.yml's `--envs`)
+    compose_profile: str | None = None  # the docker-compose.yml profile of its worker (None: always started)
+
+    @property
+    def compose_service(self) -> str:
+        return f"sim-{self.name}"
 
     def make(self, **overrides: Any) -> gym.Env:
         env = gym.make(self.env_id, **{**self.make_kwargs, **overrides})
@@ -35,13 +45,22 @@ class SimTask:
 TASKS: dict[str, SimTask] = {
     task.name: task
     for task in (
-        SimTask("pendulum", "Pendulum-v1", physical_metric="reward", state_box=state_boxes.PENDULUM),
+        SimTask(
+            "pendulum",
+            "Pendulum-v1",
+            physical_metric="reward",
+            state_box=state_boxes.PENDULUM,
+            rollout_panels=panels.pendulum,
+        ),
         SimTask(
             "burgers",
             "LinguaFluid/Burgers-v0",
             physical_metric="observation_l2",
             unwrap=True,
             state_box=state_boxes.BURGERS,
+            rollout_panels=panels.burgers,
+            worker_envs=4,
+            compose_profile="burgers",
         ),
         SimTask(
             "cylinder",
@@ -49,6 +68,9 @@ TASKS: dict[str, SimTask] = {
             physical_metric="C_P",
             unwrap=True,
             state_box=state_boxes.CYLINDER,
+            rollout_panels=panels.cylinder,
+            worker_envs=2,  # one per core, stepped together (CylinderWakeEnv.step_many)
+            compose_profile="cylinder",
         ),
     )
 }

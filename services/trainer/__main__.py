@@ -48,6 +48,7 @@ def _train_options(args: argparse.Namespace) -> TrainOptions:
         resume=getattr(args, "resume", None),
         progress_bar=not args.no_progress,
         embedder_url=args.embedder,
+        checkpoint_every=args.checkpoint_every,
     )
 
 
@@ -150,6 +151,9 @@ def main(argv: list[str] | None = None) -> None:
         command.add_argument("--runs", type=Path, default=Path("runs"), help="folder of run folders")
         command.add_argument("--embedder", default=None, help="embedder URL (default: $LF_EMBEDDER_URL or config)")
         command.add_argument("--no-progress", action="store_true", help="no progress bar")
+        command.add_argument(
+            "--checkpoint-every", type=int, default=50_000, metavar="STEPS", help="checkpoint period (default 50000)"
+        )
 
     train_cmd = sub.add_parser("train", help="PPO on the semantic or physical reward")
     add_training_arguments(train_cmd)

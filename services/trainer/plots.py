@@ -46,44 +46,15 @@ def plot_training_curves(run_dir: Path) -> Path | None:
 
 
 def plot_rollout(task: str, trace: dict[str, Any], out_dir: Path) -> Path:
+    """The task's own panels (from the task registry), then physical and semantic reward per step."""
+    from linguafluid.sim.panels import rewards_only
+    from linguafluid.sim.tasks import TASKS
+
     semantic = np.asarray(trace["semantic"])
     physical = np.asarray(trace["physical"])
     steps = np.arange(1, len(physical) + 1)
-    if task == "pendulum":
-        obs = np.asarray(trace["obs"])
-        figure, axes = plt.subplots(4, 1, figsize=(7, 8), sharex=True)
-        axes[0].plot(steps, np.arctan2(obs[:, 1], obs[:, 0]))
-        axes[0].set_ylabel("theta")
-        axes[1].plot(steps, obs[:, 2])
-        axes[1].set_ylabel("theta_dot")
-        axes[2].plot(steps, np.asarray(trace["action"])[:, 0])
-        axes[2].set_ylabel("torque")
-        reward_axis = axes[3]
-    elif task == "burgers":
-        field = np.array([info["state"] for info in trace["info"]])
-        figure, axes = plt.subplots(3, 1, figsize=(7, 8), sharex=False)
-        image = axes[0].imshow(field.T, aspect="auto", origin="lower", cmap="RdBu_r", extent=(1, len(steps), 0, 1))
-        figure.colorbar(image, ax=axes[0], label="u")
-        axes[0].set_ylabel("x")
-        axes[1].plot(steps, np.asarray(trace["action"]))
-        axes[1].set_ylabel("actuators")
-        reward_axis = axes[2]
-    elif task == "cylinder":
-        infos = trace["info"]
-        figure, axes = plt.subplots(4, 1, figsize=(7, 9), sharex=True)
-        for key, label in (("C_P", "total"), ("C_P_body", "semi-cylinder"), ("C_P_control", "control cylinder")):
-            axes[0].plot(steps, [info[key] for info in infos], label=label)
-        axes[0].axhline(0.0, color="grey", lw=0.8)
-        axes[0].set_ylabel("C_P (drag > 0)")
-        axes[0].legend(fontsize=8)
-        axes[1].plot(steps, np.asarray(trace["action"])[:, 0])
-        axes[1].set_ylabel("xi")
-        axes[2].plot(steps, [info["control_power"] for info in infos])
-        axes[2].set_ylabel("control power")
-        reward_axis = axes[3]
-    else:
-        figure, axes = plt.subplots(1, 1, figsize=(7, 3))
-        reward_axis = axes
+    panels = TASKS[task].rollout_panels if task in TASKS else rewards_only
+    figure, reward_axis = panels(trace)
     reward_axis.plot(steps, physical, label="physical", color="tab:blue")
     reward_axis.set_ylabel("physical reward", color="tab:blue")
     twin = reward_axis.twinx()

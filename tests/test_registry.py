@@ -1,0 +1,40 @@
+"""The task registry (linguafluid.sim.tasks) is the one place a task is declared: every config, the compose file's
+workers and the commands that pick a task agree with it."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+import yaml
+from linguafluid.sim import panels
+from linguafluid.sim.tasks import TASKS
+
+ROOT = Path(__file__).resolve().parents[1]
+COMPOSE = yaml.safe_load((ROOT / "docker-compose.yml").read_text())["services"]
+CONFIGS = sorted([*(ROOT / "configs").glob("*.yaml"), *(ROOT / "configs" / "paper").glob("*.yaml")])
+
+
+@pytest.mark.parametrize("path", CONFIGS, ids=lambda p: str(p.relative_to(ROOT)))
+def test_every_config_names_a_registered_task_and_its_env(path: Path) -> None:
+    config = yaml.safe_load(path.read_text())
+    assert config["task"] in TASKS, f"{path.name}: task {config['task']!r} is not in the registry"
+    assert config["env"]["id"] == TASKS[config["task"]].env_id
+
+
+@pytest.mark.parametrize("name", sorted(TASKS))
+def test_every_task_has_its_configs_worker_and_plot(name: str) -> None:
+    task = TASKS[name]
+    assert (ROOT / "configs" / f"{name}.yaml").exists() and (ROOT / "configs" / "paper" / f"{name}.yaml").exists()
+    service = COMPOSE[task.compose_service]
+    command = service["command"]
+    assert command[command.index("--task") + 1] == name
+    assert int(command[command.index("--envs") + 1]) == task.worker_envs
+    assert service.get("profiles") == ([task.compose_profile] if task.compose_profile else None)
+    assert task.rollout_panels is not panels.rewards_only  # each shipped task draws its own state panels
+    assert task.state_box is not None  # the prompt lab's sampler, rest state and goal
+
+
+def test_every_worker_in_the_compose_file_is_a_registered_task() -> None:
+    workers = [name for name in COMPOSE if name.startswith("sim-")]
+    assert sorted(workers) == sorted(task.compose_service for task in TASKS.values())
