@@ -95,13 +95,14 @@ CANDIDATES = [
     ),
     Candidate(
         "surface-120",
-        "curved side upstream, on the curved surface's side at 120 deg from the front stagnation point",
+        "beside the curved upstream surface, 120 deg from the rear axis (60 deg from the front stagnation point)",
         control_at=_around((0.0, 0.0), R + GAP + SMALL, 120),
     ),
     *(
         Candidate(
             f"surface-{angle}",
-            f"curved side upstream, on the curved surface's side at {angle} deg from the front stagnation point",
+            f"beside the curved upstream surface, {angle} deg from the rear axis"
+            f" ({180 - angle} deg from the front stagnation point)",
             control_at=_around((0.0, 0.0), R + GAP + SMALL, angle),
         )
         for angle in (105, 135, 150)

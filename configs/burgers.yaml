@@ -1,20 +1,24 @@
-# 1D viscous Burgers control (LinguaFluid/Burgers-v0) on the paper's binned L2 template (the prompt lab finds no
-# better: docs/results/prompt-search.md). Actions stay in the env's [-10, 10]: rescaling them to [-1, 1]
-# (env.rescale_actions) was measured and hurts both rewards at 1e5 steps (physical -18.8 vs -4.1, semantic -52.8 vs
-# -4.7; docs/results/burgers-rescaled/): PPO's std-1 exploration then spans the whole box, drives the field hard,
-# and still has not narrowed at 1e5 steps. Exploring a tenth of the box is the right start for this task.
+# 1D viscous Burgers control (LinguaFluid/Burgers-v0): a ladder of nine words for how still the fluid is, on a
+# log scale of the sensors' L2 norm. The words are ordered as all-mpnet-base-v2 ranks them against the goal
+# (monotone: 1.00, 0.85, 0.82, 0.80, 0.54, 0.53, 0.51, 0.48, 0.34), and the rungs sit where controlled flows pass
+# (L2 0.5 at the start, 0.01-0.02 at the end). 3 seeds x 1e5 steps: -4.34 against -4.07 for physical PPO (the
+# paper's binned template: -5.01), docs/results/prompt-search.md. The paper's levels ("Level A".."Level E",
+# "excellent", "better", "good", ...) score "good" above "Level E", so early overshoot costs little; calmness words
+# with fewer rungs ("words" in configs/prompt-search/burgers.yaml) are flat over L2 > 0.2 and train to -64.6.
+# Actions stay in the env's [-10, 10]: rescaling them to [-1, 1] (env.rescale_actions) was measured and hurts both
+# rewards at 1e5 steps (docs/results/burgers-rescaled/).
 task: burgers
-goal: "Level A L2 = 0.00"
+goal: "The fluid is perfectly still"
 template:
-  format: "{level} L2 = {l2:.2f}"
+  format: "The fluid is {stillness}"
   quantities:
     l2: 'info["observation_l2"]'   # ||obs||_2 over the 10 sensors
   labels:
-    level:
+    stillness:
       of: l2
-      edges: [0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1]
-      names: ["Level A", "Level B", "Level C", "Level D", "Level E", "excellent", "better", "good", "normal",
-              "bad", "collapse"]
+      edges: [0.015, 0.025, 0.04, 0.07, 0.12, 0.2, 0.35, 0.6]
+      names: ["perfectly still", "very calm", "calm", "almost still", "rippled", "choppy", "rough", "very rough",
+              "stormy"]
 env:
   id: LinguaFluid/Burgers-v0
   n_envs: 1

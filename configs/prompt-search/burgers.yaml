@@ -1,5 +1,6 @@
 # Burgers-v0 reward candidates for `prompts --candidates` (bench/prompt_search.py). The paper's binned L2 template,
-# and variants: numbers alone, words alone, and the paper's contrasted with the rest state (zero control, L2 ~ 0.54).
+# and variants: numbers alone, words alone, the paper's contrasted with the rest state (zero control, L2 ~ 0.54),
+# and a ladder of nine stillness words ordered as all-mpnet-base-v2 ranks them, on a log scale of L2.
 - &paper
   name: paper
   goal: "Level A L2 = 0.00"
@@ -34,3 +35,14 @@
 - <<: *paper
   name: paper-minilm
   model: all-MiniLM-L6-v2
+- name: ladder
+  goal: "The fluid is perfectly still"
+  template:
+    format: "The fluid is {stillness}"
+    quantities: *l2
+    labels:
+      stillness:
+        of: l2
+        edges: [0.015, 0.025, 0.04, 0.07, 0.12, 0.2, 0.35, 0.6]
+        names: ["perfectly still", "very calm", "calm", "almost still", "rippled", "choppy", "rough", "very rough",
+                "stormy"]

@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import argparse
 import hashlib
-import os
 import shutil
 import subprocess
 import sys
@@ -25,6 +24,8 @@ import tempfile
 import zipfile
 from dataclasses import dataclass
 from pathlib import Path
+
+from linguafluid.settings import ModelStoreSettings
 
 COMPLETE_MARKER = ".complete"
 
@@ -103,10 +104,7 @@ _ALIASES = {alias.lower(): m.name for m in KNOWN_MODELS.values() for alias in (m
 
 def default_model_dir() -> Path:
     """`LF_MODEL_DIR`, else `$XDG_CACHE_HOME/linguafluid/models` (`~/.cache/...`)."""
-    if env := os.environ.get("LF_MODEL_DIR"):
-        return Path(env).expanduser()
-    cache = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache"))
-    return cache / "linguafluid" / "models"
+    return ModelStoreSettings().resolved_model_dir.expanduser()
 
 
 def known_model(spec: str) -> PypiModel | None:

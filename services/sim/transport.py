@@ -4,21 +4,13 @@ from __future__ import annotations
 
 import json
 import logging
-import os
 import time
 from typing import Any
 
 import zenoh
+from linguafluid.settings import ZenohSettings
 
 log = logging.getLogger("linguafluid.sim")
-
-ENV_CONNECT = "LF_ZENOH_CONNECT"  # comma list of endpoints, e.g. tcp/router:7447
-ENV_LISTEN = "LF_ZENOH_LISTEN"
-ENV_MODE = "LF_ZENOH_MODE"
-
-
-def _split(value: str | None) -> list[str]:
-    return [part.strip() for part in (value or "").split(",") if part.strip()]
 
 
 def zenoh_config(
@@ -34,9 +26,10 @@ def zenoh_config(
     worker: a router does not forward between peers, which would have to reach each other directly); "peer" for
     one that listens or connects to several workers directly (a client keeps one connection only).
     """
-    connect = connect if connect else _split(os.environ.get(ENV_CONNECT))
-    listen = listen if listen else _split(os.environ.get(ENV_LISTEN))
-    mode = mode or os.environ.get(ENV_MODE) or ("client" if len(connect) == 1 and not listen else "peer")
+    settings = ZenohSettings()  # LF_ZENOH_CONNECT / LF_ZENOH_LISTEN / LF_ZENOH_MODE, validated
+    connect = connect if connect else settings.connect_endpoints
+    listen = listen if listen else settings.listen_endpoints
+    mode = mode or settings.mode or ("client" if len(connect) == 1 and not listen else "peer")
     if mode not in ("peer", "client", "router"):
         raise ValueError(f"zenoh mode must be peer, client or router, not {mode!r}")
     config = zenoh.Config()

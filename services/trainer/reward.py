@@ -8,7 +8,6 @@ embedder for all of a vector step's rewards in one `/reward` call.
 from __future__ import annotations
 
 import logging
-import os
 import time
 from collections.abc import Sequence
 from concurrent.futures import Future, ThreadPoolExecutor
@@ -17,6 +16,7 @@ from typing import Any
 import httpx
 import numpy as np
 from linguafluid.proto.rest import EmbedRequest, EmbedResponse, RewardRequest, RewardResponse
+from linguafluid.settings import ClientSettings
 from linguafluid.trainer.config import EmbedderClientConfig
 from linguafluid.trainer.templates import StateTemplate
 from linguafluid.trainer.transforms import RawCosine, RewardTransform
@@ -60,10 +60,11 @@ class RewardClient:
     @classmethod
     def from_config(cls, config: EmbedderClientConfig, url: str | None = None) -> RewardClient:
         """URL: the argument, else $LF_EMBEDDER_URL, else the config's; API key from $LF_EMBEDDER_API_KEY."""
+        settings = ClientSettings()
         return cls(
-            url or os.environ.get("LF_EMBEDDER_URL") or config.url,
+            url or settings.url or config.url,
             model=config.model,
-            api_key=os.environ.get("LF_EMBEDDER_API_KEY"),
+            api_key=settings.api_key,
             timeout_s=config.timeout_s,
             retry_for_s=config.retry_for_s,
         )

@@ -12,15 +12,21 @@ CONFIGS = sorted((ROOT / "configs").glob("*.yaml")) + sorted((ROOT / "configs" /
 PENDULUM = ROOT / "configs" / "pendulum.yaml"
 
 
+PAPER_PPO = {"learning_rate": 3e-4, "gamma": 0.99, "gae_lambda": 0.95, "clip_range": 0.2, "n_steps": 2048,
+             "batch_size": 64, "n_epochs": 10, "net_arch": [64, 64], "ent_coef": 0.01, "vf_coef": 0.5,
+             "max_grad_norm": 0.5}  # fmt: skip
+# Where a task departs from it, on purpose and said so in its configs: the cylinder's 30-step episodes want shorter
+# rollouts (more updates within the affordable 6e4 steps) and no entropy bonus.
+DEPARTURES = {"cylinder": ({"n_steps": 512, "ent_coef": 0.0}, 60_000)}
+
+
 @pytest.mark.parametrize("path", CONFIGS, ids=lambda p: f"{p.parent.name}/{p.stem}")
-def test_shipped_configs_load_with_the_papers_ppo(path: Path) -> None:
+def test_shipped_configs_load_with_the_papers_ppo_or_a_stated_departure(path: Path) -> None:
     config = load_config(path)
     assert config.task == path.stem and config.goal
-    ppo = config.ppo
-    assert (ppo.learning_rate, ppo.gamma, ppo.gae_lambda, ppo.clip_range) == (3e-4, 0.99, 0.95, 0.2)
-    assert (ppo.n_steps, ppo.batch_size, ppo.n_epochs, ppo.net_arch) == (2048, 64, 10, [64, 64])
-    assert (ppo.ent_coef, ppo.vf_coef, ppo.max_grad_norm) == (0.01, 0.5, 0.5)
-    assert config.timesteps == 1_000_000
+    changes, timesteps = DEPARTURES.get(config.task, ({}, 1_000_000))
+    assert {key: getattr(config.ppo, key) for key in PAPER_PPO} == {**PAPER_PPO, **changes}
+    assert config.timesteps == timesteps
 
 
 def test_errors_name_the_problem(tmp_path: Path) -> None:

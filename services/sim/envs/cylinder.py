@@ -42,6 +42,7 @@ from typing import Any, ClassVar
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
+from linguafluid.settings import LbmSettings
 from linguafluid.sim.physics.lbm import Simulation, SimulationState
 from linguafluid.sim.physics.lbm.flows import WakeGeometry
 from linguafluid.sim.render import colormap_image
@@ -59,14 +60,14 @@ CACHE_VERSION = 1  # bump when the scheme changes what a warm-up computes
 
 
 def cache_dir() -> Path:
-    return Path(os.environ.get("LF_LBM_CACHE_DIR", Path.home() / ".cache" / "linguafluid" / "lbm"))
+    return LbmSettings().cache_dir
 
 
 # The configurations behind the registered ids (Gymnasium's rule: changed dynamics, new version). v1 is the choice
 # of the geometry study (bench/cylinder_geometry.py, docs/results/cylinder-geometry.md: candidate "surface-105"):
-# the control cylinder beside the curved upstream surface, 105 deg from the front stagnation point and D/16 off it,
-# just upstream of the upper shoulder, with the regularized collision, which keeps the whole action range stable
-# there (TRT diverges at xi = 6 next to the curved surface).
+# the control cylinder beside the curved upstream surface, 105 deg from the rear axis (75 deg from the front
+# stagnation point, 15 deg before the upper shoulder corner) and D/16 off it, with the regularized collision, which
+# keeps the whole action range stable there (TRT diverges at xi = 6 next to the curved surface).
 GEOMETRIES: dict[str, WakeGeometry] = {
     "v0": WakeGeometry(),
     "v1": WakeGeometry(control_at=(-0.1779, 0.6641), collision="regularized"),

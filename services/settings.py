@@ -1,0 +1,69 @@
+"""The `LF_*` settings that more than one service reads, as typed pydantic-settings objects (the embedder's own
+live in `linguafluid.embedder.settings`). Each is read when it is needed, so a variable set after import counts;
+a bad value fails there with the variable's name. The README's settings table lists them all."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Literal
+
+from pydantic import Field
+from pydantic_settings import BaseSettings, SettingsConfigDict
+
+CACHE_HOME = Path.home() / ".cache" / "linguafluid"
+
+
+def split_endpoints(value: str | None) -> list[str]:
+    """`tcp/a:7447,tcp/b:7447` -> both; blank entries dropped."""
+    return [part.strip() for part in (value or "").split(",") if part.strip()]
+
+
+class ZenohSettings(BaseSettings):
+    """Where workers, trainers and watchers find each other (`LF_ZENOH_CONNECT`, `LF_ZENOH_LISTEN`, `LF_ZENOH_MODE`):
+    comma-separated endpoints; the mode defaults by topology (client with one endpoint to connect to, else peer)."""
+
+    model_config = SettingsConfigDict(env_prefix="LF_ZENOH_", extra="ignore")
+
+    connect: str = ""
+    listen: str = ""
+    mode: Literal["peer", "client", "router"] | None = None
+
+    @property
+    def connect_endpoints(self) -> list[str]:
+        return split_endpoints(self.connect)
+
+    @property
+    def listen_endpoints(self) -> list[str]:
+        return split_endpoints(self.listen)
+
+
+class LbmSettings(BaseSettings):
+    """`LF_LBM_CACHE_DIR`: where the cylinder env keeps its computed warm-up flows."""
+
+    model_config = SettingsConfigDict(env_prefix="LF_LBM_", extra="ignore")
+
+    cache_dir: Path = Field(default=CACHE_HOME / "lbm")
+
+
+class ModelStoreSettings(BaseSettings):
+    """`LF_MODEL_DIR`: where provisioned sentence-transformers models live (default: the XDG cache)."""
+
+    model_config = SettingsConfigDict(env_prefix="LF_", extra="ignore")
+
+    model_dir: Path | None = None
+    xdg_cache_home: Path | None = Field(default=None, validation_alias="XDG_CACHE_HOME")
+
+    @property
+    def resolved_model_dir(self) -> Path:
+        if self.model_dir is not None:
+            return self.model_dir
+        return (self.xdg_cache_home or Path.home() / ".cache") / "linguafluid" / "models"
+
+
+class ClientSettings(BaseSettings):
+    """How the trainer reaches the embedder: `LF_EMBEDDER_URL` (over the config's) and `LF_EMBEDDER_API_KEY`."""
+
+    model_config = SettingsConfigDict(env_prefix="LF_EMBEDDER_", extra="ignore")
+
+    url: str | None = None
+    api_key: str | None = None

@@ -1,0 +1,34 @@
+"""The shared `LF_*` settings: read when needed, validated, with their defaults."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from linguafluid.settings import ClientSettings, LbmSettings, ModelStoreSettings, ZenohSettings
+from linguafluid.sim.transport import zenoh_config
+from pydantic import ValidationError
+
+
+def test_zenoh_endpoints_and_mode_from_the_environment(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("LF_ZENOH_CONNECT", " tcp/a:7447, ,tcp/b:7447")
+    monkeypatch.delenv("LF_ZENOH_MODE", raising=False)
+    settings = ZenohSettings()
+    assert settings.connect_endpoints == ["tcp/a:7447", "tcp/b:7447"] and settings.listen_endpoints == []
+    assert '"peer"' in zenoh_config().get_json("mode")  # two endpoints: peer by topology
+    monkeypatch.setenv("LF_ZENOH_MODE", "broker")
+    with pytest.raises(ValidationError, match="mode"):
+        zenoh_config()
+
+
+def test_paths_and_urls(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    monkeypatch.setenv("LF_LBM_CACHE_DIR", str(tmp_path / "lbm"))
+    assert LbmSettings().cache_dir == tmp_path / "lbm"
+    monkeypatch.delenv("LF_MODEL_DIR", raising=False)
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    assert ModelStoreSettings().resolved_model_dir == tmp_path / "xdg" / "linguafluid" / "models"
+    monkeypatch.setenv("LF_MODEL_DIR", str(tmp_path / "models"))
+    assert ModelStoreSettings().resolved_model_dir == tmp_path / "models"
+    monkeypatch.setenv("LF_EMBEDDER_URL", "http://embedder:8100")
+    monkeypatch.setenv("LF_EMBEDDER_API_KEY", "k")
+    assert (ClientSettings().url, ClientSettings().api_key) == ("http://embedder:8100", "k")
