@@ -1,7 +1,10 @@
 # Bluff-body drag control by a rotating cylinder (LinguaFluid/CylinderWake-v1, the lattice-Boltzmann task): a
-# ladder of nine amounts of drag the body feels, over |C_P| (whole configuration). The words are ordered as
-# all-mpnet-base-v2 ranks them against the goal (monotone: 1.00, 0.95, 0.94, 0.91, 0.80, 0.72, 0.71, 0.71, 0.70),
-# and the edges put the steps where v1's constant actions land (|C_P| 1.2 at xi = 0 down to 0.38 at xi = 6).
+# ladder of eight amounts of drag the body feels, over |C_P| (whole configuration), contrasted with the rest state's
+# sentence (xi = 0 gives |C_P| 1.11: "heavy"). Raw cosines of the upper rungs ("a lot of", "much", "heavy": 0.72,
+# 0.71, 0.71 against the goal with all-mpnet-base-v2) differ by less than 0.02, where the policy starts; the contrast
+# spreads them to -0.21, -0.22, -0.29 and keeps the order (no 0.29, almost no 0.13, very little 0.13, little 0.07,
+# some -0.09). A ninth rung ("enormous", tried first) scored above "heavy" under the contrast and is left out: it
+# would pay for spinning the wrong way.
 task: cylinder
 goal: "The body feels no drag"
 template:
@@ -11,8 +14,11 @@ template:
   labels:
     amount:
       of: drag
-      edges: [0.05, 0.15, 0.25, 0.4, 0.6, 0.8, 1.0, 1.3]
-      names: ["no", "almost no", "very little", "little", "some", "a lot of", "much", "heavy", "enormous"]
+      edges: [0.05, 0.15, 0.25, 0.4, 0.6, 0.8, 1.0]
+      names: ["no", "almost no", "very little", "little", "some", "a lot of", "much", "heavy"]
+reward_transform:
+  kind: contrast
+  baseline: "The body feels heavy drag"
 env:
   id: LinguaFluid/CylinderWake-v1
   n_envs: 1
