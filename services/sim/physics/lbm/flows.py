@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .boundary import Body, Disk, HalfDisk, XEdges, YEdges
+from .lattice import tau_from_viscosity
 from .sponge import Sponge
 
 
@@ -69,7 +70,7 @@ class WakeGeometry:
 
     @property
     def tau(self) -> float:
-        return 3 * self.inflow * self.diameter / self.reynolds + 0.5
+        return tau_from_viscosity(self.inflow * self.diameter / self.reynolds)
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -142,7 +143,7 @@ def schafer_turek(diameter: int, reynolds: float, u_mean: float) -> tuple[Flow, 
         outlet_velocity=u_mean,
         initial_velocity=(np.broadcast_to(profile[:, None], (ny, nx)).copy(), np.zeros((ny, nx))),
     )
-    return flow, 3 * nu + 0.5
+    return flow, tau_from_viscosity(nu)
 
 
 def channel(nx: int, ny: int, u_max: float) -> Flow:

@@ -10,6 +10,8 @@ loop (5x slower).
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numba
 import numpy as np
 
@@ -28,7 +30,64 @@ K_SIZE = 45
 # edge kinds as plain ints for numba (the CHANNEL and WALL cases are the `else` branches)
 _X_PERIODIC, _X_WALL = int(XEdges.PERIODIC), int(XEdges.WALL)
 _Y_PERIODIC, _Y_FREE_SLIP = int(YEdges.PERIODIC), int(YEdges.FREE_SLIP)
-_CX, _CY, _OPP, _MIRROR_Y = CX, CY, OPPOSITE, MIRROR_Y
+_CX, _CY, _OPP, _MIRROR_Y, _W = CX, CY, OPPOSITE, MIRROR_Y, W  # module globals: numba freezes them as constants
+
+
+class Scalars(NamedTuple):
+    """The collision's constants, in the grid's float type (see `_scalars`)."""
+
+    one: float
+    three: float
+    c45: float
+    c15: float
+    half: float
+    w0: float
+    w1: float
+    w5: float
+    regularized: float
+    sixth: float
+    twelfth: float
+    quarter: float
+
+
+class Rates(NamedTuple):
+    """Relaxation per padded column (omega+, omega-, the absorbing layers' sigma) and row (sigma), then the
+    segments of columns with equal values that the bulk pass loops over (sponge.rate_segments)."""
+
+    omega_p: np.ndarray
+    omega_m: np.ndarray
+    sigma_x: np.ndarray
+    sigma_y: np.ndarray
+    seg_start: np.ndarray
+    seg_end: np.ndarray
+    seg_omega_p: np.ndarray
+    seg_omega_m: np.ndarray
+    seg_sigma: np.ndarray
+
+
+class Edges(NamedTuple):
+    x_edges: int  # XEdges as an int
+    y_edges: int  # YEdges as an int
+    inlet: np.ndarray  # inflow u_x per row (CHANNEL)
+    outlet_velocity: float
+    wall_bottom: float  # WALL y edges: the walls' speeds along x
+    wall_top: float
+
+
+class LinkArrays(NamedTuple):
+    """boundary.Links as plain arrays, for the kernels."""
+
+    node_y: np.ndarray
+    node_x: np.ndarray
+    start: np.ndarray
+    direction: np.ndarray
+    q: np.ndarray
+    body: np.ndarray
+    arm_x: np.ndarray
+    arm_y: np.ndarray
+    far_fluid: np.ndarray
+    solid_y: np.ndarray
+    solid_x: np.ndarray
 
 
 def constants(dtype: np.dtype, far_field: np.ndarray, regularized: bool = False) -> np.ndarray:
@@ -45,9 +104,9 @@ def constants(dtype: np.dtype, far_field: np.ndarray, regularized: bool = False)
 
 @numba.njit(inline="always", fastmath=True, error_model="numpy")
 def _scalars(k):
-    """The collision's constants as a tuple of scalars: values the loop can keep in registers (LLVM must reload
-    array elements after every store, since the output grid might alias `k`)."""
-    return (
+    """The collision's constants as scalars: values the loop can keep in registers (LLVM must reload array
+    elements after every store, since the output grid might alias `k`)."""
+    return Scalars(
         k[K_ONE],
         k[K_THREE],
         k[K_C45],
@@ -66,7 +125,7 @@ def _scalars(k):
 @numba.njit(inline="always", fastmath=True, error_model="numpy")
 def _relax_pair(gi, gj, w, cu, base, rho, s, omega_p, omega_m):
     """TRT on one pair of opposite directions: symmetric part at omega+, antisymmetric at omega-."""
-    three, c45, half = s[1], s[2], s[4]
+    three, c45, half = s.three, s.c45, s.half
     eq_sym = w * (base + rho * c45 * cu * cu)
     eq_anti = w * rho * three * cu
     d_sym = omega_p * (half * (gi + gj) - eq_sym)
@@ -77,8 +136,8 @@ def _relax_pair(gi, gj, w, cu, base, rho, s, omega_p, omega_m):
 @numba.njit(inline="always", fastmath=True, error_model="numpy")
 def _equilibrium_pair(w, cu, base, rho, s):
     """Shifted equilibria of one pair of opposite directions."""
-    eq_sym = w * (base + rho * s[2] * cu * cu)
-    eq_anti = w * rho * s[1] * cu
+    eq_sym = w * (base + rho * s.c45 * cu * cu)
+    eq_anti = w * rho * s.three * cu
     return eq_sym + eq_anti, eq_sym - eq_anti
 
 
@@ -86,8 +145,8 @@ def _equilibrium_pair(w, cu, base, rho, s):
 def _regularized(g0, g1, g2, g3, g4, g5, g6, g7, g8, ux, uy, base, rho, s, omega_p):
     """Regularized collision (see collision.py): equilibrium plus the non-equilibrium part's second-order Hermite
     projection, relaxed at omega+; the odd (ghost) non-equilibrium moments are dropped."""
-    one, w0, w1, w5 = s[0], s[5], s[6], s[7]
-    sixth, twelfth, quarter = s[9], s[10], s[11]
+    one, w0, w1, w5 = s.one, s.w0, s.w1, s.w5
+    sixth, twelfth, quarter = s.sixth, s.twelfth, s.quarter
     e0 = w0 * base
     e1, e3 = _equilibrium_pair(w1, ux, base, rho, s)
     e2, e4 = _equilibrium_pair(w1, uy, base, rho, s)
@@ -113,14 +172,14 @@ def _regularized(g0, g1, g2, g3, g4, g5, g6, g7, g8, ux, uy, base, rho, s, omega
 def _collide(g0, g1, g2, g3, g4, g5, g6, g7, g8, s, omega_p, omega_m):
     """TRT (or, when k says so, the regularized collision) on one node's shifted populations (see collision.py);
     s = _scalars(k). The choice is one loop-invariant branch: LLVM unswitches it and both loops vectorise."""
-    one, c15, w0, w1, w5 = s[0], s[3], s[5], s[6], s[7]
+    one, c15, w0, w1, w5 = s.one, s.c15, s.w0, s.w1, s.w5
     drho = g0 + g1 + g2 + g3 + g4 + g5 + g6 + g7 + g8
     rho = one + drho
     inv = one / rho
     ux = (g1 - g3 + g5 - g6 - g7 + g8) * inv
     uy = (g2 - g4 + g5 + g6 - g7 - g8) * inv
     base = drho - rho * c15 * (ux * ux + uy * uy)
-    if s[8] != 0:
+    if s.regularized != 0:
         return _regularized(g0, g1, g2, g3, g4, g5, g6, g7, g8, ux, uy, base, rho, s, omega_p)
     r0 = g0 - omega_p * (g0 - w0 * base)
     r1, r3 = _relax_pair(g1, g3, w1, ux, base, rho, s, omega_p, omega_m)
@@ -189,8 +248,7 @@ def _moments(populations):
 @numba.njit(fastmath=True, error_model="numpy", cache=True)
 def _equilibrium_i(i, drho, ux, uy):
     cu = _CX[i] * ux + _CY[i] * uy
-    wi = (4.0 / 9.0) if i == 0 else ((1.0 / 9.0) if i < 5 else (1.0 / 36.0))
-    return wi * (drho + (1.0 + drho) * (3.0 * cu + 4.5 * cu * cu - 1.5 * (ux * ux + uy * uy)))
+    return _W[i] * (drho + (1.0 + drho) * (3.0 * cu + 4.5 * cu * cu - 1.5 * (ux * ux + uy * uy)))
 
 
 @numba.njit(fastmath=True, error_model="numpy", cache=True)
@@ -232,18 +290,18 @@ def _fill_ghosts(g, outlet, x_edges, y_edges, inlet, outlet_velocity, wall_botto
         else:  # halfway bounce-back from walls sliding along x
             for i in range(9):
                 xs = min(max(x + _CX[i], 0), nx + 1)
-                wi = (1.0 / 9.0) if i < 5 else (1.0 / 36.0)
                 if _CY[i] == 1:
-                    g[i, 0, x] = g[_OPP[i], 1, xs] + 6.0 * wi * _CX[i] * wall_bottom
+                    g[i, 0, x] = g[_OPP[i], 1, xs] + 6.0 * _W[i] * _CX[i] * wall_bottom
                 elif _CY[i] == -1:
-                    g[i, ny + 1, x] = g[_OPP[i], ny, xs] + 6.0 * wi * _CX[i] * wall_top
+                    g[i, ny + 1, x] = g[_OPP[i], ny, xs] + 6.0 * _W[i] * _CX[i] * wall_top
 
 
 @numba.njit(fastmath=True, error_model="numpy", cache=True)
 def _body_nodes(src, dst, k, omega_p, omega_m, sigma_x, sigma_y, links, spin, forces):
     """Redo the nodes next to bodies: Bouzidi bounce-back for the links, then TRT; add their momentum exchange
     to forces[body] = (F_x, F_y, torque). spin[body] is each body's angular velocity (counter-clockwise > 0)."""
-    node_y, node_x, start, direction, q, body, arm_x, arm_y, far_fluid, _, _ = links
+    node_y, node_x, start, direction, q = links.node_y, links.node_x, links.start, links.direction, links.q
+    body, arm_x, arm_y, far_fluid = links.body, links.arm_x, links.arm_y, links.far_fluid
     pulled = np.empty(9, dtype=src.dtype)
     s = _scalars(k)
     for n in range(len(node_y)):
@@ -303,9 +361,9 @@ def _clear_solids(g, solid_y, solid_x):
 
 @numba.njit(fastmath=True, error_model="numpy", cache=True)
 def _advance_one(g, tmp, outlet, n_steps, k, rates, edges, links, spin_from, spin_to, ramp_steps, forces):
-    x_edges, y_edges, inlet, outlet_velocity, wall_bottom, wall_top = edges
-    omega_p, omega_m, sigma_x, sigma_y, seg_start, seg_end, seg_omega_p, seg_omega_m, seg_sigma = rates
-    solid_y, solid_x = links[9], links[10]
+    x_edges, y_edges, inlet, outlet_velocity, wall_bottom, wall_top = edges  # an Edges, in field order
+    omega_p, omega_m, sigma_x, sigma_y, seg_start, seg_end, seg_omega_p, seg_omega_m, seg_sigma = rates  # Rates
+    solid_y, solid_x = links.solid_y, links.solid_x
     forces[:] = 0.0
     spin = spin_from.copy()
     src, dst = g, tmp
@@ -327,10 +385,8 @@ def _advance_one(g, tmp, outlet, n_steps, k, rates, edges, links, spin_from, spi
 @numba.njit(parallel=True, error_model="numpy", cache=True)
 def advance(g, tmp, outlet, n_steps, k, rates, edges, links, spin_from, spin_to, ramp_steps, forces):
     """Advance every env of the batch (axis 0) by n_steps, one env per thread; forces[e] gets the mean over the
-    steps of (F_x, F_y, torque) per body. `rates` (omega+, omega-, sigma per padded column, sigma per
-    padded row, then the segments of equal column values), `edges` and `links`
-    are the tuples Simulation packs; the bodies' angular velocities go from spin_from[e] to spin_to[e] over
-    ramp_steps."""
+    steps of (F_x, F_y, torque) per body. `rates`, `edges` and `links` are the Rates, Edges and LinkArrays
+    Simulation packs; the bodies' angular velocities go from spin_from[e] to spin_to[e] over ramp_steps."""
     for e in numba.prange(g.shape[0]):
         _advance_one(
             g[e], tmp[e], outlet[e], n_steps, k, rates, edges, links, spin_from[e], spin_to[e], ramp_steps, forces[e]

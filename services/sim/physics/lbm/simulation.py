@@ -63,29 +63,16 @@ class Simulation:
         omega_p, omega_m, sigma_x = column_rates(self.trt, flow.nx, flow.sponge, self.dtype)
         sigma_y = row_sigma(flow.sponge, flow.ny).astype(self.dtype)
         self._rates = (omega_p, omega_m, sigma_x, sigma_y)
-        self._kernel_rates = (*self._rates, *rate_segments(omega_p, omega_m, sigma_x))
-        self._edges = (
-            int(flow.x_edges),
-            int(flow.y_edges),
-            flow.inlet_profile(),
-            float(flow.outlet_velocity),
-            float(flow.wall_velocity[0]),
-            float(flow.wall_velocity[1]),
+        self._kernel_rates = kernels.Rates(*self._rates, *rate_segments(omega_p, omega_m, sigma_x))
+        self._edges = kernels.Edges(
+            x_edges=int(flow.x_edges),
+            y_edges=int(flow.y_edges),
+            inlet=flow.inlet_profile(),
+            outlet_velocity=float(flow.outlet_velocity),
+            wall_bottom=float(flow.wall_velocity[0]),
+            wall_top=float(flow.wall_velocity[1]),
         )
-        links = self.links
-        self._links = (
-            links.node_y,
-            links.node_x,
-            links.start,
-            links.direction,
-            links.q,
-            links.body,
-            links.arm_x,
-            links.arm_y,
-            links.far_fluid,
-            links.solid_y,
-            links.solid_x,
-        )
+        self._links = kernels.LinkArrays(**{name: getattr(self.links, name) for name in kernels.LinkArrays._fields})
         self.reset()
 
     @property
