@@ -8,8 +8,8 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from linguafluid.sim.remote import WorkerError
 from linguafluid.trainer.config import ConfigError
+from linguafluid.trainer.remote import WorkerError
 from linguafluid.trainer.reward import EmbedderUnavailableError, RewardRequestError
 from linguafluid.trainer.templates import TemplateError
 from linguafluid.trainer.transforms import TransformError
@@ -63,7 +63,8 @@ def _train(args: argparse.Namespace) -> None:
 
 def _evaluate(args: argparse.Namespace) -> None:
     from linguafluid.sim.tasks import parse_make_argument
-    from linguafluid.trainer.evaluate import evaluate, markdown_row
+    from linguafluid.trainer.evaluate import evaluate
+    from linguafluid.trainer.tables import markdown_row
 
     try:
         overrides = dict(parse_make_argument(item) for item in args.env)
@@ -79,8 +80,9 @@ def _evaluate(args: argparse.Namespace) -> None:
 def _run(args: argparse.Namespace) -> None:
     """The main job: train, evaluate, plot, and print the table row beside the committed physical baseline."""
     from linguafluid.trainer.compare import committed_baseline
-    from linguafluid.trainer.evaluate import evaluate, markdown_row
+    from linguafluid.trainer.evaluate import evaluate
     from linguafluid.trainer.plots import plot_training_curves
+    from linguafluid.trainer.tables import markdown_row
     from linguafluid.trainer.train import train
 
     run_dir = train(_train_options(args))

@@ -16,7 +16,8 @@ from typing import Any
 import numpy as np
 import yaml
 from linguafluid.trainer.config import TemplateConfig
-from linguafluid.trainer.evaluate import format_correlation, mean_defined
+from linguafluid.trainer.correlation import mean_defined
+from linguafluid.trainer.tables import format_correlation
 from linguafluid.trainer.transforms import TransformConfig
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -12,8 +12,8 @@ from typing import Any
 import gymnasium as gym
 import linguafluid.sim.envs  # noqa: F401  (registers LinguaFluid ids)
 import numpy as np
-from linguafluid.sim.remote import RemoteVecEnv
 from linguafluid.trainer.config import TaskConfig
+from linguafluid.trainer.remote import RemoteVecEnv
 from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecEnvWrapper, VecMonitor
 
 

@@ -8,8 +8,6 @@ run's table row) and the rollout and scatter plots.
 from __future__ import annotations
 
 import json
-import math
-from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
@@ -17,14 +15,13 @@ import gymnasium as gym
 import linguafluid.sim.envs  # noqa: F401  (registers LinguaFluid ids)
 import numpy as np
 from linguafluid.trainer.config import load_config
+from linguafluid.trainer.correlation import mean_defined, rank_correlations
 from linguafluid.trainer.envs import UnitActionWrapper, make_env
 from linguafluid.trainer.records import write_json
-from linguafluid.trainer.reward import RewardClient
-from linguafluid.trainer.transforms import RawCosine, RewardTransform
-from scipy.stats import kendalltau, spearmanr
+from linguafluid.trainer.reward import RewardClient, semantic_rewards
+from linguafluid.trainer.tables import markdown_row
 from stable_baselines3 import PPO
-
-MAX_TEXTS_PER_REQUEST = 1024
+from tqdm import tqdm
 
 
 def load_policy(path: Path) -> PPO:
@@ -48,23 +45,6 @@ def rollout(model: PPO, env: gym.Env, seed: int) -> dict[str, Any]:
         trace["info"].append(info)
         done = terminated or truncated
     return trace
-
-
-def semantic_rewards(
-    client: RewardClient, goal: str, descriptions: list[str], transform: RewardTransform | None = None
-) -> np.ndarray:
-    """Rewards for any number of descriptions, in requests the embedder accepts (leaving room for anchors)."""
-    transform = transform or RawCosine()
-    step = MAX_TEXTS_PER_REQUEST - 8
-    parts = [transform(client, goal, descriptions[i : i + step]) for i in range(0, len(descriptions), step)]
-    return np.concatenate(parts)
-
-
-def rank_correlations(semantic: np.ndarray, physical: np.ndarray) -> tuple[float, float]:
-    """(tau, rho); NaN where either series is constant (no ranking to agree with)."""
-    if np.ptp(semantic) == 0 or np.ptp(physical) == 0:
-        return math.nan, math.nan
-    return float(kendalltau(semantic, physical).statistic), float(spearmanr(semantic, physical).statistic)
 
 
 def evaluate(
@@ -91,7 +71,7 @@ def evaluate(
     returns, semantic_returns, taus, rhos = [], [], [], []
     first: dict[str, Any] | None = None
     try:
-        for episode in range(count):
+        for episode in tqdm(range(count), desc=f"evaluating {run_dir.name}", unit="episode", disable=None):
             trace = rollout(model, env, seed_base + episode)
             descriptions = [template.describe(o, i) for o, i in zip(trace["obs"], trace["info"], strict=True)]
             semantic = semantic_rewards(client, config.goal, descriptions, transform)
@@ -136,21 +116,3 @@ def evaluate(
         plot_rollout(config.task, first, plots)
         plot_scatter(first["semantic"], np.asarray(first["physical"]), taus[0], rhos[0], plots)
     return result
-
-
-def mean_defined(values: Iterable[float | None]) -> float | None:
-    """Mean of the values that are neither None nor NaN (rollouts without a ranking); None when there are none."""
-    defined = [v for v in values if v is not None and not math.isnan(v)]
-    return float(np.mean(defined)) if defined else None
-
-
-def format_correlation(value: float | None) -> str:
-    return "n/a" if value is None else f"{value:.2f}"
-
-
-def markdown_row(result: dict[str, Any]) -> str:
-    return (
-        f"| {result['task']} | {result['reward']} | {format_correlation(result['kendall_tau_mean'])} | "
-        f"{format_correlation(result['spearman_rho_mean'])} | {result['physical_return_mean']:.1f} ± "
-        f"{result['physical_return_std']:.1f} | {result['episodes']} | {result['timesteps']} |"
-    )

@@ -28,14 +28,16 @@ import yaml
 from linguafluid.sim.state_boxes import StateBox
 from linguafluid.sim.tasks import get_task
 from linguafluid.trainer.config import ConfigError, TaskConfig, TemplateConfig
+from linguafluid.trainer.correlation import rank_correlations
 from linguafluid.trainer.envs import make_env
-from linguafluid.trainer.evaluate import load_policy, rank_correlations, semantic_rewards
+from linguafluid.trainer.evaluate import load_policy
 from linguafluid.trainer.records import write_json
-from linguafluid.trainer.reward import RewardClient
+from linguafluid.trainer.reward import RewardClient, semantic_rewards
 from linguafluid.trainer.templates import StateTemplate
 from linguafluid.trainer.transforms import RewardTransform, TransformConfig
 from pydantic import BaseModel, ConfigDict, ValidationError
 from scipy.stats import kendalltau, spearmanr
+from tqdm import tqdm
 
 ROLLOUT_POLICIES = ("random", "zero")
 # Verdict thresholds (docs/results/prompt-search.md shows how they separate the rewards that trained from those that
@@ -173,6 +175,7 @@ def collect_states(
     samples: list[StateSample] = []
     per_policy = math.ceil(count / len(chosen))
     episode = 0
+    bar = tqdm(total=per_policy * len(chosen), desc=f"collecting {config.task} states", unit="state", disable=None)
     try:
         for policy in chosen:
             collected = 0
@@ -184,8 +187,10 @@ def collect_states(
                     obs, reward, terminated, truncated, info = env.step(actors[policy](obs))
                     samples.append(StateSample(np.asarray(obs), info, float(reward), policy))
                     collected += 1
+                    bar.update()
                     done = terminated or truncated
     finally:
+        bar.close()
         env.close()
     return samples
 

@@ -34,6 +34,9 @@ class RewardRequestError(RuntimeError):
     """The embedder refused a request (a client-side bug: bad template output, unknown model...)."""
 
 
+MAX_TEXTS_PER_REQUEST = 1024  # the embedder's default limit
+
+
 class RewardClient:
     """`POST /reward` with retries: connection failures, 429 and 503 are retried with exponential backoff for up to
     `retry_for_s` seconds, then `EmbedderUnavailableError` says so. Other errors raise at once. Never a zero."""
@@ -237,3 +240,13 @@ class DeferredRewardBuffer(RolloutBuffer):
 def deferred_reward_kwargs(wrapper: SemanticRewardVecEnv) -> dict[str, Any]:
     """PPO keyword arguments that make its rollout buffer add `wrapper`'s deferred rewards."""
     return {"rollout_buffer_class": DeferredRewardBuffer, "rollout_buffer_kwargs": {"reward_source": wrapper}}
+
+
+def semantic_rewards(
+    client: RewardClient, goal: str, descriptions: list[str], transform: RewardTransform | None = None
+) -> np.ndarray:
+    """Rewards for any number of descriptions, in requests the embedder accepts (leaving room for anchors)."""
+    transform = transform or RawCosine()
+    step = MAX_TEXTS_PER_REQUEST - 8
+    parts = [transform(client, goal, descriptions[i : i + step]) for i in range(0, len(descriptions), step)]
+    return np.concatenate(parts)

@@ -17,8 +17,8 @@ from linguafluid.proto import keys
 from linguafluid.proto import linguafluid_pb2 as pb
 from linguafluid.proto.tensors import to_tensor
 from linguafluid.sim.messages import error_from_bytes
-from linguafluid.sim.remote import RemoteVecEnv, WorkerError
 from linguafluid.sim.transport import open_session
+from linguafluid.trainer.remote import RemoteVecEnv, WorkerError
 from stable_baselines3.common.vec_env import DummyVecEnv
 
 from tests.sim.workers import WorkerProcess, workers

@@ -5,8 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from linguafluid.sim.remote import WorkerError
 from linguafluid.trainer import __main__ as cli
+from linguafluid.trainer.remote import WorkerError
 
 
 def test_operational_failures_are_one_line(tmp_path: Path, capsys, monkeypatch) -> None:

@@ -46,6 +46,7 @@ from linguafluid.settings import LbmSettings
 from linguafluid.sim.physics.lbm import Simulation, SimulationState
 from linguafluid.sim.physics.lbm.flows import WakeGeometry
 from linguafluid.sim.render import colormap_image
+from tqdm import tqdm
 
 XI_MAX = 6.0  # the paper's largest rotation rate
 XI_MIN = -4.0  # reversed spin: sustained xi below about -5 diverges at this resolution (measured), so -4
@@ -155,8 +156,13 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
         sim.spin[:] = 0.0
         spin_up = round(SPIN_UP * g.steps_per_time_unit)
         total = round(WARMUP_END * g.steps_per_time_unit)
-        sim.advance(spin_up, spin=np.array([[0.0, self.spin_of(xi0)]]), ramp_steps=spin_up)
-        sim.advance(total - spin_up)
+        chunk = round(0.1 * g.steps_per_time_unit)  # progress every 0.1 D/U (the first call holds the spin-up)
+        with tqdm(total=total, desc=f"LBM warm-up (xi0 = {xi0:g})", unit="step", disable=None) as bar:
+            sim.advance(spin_up, spin=np.array([[0.0, self.spin_of(xi0)]]), ramp_steps=spin_up)
+            bar.update(spin_up)
+            while (done := int(sim.time[0])) < total:
+                sim.advance(min(chunk, total - done))
+                bar.update(int(sim.time[0]) - done)
         return sim.state()
 
     # --- gym API -------------------------------------------------------------------------------------------
