@@ -60,10 +60,12 @@ class ModelStoreSettings(BaseSettings):
         return (self.xdg_cache_home or Path.home() / ".cache") / "linguafluid" / "models"
 
 
-class ClientSettings(BaseSettings):
-    """How the trainer reaches the embedder: `LF_EMBEDDER_URL` (over the config's) and `LF_EMBEDDER_API_KEY`."""
+class TrainerSettings(BaseSettings):
+    """The trainer's: how it reaches the embedder (`LF_EMBEDDER_URL`, over the config's; `LF_EMBEDDER_API_KEY`) and
+    where run folders go (`LF_RUNS_DIR`, the default of `--runs`)."""
 
-    model_config = SettingsConfigDict(env_prefix="LF_EMBEDDER_", extra="ignore")
+    model_config = SettingsConfigDict(env_prefix="LF_", extra="ignore")
 
-    url: str | None = None
-    api_key: str | None = None
+    embedder_url: str | None = None
+    embedder_api_key: str | None = None
+    runs_dir: Path = Path("runs")

@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from linguafluid.settings import ClientSettings, LbmSettings, ModelStoreSettings, ZenohSettings
+from linguafluid.settings import LbmSettings, ModelStoreSettings, TrainerSettings, ZenohSettings
 from linguafluid.sim.transport import zenoh_config
 from pydantic import ValidationError
 
@@ -31,4 +31,7 @@ def test_paths_and_urls(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None
     assert ModelStoreSettings().resolved_model_dir == tmp_path / "models"
     monkeypatch.setenv("LF_EMBEDDER_URL", "http://embedder:8100")
     monkeypatch.setenv("LF_EMBEDDER_API_KEY", "k")
-    assert (ClientSettings().url, ClientSettings().api_key) == ("http://embedder:8100", "k")
+    monkeypatch.setenv("LF_RUNS_DIR", str(tmp_path / "runs"))
+    settings = TrainerSettings()
+    assert (settings.embedder_url, settings.embedder_api_key) == ("http://embedder:8100", "k")
+    assert settings.runs_dir == tmp_path / "runs"

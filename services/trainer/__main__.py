@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from linguafluid.settings import TrainerSettings
 from linguafluid.trainer.config import ConfigError
 from linguafluid.trainer.remote import WorkerError
 from linguafluid.trainer.reward import EmbedderUnavailableError, RewardRequestError
@@ -44,7 +45,7 @@ def _train_options(args: argparse.Namespace) -> TrainOptions:
         local=args.local,
         connect=args.connect,
         min_workers=args.min_workers,
-        runs_dir=args.runs,
+        runs_dir=args.runs or TrainerSettings().runs_dir,
         resume=getattr(args, "resume", None),
         progress_bar=not args.no_progress,
         embedder_url=args.embedder,
@@ -150,7 +151,9 @@ def main(argv: list[str] | None = None) -> None:
         command.add_argument("--local", action="store_true", help="in-process envs instead of Zenoh workers")
         command.add_argument("--connect", action="append", default=[], metavar="ENDPOINT", help="Zenoh endpoint")
         command.add_argument("--min-workers", type=int, default=1, help="wait for this many workers")
-        command.add_argument("--runs", type=Path, default=Path("runs"), help="folder of run folders")
+        command.add_argument(
+            "--runs", type=Path, default=None, help="folder of run folders (default: $LF_RUNS_DIR or runs)"
+        )
         command.add_argument("--embedder", default=None, help="embedder URL (default: $LF_EMBEDDER_URL or config)")
         command.add_argument("--no-progress", action="store_true", help="no progress bar")
         command.add_argument(

@@ -16,7 +16,7 @@ from typing import Any
 import httpx
 import numpy as np
 from linguafluid.proto.rest import EmbedRequest, EmbedResponse, RewardRequest, RewardResponse
-from linguafluid.settings import ClientSettings
+from linguafluid.settings import TrainerSettings
 from linguafluid.trainer.config import EmbedderClientConfig
 from linguafluid.trainer.templates import StateTemplate
 from linguafluid.trainer.transforms import RawCosine, RewardTransform
@@ -63,11 +63,11 @@ class RewardClient:
     @classmethod
     def from_config(cls, config: EmbedderClientConfig, url: str | None = None) -> RewardClient:
         """URL: the argument, else $LF_EMBEDDER_URL, else the config's; API key from $LF_EMBEDDER_API_KEY."""
-        settings = ClientSettings()
+        settings = TrainerSettings()
         return cls(
-            url or settings.url or config.url,
+            url or settings.embedder_url or config.url,
             model=config.model,
-            api_key=settings.api_key,
+            api_key=settings.embedder_api_key,
             timeout_s=config.timeout_s,
             retry_for_s=config.retry_for_s,
         )
