@@ -3,7 +3,7 @@
 (1) this machine's memory-bandwidth bound: a large (512 MB) array copy, single thread, in GB/s, and the MLUPS it
     allows at 72 bytes per D2Q9 cell update (9 float32 read + 9 written); also the copy at the grids' own size;
 (2) MLUPS of our full env step (ghost edges, bulk, Bouzidi body nodes, forces, solid reset), one thread, and its
-    share of the bound; the bulk pass alone for comparison;
+    share of the bound; the bulk pass alone for comparison, with TRT and with the regularized collision;
 (3) MLUPS of the numpy reference of the same scheme;
 (4) wall time of one training episode (reset from the cached warm-up + 30 control steps), of computing the
     warm-up once, and env-steps/s of two envs batched one per thread.
@@ -75,12 +75,20 @@ def main() -> None:
 
     sim = env.sim
     src, dst = sim.g[0], np.empty_like(sim.g[0])
-    segments = sim._kernel_rates[4:]
-    kernels._stream_collide(src, dst, sim._k, sim._rates[3], *segments)
-    start = time.perf_counter()
-    for _ in range(100):
-        kernels._stream_collide(src, dst, sim._k, sim._rates[3], *segments)
-    bulk_mlups = 100 * cells / (time.perf_counter() - start) / 1e6
+    rates = sim._kernel_rates
+    segments = (rates.seg_start, rates.seg_end, rates.seg_omega_p, rates.seg_omega_m, rates.seg_sigma)
+
+    def bulk_mlups_of(k: np.ndarray) -> float:
+        kernels._stream_collide(src, dst, k, rates.sigma_y, *segments)
+        start = time.perf_counter()
+        for _ in range(100):
+            kernels._stream_collide(src, dst, k, rates.sigma_y, *segments)
+        return 100 * cells / (time.perf_counter() - start) / 1e6
+
+    bulk_mlups = bulk_mlups_of(sim._k)
+    regularized_k = sim._k.copy()
+    regularized_k[kernels.K_REGULARIZED] = 1.0
+    bulk_regularized_mlups = bulk_mlups_of(regularized_k)  # the same pass with the regularized collision
 
     reference = Simulation(env.geometry.flow(), env.geometry.tau, backend="numpy")
     reference.advance(1)
@@ -107,6 +115,10 @@ def main() -> None:
     )
     print(f"full env step, 1 thread:   {env_mlups:7.1f} MLUPS  ({env_mlups / bound:.0%} of the bound)")
     print(f"bulk pass alone, 1 thread: {bulk_mlups:7.1f} MLUPS  ({bulk_mlups / bound:.0%} of the bound)")
+    print(
+        f"  with the regularized collision (CylinderWake-v1): {bulk_regularized_mlups:7.1f} MLUPS "
+        f"({bulk_regularized_mlups / bulk_mlups:.2f}x TRT's)"
+    )
     print(f"numpy reference:           {numpy_mlups:7.1f} MLUPS  (fused kernels {env_mlups / numpy_mlups:.0f}x faster)")
     print(f"episode (reset + 30 control steps): {episode_s:.2f} s; warm-up computed once: {warmup_s:.1f} s")
     print(
@@ -121,6 +133,7 @@ def main() -> None:
         grid_size_copy_gb_s=grid_bandwidth,
         env_mlups=env_mlups,
         bulk_mlups=bulk_mlups,
+        bulk_regularized_mlups=bulk_regularized_mlups,
         numpy_mlups=numpy_mlups,
         episode_s=episode_s,
         warmup_s=warmup_s,
