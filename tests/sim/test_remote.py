@@ -184,7 +184,7 @@ def test_state_stream_and_sigterm() -> None:
         env.reset()
         for _ in range(5):
             env.step(np.zeros((2, 1), np.float32))
-        deadline = time.monotonic() + 5
+        deadline = time.monotonic() + 30  # generous: on a loaded 2-core machine delivery can lag the replies
         while len(updates) < 5 and time.monotonic() < deadline:
             time.sleep(0.05)
         subscriber.undeclare()

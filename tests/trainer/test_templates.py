@@ -50,20 +50,20 @@ def test_default_pendulum_sentences_name_position_and_motion(theta: float, theta
         (-0.5, "Level A L2 = -0.50"),  # below the first edge: the first, open-ended bin
     ],
 )
-def test_burgers_bins(l2: float, sentence: str) -> None:
-    template = load_config("configs/burgers.yaml").template.build()
+def test_burgers_bins_of_the_papers_template(l2: float, sentence: str) -> None:
+    template = load_config(ROOT / "configs" / "paper" / "burgers.yaml").template.build()
     assert template.describe(np.zeros(10), {"observation_l2": l2}) == sentence
 
 
 def test_non_finite_quantities_are_errors_not_sentences() -> None:
-    template = load_config("configs/burgers.yaml").template.build()
+    template = load_config(ROOT / "configs" / "burgers.yaml").template.build()
     for bad in (math.nan, math.inf):
         with pytest.raises(TemplateError, match="cannot be described"):
             template.describe(np.zeros(10), {"observation_l2": bad})
 
 
 def test_missing_info_key_is_a_clear_error() -> None:
-    template = load_config("configs/burgers.yaml").template.build()
+    template = load_config(ROOT / "configs" / "burgers.yaml").template.build()
     with pytest.raises(TemplateError, match="observation_l2"):
         template.describe(np.zeros(10), {})
 
@@ -106,6 +106,37 @@ def test_functions_and_arithmetic() -> None:
         (2.0, "Severe drag condition detected, flow heavily impeded, C_P^2 = 4.000"),
     ],
 )
-def test_cylinder_bins(cp: float, sentence: str) -> None:
-    template = load_config("configs/cylinder.yaml").template.build()
+def test_cylinder_bins_of_the_papers_template(cp: float, sentence: str) -> None:
+    template = load_config(ROOT / "configs" / "paper" / "cylinder.yaml").template.build()
+    assert template.describe(np.zeros(4), {"C_P": cp}) == sentence
+
+
+@pytest.mark.parametrize(
+    ("l2", "sentence"),
+    [
+        (0.0, "The fluid is perfectly still"),
+        (0.0149, "The fluid is perfectly still"),
+        (0.015, "The fluid is very calm"),
+        (0.1, "The fluid is rippled"),
+        (0.6, "The fluid is stormy"),
+        (40.0, "The fluid is stormy"),
+    ],
+)
+def test_burgers_default_ladder(l2: float, sentence: str) -> None:
+    template = load_config(ROOT / "configs" / "burgers.yaml").template.build()
+    assert template.describe(np.zeros(10), {"observation_l2": l2}) == sentence
+
+
+@pytest.mark.parametrize(
+    ("cp", "sentence"),
+    [
+        (0.0, "The body feels no drag"),
+        (-0.3, "The body feels little drag"),  # thrust counts by its size, as the physical reward -|C_P| does
+        (0.34, "The body feels little drag"),
+        (1.11, "The body feels heavy drag"),
+        (3.0, "The body feels heavy drag"),
+    ],
+)
+def test_cylinder_default_ladder(cp: float, sentence: str) -> None:
+    template = load_config(ROOT / "configs" / "cylinder.yaml").template.build()
     assert template.describe(np.zeros(4), {"C_P": cp}) == sentence
