@@ -1,4 +1,7 @@
-"""`LinguaFluid/CylinderWake-v0`: cut the drag of a semi-cylinder by spinning a small cylinder in its wake.
+"""`LinguaFluid/CylinderWake-v0` and `-v1`: cut the drag of a semi-cylinder by spinning a small cylinder beside it.
+
+v1 (the cylinder task's env) differs from v0, described below, only in where the control cylinder sits and in the
+collision operator: see GEOMETRIES and docs/results/cylinder-geometry.md.
 
 Geometry (lattice units, x downstream, y up; see `WakeGeometry`):
 - Domain 16 D x 6 D (768 x 288 cells, D = 48): uniform inflow U on the left (non-equilibrium extrapolation),
