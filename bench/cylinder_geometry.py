@@ -5,7 +5,7 @@ For each candidate configuration:
 - constant-xi sweep over the action range: the mean C_P (and each body's share) over the last 10 control steps,
   from the uncontrolled warm-up (xi0 = 0); a run that diverges is recorded with the time it did;
 - stability under random actions: episodes with xi drawn uniformly from [-4, 6] at every control step.
-Prints a table, writes bench/results/cylinder_geometry.json, the table and figures under
+Prints a table, writes the results (results.json, merged into earlier ones by name), the table and figures under
 docs/results/cylinder-geometry/ (C_P against xi per candidate; vorticity at the end of the uncontrolled and the
 best constant-xi episodes).
 
@@ -32,7 +32,6 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _results import save_results
 
 ROOT = Path(__file__).resolve().parents[1]
-RESULTS = ROOT / "bench" / "results"
 FIGURES = ROOT / "docs" / "results" / "cylinder-geometry"
 XIS = (-4.0, -2.0, 0.0, 2.0, 4.0, 6.0)
 TAIL = 10  # control steps averaged at the end of an episode
@@ -302,7 +301,7 @@ def main() -> None:
     FIGURES.mkdir(parents=True, exist_ok=True)
     for result in fresh:
         save_snapshots(result)
-    path = RESULTS / "cylinder_geometry.json"
+    path = FIGURES / "results.json"  # committed beside the figures: the study is re-checkable from the repo
     results = fresh if args.fresh else merged(fresh, path)
     figures(results)
     text = table(results)
