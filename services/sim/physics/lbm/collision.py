@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .equilibrium import equilibrium, moments
-from .lattice import CX, CY, OPPOSITE, W
+from .lattice import CS2, CX, CY, OPPOSITE, W
 
 
 @dataclass(frozen=True)
@@ -51,7 +51,7 @@ def collide(g: np.ndarray, omega_plus: np.ndarray, omega_minus: np.ndarray, *, r
         neq = g - geq
         cx, cy = CX.astype(dtype), CY.astype(dtype)
         pxx, pyy, pxy = (np.tensordot(c, neq, axes=1) for c in (cx * cx, cy * cy, cx * cy))
-        third = dtype(1 / 3)
+        third = dtype(CS2)
         projection = np.stack(
             [
                 W[i] * 4.5 * ((cx[i] ** 2 - third) * pxx + (cy[i] ** 2 - third) * pyy + 2 * cx[i] * cy[i] * pxy)

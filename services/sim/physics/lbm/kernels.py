@@ -123,21 +123,24 @@ def _scalars(k):
 
 
 @numba.njit(inline="always", fastmath=True, error_model="numpy")
+def _equilibrium_parts(w, cu, base, rho, s):
+    """Symmetric and antisymmetric parts of the shifted equilibria of one pair of opposite directions."""
+    return w * (base + rho * s.c45 * cu * cu), w * rho * s.three * cu
+
+
+@numba.njit(inline="always", fastmath=True, error_model="numpy")
 def _relax_pair(gi, gj, w, cu, base, rho, s, omega_p, omega_m):
     """TRT on one pair of opposite directions: symmetric part at omega+, antisymmetric at omega-."""
-    three, c45, half = s.three, s.c45, s.half
-    eq_sym = w * (base + rho * c45 * cu * cu)
-    eq_anti = w * rho * three * cu
-    d_sym = omega_p * (half * (gi + gj) - eq_sym)
-    d_anti = omega_m * (half * (gi - gj) - eq_anti)
+    eq_sym, eq_anti = _equilibrium_parts(w, cu, base, rho, s)
+    d_sym = omega_p * (s.half * (gi + gj) - eq_sym)
+    d_anti = omega_m * (s.half * (gi - gj) - eq_anti)
     return gi - d_sym - d_anti, gj - d_sym + d_anti
 
 
 @numba.njit(inline="always", fastmath=True, error_model="numpy")
 def _equilibrium_pair(w, cu, base, rho, s):
     """Shifted equilibria of one pair of opposite directions."""
-    eq_sym = w * (base + rho * s.c45 * cu * cu)
-    eq_anti = w * rho * s.three * cu
+    eq_sym, eq_anti = _equilibrium_parts(w, cu, base, rho, s)
     return eq_sym + eq_anti, eq_sym - eq_anti
 
 
