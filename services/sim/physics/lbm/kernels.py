@@ -172,9 +172,9 @@ def _regularized(g0, g1, g2, g3, g4, g5, g6, g7, g8, ux, uy, base, rho, s, omega
 
 
 @numba.njit(inline="always", fastmath=True, error_model="numpy")
-def _collide(g0, g1, g2, g3, g4, g5, g6, g7, g8, s, omega_p, omega_m):
-    """TRT (or, when k says so, the regularized collision) on one node's shifted populations (see collision.py);
-    s = _scalars(k). The choice is one loop-invariant branch: LLVM unswitches it and both loops vectorise."""
+def _collide(g0, g1, g2, g3, g4, g5, g6, g7, g8, s, omega_p, omega_m, regularized):
+    """TRT (or, if `regularized`, the regularized collision) on one node's shifted populations (see collision.py);
+    s = _scalars(k)."""
     one, c15, w0, w1, w5 = s.one, s.c15, s.w0, s.w1, s.w5
     drho = g0 + g1 + g2 + g3 + g4 + g5 + g6 + g7 + g8
     rho = one + drho
@@ -182,7 +182,7 @@ def _collide(g0, g1, g2, g3, g4, g5, g6, g7, g8, s, omega_p, omega_m):
     ux = (g1 - g3 + g5 - g6 - g7 + g8) * inv
     uy = (g2 - g4 + g5 + g6 - g7 - g8) * inv
     base = drho - rho * c15 * (ux * ux + uy * uy)
-    if s.regularized != 0:
+    if regularized:
         return _regularized(g0, g1, g2, g3, g4, g5, g6, g7, g8, ux, uy, base, rho, s, omega_p)
     r0 = g0 - omega_p * (g0 - w0 * base)
     r1, r3 = _relax_pair(g1, g3, w1, ux, base, rho, s, omega_p, omega_m)
@@ -194,9 +194,21 @@ def _collide(g0, g1, g2, g3, g4, g5, g6, g7, g8, s, omega_p, omega_m):
 
 @numba.njit(fastmath=True, error_model="numpy", cache=True)
 def _stream_collide(src, dst, k, sigma_y, seg_start, seg_end, seg_omega_p, seg_omega_m, seg_sigma):
-    """Bulk pass. The relaxation rates are constant on each segment of columns (sponge layers step them in
-    blocks): loaded once per segment they stay scalars, and the inner loop vectorises (a per-column rate array
-    read inside the loop does not). sigma (absorbing layers) is the larger of the segment's and the row's."""
+    """Bulk pass. The collision is chosen here, once per pass: each inlined copy of the loop then holds one
+    collision with a constant flag. A branch per node, even a loop-invariant one, stopped vectorisation and cost
+    the TRT pass a third of its speed (bench/lbm.py)."""
+    if k[K_REGULARIZED] != 0:
+        _bulk_loop(src, dst, k, sigma_y, seg_start, seg_end, seg_omega_p, seg_omega_m, seg_sigma, True)
+    else:
+        _bulk_loop(src, dst, k, sigma_y, seg_start, seg_end, seg_omega_p, seg_omega_m, seg_sigma, False)
+
+
+@numba.njit(inline="always", fastmath=True, error_model="numpy")
+def _bulk_loop(src, dst, k, sigma_y, seg_start, seg_end, seg_omega_p, seg_omega_m, seg_sigma, regularized):
+    """Stream and collide every fluid node. The relaxation rates are constant on each segment of columns (sponge
+    layers step them in blocks): loaded once per segment they stay scalars, and the inner loop vectorises (a
+    per-column rate array read inside the loop does not). sigma (absorbing layers) is the larger of the segment's
+    and the row's."""
     ny = src.shape[1] - 2
     s = _scalars(k)
     one = np.uint64(1)  # unsigned indices: numba skips the negative-index wraparound branch that blocks SIMD
@@ -221,6 +233,7 @@ def _stream_collide(src, dst, k, sigma_y, seg_start, seg_end, seg_omega_p, seg_o
                     s,
                     omega_p,
                     omega_m,
+                    regularized,
                 )
                 # explicit stores (a loop over the result tuple would index it dynamically and stop vectorisation),
                 # each relaxed towards the far field by sigma (zero outside the absorbing layers)
@@ -349,6 +362,7 @@ def _body_nodes(src, dst, k, omega_p, omega_m, sigma_x, sigma_y, links, spin, fo
             s,
             omega_p[x],
             omega_m[x],
+            s.regularized != 0,
         )
         sigma = max(sigma_x[x], sigma_y[y])
         for i in range(9):
