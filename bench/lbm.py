@@ -40,6 +40,24 @@ def copy_bandwidth(megabytes: int = 512, repeats: int = 10) -> float:
     return 2 * source.nbytes / best / 1e9  # read + write
 
 
+def bulk_mlups_of(constants: list, src, dst, rates, cells: int, rounds: int = 7, passes: int = 30) -> list[float]:
+    """MLUPS of the bulk pass for each constants vector: rounds interleaved, best round each, so that a burst of
+    load on a shared machine hits every variant alike instead of one."""
+    from linguafluid.sim.physics.lbm import kernels
+
+    segments = (rates.seg_start, rates.seg_end, rates.seg_omega_p, rates.seg_omega_m, rates.seg_sigma)
+    best = [0.0] * len(constants)
+    for k in constants:
+        kernels._stream_collide(src, dst, k, rates.sigma_y, *segments)  # compile
+    for _ in range(rounds):
+        for index, k in enumerate(constants):
+            start = time.perf_counter()
+            for _ in range(passes):
+                kernels._stream_collide(src, dst, k, rates.sigma_y, *segments)
+            best[index] = max(best[index], passes * cells / (time.perf_counter() - start) / 1e6)
+    return best
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--episodes", type=int, default=3)
@@ -76,19 +94,10 @@ def main() -> None:
     sim = env.sim
     src, dst = sim.g[0], np.empty_like(sim.g[0])
     rates = sim._kernel_rates
-    segments = (rates.seg_start, rates.seg_end, rates.seg_omega_p, rates.seg_omega_m, rates.seg_sigma)
 
-    def bulk_mlups_of(k: np.ndarray) -> float:
-        kernels._stream_collide(src, dst, k, rates.sigma_y, *segments)
-        start = time.perf_counter()
-        for _ in range(100):
-            kernels._stream_collide(src, dst, k, rates.sigma_y, *segments)
-        return 100 * cells / (time.perf_counter() - start) / 1e6
-
-    bulk_mlups = bulk_mlups_of(sim._k)
-    regularized_k = sim._k.copy()
-    regularized_k[kernels.K_REGULARIZED] = 1.0
-    bulk_regularized_mlups = bulk_mlups_of(regularized_k)  # the same pass with the regularized collision
+    trt_k, regularized_k = sim._k.copy(), sim._k.copy()
+    trt_k[kernels.K_REGULARIZED], regularized_k[kernels.K_REGULARIZED] = 0.0, 1.0
+    bulk_mlups, bulk_regularized_mlups = bulk_mlups_of([trt_k, regularized_k], src, dst, rates, cells)
 
     reference = Simulation(env.geometry.flow(), env.geometry.tau, backend="numpy")
     reference.advance(1)
