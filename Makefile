@@ -15,11 +15,15 @@ EVAL_EPISODES ?= 20
 
 setup: $(STAMP) models tools
 
-# Debian's docker-compose validates docker-compose.yml in the tests (no Docker engine is needed for that).
+# Debian's docker-compose validates docker-compose.yml in the tests (no Docker engine is needed for that);
+# Debian's chromium runs the dashboard's browser tests (playwright drives it; no browser is downloaded).
+DEBIAN_TOOLS := docker-compose chromium
 tools:
-	@command -v docker-compose >/dev/null || { \
-	  if [ "$$(id -u)" = 0 ]; then apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq docker-compose; \
-	  else echo "install docker-compose (Debian package) to validate docker-compose.yml" >&2; exit 1; fi; }
+	@missing=""; for tool in $(DEBIAN_TOOLS); do command -v $$tool >/dev/null || missing="$$missing $$tool"; done; \
+	if [ -n "$$missing" ]; then \
+	  if [ "$$(id -u)" = 0 ]; then apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; \
+	  else echo "install the Debian packages$$missing (docker-compose validates docker-compose.yml," \
+	    "chromium runs the dashboard's browser tests)" >&2; exit 1; fi; fi
 
 # torch first and pinned: any unpinned torch request pulls a multi-GB CUDA build on these machines.
 $(STAMP): pyproject.toml
@@ -47,6 +51,7 @@ lint: $(STAMP)
 # The main job: the docker-compose.yml topology as local processes (router, embedder, workers, trainer);
 # semantic-reward PPO on $(TASK) for $(TIMESTEPS) steps, then evaluation and the table row.
 run: setup
+	@echo "linguafluid: the live dashboard is on http://localhost:$${LF_DASHBOARD_PORT:-8200}/ while the run lasts"
 	LF_TASK=$(TASK) LF_TIMESTEPS=$(TIMESTEPS) LF_EVAL_EPISODES=$(EVAL_EPISODES) \
 	  $(VENV)/bin/linguafluid up --exit-code-from trainer --task $(TASK)
 

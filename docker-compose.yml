@@ -1,7 +1,8 @@
 # The LinguaFluid stack. `docker compose up` runs it in containers; `linguafluid up` (make run) runs the same
 # services natively as processes, reading this file: service names resolve to loopback, ports as written here.
 #
-#   docker compose up                          # router, embedder, workers, and a pendulum training run
+#   docker compose up                          # router, embedder, workers, a pendulum training run, and the
+#                                              # live dashboard on http://localhost:8200
 #   docker compose up --scale sim-pendulum=4   # four pendulum workers: the trainer finds them by discovery
 #   docker compose --profile tools up          # plus TensorBoard on http://localhost:6006
 #   LF_TASK=cylinder docker compose --profile cylinder up   # the LBM cylinder task (likewise burgers)
@@ -82,6 +83,16 @@ services:
       embedder: {condition: service_healthy}
       sim-pendulum: {condition: service_started}
     restart: "no"
+
+  dashboard:
+    build: {context: ., dockerfile: services/dashboard/Dockerfile}
+    image: linguafluid-dashboard
+    command: ["python", "-m", "linguafluid.dashboard", "--connect", "tcp/zenoh-router:${LF_ZENOH_PORT:-7447}",
+              "--host", "0.0.0.0", "--port", "${LF_DASHBOARD_PORT:-8200}"]
+    ports: ["${LF_DASHBOARD_PORT:-8200}:${LF_DASHBOARD_PORT:-8200}"]
+    depends_on:
+      zenoh-router: {condition: service_started}
+    restart: unless-stopped
 
   tensorboard:
     build: {context: ., dockerfile: services/trainer/Dockerfile}

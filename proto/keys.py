@@ -5,7 +5,8 @@ lf/sim/<task>/<worker>/spec         queryable: EnvSpec
 lf/sim/<task>/<worker>/reset        queryable: ResetRequest -> ResetReply
 lf/sim/<task>/<worker>/step         queryable: StepRequest -> StepReply
 lf/sim/<task>/<worker>/state        publication: StateUpdate after every step
-lf/sim/<task>/<worker>/frame        publication: optional field snapshots
+lf/sim/<task>/<worker>/frame        publication: Frame, a picture of the first env, only while subscribed
+lf/train/<run>/progress             publication: TrainerProgress after every rollout
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from __future__ import annotations
 import re
 
 ROOT = "lf/sim"
+TRAIN_ROOT = "lf/train"
 OPERATIONS = ("spec", "reset", "step")
 _NAME = re.compile(r"^[A-Za-z0-9_.-]+$")
 
@@ -52,6 +54,18 @@ def workers_pattern(task: str | None = None) -> str:
 
 def states_pattern(task: str | None = None) -> str:
     return f"{workers_pattern(task)}/state"
+
+
+def frames_pattern(task: str | None = None) -> str:
+    return f"{workers_pattern(task)}/frame"
+
+
+def progress_key(run: str) -> str:
+    return f"{TRAIN_ROOT}/{check_name('run', run)}/progress"
+
+
+def progress_pattern() -> str:
+    return f"{TRAIN_ROOT}/*/progress"
 
 
 def parse_worker_key(key: str) -> tuple[str, str]:

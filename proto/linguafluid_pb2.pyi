@@ -145,3 +145,61 @@ class StateUpdate(_message.Message):
     finished_returns: _containers.RepeatedScalarFieldContainer[float]
     unix_time: float
     def __init__(self, task: _Optional[str] = ..., worker: _Optional[str] = ..., seq: _Optional[int] = ..., total_steps: _Optional[int] = ..., episodes: _Optional[int] = ..., rewards: _Optional[_Union[Tensor, _Mapping]] = ..., physical_metric: _Optional[_Union[Tensor, _Mapping]] = ..., finished_returns: _Optional[_Iterable[float]] = ..., unix_time: _Optional[float] = ...) -> None: ...
+
+class Frame(_message.Message):
+    __slots__ = ("task", "worker", "total_steps", "media_type", "image", "width", "height", "unix_time")
+    TASK_FIELD_NUMBER: _ClassVar[int]
+    WORKER_FIELD_NUMBER: _ClassVar[int]
+    TOTAL_STEPS_FIELD_NUMBER: _ClassVar[int]
+    MEDIA_TYPE_FIELD_NUMBER: _ClassVar[int]
+    IMAGE_FIELD_NUMBER: _ClassVar[int]
+    WIDTH_FIELD_NUMBER: _ClassVar[int]
+    HEIGHT_FIELD_NUMBER: _ClassVar[int]
+    UNIX_TIME_FIELD_NUMBER: _ClassVar[int]
+    task: str
+    worker: str
+    total_steps: int
+    media_type: str
+    image: bytes
+    width: int
+    height: int
+    unix_time: float
+    def __init__(self, task: _Optional[str] = ..., worker: _Optional[str] = ..., total_steps: _Optional[int] = ..., media_type: _Optional[str] = ..., image: _Optional[bytes] = ..., width: _Optional[int] = ..., height: _Optional[int] = ..., unix_time: _Optional[float] = ...) -> None: ...
+
+class SentenceSample(_message.Message):
+    __slots__ = ("sentence", "semantic_reward", "physical_reward")
+    SENTENCE_FIELD_NUMBER: _ClassVar[int]
+    SEMANTIC_REWARD_FIELD_NUMBER: _ClassVar[int]
+    PHYSICAL_REWARD_FIELD_NUMBER: _ClassVar[int]
+    sentence: str
+    semantic_reward: float
+    physical_reward: float
+    def __init__(self, sentence: _Optional[str] = ..., semantic_reward: _Optional[float] = ..., physical_reward: _Optional[float] = ...) -> None: ...
+
+class TrainerProgress(_message.Message):
+    __slots__ = ("run", "task", "reward", "steps", "total_steps", "steps_per_second", "physical_return", "semantic_reward", "explained_variance", "cache_hit_rate", "samples", "unix_time")
+    RUN_FIELD_NUMBER: _ClassVar[int]
+    TASK_FIELD_NUMBER: _ClassVar[int]
+    REWARD_FIELD_NUMBER: _ClassVar[int]
+    STEPS_FIELD_NUMBER: _ClassVar[int]
+    TOTAL_STEPS_FIELD_NUMBER: _ClassVar[int]
+    STEPS_PER_SECOND_FIELD_NUMBER: _ClassVar[int]
+    PHYSICAL_RETURN_FIELD_NUMBER: _ClassVar[int]
+    SEMANTIC_REWARD_FIELD_NUMBER: _ClassVar[int]
+    EXPLAINED_VARIANCE_FIELD_NUMBER: _ClassVar[int]
+    CACHE_HIT_RATE_FIELD_NUMBER: _ClassVar[int]
+    SAMPLES_FIELD_NUMBER: _ClassVar[int]
+    UNIX_TIME_FIELD_NUMBER: _ClassVar[int]
+    run: str
+    task: str
+    reward: str
+    steps: int
+    total_steps: int
+    steps_per_second: float
+    physical_return: float
+    semantic_reward: float
+    explained_variance: float
+    cache_hit_rate: float
+    samples: _containers.RepeatedCompositeFieldContainer[SentenceSample]
+    unix_time: float
+    def __init__(self, run: _Optional[str] = ..., task: _Optional[str] = ..., reward: _Optional[str] = ..., steps: _Optional[int] = ..., total_steps: _Optional[int] = ..., steps_per_second: _Optional[float] = ..., physical_return: _Optional[float] = ..., semantic_reward: _Optional[float] = ..., explained_variance: _Optional[float] = ..., cache_hit_rate: _Optional[float] = ..., samples: _Optional[_Iterable[_Union[SentenceSample, _Mapping]]] = ..., unix_time: _Optional[float] = ...) -> None: ...

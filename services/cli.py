@@ -6,6 +6,7 @@
     linguafluid sim --task pendulum --envs 8 ...    a simulation worker       (python -m linguafluid.sim)
     linguafluid router --listen tcp/0.0.0.0:7447    a Zenoh router            (python -m linguafluid.sim.router)
     linguafluid watch                               live per-worker summary   (python -m linguafluid.sim.watch)
+    linguafluid dashboard --connect E --port 8200   the live dashboard        (python -m linguafluid.dashboard)
     linguafluid train | evaluate | compare | prompts | run    the trainer     (python -m linguafluid.trainer ...)
 
 Each command hands the rest of the line to that module's own `main(argv)`, so `linguafluid sim --help` and
@@ -28,6 +29,7 @@ COMMANDS: dict[str, tuple[str, str]] = {  # command -> (module whose main(argv) 
     "sim": ("linguafluid.sim.__main__", "serve a batch of envs over Zenoh"),
     "router": ("linguafluid.sim.router", "a Zenoh router for workers and trainers on several hosts"),
     "watch": ("linguafluid.sim.watch", "a live summary of every worker's state stream"),
+    "dashboard": ("linguafluid.dashboard.__main__", "the live dashboard in a browser (port 8200)"),
     **{command: ("linguafluid.trainer.__main__", f"trainer: {command}") for command in TRAINER_COMMANDS},
 }
 

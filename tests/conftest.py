@@ -1,4 +1,6 @@
-"""Shared test helpers: waiting for services; the LBM warm-up cache kept out of ~/.cache."""
+"""Shared test helpers: waiting for services; the LBM warm-up cache kept out of ~/.cache; real embedder processes
+(MiniLM, and mpnet for the checks whose verdict is about the paper's model), started once per session when a test
+asks for one."""
 
 from __future__ import annotations
 
@@ -7,6 +9,7 @@ import time
 from collections.abc import Callable, Iterator
 
 import pytest
+from linguafluid.local import local_embedder
 
 
 def wait_until(condition: Callable[[], bool], timeout: float, what: str) -> None:
@@ -28,3 +31,16 @@ def lbm_cache_dir(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
         os.environ.pop("LF_LBM_CACHE_DIR", None)
     else:
         os.environ["LF_LBM_CACHE_DIR"] = previous
+
+
+@pytest.fixture(scope="session")
+def embedder_url() -> Iterator[str]:
+    with local_embedder("all-MiniLM-L6-v2", timeout=120) as url:
+        yield url
+
+
+@pytest.fixture(scope="session")
+def mpnet_embedder_url() -> Iterator[str]:
+    """The paper's model, for the checks whose verdict is about it."""
+    with local_embedder("all-mpnet-base-v2", timeout=300) as url:
+        yield url

@@ -24,6 +24,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--connect", action="append", default=[], metavar="ENDPOINT", help="e.g. tcp/router:7447")
     parser.add_argument("--mode", choices=("peer", "client"), default=None, help="zenoh mode (default peer)")
     parser.add_argument(
+        "--frame-fps", type=float, default=4.0, help="most frames a second while a dashboard watches (0: none)"
+    )
+    parser.add_argument(
         "--env", action="append", default=[], metavar="KEY=VALUE", help="env make argument, e.g. xi0=6 (repeatable)"
     )
     args = parser.parse_args(argv)
@@ -41,7 +44,7 @@ def main(argv: list[str] | None = None) -> None:
     signal.signal(signal.SIGTERM, lambda *_: stop.set())
     signal.signal(signal.SIGINT, lambda *_: stop.set())
     with open_session(connect=args.connect, listen=args.listen, mode=args.mode) as session:
-        SimWorker(task, args.envs, worker_id, session, make_kwargs).serve(stop)
+        SimWorker(task, args.envs, worker_id, session, make_kwargs, frame_fps=args.frame_fps).serve(stop)
     logging.getLogger("linguafluid.sim").info("worker %s stopped", worker_id)
 
 

@@ -11,7 +11,7 @@ from typing import Any
 import gymnasium as gym
 import linguafluid.sim.envs  # noqa: F401  (registers LinguaFluid ids)
 import yaml
-from linguafluid.sim import panels, state_boxes
+from linguafluid.sim import frames, panels, state_boxes
 from linguafluid.sim.state_boxes import StateBox
 
 
@@ -27,6 +27,7 @@ class SimTask:
     unwrap: bool = False
     state_box: StateBox | None = None  # the prompt lab's sampler, rest state and goal
     rollout_panels: Callable[[dict[str, Any]], panels.Panels] = panels.rewards_only  # evaluation plot
+    frame: Callable[[gym.Env], Any] = frames.field  # the dashboard's live picture of an env (RGB array)
     worker_envs: int = 1  # envs per worker by default (docker-compose.yml's `--envs`)
     compose_profile: str | None = None  # the docker-compose.yml profile of its worker (None: always started)
 
@@ -51,6 +52,7 @@ TASKS: dict[str, SimTask] = {
             physical_metric="reward",
             state_box=state_boxes.PENDULUM,
             rollout_panels=panels.pendulum,
+            frame=frames.pendulum,
         ),
         SimTask(
             "burgers",

@@ -3,6 +3,9 @@
 One queryable answers `lf/sim/<task>/<worker>/*` (spec, reset, step; anything else is an error reply); every step
 is published on `.../state`; a liveliness token `lf/sim/<task>/<worker>` announces the worker. Zenoh callbacks only
 enqueue queries: the envs are stepped on the worker's own loop, never inside a Zenoh thread.
+
+A picture of the first env goes out on `.../frame` at most `frame_fps` times a second, and only while a subscriber
+matches (Zenoh's matching status): with no dashboard watching, training pays nothing for it.
 """
 
 from __future__ import annotations
@@ -20,6 +23,7 @@ import zenoh
 from linguafluid.proto import keys
 from linguafluid.proto import linguafluid_pb2 as pb
 from linguafluid.proto.tensors import from_tensor, to_tensor
+from linguafluid.sim import frames
 from linguafluid.sim.batch import EnvBatch
 from linguafluid.sim.messages import ERROR_ENCODING, box_to_proto, error_bytes, info_to_proto
 from linguafluid.sim.tasks import SimTask
@@ -41,9 +45,12 @@ class SimWorker:
         worker_id: str,
         session: zenoh.Session,
         make_kwargs: dict[str, Any] | None = None,
+        frame_fps: float = 4.0,
     ) -> None:
         if num_envs < 1:
             raise ValueError("a worker hosts at least one env")
+        if frame_fps < 0:
+            raise ValueError("frame_fps must be >= 0 (0: never publish frames)")
         self.task = task
         self.worker_id = keys.check_name("worker", worker_id)
         self.session = session
@@ -57,6 +64,10 @@ class SimWorker:
         self._episodes = 0
         self._returns = np.zeros(num_envs)
         self._needs_reset = True
+        self._frame_interval = 1.0 / frame_fps if frame_fps > 0 else float("inf")
+        self._next_frame = 0.0
+        self._watched = threading.Event()  # set while a frame subscriber matches
+        self._frame_stale = True  # the envs changed since the last frame (or a new subscriber has none)
         max_steps = getattr(self.batch.envs[0].spec, "max_episode_steps", None) or getattr(
             self.batch.envs[0].unwrapped, "max_steps", 0
         )
@@ -78,6 +89,10 @@ class SimWorker:
             keys.operations_pattern(self.task.name, self.worker_id), self._queries.put
         )
         publisher = self.session.declare_publisher(keys.state_key(self.task.name, self.worker_id))
+        frame_publisher = self.session.declare_publisher(keys.frame_key(self.task.name, self.worker_id))
+        matching = frame_publisher.declare_matching_listener(self._on_matching)
+        if frame_publisher.matching_status.matching:
+            self._watched.set()
         token = self.session.liveliness().declare_token(keys.worker_key(self.task.name, self.worker_id))
         log.info("worker %s serving %d x %s", self.worker_id, len(self.batch), self.task.env_id)
         try:
@@ -85,10 +100,15 @@ class SimWorker:
                 try:
                     query = self._queries.get(timeout=0.1)
                 except queue.Empty:
-                    continue
-                self._answer(query, publisher)
+                    pass
+                else:
+                    self._answer(query, publisher)
+                    self._frame_stale = True
+                self._publish_frame_if_due(frame_publisher)
         finally:
             token.undeclare()
+            matching.undeclare()
+            frame_publisher.undeclare()
             publisher.undeclare()
             queryable.undeclare()
             self.batch.close()
@@ -110,6 +130,36 @@ class SimWorker:
             query.reply(query.key_expr, reply)
         if after_reply is not None:  # the state update is built and published off the caller's round trip
             publisher.put(after_reply())
+
+    def _on_matching(self, status: zenoh.MatchingStatus) -> None:
+        if status.matching:
+            self._frame_stale = True
+            self._watched.set()
+        else:
+            self._watched.clear()
+
+    def _publish_frame_if_due(self, publisher: zenoh.Publisher) -> None:
+        now = time.monotonic()
+        if not self._frame_stale or not self._watched.is_set() or now < self._next_frame:
+            return
+        self._next_frame, self._frame_stale = now + self._frame_interval, False
+        try:
+            image = self.task.frame(self.batch.envs[0])
+        except Exception:  # a picture must never stop the serving
+            log.exception("could not draw a frame")
+            self._next_frame = now + 60.0
+            return
+        frame = pb.Frame(
+            task=self.task.name,
+            worker=self.worker_id,
+            total_steps=self._total_steps,
+            media_type="image/png",
+            image=frames.png(image),
+            width=image.shape[1],
+            height=image.shape[0],
+            unix_time=time.time(),
+        )
+        publisher.put(frame.SerializeToString())
 
     def _handle(self, operation: str, payload: bytes) -> tuple[bytes, Callable[[], bytes] | None]:
         if operation == "spec":

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import logging
 import time
+from collections import deque
 from collections.abc import Sequence
 from concurrent.futures import Future, ThreadPoolExecutor
 from typing import Any
@@ -35,6 +36,7 @@ class RewardRequestError(RuntimeError):
 
 
 MAX_TEXTS_PER_REQUEST = 1024  # the embedder's default limit
+SAMPLES_KEPT = 8  # sentences of a rollout kept for the dashboard
 
 
 class RewardClient:
@@ -171,6 +173,10 @@ class SemanticRewardVecEnv(VecEnvWrapper):
         self._queued: list[str] = []
         self._pending: list[Future[np.ndarray]] = []
         self._steps = 0
+        # env 0's latest steps as (sentence, physical reward) until their semantic rewards are known, then in
+        # `samples` as (sentence, semantic reward, physical reward): what the dashboard shows of a rollout
+        self._recent: deque[tuple[str, float]] = deque(maxlen=SAMPLES_KEPT)
+        self._samples: deque[tuple[str, float, float]] = deque(maxlen=SAMPLES_KEPT)
 
     def reset(self) -> Any:
         return self.venv.reset()
@@ -183,6 +189,7 @@ class SemanticRewardVecEnv(VecEnvWrapper):
             info["description"] = description
             info["semantic_reward"] = None
         if self._pool is not None:
+            self._recent.append((descriptions[0], float(physical[0])))
             self._queued.extend(descriptions)
             self._steps += 1
             if len(self._queued) >= self.chunk:
@@ -191,6 +198,7 @@ class SemanticRewardVecEnv(VecEnvWrapper):
         semantic = self.transform(self.client, self.goal, descriptions)
         for info, reward in zip(infos, semantic, strict=True):
             info["semantic_reward"] = float(reward)
+        self._samples.append((descriptions[0], float(semantic[0]), float(physical[0])))
         return observations, semantic.astype(physical.dtype), dones, infos
 
     def _submit(self) -> None:
@@ -206,7 +214,20 @@ class SemanticRewardVecEnv(VecEnvWrapper):
         steps, self._steps = self._steps, 0
         if not pending:
             return np.zeros((0, self.num_envs))
-        return np.concatenate([future.result() for future in pending]).reshape(steps, self.num_envs)
+        rewards = np.concatenate([future.result() for future in pending]).reshape(steps, self.num_envs)
+        self._keep_samples(rewards)
+        return rewards
+
+    @property
+    def samples(self) -> list[tuple[str, float, float]]:
+        """(sentence, semantic reward, physical reward) of env 0's latest steps whose rewards are known."""
+        return list(self._samples)
+
+    def _keep_samples(self, rewards: np.ndarray) -> None:
+        """Pair the sentences kept since the last drain with their rewards ((steps, n_envs), oldest first)."""
+        recent, self._recent = list(self._recent), deque(maxlen=SAMPLES_KEPT)
+        latest = rewards[len(rewards) - len(recent) :, 0]
+        self._samples.extend((s, float(r), p) for (s, p), r in zip(recent, latest, strict=True))
 
     def close(self) -> None:
         if self._pool is not None:

@@ -19,6 +19,7 @@ from typing import Any
 import yaml
 from linguafluid.trainer.config import TaskConfig, load_config
 from linguafluid.trainer.envs import make_vec_env
+from linguafluid.trainer.progress import ProgressPublisher, progress_message
 from linguafluid.trainer.reward import (
     DeferredRewardBuffer,
     RewardClient,
@@ -55,12 +56,21 @@ class TrainOptions:
 
 class RolloutLogger(BaseCallback):
     """Records, each rollout, the mean semantic reward per step and the embedder cache hit rate, and logs a progress
-    line (steps, steps/s, return, ETA): what a person watching `make run` sees while the progress bar is off."""
+    line (steps, steps/s, return, ETA): what a person watching `make run` sees while the progress bar is off. With
+    a `publisher`, the same figures go out as a TrainerProgress (the dashboard's curves)."""
 
-    def __init__(self, wrapper: SemanticRewardVecEnv | None, total: int) -> None:
+    def __init__(
+        self,
+        wrapper: SemanticRewardVecEnv | None,
+        total: int,
+        publisher: ProgressPublisher | None = None,
+        run: dict[str, str] | None = None,
+    ) -> None:
         super().__init__()
         self.wrapper = wrapper
         self.total = total
+        self.publisher = publisher
+        self.run = run or {}
         self._started = time.perf_counter()
         self._first_step: int | None = None
 
@@ -71,6 +81,7 @@ class RolloutLogger(BaseCallback):
         buffer = self.model.rollout_buffer
         semantic = buffer.semantic_rewards if isinstance(buffer, DeferredRewardBuffer) else None
         parts = []
+        hit_rate = None
         if semantic is not None:
             self.logger.record("rollout/semantic_reward_mean", float(semantic.mean()))
         if self.wrapper is not None and self.wrapper.client.descriptions:
@@ -87,6 +98,23 @@ class RolloutLogger(BaseCallback):
             parts.insert(0, f"return {sum(returns) / len(returns):.1f} (last {len(returns)} episodes)")
         if semantic is not None:
             parts.insert(1, f"semantic reward {float(semantic.mean()):.3f}/step")
+        if self.publisher is not None:
+            self.publisher.publish(
+                progress_message(
+                    run=self.run.get("run", ""),
+                    task=self.run.get("task", ""),
+                    reward=self.run.get("reward", ""),
+                    steps=steps,
+                    total_steps=self.total,
+                    steps_per_second=rate,
+                    returns=returns,
+                    semantic_reward=None if semantic is None else float(semantic.mean()),
+                    # SB3 records the update's figures after this callback, and dumps them at the next rollout
+                    explained_variance=self.logger.name_to_value.get("train/explained_variance"),
+                    cache_hit_rate=hit_rate,
+                    samples=self.wrapper.samples if self.wrapper is not None else (),
+                )
+            )
         eta = (self.total - steps) / rate if rate > 0 else float("inf")
         log.info(
             "step %d/%d (%.0f%%), %.0f steps/s, %s, ETA %s",
@@ -154,6 +182,8 @@ def train(options: TrainOptions) -> Path:
         (run_dir / "run.json").write_text(json.dumps(started_record, indent=2))
     total = options.timesteps or config.timesteps
     env, wrapper = build_env(config, options)
+    publisher = ProgressPublisher.open(run_dir.name, connect=options.connect, local=options.local)
+    run_labels = {"run": run_dir.name, "task": config.task, "reward": options.reward}
     ppo_kwargs = config.ppo.sb3_kwargs()
     if options.net_arch:
         ppo_kwargs["policy_kwargs"] = {"net_arch": {"pi": options.net_arch, "vf": options.net_arch}}
@@ -170,7 +200,7 @@ def train(options: TrainOptions) -> Path:
         if remaining > 0:
             model.learn(
                 remaining,
-                callback=CallbackList([checkpoints, RolloutLogger(wrapper, total)]),
+                callback=CallbackList([checkpoints, RolloutLogger(wrapper, total, publisher, run_labels)]),
                 reset_num_timesteps=False,
                 progress_bar=options.progress_bar,
             )
@@ -178,6 +208,8 @@ def train(options: TrainOptions) -> Path:
         model.save(run_dir / "model.zip")
     finally:
         env.close()
+        if publisher is not None:
+            publisher.close()
     _write_run_json(run_dir, config, options, model.num_timesteps, wall, wrapper)
     log.info("run saved in %s (%d timesteps, %.0f s)", run_dir, model.num_timesteps, wall)
     return run_dir

@@ -39,6 +39,11 @@ def test_key_expressions() -> None:
     assert keys.workers_pattern("pendulum") == "lf/sim/pendulum/*"
     assert keys.states_pattern() == "lf/sim/*/*/state"
     assert keys.parse_worker_key("lf/sim/pendulum/w7/state") == ("pendulum", "w7")
+    assert keys.frames_pattern("cylinder") == "lf/sim/cylinder/*/frame"
+    assert keys.progress_key("pendulum__semantic__0__20261213-120000") == (
+        "lf/train/pendulum__semantic__0__20261213-120000/progress"
+    )
+    assert keys.progress_pattern() == "lf/train/*/progress"
     for bad in ("a/b", "x*", "", "has space", "$dollar"):
         with pytest.raises(ValueError):
             keys.worker_key("pendulum", bad)

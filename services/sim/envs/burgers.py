@@ -117,9 +117,10 @@ class BurgersEnv(gym.Env[np.ndarray, np.ndarray]):
         return observation, -info["observation_l2"] * remaining, True, False, info
 
     def render(self) -> np.ndarray | None:  # type: ignore[override]
+        return self.image() if self.render_mode == "rgb_array" else None
+
+    def image(self) -> np.ndarray:
         """Space-time image of the field so far: time runs down, space across (blue negative, red positive)."""
-        if self.render_mode != "rgb_array":
-            return None
         field = np.array(self._history)
         scale = max(float(np.abs(field).max()), 1e-12)
         return colormap_image(field, -scale, scale, "RdBu_r")

@@ -242,9 +242,10 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
         return results
 
     def render(self) -> np.ndarray | None:  # type: ignore[override]
+        return self.image() if self.render_mode == "rgb_array" else None
+
+    def image(self) -> np.ndarray:
         """Vorticity (in U/D, blue clockwise, red counter-clockwise, clipped at +-10) with the bodies in grey."""
-        if self.render_mode != "rgb_array":
-            return None
         _, ux, uy = self.sim.macroscopic()
         vorticity = (np.gradient(uy[0], axis=1) - np.gradient(ux[0], axis=0)) * self.geometry.steps_per_time_unit
         image = colormap_image(vorticity[::-1], -10.0, 10.0, "RdBu_r", min_size=0)

@@ -1,0 +1,13 @@
+# The live dashboard. Build from the repository root:
+#   docker build -f services/dashboard/Dockerfile -t linguafluid-dashboard .
+FROM python:3.11-slim
+ENV PYTHONUNBUFFERED=1 PIP_NO_CACHE_DIR=1 PIP_DISABLE_PIP_VERSION_CHECK=1
+WORKDIR /app
+COPY pyproject.toml README.md ./
+COPY proto proto
+COPY services services
+RUN pip install '.[dashboard]'
+RUN useradd --create-home --uid 10001 linguafluid && chown -R linguafluid /app
+USER linguafluid
+EXPOSE 8200
+CMD ["python", "-m", "linguafluid.dashboard", "--host", "0.0.0.0", "--port", "8200"]

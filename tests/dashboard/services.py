@@ -1,0 +1,100 @@
+"""The dashboard's test topology as real processes on loopback: a Zenoh router, sim workers and the dashboard,
+each connected to the router (as docker-compose.yml connects them), and a stepping client."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import threading
+import time
+from collections.abc import Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass
+
+import httpx
+import numpy as np
+from linguafluid.local import free_port
+from linguafluid.trainer.remote import RemoteVecEnv
+
+from tests.conftest import wait_until
+
+
+def _spawn(*args: str) -> subprocess.Popen[bytes]:
+    return subprocess.Popen([sys.executable, "-m", *args], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+
+def stop(process: subprocess.Popen[bytes]) -> None:
+    if process.poll() is None:
+        process.terminate()
+        try:
+            process.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            process.kill()
+            process.wait()
+
+
+@dataclass
+class Topology:
+    router: str  # the Zenoh endpoint everyone connects to
+    url: str  # the dashboard's
+    processes: dict[str, subprocess.Popen[bytes]]
+
+    def start_worker(self, worker_id: str, task: str = "pendulum", envs: int = 1) -> None:
+        self.processes[worker_id] = _spawn(
+            "linguafluid.sim", "--task", task, "--envs", str(envs), "--id", worker_id, "--connect", self.router
+        )
+
+    def stop_worker(self, worker_id: str) -> None:
+        stop(self.processes.pop(worker_id))
+
+    def state(self) -> dict:
+        return httpx.get(f"{self.url}/api/state", timeout=5).json()
+
+    def worker(self, worker_id: str) -> dict | None:
+        return next((w for w in self.state()["workers"] if w["worker"] == worker_id), None)
+
+
+@contextmanager
+def topology() -> Iterator[Topology]:
+    router = f"tcp/127.0.0.1:{free_port()}"
+    port = free_port()
+    processes = {"router": _spawn("linguafluid.sim.router", "--listen", router)}
+    processes["dashboard"] = _spawn("linguafluid.dashboard", "--connect", router, "--port", str(port))
+    stack = Topology(router, f"http://127.0.0.1:{port}", processes)
+    try:
+
+        def up() -> bool:
+            try:
+                return httpx.get(f"{stack.url}/health", timeout=2).status_code == 200
+            except httpx.HTTPError:
+                return False
+
+        wait_until(up, 60, "the dashboard to answer /health")
+        yield stack
+    finally:
+        for process in reversed(list(processes.values())):
+            stop(process)
+
+
+@contextmanager
+def stepping(router: str, task: str = "pendulum") -> Iterator[RemoteVecEnv]:
+    """A client stepping every worker of `task` with random actions, in a thread, until the block ends."""
+    env = RemoteVecEnv(task, connect=[router], min_workers=1)
+    done = threading.Event()
+
+    def run() -> None:
+        rng = np.random.default_rng(0)
+        env.reset()
+        while not done.is_set():
+            low, high = env.action_space.low, env.action_space.high
+            env.step(rng.uniform(low, high, (env.num_envs, *env.action_space.shape)).astype(np.float32))
+            time.sleep(0.005)
+
+    thread = threading.Thread(target=run, daemon=True)
+    thread.start()
+    try:
+        yield env
+    finally:
+        done.set()
+        thread.join(timeout=10)
+        env.close()

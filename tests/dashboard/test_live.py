@@ -1,0 +1,127 @@
+"""The dashboard against real processes: a Zenoh router, pendulum workers, a stepping client, and real trainers
+publishing their progress; checked over the dashboard's own HTTP API and event stream."""
+
+from __future__ import annotations
+
+import json
+import threading
+from pathlib import Path
+
+import httpx
+from linguafluid.trainer.train import TrainOptions, train
+
+from tests.conftest import wait_until
+from tests.dashboard.services import stepping, topology
+
+CONFIGS = Path(__file__).resolve().parents[2] / "configs"
+
+
+class EventReader:
+    """A browser's view of /events, read in a thread: the event names and data it received."""
+
+    def __init__(self, url: str) -> None:
+        self.events: list[tuple[str, dict]] = []
+        self._client = httpx.Client(timeout=httpx.Timeout(5.0, read=None))
+        self._stream = self._client.stream("GET", f"{url}/events")
+        self._response = self._stream.__enter__()
+        self._thread = threading.Thread(target=self._read, daemon=True)
+        self._thread.start()
+
+    def _read(self) -> None:
+        name = None
+        try:
+            for line in self._response.iter_lines():
+                if line.startswith("event: "):
+                    name = line[len("event: ") :]
+                elif line.startswith("data: ") and name:
+                    self.events.append((name, json.loads(line[len("data: ") :])))
+        except httpx.HTTPError:
+            pass
+
+    def names(self) -> list[str]:
+        return [name for name, _ in self.events]
+
+    def close(self) -> None:
+        self._client.close()
+
+
+def test_workers_and_frames_live(tmp_path: Path) -> None:
+    with topology() as stack:
+        stack.start_worker("w-a")
+        wait_until(lambda: stack.worker("w-a") is not None, 60, "w-a on the dashboard (liveliness)")
+        with stepping(stack.router):
+            wait_until(lambda: stack.worker("w-a")["steps"] > 0, 30, "w-a's steps to be counted")
+            first = stack.worker("w-a")["steps"]
+            wait_until(lambda: stack.worker("w-a")["steps"] > first, 30, "w-a's steps to rise")
+            assert stack.worker("w-a")["steps_per_second"] > 0
+            # nobody watches yet: the dashboard holds no frame subscription, so the worker renders none
+            assert httpx.get(f"{stack.url}/frames/w-a", timeout=5).status_code == 404
+            reader = EventReader(stack.url)
+            try:
+                wait_until(lambda: "frame" in reader.names(), 30, "a frame event once a browser watches")
+                assert reader.names()[0] == "snapshot"
+                assert "workers" in reader.names()
+                response = httpx.get(f"{stack.url}/frames/w-a", timeout=5)
+                assert response.status_code == 200 and response.headers["content-type"] == "image/png"
+                assert response.content.startswith(b"\x89PNG")
+                assert httpx.get(f"{stack.url}/health", timeout=5).json()["browsers"] == 1
+            finally:
+                reader.close()
+            wait_until(
+                lambda: httpx.get(f"{stack.url}/health", timeout=5).json()["browsers"] == 0,
+                30,
+                "the closed browser to be forgotten",
+            )
+        # workers come and go
+        stack.start_worker("w-b")
+        wait_until(lambda: stack.worker("w-b") is not None, 60, "w-b to appear")
+        stack.stop_worker("w-a")
+        wait_until(lambda: stack.worker("w-a") is None, 30, "w-a to disappear when it stops")
+        assert stack.worker("w-b") is not None
+
+
+def test_trainer_progress_and_sentences(tmp_path: Path, embedder_url: str) -> None:
+    with topology() as stack:
+        options = TrainOptions(
+            config_path=CONFIGS / "pendulum.yaml",
+            reward="semantic",
+            timesteps=256,
+            local=True,
+            connect=[stack.router],
+            runs_dir=tmp_path,
+            progress_bar=False,
+            embedder_url=embedder_url,
+            net_arch=[8],
+            n_steps=64,
+        )
+        run_dir = train(options)
+        runs = wait_until_runs(stack, 1)
+        run = runs[0]
+        assert run["run"] == run_dir.name and run["task"] == "pendulum" and run["reward"] == "semantic"
+        steps = [point["steps"] for point in run["points"]]
+        assert steps == sorted(steps) and steps[-1] == 256 and len(steps) == 4
+        assert all(-1.0 <= point["semantic_reward"] <= 1.0 for point in run["points"])
+        assert run["points"][-1]["physical_return"] is not None  # a 200-step episode ended by step 256
+        assert run["samples"] and all(sample["sentence"].startswith("The ") for sample in run["samples"])
+        assert all(-1.0 <= sample["semantic_reward"] <= 1.0 for sample in run["samples"])
+        # the same run resumed from an earlier checkpoint starts its curve again instead of folding back
+        options_resumed = TrainOptions(
+            config_path=CONFIGS / "pendulum.yaml",
+            timesteps=384,
+            local=True,
+            connect=[stack.router],
+            runs_dir=tmp_path,
+            progress_bar=False,
+            embedder_url=embedder_url,
+            resume=run_dir,
+            checkpoint_every=64,
+            n_steps=64,
+            net_arch=[8],
+        )
+        train(options_resumed)
+        wait_until(lambda: stack.state()["runs"][0]["points"][-1]["steps"] == 384, 30, "the resumed run's points")
+
+
+def wait_until_runs(stack, count: int) -> list[dict]:  # type: ignore[no-untyped-def]
+    wait_until(lambda: len(stack.state()["runs"]) >= count and stack.state()["runs"][0]["points"], 30, "progress")
+    return stack.state()["runs"]
