@@ -28,7 +28,7 @@ def tiny_options(tmp_path: Path, embedder_url: str, **overrides: object) -> Trai
     return TrainOptions(**{**options, **overrides})  # type: ignore[arg-type]
 
 
-def collect_one_rollout(embedder_url: str, deferred: bool) -> PPO:
+def collect_one_rollout(embedder_url: str, deferred: bool) -> tuple[PPO, SemanticRewardVecEnv]:
     config = load_config(PENDULUM)
     venv = make_vec_env(config, local=True, n_envs=2)
     client = RewardClient(embedder_url)
@@ -46,18 +46,23 @@ def collect_one_rollout(embedder_url: str, deferred: bool) -> PPO:
     )
     model.learn(256)  # two rollouts of 128 steps x 2 envs: episode ends (truncation bootstrap) included at 200
     wrapper.close()
-    return model
+    return model, wrapper
 
 
 def test_deferred_rewards_equal_synchronous_ones(embedder_url: str) -> None:
-    synchronous = collect_one_rollout(embedder_url, deferred=False)
-    deferred = collect_one_rollout(embedder_url, deferred=True)
+    synchronous, synchronous_wrapper = collect_one_rollout(embedder_url, deferred=False)
+    deferred, deferred_wrapper = collect_one_rollout(embedder_url, deferred=True)
     np.testing.assert_allclose(deferred.rollout_buffer.rewards, synchronous.rollout_buffer.rewards, atol=1e-6)
     np.testing.assert_allclose(deferred.rollout_buffer.returns, synchronous.rollout_buffer.returns, atol=1e-5)
     assert np.all(deferred.rollout_buffer.rewards > 0.5)  # real cosines, not placeholders
     assert isinstance(deferred.rollout_buffer, DeferredRewardBuffer)
     # the buffer keeps the rollout's semantic rewards (no time-limit truncation in these 128 steps to add to them)
     np.testing.assert_array_equal(deferred.rollout_buffer.semantic_rewards, deferred.rollout_buffer.rewards)
+    # the dashboard's samples: env 0's last 8 states with their own rewards, the same whether deferred or not
+    samples = deferred_wrapper.samples
+    assert len(samples) == 8 and samples == synchronous_wrapper.samples
+    np.testing.assert_allclose([s[1] for s in samples], deferred.rollout_buffer.semantic_rewards[-8:, 0], atol=1e-6)
+    assert all(sentence.startswith("The pendulum") and physical < 0 for sentence, _, physical in samples)
 
 
 def test_remote_semantic_training_evaluation_and_table(tmp_path: Path, embedder_url: str) -> None:

@@ -1,0 +1,39 @@
+"""The dashboard's pictures of each task's env: RGB images that show the state, and their PNG encoding."""
+
+from __future__ import annotations
+
+import io
+
+import numpy as np
+import pytest
+from linguafluid.sim import frames
+from linguafluid.sim.tasks import TASKS
+from PIL import Image
+
+
+def red_pixels(image: np.ndarray) -> np.ndarray:
+    return (image[..., 0] > 150) & (image[..., 1] < 80) & (image[..., 2] < 80)
+
+
+def test_pendulum_frame_puts_the_bob_where_the_angle_says() -> None:
+    env = TASKS["pendulum"].make()
+    env.reset(seed=0)
+    env.unwrapped.state = np.array([0.0, 0.0])  # upright
+    upright = red_pixels(frames.pendulum(env))
+    env.unwrapped.state = np.array([np.pi / 2, 0.0])  # counter-clockwise from upright: the bob to the left
+    left = red_pixels(frames.pendulum(env))
+    half = upright.shape[0] // 2
+    assert upright[:half].sum() > 100 and upright[half:].sum() == 0
+    assert left[:, :half].sum() > 100 and left[:, half:].sum() == 0
+
+
+@pytest.mark.parametrize("task", sorted(TASKS))
+def test_every_task_draws_a_frame_that_encodes_as_png(task: str) -> None:
+    env = TASKS[task].make()
+    env.reset(seed=1)
+    env.step(env.action_space.sample())
+    image = TASKS[task].frame(env)
+    assert image.dtype == np.uint8 and image.ndim == 3 and image.shape[2] == 3
+    assert image.std() > 0  # not a blank picture
+    decoded = np.asarray(Image.open(io.BytesIO(frames.png(image))))
+    np.testing.assert_array_equal(decoded, image)
