@@ -5,6 +5,10 @@ asks for one."""
 from __future__ import annotations
 
 import os
+
+# The CUDA kernels run on numba's CUDA simulator in the default tests (CI has no GPU); numba reads this once, when
+# it is first imported, so it is set before anything imports it. A GPU run is bench/lbm_gpu.py's job.
+os.environ.setdefault("NUMBA_ENABLE_CUDASIM", "1")
 import time
 from collections.abc import Callable, Iterator
 

@@ -24,6 +24,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--connect", action="append", default=[], metavar="ENDPOINT", help="e.g. tcp/router:7447")
     parser.add_argument("--mode", choices=("peer", "client"), default=None, help="zenoh mode (default peer)")
     parser.add_argument(
+        "--backend", choices=("numba", "cuda"), default=None, help="the LBM solver's (cylinder only; default numba)"
+    )
+    parser.add_argument(
         "--frame-fps", type=float, default=4.0, help="most frames a second while a dashboard watches (0: none)"
     )
     parser.add_argument(
@@ -38,6 +41,10 @@ def main(argv: list[str] | None = None) -> None:
         make_kwargs = dict(parse_make_argument(item) for item in args.env)
     except ValueError as error:
         parser.error(str(error))
+    if args.backend is not None:
+        if args.task != "cylinder":
+            parser.error("--backend applies to the cylinder task (the LBM solver) only")
+        make_kwargs["backend"] = args.backend
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
     worker_id = args.id or f"{socket.gethostname()}-{os.getpid()}"
     stop = threading.Event()

@@ -106,7 +106,7 @@ def test_bad_arguments_are_refused() -> None:
     with pytest.raises(ValueError, match="dtype"):
         Simulation(flow, 0.6, dtype=np.int32)
     with pytest.raises(ValueError, match="backend"):
-        Simulation(flow, 0.6, backend="cuda")  # type: ignore[arg-type]
+        Simulation(flow, 0.6, backend="opencl")  # type: ignore[arg-type]
     sim = Simulation(flow, 0.6)
     with pytest.raises(ValueError, match="n_steps"):
         sim.advance(0)

@@ -88,9 +88,11 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
         xi0: float = 0.0,
         geometry: WakeGeometry | str = "v0",
         dtype: str = "float32",
+        backend: str = "numba",
         render_mode: str | None = None,
     ) -> None:
-        """geometry: a WakeGeometry, or the name of a registered one ("v0", "v1")."""
+        """geometry: a WakeGeometry, or the name of a registered one ("v0", "v1"); backend: the solver's, "numba"
+        (CPU) or "cuda" (GPU, the state staying on the device between steps)."""
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode must be None or 'rgb_array', not {render_mode!r}")
         if isinstance(geometry, str):
@@ -99,8 +101,14 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
             geometry = GEOMETRIES[geometry]
         self.geometry = geometry
         self.xi0 = self._check_xi(xi0, "xi0")
+        if backend not in ("numba", "cuda"):
+            raise ValueError(f"backend must be 'numba' or 'cuda', not {backend!r}")
         self.sim = Simulation(
-            self.geometry.flow(), self.geometry.tau, dtype=np.dtype(dtype).type, collision=self.geometry.collision
+            self.geometry.flow(),
+            self.geometry.tau,
+            dtype=np.dtype(dtype).type,
+            collision=self.geometry.collision,
+            backend=backend,  # type: ignore[arg-type]
         )
         self.render_mode = render_mode
         self.action_space = spaces.Box(XI_MIN, XI_MAX, (1,), np.float32)
@@ -144,7 +152,7 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
                     state = SimulationState(g=data["g"], outlet=data["outlet"], time=int(data["time"]))
             except (OSError, ValueError, KeyError):
                 state = None  # a torn or foreign file: compute it again
-        if state is None or state.g.shape != self.sim.g.shape[1:] or state.g.dtype != self.sim.dtype:
+        if state is None or state.g.shape != self.sim.grid_shape or state.g.dtype != self.sim.dtype:
             state = self._compute_warmup(xi0)
             path.parent.mkdir(parents=True, exist_ok=True)
             partial = path.with_suffix(f".{os.getpid()}.tmp.npz")
@@ -180,8 +188,7 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
         return self._observation(), self._last
 
     def _observation(self) -> np.ndarray:
-        g = self.sim.g[0, :, 1:-1, 1:-1]
-        delta_rho = g[:, self._probes[0], self._probes[1]].sum(axis=0, dtype=np.float64)
+        delta_rho = self.sim.probe_density(0, *self._probes)
         pressure = (delta_rho / 3) / (0.5 * self.geometry.inflow**2)
         return np.append(pressure, self._xi / XI_MAX).astype(np.float32)
 
@@ -257,10 +264,15 @@ _batches: dict[tuple, Simulation] = {}
 
 
 def _batch_simulation(env: CylinderWakeEnv, n: int) -> Simulation:
-    key = (env.geometry, env.sim.dtype, n)
+    key = (env.geometry, env.sim.dtype, env.sim.backend, n)
     if key not in _batches:
         _batches.clear()  # one batch size at a time; each holds n full grids
         _batches[key] = Simulation(
-            env.geometry.flow(), env.geometry.tau, n_envs=n, dtype=env.sim.dtype.type, collision=env.geometry.collision
+            env.geometry.flow(),
+            env.geometry.tau,
+            n_envs=n,
+            dtype=env.sim.dtype.type,
+            collision=env.geometry.collision,
+            backend=env.sim.backend,
         )
     return _batches[key]

@@ -267,106 +267,134 @@ def _equilibrium_i(i, drho, ux, uy):
     return _W[i] * (drho + (1.0 + drho) * (3.0 * cu + 4.5 * cu * cu - 1.5 * (ux * ux + uy * uy)))
 
 
+@numba.njit(inline="always", fastmath=True, error_model="numpy")
+def _x_edge_row(g, outlet, y, x_edges, inlet, outlet_velocity):
+    """Row y's left and right ghost values (post-collision populations, like the rest of the grid)."""
+    nx = g.shape[2] - 2
+    if x_edges == _X_PERIODIC:
+        for i in range(9):
+            g[i, y, 0] = g[i, y, nx]
+            g[i, y, nx + 1] = g[i, y, 1]
+    elif x_edges == _X_WALL:
+        ny = g.shape[1] - 2
+        for i in range(9):
+            if _CX[i] == 1 and 1 <= y + _CY[i] <= ny:
+                g[i, y, 0] = g[_OPP[i], y + _CY[i], 1]
+            elif _CX[i] == -1 and 1 <= y + _CY[i] <= ny:
+                g[i, y, nx + 1] = g[_OPP[i], y + _CY[i], nx]
+    else:  # channel: non-equilibrium extrapolation at the inlet, implicit convective outlet
+        drho, ux, uy = _moments(g[:, y, 1])
+        for i in range(9):
+            g[i, y, 0] = g[i, y, 1] + _equilibrium_i(i, drho, inlet[y - 1], 0.0) - _equilibrium_i(i, drho, ux, uy)
+            outlet[i, y - 1] = (outlet[i, y - 1] + outlet_velocity * g[i, y, nx]) / (1.0 + outlet_velocity)
+        # the outlet holds the far-field pressure (rho = 1): with a velocity inlet nothing else fixes the
+        # density level, and it would drift (5% over a Schaefer-Turek run)
+        drho, ux, uy = _moments(outlet[:, y - 1])
+        for i in range(9):
+            outlet[i, y - 1] += _equilibrium_i(i, 0.0, ux, uy) - _equilibrium_i(i, drho, ux, uy)
+            g[i, y, nx + 1] = outlet[i, y - 1]
+
+
+@numba.njit(inline="always", fastmath=True, error_model="numpy")
+def _y_edge_column(g, x, y_edges, wall_bottom, wall_top):
+    """Column x's bottom and top ghost values; run after every row's x edges, so the corners see them."""
+    ny, nx = g.shape[1] - 2, g.shape[2] - 2
+    if y_edges == _Y_PERIODIC:
+        for i in range(9):
+            g[i, 0, x] = g[i, ny, x]
+            g[i, ny + 1, x] = g[i, 1, x]
+    elif y_edges == _Y_FREE_SLIP:
+        for i in range(9):
+            g[i, 0, x] = g[_MIRROR_Y[i], 1, x]
+            g[i, ny + 1, x] = g[_MIRROR_Y[i], ny, x]
+    else:  # halfway bounce-back from walls sliding along x
+        for i in range(9):
+            xs = min(max(x + _CX[i], 0), nx + 1)
+            if _CY[i] == 1:
+                g[i, 0, x] = g[_OPP[i], 1, xs] + 6.0 * _W[i] * _CX[i] * wall_bottom
+            elif _CY[i] == -1:
+                g[i, ny + 1, x] = g[_OPP[i], ny, xs] + 6.0 * _W[i] * _CX[i] * wall_top
+
+
 @numba.njit(fastmath=True, error_model="numpy", cache=True)
 def _fill_ghosts(g, outlet, x_edges, y_edges, inlet, outlet_velocity, wall_bottom, wall_top):
-    """Ghost values the next pull reads (post-collision populations, like the rest of the grid). Edges along y
-    (left/right) go first; the bottom/top rows then cover the corners."""
+    """Ghost values the next pull reads: edges along y (left/right) first, then the bottom/top rows, which cover
+    the corners."""
     ny, nx = g.shape[1] - 2, g.shape[2] - 2
     for y in range(1, ny + 1):
-        if x_edges == _X_PERIODIC:
-            for i in range(9):
-                g[i, y, 0] = g[i, y, nx]
-                g[i, y, nx + 1] = g[i, y, 1]
-        elif x_edges == _X_WALL:
-            for i in range(9):
-                if _CX[i] == 1 and 1 <= y + _CY[i] <= ny:
-                    g[i, y, 0] = g[_OPP[i], y + _CY[i], 1]
-                elif _CX[i] == -1 and 1 <= y + _CY[i] <= ny:
-                    g[i, y, nx + 1] = g[_OPP[i], y + _CY[i], nx]
-        else:  # channel: non-equilibrium extrapolation at the inlet, implicit convective outlet
-            drho, ux, uy = _moments(g[:, y, 1])
-            for i in range(9):
-                g[i, y, 0] = g[i, y, 1] + _equilibrium_i(i, drho, inlet[y - 1], 0.0) - _equilibrium_i(i, drho, ux, uy)
-                outlet[i, y - 1] = (outlet[i, y - 1] + outlet_velocity * g[i, y, nx]) / (1.0 + outlet_velocity)
-            # the outlet holds the far-field pressure (rho = 1): with a velocity inlet nothing else fixes the
-            # density level, and it would drift (5% over a Schaefer-Turek run)
-            drho, ux, uy = _moments(outlet[:, y - 1])
-            for i in range(9):
-                outlet[i, y - 1] += _equilibrium_i(i, 0.0, ux, uy) - _equilibrium_i(i, drho, ux, uy)
-                g[i, y, nx + 1] = outlet[i, y - 1]
+        _x_edge_row(g, outlet, y, x_edges, inlet, outlet_velocity)
     for x in range(0, nx + 2):
-        if y_edges == _Y_PERIODIC:
-            for i in range(9):
-                g[i, 0, x] = g[i, ny, x]
-                g[i, ny + 1, x] = g[i, 1, x]
-        elif y_edges == _Y_FREE_SLIP:
-            for i in range(9):
-                g[i, 0, x] = g[_MIRROR_Y[i], 1, x]
-                g[i, ny + 1, x] = g[_MIRROR_Y[i], ny, x]
-        else:  # halfway bounce-back from walls sliding along x
-            for i in range(9):
-                xs = min(max(x + _CX[i], 0), nx + 1)
-                if _CY[i] == 1:
-                    g[i, 0, x] = g[_OPP[i], 1, xs] + 6.0 * _W[i] * _CX[i] * wall_bottom
-                elif _CY[i] == -1:
-                    g[i, ny + 1, x] = g[_OPP[i], ny, xs] + 6.0 * _W[i] * _CX[i] * wall_top
+        _y_edge_column(g, x, y_edges, wall_bottom, wall_top)
+
+
+@numba.njit(inline="always", fastmath=True, error_model="numpy")
+def _add_force(forces, b, fx, fy, torque):
+    forces[b, 0] += fx
+    forces[b, 1] += fy
+    forces[b, 2] += torque
+
+
+@numba.njit(inline="always", fastmath=True, error_model="numpy")
+def _body_node(n, src, dst, k, s, omega_p, omega_m, sigma_x, sigma_y, links, spin, forces, pulled, regularized):
+    """Redo fluid node n next to a body: Bouzidi bounce-back for its links, then the collision; add the links'
+    momentum exchange to forces[body] = (F_x, F_y, torque). `pulled` is scratch space for 9 populations."""
+    node_y, node_x, start, direction, q = links.node_y, links.node_x, links.start, links.direction, links.q
+    body, arm_x, arm_y, far_fluid = links.body, links.arm_x, links.arm_y, links.far_fluid
+    y, x = node_y[n] + 1, node_x[n] + 1
+    for i in range(9):
+        pulled[i] = src[i, y - _CY[i], x - _CX[i]]
+    for link in range(start[n], start[n + 1]):
+        i = direction[link]
+        o = _OPP[i]
+        b = body[link]
+        qi = q[link]
+        # wall velocity Omega x r, and the moving-wall term 2 w_i rho_w (c_i . u_w) / c_s^2 with rho_w = 1
+        uwx = -spin[b] * arm_y[link]
+        uwy = spin[b] * arm_x[link]
+        moving = 6.0 * k[K_W + i] * (k[K_CX + i] * uwx + k[K_CY + i] * uwy)
+        outgoing = src[o, y, x]
+        if qi < 0.5 and far_fluid[link]:
+            incoming = 2.0 * qi * outgoing + (1.0 - 2.0 * qi) * src[o, y + _CY[i], x + _CX[i]] + moving
+        elif qi < 0.5:  # no second fluid node to interpolate from: plain bounce-back
+            incoming = outgoing + moving
+        else:
+            incoming = (outgoing + (2.0 * qi - 1.0) * src[i, y, x] + moving) / (2.0 * qi)
+        pulled[i] = incoming
+        # momentum exchange: (c_o - u_w) f_o(out) - (c_i - u_w) f_i(in), with f = g + w
+        f_out = outgoing + k[K_W + o]
+        f_in = incoming + k[K_W + i]
+        fx = (k[K_CX + o] - uwx) * f_out - (k[K_CX + i] - uwx) * f_in
+        fy = (k[K_CY + o] - uwy) * f_out - (k[K_CY + i] - uwy) * f_in
+        _add_force(forces, b, fx, fy, arm_x[link] * fy - arm_y[link] * fx)
+    r = _collide(
+        pulled[0],
+        pulled[1],
+        pulled[2],
+        pulled[3],
+        pulled[4],
+        pulled[5],
+        pulled[6],
+        pulled[7],
+        pulled[8],
+        s,
+        omega_p[x],
+        omega_m[x],
+        regularized,
+    )
+    sigma = max(sigma_x[x], sigma_y[y])
+    for i in range(9):
+        dst[i, y, x] = r[i] - sigma * (r[i] - k[K_FAR + i])
 
 
 @numba.njit(fastmath=True, error_model="numpy", cache=True)
 def _body_nodes(src, dst, k, omega_p, omega_m, sigma_x, sigma_y, links, spin, forces):
-    """Redo the nodes next to bodies: Bouzidi bounce-back for the links, then TRT; add their momentum exchange
-    to forces[body] = (F_x, F_y, torque). spin[body] is each body's angular velocity (counter-clockwise > 0)."""
-    node_y, node_x, start, direction, q = links.node_y, links.node_x, links.start, links.direction, links.q
-    body, arm_x, arm_y, far_fluid = links.body, links.arm_x, links.arm_y, links.far_fluid
+    """Redo the nodes next to bodies (see _body_node). spin[body] is each body's angular velocity
+    (counter-clockwise > 0)."""
     pulled = np.empty(9, dtype=src.dtype)
     s = _scalars(k)
-    for n in range(len(node_y)):
-        y, x = node_y[n] + 1, node_x[n] + 1
-        for i in range(9):
-            pulled[i] = src[i, y - _CY[i], x - _CX[i]]
-        for link in range(start[n], start[n + 1]):
-            i = direction[link]
-            o = _OPP[i]
-            b = body[link]
-            qi = q[link]
-            # wall velocity Omega x r, and the moving-wall term 2 w_i rho_w (c_i . u_w) / c_s^2 with rho_w = 1
-            uwx = -spin[b] * arm_y[link]
-            uwy = spin[b] * arm_x[link]
-            moving = 6.0 * k[K_W + i] * (k[K_CX + i] * uwx + k[K_CY + i] * uwy)
-            outgoing = src[o, y, x]
-            if qi < 0.5 and far_fluid[link]:
-                incoming = 2.0 * qi * outgoing + (1.0 - 2.0 * qi) * src[o, y + _CY[i], x + _CX[i]] + moving
-            elif qi < 0.5:  # no second fluid node to interpolate from: plain bounce-back
-                incoming = outgoing + moving
-            else:
-                incoming = (outgoing + (2.0 * qi - 1.0) * src[i, y, x] + moving) / (2.0 * qi)
-            pulled[i] = incoming
-            # momentum exchange: (c_o - u_w) f_o(out) - (c_i - u_w) f_i(in), with f = g + w
-            f_out = outgoing + k[K_W + o]
-            f_in = incoming + k[K_W + i]
-            fx = (k[K_CX + o] - uwx) * f_out - (k[K_CX + i] - uwx) * f_in
-            fy = (k[K_CY + o] - uwy) * f_out - (k[K_CY + i] - uwy) * f_in
-            forces[b, 0] += fx
-            forces[b, 1] += fy
-            forces[b, 2] += arm_x[link] * fy - arm_y[link] * fx
-        r = _collide(
-            pulled[0],
-            pulled[1],
-            pulled[2],
-            pulled[3],
-            pulled[4],
-            pulled[5],
-            pulled[6],
-            pulled[7],
-            pulled[8],
-            s,
-            omega_p[x],
-            omega_m[x],
-            s.regularized != 0,
-        )
-        sigma = max(sigma_x[x], sigma_y[y])
-        for i in range(9):
-            dst[i, y, x] = r[i] - sigma * (r[i] - k[K_FAR + i])
+    regularized = s.regularized != 0
+    for n in range(len(links.node_y)):
+        _body_node(n, src, dst, k, s, omega_p, omega_m, sigma_x, sigma_y, links, spin, forces, pulled, regularized)
 
 
 @numba.njit(fastmath=True, error_model="numpy", cache=True)
