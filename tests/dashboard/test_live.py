@@ -80,21 +80,27 @@ def test_workers_and_frames_live(tmp_path: Path) -> None:
         assert stack.worker("w-b") is not None
 
 
+def tiny_semantic_run(stack, tmp_path: Path, embedder_url: str, **overrides: object) -> TrainOptions:  # type: ignore[no-untyped-def]
+    """A real semantic pendulum run on local envs whose progress goes to the topology's router."""
+    options = {
+        "config_path": CONFIGS / "pendulum.yaml",
+        "reward": "semantic",
+        "timesteps": 256,
+        "local": True,
+        "connect": [stack.router],
+        "runs_dir": tmp_path,
+        "progress_bar": False,
+        "embedder_url": embedder_url,
+        "net_arch": [8],
+        "n_steps": 64,
+        **overrides,
+    }
+    return TrainOptions(**options)  # type: ignore[arg-type]
+
+
 def test_trainer_progress_and_sentences(tmp_path: Path, embedder_url: str) -> None:
     with topology() as stack:
-        options = TrainOptions(
-            config_path=CONFIGS / "pendulum.yaml",
-            reward="semantic",
-            timesteps=256,
-            local=True,
-            connect=[stack.router],
-            runs_dir=tmp_path,
-            progress_bar=False,
-            embedder_url=embedder_url,
-            net_arch=[8],
-            n_steps=64,
-        )
-        run_dir = train(options)
+        run_dir = train(tiny_semantic_run(stack, tmp_path, embedder_url))
         runs = wait_until_runs(stack, 1)
         run = runs[0]
         assert run["run"] == run_dir.name and run["task"] == "pendulum" and run["reward"] == "semantic"
@@ -104,22 +110,10 @@ def test_trainer_progress_and_sentences(tmp_path: Path, embedder_url: str) -> No
         assert run["points"][-1]["physical_return"] is not None  # a 200-step episode ended by step 256
         assert run["samples"] and all(sample["sentence"].startswith("The ") for sample in run["samples"])
         assert all(-1.0 <= sample["semantic_reward"] <= 1.0 for sample in run["samples"])
-        # the same run resumed from an earlier checkpoint starts its curve again instead of folding back
-        options_resumed = TrainOptions(
-            config_path=CONFIGS / "pendulum.yaml",
-            timesteps=384,
-            local=True,
-            connect=[stack.router],
-            runs_dir=tmp_path,
-            progress_bar=False,
-            embedder_url=embedder_url,
-            resume=run_dir,
-            checkpoint_every=64,
-            n_steps=64,
-            net_arch=[8],
-        )
-        train(options_resumed)
+        # a trainer restarted with --resume publishes under the same run name: its curve goes on
+        train(tiny_semantic_run(stack, tmp_path, embedder_url, timesteps=384, resume=run_dir))
         wait_until(lambda: stack.state()["runs"][0]["points"][-1]["steps"] == 384, 30, "the resumed run's points")
+        assert [p["steps"] for p in stack.state()["runs"][0]["points"]] == [64, 128, 192, 256, 320, 384]
 
 
 def wait_until_runs(stack, count: int) -> list[dict]:  # type: ignore[no-untyped-def]
