@@ -52,6 +52,7 @@ function showFrame(worker, version) {
   const node = workersEl.querySelector(`[data-worker="${CSS.escape(worker)}"]`);
   if (!node) return;
   const img = node.querySelector("img");
+  if (node.dataset.frame === String(version)) return;  // already shown
   if (img.dataset.loading === "1") return;  // one request at a time: a slow network skips frames
   img.dataset.loading = "1";
   img.onload = img.onerror = () => { img.dataset.loading = "0"; img.hidden = !img.naturalWidth; };
