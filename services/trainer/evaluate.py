@@ -2,18 +2,22 @@
 
 Per rollout: the physical episode return, and Kendall tau and Spearman rho between the per-step semantic and
 physical rewards (positive when the semantic reward rises with the physical one). Writes eval.json, eval.md (the
-run's table row) and the rollout and scatter plots.
+run's table row), the rollout and scatter plots, and final-frame.png: the task's picture of the first rollout's
+last state (the cylinder's vorticity under the policy, Burgers' space-time field, the pendulum).
 """
 
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
 import linguafluid.sim.envs  # noqa: F401  (registers LinguaFluid ids)
 import numpy as np
+from linguafluid.sim.frames import png
+from linguafluid.sim.tasks import get_task
 from linguafluid.trainer.config import load_config
 from linguafluid.trainer.correlation import mean_defined, rank_correlations
 from linguafluid.trainer.envs import UnitActionWrapper, make_env
@@ -30,9 +34,9 @@ def load_policy(path: Path) -> PPO:
     return PPO.load(path, device="cpu", custom_objects={"rollout_buffer_class": None, "rollout_buffer_kwargs": {}})
 
 
-def rollout(model: PPO, env: gym.Env, seed: int) -> dict[str, Any]:
+def rollout(model: PPO, env: gym.Env, seed: int, frame: Callable[[gym.Env], Any] | None = None) -> dict[str, Any]:
     """One deterministic episode: observations, actions (in the env's units), physical rewards and the infos
-    after each step."""
+    after each step; with `frame`, also the picture it draws of the last state (trace["final_frame"])."""
     obs, _ = env.reset(seed=seed)
     trace: dict[str, list[Any]] = {"obs": [], "action": [], "physical": [], "info": []}
     done = False
@@ -44,6 +48,8 @@ def rollout(model: PPO, env: gym.Env, seed: int) -> dict[str, Any]:
         trace["physical"].append(float(reward))
         trace["info"].append(info)
         done = terminated or truncated
+    if frame is not None:
+        trace["final_frame"] = frame(env)
     return trace
 
 
@@ -72,7 +78,7 @@ def evaluate(
     first: dict[str, Any] | None = None
     try:
         for episode in tqdm(range(count), desc=f"evaluating {run_dir.name}", unit="episode", disable=None):
-            trace = rollout(model, env, seed_base + episode)
+            trace = rollout(model, env, seed_base + episode, get_task(config.task).frame if first is None else None)
             descriptions = [template.describe(o, i) for o, i in zip(trace["obs"], trace["info"], strict=True)]
             semantic = semantic_rewards(client, config.goal, descriptions, transform)
             physical = np.asarray(trace["physical"])
@@ -115,4 +121,5 @@ def evaluate(
         plots = run_dir / "plots" / name if name else run_dir / "plots"
         plot_rollout(config.task, first, plots)
         plot_scatter(first["semantic"], np.asarray(first["physical"]), taus[0], rhos[0], plots)
+        (plots / "final-frame.png").write_bytes(png(first["final_frame"]))
     return result

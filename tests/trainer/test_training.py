@@ -84,6 +84,7 @@ def test_remote_semantic_training_evaluation_and_table(tmp_path: Path, embedder_
         assert -2000 < result["physical_return_mean"] < 0
         assert -1 <= result["kendall_tau_mean"] <= 1 and -1 <= result["spearman_rho_mean"] <= 1
         assert (folder / "eval.json").exists() and (folder / "plots" / "rollout.png").exists()
+        assert (folder / "plots" / "final-frame.png").read_bytes().startswith(b"\x89PNG")
     table = paper_table(load_evals([run, physical]))
     row = table.splitlines()[2]
     assert row.startswith("| pendulum | default |") and f"{results[0]['physical_return_mean']:.1f}" in row
