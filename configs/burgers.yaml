@@ -1,12 +1,13 @@
-# 1D viscous Burgers control (LinguaFluid/Burgers-v0): a ladder of nine words for how still the fluid is, on a
-# log scale of the sensors' L2 norm. The words are ordered as all-mpnet-base-v2 ranks them against the goal
-# (monotone: 1.00, 0.85, 0.82, 0.80, 0.54, 0.53, 0.51, 0.48, 0.34), and the rungs sit where controlled flows pass
-# (L2 0.5 at the start, 0.01-0.02 at the end). 3 seeds x 1e5 steps: -4.34 against -4.07 for physical PPO (the
-# paper's binned template: -5.01), docs/results/prompt-search.md. The paper's levels ("Level A".."Level E",
-# "excellent", "better", "good", ...) score "good" above "Level E", so early overshoot costs little; calmness words
-# with fewer rungs ("words" in configs/prompt-search/burgers.yaml) are flat over L2 > 0.2 and train to -64.6.
-# Actions stay in the env's [-10, 10]: rescaling them to [-1, 1] (env.rescale_actions) was measured and hurts both
-# rewards at 1e5 steps (docs/results/burgers-rescaled/).
+# 1D viscous Burgers control (LinguaFluid/Burgers-v0): a ladder of ten words for how still the fluid is, on a log
+# scale of the sensors' L2 norm, with words chosen so that their cosines to the goal fall about in proportion to L2
+# (1.00, 0.96, 0.95, 0.92, 0.90, 0.88, 0.82, 0.77, 0.60, 0.34), as the physical reward, -L2, does. 3 seeds x 1e5
+# steps: -4.08 against -4.07 for physical PPO (docs/results/prompt-search.md). Before it, a ladder ordered by the
+# model but with cosines that fall fast at the bottom and are flat at the top (1.00, 0.85, ..., 0.51, 0.48) trained
+# to -4.34: its policies overshoot in the first steps, where a flat reward charges nothing for it. The top rung's
+# edge matters: at 0.7 the policies held L2 just under it for two steps (-4.37); at 0.45 they do not. The paper's
+# binned template ("Level A".."Level E", "excellent", "good", ...) trains to -5.01: its labels are not ordered for
+# SBERT. Actions stay in the env's [-10, 10]: rescaling them to [-1, 1] (env.rescale_actions) was measured and hurts
+# both rewards at 1e5 steps (docs/results/burgers-rescaled/).
 task: burgers
 goal: "The fluid is perfectly still"
 template:
@@ -16,9 +17,9 @@ template:
   labels:
     stillness:
       of: l2
-      edges: [0.015, 0.025, 0.04, 0.07, 0.12, 0.2, 0.35, 0.6]
-      names: ["perfectly still", "very calm", "calm", "almost still", "rippled", "choppy", "rough", "very rough",
-              "stormy"]
+      edges: [0.01, 0.015, 0.025, 0.04, 0.07, 0.12, 0.2, 0.3, 0.45]
+      names: ["perfectly still", "completely still", "totally still", "almost perfectly still", "perfectly calm",
+              "quite still", "calm", "mostly still", "moving", "stormy"]
 env:
   id: LinguaFluid/Burgers-v0
   n_envs: 1

@@ -1,6 +1,7 @@
 # Burgers-v0 reward candidates for `prompts --candidates` (bench/prompt_search.py). The paper's binned L2 template,
 # and variants: numbers alone, words alone, the paper's contrasted with the rest state (zero control, L2 ~ 0.54),
-# and a ladder of nine stillness words ordered as all-mpnet-base-v2 ranks them, on a log scale of L2.
+# a ladder of nine stillness words ordered as all-mpnet-base-v2 ranks them, on a log scale of L2, and two ladders of
+# ten words whose cosines fall about in proportion to L2 (the second, the default, with its rungs lower).
 - &paper
   name: paper
   goal: "Level A L2 = 0.00"
@@ -46,3 +47,24 @@
         edges: [0.015, 0.025, 0.04, 0.07, 0.12, 0.2, 0.35, 0.6]
         names: ["perfectly still", "very calm", "calm", "almost still", "rippled", "choppy", "rough", "very rough",
                 "stormy"]
+- name: ladder-even
+  goal: "The fluid is perfectly still"
+  template:
+    format: "The fluid is {stillness}"
+    quantities: *l2
+    labels:
+      stillness:
+        of: l2
+        edges: [0.015, 0.025, 0.04, 0.07, 0.12, 0.2, 0.3, 0.45, 0.7]
+        names: &even_words ["perfectly still", "completely still", "totally still", "almost perfectly still",
+                            "perfectly calm", "quite still", "calm", "mostly still", "moving", "stormy"]
+- name: ladder-even-low
+  goal: "The fluid is perfectly still"
+  template:
+    format: "The fluid is {stillness}"
+    quantities: *l2
+    labels:
+      stillness:
+        of: l2
+        edges: [0.01, 0.015, 0.025, 0.04, 0.07, 0.12, 0.2, 0.3, 0.45]
+        names: *even_words

@@ -115,10 +115,11 @@ def test_cylinder_bins_of_the_papers_template(cp: float, sentence: str) -> None:
     ("l2", "sentence"),
     [
         (0.0, "The fluid is perfectly still"),
-        (0.0149, "The fluid is perfectly still"),
-        (0.015, "The fluid is very calm"),
-        (0.1, "The fluid is rippled"),
-        (0.6, "The fluid is stormy"),
+        (0.0099, "The fluid is perfectly still"),
+        (0.01, "The fluid is completely still"),
+        (0.1, "The fluid is quite still"),
+        (0.44, "The fluid is moving"),
+        (0.45, "The fluid is stormy"),
         (40.0, "The fluid is stormy"),
     ],
 )
