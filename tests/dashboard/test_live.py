@@ -60,7 +60,7 @@ def test_workers_and_frames_live(tmp_path: Path) -> None:
             try:
                 wait_until(lambda: "frame" in reader.names(), 30, "a frame event once a browser watches")
                 assert reader.names()[0] == "snapshot"
-                assert "workers" in reader.names()
+                wait_until(lambda: "workers" in reader.names(), 10, "a batch of worker updates")
                 response = httpx.get(f"{stack.url}/frames/w-a", timeout=5)
                 assert response.status_code == 200 and response.headers["content-type"] == "image/png"
                 assert response.content.startswith(b"\x89PNG")
@@ -101,8 +101,8 @@ def tiny_semantic_run(stack, tmp_path: Path, embedder_url: str, **overrides: obj
 def test_trainer_progress_and_sentences(tmp_path: Path, embedder_url: str) -> None:
     with topology() as stack:
         run_dir = train(tiny_semantic_run(stack, tmp_path, embedder_url))
-        runs = wait_until_runs(stack, 1)
-        run = runs[0]
+        wait_until(lambda: [len(r["points"]) for r in stack.state()["runs"]] == [4], 30, "the run's 4 rollouts")
+        run = stack.state()["runs"][0]
         assert run["run"] == run_dir.name and run["task"] == "pendulum" and run["reward"] == "semantic"
         steps = [point["steps"] for point in run["points"]]
         assert steps == sorted(steps) and steps[-1] == 256 and len(steps) == 4
@@ -114,8 +114,3 @@ def test_trainer_progress_and_sentences(tmp_path: Path, embedder_url: str) -> No
         train(tiny_semantic_run(stack, tmp_path, embedder_url, timesteps=384, resume=run_dir))
         wait_until(lambda: stack.state()["runs"][0]["points"][-1]["steps"] == 384, 30, "the resumed run's points")
         assert [p["steps"] for p in stack.state()["runs"][0]["points"]] == [64, 128, 192, 256, 320, 384]
-
-
-def wait_until_runs(stack, count: int) -> list[dict]:  # type: ignore[no-untyped-def]
-    wait_until(lambda: len(stack.state()["runs"]) >= count and stack.state()["runs"][0]["points"], 30, "progress")
-    return stack.state()["runs"]
