@@ -10,15 +10,18 @@ from __future__ import annotations
 
 import asyncio
 import math
-import time
 from collections import deque
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from typing import Any
+
+from linguafluid.sim.watch import StepRate
+from linguafluid.trainer.records import finite_or_null  # JSON has no NaN: figures not there yet go out as null
 
 CLIENT_QUEUE = 64  # events a browser may fall behind before it is dropped
 CURVE_POINTS = 2000  # points kept per run (a run publishes one per rollout)
 RATE_WINDOW = 20  # state updates over which steps/s is measured
+PUBLIC_WORKER_FIELDS = ("worker", "task", "steps", "episodes", "steps_per_second", "metric", "last_return", "frame")
 
 
 @dataclass
@@ -43,10 +46,10 @@ class WorkerView:
     metric: float = math.nan
     last_return: float = math.nan
     frame: int = 0  # version of the latest frame (0: none yet)
-    _rate: deque[tuple[float, int]] = field(default_factory=lambda: deque(maxlen=RATE_WINDOW), repr=False)
+    rate: StepRate = field(default_factory=lambda: StepRate(RATE_WINDOW), repr=False)
 
     def public(self) -> dict[str, Any]:
-        return {key: _finite(value) for key, value in asdict(self).items() if not key.startswith("_")}
+        return finite_or_null({key: getattr(self, key) for key in PUBLIC_WORKER_FIELDS})
 
 
 @dataclass
@@ -74,11 +77,6 @@ class Frame:
     media_type: str
     image: bytes
     version: int
-
-
-def _finite(value: Any) -> Any:
-    """JSON has no NaN: figures that do not exist yet go out as null."""
-    return None if isinstance(value, float) and not math.isfinite(value) else value
 
 
 class Hub:
@@ -167,14 +165,11 @@ class Hub:
         view = self.workers.get(worker)
         if view is None:  # a state update can overtake the liveliness token
             view = self.workers[worker] = WorkerView(worker, task)
-        if steps < view.steps:  # the worker restarted under the same id
-            view._rate.clear()
         view.steps, view.episodes, view.metric = steps, episodes, metric
         if returns:
             view.last_return = returns[-1]
-        view._rate.append((time.monotonic(), steps))
-        (t0, s0), (t1, s1) = view._rate[0], view._rate[-1]
-        view.steps_per_second = (s1 - s0) / (t1 - t0) if t1 > t0 else view.steps_per_second
+        view.rate.add(steps)
+        view.steps_per_second = view.rate.per_second()
         self._changed.add(worker)
 
     def frame(self, task: str, worker: str, media_type: str, image: bytes) -> None:
@@ -193,8 +188,8 @@ class Hub:
             # a new run, or the same run restarted from an earlier checkpoint: the curve starts again
             view = self.runs[run] = RunView(run, task, reward)
         view.total_steps = total_steps
-        view.points.append({key: _finite(value) for key, value in point.items()})
-        view.samples = [{key: _finite(value) for key, value in sample.items()} for sample in samples]
+        view.points.append(finite_or_null(point))
+        view.samples = finite_or_null(samples)
         self._broadcast(
             Event(
                 "progress",

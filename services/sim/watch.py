@@ -21,31 +21,47 @@ from linguafluid.sim.transport import open_session
 
 
 @dataclass
+class StepRate:
+    """A worker's env-steps/s over its last `window` state updates (a restarted worker starts it again)."""
+
+    window: int = 50
+    _samples: deque[tuple[float, int]] = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        self._samples = deque(maxlen=self.window)
+
+    def add(self, total_steps: int) -> None:
+        if self._samples and total_steps < self._samples[-1][1]:
+            self._samples.clear()
+        self._samples.append((time.monotonic(), total_steps))
+
+    def per_second(self) -> float:
+        if len(self._samples) < 2:
+            return 0.0
+        (t0, s0), (t1, s1) = self._samples[0], self._samples[-1]
+        return (s1 - s0) / (t1 - t0) if t1 > t0 else 0.0
+
+
+@dataclass
 class WorkerSummary:
     task: str
     total_steps: int = 0
     episodes: int = 0
     metric: float = float("nan")
     returns: deque[float] = field(default_factory=lambda: deque(maxlen=20))
-    rate_window: deque[tuple[float, int]] = field(default_factory=lambda: deque(maxlen=50))
+    rate: StepRate = field(default_factory=StepRate)
 
     def update(self, message: pb.StateUpdate) -> None:
         self.total_steps = message.total_steps
         self.episodes = message.episodes
         self.metric = float(np.mean(from_tensor(message.physical_metric)))
         self.returns.extend(message.finished_returns)
-        self.rate_window.append((time.monotonic(), message.total_steps))
-
-    def steps_per_second(self) -> float:
-        if len(self.rate_window) < 2:
-            return 0.0
-        (t0, s0), (t1, s1) = self.rate_window[0], self.rate_window[-1]
-        return (s1 - s0) / (t1 - t0) if t1 > t0 else 0.0
+        self.rate.add(message.total_steps)
 
     def line(self, worker: str) -> str:
         mean_return = f"{np.mean(self.returns):10.2f}" if self.returns else "         -"
         return (
-            f"{self.task:10s} {worker:24s} {self.steps_per_second():10.0f} {self.total_steps:12d} "
+            f"{self.task:10s} {worker:24s} {self.rate.per_second():10.0f} {self.total_steps:12d} "
             f"{self.episodes:9d} {mean_return} {self.metric:12.4f}"
         )
 
