@@ -51,6 +51,7 @@ def _device_helpers() -> dict[str, Any]:
         "_equilibrium_i",
         "_x_edge_row",
         "_y_edge_column",
+        "_store_absorbed",
         "_body_node",
     ):
         namespace[name] = _device(getattr(kernels, name), namespace)
@@ -60,7 +61,7 @@ def _device_helpers() -> dict[str, Any]:
 _D = _device_helpers()
 _scalars, _collide = _D["_scalars"], _D["_collide"]
 _x_edge_row, _y_edge_column, _body_node = _D["_x_edge_row"], _D["_y_edge_column"], _D["_body_node"]
-K_FAR = kernels.K_FAR
+_store_absorbed = _D["_store_absorbed"]
 
 
 @cuda.jit(fastmath=True)
@@ -101,9 +102,7 @@ def _bulk(src, dst, k, omega_p, omega_m, sigma_x, sigma_y, regularized):
         omega_m[x],
         regularized,
     )
-    sigma = max(sigma_x[x], sigma_y[y])
-    for i in range(9):
-        out[i, y, x] = r[i] - sigma * (r[i] - k[K_FAR + i])
+    _store_absorbed(out, y, x, r, max(sigma_x[x], sigma_y[y]), k)
 
 
 @cuda.jit(fastmath=True)

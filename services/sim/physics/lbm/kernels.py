@@ -335,6 +335,14 @@ def _add_force(forces, b, fx, fy, torque):
 
 
 @numba.njit(inline="always", fastmath=True, error_model="numpy")
+def _store_absorbed(out, y, x, r, sigma, k):
+    """Store one node's post-collision populations r, each relaxed towards the far field by sigma (zero outside the
+    absorbing layers). The CPU bulk pass writes its stores out instead: a loop over r stops it vectorising."""
+    for i in range(9):
+        out[i, y, x] = r[i] - sigma * (r[i] - k[K_FAR + i])
+
+
+@numba.njit(inline="always", fastmath=True, error_model="numpy")
 def _body_node(n, src, dst, k, s, omega_p, omega_m, sigma_x, sigma_y, links, spin, forces, pulled, regularized):
     """Redo fluid node n next to a body: Bouzidi bounce-back for its links, then the collision; add the links'
     momentum exchange to forces[body] = (F_x, F_y, torque). `pulled` is scratch space for 9 populations."""
@@ -381,9 +389,7 @@ def _body_node(n, src, dst, k, s, omega_p, omega_m, sigma_x, sigma_y, links, spi
         omega_m[x],
         regularized,
     )
-    sigma = max(sigma_x[x], sigma_y[y])
-    for i in range(9):
-        dst[i, y, x] = r[i] - sigma * (r[i] - k[K_FAR + i])
+    _store_absorbed(dst, y, x, r, max(sigma_x[x], sigma_y[y]), k)
 
 
 @numba.njit(fastmath=True, error_model="numpy", cache=True)
