@@ -4,7 +4,9 @@ States come from the task's whole state box (a grid over its physical coordinate
 zero-action and, with `--policy RUN`, trained policies; each state keeps its physical reward. Per candidate:
 
 - rank agreement with the physical reward (Kendall tau, Spearman rho) over the box and over the rollouts, flat
-  ranges and monotonicity violations;
+  ranges and monotonicity violations; tau also per rollout policy, since with `--policy` of a physical-reward run
+  the trained states are where a good policy spends its time, and a reward that cannot rank them gives PPO
+  nothing to refine;
 - the attractor check: the reward of the passive rest state (pendulum hanging still, Burgers under zero control,
   cylinder at xi = 0) against the goal's neighbourhood, and the share of states that score above the rest state
   while far from the goal. A reward that ranks rollouts well can still make the rest state a trap;
@@ -317,6 +319,8 @@ class Candidate:
     sentences_per_1e5_steps: float  # distinct sentences in the rollouts, scaled to 1e5 steps
     verdict: str = "ok"
     reasons: list[str] = field(default_factory=list)
+    # tau over each rollout policy's states alone ("random", "zero", "trained")
+    policy_tau: dict[str, float] = field(default_factory=dict)
     physical: np.ndarray = field(repr=False, default_factory=lambda: np.zeros(0))
     semantic: np.ndarray = field(repr=False, default_factory=lambda: np.zeros(0))
 
@@ -331,6 +335,7 @@ class Candidate:
             "reasons": self.reasons,
             "box_kendall_tau": self.box_tau,
             "rollout_kendall_tau": self.rollout_tau,
+            "kendall_tau_by_policy": self.policy_tau,
             "attractor": asdict(self.attractor) if self.attractor else None,
             "sentences_per_1e5_steps": self.sentences_per_1e5_steps,
             "analysis": asdict(self.analysis),
@@ -363,6 +368,11 @@ def judge(candidate: Candidate) -> tuple[str, list[str]]:
     if not failures:
         return "ok", []
     return "+".join(failures), list(failures.values())
+
+
+def _rollout_policies(samples: list[StateSample]) -> list[str]:
+    """The rollout policies among the samples, in the order they were collected."""
+    return [p for p in dict.fromkeys(s.policy for s in samples) if p != "grid"]
 
 
 def _tau(physical: np.ndarray, semantic: np.ndarray) -> float:
@@ -404,7 +414,9 @@ def evaluate_candidates(
     overstates the count of a template whose sentences repeat."""
     box = get_task(config.task).state_box
     physical = np.array([s.physical for s in samples])
-    is_grid = np.array([s.policy == "grid" for s in samples])
+    policies = np.array([s.policy for s in samples])
+    is_grid = policies == "grid"
+    rollout_policies = _rollout_policies(samples)
     grid = [s for s in samples if s.policy == "grid"]
     counted = sentence_samples if sentence_samples is not None else [s for s in samples if s.policy != "grid"]
     candidates = []
@@ -430,6 +442,7 @@ def evaluate_candidates(
                 analysis=analysis,
                 box_tau=_tau(physical[is_grid], semantic[is_grid]),
                 rollout_tau=_tau(physical[~is_grid], semantic[~is_grid]),
+                policy_tau={p: _tau(physical[policies == p], semantic[policies == p]) for p in rollout_policies},
                 attractor=attractor,
                 profiles=profiles,
                 sentences_per_1e5_steps=len(sentences) * 1e5 / len(counted) if counted else 0.0,
@@ -468,6 +481,13 @@ def report_markdown(config: TaskConfig, candidates: list[Candidate], samples: li
             f"{f'{a.rest_margin:.0%} ({a.margin_ratio:.2f})' if a else 'n/a'} | "
             f"{f'{a.far_high_share:.0%}' if a else 'n/a'} | {c.sentences_per_1e5_steps:,.0f} |"
         )
+    rollout_policies = _rollout_policies(samples)
+    if rollout_policies:
+        lines += ["", "## Tau by rollout policy", "", "| candidate | " + " | ".join(rollout_policies) + " |"]
+        lines.append("|---|" + "---|" * len(rollout_policies))
+        for c in candidates:
+            taus = " | ".join(_fmt(c.policy_tau.get(p, math.nan), 2) for p in rollout_policies)
+            lines.append(f"| {c.spec.name} | {taus} |")
     lines += ["", "## Verdicts", ""]
     for c in candidates:
         lines.append(f"- **{c.spec.name}**: {c.verdict}" + (": " + "; ".join(c.reasons) if c.reasons else ""))

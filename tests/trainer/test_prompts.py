@@ -27,6 +27,7 @@ from linguafluid.trainer.transforms import (
     MinMaxBetweenAnchors,
     RawCosine,
 )
+from scipy.stats import kendalltau
 
 ROOT = Path(__file__).resolve().parents[2]
 BURGERS = load_config(ROOT / "configs" / "burgers.yaml")
@@ -61,6 +62,10 @@ def test_repeated_sentence_over_a_range_is_reported_flat(embedder_url: str) -> N
     )
     (candidate,) = evaluate_candidates(BURGERS, [coarse], samples, embedder_url=embedder_url)
     assert candidate.analysis.distinct_sentences == 3
+    zero = [i for i, sample in enumerate(samples) if sample.policy == "zero"]
+    zero_tau = kendalltau(candidate.semantic[zero], candidate.physical[zero]).statistic
+    assert set(candidate.policy_tau) == {"random", "zero"}
+    assert candidate.policy_tau["zero"] == pytest.approx(zero_tau, nan_ok=True)
     # the physical reward is -L2, so "wavy" holds every state with physical reward in (-1.0, -0.5]
     wavy = [(lo, hi) for lo, hi in candidate.analysis.flat_ranges if lo >= -1.0 - 1e-9 and hi <= -0.5 + 1e-9]
     assert wavy, candidate.analysis.flat_ranges
@@ -184,7 +189,9 @@ def test_prompts_command_writes_a_report_with_verdicts(tmp_path: Path, embedder_
         assert candidate["verdict"] == "ok" or candidate["reasons"]
         assert {"rest_reward", "neighbourhood_reward", "far_high_share"} <= set(candidate["attractor"])
         assert candidate["sentences_per_1e5_steps"] > 0
-    assert "## Verdicts" in (tmp_path / "out" / "report.md").read_text()
+        assert set(candidate["kendall_tau_by_policy"]) == {"random", "zero"}
+    report_md = (tmp_path / "out" / "report.md").read_text()
+    assert "## Verdicts" in report_md and "## Tau by rollout policy" in report_md
     for name in ("relationships.png", "profiles.png"):
         assert_not_blank(tmp_path / "out" / name)
 
