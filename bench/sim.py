@@ -17,7 +17,7 @@ from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
-from linguafluid.sim.remote import RemoteVecEnv
+from linguafluid.trainer.remote import RemoteVecEnv
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _results import save_results
