@@ -8,7 +8,7 @@ MODELS ?= all-mpnet-base-v2 all-MiniLM-L6-v2
 TORCH_VERSION := 2.13.0
 
 TASK ?= pendulum
-TIMESTEPS ?= 200000
+TIMESTEPS ?= 160000
 EVAL_EPISODES ?= 20
 
 .PHONY: setup models tools test test-all lint run bench validate clean

@@ -34,7 +34,7 @@ services:
       LF_EMBEDDER_MODELS: ${LF_EMBEDDER_MODELS:-all-mpnet-base-v2}
       LF_EMBEDDER_HOST: 0.0.0.0
       LF_EMBEDDER_PORT: ${LF_EMBEDDER_PORT:-8100}
-      LF_EMBEDDER_COMPILE: ${LF_EMBEDDER_COMPILE:-true}
+      LF_EMBEDDER_COMPILE: ${LF_EMBEDDER_COMPILE:-false}  # true: 1.3x per batch for minutes of start-up (docs/architecture.md)
       LF_EMBEDDER_CACHE_DIR: .cache/embeddings
     ports: ["${LF_EMBEDDER_PORT:-8100}:${LF_EMBEDDER_PORT:-8100}"]
     volumes:
@@ -72,7 +72,7 @@ services:
     build: {context: ., dockerfile: services/trainer/Dockerfile}
     image: linguafluid-trainer
     command: ["python", "-m", "linguafluid.trainer", "run", "--config", "configs/${LF_TASK:-pendulum}.yaml",
-              "--timesteps", "${LF_TIMESTEPS:-200000}", "--episodes", "${LF_EVAL_EPISODES:-20}",
+              "--timesteps", "${LF_TIMESTEPS:-160000}", "--episodes", "${LF_EVAL_EPISODES:-20}",
               "--runs", "${LF_RUNS_DIR:-runs}", "--no-progress"]
     environment:
       LF_ZENOH_CONNECT: tcp/zenoh-router:${LF_ZENOH_PORT:-7447}

@@ -23,7 +23,7 @@ class EmbedderSettings(BaseSettings):
     port: int = 8100
     device: str = "auto"  # "auto": cuda when available, else cpu
     precision: Precision = "auto"  # "auto": bf16 on CUDA or on CPUs with AMX / AVX512-BF16, else fp32
-    compile: bool = False  # torch.compile the transformer: faster, but about a minute of start-up per model
+    compile: bool = False  # torch.compile the transformer: faster, but minutes of start-up per model on 2 cores
     threads: int | None = Field(default=None, ge=1, description="torch intra-op threads (default: torch's)")
 
     api_key: str | None = None  # when set, API endpoints require `Authorization: Bearer <key>`

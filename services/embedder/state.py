@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+import time
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 
@@ -47,8 +48,16 @@ class EmbedderState:
         encoders = []
         for name, spec in self.settings.named_model_specs():
             log.info("loading model %s from %s", name, spec)
+            if self.settings.compile:
+                log.info(
+                    "compiling %s with torch.compile: minutes on a first start on a small CPU, less once inductor's "
+                    "disk cache holds it (LF_EMBEDDER_COMPILE=false starts at once, about 1.3x slower per batch)",
+                    name,
+                )
+            started = time.perf_counter()
             encoder = self._encoder_factory(name, resolve_model(spec, self.settings.model_dir), self.settings)
             encoder.encode([WARMUP_TEXT])
+            log.info("model %s ready in %.0f s", name, time.perf_counter() - started)
             encoders.append(encoder)
         return encoders
 
