@@ -5,9 +5,10 @@ autocast, so no weight is re-cast on each call (about 1.2x over plain autocast a
 LayerNorm and embeddings keep fp32 weights, and outputs are normalised in fp32.
 
 `compile=True` runs the transformer's `forward` through torch.compile (inductor, freezing, dynamic shapes): about
-1.3x more on top of bf16 here, for about a minute of compilation at start-up (cached on disk by inductor for the
-next start). The module itself cannot be compiled, since sentence-transformers calls `forward` directly. Batch size
-1 is a shape of its own to the compiler, so both it and a larger batch are warmed before the model serves.
+1.3x more on top of bf16 here, for minutes of compilation at start-up (176 s on 2 cores, even with inductor's disk
+cache warm from an earlier start). The module itself cannot be compiled, since sentence-transformers calls
+`forward` directly. Batch size 1 is a shape of its own to the compiler, so both it and a larger batch are warmed
+before the model serves.
 """
 
 from __future__ import annotations

@@ -50,8 +50,8 @@ class EmbedderState:
             log.info("loading model %s from %s", name, spec)
             if self.settings.compile:
                 log.info(
-                    "compiling %s with torch.compile: minutes on a first start on a small CPU, less once inductor's "
-                    "disk cache holds it (LF_EMBEDDER_COMPILE=false starts at once, about 1.3x slower per batch)",
+                    "compiling %s with torch.compile: minutes on a small CPU (about 3 on 2 cores); "
+                    "LF_EMBEDDER_COMPILE=false starts at once, about 1.3x slower per batch",
                     name,
                 )
             started = time.perf_counter()
