@@ -124,7 +124,7 @@ def main() -> None:
         name += f" (compute capability {'.'.join(map(str, device.compute_capability))})"
     print(f"device: {name}", flush=True)
     record: dict = {"device": name}
-    # each part on its own: one that fails (and says why) leaves the others' figures
+    # the figures of every part that finished are saved, also when a later part fails
     try:
         record["parity_population_error"], record["parity_force_error"] = parity()
         print(

@@ -76,9 +76,10 @@ def evaluate(
     count = episodes or config.eval_episodes
     returns, semantic_returns, taus, rhos = [], [], [], []
     first: dict[str, Any] | None = None
+    draw = get_task(config.task).frame  # only the first rollout's last state is drawn
     try:
         for episode in tqdm(range(count), desc=f"evaluating {run_dir.name}", unit="episode", disable=None):
-            trace = rollout(model, env, seed_base + episode, get_task(config.task).frame if first is None else None)
+            trace = rollout(model, env, seed_base + episode, draw if first is None else None)
             descriptions = [template.describe(o, i) for o, i in zip(trace["obs"], trace["info"], strict=True)]
             semantic = semantic_rewards(client, config.goal, descriptions, transform)
             physical = np.asarray(trace["physical"])
