@@ -182,13 +182,27 @@ def test_state_stream_and_sigterm() -> None:
         subscriber = session.declare_subscriber(keys.states_pattern("pendulum"), collect)
         env = remote(procs, session=session)
         env.reset()
+
+        def wait_for(condition) -> None:  # type: ignore[no-untyped-def]
+            deadline = time.monotonic() + 30  # generous: on a loaded 2-core machine delivery can lag the replies
+            while not condition() and time.monotonic() < deadline:
+                time.sleep(0.05)
+
+        # A publication reaches only the subscribers whose declaration the worker already knows: step until an
+        # update arrives and the last warm-up step's has too; from then on every step's update must arrive, in order.
+        warmup = 0
+        while not updates and warmup < 600:
+            env.step(np.zeros((2, 1), np.float32))
+            warmup += 1
+            time.sleep(0.05)
+        wait_for(lambda: updates and updates[-1].total_steps == 2 * warmup)
+        assert updates and updates[-1].total_steps == 2 * warmup, "the state stream never reached the subscriber"
+        del updates[:]
         for _ in range(5):
             env.step(np.zeros((2, 1), np.float32))
-        deadline = time.monotonic() + 30  # generous: on a loaded 2-core machine delivery can lag the replies
-        while len(updates) < 5 and time.monotonic() < deadline:
-            time.sleep(0.05)
+        wait_for(lambda: len(updates) >= 5)
         subscriber.undeclare()
-        assert [u.total_steps for u in updates] == [2, 4, 6, 8, 10]
+        assert [u.total_steps for u in updates] == [2 * (warmup + i) for i in range(1, 6)]
         assert updates[-1].worker == "chatty" and updates[-1].task == "pendulum"
         assert procs[0].stop() == 0  # SIGTERM: clean exit
 
