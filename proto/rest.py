@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from typing import Literal
 
+from linguafluid.spec import RewardSpec, TransformSpec
 from pydantic import BaseModel, ConfigDict, Field, StrictStr
 
 
@@ -17,17 +18,70 @@ class _Request(BaseModel):
 
 
 class RewardRequest(_Request):
-    """Score each description against the goal: reward i = cos(embed(goal), embed(descriptions[i]))."""
+    """Score each description against the goal: reward i = cos(embed(goal), embed(descriptions[i])), or the
+    `transform` of cosines (e.g. a contrast with an anti-goal sentence) in the same request."""
 
     goal: StrictStr
     descriptions: list[StrictStr] = Field(min_length=1)
     model: StrictStr | None = None
+    transform: TransformSpec | None = None
 
 
 class RewardResponse(BaseModel):
     model: str
+    precision: str = Field(description="what computed the vectors: fp32 or bf16")
     rewards: list[float]
     cached: list[bool]
+
+
+# --- reward specs (`/v1/specs`) -------------------------------------------------------------------------------
+
+Info = dict[StrictStr, float | list[float]]  # numbers only: what a template may read from a step's info
+
+
+class SpecRecord(BaseModel):
+    """A registered spec and its id (a content hash of the canonical spec)."""
+
+    id: str
+    spec: RewardSpec
+
+
+class SpecListResponse(BaseModel):
+    specs: list[SpecRecord]
+
+
+class SpecRewardsRequest(_Request):
+    """Raw states in: one observation per state (a flat list of numbers) and, where the template reads them, infos."""
+
+    observations: list[list[float]] = Field(min_length=1)
+    infos: list[Info] | None = Field(default=None, description="one per observation, where given")
+
+
+class SpecRewardsResponse(BaseModel):
+    id: str
+    model: str
+    precision: str
+    rewards: list[float]
+    sentences: list[str]
+
+
+class SpecCheckRequest(SpecRewardsRequest):
+    """Sample states with the client's own physical rewards; which sample is the rest state and which the goal."""
+
+    physical_rewards: list[float] = Field(min_length=1)
+    rest_index: int | None = Field(default=None, ge=0, description="the passive rest state's sample")
+    goal_index: int | None = Field(default=None, ge=0, description="the goal state's sample")
+
+
+class SpecCheckResponse(SpecRewardsResponse):
+    kendall_tau: float | None = Field(description="null where either reward is constant")
+    spearman_rho: float | None
+    spread: float = Field(description="standard deviation of the semantic reward over the samples")
+    rest_share: float | None = Field(description="share of the samples scoring below the rest state")
+    rest_physical_share: float | None = Field(description="the same share by the physical reward")
+    goal_excess: float | None = Field(description="how far the best sample scores above the goal, share of range")
+    verdict: str = Field(description="ok, or trapped / misaimed / flat / weak joined by +")
+    reasons: list[str]
 
 
 class EmbedRequest(_Request):

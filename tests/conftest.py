@@ -1,4 +1,4 @@
-"""Shared test helpers: waiting for services; the LBM warm-up cache kept out of ~/.cache; real embedder processes
+"""Shared test helpers: waiting for services; the LBM warm-up cache and the reward specs kept out of ~/.cache; real embedder processes
 (MiniLM, and mpnet for the checks whose verdict is about the paper's model), started once per session when a test
 asks for one."""
 
@@ -25,16 +25,26 @@ def wait_until(condition: Callable[[], bool], timeout: float, what: str) -> None
     pytest.fail(f"timed out after {timeout:.0f}s waiting for {what}")
 
 
-@pytest.fixture(autouse=True, scope="session")
-def lbm_cache_dir(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
-    path = str(tmp_path_factory.mktemp("lbm-cache"))
-    previous = os.environ.get("LF_LBM_CACHE_DIR")
-    os.environ["LF_LBM_CACHE_DIR"] = path
+def _session_dir(tmp_path_factory: pytest.TempPathFactory, variable: str, name: str) -> Iterator[str]:
+    path = str(tmp_path_factory.mktemp(name))
+    previous = os.environ.get(variable)
+    os.environ[variable] = path
     yield path
     if previous is None:
-        os.environ.pop("LF_LBM_CACHE_DIR", None)
+        os.environ.pop(variable, None)
     else:
-        os.environ["LF_LBM_CACHE_DIR"] = previous
+        os.environ[variable] = previous
+
+
+@pytest.fixture(autouse=True, scope="session")
+def lbm_cache_dir(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
+    yield from _session_dir(tmp_path_factory, "LF_LBM_CACHE_DIR", "lbm-cache")
+
+
+@pytest.fixture(autouse=True, scope="session")
+def spec_dir(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
+    """Embedders started by the tests keep their reward specs here, not in ~/.cache."""
+    yield from _session_dir(tmp_path_factory, "LF_EMBEDDER_SPEC_DIR", "specs")
 
 
 @pytest.fixture(scope="session")

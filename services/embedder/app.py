@@ -12,7 +12,7 @@ from fastapi import FastAPI
 from linguafluid.embedder.errors import install_error_handlers
 from linguafluid.embedder.middleware import BodySizeLimit, RequestMetrics
 from linguafluid.embedder.openapi import install_openapi
-from linguafluid.embedder.routes import embed, ops, reward
+from linguafluid.embedder.routes import embed, ops, reward, specs
 from linguafluid.embedder.settings import EmbedderSettings
 from linguafluid.embedder.state import EmbedderState, EncoderFactory, load_sentence_encoder
 
@@ -55,6 +55,7 @@ def create_app(
     install_openapi(app, settings)
     app.include_router(reward.router)
     app.include_router(embed.router)
+    app.include_router(specs.router)
     app.include_router(ops.router)
     app.add_middleware(BodySizeLimit, max_bytes=settings.max_body_bytes)
     app.add_middleware(RequestMetrics, metrics=state.metrics)

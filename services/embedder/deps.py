@@ -12,6 +12,7 @@ from linguafluid.embedder.errors import ApiError
 from linguafluid.embedder.runtime import ModelRuntime
 from linguafluid.embedder.state import EmbedderState
 from linguafluid.proto.rest import ErrorResponse
+from linguafluid.spec import RewardTransform, TransformError
 
 log = logging.getLogger("linguafluid.embedder")
 
@@ -71,3 +72,20 @@ async def embed_texts(runtime: ModelRuntime, texts: list[str]) -> tuple[np.ndarr
     except Exception as error:
         log.exception("encoder failure on model %s", runtime.name)
         raise ApiError(503, "encoder_failed", f"model {runtime.name} failed: {type(error).__name__}") from error
+
+
+async def transform_rewards(
+    runtime: ModelRuntime, goal: str, sentences: list[str], transform: RewardTransform
+) -> tuple[np.ndarray, list[bool]]:
+    """The transform's reward of each sentence, and whether its vector came from a cache. One pass embeds the
+    goal, the transform's anchors and each distinct sentence once (their vectors are cached like any text)."""
+    distinct = list(dict.fromkeys(sentences))
+    head = 1 + len(transform.anchors)
+    vectors, cached = await embed_texts(runtime, [goal, *transform.anchors, *distinct])
+    try:
+        scores = transform.apply(vectors[0], vectors[1:head], vectors[head:])
+    except TransformError as error:
+        raise ApiError(422, "invalid_request", f"transform: {error}") from error
+    row = {sentence: i for i, sentence in enumerate(distinct)}
+    rows = [row[sentence] for sentence in sentences]
+    return scores[rows], [cached[head + i] for i in rows]

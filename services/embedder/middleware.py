@@ -8,7 +8,21 @@ import time
 from linguafluid.embedder.metrics import EmbedderMetrics
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
-KNOWN_PATHS = frozenset({"/reward", "/embed", "/v1/embeddings", "/models", "/health", "/ready", "/metrics"})
+KNOWN_PATHS = frozenset(
+    {"/reward", "/embed", "/v1/embeddings", "/v1/specs", "/models", "/health", "/ready", "/metrics"}
+)
+
+
+def path_label(path: str) -> str:
+    """The route a path belongs to, for metrics: spec ids are folded into `{id}` (no label per spec)."""
+    if path in KNOWN_PATHS:
+        return path
+    parts = path.split("/")  # "", "v1", "specs", id, [action]
+    if len(parts) in (4, 5) and parts[1:3] == ["v1", "specs"] and parts[3]:
+        action = parts[4] if len(parts) == 5 else None
+        if action in (None, "rewards", "check"):
+            return "/v1/specs/{id}" + (f"/{action}" if action else "")
+    return "other"
 
 
 async def _send_413(send: Send, limit: int) -> None:
@@ -81,7 +95,7 @@ class RequestMetrics:
         if scope["type"] != "http":
             await self.app(scope, receive, send)
             return
-        path = scope["path"] if scope["path"] in KNOWN_PATHS else "other"
+        path = path_label(scope["path"])
         status = 500
         start = time.perf_counter()
 

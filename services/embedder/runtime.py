@@ -45,6 +45,11 @@ class ModelRuntime:
     def dim(self) -> int:
         return self.encoder.info.dim
 
+    @property
+    def precision(self) -> str:
+        """fp32 or bf16: what computes this model's vectors (compiled or not)."""
+        return self.encoder.info.dtype.split("+")[0]
+
     async def embed(self, texts: list[str]) -> tuple[np.ndarray, list[bool]]:
         """Unit vectors for `texts` (one row each) and, per text, whether it came from a cache."""
         vectors: list[np.ndarray | None] = [self._lru.get(self.cache_key, text) for text in texts]

@@ -40,6 +40,17 @@ class EmbedderSettings(BaseSettings):
     cache_dir: Path | None = None  # persistent embedding store (SQLite); off when unset
     disk_cache_bytes: int = Field(default=2 * 1024**3, ge=1024 * 1024, description="bound of the disk store")
 
+    # Registered reward specs, one JSON file each: default <cache_dir>/specs, else ~/.cache/linguafluid/specs.
+    spec_dir: Path | None = None
+    max_specs: int = Field(default=10_000, ge=1, description="registered specs before 507")
+
+    def spec_directory(self) -> Path:
+        if self.spec_dir is not None:
+            return self.spec_dir
+        if self.cache_dir is not None:
+            return self.cache_dir / "specs"
+        return Path.home() / ".cache" / "linguafluid" / "specs"
+
     @field_validator("models")
     @classmethod
     def _distinct_named_models(cls, value: str) -> str:

@@ -14,6 +14,7 @@ from linguafluid.embedder.metrics import EmbedderMetrics
 from linguafluid.embedder.models import resolve_model
 from linguafluid.embedder.runtime import ModelRuntime
 from linguafluid.embedder.settings import EmbedderSettings
+from linguafluid.embedder.specs import SpecRegistry
 
 log = logging.getLogger("linguafluid.embedder")
 
@@ -39,6 +40,7 @@ class EmbedderState:
         self.store = (
             PersistentEmbeddingStore(settings.cache_dir, settings.disk_cache_bytes) if settings.cache_dir else None
         )
+        self.specs = SpecRegistry(settings.spec_directory(), settings.max_specs)
         self._encoder_factory = encoder_factory
 
     def load_encoders(self) -> list[SentenceEncoder]:

@@ -8,12 +8,12 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from linguafluid.client import EmbedderUnavailableError, RewardRequestError
 from linguafluid.settings import TrainerSettings
+from linguafluid.spec.templates import TemplateError
+from linguafluid.spec.transforms import TransformError
 from linguafluid.trainer.config import ConfigError
 from linguafluid.trainer.remote import WorkerError
-from linguafluid.trainer.reward import EmbedderUnavailableError, RewardRequestError
-from linguafluid.trainer.templates import TemplateError
-from linguafluid.trainer.transforms import TransformError
 
 if TYPE_CHECKING:
     from linguafluid.trainer.train import TrainOptions

@@ -14,11 +14,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
-from linguafluid.trainer.config import TemplateConfig
-from linguafluid.trainer.correlation import mean_defined
+from linguafluid.spec import RewardSpec
+from linguafluid.spec.correlation import mean_defined
 from linguafluid.trainer.tables import format_correlation
-from linguafluid.trainer.transforms import TransformConfig
 
 ROOT = Path(__file__).resolve().parents[2]
 CONFIGS = ROOT / "configs"
@@ -40,26 +38,20 @@ def load_evals(run_dirs: list[Path]) -> list[dict[str, Any]]:
     return evals
 
 
-def _reward_of(config: dict[str, Any]) -> tuple[Any, ...]:
-    """What defines a config's semantic reward, normalised (defaults filled in) so that a run's saved config and
-    the YAML it came from compare equal."""
-    template = TemplateConfig.model_validate(config["template"]).model_dump()
-    transform = TransformConfig.model_validate(config.get("reward_transform") or {}).model_dump()
-    model = (config.get("embedder") or {}).get("model")
-    return (config["goal"], template, transform, model)
-
-
 def reward_label(config_path: Path, task: str) -> str:
-    """ "paper's template" or "default" where the run's semantic reward is that of configs/paper/<task>.yaml or
-    configs/<task>.yaml as they are now, else "custom"."""
+    """ "paper's template" or "default" where the run's semantic reward (its spec id: defaults filled in, so a run's
+    saved config and the YAML it came from agree) is that of configs/paper/<task>.yaml or configs/<task>.yaml as
+    they are now, a candidate's name for configs/candidates/<task>-<name>.yaml, else "custom"."""
     if not config_path.exists():
         return "custom"
-    own = _reward_of(yaml.safe_load(config_path.read_text()))
-    for label, shipped in (
+    own = RewardSpec.from_file(config_path).id
+    shipped = [
         ("paper's template", CONFIGS / "paper" / f"{task}.yaml"),
         ("default", CONFIGS / f"{task}.yaml"),
-    ):
-        if shipped.exists() and _reward_of(yaml.safe_load(shipped.read_text())) == own:
+        *((path.stem.removeprefix(f"{task}-"), path) for path in sorted(CONFIGS.glob(f"candidates/{task}-*.yaml"))),
+    ]
+    for label, path in shipped:
+        if path.exists() and RewardSpec.from_file(path).id == own:
             return label
     return "custom"
 

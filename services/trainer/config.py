@@ -7,22 +7,12 @@ from typing import Any
 
 import yaml
 from linguafluid.sim.state_boxes import StateBox
-from linguafluid.trainer.templates import StateTemplate, TemplateError
-from linguafluid.trainer.transforms import TransformConfig
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from linguafluid.spec import RewardSpec, TemplateError, TemplateSpec, TransformSpec
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 
 class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid")
-
-
-class TemplateConfig(_Strict):
-    format: str
-    quantities: dict[str, str]
-    labels: dict[str, dict[str, Any]] = Field(default_factory=dict)
-
-    def build(self) -> StateTemplate:
-        return StateTemplate(self.format, self.quantities, self.labels)
 
 
 class EnvConfig(_Strict):
@@ -65,22 +55,13 @@ class EmbedderClientConfig(_Strict):
 class TaskConfig(_Strict):
     task: str
     goal: str = Field(min_length=1)
-    template: TemplateConfig
+    template: TemplateSpec
     env: EnvConfig
     ppo: PPOConfig = Field(default_factory=PPOConfig)
     timesteps: int = Field(default=1_000_000, ge=1)
     embedder: EmbedderClientConfig = Field(default_factory=EmbedderClientConfig)
     eval_episodes: int = Field(default=100, ge=1)
-    reward_transform: TransformConfig = Field(default_factory=TransformConfig)
-
-    @field_validator("template")
-    @classmethod
-    def _template_compiles(cls, template: TemplateConfig) -> TemplateConfig:
-        try:
-            template.build()
-        except TemplateError as error:
-            raise ValueError(str(error)) from None
-        return template
+    reward_transform: TransformSpec = Field(default_factory=TransformSpec)
 
     @model_validator(mode="after")
     def _template_describes_the_tasks_states(self) -> TaskConfig:
@@ -95,11 +76,11 @@ class TaskConfig(_Strict):
                 raise ValueError(f"template: {error}") from None
         return self
 
-    @field_validator("reward_transform")
-    @classmethod
-    def _transform_builds(cls, transform: TransformConfig) -> TransformConfig:
-        transform.build()
-        return transform
+    def reward_spec(self) -> RewardSpec:
+        """The config's reward part as the spec the embedder serves and `linguafluid.client` takes."""
+        return RewardSpec(
+            goal=self.goal, template=self.template, transform=self.reward_transform, model=self.embedder.model
+        )
 
 
 class _AnyInfo(dict):

@@ -18,11 +18,11 @@ import linguafluid.sim.envs  # noqa: F401  (registers LinguaFluid ids)
 import numpy as np
 from linguafluid.sim.frames import png
 from linguafluid.sim.tasks import get_task
+from linguafluid.spec.correlation import mean_defined, rank_correlations
 from linguafluid.trainer.config import load_config
-from linguafluid.trainer.correlation import mean_defined, rank_correlations
 from linguafluid.trainer.envs import UnitActionWrapper, make_env
 from linguafluid.trainer.records import write_json
-from linguafluid.trainer.reward import RewardClient, semantic_rewards
+from linguafluid.trainer.reward import client_from_config
 from linguafluid.trainer.tables import markdown_row
 from stable_baselines3 import PPO
 from tqdm import tqdm
@@ -71,8 +71,7 @@ def evaluate(
     overrides = dict(env_overrides or {})
     env = make_env(config, **overrides)
     name = "-".join(f"{key}-{value}" for key, value in sorted(overrides.items()))
-    client = RewardClient.from_config(config.embedder, url=embedder_url)
-    transform = config.reward_transform.build()
+    client = client_from_config(config.embedder, url=embedder_url)
     count = episodes or config.eval_episodes
     returns, semantic_returns, taus, rhos = [], [], [], []
     first: dict[str, Any] | None = None
@@ -81,7 +80,7 @@ def evaluate(
         for episode in tqdm(range(count), desc=f"evaluating {run_dir.name}", unit="episode", disable=None):
             trace = rollout(model, env, seed_base + episode, draw if first is None else None)
             descriptions = [template.describe(o, i) for o, i in zip(trace["obs"], trace["info"], strict=True)]
-            semantic = semantic_rewards(client, config.goal, descriptions, transform)
+            semantic = client.rewards(config.goal, descriptions, transform=config.reward_transform)
             physical = np.asarray(trace["physical"])
             tau, rho = rank_correlations(semantic, physical)
             returns.append(float(physical.sum()))

@@ -27,32 +27,26 @@ from typing import Any
 
 import numpy as np
 import yaml
+from linguafluid.client import RewardClient
 from linguafluid.sim.state_boxes import StateBox
 from linguafluid.sim.tasks import get_task
-from linguafluid.trainer.config import ConfigError, TaskConfig, TemplateConfig
-from linguafluid.trainer.correlation import rank_correlations
+from linguafluid.spec import TemplateSpec, TransformSpec
+from linguafluid.spec.correlation import rank_correlations
+from linguafluid.spec.judging import MIN_SPREAD, MIN_TAU, goal_excess, misaimed_reason, trap_reasons, verdict_of
+from linguafluid.spec.templates import StateTemplate
+from linguafluid.trainer.config import ConfigError, TaskConfig
 from linguafluid.trainer.envs import make_env
 from linguafluid.trainer.evaluate import load_policy
 from linguafluid.trainer.records import write_json
-from linguafluid.trainer.reward import RewardClient, semantic_rewards
-from linguafluid.trainer.templates import StateTemplate
-from linguafluid.trainer.transforms import RewardTransform, TransformConfig
+from linguafluid.trainer.reward import client_from_config
 from pydantic import BaseModel, ConfigDict, ValidationError
 from scipy.stats import kendalltau, spearmanr
 from tqdm import tqdm
 
 ROLLOUT_POLICIES = ("random", "zero")
-# Verdict thresholds (docs/results/prompt-search.md shows how they separate the rewards that trained from those that
-# did not). Compared with the physical reward over the box: the reward may rank the rest state at most this share
-# of the box higher than the physics does ...
-MAX_REST_EXCESS = 0.25
-# ... the goal's neighbourhood must lead the rest state by at least this fraction of the physical reward's lead ...
-MIN_MARGIN_RATIO = 0.3
-# ... and the reward must rank the box's states with at least this Kendall tau, and vary at all. The shares of
-# far states scoring high are reported but judge nothing: the default pendulum reward has 76% of its near-top states
-# far from the goal (upright but fast: states no policy can stay in) and trains as well as physical PPO.
-MIN_BOX_TAU = 0.3
-MIN_SPREAD = 1e-4
+# The verdict's thresholds are linguafluid.spec.judging's (shared with the embedder's /v1/specs/{id}/check). The
+# shares of far states scoring high are reported but judge nothing: the default pendulum reward has 76% of its
+# near-top states far from the goal (upright but fast: states no policy can stay in) and trains as well as physical PPO.
 FAR = 1.0  # distance from the goal (StateBox.distance) beyond which a state is far
 HIGH = 0.1  # a state scoring within this share of the reward's range below the goal's own reward scores like it
 NEAR = 0.4  # and within which it is the goal's neighbourhood
@@ -75,8 +69,8 @@ class CandidateSpec(BaseModel):
     name: str
     model: str | None = None  # None: the embedder's default
     goal: str
-    template: TemplateConfig
-    reward_transform: TransformConfig = TransformConfig()
+    template: TemplateSpec
+    reward_transform: TransformSpec = TransformSpec()
 
     @classmethod
     def of_config(cls, config: TaskConfig, name: str = "config", model: str | None = None) -> CandidateSpec:
@@ -98,19 +92,18 @@ def load_candidates(path: Path) -> list[CandidateSpec]:
         specs = [CandidateSpec.model_validate(item) for item in raw]
         for spec in specs:
             spec.template.build()
-            spec.reward_transform.build()
     except (ValidationError, ValueError) as error:
         raise ConfigError(f"{path}: {error}") from None
     return specs
 
 
-def load_templates(config: TaskConfig, path: Path | None) -> dict[str, TemplateConfig]:
+def load_templates(config: TaskConfig, path: Path | None) -> dict[str, TemplateSpec]:
     if path is None:
         return {"config": config.template}
     raw = yaml.safe_load(path.read_text())
     if not isinstance(raw, dict) or not raw:
         raise ConfigError(f"{path}: expected a mapping of template name -> template (format, quantities, labels)")
-    templates = {name: TemplateConfig.model_validate(spec) for name, spec in raw.items()}
+    templates = {name: TemplateSpec.model_validate(spec) for name, spec in raw.items()}
     for template in templates.values():
         template.build()
     return templates
@@ -126,7 +119,7 @@ def load_goals(config: TaskConfig, path: Path | None) -> list[str]:
 
 
 def cross_candidates(
-    config: TaskConfig, models: list[str | None], goals: list[str], templates: dict[str, TemplateConfig]
+    config: TaskConfig, models: list[str | None], goals: list[str], templates: dict[str, TemplateSpec]
 ) -> list[CandidateSpec]:
     """The config's own reward first, then every other (model, goal, template) with the config's transform."""
     own = CandidateSpec.of_config(config)
@@ -258,6 +251,7 @@ class AttractorCheck:
     physical_margin: float  # the same by the physical reward
     far_high_share: float  # of the box states scoring within HIGH of the goal's own reward, the share beyond FAR
     above_rest_far_share: float  # of the box states scoring above the rest state, the share farther than FAR
+    goal_excess: float = 0.0  # how far the box's best state scores above the goal, as a share of the range
 
     @property
     def rest_excess(self) -> float:
@@ -297,6 +291,7 @@ def attractor_check(box: StateBox, grid: list[StateSample], grid_rewards: np.nda
         physical_margin=physical_margin,
         far_high_share=far_share(grid_rewards >= goal - HIGH * (float(np.ptp(grid_rewards)) or math.inf)),
         above_rest_far_share=far_share(grid_rewards > rest),
+        goal_excess=goal_excess(grid_rewards, goal),
     )
 
 
@@ -344,30 +339,22 @@ class Candidate:
 
 
 def judge(candidate: Candidate) -> tuple[str, list[str]]:
-    """`ok`, or the failing checks joined by '+', with one reason per failed check."""
+    """`ok`, or the failing checks joined by '+', with one reason per failed check (linguafluid.spec.judging)."""
     failures: dict[str, str] = {}
     a = candidate.attractor
     if a is not None:
-        trap = []
-        if a.rest_excess > MAX_REST_EXCESS:
-            trap.append(
-                f"the rest state scores above {a.rest_percentile:.0%} of the box, the physics puts it above "
-                f"{a.rest_physical_percentile:.0%} (at most {MAX_REST_EXCESS:.0%} more)"
-            )
-        if a.margin_ratio < MIN_MARGIN_RATIO:
-            trap.append(
-                f"the goal's neighbourhood leads the rest state by {a.rest_margin:.0%} of the reward's range, "
-                f"{a.margin_ratio:.2f} of the physical reward's lead (needs {MIN_MARGIN_RATIO})"
-            )
+        trap = trap_reasons(
+            a.rest_percentile, a.rest_physical_percentile, a.rest_margin, a.physical_margin, "the goal's neighbourhood"
+        )
         if trap:
             failures["trapped"] = "; ".join(trap)
+        if reason := misaimed_reason(a.goal_excess):
+            failures["misaimed"] = reason
     if candidate.analysis.spread < MIN_SPREAD:
         failures["flat"] = f"the reward hardly varies (std {candidate.analysis.spread:.2e})"
-    if not math.isnan(candidate.box_tau) and candidate.box_tau < MIN_BOX_TAU:
-        failures["weak"] = f"it ranks the box's states with tau {candidate.box_tau:.2f} (needs {MIN_BOX_TAU})"
-    if not failures:
-        return "ok", []
-    return "+".join(failures), list(failures.values())
+    if not math.isnan(candidate.box_tau) and candidate.box_tau < MIN_TAU:
+        failures["weak"] = f"it ranks the box's states with tau {candidate.box_tau:.2f} (needs {MIN_TAU})"
+    return verdict_of(failures)
 
 
 def _rollout_policies(samples: list[StateSample]) -> list[str]:
@@ -384,7 +371,7 @@ def _profiles(
     box: StateBox,
     goal: str,
     template: StateTemplate,
-    transform: RewardTransform,
+    transform: TransformSpec,
     client: RewardClient,
     points: int = 61,
 ) -> list[Profile]:
@@ -393,7 +380,7 @@ def _profiles(
         values = np.linspace(low, high, points)
         states = [box.point({**box.goal, name: float(v)}) for v in values]
         descriptions = [template.describe(obs, info) for obs, info, _ in states]
-        rewards = semantic_rewards(client, goal, descriptions, transform)
+        rewards = client.rewards(goal, descriptions, transform=transform)
         profiles.append(Profile(name, values.tolist(), rewards.tolist()))
     return profiles
 
@@ -421,13 +408,13 @@ def evaluate_candidates(
     counted = sentence_samples if sentence_samples is not None else [s for s in samples if s.policy != "grid"]
     candidates = []
     for spec in specs:
-        client = RewardClient.from_config(config.embedder.model_copy(update={"model": spec.model}), url=embedder_url)
+        client = client_from_config(config.embedder.model_copy(update={"model": spec.model}), url=embedder_url)
         try:
-            template, transform = spec.template.build(), spec.reward_transform.build()
+            template, transform = spec.template.build(), spec.reward_transform
             descriptions = [template.describe(s.obs, s.info) for s in samples]
             distinct = sorted(set(descriptions))
             index = {text: i for i, text in enumerate(distinct)}
-            scores = semantic_rewards(client, spec.goal, distinct, transform)
+            scores = client.rewards(spec.goal, distinct, transform=transform)
             semantic = scores[[index[d] for d in descriptions]]
             analysis = analyse(physical, semantic, flat_fraction=flat_fraction)
             analysis.distinct_sentences = len(set(descriptions))

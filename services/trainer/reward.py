@@ -7,126 +7,32 @@ embedder for all of a vector step's rewards in one `/reward` call.
 
 from __future__ import annotations
 
-import logging
-import time
 from collections import deque
 from collections.abc import Sequence
 from concurrent.futures import Future, ThreadPoolExecutor
 from typing import Any
 
-import httpx
 import numpy as np
-from linguafluid.proto.rest import EmbedRequest, EmbedResponse, RewardRequest, RewardResponse
+from linguafluid.client import RewardClient
 from linguafluid.settings import TrainerSettings
+from linguafluid.spec import StateTemplate, TransformSpec
 from linguafluid.trainer.config import EmbedderClientConfig
-from linguafluid.trainer.templates import StateTemplate
-from linguafluid.trainer.transforms import RawCosine, RewardTransform
 from stable_baselines3.common.buffers import RolloutBuffer
 from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
 
-log = logging.getLogger("linguafluid.trainer")
-
-
-class EmbedderUnavailableError(RuntimeError):
-    """The embedder did not answer within the retry budget."""
-
-
-class RewardRequestError(RuntimeError):
-    """The embedder refused a request (a client-side bug: bad template output, unknown model...)."""
-
-
-MAX_TEXTS_PER_REQUEST = 1024  # the embedder's default limit
 SAMPLES_KEPT = 8  # sentences of a rollout kept for the dashboard
 
 
-class RewardClient:
-    """`POST /reward` with retries: connection failures, 429 and 503 are retried with exponential backoff for up to
-    `retry_for_s` seconds, then `EmbedderUnavailableError` says so. Other errors raise at once. Never a zero."""
-
-    def __init__(
-        self,
-        url: str,
-        *,
-        model: str | None = None,
-        api_key: str | None = None,
-        timeout_s: float = 30.0,
-        retry_for_s: float = 60.0,
-    ) -> None:
-        headers = {"Authorization": f"Bearer {api_key}"} if api_key else {}
-        self.url = url.rstrip("/")
-        self.model = model
-        self.retry_for_s = retry_for_s
-        self._http = httpx.Client(base_url=self.url, timeout=timeout_s, headers=headers)
-        self.served_model: str | None = None  # the model the embedder answered with
-        self.calls = 0
-        self.descriptions = 0
-        self.cached = 0
-
-    @classmethod
-    def from_config(cls, config: EmbedderClientConfig, url: str | None = None) -> RewardClient:
-        """URL: the argument, else $LF_EMBEDDER_URL, else the config's; API key from $LF_EMBEDDER_API_KEY."""
-        settings = TrainerSettings()
-        return cls(
-            url or settings.embedder_url or config.url,
-            model=config.model,
-            api_key=settings.embedder_api_key,
-            timeout_s=config.timeout_s,
-            retry_for_s=config.retry_for_s,
-        )
-
-    def rewards(self, goal: str, descriptions: Sequence[str]) -> np.ndarray:
-        body = RewardRequest(goal=goal, descriptions=list(descriptions), model=self.model).model_dump(exclude_none=True)
-        return self._parse(self._post("/reward", body), len(descriptions))
-
-    def _post(self, path: str, body: dict[str, Any]) -> httpx.Response:
-        deadline = time.monotonic() + self.retry_for_s
-        delay = 0.1
-        while True:
-            try:
-                response = self._http.post(path, json=body)
-            except httpx.TransportError as error:
-                problem = f"{type(error).__name__}: {error}"
-            else:
-                if response.status_code == 200:
-                    return response
-                if response.status_code not in (429, 503):
-                    raise RewardRequestError(
-                        f"embedder at {self.url} refused {path}: {response.status_code} {response.text[:500]}"
-                    )
-                problem = f"HTTP {response.status_code}: {response.text[:200]}"
-            if time.monotonic() + delay > deadline:
-                raise EmbedderUnavailableError(
-                    f"embedder at {self.url} unavailable for {self.retry_for_s:.0f}s (last: {problem}); "
-                    "is it running? (python -m linguafluid.embedder)"
-                )
-            log.warning("embedder not answering (%s); retrying in %.1fs", problem, delay)
-            time.sleep(delay)
-            delay = min(delay * 2, 5.0)
-
-    def embed(self, texts: Sequence[str]) -> np.ndarray:
-        """Unit embeddings from `/embed` (same retry policy as `rewards`), for transforms that need vectors."""
-        body = EmbedRequest(texts=list(texts), model=self.model).model_dump(exclude_none=True)
-        response = self._post("/embed", body)
-        answer = EmbedResponse.model_validate_json(response.content)
-        self.served_model = answer.model
-        vectors = np.asarray(answer.embeddings, dtype=np.float32)
-        if vectors.shape[0] != len(texts):
-            raise RewardRequestError(f"embedder answered {vectors.shape[0]} embeddings for {len(texts)} texts")
-        return vectors
-
-    def _parse(self, response: httpx.Response, expected: int) -> np.ndarray:
-        answer = RewardResponse.model_validate_json(response.content)
-        self.served_model = answer.model
-        rewards = np.asarray(answer.rewards, dtype=np.float64)
-        if rewards.shape != (expected,) or not np.all(np.isfinite(rewards)):
-            raise RewardRequestError(f"embedder answered {rewards.shape} rewards for {expected} descriptions")
-        self.calls += 1
-        self.descriptions += expected
-        self.cached += sum(answer.cached)
-        return rewards
-
-    def close(self) -> None:
-        self._http.close()
+def client_from_config(config: EmbedderClientConfig, url: str | None = None) -> RewardClient:
+    """URL: the argument, else $LF_EMBEDDER_URL, else the config's; API key from $LF_EMBEDDER_API_KEY."""
+    settings = TrainerSettings()
+    return RewardClient(
+        url or settings.embedder_url or config.url,
+        model=config.model,
+        api_key=settings.embedder_api_key,
+        timeout_s=config.timeout_s,
+        retry_for_s=config.retry_for_s,
+    )
 
 
 def describe_batch(
@@ -141,7 +47,8 @@ def describe_batch(
 
 
 class SemanticRewardVecEnv(VecEnvWrapper):
-    """Replaces the env's reward by cos(phi(goal), phi(description of the new state)), or a transform of it.
+    """Replaces the env's reward by cos(phi(goal), phi(description of the new state)), or a transform of it
+    (one `/reward` request per chunk, whatever the transform).
 
     The physical reward stays in `info["physical_reward"]`, the state's sentence in `info["description"]`, the
     semantic reward in `info["semantic_reward"]`. With `deferred=True` a step returns a placeholder 0 (and
@@ -160,13 +67,13 @@ class SemanticRewardVecEnv(VecEnvWrapper):
         *,
         deferred: bool,
         chunk: int = 256,
-        transform: RewardTransform | None = None,
+        transform: TransformSpec | None = None,
     ) -> None:
         super().__init__(venv)
         self.template = template
         self.goal = goal
         self.client = client
-        self.transform = transform or RawCosine()
+        self.transform = transform or TransformSpec()
         self.deferred = deferred
         self.chunk = max(chunk, self.num_envs)
         self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="reward") if deferred else None
@@ -195,7 +102,7 @@ class SemanticRewardVecEnv(VecEnvWrapper):
             if len(self._queued) >= self.chunk:
                 self._submit()
             return observations, np.zeros_like(physical), dones, infos
-        semantic = self.transform(self.client, self.goal, descriptions)
+        semantic = self._score(descriptions)
         for info, reward in zip(infos, semantic, strict=True):
             info["semantic_reward"] = float(reward)
         self._samples.append((descriptions[0], float(semantic[0]), float(physical[0])))
@@ -204,7 +111,10 @@ class SemanticRewardVecEnv(VecEnvWrapper):
     def _submit(self) -> None:
         assert self._pool is not None
         queued, self._queued = self._queued, []
-        self._pending.append(self._pool.submit(self.transform, self.client, self.goal, queued))
+        self._pending.append(self._pool.submit(self._score, queued))
+
+    def _score(self, descriptions: list[str]) -> np.ndarray:
+        return self.client.rewards(self.goal, descriptions, transform=self.transform)
 
     def drain(self) -> np.ndarray:
         """(steps, n_envs) semantic rewards of every step since the last drain, in order (waits for them)."""
@@ -261,13 +171,3 @@ class DeferredRewardBuffer(RolloutBuffer):
 def deferred_reward_kwargs(wrapper: SemanticRewardVecEnv) -> dict[str, Any]:
     """PPO keyword arguments that make its rollout buffer add `wrapper`'s deferred rewards."""
     return {"rollout_buffer_class": DeferredRewardBuffer, "rollout_buffer_kwargs": {"reward_source": wrapper}}
-
-
-def semantic_rewards(
-    client: RewardClient, goal: str, descriptions: list[str], transform: RewardTransform | None = None
-) -> np.ndarray:
-    """Rewards for any number of descriptions, in requests the embedder accepts (leaving room for anchors)."""
-    transform = transform or RawCosine()
-    step = MAX_TEXTS_PER_REQUEST - 8
-    parts = [transform(client, goal, descriptions[i : i + step]) for i in range(0, len(descriptions), step)]
-    return np.concatenate(parts)

@@ -22,8 +22,8 @@ from linguafluid.trainer.envs import make_vec_env
 from linguafluid.trainer.progress import ProgressPublisher, progress_message
 from linguafluid.trainer.reward import (
     DeferredRewardBuffer,
-    RewardClient,
     SemanticRewardVecEnv,
+    client_from_config,
     deferred_reward_kwargs,
 )
 from stable_baselines3 import PPO
@@ -151,9 +151,9 @@ def build_env(config: TaskConfig, options: TrainOptions) -> tuple[VecEnv, Semant
     )
     if options.reward == "physical":
         return venv, None
-    client = RewardClient.from_config(config.embedder, url=options.embedder_url)
+    client = client_from_config(config.embedder, url=options.embedder_url)
     wrapper = SemanticRewardVecEnv(
-        venv, config.template.build(), config.goal, client, deferred=True, transform=config.reward_transform.build()
+        venv, config.template.build(), config.goal, client, deferred=True, transform=config.reward_transform
     )
     return wrapper, wrapper
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from linguafluid.embedder.encoder import SentenceEncoder
 from linguafluid.embedder.models import resolve_model
-from linguafluid.embedder.similarity import cosine_rewards
+from linguafluid.spec import cosine_rewards
 from scipy.stats import kendalltau
 
 MPNET = "all-mpnet-base-v2"

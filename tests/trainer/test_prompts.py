@@ -10,7 +10,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 from linguafluid.sim.state_boxes import PENDULUM
-from linguafluid.trainer.config import TemplateConfig, load_config
+from linguafluid.spec import TemplateSpec
+from linguafluid.trainer.config import load_config
 from linguafluid.trainer.prompts import (
     CandidateSpec,
     analyse,
@@ -20,19 +21,14 @@ from linguafluid.trainer.prompts import (
     judge,
     load_candidates,
 )
-from linguafluid.trainer.reward import RewardClient
-from linguafluid.trainer.transforms import (
-    ContrastWithAntiGoal,
-    GoalBaselineProjection,
-    MinMaxBetweenAnchors,
-    RawCosine,
-)
+from linguafluid.client import RewardClient
 from scipy.stats import kendalltau
 
 ROOT = Path(__file__).resolve().parents[2]
 BURGERS = load_config(ROOT / "configs" / "burgers.yaml")
 PAPER_PENDULUM = load_config(ROOT / "configs" / "paper" / "pendulum.yaml")
-PENDULUM_DEFAULT = load_config(ROOT / "configs" / "pendulum.yaml")
+PENDULUM_CONTRAST = load_config(ROOT / "configs" / "pendulum.yaml")
+PENDULUM_PROJECTION = load_config(ROOT / "configs" / "candidates" / "pendulum-projection.yaml")
 
 
 def test_monotone_relationship_has_tau_one_and_no_flat_range() -> None:
@@ -54,7 +50,7 @@ def test_repeated_sentence_over_a_range_is_reported_flat(embedder_url: str) -> N
     coarse = CandidateSpec(
         name="coarse",
         goal="The flow is calm",
-        template=TemplateConfig(
+        template=TemplateSpec(
             format="The flow is {size}",
             quantities={"l2": 'info["observation_l2"]'},
             labels={"size": {"of": "l2", "edges": [0.5, 1.0], "names": ["calm", "wavy", "wild"]}},
@@ -75,26 +71,31 @@ def test_transforms_preserve_ranking_where_they_should(embedder_url: str) -> Non
     client = RewardClient(embedder_url)
     goal = "Level A L2 = 0.00"
     texts = [f"Level B L2 = {v:.2f}" for v in np.linspace(0.2, 0.29, 10)] + ["collapse L2 = 3.00", "Level A L2 = 0.05"]
-    raw = RawCosine()(client, goal, texts)
-    rescaled = MinMaxBetweenAnchors("Level A L2 = 0.00", "collapse L2 = 9.99")(client, goal, texts)
+    raw = client.rewards(goal, texts)
+    minmax = {"kind": "minmax", "best": "Level A L2 = 0.00", "worst": "collapse L2 = 9.99"}
+    rescaled = client.rewards(goal, texts, transform=minmax)
     assert np.array_equal(np.argsort(raw, kind="stable"), np.argsort(rescaled, kind="stable"))  # affine, monotone
-    unprojected = GoalBaselineProjection("A description of the state", alpha=0.0)(client, goal, texts)
-    np.testing.assert_allclose(unprojected, raw, atol=1e-5)  # alpha = 0 is the cosine itself
     baseline = "A description of the state"
-    projected = GoalBaselineProjection(baseline, alpha=1.0)(client, goal, [goal, baseline, *texts])
+    unprojected = client.rewards(goal, texts, transform={"kind": "projection", "baseline": baseline, "alpha": 0.0})
+    np.testing.assert_allclose(unprojected, raw, atol=1e-5)  # alpha = 0 is the cosine itself
+    projection = {"kind": "projection", "baseline": baseline, "alpha": 1.0}
+    projected = client.rewards(goal, [goal, baseline, *texts], transform=projection)
     g, b = client.embed([goal, baseline]).astype(np.float64)
     assert projected[0] == pytest.approx(1.0)  # the goal itself: no residual
     assert projected[1] == pytest.approx(1.0 - 0.5 * float((g - b) @ (g - b)), abs=1e-5)  # the whole direction
     assert np.all(projected[2:] > projected[1])  # every state sentence lies nearer the goal, along g - b
+    assert client.calls == 4  # one /reward request per transform, its anchors included
 
 
 def test_contrast_is_the_difference_of_two_cosines(embedder_url: str) -> None:
     client = RewardClient(embedder_url)
     texts = ["The pendulum is upright", "The pendulum hangs down", "A cat"]
-    towards = RawCosine()(client, "The pendulum is upright", texts)
-    away = RawCosine()(client, "The pendulum hangs down", texts)
-    contrast = ContrastWithAntiGoal("The pendulum hangs down")(client, "The pendulum is upright", texts)
-    np.testing.assert_allclose(contrast, towards - away, atol=1e-6)
+    towards = client.rewards("The pendulum is upright", texts)
+    away = client.rewards("The pendulum hangs down", texts)
+    contrast = client.rewards(
+        "The pendulum is upright", texts, transform={"kind": "contrast", "baseline": "The pendulum hangs down"}
+    )
+    np.testing.assert_array_equal(contrast, towards - away)  # float32 cosines, subtracted in float64
     assert contrast[0] > 0 > contrast[1]  # like the goal scores up, like the anti-goal scores down
 
 
@@ -123,10 +124,16 @@ def test_the_lab_calls_the_papers_pendulum_template_trapped(mpnet_embedder_url: 
     assert candidate.reasons and all(isinstance(r, str) and r for r in candidate.reasons)
 
 
-def test_the_lab_passes_the_shipped_pendulum_default(mpnet_embedder_url: str) -> None:
-    candidate = _judged(PENDULUM_DEFAULT, mpnet_embedder_url)
-    assert candidate.verdict == "ok", candidate.reasons
-    profile = {p.coordinate: p for p in candidate.profiles}["theta"]
+def test_the_lab_calls_the_contrast_misaimed_and_passes_the_projection(mpnet_embedder_url: str) -> None:
+    """The words contrasted with the rest state score "nearly upright and swinging" above the goal's own sentence
+    (the policy then settles beside upright); the same words with the goal-baseline projection put the goal on top."""
+    contrast = _judged(PENDULUM_CONTRAST, mpnet_embedder_url)
+    assert contrast.verdict == "misaimed", contrast.reasons
+    assert contrast.attractor is not None and contrast.attractor.goal_excess > 0.05
+    projection = _judged(PENDULUM_PROJECTION, mpnet_embedder_url)
+    assert projection.verdict == "ok", projection.reasons
+    assert projection.attractor is not None and projection.attractor.goal_excess == 0.0
+    profile = {p.coordinate: p for p in projection.profiles}["theta"]
     rewards = np.asarray(profile.rewards)
     assert rewards[np.argmin(np.abs(profile.values))] > rewards[0]  # upright beats hanging on the theta profile
 
@@ -145,10 +152,13 @@ def test_judge_names_every_failure() -> None:
         physical_margin=0.5,
         far_high_share=0.8,
         above_rest_far_share=0.5,
+        goal_excess=0.1,
     )
     spec = CandidateSpec(name="x", goal="g", template=PAPER_PENDULUM.template)
     verdict, reasons = judge(Candidate(spec, "m", flat, 0.1, 0.1, trap, [], 0.0))
-    assert verdict == "trapped+flat+weak" and len(reasons) == 3
+    assert verdict == "trapped+misaimed+flat+weak" and len(reasons) == 4
+    trap.goal_excess = 0.02  # at the margin: the goal counts as on top
+    assert judge(Candidate(spec, "m", flat, 0.1, 0.1, trap, [], 0.0))[0] == "trapped+flat+weak"
 
 
 def test_search_candidates_parse() -> None:

@@ -7,8 +7,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from linguafluid.spec.templates import StateTemplate, TemplateError
 from linguafluid.trainer.config import load_config
-from linguafluid.trainer.templates import StateTemplate, TemplateError
 
 ROOT = Path(__file__).resolve().parents[2]
 

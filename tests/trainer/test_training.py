@@ -11,7 +11,8 @@ from linguafluid.trainer.compare import load_evals, paper_table
 from linguafluid.trainer.config import load_config
 from linguafluid.trainer.envs import make_vec_env
 from linguafluid.trainer.evaluate import evaluate
-from linguafluid.trainer.reward import DeferredRewardBuffer, RewardClient, SemanticRewardVecEnv, deferred_reward_kwargs
+from linguafluid.client import RewardClient
+from linguafluid.trainer.reward import DeferredRewardBuffer, SemanticRewardVecEnv, deferred_reward_kwargs
 from linguafluid.trainer.train import TrainOptions, new_run_dir, train
 from stable_baselines3 import PPO
 
@@ -120,7 +121,7 @@ def test_a_transform_chosen_in_the_config_shapes_the_training_reward(embedder_ur
     path = tmp_path / "pendulum-minmax.yaml"
     path.write_text(text)
     config = load_config(path)
-    transform = config.reward_transform.build()
+    transform = config.reward_transform
     venv = make_vec_env(config, local=True, n_envs=2)
     client = RewardClient(embedder_url)
     wrapper = SemanticRewardVecEnv(
@@ -129,7 +130,7 @@ def test_a_transform_chosen_in_the_config_shapes_the_training_reward(embedder_ur
     wrapper.seed(0)
     wrapper.reset()
     _, rewards, _, infos = wrapper.step(np.zeros((2, 1), np.float32))
-    expected = transform(client, config.goal, [info["description"] for info in infos])
+    expected = client.rewards(config.goal, [info["description"] for info in infos], transform=transform)
     np.testing.assert_allclose(rewards, expected, rtol=1e-6)
     raw = client.rewards(config.goal, [info["description"] for info in infos])
     assert not np.allclose(rewards, raw)  # rescaled, not the raw cosine

@@ -3,9 +3,16 @@
 from __future__ import annotations
 
 from fastapi import APIRouter, Depends, Request, Response
-from linguafluid.embedder.deps import ERROR_RESPONSES, check_texts, embed_texts, get_runtime, get_state, require_api_key
-from linguafluid.embedder.similarity import cosine_rewards
+from linguafluid.embedder.deps import (
+    ERROR_RESPONSES,
+    check_texts,
+    get_runtime,
+    get_state,
+    require_api_key,
+    transform_rewards,
+)
 from linguafluid.proto.rest import RewardRequest, RewardResponse
+from linguafluid.spec import TransformSpec
 
 router = APIRouter(dependencies=[Depends(require_api_key)])
 
@@ -14,9 +21,12 @@ router = APIRouter(dependencies=[Depends(require_api_key)])
 async def reward(body: RewardRequest, request: Request) -> Response:
     state = get_state(request)
     runtime = get_runtime(state, body.model)
+    transform = (body.transform or TransformSpec()).build()
     check_texts(state, [body.goal], "goal")
+    check_texts(state, list(transform.anchors), "transform")
     check_texts(state, body.descriptions, "descriptions")
-    vectors, cached = await embed_texts(runtime, [body.goal, *body.descriptions])
-    rewards = cosine_rewards(vectors[0], vectors[1:])
-    answer = RewardResponse.model_construct(model=runtime.name, rewards=rewards.tolist(), cached=cached[1:])
+    rewards, cached = await transform_rewards(runtime, body.goal, body.descriptions, transform)
+    answer = RewardResponse.model_construct(
+        model=runtime.name, precision=runtime.precision, rewards=rewards.tolist(), cached=cached
+    )
     return Response(answer.model_dump_json(), media_type="application/json")

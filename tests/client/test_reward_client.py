@@ -6,7 +6,7 @@ import time
 
 import pytest
 from linguafluid.local import free_port
-from linguafluid.trainer.reward import EmbedderUnavailableError, RewardClient, RewardRequestError
+from linguafluid.client import EmbedderUnavailableError, RewardClient, RewardRequestError
 
 
 def test_no_embedder_means_a_clear_error_after_the_retry_budget() -> None:

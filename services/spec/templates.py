@@ -10,6 +10,11 @@ A template names quantities, each an arithmetic expression over the observation 
 
 Bin i holds edges[i-1] <= x < edges[i]; the first and last bins are open-ended. A NaN or infinite quantity is an
 error, never a sentence: a broken state must not earn a reward.
+
+Templates arrive over the network (the embedder's `POST /v1/specs`), so every part of one is bounded before anything
+is compiled or evaluated (`LIMITS`): expression length and size, string constants only as `info` keys, float-only
+powers, the number of quantities and labels, the format's length and its field widths. A template within the
+bounds describes a state in microseconds; anything outside them is a `TemplateError` naming the part.
 """
 
 from __future__ import annotations
@@ -17,6 +22,7 @@ from __future__ import annotations
 import ast
 import bisect
 import math
+import re
 import string
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -27,6 +33,24 @@ import numpy as np
 
 class TemplateError(ValueError):
     """The template is malformed, or a state cannot be described by it."""
+
+
+@dataclass(frozen=True)
+class TemplateLimits:
+    """What one template may hold: generous for any task here (the largest shipped template uses 2 quantities,
+    2 labels of 9 names, 60-character expressions), small enough that a hostile one costs nothing."""
+
+    expression_chars: int = 400
+    expression_nodes: int = 120
+    quantities: int = 16
+    labels: int = 16
+    names_per_label: int = 64
+    name_chars: int = 200
+    format_chars: int = 1000
+    field_width: int = 40  # widths and precisions inside a format field, e.g. {x:8.3f}
+
+
+LIMITS = TemplateLimits()
 
 
 _FUNCTIONS: dict[str, Callable[..., float]] = {
@@ -63,11 +87,28 @@ _ALLOWED_NODES = (
 
 def compile_expression(name: str, source: str) -> Callable[[np.ndarray, Mapping[str, Any]], float]:
     """A safe evaluator for one quantity: only arithmetic, indexing of obs/info, and the functions above."""
+    if not isinstance(source, str):
+        raise TemplateError(f"quantity {name!r}: the expression must be a string")
+    if len(source) > LIMITS.expression_chars:
+        raise TemplateError(
+            f"quantity {name!r}: the expression has {len(source)} characters, limit {LIMITS.expression_chars}"
+        )
     try:
         tree = ast.parse(source, mode="eval")
-    except SyntaxError as error:
-        raise TemplateError(f"quantity {name!r}: cannot parse {source!r}: {error.msg}") from None
-    for node in ast.walk(tree):
+    except (SyntaxError, RecursionError, MemoryError) as error:  # too deeply nested is a RecursionError
+        reason = error.msg if isinstance(error, SyntaxError) else "too deeply nested"
+        raise TemplateError(f"quantity {name!r}: cannot parse {source!r}: {reason}") from None
+    nodes = list(ast.walk(tree))
+    if len(nodes) > LIMITS.expression_nodes:
+        raise TemplateError(f"quantity {name!r}: {len(nodes)} syntax nodes, limit {LIMITS.expression_nodes}")
+    # A string constant is only an info key (info["C_P"]): "a" * 10**9 or a string repeated by an int is refused.
+    keys = {id(node.slice) for node in nodes if isinstance(node, ast.Subscript)}
+    for node in nodes:
+        if isinstance(node, ast.Constant) and not (
+            (isinstance(node.value, int | float) and not isinstance(node.value, bool))
+            or (isinstance(node.value, str) and id(node) in keys)
+        ):
+            raise TemplateError(f"quantity {name!r}: the constant {node.value!r} is not allowed (numbers, info keys)")
         if not isinstance(node, _ALLOWED_NODES):
             raise TemplateError(f"quantity {name!r}: {type(node).__name__} is not allowed in {source!r}")
         if isinstance(node, ast.Name) and node.id not in _NAMES and node.id not in _FUNCTIONS:
@@ -82,7 +123,10 @@ def compile_expression(name: str, source: str) -> Callable[[np.ndarray, Mapping[
     )
     function_tree = ast.fix_missing_locations(ast.Expression(body=ast.Lambda(args=arguments, body=body)))
     scope: dict[str, Any] = {"__builtins__": {}, **_FUNCTIONS, "_pow": _float_power}
-    function = eval(compile(function_tree, f"<quantity {name}>", "eval"), scope)
+    try:
+        function = eval(compile(function_tree, f"<quantity {name}>", "eval"), scope)
+    except (RecursionError, MemoryError, ValueError) as error:
+        raise TemplateError(f"quantity {name!r}: cannot compile {source!r}: {type(error).__name__}") from None
 
     def evaluate(obs: np.ndarray, info: Mapping[str, Any]) -> float:
         try:
@@ -118,6 +162,8 @@ class BinnedLabel:
     def __post_init__(self) -> None:
         if len(self.names) != len(self.edges) + 1:
             raise TemplateError(f"label over {self.of!r}: {len(self.edges)} edges need {len(self.edges) + 1} names")
+        if not all(math.isfinite(edge) for edge in self.edges):
+            raise TemplateError(f"label over {self.of!r}: edges must be finite numbers, got {list(self.edges)}")
         if any(b <= a for a, b in zip(self.edges, self.edges[1:], strict=False)):
             raise TemplateError(f"label over {self.of!r}: edges must increase strictly, got {list(self.edges)}")
 
@@ -125,25 +171,70 @@ class BinnedLabel:
         return self.names[bisect.bisect_right(self.edges, value)]
 
 
+def _binned_label(name: str, spec: Mapping[str, Any]) -> BinnedLabel:
+    if not isinstance(spec, Mapping):
+        raise TemplateError(f"label {name!r} must be a mapping with 'of', 'edges' and 'names'")
+    try:
+        of, edges, names = spec["of"], spec["edges"], spec["names"]
+    except KeyError as missing:
+        raise TemplateError(f"label {name!r} needs 'of', 'edges' and 'names' (missing {missing})") from None
+    if not isinstance(names, list | tuple) or not all(isinstance(n, str) for n in names):
+        raise TemplateError(f"label {name!r}: names must be a list of strings")
+    if len(names) > LIMITS.names_per_label:
+        raise TemplateError(f"label {name!r}: {len(names)} names, limit {LIMITS.names_per_label}")
+    if any(len(n) > LIMITS.name_chars for n in names):
+        raise TemplateError(f"label {name!r}: a name is longer than {LIMITS.name_chars} characters")
+    if not isinstance(edges, list | tuple) or not all(isinstance(e, int | float) for e in edges):
+        raise TemplateError(f"label {name!r}: edges must be a list of numbers")
+    return BinnedLabel(str(of), tuple(float(e) for e in edges), tuple(names))
+
+
+_WIDTH = re.compile(r"\d+")
+
+
+def _format_fields(format: str) -> set[str]:
+    """The fields a format names, with each field's spec checked: no nested fields, no huge widths."""
+    if not isinstance(format, str):
+        raise TemplateError("format must be a string")
+    if len(format) > LIMITS.format_chars:
+        raise TemplateError(f"format has {len(format)} characters, limit {LIMITS.format_chars}")
+    try:
+        parsed = list(string.Formatter().parse(format))
+    except ValueError as error:
+        raise TemplateError(f"format {format!r}: {error}") from None
+    fields = set()
+    for _, field, spec, _ in parsed:
+        if field is None:
+            continue
+        if "{" in (spec or ""):
+            raise TemplateError(f"format field {field!r}: nested fields are not allowed")
+        if any(int(width) > LIMITS.field_width for width in _WIDTH.findall(spec or "")):
+            raise TemplateError(f"format field {field!r}: widths and precisions are limited to {LIMITS.field_width}")
+        fields.add(field)
+    return fields
+
+
 class StateTemplate:
     def __init__(
         self, format: str, quantities: Mapping[str, str], labels: Mapping[str, Mapping[str, Any]] | None = None
     ) -> None:
+        labels = labels or {}
+        if len(quantities) > LIMITS.quantities:
+            raise TemplateError(f"{len(quantities)} quantities, limit {LIMITS.quantities}")
+        if len(labels) > LIMITS.labels:
+            raise TemplateError(f"{len(labels)} labels, limit {LIMITS.labels}")
         self.format = format
         self.sources = dict(quantities)
         self.quantities = {name: compile_expression(name, source) for name, source in quantities.items()}
         self.labels: dict[str, BinnedLabel] = {}
-        for name, spec in (labels or {}).items():
-            try:
-                label = BinnedLabel(spec["of"], tuple(float(e) for e in spec["edges"]), tuple(spec["names"]))
-            except KeyError as missing:
-                raise TemplateError(f"label {name!r} needs 'of', 'edges' and 'names' (missing {missing})") from None
+        for name, spec in labels.items():
+            label = _binned_label(name, spec)
             if label.of not in self.quantities:
                 raise TemplateError(f"label {name!r} is over unknown quantity {label.of!r}")
             if name in self.quantities:
                 raise TemplateError(f"{name!r} is both a quantity and a label")
             self.labels[name] = label
-        fields = {f for _, f, _, _ in string.Formatter().parse(format) if f is not None}
+        fields = _format_fields(format)
         known = set(self.quantities) | set(self.labels)
         if unknown := fields - known:
             raise TemplateError(f"format uses unknown fields {sorted(unknown)}; known: {sorted(known)}")
@@ -153,6 +244,11 @@ class StateTemplate:
     @classmethod
     def from_config(cls, config: Mapping[str, Any]) -> StateTemplate:
         return cls(config["format"], config.get("quantities", {}), config.get("labels"))
+
+    @property
+    def reads_info(self) -> bool:
+        """Whether any quantity reads the step's `info` (else a sentence is a function of the observation alone)."""
+        return any("info" in _names(source) for source in self.sources.values())
 
     def values(self, obs: np.ndarray, info: Mapping[str, Any]) -> dict[str, float]:
         values = {name: evaluate(obs, info) for name, evaluate in self.quantities.items()}
@@ -165,4 +261,11 @@ class StateTemplate:
         values: dict[str, Any] = self.values(obs, info)
         for name, label in self.labels.items():
             values[name] = label.label(values[label.of])
-        return self.format.format(**values)
+        try:
+            return self.format.format(**values)
+        except ValueError as error:  # a spec that does not fit the value, e.g. {x:d} of a float
+            raise TemplateError(f"format {self.format!r}: {error}") from None
+
+
+def _names(source: str) -> set[str]:
+    return {node.id for node in ast.walk(ast.parse(source, mode="eval")) if isinstance(node, ast.Name)}

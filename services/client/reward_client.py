@@ -1,0 +1,245 @@
+"""`RewardClient`: the embedder's HTTP API from Python, with the retries and chunking a training loop needs.
+
+Connection failures, 429 and 503 are retried with exponential back-off for up to `retry_for_s` seconds, then
+`EmbedderUnavailableError` says so; any other refusal raises `RewardRequestError` at once with the service's
+message. A reward is never made up: no zero stands in for an answer that did not come.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import time
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import httpx
+import numpy as np
+from linguafluid.proto.rest import (
+    EmbedRequest,
+    EmbedResponse,
+    RewardRequest,
+    RewardResponse,
+    SpecCheckRequest,
+    SpecCheckResponse,
+    SpecListResponse,
+    SpecRecord,
+    SpecRewardsRequest,
+    SpecRewardsResponse,
+)
+from linguafluid.spec import RewardSpec, TransformSpec
+
+log = logging.getLogger("linguafluid.client")
+
+DEFAULT_URL = "http://127.0.0.1:8100"
+MAX_TEXTS_PER_REQUEST = 1024  # the embedder's default LF_EMBEDDER_MAX_TEXTS
+
+
+class EmbedderUnavailableError(RuntimeError):
+    """The embedder did not answer within the retry budget."""
+
+
+class RewardRequestError(RuntimeError):
+    """The embedder refused a request (bad input, unknown model or spec...): its status and message."""
+
+    def __init__(self, message: str, status: int | None = None) -> None:
+        super().__init__(message)
+        self.status = status
+
+
+@dataclass(frozen=True)
+class ScoredStates:
+    """What a spec made of a batch of states: one reward and one sentence per state."""
+
+    rewards: np.ndarray  # float64, one per observation
+    sentences: list[str]
+    model: str
+    precision: str
+
+
+SpecLike = RewardSpec | Mapping[str, Any] | str | Path
+
+
+def as_spec(spec: RewardSpec | Mapping[str, Any] | str | Path) -> RewardSpec:
+    """A RewardSpec from a spec, a mapping (a spec or a config's reward part) or the path of a YAML/JSON file."""
+    if isinstance(spec, RewardSpec):
+        return spec
+    if isinstance(spec, Mapping):
+        return RewardSpec.from_config(spec)
+    return RewardSpec.from_file(spec)
+
+
+class RewardClient:
+    """Sync client of the embedder: `/reward`, `/embed` and the reward-spec routes under `/v1/specs`.
+
+    `url` defaults to $LF_EMBEDDER_URL, then http://127.0.0.1:8100; `api_key` to $LF_EMBEDDER_API_KEY. Batches
+    larger than the service takes in one request (`max_texts`) are split and joined back in order.
+    """
+
+    def __init__(
+        self,
+        url: str | None = None,
+        *,
+        model: str | None = None,
+        api_key: str | None = None,
+        timeout_s: float = 30.0,
+        retry_for_s: float = 60.0,
+        max_texts: int = MAX_TEXTS_PER_REQUEST,
+    ) -> None:
+        self.url = (url or os.environ.get("LF_EMBEDDER_URL") or DEFAULT_URL).rstrip("/")
+        api_key = api_key if api_key is not None else os.environ.get("LF_EMBEDDER_API_KEY")
+        headers = {"Authorization": f"Bearer {api_key}"} if api_key else {}
+        self.model = model
+        self.retry_for_s = retry_for_s
+        self.max_texts = max_texts
+        self._http = httpx.Client(base_url=self.url, timeout=timeout_s, headers=headers)
+        self.served_model: str | None = None  # the model the embedder answered with
+        self.precision: str | None = None  # and the precision it ran at
+        self.calls = 0
+        self.descriptions = 0
+        self.cached = 0
+
+    def __enter__(self) -> RewardClient:
+        return self
+
+    def __exit__(self, *_: object) -> None:
+        self.close()
+
+    def close(self) -> None:
+        self._http.close()
+
+    # --- cosines and embeddings ---------------------------------------------------------------------------------
+
+    def rewards(
+        self, goal: str, descriptions: Sequence[str], *, transform: TransformSpec | Mapping[str, Any] | None = None
+    ) -> np.ndarray:
+        """The reward of each description for `goal` (cosine, or `transform` of cosines), one request per chunk."""
+        transform = TransformSpec.model_validate(transform) if isinstance(transform, Mapping) else transform
+        parts = []
+        for start in range(0, len(descriptions), self.max_texts):
+            chunk = list(descriptions[start : start + self.max_texts])
+            body = RewardRequest(goal=goal, descriptions=chunk, model=self.model, transform=transform)
+            answer = RewardResponse.model_validate_json(self._post("/reward", body.model_dump(exclude_none=True)))
+            parts.append(self._checked(answer.rewards, len(chunk), answer.model, answer.precision))
+            self.cached += sum(answer.cached)
+        return np.concatenate(parts) if parts else np.zeros(0)
+
+    def embed(self, texts: Sequence[str]) -> np.ndarray:
+        """Unit embeddings (float32, one row per text) from `/embed`."""
+        parts = []
+        for start in range(0, len(texts), self.max_texts):
+            chunk = list(texts[start : start + self.max_texts])
+            body = EmbedRequest(texts=chunk, model=self.model).model_dump(exclude_none=True)
+            answer = EmbedResponse.model_validate_json(self._post("/embed", body))
+            self.served_model = answer.model
+            vectors = np.asarray(answer.embeddings, dtype=np.float32)
+            if vectors.shape[0] != len(chunk):
+                raise RewardRequestError(f"embedder answered {vectors.shape[0]} embeddings for {len(chunk)} texts")
+            parts.append(vectors)
+        return np.concatenate(parts) if parts else np.zeros((0, 0), dtype=np.float32)
+
+    # --- reward specs -------------------------------------------------------------------------------------------
+
+    def register(self, spec: SpecLike) -> str:
+        """Register a spec (idempotent: the same spec always gets the same id) and return its id."""
+        body = as_spec(spec).model_dump(exclude_none=True)
+        return SpecRecord.model_validate_json(self._post("/v1/specs", body, ok=(200, 201))).id
+
+    def spec(self, spec_id: str) -> RewardSpec:
+        return SpecRecord.model_validate_json(self._get(f"/v1/specs/{spec_id}")).spec
+
+    def specs(self) -> dict[str, RewardSpec]:
+        answer = SpecListResponse.model_validate_json(self._get("/v1/specs"))
+        return {record.id: record.spec for record in answer.specs}
+
+    def score(
+        self, spec_id: str, observations: Sequence[Sequence[float]] | np.ndarray, infos: Sequence[Mapping] | None = None
+    ) -> ScoredStates:
+        """Rewards and sentences of a batch of raw observations (and infos, where the template reads them)."""
+        observations = _rows(observations)
+        rewards, sentences = [], []
+        model = precision = ""
+        for start in range(0, len(observations), self.max_texts):
+            stop = start + self.max_texts
+            body = SpecRewardsRequest(
+                observations=observations[start:stop], infos=list(infos[start:stop]) if infos is not None else None
+            )
+            answer = SpecRewardsResponse.model_validate_json(
+                self._post(f"/v1/specs/{spec_id}/rewards", body.model_dump(exclude_none=True))
+            )
+            rewards.append(self._checked(answer.rewards, len(body.observations), answer.model, answer.precision))
+            sentences += answer.sentences
+            model, precision = answer.model, answer.precision
+        return ScoredStates(np.concatenate(rewards) if rewards else np.zeros(0), sentences, model, precision)
+
+    def check(
+        self,
+        spec_id: str,
+        observations: Sequence[Sequence[float]] | np.ndarray,
+        physical_rewards: Sequence[float] | np.ndarray,
+        *,
+        infos: Sequence[Mapping] | None = None,
+        rest_index: int | None = None,
+        goal_index: int | None = None,
+    ) -> SpecCheckResponse:
+        """Judge a spec on sample states against their physical rewards: tau, rho, the lab's checks, a verdict."""
+        body = SpecCheckRequest(
+            observations=_rows(observations),
+            infos=list(infos) if infos is not None else None,
+            physical_rewards=[float(r) for r in physical_rewards],
+            rest_index=rest_index,
+            goal_index=goal_index,
+        )
+        return SpecCheckResponse.model_validate_json(
+            self._post(f"/v1/specs/{spec_id}/check", body.model_dump(exclude_none=True))
+        )
+
+    # --- transport ----------------------------------------------------------------------------------------------
+
+    def _checked(self, values: list[float], expected: int, model: str, precision: str) -> np.ndarray:
+        rewards = np.asarray(values, dtype=np.float64)
+        if rewards.shape != (expected,) or not np.all(np.isfinite(rewards)):
+            raise RewardRequestError(f"embedder answered {rewards.shape} rewards for {expected} states")
+        self.served_model, self.precision = model, precision
+        self.calls += 1
+        self.descriptions += expected
+        return rewards
+
+    def _get(self, path: str) -> bytes:
+        return self._request("GET", path, None, (200,))
+
+    def _post(self, path: str, body: dict[str, Any], ok: tuple[int, ...] = (200,)) -> bytes:
+        return self._request("POST", path, body, ok)
+
+    def _request(self, method: str, path: str, body: dict[str, Any] | None, ok: tuple[int, ...]) -> bytes:
+        deadline = time.monotonic() + self.retry_for_s
+        delay = 0.1
+        while True:
+            try:
+                response = self._http.request(method, path, json=body)
+            except httpx.TransportError as error:
+                problem = f"{type(error).__name__}: {error}"
+            else:
+                if response.status_code in ok:
+                    return response.content
+                if response.status_code not in (429, 503):
+                    raise RewardRequestError(
+                        f"embedder at {self.url} refused {path}: {response.status_code} {response.text[:500]}",
+                        status=response.status_code,
+                    )
+                problem = f"HTTP {response.status_code}: {response.text[:200]}"
+            if time.monotonic() + delay > deadline:
+                raise EmbedderUnavailableError(
+                    f"embedder at {self.url} unavailable for {self.retry_for_s:.0f}s (last: {problem}); "
+                    "is it running? (linguafluid embedder)"
+                )
+            log.warning("embedder not answering (%s); retrying in %.1fs", problem, delay)
+            time.sleep(delay)
+            delay = min(delay * 2, 5.0)
+
+
+def _rows(observations: Sequence[Sequence[float]] | np.ndarray) -> list[list[float]]:
+    """Observations as JSON-ready rows: each flattened to a list of floats (NaN stays NaN: the service refuses it)."""
+    return [np.asarray(row, dtype=np.float64).ravel().tolist() for row in observations]

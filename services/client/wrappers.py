@@ -1,0 +1,198 @@
+"""Gymnasium wrappers that train on a reward spec served by the embedder, from any project.
+
+    env = SemanticReward(gym.make("Pendulum-v1"), "configs/pendulum.yaml")   # or a dict, a RewardSpec, a spec id
+    obs, info = env.reset(seed=0)
+    obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+    info["physical_reward"], info["description"]                              # the env's own reward, the sentence
+
+The reward is the spec's (`POST /v1/specs/{id}/rewards`: the service describes the state and scores it); the env's
+own reward moves to `info["physical_reward"]`. `SemanticRewardVector` does the same for a `gymnasium.vector` env
+with one request per vector step.
+
+The optional cache (`cache=True`, the default) keeps each sentence's reward: the wrapper describes a state locally
+with the same template code the service runs (`linguafluid.spec`) and asks the service only for sentences it has
+not scored yet. It is exact: a sentence's reward is fixed once the service has scored it, and the wrapper checks
+each sentence it is sent back against its own, turning the cache off (with a warning) if they ever differ.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Mapping
+from typing import Any, SupportsFloat
+
+import gymnasium as gym
+import numpy as np
+from gymnasium.vector import AutoresetMode, VectorEnv, VectorWrapper
+from linguafluid.client.reward_client import RewardClient, SpecLike, as_spec
+from linguafluid.spec import RewardSpec, StateTemplate
+
+log = logging.getLogger("linguafluid.client")
+
+MAX_INFO_ITEMS = 4096  # a numeric info value longer than this is not sent (a field, not a scalar a template reads)
+
+
+def numeric_info(info: Mapping[str, Any]) -> dict[str, float | list[float]]:
+    """The numbers in a step's info, as the spec routes take them (strings, objects and big arrays are left out)."""
+    numbers: dict[str, float | list[float]] = {}
+    for key, value in info.items():
+        if key.startswith("_") or isinstance(value, str | bytes):
+            continue
+        array = np.asarray(value)
+        if array.dtype.kind not in "biuf" or array.size > MAX_INFO_ITEMS:
+            continue
+        numbers[str(key)] = float(array) if array.ndim == 0 else array.astype(np.float64).ravel().tolist()
+    return numbers
+
+
+class SpecScorer:
+    """Scores batches of states with one registered spec, through the sentence cache where it applies."""
+
+    def __init__(self, spec: SpecLike, client: RewardClient, *, cache: bool = True) -> None:
+        self.client = client
+        self.spec, self.spec_id = self._resolve(spec)
+        self.template: StateTemplate = self.spec.template.build()
+        self.cache: dict[str, float] | None = {} if cache else None
+        self.requests = 0
+
+    def _resolve(self, spec: SpecLike) -> tuple[RewardSpec, str]:
+        if isinstance(spec, str) and spec.startswith("rs-") and not spec.endswith((".yaml", ".yml", ".json")):
+            return self.client.spec(spec), spec
+        resolved = as_spec(spec)
+        spec_id = self.client.register(resolved)
+        return self.client.spec(spec_id), spec_id
+
+    def score(self, observations: list[np.ndarray], infos: list[Mapping[str, Any]]) -> tuple[np.ndarray, list[str]]:
+        """(rewards, sentences) of a batch of states, in one request for whatever the cache does not hold."""
+        sent_infos = [numeric_info(info) for info in infos] if self.template.reads_info else None
+        local = [self.template.describe(np.asarray(o), info) for o, info in zip(observations, infos, strict=True)]
+        if self.cache is not None and all(s in self.cache for s in local):
+            return np.array([self.cache[s] for s in local]), local
+        todo = (
+            range(len(observations)) if self.cache is None else [i for i, s in enumerate(local) if s not in self.cache]
+        )
+        scored = self.client.score(
+            self.spec_id,
+            [np.asarray(observations[i]) for i in todo],
+            [sent_infos[i] for i in todo] if sent_infos is not None else None,
+        )
+        self.requests += 1
+        if self.cache is None:
+            return scored.rewards, scored.sentences
+        for i, sentence, reward in zip(todo, scored.sentences, scored.rewards, strict=True):
+            if sentence != local[i]:
+                log.warning("the service describes a state as %r, this client as %r: cache off", sentence, local[i])
+                self.cache = None
+                return self.score(observations, infos)
+            self.cache[sentence] = float(reward)
+        return np.array([self.cache[s] for s in local]), local
+
+
+class SemanticReward(gym.Wrapper):
+    """Replaces an env's reward with a reward spec's, served by the embedder at `url`.
+
+    `spec`: a dict (a spec, or a config's reward part), the path of a config YAML, a `RewardSpec`, or the id of a
+    registered spec. `url` and `api_key` default to $LF_EMBEDDER_URL and $LF_EMBEDDER_API_KEY.
+    """
+
+    def __init__(
+        self,
+        env: gym.Env,
+        spec: SpecLike,
+        url: str | None = None,
+        api_key: str | None = None,
+        *,
+        client: RewardClient | None = None,
+        cache: bool = True,
+    ) -> None:
+        super().__init__(env)
+        self.client = client or RewardClient(url, api_key=api_key)
+        self.scorer = SpecScorer(spec, self.client, cache=cache)
+
+    @property
+    def spec_id(self) -> str:
+        return self.scorer.spec_id
+
+    def step(self, action: Any) -> tuple[Any, SupportsFloat, bool, bool, dict[str, Any]]:
+        obs, physical, terminated, truncated, info = self.env.step(action)
+        rewards, sentences = self.scorer.score([np.asarray(obs)], [info])
+        info = {**info, "physical_reward": float(physical), "description": sentences[0]}
+        return obs, float(rewards[0]), terminated, truncated, info
+
+    def close(self) -> None:
+        super().close()
+        self.client.close()
+
+
+class SemanticRewardVector(VectorWrapper):
+    """`SemanticReward` for a `gymnasium.vector` env: each vector step's states go in one request.
+
+    `infos["physical_reward"]` holds the env's own rewards and `infos["description"]` the sentences. Under the
+    next-step autoreset (Gymnasium's default) the step that resets a finished env is no transition: its reward
+    stays the env's own 0 and it is not scored. Under same-step autoreset the final observation is scored.
+    """
+
+    def __init__(
+        self,
+        env: VectorEnv,
+        spec: SpecLike,
+        url: str | None = None,
+        api_key: str | None = None,
+        *,
+        client: RewardClient | None = None,
+        cache: bool = True,
+    ) -> None:
+        super().__init__(env)
+        self.client = client or RewardClient(url, api_key=api_key)
+        self.scorer = SpecScorer(spec, self.client, cache=cache)
+        self.autoreset_mode = env.metadata.get("autoreset_mode", AutoresetMode.NEXT_STEP)
+        self._resetting = np.zeros(self.num_envs, dtype=bool)
+
+    @property
+    def spec_id(self) -> str:
+        return self.scorer.spec_id
+
+    def reset(self, *, seed: int | list[int] | None = None, options: dict[str, Any] | None = None) -> Any:
+        self._resetting[:] = False
+        return self.env.reset(seed=seed, options=options)
+
+    def step(self, actions: Any) -> Any:
+        observations, physical, terminated, truncated, infos = self.env.step(actions)
+        physical = np.asarray(physical, dtype=np.float64)
+        rewards = physical.copy() if self.autoreset_mode == AutoresetMode.NEXT_STEP else np.zeros(self.num_envs)
+        scored = [i for i in range(self.num_envs) if not self._resetting[i]]
+        if self.autoreset_mode != AutoresetMode.NEXT_STEP:
+            scored = list(range(self.num_envs))
+        states = [self._final_observation(observations, infos, i, terminated, truncated) for i in scored]
+        env_infos = [_env_info(infos, i) for i in scored]
+        descriptions = [""] * self.num_envs
+        if scored:
+            values, sentences = self.scorer.score(states, env_infos)
+            rewards[scored] = values
+            for i, sentence in zip(scored, sentences, strict=True):
+                descriptions[i] = sentence
+        self._resetting = np.logical_or(terminated, truncated)
+        infos = {**infos, "physical_reward": physical, "description": np.array(descriptions, dtype=object)}
+        return observations, rewards, terminated, truncated, infos
+
+    def _final_observation(self, observations: Any, infos: dict, i: int, terminated: Any, truncated: Any) -> Any:
+        done = bool(terminated[i] or truncated[i])
+        if done and self.autoreset_mode == AutoresetMode.SAME_STEP and "final_obs" in infos:
+            return np.asarray(infos["final_obs"][i])
+        return np.asarray(observations[i])
+
+    def close(self, **kwargs: Any) -> None:
+        super().close(**kwargs)
+        self.client.close()
+
+
+def _env_info(infos: dict[str, Any], i: int) -> dict[str, Any]:
+    """Env i's entries of a vector env's info dict: the arrays whose `_key` mask (where there is one) marks env i."""
+    entries = {}
+    for key, value in infos.items():
+        if key.startswith("_") or key in ("final_info", "final_obs") or not isinstance(value, np.ndarray):
+            continue
+        mask = infos.get(f"_{key}")
+        if mask is None or mask[i]:
+            entries[key] = value[i]
+    return entries

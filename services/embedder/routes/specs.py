@@ -1,0 +1,174 @@
+"""Reward specs as a service: register a spec once, then send raw observations and get the rewards that train.
+
+POST /v1/specs                 register {goal, template, transform, model}: 201 {id, spec}, or 200 if known
+GET  /v1/specs                 every registered spec
+GET  /v1/specs/{id}            one spec
+POST /v1/specs/{id}/rewards    {observations, infos?} -> {rewards, sentences, model, precision}
+POST /v1/specs/{id}/check      sample states + physical rewards -> tau, rho, the lab's checks, a verdict
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from fastapi import APIRouter, Depends, Path, Request, Response
+from linguafluid.embedder.deps import (
+    ERROR_RESPONSES,
+    check_texts,
+    get_runtime,
+    get_state,
+    require_api_key,
+    transform_rewards,
+)
+from linguafluid.embedder.errors import ApiError
+from linguafluid.embedder.runtime import ModelRuntime
+from linguafluid.embedder.specs import RegisteredSpec, RegistryFullError
+from linguafluid.embedder.state import EmbedderState
+from linguafluid.proto.rest import (
+    ErrorResponse,
+    SpecCheckRequest,
+    SpecCheckResponse,
+    SpecListResponse,
+    SpecRecord,
+    SpecRewardsRequest,
+    SpecRewardsResponse,
+)
+from linguafluid.spec import RewardSpec, TemplateError
+from linguafluid.spec.judging import judge_samples
+
+router = APIRouter(prefix="/v1/specs", tags=["reward specs"], dependencies=[Depends(require_api_key)])
+
+SpecId = Path(description="a registered spec's id, `rs-` and 24 hex digits", max_length=40)
+REGISTER_RESPONSES = {**ERROR_RESPONSES, 507: {"model": ErrorResponse, "description": "the registry is full"}}
+
+
+def _json(model: SpecRecord | SpecListResponse | SpecRewardsResponse, status: int = 200) -> Response:
+    return Response(model.model_dump_json(), status_code=status, media_type="application/json")
+
+
+def _registered(state: EmbedderState, spec_id: str) -> RegisteredSpec:
+    entry = state.specs.get(spec_id)
+    if entry is None:
+        raise ApiError(404, "spec_not_found", f"no spec {spec_id!r} is registered (POST /v1/specs registers one)")
+    return entry
+
+
+@router.post(
+    "",
+    status_code=201,
+    response_model=SpecRecord,
+    responses={**REGISTER_RESPONSES, 200: {"model": SpecRecord, "description": "already registered"}},
+)  # type: ignore[arg-type]
+async def register_spec(body: RewardSpec, request: Request) -> Response:
+    state = get_state(request)
+    if not state.ready:
+        get_runtime(state, None)  # 503 while loading, with the reason
+    if body.model is not None and body.model not in state.runtimes:
+        raise ApiError(
+            422, "invalid_request", f"model: {body.model!r} is not served; served: {', '.join(state.runtimes)}"
+        )
+    runtime = get_runtime(state, body.model)
+    transform = body.transform.build()
+    check_texts(state, [body.goal], "goal")
+    check_texts(state, list(transform.anchors), "transform")
+    spec = body.model_copy(update={"model": runtime.name})  # the id pins the model that scores it
+    try:
+        entry, new = state.specs.add(spec)
+    except RegistryFullError as error:
+        raise ApiError(507, "registry_full", str(error)) from error
+    except OSError as error:
+        raise ApiError(503, "store_failed", f"the spec could not be stored: {type(error).__name__}") from error
+    return _json(SpecRecord(id=entry.id, spec=entry.spec), 201 if new else 200)
+
+
+@router.get("", response_model=SpecListResponse, responses=ERROR_RESPONSES)  # type: ignore[arg-type]
+async def list_specs(request: Request) -> Response:
+    entries = get_state(request).specs.all()
+    return _json(SpecListResponse(specs=[SpecRecord(id=e.id, spec=e.spec) for e in entries]))
+
+
+@router.get("/{spec_id}", response_model=SpecRecord, responses=ERROR_RESPONSES)  # type: ignore[arg-type]
+async def get_spec(request: Request, spec_id: str = SpecId) -> Response:
+    entry = _registered(get_state(request), spec_id)
+    return _json(SpecRecord(id=entry.id, spec=entry.spec))
+
+
+async def _score(
+    state: EmbedderState, entry: RegisteredSpec, body: SpecRewardsRequest
+) -> tuple[ModelRuntime, np.ndarray, list[str]]:
+    """The spec's reward and sentence of each observation; 413/422 naming the row for what cannot be scored."""
+    runtime = get_runtime(state, entry.spec.model)
+    rows = len(body.observations)
+    if rows > state.settings.max_texts:
+        raise ApiError(413, "payload_too_large", f"observations: {rows} states, limit {state.settings.max_texts}")
+    if body.infos is not None and len(body.infos) != rows:
+        raise ApiError(422, "invalid_request", f"infos: {len(body.infos)} infos for {rows} observations")
+    sentences = []
+    for i, observation in enumerate(body.observations):
+        if not all(math.isfinite(v) for v in observation):
+            raise ApiError(422, "invalid_request", f"observations[{i}]: not finite (NaN or infinite): no reward")
+        info = body.infos[i] if body.infos is not None else {}
+        if any(not all(math.isfinite(x) for x in (v if isinstance(v, list) else [v])) for v in info.values()):
+            raise ApiError(422, "invalid_request", f"infos[{i}]: not finite (NaN or infinite): no reward")
+        arrays = {key: np.asarray(value) if isinstance(value, list) else value for key, value in info.items()}
+        try:
+            sentences.append(entry.template.describe(np.asarray(observation, dtype=np.float64), arrays))
+        except TemplateError as error:
+            raise ApiError(422, "invalid_request", f"observations[{i}]: {error}") from error
+    check_texts(state, sentences, "sentences")
+    rewards, _ = await transform_rewards(runtime, entry.spec.goal, sentences, entry.transform)
+    return runtime, rewards, sentences
+
+
+@router.post("/{spec_id}/rewards", response_model=SpecRewardsResponse, responses=ERROR_RESPONSES)  # type: ignore[arg-type]
+async def spec_rewards(body: SpecRewardsRequest, request: Request, spec_id: str = SpecId) -> Response:
+    state = get_state(request)
+    entry = _registered(state, spec_id)
+    runtime, rewards, sentences = await _score(state, entry, body)
+    return _json(
+        SpecRewardsResponse.model_construct(
+            id=entry.id, model=runtime.name, precision=runtime.precision, rewards=rewards.tolist(), sentences=sentences
+        )
+    )
+
+
+def _defined(value: float | None) -> float | None:
+    return None if value is None or math.isnan(value) else value
+
+
+@router.post("/{spec_id}/check", response_model=SpecCheckResponse, responses=ERROR_RESPONSES)  # type: ignore[arg-type]
+async def check_spec(body: SpecCheckRequest, request: Request, spec_id: str = SpecId) -> Response:
+    state = get_state(request)
+    entry = _registered(state, spec_id)
+    rows = len(body.observations)
+    if len(body.physical_rewards) != rows:
+        raise ApiError(
+            422, "invalid_request", f"physical_rewards: {len(body.physical_rewards)} for {rows} observations"
+        )
+    if not all(math.isfinite(r) for r in body.physical_rewards):
+        raise ApiError(422, "invalid_request", "physical_rewards: every reward must be finite")
+    for name, index in (("rest_index", body.rest_index), ("goal_index", body.goal_index)):
+        if index is not None and index >= rows:
+            raise ApiError(422, "invalid_request", f"{name}: {index} is not a sample (there are {rows})")
+    runtime, rewards, sentences = await _score(state, entry, body)
+    judged = judge_samples(
+        rewards, np.asarray(body.physical_rewards), rest_index=body.rest_index, goal_index=body.goal_index
+    )
+    return _json(
+        SpecCheckResponse(
+            id=entry.id,
+            model=runtime.name,
+            precision=runtime.precision,
+            rewards=rewards.tolist(),
+            sentences=sentences,
+            kendall_tau=_defined(judged.kendall_tau),
+            spearman_rho=_defined(judged.spearman_rho),
+            spread=judged.spread,
+            rest_share=judged.rest_share,
+            rest_physical_share=judged.rest_physical_share,
+            goal_excess=judged.goal_excess,
+            verdict=judged.verdict,
+            reasons=judged.reasons,
+        )
+    )
