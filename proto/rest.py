@@ -10,7 +10,7 @@ from __future__ import annotations
 from typing import Literal
 
 from linguafluid.spec import RewardSpec, TransformSpec
-from pydantic import BaseModel, ConfigDict, Field, StrictStr
+from pydantic import BaseModel, ConfigDict, Field, StrictFloat, StrictInt, StrictStr
 
 
 class _Request(BaseModel):
@@ -36,7 +36,8 @@ class RewardResponse(BaseModel):
 
 # --- reward specs (`/v1/specs`) -------------------------------------------------------------------------------
 
-Info = dict[StrictStr, float | list[float]]  # numbers only: what a template may read from a step's info
+Number = StrictFloat | StrictInt  # a number, never a numeric string: "0.1" where 0.1 belongs is a client bug
+Info = dict[StrictStr, Number | list[Number]]  # numbers only: what a template may read from a step's info
 
 
 class SpecRecord(BaseModel):
@@ -53,7 +54,7 @@ class SpecListResponse(BaseModel):
 class SpecRewardsRequest(_Request):
     """Raw states in: one observation per state (a flat list of numbers) and, where the template reads them, infos."""
 
-    observations: list[list[float]] = Field(min_length=1)
+    observations: list[list[Number]] = Field(min_length=1)
     infos: list[Info] | None = Field(default=None, description="one per observation, where given")
 
 
@@ -68,7 +69,7 @@ class SpecRewardsResponse(BaseModel):
 class SpecCheckRequest(SpecRewardsRequest):
     """Sample states with the client's own physical rewards; which sample is the rest state and which the goal."""
 
-    physical_rewards: list[float] = Field(min_length=1)
+    physical_rewards: list[Number] = Field(min_length=1)
     rest_index: int | None = Field(default=None, ge=0, description="the passive rest state's sample")
     goal_index: int | None = Field(default=None, ge=0, description="the goal state's sample")
 

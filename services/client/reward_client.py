@@ -7,6 +7,7 @@ message. A reward is never made up: no zero stands in for an answer that did not
 
 from __future__ import annotations
 
+import json
 import logging
 import os
 import time
@@ -34,6 +35,7 @@ from linguafluid.spec import RewardSpec, TransformSpec
 log = logging.getLogger("linguafluid.client")
 
 DEFAULT_URL = "http://127.0.0.1:8100"
+JSON = {"content-type": "application/json"}
 MAX_TEXTS_PER_REQUEST = 1024  # the embedder's default LF_EMBEDDER_MAX_TEXTS
 
 
@@ -218,7 +220,9 @@ class RewardClient:
         delay = 0.1
         while True:
             try:
-                response = self._http.request(method, path, json=body)
+                # json.dumps keeps NaN as NaN (httpx's json= refuses it): the service answers which row it is in
+                content = json.dumps(body).encode() if body is not None else None
+                response = self._http.request(method, path, content=content, headers=JSON if body is not None else None)
             except httpx.TransportError as error:
                 problem = f"{type(error).__name__}: {error}"
             else:

@@ -127,6 +127,10 @@ def compile_expression(name: str, source: str) -> Callable[[np.ndarray, Mapping[
         function = eval(compile(function_tree, f"<quantity {name}>", "eval"), scope)
     except (RecursionError, MemoryError, ValueError) as error:
         raise TemplateError(f"quantity {name!r}: cannot compile {source!r}: {type(error).__name__}") from None
+    try:
+        _check_constant_parts(body, scope)
+    except (ArithmeticError, TypeError, ValueError) as error:  # 9**9**9, 1/0, sqrt(-1) fail for every state
+        raise TemplateError(f"quantity {name!r}: {source!r} fails for every state: {type(error).__name__}") from None
 
     def evaluate(obs: np.ndarray, info: Mapping[str, Any]) -> float:
         try:
@@ -138,6 +142,16 @@ def compile_expression(name: str, source: str) -> Callable[[np.ndarray, Mapping[
             raise TemplateError(f"quantity {name!r} = {source}: {type(error).__name__}: {error}") from None
 
     return evaluate
+
+
+def _check_constant_parts(body: ast.expr, scope: dict[str, Any]) -> None:
+    """Evaluate every part of an expression that reads neither obs nor info (bounded: the expression is small)."""
+    for node in ast.walk(body):
+        if isinstance(node, ast.BinOp | ast.UnaryOp | ast.Call) and not any(
+            isinstance(n, ast.Name) and n.id in _NAMES for n in ast.walk(node)
+        ):
+            part = ast.fix_missing_locations(ast.Expression(body=node))
+            eval(compile(part, "<constant>", "eval"), scope)
 
 
 def _float_power(base: Any, exponent: Any) -> float:

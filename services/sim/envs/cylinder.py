@@ -90,9 +90,12 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
         dtype: str = "float32",
         backend: str = "numba",
         render_mode: str | None = None,
+        xi_range: tuple[float, float] = (XI_MIN, XI_MAX),
+        control_steps: int = CONTROL_STEPS,
     ) -> None:
         """geometry: a WakeGeometry, or the name of a registered one ("v0", "v1"); backend: the solver's, "numba"
-        (CPU) or "cuda" (GPU, the state staying on the device between steps)."""
+        (CPU) or "cuda" (GPU, the state staying on the device between steps); xi_range: the action box;
+        control_steps: control steps of CONTROL_INTERVAL before the episode is truncated."""
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode must be None or 'rgb_array', not {render_mode!r}")
         if isinstance(geometry, str):
@@ -100,6 +103,11 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
                 raise ValueError(f"unknown geometry {geometry!r}; known: {', '.join(GEOMETRIES)}")
             geometry = GEOMETRIES[geometry]
         self.geometry = geometry
+        self.xi_min, self.xi_max = (float(v) for v in xi_range)
+        if not (np.isfinite(self.xi_min) and np.isfinite(self.xi_max) and self.xi_min < 0 < self.xi_max):
+            raise ValueError(f"xi_range must be finite with xi_min < 0 < xi_max, got {xi_range}")
+        if control_steps < 1:
+            raise ValueError(f"control_steps must be at least 1, got {control_steps}")
         self.xi0 = self._check_xi(xi0, "xi0")
         if backend not in ("numba", "cuda"):
             raise ValueError(f"backend must be 'numba' or 'cuda', not {backend!r}")
@@ -111,7 +119,7 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
             backend=backend,  # type: ignore[arg-type]
         )
         self.render_mode = render_mode
-        self.action_space = spaces.Box(XI_MIN, XI_MAX, (1,), np.float32)
+        self.action_space = spaces.Box(self.xi_min, self.xi_max, (1,), np.float32)
         n_probes = len(PROBE_X) * len(PROBE_Y)
         self.observation_space = spaces.Box(-np.inf, np.inf, (n_probes + 1,), np.float32)
         g = self.geometry
@@ -122,13 +130,12 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
         self._ramp_steps = round(ACTION_RAMP * g.steps_per_time_unit)
         self._xi = self.xi0
         self._steps = 0
-        self.max_steps = CONTROL_STEPS
+        self.max_steps = control_steps
 
-    @staticmethod
-    def _check_xi(value: float, name: str) -> float:
+    def _check_xi(self, value: float, name: str) -> float:
         value = float(value)
-        if not np.isfinite(value) or not XI_MIN <= value <= XI_MAX:
-            raise ValueError(f"{name} must be a finite number in [{XI_MIN}, {XI_MAX}], got {value}")
+        if not np.isfinite(value) or not self.xi_min <= value <= self.xi_max:
+            raise ValueError(f"{name} must be a finite number in [{self.xi_min}, {self.xi_max}], got {value}")
         return value
 
     def spin_of(self, xi: float) -> float:
@@ -190,7 +197,7 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
     def _observation(self) -> np.ndarray:
         delta_rho = self.sim.probe_density(0, *self._probes)
         pressure = (delta_rho / 3) / (0.5 * self.geometry.inflow**2)
-        return np.append(pressure, self._xi / XI_MAX).astype(np.float32)
+        return np.append(pressure, self._xi / self.xi_max).astype(np.float32)
 
     def _measure(self, forces: np.ndarray | None) -> dict[str, Any]:
         g = self.geometry
@@ -215,7 +222,7 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
         value = float(np.asarray(action, dtype=np.float64).reshape(-1)[0])
         if not np.isfinite(value):
             raise ValueError(f"action must be finite, got {value}")
-        return float(np.clip(value, XI_MIN, XI_MAX))
+        return float(np.clip(value, self.xi_min, self.xi_max))
 
     def step(self, action: np.ndarray):  # type: ignore[override]
         self._xi = self._target(action)
@@ -229,7 +236,7 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
         self._last = self._measure(forces)
         if not np.isfinite(self._last["C_P"]):
             raise FloatingPointError(f"the flow diverged at tU/D = {self._last['time']:.2f} (xi = {self._xi})")
-        return self._observation(), -abs(self._last["C_P"]), False, self._steps >= CONTROL_STEPS, self._last
+        return self._observation(), -abs(self._last["C_P"]), False, self._steps >= self.max_steps, self._last
 
     @staticmethod
     def step_many(envs: list[CylinderWakeEnv], actions: np.ndarray) -> list[tuple]:

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# The reward service from curl alone: register the default pendulum reward spec, then score five raw
+# observations (cos theta, sin theta, theta_dot) of Gymnasium's Pendulum-v1.
+#   bash examples/curl/walkthrough.sh [URL]        (default http://127.0.0.1:8100; LF_EMBEDDER_API_KEY if set)
+set -euo pipefail
+URL="${1:-http://127.0.0.1:8100}"
+HERE="$(cd "$(dirname "$0")" && pwd)"
+AUTH=()
+if [ -n "${LF_EMBEDDER_API_KEY:-}" ]; then AUTH=(-H "Authorization: Bearer ${LF_EMBEDDER_API_KEY}"); fi
+
+# 1. Register the spec (201 the first time, 200 with the same id after): the id is a hash of the spec.
+registered=$(curl -sS --fail-with-body "${AUTH[@]}" -H 'content-type: application/json' \
+  -d @"$HERE/pendulum-spec.json" "$URL/v1/specs")
+echo "$registered"
+id=$(printf '%s' "$registered" | sed -E 's/.*"id":"(rs-[0-9a-f]+)".*/\1/')
+
+# 2. Score raw observations: upright and still, nearly upright, horizontal and swinging, hanging, spinning.
+curl -sS --fail-with-body "${AUTH[@]}" -H 'content-type: application/json' "$URL/v1/specs/$id/rewards" -d '{
+  "observations": [[1.0, 0.0, 0.0], [0.99, 0.14, 0.5], [0.0, 1.0, 3.0], [-1.0, 0.0, 0.0], [-0.5, 0.87, 7.5]]}'
+echo
