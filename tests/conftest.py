@@ -1,6 +1,6 @@
-"""Shared test helpers: waiting for services; the LBM warm-up cache and the reward specs kept out of ~/.cache; real embedder processes
-(MiniLM, and mpnet for the checks whose verdict is about the paper's model), started once per session when a test
-asks for one."""
+"""Shared test helpers: waiting for services; the LBM warm-up cache and the reward specs kept out of ~/.cache;
+real embedder processes (MiniLM, and mpnet for the checks whose verdict is about the paper's model), started once
+per session when a test asks for one."""
 
 from __future__ import annotations
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 import time
 
 import pytest
-from linguafluid.local import free_port
 from linguafluid.client import EmbedderUnavailableError, RewardClient, RewardRequestError
+from linguafluid.local import free_port
 
 
 def test_no_embedder_means_a_clear_error_after_the_retry_budget() -> None:

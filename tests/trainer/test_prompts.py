@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from linguafluid.client import RewardClient
 from linguafluid.sim.state_boxes import PENDULUM
 from linguafluid.spec import TemplateSpec
 from linguafluid.trainer.config import load_config
@@ -21,7 +22,6 @@ from linguafluid.trainer.prompts import (
     judge,
     load_candidates,
 )
-from linguafluid.client import RewardClient
 from scipy.stats import kendalltau
 
 ROOT = Path(__file__).resolve().parents[2]

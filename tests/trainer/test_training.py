@@ -7,11 +7,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from linguafluid.client import RewardClient
 from linguafluid.trainer.compare import load_evals, paper_table
 from linguafluid.trainer.config import load_config
 from linguafluid.trainer.envs import make_vec_env
 from linguafluid.trainer.evaluate import evaluate
-from linguafluid.client import RewardClient
 from linguafluid.trainer.reward import DeferredRewardBuffer, SemanticRewardVecEnv, deferred_reward_kwargs
 from linguafluid.trainer.train import TrainOptions, new_run_dir, train
 from stable_baselines3 import PPO
