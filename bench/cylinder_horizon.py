@@ -14,6 +14,7 @@ time per control step. Writes docs/results/cylinder-horizon/{results.json, table
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import sys
 import time
@@ -133,11 +134,21 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=240, help="control steps of 0.05 D/U (240: to tU/D = 14.1)")
     parser.add_argument("--tail", type=int, default=40, help="steps averaged at the end")
     parser.add_argument("--processes", type=int, default=2)
+    parser.add_argument("--fresh", action="store_true", help="forget earlier cases (default: merge into them)")
     args = parser.parse_args()
     cases = [(float(u), float(xi)) for u in args.inflows.split(",") for xi in args.xis.split(",")]
     with ProcessPoolExecutor(args.processes) as pool:
         futures = [pool.submit(run_case, u, xi, args.steps) for u, xi in cases]
-        results = [f.result() for f in futures]
+        fresh = [f.result() for f in futures]
+    earlier = (
+        []
+        if args.fresh or not (OUT / "results.json").exists()
+        else json.loads((OUT / "results.json").read_text())["cases"]
+    )
+    cases_run = {(r["inflow"], r["xi"]) for r in fresh}
+    results = sorted(
+        [r for r in earlier if (r["inflow"], r["xi"]) not in cases_run] + fresh, key=lambda r: (-r["inflow"], r["xi"])
+    )
     OUT.mkdir(parents=True, exist_ok=True)
     save_results(OUT / "results.json", tail=args.tail, cases=results)
     (OUT / "table.md").write_text(table(results, args.tail) + "\n")

@@ -166,10 +166,14 @@ def test_observations_that_cannot_be_scored_name_their_row(embedder_url: str) ->
         good, l2 = np.zeros(10), {"observation_l2": 0.1}
         cases = [
             ({"observations": [good.tolist(), [math.nan] * 10], "infos": [l2] * 2}, "observations[1]: not finite"),
-            ({"observations": [good.tolist()], "infos": [{"observation_l2": math.inf}]}, "infos[0]: not finite"),
+            (
+                {"observations": [good.tolist()], "infos": [{"observation_l2": math.inf}]},
+                "infos[0]: observation_l2 is not finite",
+            ),
             ({"observations": [good.tolist(), good.tolist()], "infos": [l2, {}]}, "observations[1]"),
             ({"observations": [good.tolist()], "infos": [{"observation_l2": "0.1"}]}, "observation_l2"),
             ({"observations": [good.tolist()], "infos": []}, "0 infos for 1 observations"),
+            ({"observations": [good.tolist(), [0.0]], "infos": [l2] * 2}, "same length"),
             ({"observations": [good.tolist()] * 1025}, "limit"),
         ]
         with httpx.Client(base_url=embedder_url) as http:

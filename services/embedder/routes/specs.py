@@ -104,16 +104,19 @@ async def _score(
         raise ApiError(413, "payload_too_large", f"observations: {rows} states, limit {state.settings.max_texts}")
     if body.infos is not None and len(body.infos) != rows:
         raise ApiError(422, "invalid_request", f"infos: {len(body.infos)} infos for {rows} observations")
+    try:
+        observations = np.array(body.observations, dtype=np.float64)
+    except ValueError:
+        raise ApiError(422, "invalid_request", "observations: every row must have the same length") from None
+    finite = np.isfinite(observations).all(axis=1)
+    if not finite.all():
+        row = int(np.argmin(finite))
+        raise ApiError(422, "invalid_request", f"observations[{row}]: not finite (NaN or infinite): no reward")
     sentences = []
-    for i, observation in enumerate(body.observations):
-        if not all(math.isfinite(v) for v in observation):
-            raise ApiError(422, "invalid_request", f"observations[{i}]: not finite (NaN or infinite): no reward")
-        info = body.infos[i] if body.infos is not None else {}
-        if any(not all(math.isfinite(x) for x in (v if isinstance(v, list) else [v])) for v in info.values()):
-            raise ApiError(422, "invalid_request", f"infos[{i}]: not finite (NaN or infinite): no reward")
-        arrays = {key: np.asarray(value) if isinstance(value, list) else value for key, value in info.items()}
+    for i, observation in enumerate(observations):
+        info = _numbers(body.infos[i], i) if body.infos is not None else {}
         try:
-            sentences.append(entry.template.describe(np.asarray(observation, dtype=np.float64), arrays))
+            sentences.append(entry.template.describe(observation, info))
         except TemplateError as error:
             raise ApiError(422, "invalid_request", f"observations[{i}]: {error}") from error
     check_texts(state, sentences, "sentences")
@@ -131,6 +134,17 @@ async def spec_rewards(body: SpecRewardsRequest, request: Request, spec_id: str 
             id=entry.id, model=runtime.name, precision=runtime.precision, rewards=rewards.tolist(), sentences=sentences
         )
     )
+
+
+def _numbers(info: dict[str, float | int | list[float | int]], row: int) -> dict[str, float | np.ndarray]:
+    """A step's info as a template reads it: lists become arrays (so `*` is arithmetic, never repetition)."""
+    numbers: dict[str, float | np.ndarray] = {}
+    for key, value in info.items():
+        array = np.asarray(value, dtype=np.float64)
+        if not np.isfinite(array).all():
+            raise ApiError(422, "invalid_request", f"infos[{row}]: {key} is not finite (NaN or infinite): no reward")
+        numbers[key] = array if isinstance(value, list) else float(value)
+    return numbers
 
 
 def _defined(value: float | None) -> float | None:
