@@ -76,7 +76,7 @@ def table(results: list[dict], tail: int) -> str:
     xis = sorted({r["xi"] for r in results})
     by = {(r["inflow"], r["xi"]): r for r in results}
     lines = [
-        f"| xi | surface Mach at U = {inflows[0]:g} | "
+        f"| xi | surface Mach at U = {' / '.join(f'{u:g}' for u in inflows)} | "
         + " | ".join(f"U = {u:g}: quarter means of C_P | last {tail} steps" for u in inflows)
         + (" | difference" if len(inflows) == 2 else "")
         + " |",
@@ -99,7 +99,8 @@ def table(results: list[dict], tail: int) -> str:
         if len(inflows) == 2:
             a, b = tails
             difference = " | -" if a is None or b is None else f" | {abs(a - b):.3f}"
-        lines.append(f"| {xi:g} | {xi * inflows[0] / 2 * math.sqrt(3):.2f} | " + " | ".join(cells) + difference + " |")
+        machs = " / ".join(f"{xi * u / 2 * math.sqrt(3):.2f}" for u in inflows)
+        lines.append(f"| {xi:g} | {machs} | " + " | ".join(cells) + difference + " |")
     return "\n".join(lines)
 
 
@@ -110,17 +111,25 @@ def figure(results: list[dict]) -> None:
     import matplotlib.pyplot as plt
 
     inflows = sorted({r["inflow"] for r in results}, reverse=True)
-    fig, axes = plt.subplots(1, len(inflows), figsize=(6 * len(inflows), 4), squeeze=False, sharey=True)
-    for axis, u in zip(axes[0], inflows, strict=True):
+    columns = min(len(inflows), 2)
+    rows = math.ceil(len(inflows) / columns)
+    fig, axes = plt.subplots(rows, columns, figsize=(6.5 * columns, 3.8 * rows), squeeze=False, sharey=True)
+    for axis in axes.flat[len(inflows) :]:
+        axis.axis("off")
+    for axis, u in zip(axes.flat, inflows, strict=False):
         for r in sorted((r for r in results if r["inflow"] == u), key=lambda r: r["xi"]):
+            if r["diverged_at"]:  # its last steps blow up: shown in the table, not drawn
+                continue
             t = 2.1 + 0.05 * np.arange(1, len(r["C_P"]) + 1)
-            axis.plot(t, r["C_P"], label=f"xi = {r['xi']:g}" + (" (diverged)" if r["diverged_at"] else ""))
+            axis.plot(t, r["C_P"], label=f"xi = {r['xi']:g}", lw=1)
         axis.axhline(0, color="grey", lw=0.8)
         axis.set_title(f"lattice inflow U = {u:g}", fontsize=9)
         axis.set_xlabel("tU/D")
         axis.grid(alpha=0.3)
         axis.legend(fontsize=7)
-    axes[0][0].set_ylabel("C_P (whole configuration)")
+    for row in axes:
+        row[0].set_ylabel("C_P (whole configuration)")
+    axes[0][0].set_ylim(-0.6, 2.8)
     fig.tight_layout()
     OUT.mkdir(parents=True, exist_ok=True)
     fig.savefig(OUT / "cp_over_time.png", dpi=110)

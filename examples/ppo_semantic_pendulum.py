@@ -39,7 +39,7 @@ def parse_args() -> argparse.Namespace:
     parser.add_argument("--num-minibatches", type=int, default=32)
     parser.add_argument("--update-epochs", type=int, default=10)
     parser.add_argument("--clip-coef", type=float, default=0.2)
-    parser.add_argument("--ent-coef", type=float, default=0.0)
+    parser.add_argument("--ent-coef", type=float, default=0.01)
     parser.add_argument("--vf-coef", type=float, default=0.5)
     parser.add_argument("--max-grad-norm", type=float, default=0.5)
     parser.add_argument("--eval-episodes", type=int, default=20)
@@ -62,9 +62,7 @@ def layer(in_features: int, out_features: int, std: float = np.sqrt(2)) -> nn.Li
 class Agent(nn.Module):
     def __init__(self, observations: int, actions: int) -> None:
         super().__init__()
-        self.critic = nn.Sequential(
-            layer(observations, 64), nn.Tanh(), layer(64, 64), nn.Tanh(), layer(64, 1, std=1.0)
-        )
+        self.critic = nn.Sequential(layer(observations, 64), nn.Tanh(), layer(64, 64), nn.Tanh(), layer(64, 1, std=1.0))
         self.actor_mean = nn.Sequential(
             layer(observations, 64), nn.Tanh(), layer(64, 64), nn.Tanh(), layer(64, actions, std=0.01)
         )
@@ -108,7 +106,11 @@ def main() -> None:
     torch.manual_seed(args.seed)
     torch.set_num_threads(1)
 
-    envs = gym.vector.SyncVectorEnv([make_env for _ in range(args.num_envs)])
+    # Same-step autoreset: a finished env's final observation comes in infos["final_obs"] (the semantic wrapper scores
+    # it there), so every stored step is a real transition; truncated episodes are bootstrapped from it below.
+    envs = gym.vector.SyncVectorEnv(
+        [make_env for _ in range(args.num_envs)], autoreset_mode=gym.vector.AutoresetMode.SAME_STEP
+    )
     envs = gym.wrappers.vector.RecordEpisodeStatistics(envs)  # physical returns: it sits inside the semantic reward
     envs = SemanticRewardVector(envs, args.spec, url=args.url)
     obs_size = int(np.prod(envs.single_observation_space.shape))
@@ -139,6 +141,10 @@ def main() -> None:
             values[t], actions[t], logprobs[t] = value.flatten(), action, logprob
             obs, reward, terminated, truncated, infos = envs.step(np.clip(action.numpy(), low, high))
             rewards[t] = torch.as_tensor(reward, dtype=torch.float32)
+            if np.any(truncated):  # a time limit is no terminal state: add the discounted value of where it stopped
+                final = torch.as_tensor(np.stack(infos["final_obs"][truncated]), dtype=torch.float32)
+                with torch.no_grad():
+                    rewards[t, truncated] += args.gamma * agent.get_value(final).flatten()
             next_obs = torch.as_tensor(obs, dtype=torch.float32)
             next_done = torch.as_tensor(np.logical_or(terminated, truncated), dtype=torch.float32)
             if "episode" in infos:
@@ -157,7 +163,7 @@ def main() -> None:
 
         b_obs, b_actions = observations.reshape(-1, obs_size), actions.reshape(-1, act_size)
         b_logprobs, b_advantages = logprobs.reshape(-1), advantages.reshape(-1)
-        b_returns, b_values = returns.reshape(-1), values.reshape(-1)
+        b_returns = returns.reshape(-1)
         order = np.arange(batch_size)
         for _ in range(args.update_epochs):
             np.random.shuffle(order)

@@ -265,6 +265,9 @@ class StateTemplate:
         return any("info" in _names(source) for source in self.sources.values())
 
     def values(self, obs: np.ndarray, info: Mapping[str, Any]) -> dict[str, float]:
+        # float64 whatever the observation's dtype: a float32 observation in the trainer and its JSON copy at the
+        # service go through the same arithmetic and give the same sentence
+        obs = np.asarray(obs, dtype=np.float64)
         values = {name: evaluate(obs, info) for name, evaluate in self.quantities.items()}
         for name, value in values.items():
             if not math.isfinite(value):

@@ -72,9 +72,13 @@ def cache_dir() -> Path:
 # the control cylinder beside the curved upstream surface, 105 deg from the rear axis (75 deg from the front
 # stagnation point, 15 deg before the upper shoulder corner) and D/16 off it, with the regularized collision, which
 # keeps the whole action range stable there (TRT diverges at xi = 6 next to the curved surface).
+# v2 is v1's placement at a quarter of the lattice inflow velocity: the control range it needs (xi up to 24, where
+# C_P crosses zero) moves the control surface at up to 12 U, and at U = 0.04 that is Mach 0.8; at U = 0.01 it is
+# Mach 0.21, where C_P agrees with U = 0.005 (docs/results/cylinder-horizon.md).
 GEOMETRIES: dict[str, WakeGeometry] = {
     "v0": WakeGeometry(),
     "v1": WakeGeometry(control_at=(-0.1779, 0.6641), collision="regularized"),
+    "v2": WakeGeometry(control_at=(-0.1779, 0.6641), collision="regularized", inflow=0.01),
 }
 
 
@@ -92,10 +96,11 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
         render_mode: str | None = None,
         xi_range: tuple[float, float] = (XI_MIN, XI_MAX),
         control_steps: int = CONTROL_STEPS,
+        control_interval: float = CONTROL_INTERVAL,
     ) -> None:
         """geometry: a WakeGeometry, or the name of a registered one ("v0", "v1"); backend: the solver's, "numba"
         (CPU) or "cuda" (GPU, the state staying on the device between steps); xi_range: the action box;
-        control_steps: control steps of CONTROL_INTERVAL before the episode is truncated."""
+        control_steps, control_interval: the episode is truncated after this many control steps of this many D/U."""
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode must be None or 'rgb_array', not {render_mode!r}")
         if isinstance(geometry, str):
@@ -108,6 +113,8 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
             raise ValueError(f"xi_range must be finite with xi_min < 0 < xi_max, got {xi_range}")
         if control_steps < 1:
             raise ValueError(f"control_steps must be at least 1, got {control_steps}")
+        if not control_interval > 0:
+            raise ValueError(f"control_interval must be positive, got {control_interval}")
         self.xi0 = self._check_xi(xi0, "xi0")
         if backend not in ("numba", "cuda"):
             raise ValueError(f"backend must be 'numba' or 'cuda', not {backend!r}")
@@ -126,7 +133,8 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
         axis_y = g.body.center[1]
         px, py = np.meshgrid(np.array(PROBE_X) * g.diameter + g.rear_x, np.array(PROBE_Y) * g.diameter + axis_y)
         self._probes = (np.rint(py.ravel()).astype(int), np.rint(px.ravel()).astype(int))
-        self._steps_per_control = round(CONTROL_INTERVAL * g.steps_per_time_unit)
+        self.control_interval = control_interval
+        self._steps_per_control = round(control_interval * g.steps_per_time_unit)
         self._ramp_steps = round(ACTION_RAMP * g.steps_per_time_unit)
         self._xi = self.xi0
         self._steps = 0

@@ -141,3 +141,34 @@ def test_burgers_default_ladder(l2: float, sentence: str) -> None:
 def test_cylinder_default_ladder(cp: float, sentence: str) -> None:
     template = load_config(ROOT / "configs" / "cylinder.yaml").template.build()
     assert template.describe(np.zeros(4), {"C_P": cp}) == sentence
+
+
+@pytest.mark.parametrize(
+    ("format", "quantities", "message"),
+    [
+        ("{x}", {"x": "9**9**9"}, "fails for every state"),
+        ("{x}", {"x": "obs[0] + sqrt(-1)"}, "fails for every state"),
+        ("{x}", {"x": "'a' * 999999999"}, "constant"),
+        ("{x}", {"x": "obs[0] + " * 50 + "1"}, "characters"),
+        ("{x}", {"x": "abs(" * 60 + "obs[0]" + ")" * 60}, "nodes"),
+        ("{x:999999}", {"x": "obs[0]"}, "widths"),
+        ("{x:{x}}", {"x": "obs[0]"}, "nested"),
+        ("{x}" * 400, {"x": "obs[0]"}, "characters"),
+        ("{x}", {f"q{i}": "obs[0]" for i in range(17)}, "quantities"),
+    ],
+)
+def test_every_part_of_a_template_is_bounded(format: str, quantities: dict[str, str], message: str) -> None:
+    with pytest.raises(TemplateError, match=message):
+        StateTemplate(format, quantities)
+
+
+def test_a_float32_observation_reads_as_its_float64_copy() -> None:
+    """The trainer's float32 observation and the service's JSON copy of it give the same sentence."""
+    template = StateTemplate("{x:.9f}", {"x": "obs[0] * 0.1 + obs[1] / 3"})
+    observation = np.array([0.7853982, -1.2345678], dtype=np.float32)
+    assert template.describe(observation, {}) == template.describe(np.array(observation.tolist()), {})
+
+
+def test_reads_info_says_whether_a_sentence_needs_the_info() -> None:
+    assert StateTemplate("{x}", {"x": 'info["C_P"] ** 2'}).reads_info
+    assert not StateTemplate("{x}", {"x": "abs(obs[2])"}).reads_info

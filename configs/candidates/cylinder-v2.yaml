@@ -1,0 +1,36 @@
+# The cylinder task on LinguaFluid/CylinderWake-v2 (v1's placement at a quarter of the lattice inflow velocity, a
+# control window to tU/D 14.1 in 120 steps, xi in [-4, 24] where the zero-power point near xi = 20 is reachable:
+# docs/results/cylinder-horizon.md), with the default cylinder reward (configs/cylinder.yaml). About 0.35 s per
+# control step on one core here: a run of 6e4 steps takes about 6 hours (checkpoint and resume).
+task: cylinder
+goal: "The body feels no drag"
+template:
+  format: "The body feels {amount} drag"
+  quantities:
+    drag: 'abs(info["C_P"])'
+  labels:
+    amount:
+      of: drag
+      edges: [0.05, 0.15, 0.25, 0.4, 0.6, 0.8, 1.0]
+      names: ["no", "almost no", "very little", "little", "some", "a lot of", "much", "heavy"]
+reward_transform:
+  kind: contrast
+  baseline: "The body feels heavy drag"
+env:
+  id: LinguaFluid/CylinderWake-v2
+  n_envs: 1
+  rescale_actions: true   # the policy acts in [-1, 1]; the env keeps xi in [-4, 24]
+# 120-step episodes of 0.1 D/U: a rollout of 480 steps is 4 episodes; no entropy bonus, the rest as v1's.
+ppo:
+  learning_rate: 3.0e-4
+  n_steps: 480
+  batch_size: 60
+  n_epochs: 10
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+  net_arch: [64, 64]
+timesteps: 60000

@@ -1,0 +1,39 @@
+"""What each part of the project needs, checked in a fresh interpreter where the heavy packages cannot be imported:
+the reward spec and the client stay light, and the embedder needs nothing of RL (no SB3, no gymnasium)."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+
+HEAVY = ("torch", "stable_baselines3", "gymnasium", "sentence_transformers", "zenoh")
+
+BLOCKED_IMPORT = """
+import importlib.abc, sys
+blocked = {blocked!r}
+class Block(importlib.abc.MetaPathFinder):
+    def find_spec(self, name, path=None, target=None):
+        if name.split(".")[0] in blocked:
+            raise ImportError(name + " is blocked")
+sys.meta_path.insert(0, Block())
+import {module}
+print(" ".join(name for name in blocked if name in sys.modules))
+"""
+
+
+@pytest.mark.parametrize(
+    ("module", "blocked"),
+    [
+        ("linguafluid.spec", HEAVY),
+        ("linguafluid.client", HEAVY),
+        ("linguafluid.client.wrappers", ("torch", "stable_baselines3", "sentence_transformers", "zenoh")),
+        ("linguafluid.embedder.app", ("stable_baselines3", "gymnasium", "zenoh")),
+    ],
+)
+def test_a_module_imports_without_what_it_does_not_need(module: str, blocked: tuple[str, ...]) -> None:
+    code = BLOCKED_IMPORT.format(blocked=blocked, module=module)
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr[-1500:]
+    assert done.stdout.strip() == ""
