@@ -88,7 +88,25 @@ class SpecScorer:
         return np.array([self.cache[s] for s in local]), local
 
 
-class SemanticReward(gym.Wrapper):
+class _ScoredBySpec:
+    """What both wrappers hold: a client (their own, or the one given) and the scorer of their spec."""
+
+    client: RewardClient
+    scorer: SpecScorer
+
+    def _connect(
+        self, spec: SpecLike, url: str | None, api_key: str | None, client: RewardClient | None, cache: bool
+    ) -> None:
+        self.client = client or RewardClient(url, api_key=api_key)
+        self.scorer = SpecScorer(spec, self.client, cache=cache)
+
+    @property
+    def spec_id(self) -> str:
+        """The id of the spec whose rewards this env returns (registered on construction where given by content)."""
+        return self.scorer.spec_id
+
+
+class SemanticReward(_ScoredBySpec, gym.Wrapper):
     """Replaces an env's reward with a reward spec's, served by the embedder at `url`.
 
     `spec`: a dict (a spec, or a config's reward part), the path of a config YAML, a `RewardSpec`, or the id of a
@@ -106,12 +124,7 @@ class SemanticReward(gym.Wrapper):
         cache: bool = True,
     ) -> None:
         super().__init__(env)
-        self.client = client or RewardClient(url, api_key=api_key)
-        self.scorer = SpecScorer(spec, self.client, cache=cache)
-
-    @property
-    def spec_id(self) -> str:
-        return self.scorer.spec_id
+        self._connect(spec, url, api_key, client, cache)
 
     def step(self, action: Any) -> tuple[Any, SupportsFloat, bool, bool, dict[str, Any]]:
         obs, physical, terminated, truncated, info = self.env.step(action)
@@ -124,7 +137,7 @@ class SemanticReward(gym.Wrapper):
         self.client.close()
 
 
-class SemanticRewardVector(VectorWrapper):
+class SemanticRewardVector(_ScoredBySpec, VectorWrapper):
     """`SemanticReward` for a `gymnasium.vector` env: each vector step's states go in one request.
 
     `infos["physical_reward"]` holds the env's own rewards and `infos["description"]` the sentences. Under the
@@ -143,14 +156,9 @@ class SemanticRewardVector(VectorWrapper):
         cache: bool = True,
     ) -> None:
         super().__init__(env)
-        self.client = client or RewardClient(url, api_key=api_key)
-        self.scorer = SpecScorer(spec, self.client, cache=cache)
+        self._connect(spec, url, api_key, client, cache)
         self.autoreset_mode = env.metadata.get("autoreset_mode", AutoresetMode.NEXT_STEP)
         self._resetting = np.zeros(self.num_envs, dtype=bool)
-
-    @property
-    def spec_id(self) -> str:
-        return self.scorer.spec_id
 
     def reset(self, *, seed: int | list[int] | None = None, options: dict[str, Any] | None = None) -> Any:
         self._resetting[:] = False
