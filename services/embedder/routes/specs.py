@@ -106,6 +106,8 @@ async def _score(
         raise ApiError(422, "invalid_request", f"infos: {len(body.infos)} infos for {rows} observations")
     try:
         observations = np.array(body.observations, dtype=np.float64)
+    except OverflowError:
+        raise ApiError(422, "invalid_request", "observations: a number is too large for a float") from None
     except ValueError:
         raise ApiError(422, "invalid_request", "observations: every row must have the same length") from None
     finite = np.isfinite(observations).all(axis=1)
@@ -113,7 +115,7 @@ async def _score(
         row = int(np.argmin(finite))
         raise ApiError(422, "invalid_request", f"observations[{row}]: not finite (NaN or infinite): no reward")
     sentences = []
-    for i, observation in enumerate(observations):
+    for i, observation in enumerate(observations.tolist()):  # rows of Python floats: the template's fast path
         info = _numbers(body.infos[i], i) if body.infos is not None else {}
         try:
             sentences.append(entry.template.describe(observation, info))
