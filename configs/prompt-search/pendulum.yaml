@@ -72,6 +72,9 @@
   name: words-contrast
   reward_transform: {kind: contrast, baseline: "The pendulum is hanging straight down and still"}
 - <<: *words
+  name: words-projection
+  reward_transform: {kind: projection, alpha: 0.75, baseline: "The pendulum is hanging straight down and still"}
+- <<: *words
   name: words-goal-balanced
   goal: "The pendulum is balanced upright, perfectly still"
 - <<: *words

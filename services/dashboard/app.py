@@ -94,7 +94,8 @@ def create_app(open_session: Callable[[], zenoh.Session] | None = None, hub: Hub
         latest = hub.frames.get(worker)
         if latest is None:
             raise HTTPException(404, f"no frame from worker {worker!r} yet")
-        return Response(latest.image, media_type=latest.media_type, headers={"Cache-Control": "no-store"})
+        headers = {"Cache-Control": "no-store", "X-Content-Type-Options": "nosniff"}
+        return Response(latest.image, media_type="image/png", headers=headers)
 
     @app.get("/events")
     async def events(request: Request) -> StreamingResponse:

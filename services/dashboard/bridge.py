@@ -1,6 +1,8 @@
 """Zenoh to the hub: workers' liveliness tokens and state, their frames (only while a browser watches), and the
 trainers' progress. Callbacks run on Zenoh's threads; they parse and hand over to the hub's loop, nothing more.
-A message that does not parse is ignored: an observer never fails on a stranger's message."""
+A message that does not parse is ignored: an observer never fails on a stranger's message. A worker's task and
+name come from the key expression a message arrived on, never from its body, and a frame is only ever a PNG: a
+publisher cannot speak for another key's worker, nor make the page serve script as a picture."""
 
 from __future__ import annotations
 
@@ -25,6 +27,18 @@ def _parse(message_type: Any, sample: zenoh.Sample) -> Any | None:
     except Exception:
         return None
     return message
+
+
+PNG_TYPE = "image/png"
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+def _worker_of(sample: zenoh.Sample) -> tuple[str, str] | None:
+    """(task, worker) of the key a state or frame was published on."""
+    try:
+        return keys.parse_worker_key(str(sample.key_expr))
+    except ValueError:
+        return None
 
 
 class ZenohBridge:
@@ -65,7 +79,8 @@ class ZenohBridge:
 
     def _on_state(self, sample: zenoh.Sample) -> None:
         message = _parse(pb.StateUpdate, sample)
-        if message is None or not message.worker:
+        names = _worker_of(sample)
+        if message is None or names is None:
             return
         try:
             metric = float(np.mean(from_tensor(message.physical_metric)))
@@ -73,8 +88,7 @@ class ZenohBridge:
             metric = float("nan")
         self.hub.post(
             self.hub.state,
-            message.task,
-            message.worker,
+            *names,
             int(message.total_steps),
             int(message.episodes),
             metric,
@@ -83,9 +97,12 @@ class ZenohBridge:
 
     def _on_frame(self, sample: zenoh.Sample) -> None:
         message = _parse(pb.Frame, sample)
-        if message is None or not message.worker or not message.image:
+        names = _worker_of(sample)
+        if message is None or names is None or message.media_type not in ("", PNG_TYPE):
             return
-        self.hub.post(self.hub.frame, message.task, message.worker, message.media_type or "image/png", message.image)
+        if not message.image.startswith(PNG_SIGNATURE):
+            return
+        self.hub.post(self.hub.frame, *names, message.image)
 
     def _on_progress(self, sample: zenoh.Sample) -> None:
         message = _parse(pb.TrainerProgress, sample)

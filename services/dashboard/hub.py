@@ -74,8 +74,7 @@ class RunView:
 
 @dataclass
 class Frame:
-    media_type: str
-    image: bytes
+    image: bytes  # a PNG (the bridge takes nothing else)
     version: int
 
 
@@ -172,12 +171,12 @@ class Hub:
         view.steps_per_second = view.rate.per_second()
         self._changed.add(worker)
 
-    def frame(self, task: str, worker: str, media_type: str, image: bytes) -> None:
+    def frame(self, task: str, worker: str, image: bytes) -> None:
         view = self.workers.get(worker)
         if view is None:
             view = self.workers[worker] = WorkerView(worker, task)
         view.frame += 1
-        self.frames[worker] = Frame(media_type, image, view.frame)
+        self.frames[worker] = Frame(image, view.frame)
         self._broadcast(Event("frame", {"worker": worker, "version": view.frame}))
 
     def progress(

@@ -65,7 +65,7 @@ def test_workers_come_and_go_and_batch_their_updates() -> None:
         event = browser.queue.get_nowait()
         assert event.kind == "workers" and [w["steps"] for w in event.data["workers"]] == [20]
         assert event.data["workers"][0]["last_return"] == -900.0
-        hub.frame("pendulum", "w1", "image/png", b"\x89PNG...")
+        hub.frame("pendulum", "w1", b"\x89PNG...")
         assert browser.queue.get_nowait().data == {"worker": "w1", "version": 1}
         hub.worker_gone("w1")
         assert browser.queue.get_nowait().kind == "worker-gone"

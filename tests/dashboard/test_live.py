@@ -8,6 +8,9 @@ import threading
 from pathlib import Path
 
 import httpx
+from linguafluid.proto import keys
+from linguafluid.proto import linguafluid_pb2 as pb
+from linguafluid.sim.transport import open_session
 from linguafluid.trainer.train import TrainOptions, train
 
 from tests.conftest import wait_until
@@ -63,6 +66,7 @@ def test_workers_and_frames_live(tmp_path: Path) -> None:
                 wait_until(lambda: "workers" in reader.names(), 10, "a batch of worker updates")
                 response = httpx.get(f"{stack.url}/frames/w-a", timeout=5)
                 assert response.status_code == 200 and response.headers["content-type"] == "image/png"
+                assert response.headers["x-content-type-options"] == "nosniff"
                 assert response.content.startswith(b"\x89PNG")
                 assert httpx.get(f"{stack.url}/health", timeout=5).json()["browsers"] == 1
             finally:
@@ -78,6 +82,51 @@ def test_workers_and_frames_live(tmp_path: Path) -> None:
         stack.stop_worker("w-a")
         wait_until(lambda: stack.worker("w-a") is None, 30, "w-a to disappear when it stops")
         assert stack.worker("w-b") is not None
+
+
+def test_a_stranger_on_the_bus_can_neither_speak_for_a_worker_nor_serve_script() -> None:
+    """A peer publishes an SVG and an HTML "frame", bytes that are no PNG, and a state claiming worker w-a's name
+    on another key: names come from the key, and only PNG frames are kept."""
+    svg = b'<svg xmlns="http://www.w3.org/2000/svg" onload="alert(document.domain)"/>'
+    forged = {
+        keys.frame_key("pendulum", "svg"): pb.Frame(
+            task="pendulum", worker="w-a", media_type="image/svg+xml", image=svg
+        ),
+        keys.frame_key("pendulum", "html"): pb.Frame(
+            media_type="text/html", image=b"<script>fetch('/api/state')</script>"
+        ),
+        keys.frame_key("pendulum", "fake"): pb.Frame(media_type="image/png", image=b"GIF89a, not a PNG"),
+        keys.state_key("evil", "x"): pb.StateUpdate(task="pendulum", worker="w-a", total_steps=10**18),
+    }
+    with topology() as stack:
+        stack.start_worker("w-a")
+        wait_until(lambda: stack.worker("w-a") is not None, 60, "w-a on the dashboard (liveliness)")
+        reader = EventReader(stack.url)  # a browser watches, so the dashboard subscribes to frames
+        session = open_session(connect=[stack.router])
+        try:
+            publishers = [
+                (session.declare_publisher(key), message.SerializeToString()) for key, message in forged.items()
+            ]
+
+            def published() -> bool:  # publications before the subscriptions reach the router are lost: repeat
+                for publisher, payload in publishers:
+                    publisher.put(payload)
+                return stack.worker("x") is not None
+
+            wait_until(published, 30, "the forged state to reach the dashboard")
+            for publisher, payload in publishers * 5:  # and the frames some more, now that the state arrived
+                publisher.put(payload)
+            forged_worker = stack.worker("x")
+            assert forged_worker["task"] == "evil" and forged_worker["steps"] == 10**18  # under its key's names
+            assert stack.worker("w-a")["steps"] == 0 and stack.worker("w-a")["task"] == "pendulum"
+            for name in ("svg", "html", "fake", "x"):
+                assert httpx.get(f"{stack.url}/frames/{name}", timeout=5).status_code == 404, name
+            own = httpx.get(f"{stack.url}/frames/w-a", timeout=5)  # w-a's own picture, where it has sent one
+            assert own.status_code == 404 or own.content.startswith(b"\x89PNG\r\n\x1a\n")
+            assert {data["worker"] for name, data in reader.events if name == "frame"} <= {"w-a"}
+        finally:
+            session.close()
+            reader.close()
 
 
 def tiny_semantic_run(stack, tmp_path: Path, embedder_url: str, **overrides: object) -> TrainOptions:  # type: ignore[no-untyped-def]
