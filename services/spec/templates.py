@@ -85,8 +85,21 @@ _ALLOWED_NODES = (
 )
 
 
-def compile_expression(name: str, source: str) -> Callable[[np.ndarray, Mapping[str, Any]], float]:
-    """A safe evaluator for one quantity: only arithmetic, indexing of obs/info, and the functions above."""
+def _lambda(body: ast.expr, name: str, source: str) -> Callable[..., Any]:
+    """`lambda obs, info: <body>`, compiled with only the allowed functions in its globals (no builtins)."""
+    arguments = ast.arguments(
+        posonlyargs=[], args=[ast.arg("obs"), ast.arg("info")], kwonlyargs=[], kw_defaults=[], defaults=[]
+    )
+    tree = ast.fix_missing_locations(ast.Expression(body=ast.Lambda(args=arguments, body=body)))
+    try:
+        return eval(compile(tree, f"<quantity {name}>", "eval"), _SCOPE)
+    except (RecursionError, MemoryError, ValueError) as error:
+        raise TemplateError(f"quantity {name!r}: cannot compile {source!r}: {type(error).__name__}") from None
+
+
+def checked_expression(name: str, source: str) -> ast.expr:
+    """One quantity's expression, checked (only arithmetic, indexing of obs/info, the functions above; within
+    LIMITS; no part that fails for every state) and with `**` in floating point."""
     if not isinstance(source, str):
         raise TemplateError(f"quantity {name!r}: the expression must be a string")
     if len(source) > LIMITS.expression_chars:
@@ -115,22 +128,22 @@ def compile_expression(name: str, source: str) -> Callable[[np.ndarray, Mapping[
             raise TemplateError(f"quantity {name!r}: unknown name {node.id!r} (use obs, info, {', '.join(_FUNCTIONS)})")
         if isinstance(node, ast.Call) and not (isinstance(node.func, ast.Name) and node.func.id in _FUNCTIONS):
             raise TemplateError(f"quantity {name!r}: only {', '.join(_FUNCTIONS)} may be called")
-    # One function per quantity, compiled once: `lambda obs, info: <expression>`, with only the allowed functions
-    # in its globals (no builtins). Calling it costs a few microseconds; eval() per state cost about ten times more.
     body = _FloatPower().visit(tree).body
-    arguments = ast.arguments(
-        posonlyargs=[], args=[ast.arg("obs"), ast.arg("info")], kwonlyargs=[], kw_defaults=[], defaults=[]
-    )
-    function_tree = ast.fix_missing_locations(ast.Expression(body=ast.Lambda(args=arguments, body=body)))
-    scope: dict[str, Any] = {"__builtins__": {}, **_FUNCTIONS, "_pow": _float_power}
+    _lambda(body, name, source)  # compiles, or says why not
     try:
-        function = eval(compile(function_tree, f"<quantity {name}>", "eval"), scope)
-    except (RecursionError, MemoryError, ValueError) as error:
-        raise TemplateError(f"quantity {name!r}: cannot compile {source!r}: {type(error).__name__}") from None
-    try:
-        _check_constant_parts(body, scope)
+        _check_constant_parts(body)
     except (ArithmeticError, TypeError, ValueError) as error:  # 9**9**9, 1/0, sqrt(-1) fail for every state
         raise TemplateError(f"quantity {name!r}: {source!r} fails for every state: {type(error).__name__}") from None
+    return body
+
+
+def compile_expression(
+    name: str, source: str, body: ast.expr | None = None
+) -> Callable[[np.ndarray, Mapping[str, Any]], float]:
+    """A safe evaluator for one quantity (`body`: its checked expression, where already made), compiled once:
+    calling it costs a few microseconds (eval() per state cost about ten times more); a failure is a TemplateError
+    naming the quantity."""
+    function = _lambda(body if body is not None else checked_expression(name, source), name, source)
 
     def evaluate(obs: np.ndarray, info: Mapping[str, Any]) -> float:
         try:
@@ -144,19 +157,22 @@ def compile_expression(name: str, source: str) -> Callable[[np.ndarray, Mapping[
     return evaluate
 
 
-def _check_constant_parts(body: ast.expr, scope: dict[str, Any]) -> None:
+def _check_constant_parts(body: ast.expr) -> None:
     """Evaluate every part of an expression that reads neither obs nor info (bounded: the expression is small)."""
     for node in ast.walk(body):
         if isinstance(node, ast.BinOp | ast.UnaryOp | ast.Call) and not any(
             isinstance(n, ast.Name) and n.id in _NAMES for n in ast.walk(node)
         ):
             part = ast.fix_missing_locations(ast.Expression(body=node))
-            eval(compile(part, "<constant>", "eval"), scope)
+            eval(compile(part, "<constant>", "eval"), _SCOPE)
 
 
 def _float_power(base: Any, exponent: Any) -> float:
     """`**` in floating point: an overflow raises at once instead of building a huge integer (9**9**9 would hang)."""
     return math.pow(float(base), float(exponent))
+
+
+_SCOPE: dict[str, Any] = {"__builtins__": {}, **_FUNCTIONS, "_pow": _float_power}  # what a quantity can reach
 
 
 class _FloatPower(ast.NodeTransformer):
@@ -239,7 +255,11 @@ class StateTemplate:
             raise TemplateError(f"{len(labels)} labels, limit {LIMITS.labels}")
         self.format = format
         self.sources = dict(quantities)
-        self.quantities = {name: compile_expression(name, source) for name, source in quantities.items()}
+        bodies = {name: checked_expression(name, source) for name, source in self.sources.items()}
+        self.quantities = {name: compile_expression(name, self.sources[name], body) for name, body in bodies.items()}
+        # and all of them in one call, for the common case (every value a finite float); anything else goes through
+        # the per-quantity evaluators, which convert, check and name the quantity that failed
+        self._together = _lambda(ast.Tuple(elts=list(bodies.values()), ctx=ast.Load()), "all", format)
         self.labels: dict[str, BinnedLabel] = {}
         for name, spec in labels.items():
             label = _binned_label(name, spec)
@@ -267,13 +287,22 @@ class StateTemplate:
         """Whether any quantity reads the step's `info` (else a sentence is a function of the observation alone)."""
         return any("info" in _names(source) for source in self.sources.values())
 
+    def _prepared(self, obs: Any) -> Any:
+        """float64 whatever the observation's dtype: a float32 observation in the trainer and its JSON copy at the
+        service go through the same arithmetic and give the same sentence."""
+        if self._obs_as_list and type(obs) is list:
+            return obs
+        obs = np.asarray(obs, dtype=np.float64)
+        return obs.tolist() if self._obs_as_list and obs.ndim == 1 else obs
+
     def values(self, obs: np.ndarray, info: Mapping[str, Any]) -> dict[str, float]:
-        # float64 whatever the observation's dtype: a float32 observation in the trainer and its JSON copy at the
-        # service go through the same arithmetic and give the same sentence
-        if not (self._obs_as_list and type(obs) is list):
-            obs = np.asarray(obs, dtype=np.float64)
-            if self._obs_as_list and obs.ndim == 1:
-                obs = obs.tolist()
+        obs = self._prepared(obs)
+        try:
+            together = self._together(obs, info)
+        except Exception:  # the per-quantity evaluators below say which quantity and why
+            together = ()
+        if len(together) == len(self.sources) and all(type(v) is float and math.isfinite(v) for v in together):
+            return dict(zip(self.sources, together, strict=True))
         values = {name: evaluate(obs, info) for name, evaluate in self.quantities.items()}
         for name, value in values.items():
             if not math.isfinite(value):
