@@ -11,6 +11,7 @@ import logging
 
 import uvicorn
 from linguafluid.embedder.app import create_app
+from linguafluid.embedder.cache import StoreOpenError
 from linguafluid.embedder.settings import EmbedderSettings
 from pydantic import ValidationError
 
@@ -37,7 +38,11 @@ def parse_settings(argv: list[str] | None = None) -> EmbedderSettings:
 def main(argv: list[str] | None = None) -> None:
     settings = parse_settings(argv)
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
-    uvicorn.run(create_app(settings), host=settings.host, port=settings.port, log_level="info", access_log=False)
+    try:
+        app = create_app(settings)
+    except StoreOpenError as error:  # a setting to fix, not a crash to read: one line, and exit status 1
+        raise SystemExit(f"linguafluid embedder: {error}") from None
+    uvicorn.run(app, host=settings.host, port=settings.port, log_level="info", access_log=False)
 
 
 if __name__ == "__main__":

@@ -5,8 +5,9 @@ vectors differ slightly: a stored vector is only ever served by the configuratio
 what keeps a sentence's reward stable, since this model's embeddings shift slightly with batch composition.
 
 The disk store is SQLite in WAL mode: every batch of new vectors is one transaction, so a kill -9 mid-write loses at
-most that batch and never corrupts what was committed; a failed write is rolled back; the store is bounded in bytes
-(`LF_EMBEDDER_DISK_CACHE_BYTES`) and evicts the least recently used vectors.
+most that batch and never corrupts what was committed; a failed write is rolled back (where a transaction is open:
+a full disk can fail the BEGIN itself); the store is bounded in bytes (`LF_EMBEDDER_DISK_CACHE_BYTES`) and evicts
+the least recently used vectors. A store that cannot be opened is a `StoreOpenError` naming LF_EMBEDDER_CACHE_DIR.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import sys
 import threading
 import time
 from collections import OrderedDict
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -67,6 +69,28 @@ class EmbeddingLRU:
         return self._bytes
 
 
+@dataclass
+class StoreHealth:
+    """How the disk store has fared: a failed read or write leaves the service serving (from memory and the model)
+    and the store `degraded` until a write succeeds again."""
+
+    failures: int = 0
+    last_error: str | None = None
+    degraded: bool = False
+
+    def failed(self, operation: str, error: Exception) -> None:
+        self.failures += 1
+        self.degraded = True
+        self.last_error = f"{operation}: {type(error).__name__}: {error}"
+
+    def wrote(self) -> None:
+        self.degraded = False
+
+
+class StoreOpenError(RuntimeError):
+    """The cache directory cannot be created or its database opened: a configuration problem, said as one."""
+
+
 class PersistentEmbeddingStore:
     """SQLite table of float32 vectors keyed by (model key, text), bounded in bytes. Safe to share between threads.
 
@@ -75,11 +99,20 @@ class PersistentEmbeddingStore:
     """
 
     def __init__(self, directory: Path, max_bytes: int = 2 * 1024**3) -> None:
-        directory.mkdir(parents=True, exist_ok=True)
         self.path = directory / "embeddings.sqlite3"
         self.max_bytes = max_bytes
         self._lock = threading.Lock()
-        self._db = sqlite3.connect(self.path, check_same_thread=False, isolation_level=None)
+        try:
+            directory.mkdir(parents=True, exist_ok=True)
+            self._db = sqlite3.connect(self.path, check_same_thread=False, isolation_level=None)
+            self._open()
+        except (OSError, sqlite3.Error) as error:
+            raise StoreOpenError(
+                f"LF_EMBEDDER_CACHE_DIR={directory}: the embedding store cannot be opened there "
+                f"({type(error).__name__}: {error}); choose a writable directory, or unset it to run without one"
+            ) from None
+
+    def _open(self) -> None:
         self._db.execute("PRAGMA journal_mode=WAL")
         self._db.execute("PRAGMA synchronous=NORMAL")
         self._db.execute(
@@ -125,15 +158,16 @@ class PersistentEmbeddingStore:
         now = time.time_ns()
         rows = [(model_key, text, np.ascontiguousarray(v, dtype=np.float32).tobytes(), now) for text, v in items]
         with self._lock:
-            self._db.execute("BEGIN")
             try:
+                self._db.execute("BEGIN")
                 replaced = self._stored_bytes(model_key, [text for text, _ in items])
                 self._db.executemany("INSERT OR REPLACE INTO embeddings VALUES (?, ?, ?, ?)", rows)
                 added = sum(len(blob) + len(text) for _, text, blob, _ in rows) - replaced
                 evicted = self._evict(self._bytes + added)
                 self._db.execute("COMMIT")
             except BaseException:
-                self._db.execute("ROLLBACK")
+                if self._db.in_transaction:  # a ROLLBACK outside one would raise and hide the real error
+                    self._db.execute("ROLLBACK")
                 raise
             self._bytes += added - evicted
 

@@ -34,6 +34,12 @@ class EmbedderMetrics:
         self.queue_depth = Gauge(
             "lf_embedder_queue_depth", "texts waiting for the encoder", ["model"], registry=self.registry
         )
+        self.store_failures = Counter(
+            "lf_embedder_store_failures",
+            "disk store reads or writes that failed",
+            ["operation"],
+            registry=self.registry,
+        )
         self.cache_entries = Gauge(
             "lf_embedder_cache_entries", "vectors in the in-memory cache", ["model"], registry=self.registry
         )

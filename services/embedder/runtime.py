@@ -2,14 +2,18 @@
 
 from __future__ import annotations
 
+import logging
+import sqlite3
 from concurrent.futures import Executor
 from dataclasses import dataclass
 
 import numpy as np
 from linguafluid.embedder.batching import MicroBatcher
-from linguafluid.embedder.cache import EmbeddingLRU, PersistentEmbeddingStore
+from linguafluid.embedder.cache import EmbeddingLRU, PersistentEmbeddingStore, StoreHealth
 from linguafluid.embedder.encoder import SentenceEncoder
 from linguafluid.embedder.metrics import EmbedderMetrics
+
+log = logging.getLogger("linguafluid.embedder")
 
 
 @dataclass(frozen=True)
@@ -25,6 +29,7 @@ class ModelRuntime:
         *,
         lru: EmbeddingLRU,
         store: PersistentEmbeddingStore | None,
+        store_health: StoreHealth,
         metrics: EmbedderMetrics,
         executor: Executor,
         max_batch: int,
@@ -36,6 +41,7 @@ class ModelRuntime:
         self.cache_key = f"{encoder.info.name}@{encoder.info.dtype}"
         self._lru = lru
         self._store = store
+        self._store_health = store_health
         self._metrics = metrics
         self.batcher: MicroBatcher[_Computed] = MicroBatcher(
             self._compute, executor=executor, max_batch=max_batch, max_wait_s=max_wait_s, max_queue=max_queue
@@ -72,8 +78,9 @@ class ModelRuntime:
         return np.stack(vectors), cached  # type: ignore[arg-type]
 
     def _compute(self, texts: list[str]) -> list[_Computed]:
-        """Runs in the encoder thread: disk store first, then one forward pass for what is left."""
-        from_disk = self._store.get_many(self.cache_key, texts, self.dim) if self._store else {}
+        """Runs in the encoder thread: disk store first, then one forward pass for what is left. A store that fails
+        (a full disk, a broken file) is logged and counted, and the vectors are served all the same."""
+        from_disk = self._read_store(texts)
         todo = [text for text in texts if text not in from_disk]
         if from_disk:
             self._metrics.cache_hits.labels(self.name, "disk").inc(len(from_disk))
@@ -82,8 +89,31 @@ class ModelRuntime:
             self._metrics.cache_misses.labels(self.name).inc(len(todo))
             self._metrics.batch_size.labels(self.name).observe(len(todo))
             fresh = dict(zip(todo, self.encoder.encode(todo), strict=True))
-            if self._store is not None:
-                self._store.put_many(self.cache_key, list(fresh.items()))
+            self._write_store(list(fresh.items()))
         return [
             _Computed(from_disk[text], True) if text in from_disk else _Computed(fresh[text], False) for text in texts
         ]
+
+    def _read_store(self, texts: list[str]) -> dict[str, np.ndarray]:
+        if self._store is None:
+            return {}
+        try:
+            return self._store.get_many(self.cache_key, texts, self.dim)
+        except sqlite3.Error as error:
+            self._store_failed("read", error)
+            return {}
+
+    def _write_store(self, items: list[tuple[str, np.ndarray]]) -> None:
+        if self._store is None:
+            return
+        try:
+            self._store.put_many(self.cache_key, items)
+        except sqlite3.Error as error:
+            self._store_failed("write", error)
+        else:
+            self._store_health.wrote()
+
+    def _store_failed(self, operation: str, error: sqlite3.Error) -> None:
+        log.error("embedding store %s failed (%s: %s); serving without it", operation, type(error).__name__, error)
+        self._metrics.store_failures.labels(operation).inc()
+        self._store_health.failed(operation, error)

@@ -8,7 +8,7 @@ from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 
 import torch
-from linguafluid.embedder.cache import EmbeddingLRU, PersistentEmbeddingStore
+from linguafluid.embedder.cache import EmbeddingLRU, PersistentEmbeddingStore, StoreHealth
 from linguafluid.embedder.encoder import SentenceEncoder
 from linguafluid.embedder.metrics import EmbedderMetrics
 from linguafluid.embedder.models import resolve_model
@@ -37,6 +37,7 @@ class EmbedderState:
         # One encoder thread: on a CPU, concurrent forward passes only fight for the same cores.
         self.executor = ThreadPoolExecutor(max_workers=1, thread_name_prefix="encoder")
         self.lru = EmbeddingLRU(settings.cache_bytes)
+        self.store_health = StoreHealth()
         self.store = (
             PersistentEmbeddingStore(settings.cache_dir, settings.disk_cache_bytes) if settings.cache_dir else None
         )
@@ -70,6 +71,7 @@ class EmbedderState:
                 encoder,
                 lru=self.lru,
                 store=self.store,
+                store_health=self.store_health,
                 metrics=self.metrics,
                 executor=self.executor,
                 max_batch=self.settings.max_batch,

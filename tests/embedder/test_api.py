@@ -91,7 +91,7 @@ def test_openai_embeddings_float_and_base64(client: TestClient) -> None:
 
 def test_ops_endpoints(client: TestClient) -> None:
     assert client.get("/health").json() == {"status": "ok"}
-    assert client.get("/ready").json() == {"status": "ready", "models": [MINILM]}
+    assert client.get("/ready").json() == {"status": "ready", "models": [MINILM], "store": "off"}
     (info,) = client.get("/models").json()["models"]
     assert info == {
         "name": MINILM,

@@ -36,10 +36,18 @@ async def health() -> dict[str, str]:
 
 @router.get("/ready", response_model=None, responses={503: {"model": ErrorResponse, "description": "still loading"}})
 async def ready(request: Request) -> Response | dict[str, object]:
-    """Models loaded and warmed: the service answers /reward now."""
+    """Models loaded and warmed: the service answers /reward now. `store`: the disk store is `ok`, `off` (no cache
+    dir) or `degraded` (its last read or write failed: vectors are served all the same, and `store_error` says why)."""
     state = get_state(request)
     if state.ready:
-        return {"status": "ready", "models": list(state.runtimes)}
+        answer: dict[str, object] = {"status": "ready", "models": list(state.runtimes)}
+        if state.store is None:
+            answer["store"] = "off"
+        elif state.store_health.degraded:
+            answer.update(store="degraded", store_error=state.store_health.last_error)
+        else:
+            answer["store"] = "ok"
+        return answer
     if state.load_error:
         return error_response(503, "load_failed", state.load_error)
     return error_response(503, "not_ready", "models are still loading", headers={"Retry-After": "5"})
