@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import base64
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -11,9 +12,12 @@ from fastapi.testclient import TestClient
 from linguafluid.embedder.models import resolve_model
 from linguafluid.embedder.openapi import NOT_BLANK
 from linguafluid.embedder.settings import EmbedderSettings
+from linguafluid.spec import RewardSpec
 from sentence_transformers import SentenceTransformer
 
 from tests.embedder.conftest import MINILM, ready_client
+
+ROOT = Path(__file__).resolve().parents[2]
 
 GOAL = "The state is at angle = 0.00, theta_dot = 0.00"
 DESCRIPTIONS = [
@@ -182,6 +186,21 @@ def test_api_key() -> None:
         assert_error(client.get("/models"), 401, "unauthorized")
         good = client.post("/reward", json=payload, headers={"Authorization": "Bearer s3cret"})
         assert good.status_code == 200
+        spec = RewardSpec.from_file(ROOT / "configs" / "pendulum.yaml").model_dump(exclude_none=True)
+        assert_error(client.post("/v1/specs", json=spec), 401, "unauthorized")
+        assert_error(client.get("/v1/specs"), 401, "unauthorized")
+        key = {"Authorization": "Bearer s3cret"}
+        spec_id = client.post("/v1/specs", json=spec, headers=key).json()["id"]
+        assert_error(client.get(f"/v1/specs/{spec_id}"), 401, "unauthorized")
+        assert_error(
+            client.post(f"/v1/specs/{spec_id}/rewards", json={"observations": [[1.0, 0.0, 0.0]]}), 401, "unauthorized"
+        )
+        assert (
+            client.post(
+                f"/v1/specs/{spec_id}/rewards", json={"observations": [[1.0, 0.0, 0.0]]}, headers=key
+            ).status_code
+            == 200
+        )
         assert client.get("/health").status_code == 200  # probes stay open
     finally:
         client.__exit__(None, None, None)
