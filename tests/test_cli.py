@@ -21,13 +21,35 @@ def test_the_installed_command_lists_every_command() -> None:
         assert f"  {command} " in result.stdout
 
 
+# an option (or argument) only that command's own parser knows: its help must come from its own module
+OWN_OPTION = {
+    "up": "--scale",
+    "embedder": "--max-specs",
+    "sim": "--frame-fps",
+    "router": "--listen",
+    "watch": "--interval",
+    "dashboard": "--port",
+    "train": "--resume",
+    "run": "--episodes",
+    "evaluate": "--env",
+    "compare": "runs",
+    "prompts": "--candidates",
+}
+
+
+def test_every_command_has_its_own_option_listed() -> None:
+    assert set(OWN_OPTION) == set(COMMANDS)
+
+
 @pytest.mark.parametrize("command", sorted(COMMANDS))
 def test_every_command_has_help(command: str, capsys: pytest.CaptureFixture[str]) -> None:
     with pytest.raises(SystemExit) as stopped:
         main([command, "--help"])
     assert stopped.value.code == 0
     out = capsys.readouterr().out
-    assert "usage:" in out and "--" in out
+    usage = out.split("\n\n")[0]
+    assert usage.startswith("usage:") and command in usage  # the command's own usage line, not the dispatcher's
+    assert OWN_OPTION[command] in out
 
 
 def test_commands_reach_their_modules(capsys: pytest.CaptureFixture[str]) -> None:

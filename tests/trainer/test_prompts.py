@@ -195,9 +195,14 @@ def test_prompts_command_writes_a_report_with_verdicts(tmp_path: Path, embedder_
     candidates = report["candidates"]
     # the config's own reward first, then the other goal with the config's template
     assert len(candidates) == 2 and candidates[0]["goal"] == PAPER_PENDULUM.goal
+    # the paper's template: hanging still scores near the goal (trapped, with MiniLM as with mpnet); a goal in words
+    # against the numeric sentences: other states' numbers score above the goal state's own (misaimed)
+    assert candidates[0]["verdict"].startswith("trapped"), candidates[0]["reasons"]
+    assert "misaimed" in candidates[1]["verdict"], candidates[1]["reasons"]
     for candidate in candidates:
-        assert candidate["verdict"] == "ok" or candidate["reasons"]
-        assert {"rest_reward", "neighbourhood_reward", "far_high_share"} <= set(candidate["attractor"])
+        words = candidate["verdict"].split("+")
+        assert set(words) <= {"trapped", "misaimed", "flat", "weak"} and len(words) == len(candidate["reasons"])
+        assert {"rest_reward", "neighbourhood_reward", "far_high_share", "goal_excess"} <= set(candidate["attractor"])
         assert candidate["sentences_per_1e5_steps"] > 0
         assert set(candidate["kendall_tau_by_policy"]) == {"random", "zero"}
     report_md = (tmp_path / "out" / "report.md").read_text()

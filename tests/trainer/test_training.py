@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import gymnasium as gym
 import numpy as np
 import pytest
 from linguafluid.client import RewardClient
@@ -14,6 +15,7 @@ from linguafluid.trainer.envs import make_vec_env
 from linguafluid.trainer.evaluate import evaluate
 from linguafluid.trainer.reward import DeferredRewardBuffer, SemanticRewardVecEnv, deferred_reward_kwargs
 from linguafluid.trainer.train import TrainOptions, new_run_dir, train
+from scipy.stats import kendalltau, spearmanr
 from stable_baselines3 import PPO
 
 from tests.sim.workers import workers
@@ -86,6 +88,22 @@ def test_remote_semantic_training_evaluation_and_table(tmp_path: Path, embedder_
         assert -1 <= result["kendall_tau_mean"] <= 1 and -1 <= result["spearman_rho_mean"] <= 1
         assert (folder / "eval.json").exists() and (folder / "plots" / "rollout.png").exists()
         assert (folder / "plots" / "final-frame.png").read_bytes().startswith(b"\x89PNG")
+    # the first rollout's return, tau and rho again, from outside the trainer: a plain gymnasium rollout of the
+    # policy loaded with plain SB3, scored through the embedder's reward-spec route, ranked by scipy
+    model = PPO.load(run / "model.zip", device="cpu")
+    env = gym.make("Pendulum-v1")
+    obs, _ = env.reset(seed=10_000)
+    observations, rewards, done = [], [], False
+    while not done:
+        obs, reward, terminated, truncated, _ = env.step(model.predict(obs, deterministic=True)[0])
+        observations.append(obs)
+        rewards.append(float(reward))
+        done = terminated or truncated
+    with RewardClient(embedder_url) as client:
+        semantic = client.score(client.register(PENDULUM), observations).rewards
+    assert results[0]["returns"][0] == pytest.approx(sum(rewards))
+    assert results[0]["kendall_tau"][0] == pytest.approx(kendalltau(semantic, rewards).statistic, nan_ok=True)
+    assert results[0]["spearman_rho"][0] == pytest.approx(spearmanr(semantic, rewards).statistic, nan_ok=True)
     table = paper_table(load_evals([run, physical]))
     row = table.splitlines()[2]
     assert row.startswith("| pendulum | default |") and f"{results[0]['physical_return_mean']:.1f}" in row
