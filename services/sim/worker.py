@@ -6,6 +6,10 @@ enqueue queries: the envs are stepped on the worker's own loop, never inside a Z
 
 A picture of the first env goes out on `.../frame` at most `frame_fps` times a second, and only while a subscriber
 matches (Zenoh's matching status): with no dashboard watching, training pays nothing for it.
+
+What a peer can make the worker hold is bounded: at most `MAX_PENDING` queries wait (beyond, an `overloaded` error
+reply at once), and a payload longer than the largest request this worker's spec allows is refused (`too_large`)
+before it is parsed or queued.
 """
 
 from __future__ import annotations
@@ -29,6 +33,9 @@ from linguafluid.sim.messages import ERROR_ENCODING, box_to_proto, error_bytes, 
 from linguafluid.sim.tasks import SimTask
 
 log = logging.getLogger("linguafluid.sim")
+
+MAX_PENDING = 64  # queries waiting for the worker's loop; a trainer keeps one in flight per worker
+REQUEST_OVERHEAD = 4096  # bytes of a request beyond its action numbers (seq, shape, dtype, framing)
 
 
 class BadRequestError(ValueError):
@@ -59,7 +66,7 @@ class SimWorker:
         # Reset once before serving: slow first resets (the LBM warm-up, JIT compiles) then happen before the
         # worker announces itself, not inside a client's request timeout.
         self.batch.reset()
-        self._queries: queue.Queue[zenoh.Query] = queue.Queue()
+        self._queries: queue.Queue[zenoh.Query] = queue.Queue(maxsize=MAX_PENDING)
         self._total_steps = 0
         self._episodes = 0
         self._returns = np.zeros(num_envs)
@@ -71,6 +78,8 @@ class SimWorker:
         max_steps = getattr(self.batch.envs[0].spec, "max_episode_steps", None) or getattr(
             self.batch.envs[0].unwrapped, "max_steps", 0
         )
+        # the largest request a client of this worker can need: one float64 action vector per env
+        self.max_payload = REQUEST_OVERHEAD + 8 * num_envs * int(np.prod(self.batch.action_space.shape))
         self.spec = pb.EnvSpec(
             task=task.name,
             env_id=task.env_id,
@@ -86,7 +95,7 @@ class SimWorker:
     def serve(self, stop: threading.Event) -> None:
         """Serve until `stop` is set; declares and undeclares everything it owns."""
         queryable = self.session.declare_queryable(
-            keys.operations_pattern(self.task.name, self.worker_id), self._queries.put
+            keys.operations_pattern(self.task.name, self.worker_id), self._admit
         )
         publisher = self.session.declare_publisher(keys.state_key(self.task.name, self.worker_id))
         frame_publisher = self.session.declare_publisher(keys.frame_key(self.task.name, self.worker_id))
@@ -112,6 +121,21 @@ class SimWorker:
             publisher.undeclare()
             queryable.undeclare()
             self.batch.close()
+
+    def _admit(self, query: zenoh.Query) -> None:
+        """In Zenoh's thread: queue the query, or refuse it at once (too long a payload, too many waiting)."""
+        size = len(query.payload) if query.payload is not None else 0
+        if size > self.max_payload:
+            with query:
+                message = f"a payload of {size} bytes; this worker's requests take at most {self.max_payload}"
+                query.reply_err(error_bytes("too_large", message), encoding=ERROR_ENCODING)
+            return
+        try:
+            self._queries.put_nowait(query)
+        except queue.Full:
+            with query:
+                message = f"{MAX_PENDING} queries are waiting; retry later"
+                query.reply_err(error_bytes("overloaded", message), encoding=ERROR_ENCODING)
 
     def _answer(self, query: zenoh.Query, publisher: zenoh.Publisher) -> None:
         with query:  # always finish the query, or the caller waits for its whole timeout

@@ -7,6 +7,7 @@ import signal
 import subprocess
 import sys
 import time
+from concurrent.futures import ThreadPoolExecutor
 
 import gymnasium as gym
 import numpy as np
@@ -163,10 +164,34 @@ def test_bad_requests_get_error_replies_and_the_worker_keeps_serving() -> None:
         assert not ok and error_from_bytes(payload).code == "bad_request"
         ok, payload = raw_query(session, keys.operation_key("pendulum", "strict", "explode"), b"")
         assert not ok and error_from_bytes(payload).code == "unknown_operation"
+        # a payload longer than any request of this worker (2 envs x 1 action) is refused unread
+        ok, payload = raw_query(session, step_key, b"\x00" * (8 * 1024 * 1024))
+        assert not ok and error_from_bytes(payload).code == "too_large"
         with pytest.raises(WorkerError, match="bad_action"):
             env.step(np.full((2, 1), 3.0, np.float32))
         observations, *_ = env.step(np.zeros((2, 1), np.float32))  # still serving
         assert observations.shape == (2, 3)
+        env.close()
+
+
+def test_a_flood_of_huge_payloads_is_refused_unread_and_the_worker_stays_responsive() -> None:
+    """16 concurrent 4 MB step payloads: each refused before it is parsed or queued; a spec query meanwhile is
+    answered at once."""
+    with workers("pendulum", [("flooded", 1)]) as procs, open_session(connect=[procs[0].endpoint]) as session:
+        env = remote(procs, session=session)
+        env.reset()
+        step_key = keys.operation_key("pendulum", "flooded", "step")
+        huge = b"\x00" * (4 * 1024 * 1024)
+        with ThreadPoolExecutor(16) as pool:
+            floods = [pool.submit(raw_query, session, step_key, huge) for _ in range(16)]
+            start = time.monotonic()
+            ok, _ = raw_query(session, keys.operation_key("pendulum", "flooded", "spec"), b"")
+            spec_seconds = time.monotonic() - start
+            answers = [future.result() for future in floods]
+        assert ok and spec_seconds < 1.0
+        assert all(not ok and error_from_bytes(payload).code == "too_large" for ok, payload in answers)
+        observations, *_ = env.step(np.zeros((1, 1), np.float32))
+        assert observations.shape == (1, 3)
         env.close()
 
 
