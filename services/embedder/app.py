@@ -10,7 +10,7 @@ from contextlib import asynccontextmanager
 
 from fastapi import FastAPI
 from linguafluid.embedder.errors import install_error_handlers
-from linguafluid.embedder.middleware import BodySizeLimit, RequestMetrics
+from linguafluid.embedder.middleware import ApiKeyCheck, BodySizeLimit, RequestMetrics
 from linguafluid.embedder.openapi import install_openapi
 from linguafluid.embedder.routes import embed, ops, reward, specs
 from linguafluid.embedder.settings import EmbedderSettings
@@ -58,5 +58,6 @@ def create_app(
     app.include_router(specs.router)
     app.include_router(ops.router)
     app.add_middleware(BodySizeLimit, max_bytes=settings.max_body_bytes)
+    app.add_middleware(ApiKeyCheck, api_key=settings.api_key)  # before the body limit: no key, no body read
     app.add_middleware(RequestMetrics, metrics=state.metrics)
     return app

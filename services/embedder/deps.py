@@ -1,8 +1,8 @@
-"""Request-level checks shared by the routes: API key, model lookup, text limits."""
+"""Request-level checks shared by the routes: model lookup, text limits (the API key is checked before them, by
+`middleware.ApiKeyCheck`)."""
 
 from __future__ import annotations
 
-import hmac
 import logging
 
 import numpy as np
@@ -24,16 +24,6 @@ ERROR_RESPONSES: dict[int | str, dict[str, object]] = {
 
 def get_state(request: Request) -> EmbedderState:
     return request.app.state.embedder
-
-
-def require_api_key(request: Request) -> None:
-    expected = get_state(request).settings.api_key
-    if not expected:
-        return
-    header = request.headers.get("authorization", "")
-    scheme, _, token = header.partition(" ")
-    if scheme.lower() != "bearer" or not hmac.compare_digest(token.strip().encode(), expected.encode()):
-        raise ApiError(401, "unauthorized", "missing or wrong API key", headers={"WWW-Authenticate": "Bearer"})
 
 
 def get_runtime(state: EmbedderState, model: str | None) -> ModelRuntime:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hmac
 import json
 import time
 
@@ -25,18 +26,49 @@ def path_label(path: str) -> str:
     return "other"
 
 
-async def _send_413(send: Send, limit: int) -> None:
-    body = json.dumps(
-        {"error": {"type": "payload_too_large", "message": f"request body exceeds {limit} bytes"}}
-    ).encode()
+async def _send_error(send: Send, status: int, type_: str, message: str, headers: list | None = None) -> None:
+    body = json.dumps({"error": {"type": type_, "message": message}}).encode()
     await send(
         {
             "type": "http.response.start",
-            "status": 413,
-            "headers": [(b"content-type", b"application/json"), (b"content-length", str(len(body)).encode())],
+            "status": status,
+            "headers": [
+                (b"content-type", b"application/json"),
+                (b"content-length", str(len(body)).encode()),
+                *(headers or []),
+            ],
         }
     )
     await send({"type": "http.response.body", "body": body})
+
+
+async def _send_413(send: Send, limit: int) -> None:
+    await _send_error(send, 413, "payload_too_large", f"request body exceeds {limit} bytes")
+
+
+OPEN_PATHS = frozenset({"/health", "/ready"})  # the probes an orchestrator calls without credentials
+
+
+class ApiKeyCheck:
+    """With a key set, every path but the probes needs `Authorization: Bearer <key>`: the API, the spec routes,
+    /metrics and the docs alike. Checked before anything reads the body, so a request without the key learns
+    nothing from how its body would have been parsed."""
+
+    def __init__(self, app: ASGIApp, api_key: str | None) -> None:
+        self.app = app
+        self.expected = api_key.encode() if api_key else None
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if self.expected is None or scope["type"] != "http" or scope["path"] in OPEN_PATHS:
+            await self.app(scope, receive, send)
+            return
+        header = next((value for name, value in scope["headers"] if name == b"authorization"), b"")
+        scheme, _, token = header.partition(b" ")
+        if scheme.lower() != b"bearer" or not hmac.compare_digest(token.strip(), self.expected):
+            challenge = [(b"www-authenticate", b"Bearer")]
+            await _send_error(send, 401, "unauthorized", "missing or wrong API key", challenge)
+            return
+        await self.app(scope, receive, send)
 
 
 class BodySizeLimit:

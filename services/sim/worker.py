@@ -94,9 +94,7 @@ class SimWorker:
 
     def serve(self, stop: threading.Event) -> None:
         """Serve until `stop` is set; declares and undeclares everything it owns."""
-        queryable = self.session.declare_queryable(
-            keys.operations_pattern(self.task.name, self.worker_id), self._admit
-        )
+        queryable = self.session.declare_queryable(keys.operations_pattern(self.task.name, self.worker_id), self._admit)
         publisher = self.session.declare_publisher(keys.state_key(self.task.name, self.worker_id))
         frame_publisher = self.session.declare_publisher(keys.frame_key(self.task.name, self.worker_id))
         matching = frame_publisher.declare_matching_listener(self._on_matching)

@@ -201,7 +201,13 @@ def test_api_key() -> None:
             ).status_code
             == 200
         )
-        assert client.get("/health").status_code == 200  # probes stay open
+        assert client.get("/health").status_code == 200 and client.get("/ready").status_code == 200  # probes: open
+        for path in ("/metrics", "/docs", "/redoc", "/openapi.json"):  # all else behind the key
+            assert_error(client.get(path), 401, "unauthorized")
+            assert client.get(path, headers=key).status_code == 200, path
+        broken = client.post("/reward", content=b'{"goal": ', headers={"content-type": "application/json"})
+        assert_error(broken, 401, "unauthorized")  # the key first: a body is not parsed for a stranger
+        assert broken.headers["www-authenticate"] == "Bearer"
     finally:
         client.__exit__(None, None, None)
 

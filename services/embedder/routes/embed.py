@@ -6,8 +6,8 @@ import asyncio
 import base64
 
 import numpy as np
-from fastapi import APIRouter, Depends, Request, Response
-from linguafluid.embedder.deps import ERROR_RESPONSES, check_texts, embed_texts, get_runtime, get_state, require_api_key
+from fastapi import APIRouter, Request, Response
+from linguafluid.embedder.deps import ERROR_RESPONSES, check_texts, embed_texts, get_runtime, get_state
 from linguafluid.embedder.errors import ApiError
 from linguafluid.proto.rest import (
     EmbedRequest,
@@ -18,7 +18,7 @@ from linguafluid.proto.rest import (
     OpenAIUsage,
 )
 
-router = APIRouter(dependencies=[Depends(require_api_key)])
+router = APIRouter()
 
 
 @router.post("/embed", response_model=EmbedResponse, responses=ERROR_RESPONSES)  # type: ignore[arg-type]

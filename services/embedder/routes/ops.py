@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from fastapi import APIRouter, Depends, Request, Response
+from fastapi import APIRouter, Request, Response
 from fastapi.responses import PlainTextResponse
-from linguafluid.embedder.deps import get_state, require_api_key
+from linguafluid.embedder.deps import get_state
 from linguafluid.embedder.errors import error_response
 from linguafluid.proto.rest import ErrorResponse, ModelInfo, ModelsResponse
 from prometheus_client import CONTENT_TYPE_LATEST, generate_latest
@@ -15,7 +15,6 @@ router = APIRouter()
 @router.get(
     "/models",
     response_model=ModelsResponse,
-    dependencies=[Depends(require_api_key)],
     responses={401: {"model": ErrorResponse}},
 )
 async def models(request: Request) -> ModelsResponse:

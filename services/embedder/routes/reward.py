@@ -2,19 +2,18 @@
 
 from __future__ import annotations
 
-from fastapi import APIRouter, Depends, Request, Response
+from fastapi import APIRouter, Request, Response
 from linguafluid.embedder.deps import (
     ERROR_RESPONSES,
     check_texts,
     get_runtime,
     get_state,
-    require_api_key,
     transform_rewards,
 )
 from linguafluid.proto.rest import RewardRequest, RewardResponse
 from linguafluid.spec import TransformSpec
 
-router = APIRouter(dependencies=[Depends(require_api_key)])
+router = APIRouter()
 
 
 @router.post("/reward", response_model=RewardResponse, responses=ERROR_RESPONSES)  # type: ignore[arg-type]

@@ -12,13 +12,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from fastapi import APIRouter, Depends, Path, Request, Response
+from fastapi import APIRouter, Path, Request, Response
 from linguafluid.embedder.deps import (
     ERROR_RESPONSES,
     check_texts,
     get_runtime,
     get_state,
-    require_api_key,
     transform_rewards,
 )
 from linguafluid.embedder.errors import ApiError
@@ -37,7 +36,7 @@ from linguafluid.proto.rest import (
 from linguafluid.spec import RewardSpec, TemplateError
 from linguafluid.spec.judging import judge_samples
 
-router = APIRouter(prefix="/v1/specs", tags=["reward specs"], dependencies=[Depends(require_api_key)])
+router = APIRouter(prefix="/v1/specs", tags=["reward specs"])
 
 SpecId = Path(description="a registered spec's id, `rs-` and 24 hex digits", max_length=40)
 REGISTER_RESPONSES = {**ERROR_RESPONSES, 507: {"model": ErrorResponse, "description": "the registry is full"}}
