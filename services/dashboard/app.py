@@ -23,6 +23,7 @@ from fastapi import FastAPI, HTTPException, Request
 from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, Response, StreamingResponse
 from linguafluid.dashboard.bridge import ZenohBridge
 from linguafluid.dashboard.hub import Event, Hub
+from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 STATIC = Path(__file__).resolve().parent / "static"
 KEEPALIVE_S = 10.0  # a comment line this often: proxies keep the stream open, and a gone browser is noticed
@@ -38,6 +39,30 @@ def plotly_bundle() -> Path:
     return path
 
 
+# The page loads and runs only what this server sends. Inline styles are allowed: plotly.js sets its own (a
+# `default-src 'self'` alone blocks them, measured in chromium); a style runs no script.
+CONTENT_SECURITY_POLICY = "default-src 'self'; style-src 'self' 'unsafe-inline'"
+SECURITY_HEADERS = [
+    (b"content-security-policy", CONTENT_SECURITY_POLICY.encode()),
+    (b"x-content-type-options", b"nosniff"),
+]
+
+
+class SecurityHeaders:
+    """Pure ASGI: every response says that the page runs only this server's own scripts, and is not sniffed."""
+
+    def __init__(self, app: ASGIApp) -> None:
+        self.app = app
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        async def with_headers(message: Message) -> None:
+            if message["type"] == "http.response.start":
+                message["headers"] = [*message.get("headers", []), *SECURITY_HEADERS]
+            await send(message)
+
+        await self.app(scope, receive, with_headers if scope["type"] == "http" else send)
+
+
 def sse(event: Event) -> str:
     return f"event: {event.kind}\ndata: {json.dumps(event.data, separators=(',', ':'))}\n\n"
 
@@ -49,11 +74,11 @@ def create_app(open_session: Callable[[], zenoh.Session] | None = None, hub: Hub
 
     @asynccontextmanager
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
+        hub.start()  # before the bridge: the liveliness history it replays at once must find the hub running
         session = open_session() if open_session is not None else None
         bridge = ZenohBridge(session, hub) if session is not None else None
         if bridge is not None:
             hub.on_watchers(bridge.watch_frames)
-        hub.start()
         try:
             yield
         finally:
@@ -65,6 +90,7 @@ def create_app(open_session: Callable[[], zenoh.Session] | None = None, hub: Hub
 
     app = FastAPI(title="LinguaFluid dashboard", lifespan=lifespan)
     app.state.hub = hub
+    app.add_middleware(SecurityHeaders)
 
     @app.get("/", response_class=HTMLResponse)
     async def page() -> FileResponse:
@@ -94,8 +120,7 @@ def create_app(open_session: Callable[[], zenoh.Session] | None = None, hub: Hub
         latest = hub.frames.get(worker)
         if latest is None:
             raise HTTPException(404, f"no frame from worker {worker!r} yet")
-        headers = {"Cache-Control": "no-store", "X-Content-Type-Options": "nosniff"}
-        return Response(latest.image, media_type="image/png", headers=headers)
+        return Response(latest.image, media_type="image/png", headers={"Cache-Control": "no-store"})
 
     @app.get("/events")
     async def events(request: Request) -> StreamingResponse:

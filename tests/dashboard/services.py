@@ -19,7 +19,7 @@ from linguafluid.trainer.remote import RemoteVecEnv
 from tests.conftest import wait_until
 
 
-def _spawn(*args: str) -> subprocess.Popen[bytes]:
+def spawn(*args: str) -> subprocess.Popen[bytes]:
     return subprocess.Popen([sys.executable, "-m", *args], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 
 
@@ -40,7 +40,7 @@ class Topology:
     processes: dict[str, subprocess.Popen[bytes]]
 
     def start_worker(self, worker_id: str, task: str = "pendulum", envs: int = 1) -> None:
-        self.processes[worker_id] = _spawn(
+        self.processes[worker_id] = spawn(
             "linguafluid.sim", "--task", task, "--envs", str(envs), "--id", worker_id, "--connect", self.router
         )
 
@@ -58,8 +58,8 @@ class Topology:
 def topology() -> Iterator[Topology]:
     router = f"tcp/127.0.0.1:{free_port()}"
     port = free_port()
-    processes = {"router": _spawn("linguafluid.sim.router", "--listen", router)}
-    processes["dashboard"] = _spawn("linguafluid.dashboard", "--connect", router, "--port", str(port))
+    processes = {"router": spawn("linguafluid.sim.router", "--listen", router)}
+    processes["dashboard"] = spawn("linguafluid.dashboard", "--connect", router, "--port", str(port))
     stack = Topology(router, f"http://127.0.0.1:{port}", processes)
     try:
 

@@ -12,6 +12,7 @@ import threading
 from pathlib import Path
 
 import pytest
+from linguafluid.dashboard.app import CONTENT_SECURITY_POLICY
 from linguafluid.trainer.train import TrainOptions, train
 from playwright.sync_api import sync_playwright
 
@@ -51,7 +52,10 @@ def test_page_shows_live_worker_frame_curve_and_sentences(tmp_path: Path, embedd
             browser = playwright.chromium.launch(executable_path=chromium(), args=["--no-sandbox"])
             try:
                 page = browser.new_page(viewport={"width": 1280, "height": 900})
-                page.goto(stack.url)
+                console: list[str] = []
+                page.on("console", lambda message: console.append(message.text))
+                response = page.goto(stack.url)
+                assert response is not None and response.headers["content-security-policy"] == CONTENT_SECURITY_POLICY
                 worker = '[data-worker="w-browser"]'
                 page.wait_for_function(f"() => +document.querySelector('{worker}')?.dataset.steps > 0", timeout=WAIT_MS)
                 first = int(page.get_attribute(worker, "data-steps") or 0)
@@ -69,6 +73,8 @@ def test_page_shows_live_worker_frame_curve_and_sentences(tmp_path: Path, embedd
                 assert page.locator(".run .title").first.inner_text().startswith("pendulum")
                 page.wait_for_function("() => document.querySelectorAll('#sentences tbody tr').length > 0")
                 assert page.locator("#sentences tbody tr td").nth(1).inner_text().startswith("The ")
+                # the page works under its own policy: nothing it needs was blocked
+                assert not [line for line in console if "Content Security Policy" in line], console
                 trainer.join(timeout=120)
                 shot = Path(os.environ.get("LF_DASHBOARD_SCREENSHOT") or tmp_path / "dashboard.png")
                 page.screenshot(path=str(shot), full_page=True)

@@ -5,16 +5,18 @@ from __future__ import annotations
 
 import json
 import threading
+import time
 from pathlib import Path
 
 import httpx
+from linguafluid.local import free_port
 from linguafluid.proto import keys
 from linguafluid.proto import linguafluid_pb2 as pb
 from linguafluid.sim.transport import open_session
 from linguafluid.trainer.train import TrainOptions, train
 
 from tests.conftest import wait_until
-from tests.dashboard.services import stepping, topology
+from tests.dashboard.services import spawn, stepping, stop, topology
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 
@@ -82,6 +84,32 @@ def test_workers_and_frames_live(tmp_path: Path) -> None:
         stack.stop_worker("w-a")
         wait_until(lambda: stack.worker("w-a") is None, 30, "w-a to disappear when it stops")
         assert stack.worker("w-b") is not None
+
+
+def test_a_worker_up_before_the_dashboard_shows_without_stepping() -> None:
+    """The liveliness history a new dashboard receives at once is not lost (the hub runs before the bridge)."""
+    router = f"tcp/127.0.0.1:{free_port()}"
+    port = free_port()
+    processes = [spawn("linguafluid.sim.router", "--listen", router)]
+    try:
+        processes.append(
+            spawn("linguafluid.sim", "--task", "pendulum", "--envs", "1", "--id", "early", "--connect", router)
+        )
+        time.sleep(3)  # the worker announces itself before any dashboard exists
+        processes.append(spawn("linguafluid.dashboard", "--connect", router, "--port", str(port)))
+        url = f"http://127.0.0.1:{port}"
+
+        def early_shown() -> bool:
+            try:
+                workers = httpx.get(f"{url}/api/state", timeout=2).json()["workers"]
+            except httpx.HTTPError:
+                return False
+            return any(w["worker"] == "early" and w["steps"] == 0 for w in workers)
+
+        wait_until(early_shown, 60, "the early worker on the dashboard with no step taken")
+    finally:
+        for process in reversed(processes):
+            stop(process)
 
 
 def test_a_stranger_on_the_bus_can_neither_speak_for_a_worker_nor_serve_script() -> None:
