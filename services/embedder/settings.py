@@ -19,7 +19,7 @@ class EmbedderSettings(BaseSettings):
     # optionally prefixed by the name to serve it under: "mini=/models/my-minilm".
     models: str = "all-mpnet-base-v2"
     model_dir: Path | None = Field(default=None, description="default: $LF_MODEL_DIR or ~/.cache/linguafluid/models")
-    host: str = "0.0.0.0"
+    host: str = "127.0.0.1"  # loopback unless asked: docker-compose.yml sets 0.0.0.0 inside its network
     port: int = 8100
     device: str = "auto"  # "auto": cuda when available, else cpu
     precision: Precision = "auto"  # "auto": bf16 on CUDA or on CPUs with AMX / AVX512-BF16, else fp32
