@@ -74,7 +74,7 @@ def cache_dir() -> Path:
 # keeps the whole action range stable there (TRT diverges at xi = 6 next to the curved surface).
 # v2 is v1's placement at a quarter of the lattice inflow velocity: the control range it needs (xi up to 24, where
 # C_P crosses zero) moves the control surface at up to 12 U, and at U = 0.04 that is Mach 0.8; at U = 0.01 it is
-# Mach 0.21, where C_P agrees with U = 0.005 (docs/results/cylinder-horizon.md).
+# Mach 0.21, where C_P agrees with U = 0.005 up to xi = 24 (docs/results/cylinder-horizon.md).
 GEOMETRIES: dict[str, WakeGeometry] = {
     "v0": WakeGeometry(),
     "v1": WakeGeometry(control_at=(-0.1779, 0.6641), collision="regularized"),
