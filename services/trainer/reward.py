@@ -1,8 +1,8 @@
-"""Rewards for training: the HTTP client of the embedder and the VecEnv wrapper that swaps rewards.
+"""Rewards for training: the SB3 VecEnv wrapper that swaps rewards, and the rollout buffer that takes them late.
 
-One interface: a `RewardSource` maps a vector step's observations and infos to rewards. The physical reward is the
-env's own (no wrapper); the semantic one describes each env's new state with the task's template and asks the
-embedder for all of a vector step's rewards in one `/reward` call.
+The physical reward is the env's own (no wrapper); the semantic one describes each env's new state with the task's
+template (`linguafluid.spec`) and asks the embedder, through `linguafluid.client.RewardClient`, for a chunk of
+steps' rewards in one `/reward` call with the config's transform.
 """
 
 from __future__ import annotations
