@@ -57,16 +57,17 @@ def main() -> None:
         for batch, texts in zip(batches, descriptions, strict=True):  # warm both paths: every text cached
             http.post(f"/v1/specs/{spec_id}/rewards", json={"observations": batch}).raise_for_status()
             http.post("/reward", json={"goal": spec.goal, "descriptions": texts}).raise_for_status()
+        # bodies serialised before the clock starts: what is timed is the request, the service and the answer
+        requests = {
+            "spec": (f"/v1/specs/{spec_id}/rewards", [json.dumps({"observations": batch}) for batch in batches]),
+            "reward": ("/reward", [json.dumps({"goal": spec.goal, "descriptions": texts}) for texts in descriptions]),
+        }
         timings: dict[str, list[float]] = {"spec": [], "reward": []}
         for i in range(args.rounds):
             for kind in ("spec", "reward") if i % 2 == 0 else ("reward", "spec"):
+                path, bodies = requests[kind]
                 start = time.perf_counter()
-                if kind == "spec":
-                    body = json.dumps({"observations": batches[i % 8]})
-                    response = http.post(f"/v1/specs/{spec_id}/rewards", content=body, headers=JSON)
-                else:
-                    body = json.dumps({"goal": spec.goal, "descriptions": descriptions[i % 8]})
-                    response = http.post("/reward", content=body, headers=JSON)
+                response = http.post(path, content=bodies[i % 8], headers=JSON)
                 response.raise_for_status()
                 timings[kind].append(time.perf_counter() - start)
     spec_stats, reward_stats = percentiles(timings["spec"]), percentiles(timings["reward"])

@@ -65,7 +65,7 @@ class SpecScorer:
     def score(self, observations: list[np.ndarray], infos: list[Mapping[str, Any]]) -> tuple[np.ndarray, list[str]]:
         """(rewards, sentences) of a batch of states, in one request for whatever the cache does not hold."""
         sent_infos = [numeric_info(info) for info in infos] if self.template.reads_info else None
-        local = [self.template.describe(np.asarray(o), info) for o, info in zip(observations, infos, strict=True)]
+        local = self.template.describe_many(np.asarray(observations), infos)
         if self.cache is not None and all(s in self.cache for s in local):
             return np.array([self.cache[s] for s in local]), local
         todo = (

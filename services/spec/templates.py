@@ -24,15 +24,20 @@ import bisect
 import math
 import re
 import string
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from linguafluid.spec.columns import ColumnTemplate, columnar
 
 
 class TemplateError(ValueError):
-    """The template is malformed, or a state cannot be described by it."""
+    """The template is malformed, or a state cannot be described by it (`row`: which state of a batch)."""
+
+    def __init__(self, message: str, row: int | None = None) -> None:
+        super().__init__(message)
+        self.row = row
 
 
 @dataclass(frozen=True)
@@ -51,6 +56,10 @@ class TemplateLimits:
 
 
 LIMITS = TemplateLimits()
+
+# Batches of at least this many states are described by columns: below it numpy's fixed cost per operation is more
+# than the states cost one by one (the pendulum template: 26 us by columns against 34 us one by one at 16 states).
+COLUMNS_FROM = 12
 
 
 _FUNCTIONS: dict[str, Callable[..., float]] = {
@@ -85,14 +94,15 @@ _ALLOWED_NODES = (
 )
 
 
-def _lambda(body: ast.expr, name: str, source: str) -> Callable[..., Any]:
-    """`lambda obs, info: <body>`, compiled with only the allowed functions in its globals (no builtins)."""
+def _lambda(body: ast.expr, name: str, source: str, scope: dict[str, Any] | None = None) -> Callable[..., Any]:
+    """`lambda obs, info: <body>`, compiled with only the allowed functions in its globals (no builtins): `_SCOPE`,
+    or the column versions of the same names."""
     arguments = ast.arguments(
         posonlyargs=[], args=[ast.arg("obs"), ast.arg("info")], kwonlyargs=[], kw_defaults=[], defaults=[]
     )
     tree = ast.fix_missing_locations(ast.Expression(body=ast.Lambda(args=arguments, body=body)))
     try:
-        return eval(compile(tree, f"<quantity {name}>", "eval"), _SCOPE)
+        return eval(compile(tree, f"<quantity {name}>", "eval"), _SCOPE if scope is None else scope)
     except (RecursionError, MemoryError, ValueError) as error:
         raise TemplateError(f"quantity {name!r}: cannot compile {source!r}: {type(error).__name__}") from None
 
@@ -277,6 +287,16 @@ class StateTemplate:
         # Where every quantity reads obs only as obs[<int>], obs is read as a list of Python floats: a fifth faster
         # than numpy scalars (the service's batches arrive as lists), with the same float64 arithmetic.
         self._obs_as_list = all(_obs_only_indexed(source) for source in self.sources.values())
+        self._columns = (
+            ColumnTemplate(
+                format,
+                bodies,
+                {name: (label.of, label.edges, label.names) for name, label in self.labels.items()},
+                lambda body, scope: _lambda(body, "columns", format, scope),
+            )
+            if columnar(bodies)
+            else None
+        )
 
     @classmethod
     def from_config(cls, config: Mapping[str, Any]) -> StateTemplate:
@@ -317,6 +337,23 @@ class StateTemplate:
             return self.format.format(**values)
         except ValueError as error:  # a spec that does not fit the value, e.g. {x:d} of a float
             raise TemplateError(f"format {self.format!r}: {error}") from None
+
+    def describe_many(self, observations: Any, infos: Sequence[Mapping[str, Any]] | None = None) -> list[str]:
+        """The sentence of each state of a batch (`infos`: one per state, or None for none), equal to `describe` of
+        each: by columns where the template allows it, else state by state. A state that cannot be described is a
+        TemplateError whose `row` names it."""
+        observations = np.asarray(observations, dtype=np.float64)
+        if self._columns is not None and len(observations) >= COLUMNS_FROM:
+            sentences = self._columns.describe(observations, infos)
+            if sentences is not None:
+                return sentences
+        sentences: list[str] = []
+        for row, observation in enumerate(observations.tolist() if observations.ndim == 2 else observations):
+            try:
+                sentences.append(self.describe(observation, infos[row] if infos is not None else {}))
+            except TemplateError as error:
+                raise TemplateError(str(error), row=row) from None
+        return sentences
 
 
 def _names(source: str) -> set[str]:

@@ -39,11 +39,11 @@ def describe_batch(
     template: StateTemplate, observations: np.ndarray, dones: np.ndarray, infos: Sequence[dict[str, Any]]
 ) -> list[str]:
     """One sentence per env about the state each step reached (the terminal one where an episode just ended)."""
-    sentences = []
-    for i, info in enumerate(infos):
-        obs = info["terminal_observation"] if dones[i] and "terminal_observation" in info else observations[i]
-        sentences.append(template.describe(np.asarray(obs), info))
-    return sentences
+    states = [
+        info["terminal_observation"] if dones[i] and "terminal_observation" in info else observations[i]
+        for i, info in enumerate(infos)
+    ]
+    return template.describe_many(np.asarray(states), infos)
 
 
 class SemanticRewardVecEnv(VecEnvWrapper):

@@ -12,12 +12,14 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from fastapi import APIRouter, Path, Request, Response
+from fastapi import APIRouter, Depends, Path, Request, Response
 from linguafluid.embedder.deps import (
     ERROR_RESPONSES,
     check_texts,
+    documented_body,
     get_runtime,
     get_state,
+    json_body,
     transform_rewards,
 )
 from linguafluid.embedder.errors import ApiError
@@ -113,20 +115,31 @@ async def _score(
     if not finite.all():
         row = int(np.argmin(finite))
         raise ApiError(422, "invalid_request", f"observations[{row}]: not finite (NaN or infinite): no reward")
-    sentences = []
-    for i, observation in enumerate(observations.tolist()):  # rows of Python floats: the template's fast path
-        info = _numbers(body.infos[i], i) if body.infos is not None else {}
-        try:
-            sentences.append(entry.template.describe(observation, info))
-        except TemplateError as error:
-            raise ApiError(422, "invalid_request", f"observations[{i}]: {error}") from error
-    check_texts(state, sentences, "sentences")
+    infos = [_numbers(info, i) for i, info in enumerate(body.infos)] if body.infos is not None else None
+    try:
+        sentences = entry.template.describe_many(observations, infos)
+    except TemplateError as error:
+        raise ApiError(422, "invalid_request", f"observations[{error.row}]: {error}") from error
+    try:  # each distinct sentence once (a labelled template writes a few dozen); the full list to name the row
+        check_texts(state, list(dict.fromkeys(sentences)), "sentences")
+    except ApiError:
+        check_texts(state, sentences, "sentences")
+        raise
     rewards, _ = await transform_rewards(runtime, entry.spec.goal, sentences, entry.transform)
     return runtime, rewards, sentences
 
 
-@router.post("/{spec_id}/rewards", response_model=SpecRewardsResponse, responses=ERROR_RESPONSES)  # type: ignore[arg-type]
-async def spec_rewards(body: SpecRewardsRequest, request: Request, spec_id: str = SpecId) -> Response:
+@router.post(
+    "/{spec_id}/rewards",
+    response_model=SpecRewardsResponse,
+    responses=ERROR_RESPONSES,  # type: ignore[arg-type]
+    openapi_extra=documented_body(SpecRewardsRequest),
+)
+async def spec_rewards(
+    request: Request,
+    spec_id: str = SpecId,
+    body: SpecRewardsRequest = Depends(json_body(SpecRewardsRequest)),  # noqa: B008 (FastAPI's dependency idiom)
+) -> Response:
     state = get_state(request)
     entry = _registered(state, spec_id)
     runtime, rewards, sentences = await _score(state, entry, body)
@@ -152,8 +165,17 @@ def _defined(value: float | None) -> float | None:
     return None if value is None or math.isnan(value) else value
 
 
-@router.post("/{spec_id}/check", response_model=SpecCheckResponse, responses=ERROR_RESPONSES)  # type: ignore[arg-type]
-async def check_spec(body: SpecCheckRequest, request: Request, spec_id: str = SpecId) -> Response:
+@router.post(
+    "/{spec_id}/check",
+    response_model=SpecCheckResponse,
+    responses=ERROR_RESPONSES,  # type: ignore[arg-type]
+    openapi_extra=documented_body(SpecCheckRequest),
+)
+async def check_spec(
+    request: Request,
+    spec_id: str = SpecId,
+    body: SpecCheckRequest = Depends(json_body(SpecCheckRequest)),  # noqa: B008 (FastAPI's dependency idiom)
+) -> Response:
     state = get_state(request)
     entry = _registered(state, spec_id)
     rows = len(body.observations)
