@@ -146,8 +146,13 @@ class RewardClient:
 
     def register(self, spec: SpecLike) -> str:
         """Register a spec (idempotent: the same spec always gets the same id) and return its id."""
+        return self.registered(spec).id
+
+    def registered(self, spec: SpecLike) -> SpecRecord:
+        """Register a spec and return the service's record of it: the id and the spec as stored (with the serving
+        model filled in)."""
         body = as_spec(spec).model_dump(exclude_none=True)
-        return SpecRecord.model_validate_json(self._post("/v1/specs", body, ok=(200, 201))).id
+        return SpecRecord.model_validate_json(self._post("/v1/specs", body, ok=(200, 201)))
 
     def spec(self, spec_id: str) -> RewardSpec:
         return SpecRecord.model_validate_json(self._get(f"/v1/specs/{spec_id}")).spec

@@ -58,9 +58,8 @@ class SpecScorer:
     def _resolve(self, spec: SpecLike) -> tuple[RewardSpec, str]:
         if isinstance(spec, str) and spec.startswith("rs-") and not spec.endswith((".yaml", ".yml", ".json")):
             return self.client.spec(spec), spec
-        resolved = as_spec(spec)
-        spec_id = self.client.register(resolved)
-        return self.client.spec(spec_id), spec_id
+        record = self.client.registered(as_spec(spec))  # the spec as stored: the model that scores it filled in
+        return record.spec, record.id
 
     def score(self, observations: list[np.ndarray], infos: list[Mapping[str, Any]]) -> tuple[np.ndarray, list[str]]:
         """(rewards, sentences) of a batch of states, in one request for whatever the cache does not hold."""
