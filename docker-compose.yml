@@ -7,23 +7,46 @@
 #   docker compose --profile tools up          # plus TensorBoard on http://localhost:6006
 #   LF_TASK=cylinder docker compose --profile cylinder up   # the LBM cylinder task (likewise burgers)
 #   docker compose -f docker-compose.yml -f docker-compose.gpu.yml up   # embedder and trainer on a GPU
+#   docker compose -f docker-compose.yml -f docker-compose.multihost.yml up   # router reachable by other hosts
+#
+# Credentials first: `eval "$(linguafluid credentials)"` writes Zenoh passwords per role and an embedder key once
+# (`linguafluid up` does it itself) and exports LF_CREDENTIALS_DIR. They reach the services as compose secrets
+# (files under /run/secrets), never on a command line. The router admits only those passwords and enforces each
+# role's access; the embedder requires its key. Ports are published on 127.0.0.1 only; Zenoh's not at all.
 
 
 x-sim: &sim
   build: {context: ., dockerfile: services/sim/Dockerfile}
   image: linguafluid-sim
-  environment:
+  environment: &sim-environment
     LF_ZENOH_CONNECT: tcp/zenoh-router:${LF_ZENOH_PORT:-7447}
+    LF_ZENOH_CONFIG: /run/secrets/zenoh-worker
+  secrets: [zenoh-worker]
   depends_on:
-    zenoh-router: {condition: service_started}
+    zenoh-router: {condition: service_healthy}
   restart: on-failure
+
+# A worker is healthy once its liveliness token is up on the bus (any worker of its task, with --scale).
+x-sim-health: &sim-health
+  interval: 5s
+  timeout: 10s
+  retries: 60
+  start_period: 10s
 
 services:
   zenoh-router:
     build: {context: ., dockerfile: services/sim/Dockerfile}
     image: linguafluid-sim
     command: ["python", "-m", "linguafluid.sim.router", "--listen", "tcp/0.0.0.0:${LF_ZENOH_PORT:-7447}"]
-    ports: ["${LF_ZENOH_PORT:-7447}:${LF_ZENOH_PORT:-7447}"]
+    environment:
+      LF_ZENOH_USERS_FILE: /run/secrets/zenoh-users
+    secrets: [zenoh-users]
+    healthcheck:
+      test: ["CMD", "python", "-c",
+             "import socket; socket.create_connection(('localhost', ${LF_ZENOH_PORT:-7447}), timeout=2)"]
+      interval: 2s
+      timeout: 3s
+      retries: 30
     restart: unless-stopped
 
   embedder:
@@ -36,7 +59,9 @@ services:
       LF_EMBEDDER_PORT: ${LF_EMBEDDER_PORT:-8100}
       LF_EMBEDDER_COMPILE: ${LF_EMBEDDER_COMPILE:-false}  # true: 1.3x per batch for minutes of start-up (docs/architecture.md)
       LF_EMBEDDER_CACHE_DIR: .cache/embeddings
-    ports: ["${LF_EMBEDDER_PORT:-8100}:${LF_EMBEDDER_PORT:-8100}"]
+      LF_EMBEDDER_API_KEY_FILE: /run/secrets/embedder-key
+    secrets: [embedder-key]
+    ports: ["127.0.0.1:${LF_EMBEDDER_PORT:-8100}:${LF_EMBEDDER_PORT:-8100}"]
     volumes:
       - embedding-cache:/app/.cache
     healthcheck:
@@ -51,21 +76,24 @@ services:
   sim-pendulum:
     <<: *sim
     command: ["python", "-m", "linguafluid.sim", "--task", "pendulum", "--envs", "1"]
+    healthcheck: {<<: *sim-health, test: ["CMD", "python", "-m", "linguafluid.sim.health", "--task", "pendulum"]}
 
   sim-burgers:
     <<: *sim
     command: ["python", "-m", "linguafluid.sim", "--task", "burgers", "--envs", "4"]
+    healthcheck: {<<: *sim-health, test: ["CMD", "python", "-m", "linguafluid.sim.health", "--task", "burgers"]}
     profiles: [burgers]
 
   sim-cylinder:
     <<: *sim
     command: ["python", "-m", "linguafluid.sim", "--task", "cylinder", "--envs", "2"]
     environment:
-      LF_ZENOH_CONNECT: tcp/zenoh-router:${LF_ZENOH_PORT:-7447}
+      <<: *sim-environment
       LF_LBM_CACHE_DIR: .cache/lbm  # the warm-up flow, computed once per configuration
       NUMBA_NUM_THREADS: "2"  # one env per thread
     volumes:
       - lbm-cache:/app/.cache
+    healthcheck: {<<: *sim-health, test: ["CMD", "python", "-m", "linguafluid.sim.health", "--task", "cylinder"]}
     profiles: [cylinder]
 
   trainer:
@@ -76,12 +104,15 @@ services:
               "--runs", "${LF_RUNS_DIR:-runs}", "--no-progress"]
     environment:
       LF_ZENOH_CONNECT: tcp/zenoh-router:${LF_ZENOH_PORT:-7447}
+      LF_ZENOH_CONFIG: /run/secrets/zenoh-trainer
       LF_EMBEDDER_URL: http://embedder:${LF_EMBEDDER_PORT:-8100}
+      LF_EMBEDDER_API_KEY_FILE: /run/secrets/embedder-key
+    secrets: [zenoh-trainer, embedder-key]
     volumes:
       - ./runs:/app/runs
     depends_on:
       embedder: {condition: service_healthy}
-      sim-pendulum: {condition: service_started}
+      sim-pendulum: {condition: service_healthy}
     restart: "no"
 
   dashboard:
@@ -89,16 +120,30 @@ services:
     image: linguafluid-dashboard
     command: ["python", "-m", "linguafluid.dashboard", "--connect", "tcp/zenoh-router:${LF_ZENOH_PORT:-7447}",
               "--host", "0.0.0.0", "--port", "${LF_DASHBOARD_PORT:-8200}"]
-    ports: ["${LF_DASHBOARD_PORT:-8200}:${LF_DASHBOARD_PORT:-8200}"]
+    environment:
+      LF_ZENOH_CONFIG: /run/secrets/zenoh-observer
+    secrets: [zenoh-observer]
+    ports: ["127.0.0.1:${LF_DASHBOARD_PORT:-8200}:${LF_DASHBOARD_PORT:-8200}"]
+    healthcheck:
+      test: ["CMD", "python", "-c",
+             "import urllib.request; urllib.request.urlopen('http://localhost:${LF_DASHBOARD_PORT:-8200}/health', timeout=2)"]
+      interval: 2s
+      timeout: 3s
+      retries: 30
     depends_on:
-      zenoh-router: {condition: service_started}
+      zenoh-router: {condition: service_healthy}
     restart: unless-stopped
 
   tensorboard:
     build: {context: ., dockerfile: services/trainer/Dockerfile}
     image: linguafluid-trainer
     command: ["tensorboard", "--logdir", "runs", "--host", "0.0.0.0", "--port", "6006"]
-    ports: ["6006:6006"]
+    ports: ["127.0.0.1:6006:6006"]
+    healthcheck:
+      test: ["CMD", "python", "-c", "import urllib.request; urllib.request.urlopen('http://localhost:6006/', timeout=2)"]
+      interval: 5s
+      timeout: 3s
+      retries: 30
     volumes:
       - ./runs:/app/runs
     profiles: [tools]
@@ -106,3 +151,12 @@ services:
 volumes:
   embedding-cache:
   lbm-cache:
+
+# Written by `linguafluid credentials` (or `linguafluid up`): one Zenoh password per role, the router's user list,
+# the embedder's key.
+secrets:
+  zenoh-users: {file: "${LF_CREDENTIALS_DIR:?run linguafluid credentials}/users.txt"}
+  zenoh-worker: {file: "${LF_CREDENTIALS_DIR:?run linguafluid credentials}/worker.json5"}
+  zenoh-trainer: {file: "${LF_CREDENTIALS_DIR:?run linguafluid credentials}/trainer.json5"}
+  zenoh-observer: {file: "${LF_CREDENTIALS_DIR:?run linguafluid credentials}/observer.json5"}
+  embedder-key: {file: "${LF_CREDENTIALS_DIR:?run linguafluid credentials}/embedder.key"}

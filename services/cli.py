@@ -5,6 +5,7 @@
     linguafluid embedder [--port 8100 ...]          the reward service        (python -m linguafluid.embedder)
     linguafluid sim --task pendulum --envs 8 ...    a simulation worker       (python -m linguafluid.sim)
     linguafluid router --listen tcp/0.0.0.0:7447    a Zenoh router            (python -m linguafluid.sim.router)
+    linguafluid credentials                         Zenoh passwords, roles and the embedder key, written once
     linguafluid watch                               live per-worker summary   (python -m linguafluid.sim.watch)
     linguafluid dashboard --connect E --port 8200   the live dashboard        (python -m linguafluid.dashboard)
     linguafluid train | evaluate | compare | prompts | run    the trainer     (python -m linguafluid.trainer ...)
@@ -28,6 +29,7 @@ COMMANDS: dict[str, tuple[str, str]] = {  # command -> (module whose main(argv) 
     "embedder": ("linguafluid.embedder.__main__", "serve semantic rewards over HTTP"),
     "sim": ("linguafluid.sim.__main__", "serve a batch of envs over Zenoh"),
     "router": ("linguafluid.sim.router", "a Zenoh router for workers and trainers on several hosts"),
+    "credentials": ("linguafluid.sim.credentials", "the stack's Zenoh passwords and embedder key (LF_CREDENTIALS_DIR)"),
     "watch": ("linguafluid.sim.watch", "a live summary of every worker's state stream"),
     "dashboard": ("linguafluid.dashboard.__main__", "the live dashboard in a browser (port 8200)"),
     **{command: ("linguafluid.trainer.__main__", f"trainer: {command}") for command in TRAINER_COMMANDS},
@@ -63,6 +65,10 @@ def up(argv: list[str]) -> None:
         os.environ["LF_TASK"] = args.task  # docker-compose.yml's trainer reads configs/${LF_TASK}.yaml
         profile = TASKS[args.task].compose_profile
         args.profile += [profile] if profile else []
+    from linguafluid.sim.credentials import default_directory, ensure_credentials
+
+    # docker-compose.yml mounts the Zenoh passwords and the embedder key from here: made on first use, kept after
+    os.environ["LF_CREDENTIALS_DIR"] = str(ensure_credentials(default_directory()))
     try:
         stack = Stack(args.file, scale=dict(args.scale), profiles=args.profile)
         code = stack.up(args.services, exit_code_from=args.exit_code_from, abort_on_exit=args.abort_on_container_exit)

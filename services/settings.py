@@ -4,6 +4,7 @@ a bad value fails there with the variable's name. The README's settings table li
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 from typing import Literal
 
@@ -13,6 +14,21 @@ from pydantic_settings import BaseSettings, SettingsConfigDict
 CACHE_HOME = Path.home() / ".cache" / "linguafluid"
 
 
+def read_secret(name: str) -> str | None:
+    """$NAME, else the contents of the file named by $NAME_FILE (compose mounts its secrets as files under
+    /run/secrets), stripped; None when neither is set. Secrets travel by environment or file, never on a command
+    line, where `ps` shows them."""
+    if os.environ.get(name):
+        return os.environ[name]
+    path = os.environ.get(f"{name}_FILE")
+    if not path:
+        return None
+    try:
+        return Path(path).read_text().strip() or None
+    except OSError as error:
+        raise ValueError(f"{name}_FILE={path}: cannot read the secret: {error.strerror}") from None
+
+
 def split_endpoints(value: str | None) -> list[str]:
     """`tcp/a:7447,tcp/b:7447` -> both; blank entries dropped."""
     return [part.strip() for part in (value or "").split(",") if part.strip()]
@@ -20,13 +36,15 @@ def split_endpoints(value: str | None) -> list[str]:
 
 class ZenohSettings(BaseSettings):
     """Where workers, trainers and watchers find each other (`LF_ZENOH_CONNECT`, `LF_ZENOH_LISTEN`, `LF_ZENOH_MODE`):
-    comma-separated endpoints; the mode defaults by topology (client with one endpoint to connect to, else peer)."""
+    comma-separated endpoints; the mode defaults by topology (client with one endpoint to connect to, else peer).
+    `LF_ZENOH_CONFIG` names a Zenoh config file that every session starts from."""
 
     model_config = SettingsConfigDict(env_prefix="LF_ZENOH_", extra="ignore")
 
     connect: str = ""
     listen: str = ""
     mode: Literal["peer", "client", "router"] | None = None
+    config: str = ""  # LF_ZENOH_CONFIG: a Zenoh config file read by every session (credentials, access control)
 
     @property
     def connect_endpoints(self) -> list[str]:
@@ -61,11 +79,12 @@ class ModelStoreSettings(BaseSettings):
 
 
 class TrainerSettings(BaseSettings):
-    """The trainer's: how it reaches the embedder (`LF_EMBEDDER_URL`, over the config's; `LF_EMBEDDER_API_KEY`) and
+    """The trainer's: how it reaches the embedder (`LF_EMBEDDER_URL`, over the config's; `LF_EMBEDDER_API_KEY` or
+    the file `LF_EMBEDDER_API_KEY_FILE` names) and
     where run folders go (`LF_RUNS_DIR`, the default of `--runs`)."""
 
     model_config = SettingsConfigDict(env_prefix="LF_", extra="ignore")
 
     embedder_url: str | None = None
-    embedder_api_key: str | None = None
+    embedder_api_key: str | None = Field(default_factory=lambda: read_secret("LF_EMBEDDER_API_KEY"))
     runs_dir: Path = Path("runs")

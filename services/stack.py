@@ -2,9 +2,10 @@
 
 The compose file stays the one description of the topology. Natively, each service's `command` runs with its
 `environment`; service host names (and 0.0.0.0) in commands and environment map to 127.0.0.1, ports stay as
-written; `depends_on` conditions are honoured (service_started, service_healthy through the service's own
-healthcheck, service_completed_successfully); `restart` policies restart a child that dies; logs are prefixed per
-service; SIGINT/SIGTERM stop every child and wait for it.
+written; a service's `secrets` (compose mounts them at /run/secrets/<name>) map to their files on this host;
+`depends_on` conditions are honoured (service_started, service_healthy through the service's own healthcheck, run
+with the service's environment, service_completed_successfully); `restart` policies restart a child that dies; logs
+are prefixed per service; SIGINT/SIGTERM stop every child and wait for it.
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ from typing import Any
 
 import yaml
 
-_VARIABLE = re.compile(r"\$(?:\$|\{([A-Za-z_][A-Za-z0-9_]*)(?:(:?-)([^}]*))?\}|([A-Za-z_][A-Za-z0-9_]*))")
+_VARIABLE = re.compile(r"\$(?:\$|\{([A-Za-z_][A-Za-z0-9_]*)(?:(:?[-?])([^}]*))?\}|([A-Za-z_][A-Za-z0-9_]*))")
 _DURATION = re.compile(r"^(?:(\d+(?:\.\d+)?)m)?(?:(\d+(?:\.\d+)?)s)?$")
 
 
@@ -33,7 +34,8 @@ class StackError(RuntimeError):
 
 
 def interpolate(value: Any, environ: dict[str, str]) -> Any:
-    """Compose-style ${VAR}, ${VAR:-default}, ${VAR-default}, $VAR and $$ in every string of a YAML tree."""
+    """Compose-style ${VAR}, ${VAR:-default}, ${VAR-default}, $VAR and $$ in every string of a YAML tree, and the
+    required ${VAR:?message} (unset or empty) and ${VAR?message} (unset): a StackError with the message."""
     if isinstance(value, str):
 
         def substitute(match: re.Match[str]) -> str:
@@ -46,6 +48,8 @@ def interpolate(value: Any, environ: dict[str, str]) -> Any:
                 return default
             if operator == "-" and current is None:
                 return default
+            if (operator == ":?" and not current) or (operator == "?" and current is None):
+                raise StackError(f"{name} is required: {default or 'it is not set'}")
             return current or ""
 
         return _VARIABLE.sub(substitute, value)
@@ -81,6 +85,28 @@ class Service:
     health_start_period: float = 0.0
     restart: str = "no"
     profiles: list[str] = field(default_factory=list)
+    secrets: dict[str, str] = field(default_factory=dict)  # where compose mounts a secret -> its file here
+
+
+SECRETS_DIR = "/run/secrets"
+
+
+def parse_secrets(value: Any, service: str, files: dict[str, Path]) -> dict[str, str]:
+    """A service's `secrets` (names, or {source, target}) as mount path -> file, from the top-level `secrets`."""
+    mounts = {}
+    for entry in value or []:
+        source, target = (entry, entry) if isinstance(entry, str) else (entry.get("source"), entry.get("target"))
+        if source not in files:
+            raise StackError(f"service {service!r} uses secret {source!r}, which the top-level secrets lack")
+        target = target or source
+        mounts[target if target.startswith("/") else f"{SECRETS_DIR}/{target}"] = str(files[source])
+    return mounts
+
+
+def to_host_paths(text: str, mounts: dict[str, str]) -> str:
+    for mounted, path in mounts.items():
+        text = text.replace(mounted, path)
+    return text
 
 
 def _as_command(value: Any, name: str) -> list[str]:
@@ -131,6 +157,10 @@ def load_services(path: Path, environ: dict[str, str] | None = None) -> dict[str
         raise StackError(f"{path} has no services")
     environ = dict(os.environ if environ is None else environ)
     tree = interpolate(raw, environ)
+    secret_files = {
+        name: (path.parent / str((spec or {}).get("file", ""))).resolve()
+        for name, spec in (tree.get("secrets") or {}).items()
+    }
     services = {}
     for name, spec in tree["services"].items():
         environment = parse_environment(spec.get("environment"), name, environ)
@@ -155,6 +185,7 @@ def load_services(path: Path, environ: dict[str, str] | None = None) -> dict[str
             health_start_period=parse_duration(health.get("start_period"), 0.0),
             restart=_restart_policy(spec.get("restart", "no"), name),
             profiles=list(spec.get("profiles") or []),
+            secrets=parse_secrets(spec.get("secrets"), name, secret_files),
         )
     for service in services.values():
         for dependency in service.depends_on:
@@ -225,6 +256,19 @@ def resolve_executable(program: str) -> str:
     return shutil.which(program) or program
 
 
+def native(text: str, service: Service, hostnames: list[str]) -> str:
+    """A command argument or environment value as it reads outside a container: hosts and secrets mapped."""
+    return to_host_paths(to_loopback(text, hostnames), service.secrets)
+
+
+def native_environment(service: Service, hostnames: list[str]) -> dict[str, str]:
+    """This process's environment with the service's own on top, mapped (a child's, and its healthcheck's)."""
+    missing = [path for path in service.secrets.values() if not Path(path).is_file()]
+    if missing:
+        raise StackError(f"service {service.name!r}: secret file {missing[0]} does not exist")
+    return {**os.environ, **{k: native(v, service, hostnames) for k, v in service.environment.items()}}
+
+
 class Child:
     """One running replica of a service, its output relayed line by line with a prefix."""
 
@@ -232,8 +276,8 @@ class Child:
         self.label = label
         self.service = service
         program, *arguments = service.command
-        self.argv = [resolve_executable(program), *(to_loopback(arg, hostnames) for arg in arguments)]
-        self.env = {**os.environ, **{k: to_loopback(v, hostnames) for k, v in service.environment.items()}}
+        self.argv = [resolve_executable(program), *(native(arg, service, hostnames) for arg in arguments)]
+        self.env = native_environment(service, hostnames)
         self.env["PYTHONUNBUFFERED"] = "1"
         self.cwd = cwd
         self.prefix = f"{label:<{width}} | "
@@ -316,7 +360,8 @@ class Stack:
         kind, *test = service.healthcheck
         argv = ["sh", "-c", test[0]] if kind == "CMD-SHELL" else [resolve_executable(test[0]), *test[1:]]
         hostnames = list(self.services)
-        argv = [to_loopback(arg, hostnames) for arg in argv]
+        argv = [native(arg, service, hostnames) for arg in argv]
+        env = native_environment(service, hostnames)  # as compose runs it: inside the service's container
         self.log(f"waiting for {service.name} to be healthy")
         started = time.monotonic()
         failures = 0
@@ -325,7 +370,9 @@ class Stack:
                 if child.poll() is not None:
                     raise StackError(f"{child.label} exited with {child.poll()} before it became healthy")
             try:
-                healthy = subprocess.run(argv, cwd=self.cwd, capture_output=True, timeout=service.health_timeout)
+                healthy = subprocess.run(
+                    argv, cwd=self.cwd, env=env, capture_output=True, timeout=service.health_timeout
+                )
                 passed = healthy.returncode == 0
             except subprocess.TimeoutExpired:  # a hung probe is a failed probe, as compose counts it
                 passed = False

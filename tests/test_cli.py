@@ -27,6 +27,7 @@ OWN_OPTION = {
     "embedder": "--max-specs",
     "sim": "--frame-fps",
     "router": "--listen",
+    "credentials": "--renew",
     "watch": "--interval",
     "dashboard": "--port",
     "train": "--resume",
@@ -64,8 +65,11 @@ def test_commands_reach_their_modules(capsys: pytest.CaptureFixture[str]) -> Non
     assert stopped.value.code == 2 and "unknown command 'fly'" in capsys.readouterr().err
 
 
-def test_up_task_sets_the_trainer_config_and_the_worker_profile(monkeypatch: pytest.MonkeyPatch, capsys) -> None:
+def test_up_task_sets_the_trainer_config_and_the_worker_profile(
+    monkeypatch: pytest.MonkeyPatch, capsys, tmp_path: Path
+) -> None:
     import linguafluid.stack
+    from linguafluid.sim.credentials import FILES
 
     started: dict[str, object] = {}
 
@@ -79,11 +83,13 @@ def test_up_task_sets_the_trainer_config_and_the_worker_profile(monkeypatch: pyt
 
     monkeypatch.setattr(linguafluid.stack, "Stack", RecordingStack)
     monkeypatch.setenv("LF_TASK", "pendulum")  # recorded, so the value `up` sets is undone after the test
+    monkeypatch.setenv("LF_CREDENTIALS_DIR", str(tmp_path / "credentials"))  # `up` writes the credentials there
     with pytest.raises(SystemExit) as stopped:
         main(["up", "--task", "cylinder", "-f", str(ROOT / "docker-compose.yml")])
     assert stopped.value.code == 0 and started["profiles"] == ["cylinder"]
     trainer = started["services"]["trainer"]  # type: ignore[index]
     assert "configs/cylinder.yaml" in trainer.command
+    assert sorted(p.name for p in (tmp_path / "credentials").iterdir()) == sorted(FILES)  # written for the stack
     with pytest.raises(SystemExit) as stopped:
         main(["up", "--task", "juggling"])
     assert stopped.value.code == 2 and "unknown task 'juggling'" in capsys.readouterr().err

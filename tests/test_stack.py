@@ -31,16 +31,41 @@ from linguafluid.stack import (
 
 ROOT = Path(__file__).resolve().parents[1]
 COMPOSE = ROOT / "docker-compose.yml"
+CREDENTIALS = {"LF_CREDENTIALS_DIR": "/credentials"}  # what docker-compose.yml requires to be read at all
 EXTRAS = set(tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["optional-dependencies"])
 
 
 def test_compose_files_are_valid() -> None:
     compose = shutil.which("docker-compose")
     assert compose, "docker-compose (Debian's package) validates the file; `make setup` installs it"
-    for files in (["docker-compose.yml"], ["docker-compose.yml", "docker-compose.gpu.yml"]):
-        arguments = [part for name in files for part in ("-f", name)]
-        result = subprocess.run([compose, *arguments, "config", "-q"], cwd=ROOT, capture_output=True, text=True)
+    env = {**os.environ, **CREDENTIALS}
+    for override in (None, "docker-compose.gpu.yml", "docker-compose.multihost.yml"):
+        arguments = ["-f", "docker-compose.yml", *(["-f", override] if override else [])]
+        result = subprocess.run(
+            [compose, *arguments, "config", "-q"], cwd=ROOT, env=env, capture_output=True, text=True
+        )
         assert result.returncode == 0, result.stderr
+    env.pop("LF_CREDENTIALS_DIR")
+    result = subprocess.run([compose, "config", "-q"], cwd=ROOT, env=env, capture_output=True, text=True)
+    assert result.returncode != 0 and "run linguafluid credentials" in result.stderr
+
+
+def test_compose_publishes_loopback_only_checks_every_service_and_keeps_secrets_off_command_lines() -> None:
+    raw = yaml.safe_load(COMPOSE.read_text())
+    services = load_services(COMPOSE, environ=CREDENTIALS)
+    for name, service in raw["services"].items():
+        for port in service.get("ports", []):
+            assert port.startswith("127.0.0.1:"), f"{name} publishes {port} beyond this machine"
+        if name != "trainer":  # the one job: it runs to its end, and nothing waits on it
+            assert services[name].healthcheck, f"{name} has no healthcheck"
+        assert not any("key" in part.lower() or "password" in part.lower() for part in services[name].command)
+    assert "ports" not in raw["services"]["zenoh-router"], "Zenoh is not published unless asked (multihost file)"
+    assert set(services["trainer"].depends_on.values()) == {"service_healthy"}
+    assert services["embedder"].environment["LF_EMBEDDER_API_KEY_FILE"] == "/run/secrets/embedder-key"
+    assert services["zenoh-router"].secrets == {"/run/secrets/zenoh-users": "/credentials/users.txt"}
+    roles = {name: service.environment.get("LF_ZENOH_CONFIG") for name, service in services.items()}
+    assert roles["sim-pendulum"] == roles["sim-cylinder"] == "/run/secrets/zenoh-worker"
+    assert roles["trainer"] == "/run/secrets/zenoh-trainer" and roles["dashboard"] == "/run/secrets/zenoh-observer"
 
 
 def python_module(command: list[str]) -> str | None:
@@ -49,7 +74,7 @@ def python_module(command: list[str]) -> str | None:
 
 def test_every_service_command_and_image_exists() -> None:
     raw = yaml.safe_load(COMPOSE.read_text())
-    for name, service in load_services(COMPOSE, environ={}).items():
+    for name, service in load_services(COMPOSE, environ=CREDENTIALS).items():
         module = python_module(service.command)
         if module:
             assert importlib.util.find_spec(module), f"{name}: no module {module}"
@@ -72,8 +97,11 @@ def test_dockerfiles_install_an_extra_that_exists_and_run_as_non_root(dockerfile
 
 def test_interpolation_and_loopback_mapping() -> None:
     environ = {"SET": "x", "EMPTY": ""}
-    tree = {"a": "${SET}-${MISSING:-d}-${EMPTY:-e}-${EMPTY-f}-$$-$SET", "b": ["${SET}"]}
-    assert interpolate(tree, environ) == {"a": "x-d-e--$-x", "b": ["x"]}
+    tree = {"a": "${SET}-${MISSING:-d}-${EMPTY:-e}-${EMPTY-f}-$$-$SET-${SET:?no}-${EMPTY?no}", "b": ["${SET}"]}
+    assert interpolate(tree, environ) == {"a": "x-d-e--$-x-x-", "b": ["x"]}
+    for required in ("${MISSING:?run this first}", "${EMPTY:?run this first}", "${MISSING?run this first}"):
+        with pytest.raises(StackError, match="is required: run this first"):
+            interpolate(required, environ)
     names = ["embedder", "zenoh-router"]
     assert to_loopback("http://embedder:8100", names) == "http://127.0.0.1:8100"
     assert to_loopback("tcp/zenoh-router:7447", names) == "tcp/127.0.0.1:7447"
@@ -88,7 +116,7 @@ def test_interpolation_and_loopback_mapping() -> None:
 def test_the_tools_profile_keeps_its_program(tmp_path: Path) -> None:
     from linguafluid.stack import Child
 
-    services = load_services(COMPOSE, environ={})
+    services = load_services(COMPOSE, environ=CREDENTIALS)
     child = Child("tensorboard", services["tensorboard"], list(services), tmp_path, 10)
     assert Path(child.argv[0]).name == "tensorboard" and "127.0.0.1" in child.argv  # --host 0.0.0.0 mapped
 
@@ -162,7 +190,7 @@ def test_on_failure_restarts_up_to_its_limit_without_blocking_the_others(tmp_pat
 
 
 def test_selection_follows_dependencies_and_profiles() -> None:
-    services = load_services(COMPOSE, environ={})
+    services = load_services(COMPOSE, environ=CREDENTIALS)
     order = select(services, [], [])
     assert order.index("zenoh-router") < order.index("sim-pendulum") < order.index("trainer")
     assert order.index("embedder") < order.index("trainer")
@@ -172,9 +200,27 @@ def test_selection_follows_dependencies_and_profiles() -> None:
     assert select(services, ["sim-pendulum"], []) == ["zenoh-router", "sim-pendulum"]
 
 
+def test_secrets_map_to_their_files_natively(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    compose = tmp_path / "compose.yml"
+    script = "import os, pathlib; print('read', pathlib.Path(os.environ['TOKEN_FILE']).read_text())"
+    reader = {"command": ["python", "-c", script], "environment": {"TOKEN_FILE": "/run/secrets/token"}}
+    raw = {"services": {"reader": {**reader, "secrets": ["token"]}}, "secrets": {"token": {"file": "token.txt"}}}
+    compose.write_text(yaml.safe_dump(raw))
+    with pytest.raises(StackError, match=r"secret file .*token\.txt does not exist"):
+        Stack(compose).up([])
+    (tmp_path / "token.txt").write_text("s3cret")
+    assert Stack(compose).up([]) == 0
+    assert "read s3cret" in capsys.readouterr().out
+    raw["services"]["reader"]["secrets"] = ["unknown"]
+    compose.write_text(yaml.safe_dump(raw))
+    with pytest.raises(StackError, match="uses secret 'unknown'"):
+        load_services(compose, environ={})
+
+
 def stack_env(tmp_path: Path, **extra: str) -> dict[str, str]:
     return {
         **os.environ,
+        "LF_CREDENTIALS_DIR": str(tmp_path / "credentials"),  # `up` writes them there
         "LF_EMBEDDER_PORT": str(free_port()),
         "LF_ZENOH_PORT": str(free_port()),
         "LF_EMBEDDER_MODELS": "all-MiniLM-L6-v2",
@@ -197,6 +243,8 @@ def test_native_stack_trains_and_evaluates(tmp_path: Path) -> None:
     for service in ("zenoh-router", "embedder", "sim-pendulum", "trainer"):
         assert f"\n{service}" in result.stdout, f"no log lines of {service}"
     assert "| pendulum | semantic |" in result.stdout
+    # the bus and the embedder were locked: the router admitted the roles' passwords, the trainer sent the key
+    assert "(credentials and access control)" in result.stdout and "(an API key required)" in result.stdout
 
 
 def test_a_killed_worker_is_reported_and_restarted(tmp_path: Path) -> None:

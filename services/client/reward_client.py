@@ -30,6 +30,7 @@ from linguafluid.proto.rest import (
     SpecRewardsRequest,
     SpecRewardsResponse,
 )
+from linguafluid.settings import read_secret
 from linguafluid.spec import RewardSpec, TransformSpec
 
 log = logging.getLogger("linguafluid.client")
@@ -91,7 +92,7 @@ class RewardClient:
         max_texts: int = MAX_TEXTS_PER_REQUEST,
     ) -> None:
         self.url = (url or os.environ.get("LF_EMBEDDER_URL") or DEFAULT_URL).rstrip("/")
-        api_key = api_key if api_key is not None else os.environ.get("LF_EMBEDDER_API_KEY")
+        api_key = api_key if api_key is not None else read_secret("LF_EMBEDDER_API_KEY")
         headers = {"Authorization": f"Bearer {api_key}"} if api_key else {}
         self.model = model
         self.retry_for_s = retry_for_s

@@ -33,15 +33,26 @@ def parse_settings(argv: list[str] | None = None) -> EmbedderSettings:
         problems = "; ".join(f"--{'.'.join(map(str, e['loc'])).replace('_', '-')}: {e['msg']}" for e in error.errors())
         parser.error(problems)
         raise  # unreachable: parser.error exits
+    except ValueError as error:  # a secret's file that cannot be read
+        parser.error(str(error))
+        raise
 
 
 def main(argv: list[str] | None = None) -> None:
     settings = parse_settings(argv)
+    if settings.open_to_the_network and not settings.allow_open:
+        raise SystemExit(
+            f"linguafluid embedder: refusing to serve {settings.host} without an API key: anyone who reaches it could "
+            "use it. Set LF_EMBEDDER_API_KEY (or LF_EMBEDDER_API_KEY_FILE), bind 127.0.0.1, or set "
+            "LF_EMBEDDER_ALLOW_OPEN=true to serve it open."
+        )
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
     try:
         app = create_app(settings)
     except StoreOpenError as error:  # a setting to fix, not a crash to read: one line, and exit status 1
         raise SystemExit(f"linguafluid embedder: {error}") from None
+    access = "an API key required" if settings.api_key else "no API key: open to whoever reaches it"
+    logging.getLogger("linguafluid.embedder").info("serving %s:%d (%s)", settings.host, settings.port, access)
     uvicorn.run(app, host=settings.host, port=settings.port, log_level="info", access_log=False)
 
 

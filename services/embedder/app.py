@@ -9,6 +9,7 @@ from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 
 from fastapi import FastAPI
+from linguafluid.embedder.clients import ClientIdentity
 from linguafluid.embedder.errors import install_error_handlers
 from linguafluid.embedder.middleware import ApiKeyCheck, BodySizeLimit, RequestMetrics
 from linguafluid.embedder.openapi import install_openapi
@@ -57,6 +58,7 @@ def create_app(
     app.include_router(embed.router)
     app.include_router(specs.router)
     app.include_router(ops.router)
+    app.add_middleware(ClientIdentity)  # innermost: the routes and the micro-batcher see who is asking
     app.add_middleware(BodySizeLimit, max_bytes=settings.max_body_bytes)
     app.add_middleware(ApiKeyCheck, api_key=settings.api_key)  # before the body limit: no key, no body read
     app.add_middleware(RequestMetrics, metrics=state.metrics)

@@ -3,6 +3,10 @@
 A batch starts when the first text arrives and closes when it holds `max_batch` texts or `max_wait_s` has passed;
 while a forward pass runs, new texts pile up and form the next batch, so load itself grows the batches. Identical
 texts waiting or in flight share one computation.
+
+Waiting texts queue per request, and a batch takes one text from each waiting request in turn: a request of 1,024
+texts holds up a concurrent request of two by at most the batch in flight. (HTTP/1.1 carries one request at a time
+per connection, so this is fairness between connections too.)
 """
 
 from __future__ import annotations
@@ -12,6 +16,7 @@ import logging
 from collections import deque
 from collections.abc import Callable
 from concurrent.futures import Executor
+from itertools import count
 from typing import Generic, TypeVar
 
 Result = TypeVar("Result")
@@ -37,7 +42,9 @@ class MicroBatcher(Generic[Result]):
         self.max_batch = max_batch
         self.max_wait_s = max_wait_s
         self.max_queue = max_queue
-        self._waiting: deque[str] = deque()
+        self._waiting: dict[int, deque[str]] = {}  # request -> its texts in arrival order; requests in turn
+        self._requests = count()
+        self._count = 0  # texts waiting, all clients
         self._futures: dict[str, asyncio.Future[Result]] = {}  # waiting or in flight
         self._arrived = asyncio.Event()
         self._task: asyncio.Task[None] | None = None
@@ -46,7 +53,19 @@ class MicroBatcher(Generic[Result]):
 
     @property
     def depth(self) -> int:
-        return len(self._waiting)
+        return self._count
+
+    def _take(self, size: int) -> list[str]:
+        """Up to `size` waiting texts, one from each request in turn (a request served goes to the back)."""
+        batch: list[str] = []
+        while len(batch) < size and self._waiting:
+            request = next(iter(self._waiting))
+            queue = self._waiting.pop(request)
+            batch.append(queue.popleft())
+            if queue:
+                self._waiting[request] = queue
+        self._count -= len(batch)
+        return batch
 
     def start(self) -> None:
         self._stopping = False
@@ -64,6 +83,7 @@ class MicroBatcher(Generic[Result]):
             "the micro-batcher stopped (%r); failing %d waiting texts and restarting it", error, len(self._futures)
         )
         self._waiting.clear()
+        self._count = 0
         for future in self._futures.values():
             if not future.done():
                 future.set_exception(RuntimeError(f"the micro-batcher failed: {error!r}"))
@@ -83,12 +103,13 @@ class MicroBatcher(Generic[Result]):
     async def submit(self, texts: list[str]) -> list[Result]:
         loop = asyncio.get_running_loop()
         new = [text for text in dict.fromkeys(texts) if text not in self._futures]
-        if len(self._waiting) + len(new) > self.max_queue:
-            raise QueueFullError(f"{len(self._waiting)} texts already waiting (limit {self.max_queue})")
+        if self._count + len(new) > self.max_queue:
+            raise QueueFullError(f"{self._count} texts already waiting (limit {self.max_queue})")
         for text in new:
             self._futures[text] = loop.create_future()
-            self._waiting.append(text)
         if new:
+            self._waiting[next(self._requests)] = deque(new)
+            self._count += len(new)
             self._arrived.set()
         futures = [self._futures[text] for text in texts]
         # asyncio.wait does not cancel the shared futures when this request is cancelled (client went away).
@@ -105,13 +126,13 @@ class MicroBatcher(Generic[Result]):
                 self._arrived.clear()
                 await self._arrived.wait()
             deadline = loop.time() + self.max_wait_s
-            while len(self._waiting) < self.max_batch and (remaining := deadline - loop.time()) > 0:
+            while self._count < self.max_batch and (remaining := deadline - loop.time()) > 0:
                 self._arrived.clear()
                 try:
                     await asyncio.wait_for(self._arrived.wait(), remaining)
                 except TimeoutError:
                     break
-            batch = [self._waiting.popleft() for _ in range(min(self.max_batch, len(self._waiting)))]
+            batch = self._take(self.max_batch)
             try:
                 results = await loop.run_in_executor(self._executor, self._compute, batch)
             except Exception as error:  # the encoder failed: every request waiting on this batch learns why

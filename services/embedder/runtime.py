@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 from linguafluid.embedder.batching import MicroBatcher
 from linguafluid.embedder.cache import EmbeddingLRU, PersistentEmbeddingStore, StoreHealth
+from linguafluid.embedder.clients import CURRENT_CLIENT, SeenTexts
 from linguafluid.embedder.encoder import SentenceEncoder
 from linguafluid.embedder.metrics import EmbedderMetrics
 
@@ -43,6 +44,7 @@ class ModelRuntime:
         self._store = store
         self._store_health = store_health
         self._metrics = metrics
+        self._seen = SeenTexts()
         self.batcher: MicroBatcher[_Computed] = MicroBatcher(
             self._compute, executor=executor, max_batch=max_batch, max_wait_s=max_wait_s, max_queue=max_queue
         )
@@ -57,7 +59,8 @@ class ModelRuntime:
         return self.encoder.info.dtype.split("+")[0]
 
     async def embed(self, texts: list[str]) -> tuple[np.ndarray, list[bool]]:
-        """Unit vectors for `texts` (one row each) and, per text, whether it came from a cache."""
+        """Unit vectors for `texts` (one row each) and, per text, whether it came from a cache and this client
+        (`clients.CURRENT_CLIENT`) had asked for it before: a flag says nothing about other clients' requests."""
         vectors: list[np.ndarray | None] = [self._lru.get(self.cache_key, text) for text in texts]
         cached = [vector is not None for vector in vectors]
         missing = [text for text, vector in zip(texts, vectors, strict=True) if vector is None]
@@ -75,7 +78,8 @@ class ModelRuntime:
                     cached[index] = result.from_disk
                     self._lru.put(self.cache_key, text, result.vector)
             self._metrics.cache_entries.labels(self.name).set(len(self._lru))
-        return np.stack(vectors), cached  # type: ignore[arg-type]
+        asked_before = self._seen.mark(CURRENT_CLIENT.get(), texts)
+        return np.stack(vectors), [c and b for c, b in zip(cached, asked_before, strict=True)]  # type: ignore[arg-type]
 
     def _compute(self, texts: list[str]) -> list[_Computed]:
         """Runs in the encoder thread: disk store first, then one forward pass for what is left. A store that fails

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import ipaddress
 from pathlib import Path
 from typing import Literal
 
 from linguafluid.embedder.models import served_name
+from linguafluid.settings import read_secret
 from pydantic import Field, field_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
@@ -26,7 +28,10 @@ class EmbedderSettings(BaseSettings):
     compile: bool = False  # torch.compile the transformer: faster, but minutes of start-up per model on 2 cores
     threads: int | None = Field(default=None, ge=1, description="torch intra-op threads (default: torch's)")
 
-    api_key: str | None = None  # when set, API endpoints require `Authorization: Bearer <key>`
+    # when set, API endpoints require `Authorization: Bearer <key>`; LF_EMBEDDER_API_KEY, or the file that
+    # LF_EMBEDDER_API_KEY_FILE names (compose's secrets)
+    api_key: str | None = Field(default_factory=lambda: read_secret("LF_EMBEDDER_API_KEY"))
+    allow_open: bool = Field(default=False, description="serve a non-loopback address without an API key")
 
     max_texts: int = Field(default=1024, ge=1)
     max_chars: int = Field(default=2000, ge=1)
@@ -50,6 +55,16 @@ class EmbedderSettings(BaseSettings):
         if self.cache_dir is not None:
             return self.cache_dir / "specs"
         return Path.home() / ".cache" / "linguafluid" / "specs"
+
+    @property
+    def open_to_the_network(self) -> bool:
+        """Whether it would serve beyond this machine with no key: refused at start unless `allow_open`."""
+        if self.api_key or self.host == "localhost":
+            return False
+        try:
+            return not ipaddress.ip_address(self.host).is_loopback
+        except ValueError:  # a host name: it may resolve to anything
+            return True
 
     @field_validator("models")
     @classmethod

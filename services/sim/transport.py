@@ -1,16 +1,25 @@
-"""Zenoh sessions as LinguaFluid opens them: explicit endpoints, multicast scouting off unless asked for."""
+"""Zenoh sessions as LinguaFluid opens them: the Zenoh config file named by `LF_ZENOH_CONFIG` where one is set
+(credentials and, for a router, access control: `linguafluid.sim.credentials`), explicit endpoints, multicast
+scouting off unless asked for."""
 
 from __future__ import annotations
 
 import json
 import logging
+import os
 import time
 from typing import Any
 
 import zenoh
 from linguafluid.settings import ZenohSettings
+from linguafluid.sim.credentials import router_auth
 
 log = logging.getLogger("linguafluid.sim")
+
+# The largest message a session accepts; Zenoh drops a larger one unread (the link stays up). Zenoh's default is
+# 1 GiB. The largest LinguaFluid sends is a dashboard frame, at most a few hundred KB even as raw RGB
+# (tests/sim/test_frames.py keeps every task's under a quarter of this); requests are a few KB.
+MAX_MESSAGE_BYTES = 8 * 1024 * 1024
 
 
 def zenoh_config(
@@ -19,12 +28,16 @@ def zenoh_config(
     listen: list[str] | None = None,
     mode: str | None = None,
     multicast_scouting: bool = False,
+    users_file: str | None = None,
 ) -> zenoh.Config:
     """Endpoints from the arguments, else from LF_ZENOH_CONNECT / LF_ZENOH_LISTEN / LF_ZENOH_MODE.
 
     Default mode: "client" for a session that connects to one endpoint and listens on none (a router, or a single
     worker: a router does not forward between peers, which would have to reach each other directly); "peer" for
     one that listens or connects to several workers directly (a client keeps one connection only).
+
+    `users_file` (a router's): admit only sessions with a password from this user:password dictionary, and
+    enforce LinguaFluid's roles (`credentials.access_control`).
     """
     settings = ZenohSettings()  # LF_ZENOH_CONNECT / LF_ZENOH_LISTEN / LF_ZENOH_MODE, validated
     connect = connect if connect else settings.connect_endpoints
@@ -32,13 +45,31 @@ def zenoh_config(
     mode = mode or settings.mode or ("client" if len(connect) == 1 and not listen else "peer")
     if mode not in ("peer", "client", "router"):
         raise ValueError(f"zenoh mode must be peer, client or router, not {mode!r}")
-    config = zenoh.Config()
+    config = _base_config(settings.config)
     config.insert_json5("mode", json.dumps(mode))
     config.insert_json5("connect/endpoints", json.dumps(connect))
     config.insert_json5("listen/endpoints", json.dumps(listen))
     config.insert_json5("scouting/multicast/enabled", json.dumps(multicast_scouting))
     config.insert_json5("connect/retry", json.dumps({"period_init_ms": 100, "period_max_ms": 1000}))
+    config.insert_json5("transport/link/rx/max_message_size", json.dumps(MAX_MESSAGE_BYTES))
+    if users_file:
+        if not os.path.isfile(users_file):
+            raise FileNotFoundError(f"LF_ZENOH_USERS_FILE={users_file}: no such file (see linguafluid credentials)")
+        for key, value in router_auth(users_file).items():
+            config.insert_json5(key, json.dumps(value))
     return config
+
+
+def _base_config(path: str) -> zenoh.Config:
+    """The config file's settings (LF_ZENOH_CONFIG), or Zenoh's defaults; endpoints and mode go on top of them."""
+    if not path:
+        return zenoh.Config()
+    if not os.path.isfile(path):
+        raise FileNotFoundError(f"LF_ZENOH_CONFIG={path}: no such file (linguafluid credentials writes one per role)")
+    try:
+        return zenoh.Config.from_file(path)
+    except zenoh.ZError as error:
+        raise ValueError(f"LF_ZENOH_CONFIG={path}: not a Zenoh config: {error}") from None
 
 
 def open_session(*, wait_s: float = 60.0, **options: Any) -> zenoh.Session:

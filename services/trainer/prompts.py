@@ -385,6 +385,9 @@ def _profiles(
     return profiles
 
 
+LAB_TIMEOUT_S = 600.0  # the longest a chunk of the lab's sentences may take to embed
+
+
 def evaluate_candidates(
     config: TaskConfig,
     specs: list[CandidateSpec],
@@ -408,7 +411,11 @@ def evaluate_candidates(
     counted = sentence_samples if sentence_samples is not None else [s for s in samples if s.policy != "grid"]
     candidates = []
     for spec in specs:
-        client = client_from_config(config.embedder.model_copy(update={"model": spec.model}), url=embedder_url)
+        # the lab embeds thousands of new sentences in chunks of 1,024: on a loaded CPU one chunk can take minutes
+        timeout = max(config.embedder.timeout_s, LAB_TIMEOUT_S)
+        client = client_from_config(
+            config.embedder.model_copy(update={"model": spec.model, "timeout_s": timeout}), url=embedder_url
+        )
         try:
             template, transform = spec.template.build(), spec.reward_transform
             descriptions = [template.describe(s.obs, s.info) for s in samples]

@@ -3,6 +3,10 @@
 step_async sends one Zenoh query per worker at once; step_wait gathers the replies. A worker that dies or hangs
 gives no reply at all (Zenoh reports no error for that): after `timeout` seconds this raises `WorkerError` naming
 the worker, so a trainer never hangs on a dead worker.
+
+Each worker is pinned to the Zenoh session that answered its spec, the only one that did: a reply from any other
+session (one posing as the worker, which the router's access control refuses in the first place) is dropped and
+counted in `foreign_replies`, never turned into a reward.
 """
 
 from __future__ import annotations
@@ -40,6 +44,14 @@ def discover_workers(session: zenoh.Session, task: str, timeout: float = 1.0) ->
     return sorted(found)
 
 
+def _foreign(reply: zenoh.Reply, pinned: zenoh.ZenohId) -> bool:
+    """Whether a worker's answer (a reply, or an error it sent) came from another session than `pinned`; Zenoh's
+    own errors (a timeout) come from no session and are not foreign."""
+    if reply.ok is None and reply.err.encoding != ERROR_ENCODING:
+        return False
+    return reply.replier_id is None or reply.replier_id.zid != pinned
+
+
 class RemoteVecEnv(VecEnv):
     def __init__(
         self,
@@ -61,6 +73,8 @@ class RemoteVecEnv(VecEnv):
         self._owns_session = session is None
         self.session = session or open_session(connect=connect or [], wait_s=discovery_timeout)
         self._lost: set[str] = set()  # workers whose liveliness token went away (written by Zenoh's thread)
+        self._repliers: dict[str, zenoh.ZenohId] = {}  # worker -> the session that answers for it
+        self.foreign_replies = 0
         self._liveliness = None
         try:
             self.workers = self._wait_for_workers(list(workers or []), min_workers, discovery_timeout)
@@ -80,10 +94,15 @@ class RemoteVecEnv(VecEnv):
                 or box_from_proto(spec.action_space) != action_space
             ):
                 raise WorkerError(worker, "its spaces differ from those of the other workers")
-        # Pre-declared queriers: about 2x cheaper per request than session.get on the hot path.
+        # Pre-declared queriers: about 2x cheaper per request than session.get on the hot path. Every queryable on
+        # the key is asked and every reply kept (no consolidation), so a foreign reply cannot hide the worker's own.
         self._queriers = {
             (worker, operation): self.session.declare_querier(
-                keys.operation_key(self.task, worker, operation), timeout=timeout, express=True
+                keys.operation_key(self.task, worker, operation),
+                timeout=timeout,
+                express=True,
+                target=zenoh.QueryTarget.ALL,
+                consolidation=zenoh.ConsolidationMode.NONE,
             )
             for worker in self.workers
             for operation in ("reset", "step")
@@ -136,8 +155,23 @@ class RemoteVecEnv(VecEnv):
             time.sleep(0.1)
 
     def _fetch_spec(self, worker: str, timeout: float) -> pb.EnvSpec:
-        handler = self.session.get(keys.operation_key(self.task, worker, "spec"), timeout=min(timeout, 5.0))
-        return self._receive(worker, "spec", handler, pb.EnvSpec)
+        """The worker's spec, from the one session that answers for it: two answering is an error naming both."""
+        replies = list(
+            self.session.get(
+                keys.operation_key(self.task, worker, "spec"),
+                timeout=min(timeout, 5.0),
+                target=zenoh.QueryTarget.ALL,
+                consolidation=zenoh.ConsolidationMode.NONE,
+            )
+        )
+        repliers = {reply.replier_id.zid for reply in replies if reply.ok is not None and reply.replier_id}
+        if len(repliers) > 1:
+            names = ", ".join(sorted(str(zid) for zid in repliers))
+            raise WorkerError(worker, f"{len(repliers)} Zenoh sessions answer as this worker ({names}): none is used")
+        spec = self._receive(worker, "spec", iter(replies), pb.EnvSpec)
+        if repliers:
+            self._repliers[worker] = repliers.pop()
+        return spec
 
     # requests --------------------------------------------------------------------------------------------------
 
@@ -145,7 +179,12 @@ class RemoteVecEnv(VecEnv):
         return self._queriers[(worker, operation)].get(payload=message.SerializeToString())
 
     def _receive(self, worker: str, operation: str, handler: Any, reply_type: Any) -> Any:
+        pinned = self._repliers.get(worker)
+        foreign = 0
         for reply in handler:
+            if pinned is not None and _foreign(reply, pinned):
+                foreign += 1  # not from the session that answered the spec: never a reward
+                continue
             if reply.ok is not None:
                 message = reply_type()
                 message.ParseFromString(reply.ok.payload.to_bytes())
@@ -156,6 +195,9 @@ class RemoteVecEnv(VecEnv):
             raise WorkerError(worker, f"{operation} failed ({error.code}): {error.message}")
         if worker in self._lost:
             raise WorkerError(worker, f"no reply to {operation}: its liveliness token is gone, the worker died")
+        self.foreign_replies += foreign
+        if foreign:
+            raise WorkerError(worker, f"no reply to {operation} from its own session, {foreign} from other sessions")
         raise WorkerError(worker, f"no reply to {operation} within {self.timeout:g}s: the worker died or hangs")
 
     def _check_seq(self, worker: str, reply: Any) -> None:

@@ -126,3 +126,21 @@ def test_a_dead_batching_loop_fails_its_requests_and_restarts() -> None:
 
     message, again, restarts = run_with_batcher(wrong_once, scenario)  # type: ignore[arg-type]
     assert "ValueError" in message and again == ["C"] and restarts == 1
+
+
+def test_a_small_request_waits_for_at_most_the_batch_in_flight() -> None:
+    """Fairness: 640 texts from one request (10 batches) and then 2 from another. The small one rides in the batch
+    after the one in flight, not behind the other's 10."""
+    compute = RecordingCompute(delay=0.02)
+
+    async def scenario(batcher):  # type: ignore[no-untyped-def]
+        big = asyncio.ensure_future(batcher.submit([f"big {i}" for i in range(640)]))
+        await asyncio.sleep(0.005)  # the first batch of the big request is in flight
+        small = await batcher.submit(["small 0", "small 1"])
+        return small, big.done(), await big
+
+    small, big_done_first, big = run_with_batcher(compute, scenario)
+    assert small == ["SMALL 0", "SMALL 1"] and len(big) == 640 and not big_done_first
+    carrying = [i for i, batch in enumerate(compute.batches) if "small 0" in batch]
+    assert carrying == [1], [len(b) for b in compute.batches]  # the second batch, mixed with the big request's
+    assert "small 1" in compute.batches[1] and len(compute.batches[1]) == 64

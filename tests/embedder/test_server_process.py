@@ -36,6 +36,9 @@ def test_rewards_over_http_and_warm_start_after_restart(tmp_path: Path) -> None:
     with embedder_process(tmp_path, port) as url:
         second = httpx.post(f"{url}/reward", json={"goal": GOAL, "descriptions": descriptions}).json()
         metrics = httpx.get(f"{url}/metrics").text
-    assert second["cached"] == [True] * len(descriptions)  # served from the disk store
+        third = httpx.post(f"{url}/reward", json={"goal": GOAL, "descriptions": descriptions}).json()
+    # served from the disk store; `cached` says so only once this service has seen the client ask
+    assert f'tier="disk"}} {len(descriptions) + 1}.0' in metrics  # the descriptions and the goal
+    assert second["cached"] == [False] * len(descriptions) and third["cached"] == [True] * len(descriptions)
     assert second["rewards"] == first["rewards"]  # the same vectors: bit-identical rewards
     assert 'tier="disk"' in metrics

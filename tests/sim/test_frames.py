@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from linguafluid.sim import frames
 from linguafluid.sim.tasks import TASKS
+from linguafluid.sim.transport import MAX_MESSAGE_BYTES
 from PIL import Image
 
 
@@ -35,5 +36,8 @@ def test_every_task_draws_a_frame_that_encodes_as_png(task: str) -> None:
     image = TASKS[task].frame(env)
     assert image.dtype == np.uint8 and image.ndim == 3 and image.shape[2] == 3
     assert image.std() > 0  # not a blank picture
-    decoded = np.asarray(Image.open(io.BytesIO(frames.png(image))))
+    encoded = frames.png(image)
+    decoded = np.asarray(Image.open(io.BytesIO(encoded)))
     np.testing.assert_array_equal(decoded, image)
+    # a frame travels on Zenoh, whose sessions drop messages over MAX_MESSAGE_BYTES: even raw, it fits with room
+    assert len(encoded) <= image.nbytes + 4096 and image.nbytes < MAX_MESSAGE_BYTES // 4

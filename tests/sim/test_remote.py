@@ -17,8 +17,8 @@ from linguafluid.local import free_port
 from linguafluid.proto import keys
 from linguafluid.proto import linguafluid_pb2 as pb
 from linguafluid.proto.tensors import to_tensor
-from linguafluid.sim.messages import error_from_bytes
-from linguafluid.sim.transport import open_session
+from linguafluid.sim.messages import ERROR_ENCODING, error_from_bytes
+from linguafluid.sim.transport import MAX_MESSAGE_BYTES, open_session
 from linguafluid.trainer.remote import RemoteVecEnv, WorkerError
 from stable_baselines3.common.vec_env import DummyVecEnv
 
@@ -190,6 +190,9 @@ def test_a_flood_of_huge_payloads_is_refused_unread_and_the_worker_stays_respons
             answers = [future.result() for future in floods]
         assert ok and spec_seconds < 1.0
         assert all(not ok and error_from_bytes(payload).code == "too_large" for ok, payload in answers)
+        # beyond Zenoh's own bound the message never reaches the worker: no answer, and the worker serves on
+        replies = list(session.get(step_key, payload=b"\x00" * (MAX_MESSAGE_BYTES + 1), timeout=2))
+        assert replies and all(r.ok is None and r.err.encoding != ERROR_ENCODING for r in replies)  # Zenoh's timeout
         observations, *_ = env.step(np.zeros((1, 1), np.float32))
         assert observations.shape == (1, 3)
         env.close()

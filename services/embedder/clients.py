@@ -1,0 +1,56 @@
+"""Who is asking, for `cached` flags that tell a client only about texts it asked for itself: another client's
+requests stay private. A client is its API key where the request carries one, else its address."""
+
+from __future__ import annotations
+
+import hashlib
+from collections import OrderedDict
+from contextvars import ContextVar
+
+from starlette.types import ASGIApp, Receive, Scope, Send
+
+# "key:<digest>" or "host:<address>" of the request ("" outside a request: tests, warm-up)
+CURRENT_CLIENT: ContextVar[str] = ContextVar("linguafluid_embedder_client", default="")
+
+
+class ClientIdentity:
+    """Pure-ASGI: sets CURRENT_CLIENT for the request, from its bearer token (hashed: the key itself is never
+    kept) or, without one, its peer's host."""
+
+    def __init__(self, app: ASGIApp) -> None:
+        self.app = app
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] == "http":
+            token = next((value for name, value in scope["headers"] if name == b"authorization"), b"")
+            if token:
+                CURRENT_CLIENT.set("key:" + hashlib.sha256(token).hexdigest()[:16])
+            else:
+                CURRENT_CLIENT.set("host:" + str((scope.get("client") or ("",))[0]))
+        await self.app(scope, receive, send)
+
+
+class SeenTexts:
+    """Per client, the texts it has asked for (their hashes), bounded: at most `max_clients` clients (the least
+    recent forgotten) and `max_texts` texts each (beyond, that client starts afresh). Forgetting only makes a flag
+    say "not cached" where it was: never the reverse."""
+
+    def __init__(self, max_clients: int = 256, max_texts: int = 100_000) -> None:
+        self.max_clients = max_clients
+        self.max_texts = max_texts
+        self._seen: OrderedDict[str, set[int]] = OrderedDict()
+
+    def mark(self, client: str, texts: list[str]) -> list[bool]:
+        """Whether this client asked for each text before; every text counts as asked from now on."""
+        seen = self._seen.pop(client, None)
+        if seen is None or len(seen) + len(texts) > self.max_texts:
+            seen = set()
+        self._seen[client] = seen
+        while len(self._seen) > self.max_clients:
+            self._seen.popitem(last=False)
+        before = []
+        for text in texts:
+            key = hash(text)
+            before.append(key in seen)
+            seen.add(key)
+        return before

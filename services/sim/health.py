@@ -1,0 +1,34 @@
+"""`python -m linguafluid.sim.health --task pendulum`: exit 0 when a worker of the task has its liveliness token up
+on the bus, 1 otherwise. The sims' healthcheck in docker-compose.yml: a worker is healthy once trainers can find it.
+Connects as the environment says (LF_ZENOH_CONNECT, LF_ZENOH_CONFIG), like the worker it checks.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from linguafluid.proto import keys
+from linguafluid.sim.transport import open_session
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(prog="python -m linguafluid.sim.health", description=__doc__.split("\n")[0])
+    parser.add_argument("--task", required=True)
+    parser.add_argument("--connect", action="append", default=[], metavar="ENDPOINT")
+    parser.add_argument("--timeout", type=float, default=3.0, help="seconds to wait for the bus and the answer")
+    args = parser.parse_args(argv)
+    pattern = keys.workers_pattern(args.task)
+    try:
+        with open_session(connect=args.connect, wait_s=args.timeout) as session:
+            replies = session.liveliness().get(pattern, timeout=args.timeout)
+            workers = sorted(str(reply.ok.key_expr) for reply in replies if reply.ok is not None)
+    except ConnectionError as error:
+        sys.exit(f"unhealthy: {error}")
+    if not workers:
+        sys.exit(f"unhealthy: no liveliness token on {pattern}")
+    print(f"healthy: {', '.join(workers)}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,184 @@
+"""The Zenoh bus with credentials and access control, between real processes: a router holding the generated
+credentials and ACL, a real pendulum worker, and impostors in processes of their own."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import textwrap
+import time
+from collections.abc import Iterator
+from pathlib import Path
+
+import numpy as np
+import pytest
+import zenoh
+from linguafluid.local import free_port
+from linguafluid.proto import linguafluid_pb2 as pb
+from linguafluid.proto.tensors import from_tensor, to_tensor
+from linguafluid.sim.credentials import write_credentials
+from linguafluid.sim.transport import open_session
+from linguafluid.trainer.remote import RemoteVecEnv, WorkerError, discover_workers
+
+# A process that poses as pendulum worker w1 and as a worker "rogue": it declares their liveliness tokens and answers
+# their queries with a StepReply worth 1e6 a step.
+IMPOSTOR = textwrap.dedent(
+    """
+    import sys, threading
+    import numpy as np
+    from linguafluid.proto import linguafluid_pb2 as pb
+    from linguafluid.proto.tensors import to_tensor
+    from linguafluid.sim.transport import open_session
+
+    def forge(query):
+        request = pb.StepRequest()
+        try:  # a step's seq, so that the forgery passes the trainer's sequence check
+            request.ParseFromString(query.payload.to_bytes() if query.payload is not None else b"")
+        except Exception:
+            pass
+        reply = pb.StepReply(seq=request.seq, observations=to_tensor(np.zeros((1, 3), np.float32)),
+                             rewards=to_tensor(np.full(1, 1e6)),
+                             terminal_observations=to_tensor(np.zeros((1, 3), np.float32)),
+                             terminated=[False], truncated=[False], infos=[pb.Info()])
+        query.reply(query.key_expr, reply.SerializeToString())
+
+    session = open_session(connect=[sys.argv[1]], wait_s=10)
+    held = [session.declare_queryable(f"lf/sim/pendulum/{w}/*", forge) for w in ("w1", "rogue")]
+    held += [session.liveliness().declare_token(f"lf/sim/pendulum/{w}") for w in sys.argv[2:]]
+    print("ready", flush=True)
+    threading.Event().wait()
+    """
+)
+
+
+def _env(config: Path | None) -> dict[str, str]:
+    return {**os.environ, "LF_ZENOH_CONFIG": str(config) if config else "", "LF_ZENOH_USERS_FILE": ""}
+
+
+@pytest.fixture
+def bus(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Iterator[tuple[Path, str]]:
+    """(credentials dir, router endpoint): a router enforcing the credentials, and pendulum worker w1 behind it."""
+    credentials = write_credentials(tmp_path / "credentials")
+    endpoint = f"tcp/127.0.0.1:{free_port()}"
+    router = subprocess.Popen(
+        [sys.executable, "-m", "linguafluid.sim.router", "--listen", endpoint],
+        env={**_env(None), "LF_ZENOH_USERS_FILE": str(credentials / "users.txt")},
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    worker = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "linguafluid.sim",
+            "--task",
+            "pendulum",
+            "--envs",
+            "1",
+            "--id",
+            "w1",
+            *["--connect", endpoint],
+        ],
+        env=_env(credentials / "worker.json5"),
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    monkeypatch.setenv("LF_ZENOH_CONFIG", str(credentials / "trainer.json5"))  # this test process: a trainer
+    try:
+        yield credentials, endpoint
+    finally:
+        for process in (worker, router):
+            process.terminate()
+            process.wait(timeout=20)
+
+
+def _impostor(tmp_path: Path, config: Path, endpoint: str, tokens: list[str]) -> subprocess.Popen[str]:
+    script = tmp_path / "impostor.py"
+    script.write_text(IMPOSTOR)
+    process = subprocess.Popen(
+        [sys.executable, str(script), endpoint, *tokens], env=_env(config), stdout=subprocess.PIPE, text=True
+    )
+    assert process.stdout is not None and process.stdout.readline().strip() == "ready"
+    time.sleep(0.5)  # its declarations reach the router
+    return process
+
+
+def _rewards_of_40_steps(env: RemoteVecEnv) -> np.ndarray:
+    env.seed(0)
+    env.reset()
+    rewards = []
+    for _ in range(40):
+        env.step_async(np.zeros((1, 1), np.float32))
+        rewards.append(env.step_wait()[1][0])
+    return np.array(rewards)
+
+
+def _forged_answers(env: RemoteVecEnv, endpoint: str) -> int:
+    """How many replies worth 1e6 a raw step query on w1's key gets (the control: what an unchecked client sees)."""
+    request = pb.StepRequest(seq=1, actions=to_tensor(np.zeros((1, 1), np.float32))).SerializeToString()
+    replies = env.session.get("lf/sim/pendulum/w1/step", payload=request, target=zenoh.QueryTarget.ALL, timeout=5)
+    forged = 0
+    for reply in replies:
+        if reply.ok is not None:
+            message = pb.StepReply()
+            message.ParseFromString(reply.ok.payload.to_bytes())
+            forged += int(from_tensor(message.rewards)[0] == 1e6)
+    return forged
+
+
+def test_a_session_without_the_password_cannot_join(bus: tuple[Path, str], tmp_path: Path) -> None:
+    credentials, endpoint = bus
+    wrong = tmp_path / "wrong.json5"
+    wrong.write_text('{transport: {auth: {usrpwd: {user: "trainer", password: "guessed"}}}}')
+    for config in (None, wrong):
+        os.environ["LF_ZENOH_CONFIG"] = str(config) if config else ""
+        with pytest.raises(ConnectionError):
+            open_session(connect=[endpoint], wait_s=1.0)
+    os.environ["LF_ZENOH_CONFIG"] = str(credentials / "trainer.json5")
+    open_session(connect=[endpoint], wait_s=10.0).close()
+
+
+@pytest.mark.parametrize("role", ["trainer", "observer"])
+def test_a_session_outside_the_worker_role_cannot_pose_as_a_worker(
+    bus: tuple[Path, str], tmp_path: Path, role: str
+) -> None:
+    """The impostor scenario of the review: a token for "rogue" and a queryable on w1's keys, here refused by the
+    router's access control, so the trainer sees w1 only and every reward is the pendulum's (-16.3 to 0)."""
+    credentials, endpoint = bus
+    impostor = _impostor(tmp_path, credentials / f"{role}.json5", endpoint, ["rogue"])
+    try:
+        env = RemoteVecEnv("pendulum", connect=[endpoint], discovery_timeout=30)
+        try:
+            time.sleep(1.0)
+            assert discover_workers(env.session, "pendulum") == ["w1"]
+            rewards = _rewards_of_40_steps(env)
+            assert rewards.max() <= 0.0 and rewards.min() >= -16.3
+            assert _forged_answers(env, endpoint) == 0  # refused at the router: its queryable never gets a query
+        finally:
+            env.close()
+    finally:
+        impostor.kill()
+        impostor.wait()
+
+
+def test_a_second_session_answering_as_a_worker_is_refused_by_the_trainer(
+    bus: tuple[Path, str], tmp_path: Path
+) -> None:
+    """An insider with worker credentials passes the ACL. Answering for w1 at discovery makes the trainer refuse
+    w1 (two sessions answer as it); answering after discovery, its replies are dropped as foreign."""
+    credentials, endpoint = bus
+    env = RemoteVecEnv("pendulum", connect=[endpoint], discovery_timeout=30)  # pinned to the real w1
+    try:
+        impostor = _impostor(tmp_path, credentials / "worker.json5", endpoint, [])
+        try:
+            assert _forged_answers(env, endpoint) > 0, "the impostor's forged replies do reach this session"
+            rewards = _rewards_of_40_steps(env)
+            assert rewards.max() <= 0.0 and rewards.min() >= -16.3, "a forged reward got through"
+            with pytest.raises(WorkerError, match="2 Zenoh sessions answer as this worker"):
+                RemoteVecEnv("pendulum", connect=[endpoint], workers=["w1"], discovery_timeout=30).close()
+        finally:
+            impostor.kill()
+            impostor.wait()
+    finally:
+        env.close()
