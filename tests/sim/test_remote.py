@@ -165,7 +165,7 @@ def test_bad_requests_get_error_replies_and_the_worker_keeps_serving() -> None:
         ok, payload = raw_query(session, keys.operation_key("pendulum", "strict", "explode"), b"")
         assert not ok and error_from_bytes(payload).code == "unknown_operation"
         # a payload longer than any request of this worker (2 envs x 1 action) is refused unread
-        ok, payload = raw_query(session, step_key, b"\x00" * (8 * 1024 * 1024))
+        ok, payload = raw_query(session, step_key, b"\x00" * (1024 * 1024))
         assert not ok and error_from_bytes(payload).code == "too_large"
         with pytest.raises(WorkerError, match="bad_action"):
             env.step(np.full((2, 1), 3.0, np.float32))
