@@ -3,6 +3,7 @@ server-sent event stream, the latest frame per worker, and a JSON snapshot.
 
 GET /               the page
 GET /events         text/event-stream: `snapshot` first, then `workers`, `worker-gone`, `frame`, `progress`
+                    (503 beyond `HubLimits.browsers` open streams)
 GET /api/state      the snapshot as JSON (workers, runs)
 GET /frames/{id}    the worker's latest frame (404 until one arrived)
 GET /health         {"status": "ok", "browsers": N, "dropped": N}
@@ -108,8 +109,8 @@ def create_app(open_session: Callable[[], zenoh.Session] | None = None, hub: Hub
         return FileResponse(path)
 
     @app.get("/api/state")
-    async def state() -> JSONResponse:
-        return JSONResponse(hub.snapshot())
+    async def state() -> Response:
+        return Response(hub.snapshot_json(), media_type="application/json")
 
     @app.get("/health")
     async def health() -> dict[str, Any]:
@@ -122,14 +123,17 @@ def create_app(open_session: Callable[[], zenoh.Session] | None = None, hub: Hub
             raise HTTPException(404, f"no frame from worker {worker!r} yet")
         return Response(latest.image, media_type="image/png", headers={"Cache-Control": "no-store"})
 
-    @app.get("/events")
-    async def events(request: Request) -> StreamingResponse:
+    @app.get("/events", response_model=None)
+    async def events(request: Request) -> StreamingResponse | JSONResponse:
         client = hub.connect()
+        if client is None:
+            message = f"{hub.limits.browsers} browsers are watching already; retry later"
+            return JSONResponse({"error": message}, status_code=503, headers={"Retry-After": "10"})
 
         async def stream() -> AsyncIterator[str]:
             try:
                 yield f"retry: {RECONNECT_MS}\n\n"
-                yield sse(Event("snapshot", hub.snapshot()))
+                yield f"event: snapshot\ndata: {hub.snapshot_json()}\n\n"
                 while not client.dropped:
                     try:
                         event = await asyncio.wait_for(client.queue.get(), timeout=KEEPALIVE_S)

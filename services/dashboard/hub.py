@@ -4,12 +4,20 @@ Zenoh threads hand messages to the hub through its event loop (`Hub.post`); ever
 Each browser is a `Client` with a bounded queue: one that falls `CLIENT_QUEUE` events behind is dropped (its
 stream ends; the page's EventSource reconnects and starts from a fresh snapshot), never buffered without bound.
 Worker figures change every env-step, so they go out in batches every `flush_s` seconds, not per step.
+
+Everything the hub holds is bounded (`HubLimits`), since anyone on the bus can publish: so many workers and runs,
+so many samples per run, so long a sentence, so large a frame. A worker known only from its states or frames, with
+no liveliness token, expires `worker_expiry_s` after its last message; the least recently updated run gives way to
+a new one. The snapshot is serialised at most once per `flush_s` (sooner when a worker or a run comes or goes),
+however many browsers ask for it: a browser gets the figures of the last flush, then every change after it.
 """
 
 from __future__ import annotations
 
 import asyncio
+import json
 import math
+import time
 from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -22,6 +30,17 @@ CLIENT_QUEUE = 64  # events a browser may fall behind before it is dropped
 CURVE_POINTS = 2000  # points kept per run (a run publishes one per rollout)
 RATE_WINDOW = 20  # state updates over which steps/s is measured
 PUBLIC_WORKER_FIELDS = ("worker", "task", "steps", "episodes", "steps_per_second", "metric", "last_return", "frame")
+
+
+@dataclass(frozen=True)
+class HubLimits:
+    workers: int = 256
+    runs: int = 32
+    samples: int = 32  # sentence samples kept per run (a trainer sends 8)
+    sentence_chars: int = 300
+    frame_bytes: int = 2 * 1024 * 1024  # a PNG; the largest task's is a few hundred KB
+    browsers: int = 32  # open event streams; beyond, 503
+    worker_expiry_s: float = 30.0  # a worker with no liveliness token, silent this long, is forgotten
 
 
 @dataclass
@@ -47,6 +66,8 @@ class WorkerView:
     last_return: float = math.nan
     frame: int = 0  # version of the latest frame (0: none yet)
     rate: StepRate = field(default_factory=lambda: StepRate(RATE_WINDOW), repr=False)
+    token: bool = False  # its liveliness token is up (else it expires when silent)
+    last_seen: float = field(default_factory=time.monotonic, repr=False)
 
     def public(self) -> dict[str, Any]:
         return finite_or_null({key: getattr(self, key) for key in PUBLIC_WORKER_FIELDS})
@@ -60,6 +81,7 @@ class RunView:
     total_steps: int = 0
     points: deque[dict[str, Any]] = field(default_factory=lambda: deque(maxlen=CURVE_POINTS))
     samples: list[dict[str, Any]] = field(default_factory=list)
+    updated: float = field(default_factory=time.monotonic, repr=False)
 
     def public(self) -> dict[str, Any]:
         return {
@@ -79,7 +101,11 @@ class Frame:
 
 
 class Hub:
-    def __init__(self, flush_s: float = 0.25) -> None:
+    def __init__(self, flush_s: float = 0.25, limits: HubLimits | None = None) -> None:
+        self.limits = limits or HubLimits()
+        self.refused = 0  # messages dropped by the limits: a new worker beyond the cap, an oversized frame
+        self._snapshot: str | None = None  # the serialised snapshot, and when it was made
+        self._snapshot_at = 0.0
         self.workers: dict[str, WorkerView] = {}
         self.runs: dict[str, RunView] = {}
         self.frames: dict[str, Frame] = {}
@@ -113,7 +139,10 @@ class Hub:
             self._loop.call_soon_threadsafe(method, *args)
 
     # -- browsers --
-    def connect(self) -> Client:
+    def connect(self) -> Client | None:
+        """A new browser's stream, or None when `limits.browsers` are open already."""
+        if len(self.clients) >= self.limits.browsers:
+            return None
         client = Client()
         self.clients.add(client)
         if len(self.clients) == 1 and self._on_watchers is not None:
@@ -131,6 +160,35 @@ class Hub:
             "workers": [view.public() for view in self.workers.values()],
             "runs": [view.public() for view in self.runs.values()],
         }
+
+    def snapshot_json(self) -> str:
+        """`snapshot()` as JSON, made at most once per `flush_s`: browsers reconnecting in a loop cost a copy each,
+        not a serialisation of every worker and run each."""
+        now = time.monotonic()
+        if self._snapshot is None or now - self._snapshot_at >= self.flush_s:
+            self._snapshot, self._snapshot_at = json.dumps(self.snapshot(), separators=(",", ":")), now
+        return self._snapshot
+
+    def _view(self, task: str, worker: str, *, token: bool = False) -> WorkerView | None:
+        """The worker's view, made if new and there is room; None (and counted) when the cap is reached."""
+        view = self.workers.get(worker)
+        if view is None:
+            if len(self.workers) >= self.limits.workers:
+                self.refused += 1
+                return None
+            view = self.workers[worker] = WorkerView(worker, task)
+            self._snapshot = None
+        view.token = view.token or token
+        view.last_seen = time.monotonic()
+        return view
+
+    def expire(self, now: float | None = None) -> None:
+        """Forget workers that never had a liveliness token and have been silent for `worker_expiry_s`."""
+        now = time.monotonic() if now is None else now
+        for worker in [
+            w for w, v in self.workers.items() if not v.token and now - v.last_seen > self.limits.worker_expiry_s
+        ]:
+            self.worker_gone(worker)
 
     def _broadcast(self, event: Event) -> None:
         for client in list(self.clients):
@@ -150,20 +208,21 @@ class Hub:
 
     # -- what Zenoh reports (on the event loop, through `post`) --
     def worker_alive(self, task: str, worker: str) -> None:
-        if worker not in self.workers:
-            self.workers[worker] = WorkerView(worker, task)
+        new = worker not in self.workers
+        if self._view(task, worker, token=True) is not None and new:
             self._changed.add(worker)
 
     def worker_gone(self, worker: str) -> None:
         if self.workers.pop(worker, None) is not None:
+            self._snapshot = None
             self.frames.pop(worker, None)
             self._changed.discard(worker)
             self._broadcast(Event("worker-gone", {"worker": worker}))
 
     def state(self, task: str, worker: str, steps: int, episodes: int, metric: float, returns: list[float]) -> None:
-        view = self.workers.get(worker)
-        if view is None:  # a state update can overtake the liveliness token
-            view = self.workers[worker] = WorkerView(worker, task)
+        view = self._view(task, worker)  # a state update can overtake the liveliness token
+        if view is None:
+            return
         view.steps, view.episodes, view.metric = steps, episodes, metric
         if returns:
             view.last_return = returns[-1]
@@ -172,9 +231,12 @@ class Hub:
         self._changed.add(worker)
 
     def frame(self, task: str, worker: str, image: bytes) -> None:
-        view = self.workers.get(worker)
+        if len(image) > self.limits.frame_bytes:
+            self.refused += 1
+            return
+        view = self._view(task, worker)
         if view is None:
-            view = self.workers[worker] = WorkerView(worker, task)
+            return
         view.frame += 1
         self.frames[worker] = Frame(image, view.frame)
         self._broadcast(Event("frame", {"worker": worker, "version": view.frame}))
@@ -185,10 +247,17 @@ class Hub:
         view = self.runs.get(run)
         if view is None or (view.points and point["steps"] < view.points[-1]["steps"]):
             # a new run, or the same run restarted from an earlier checkpoint: the curve starts again
+            if view is None and len(self.runs) >= self.limits.runs:  # the least recently updated run gives way
+                del self.runs[min(self.runs, key=lambda name: self.runs[name].updated)]
             view = self.runs[run] = RunView(run, task, reward)
         view.total_steps = total_steps
+        view.updated = time.monotonic()
         view.points.append(finite_or_null(point))
-        view.samples = finite_or_null(samples)
+        cut = self.limits.sentence_chars
+        view.samples = finite_or_null(
+            [{**sample, "sentence": str(sample["sentence"])[:cut]} for sample in samples[: self.limits.samples]]
+        )
+        self._snapshot = None
         self._broadcast(
             Event(
                 "progress",
@@ -215,4 +284,5 @@ class Hub:
     async def _flush_forever(self) -> None:
         while True:
             await asyncio.sleep(self.flush_s)
+            self.expire()
             self.flush()

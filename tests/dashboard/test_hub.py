@@ -3,18 +3,20 @@
 from __future__ import annotations
 
 import asyncio
+import json
 import math
+import time
 
-from linguafluid.dashboard.hub import CLIENT_QUEUE, Hub
+from linguafluid.dashboard.hub import CLIENT_QUEUE, Hub, HubLimits
 
 
 def point(steps: int, value: float = -100.0) -> dict:
     return {"steps": steps, "physical_return": value, "semantic_reward": math.nan}
 
 
-def run_on_loop(scenario) -> None:  # type: ignore[no-untyped-def]
+def run_on_loop(scenario, limits: HubLimits | None = None) -> None:  # type: ignore[no-untyped-def]
     async def main() -> None:
-        hub = Hub(flush_s=3600)  # flushed by hand
+        hub = Hub(flush_s=3600, limits=limits)  # flushed by hand
         hub.start()
         try:
             await scenario(hub)
@@ -86,3 +88,58 @@ def test_a_restarted_run_starts_its_curve_again_and_nan_goes_out_as_null() -> No
         assert view["points"][0]["semantic_reward"] is None
 
     run_on_loop(scenario)
+
+
+def test_what_anyone_on_the_bus_can_publish_is_bounded() -> None:
+    limits = HubLimits(workers=3, runs=2, samples=4, sentence_chars=20, frame_bytes=1000)
+
+    async def scenario(hub: Hub) -> None:
+        for i in range(10):  # 10 workers: 3 are kept, the rest refused
+            hub.state("pendulum", f"w{i}", 1, 0, 0.0, [])
+        assert sorted(hub.workers) == ["w0", "w1", "w2"] and hub.refused == 7
+        hub.frame("pendulum", "w0", b"\x89PNG" + b"\x00" * 2000)  # larger than a frame may be
+        assert "w0" not in hub.frames and hub.refused == 8
+        samples = [{"sentence": "x" * 1000, "semantic_reward": 0.1, "physical_reward": -1.0}] * 50
+        for run in ("a", "b", "c"):  # the least recently updated run gives way
+            hub.progress(run, "pendulum", "semantic", 10, point(1), samples)
+        assert sorted(hub.runs) == ["b", "c"]
+        kept = hub.runs["c"].samples
+        assert len(kept) == 4 and all(len(s["sentence"]) == 20 for s in kept)
+
+    run_on_loop(scenario, limits)
+
+
+def test_a_worker_without_a_liveliness_token_expires_when_silent() -> None:
+    async def scenario(hub: Hub) -> None:
+        hub.worker_alive("pendulum", "real")
+        hub.state("pendulum", "real", 1, 0, 0.0, [])
+        hub.state("pendulum", "ghost", 1, 0, 0.0, [])  # states, but never a token
+        hub.expire(now=time.monotonic() + hub.limits.worker_expiry_s / 2)
+        assert sorted(hub.workers) == ["ghost", "real"]
+        hub.expire(now=time.monotonic() + hub.limits.worker_expiry_s + 1)
+        assert sorted(hub.workers) == ["real"]
+
+    run_on_loop(scenario)
+
+
+def test_the_snapshot_is_serialised_once_per_flush_and_browsers_are_capped() -> None:
+    async def scenario(hub: Hub) -> None:
+        hub.state("pendulum", "w0", 1, 0, 0.0, [])
+        first = hub.snapshot_json()
+        hub.state("pendulum", "w0", 2, 0, 0.0, [])  # a figure changes: the next flush carries it
+        assert hub.snapshot_json() is first
+        hub.state("pendulum", "w1", 1, 0, 0.0, [])  # a new worker: a new snapshot at once
+        assert json.loads(hub.snapshot_json()) == hub.snapshot() and hub.snapshot_json() is not first
+        clients = [hub.connect() for _ in range(hub.limits.browsers)]
+        assert all(clients) and hub.connect() is None
+
+    run_on_loop(scenario)
+
+
+def test_a_browser_beyond_the_cap_gets_503() -> None:
+    from fastapi.testclient import TestClient
+    from linguafluid.dashboard.app import create_app
+
+    with TestClient(create_app(hub=Hub(limits=HubLimits(browsers=0)))) as client:
+        response = client.get("/events")
+    assert response.status_code == 503 and response.headers["retry-after"] == "10"
