@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 import torch
+from linguafluid.embedder.models import split_revision
 from linguafluid.embedder.settings import Precision
 from linguafluid.proto.rest import EncoderInfo
 from sentence_transformers import SentenceTransformer
@@ -52,7 +53,8 @@ class SentenceEncoder:
     ) -> None:
         self.device = choose_device(device)
         self.precision = choose_precision(precision, self.device)
-        self.model = SentenceTransformer(source, device=self.device)
+        location, revision = split_revision(source)  # a hub id comes pinned to a commit
+        self.model = SentenceTransformer(location, device=self.device, revision=revision)
         self.model.eval()
         if self.precision == "bf16":
             for module in self.model.modules():

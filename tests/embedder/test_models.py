@@ -17,6 +17,7 @@ from linguafluid.embedder.models import (
     is_complete,
     resolve_model,
     served_name,
+    split_revision,
     verify_files,
 )
 
@@ -60,7 +61,12 @@ def test_local_folder_and_hub_id(tmp_path: Path) -> None:
     local = Path(resolve_model("all-MiniLM-L6-v2"))
     assert resolve_model(str(local)) == str(local)
     assert served_name(str(local)) == "all-MiniLM-L6-v2"
-    assert resolve_model("someone/some-model") == "someone/some-model"  # left to the hub
+    pinned = "someone/some-model@" + "0123456789abcdef" * 2 + "01234567"
+    assert resolve_model(pinned) == pinned  # left to the hub, at that commit
+    assert split_revision(pinned) == ("someone/some-model", "0123456789abcdef" * 2 + "01234567")
+    for unpinned in ("someone/some-model", "someone/some-model@main", "someone/some-model@v1.0"):
+        with pytest.raises(ModelProvisioningError, match="must pin a commit"):
+            resolve_model(unpinned)
     (tmp_path / "junk").mkdir()
     with pytest.raises(ModelProvisioningError, match="not a sentence-transformers model folder"):
         resolve_model(str(tmp_path / "junk"))
