@@ -11,7 +11,7 @@ TASK ?= pendulum
 TIMESTEPS ?= 160000
 EVAL_EPISODES ?= 20
 
-.PHONY: setup models tools test test-all lint run bench validate clean
+.PHONY: setup models tools test test-all test-busy lint lock run bench validate clean
 
 setup: $(STAMP) models tools
 
@@ -26,12 +26,27 @@ tools:
 	    "chromium runs the dashboard's browser tests)" >&2; exit 1; fi; fi
 
 # torch first and pinned: any unpinned torch request pulls a multi-GB CUDA build on these machines.
-$(STAMP): pyproject.toml
+# Then every other dependency at the version and hash locks/dev.txt records, then the project itself.
+$(STAMP): pyproject.toml locks/dev.txt
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet torch==$(TORCH_VERSION)
-	$(PY) -m pip install --quiet -e '.[dev]'
+	$(PY) -m pip install --quiet --require-hashes -r locks/dev.txt
+	$(PY) -m pip install --quiet --no-deps -e .
 	touch $(STAMP)
+
+# The locks: one per image (locks/<service>.txt) and one for development, every package pinned with its hashes
+# by uv; torch stays out of them (pinned above, its CPU build). Run after changing pyproject.toml's dependencies.
+LOCKS := dev embedder sim trainer dashboard
+TORCH_SOURCE ?= $(if $(wildcard /opt/wheels/torch-*),--find-links /opt/wheels,--extra-index-url https://download.pytorch.org/whl/cpu)
+lock:
+	test -x .lockvenv/bin/uv || ($(PYTHON) -m venv .lockvenv && .lockvenv/bin/pip install --quiet uv)
+	echo "torch==$(TORCH_VERSION)+cpu" > .lockvenv/torch-override.txt
+	for extra in $(LOCKS); do \
+	  .lockvenv/bin/uv pip compile pyproject.toml --extra $$extra --generate-hashes --python-version 3.11 \
+	    --python-platform x86_64-manylinux_2_28 $(TORCH_SOURCE) --override .lockvenv/torch-override.txt \
+	    --no-emit-package torch --no-emit-package linguafluid --no-header --quiet -o locks/$$extra.txt || exit 1; \
+	done
 
 models: $(STAMP)
 	$(PY) -m linguafluid.embedder.models fetch $(MODELS)
@@ -39,6 +54,11 @@ models: $(STAMP)
 test: setup
 	$(PY) -m ruff check .
 	$(PY) -m pytest -q
+
+# `make test` while two busy loops hold both cores: the suite must not depend on an idle machine.
+test-busy: setup
+	@python3 -c 'while True: pass' & first=$$!; python3 -c 'while True: pass' & second=$$!; \
+	trap "kill $$first $$second" EXIT; echo "two busy loops: pids $$first $$second"; $(MAKE) test
 
 # The long validations and big-model checks, behind the `slow` marker.
 test-all: setup

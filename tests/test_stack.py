@@ -87,12 +87,38 @@ def test_every_service_command_and_image_exists() -> None:
 @pytest.mark.parametrize("dockerfile", sorted(ROOT.glob("services/*/Dockerfile")), ids=lambda p: p.parent.name)
 def test_dockerfiles_install_an_extra_that_exists_and_run_as_non_root(dockerfile: Path) -> None:
     text = dockerfile.read_text()
-    extras = re.findall(r"pip install '\.\[(\w+)\]'", text)
+    extras = re.findall(r"pip install --no-deps '\.\[(\w+)\]'", text)
     assert extras and set(extras) <= EXTRAS, (extras, EXTRAS)
     assert extras == [dockerfile.parent.name], "each image installs its own service's extra only"
+    lock = f"locks/{dockerfile.parent.name}.txt"
+    assert f"COPY {lock} /tmp/lock.txt" in text and "pip install --require-hashes -r /tmp/lock.txt" in text, (
+        "its dependencies come from its lock, hash-checked"
+    )
     assert re.search(r"^USER (?!root)\w+", text, re.MULTILINE), "images run as a non-root user"
     command = json.loads(re.search(r"^CMD (\[.*\])$", text, re.MULTILINE).group(1))  # type: ignore[union-attr]
     assert importlib.util.find_spec(python_module(command) or "")
+
+
+def _requirement_names(requirements: list[str]) -> set[str]:
+    return {re.split(r"[\s<>=!~\[;]", r, maxsplit=1)[0].lower().replace("_", "-") for r in requirements}
+
+
+@pytest.mark.parametrize("extra", ["dev", "embedder", "sim", "trainer", "dashboard"])
+def test_each_lock_pins_every_dependency_of_its_extra_with_hashes(extra: str) -> None:
+    """locks/<extra>.txt (`make lock`): what `make setup` (dev) and each image install with --require-hashes."""
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    wanted, todo = _requirement_names(project["dependencies"]), [extra]
+    while todo:  # extras that include other extras: linguafluid[sim]
+        for requirement in project["optional-dependencies"][todo.pop()]:
+            if requirement.startswith("linguafluid["):
+                todo += requirement[len("linguafluid[") : -1].split(",")
+            else:
+                wanted |= _requirement_names([requirement])
+    text = (ROOT / "locks" / f"{extra}.txt").read_text()
+    pins = dict(re.findall(r"^([a-z0-9][a-z0-9._-]*)==(\S+) \\\n\s+--hash=sha256:[0-9a-f]{64}", text, re.MULTILINE))
+    pinned = {name.replace("_", "-") for name in pins}
+    assert wanted - {"torch"} <= pinned, sorted(wanted - pinned)
+    assert "torch" not in pinned and not any(name.startswith("nvidia-") for name in pinned)  # the CPU build, apart
 
 
 def test_interpolation_and_loopback_mapping() -> None:

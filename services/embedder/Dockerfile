@@ -8,10 +8,12 @@ WORKDIR /app
 RUN pip install torch==2.13.0 --index-url ${TORCH_INDEX}
 COPY services/embedder/models.py /tmp/models.py
 RUN python /tmp/models.py fetch all-mpnet-base-v2 all-MiniLM-L6-v2 && rm /tmp/models.py
+COPY locks/embedder.txt /tmp/lock.txt
+RUN pip install --require-hashes -r /tmp/lock.txt && rm /tmp/lock.txt  # every dependency at its locked hash
 COPY pyproject.toml README.md ./
 COPY proto proto
 COPY services services
-RUN pip install '.[embedder]'
+RUN pip install --no-deps '.[embedder]'
 RUN useradd --create-home --uid 10001 linguafluid && mkdir -p /app/.cache && chown -R linguafluid /app
 USER linguafluid
 EXPOSE 8100

@@ -6,11 +6,13 @@ ENV PYTHONUNBUFFERED=1 PIP_NO_CACHE_DIR=1 PIP_DISABLE_PIP_VERSION_CHECK=1 NUMBA_
     MPLCONFIGDIR=/tmp/matplotlib
 WORKDIR /app
 RUN pip install torch==2.13.0 --index-url ${TORCH_INDEX}
+COPY locks/trainer.txt /tmp/lock.txt
+RUN pip install --require-hashes -r /tmp/lock.txt && rm /tmp/lock.txt  # every dependency at its locked hash
 COPY pyproject.toml README.md ./
 COPY proto proto
 COPY services services
 COPY configs configs
-RUN pip install '.[trainer]'
+RUN pip install --no-deps '.[trainer]'
 RUN useradd --create-home --uid 10001 linguafluid && mkdir -p /app/runs && chown -R linguafluid /app
 USER linguafluid
 CMD ["python", "-m", "linguafluid.trainer", "run", "--config", "configs/pendulum.yaml"]
