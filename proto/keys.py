@@ -15,7 +15,8 @@ import re
 
 ROOT = "lf/sim"
 TRAIN_ROOT = "lf/train"
-OPERATIONS = ("spec", "reset", "step")
+OPERATIONS = ("spec", "reset", "step")  # what a worker's queryable answers; everything else is unknown_operation
+SPEC, RESET, STEP = OPERATIONS
 _NAME = re.compile(r"^[A-Za-z0-9_.-]+$")
 
 

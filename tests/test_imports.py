@@ -15,7 +15,7 @@ import importlib.abc, sys
 blocked = {blocked!r}
 class Block(importlib.abc.MetaPathFinder):
     def find_spec(self, name, path=None, target=None):
-        if name.split(".")[0] in blocked:
+        if name.split(".")[0] in blocked or any(name.startswith(b + ".") or name == b for b in blocked):
             raise ImportError(name + " is blocked")
 sys.meta_path.insert(0, Block())
 import {module}
@@ -30,6 +30,7 @@ print(" ".join(name for name in blocked if name in sys.modules))
         ("linguafluid.client", HEAVY),
         ("linguafluid.client.wrappers", ("torch", "stable_baselines3", "sentence_transformers", "zenoh")),
         ("linguafluid.embedder.app", ("stable_baselines3", "gymnasium", "zenoh")),
+        ("linguafluid.dashboard.app", ("torch", "stable_baselines3", "sentence_transformers", "linguafluid.trainer")),
     ],
 )
 def test_a_module_imports_without_what_it_does_not_need(module: str, blocked: tuple[str, ...]) -> None:

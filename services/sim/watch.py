@@ -14,32 +14,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import zenoh
+from linguafluid.figures import StepRate
 from linguafluid.proto import keys
 from linguafluid.proto import linguafluid_pb2 as pb
 from linguafluid.proto.tensors import from_tensor
 from linguafluid.sim.transport import open_session
-
-
-@dataclass
-class StepRate:
-    """A worker's env-steps/s over its last `window` state updates (a restarted worker starts it again)."""
-
-    window: int = 50
-    _samples: deque[tuple[float, int]] = field(init=False, repr=False)
-
-    def __post_init__(self) -> None:
-        self._samples = deque(maxlen=self.window)
-
-    def add(self, total_steps: int) -> None:
-        if self._samples and total_steps < self._samples[-1][1]:
-            self._samples.clear()
-        self._samples.append((time.monotonic(), total_steps))
-
-    def per_second(self) -> float:
-        if len(self._samples) < 2:
-            return 0.0
-        (t0, s0), (t1, s1) = self._samples[0], self._samples[-1]
-        return (s1 - s0) / (t1 - t0) if t1 > t0 else 0.0
 
 
 @dataclass

@@ -80,6 +80,7 @@ class SimWorker:
         )
         # the largest request a client of this worker can need: one float64 action vector per env
         self.max_payload = REQUEST_OVERHEAD + 8 * num_envs * int(np.prod(self.batch.action_space.shape))
+        self._operations = self._operation_handlers()
         self.spec = pb.EnvSpec(
             task=task.name,
             env_id=task.env_id,
@@ -184,13 +185,21 @@ class SimWorker:
         publisher.put(frame.SerializeToString())
 
     def _handle(self, operation: str, payload: bytes) -> tuple[bytes, Callable[[], bytes] | None]:
-        if operation == "spec":
-            return self.spec.SerializeToString(), None
-        if operation == "reset":
-            return self._reset(_parse(pb.ResetRequest, payload)), None
-        if operation == "step":
-            return self._step(_parse(pb.StepRequest, payload))
-        raise BadRequestError("unknown_operation", f"unknown operation {operation!r}; known: spec, reset, step")
+        handler = self._operations.get(operation)
+        if handler is None:
+            known = ", ".join(keys.OPERATIONS)
+            raise BadRequestError("unknown_operation", f"unknown operation {operation!r}; known: {known}")
+        return handler(payload)
+
+    def _operation_handlers(self) -> dict[str, Callable[[bytes], tuple[bytes, Callable[[], bytes] | None]]]:
+        """One handler per operation of `keys.OPERATIONS`: (reply, what to publish after the reply, if anything)."""
+        handlers: dict[str, Callable[[bytes], tuple[bytes, Callable[[], bytes] | None]]] = {
+            keys.SPEC: lambda _: (self.spec.SerializeToString(), None),
+            keys.RESET: lambda payload: (self._reset(_parse(pb.ResetRequest, payload)), None),
+            keys.STEP: lambda payload: self._step(_parse(pb.StepRequest, payload)),
+        }
+        assert tuple(handlers) == keys.OPERATIONS, "a worker answers exactly the operations keys.py names"
+        return handlers
 
     def _reset(self, request: pb.ResetRequest) -> bytes:
         seeds = list(request.seeds) or None

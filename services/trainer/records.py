@@ -4,20 +4,10 @@ correlation, say) is written as null, so every file parses with any JSON reader.
 from __future__ import annotations
 
 import json
-import math
 from pathlib import Path
 from typing import Any
 
-
-def finite_or_null(value: Any) -> Any:
-    """The value with every non-finite float, at any depth of dicts, lists and tuples, replaced by None."""
-    if isinstance(value, float):
-        return value if math.isfinite(value) else None
-    if isinstance(value, dict):
-        return {key: finite_or_null(item) for key, item in value.items()}
-    if isinstance(value, list | tuple):
-        return [finite_or_null(item) for item in value]
-    return value
+from linguafluid.figures import finite_or_null
 
 
 def write_json(path: Path, record: Any) -> None:

@@ -105,7 +105,7 @@ class RemoteVecEnv(VecEnv):
                 consolidation=zenoh.ConsolidationMode.NONE,
             )
             for worker in self.workers
-            for operation in ("reset", "step")
+            for operation in (keys.RESET, keys.STEP)
         }
         if make_kwargs is not None:
             self._check_make_kwargs(make_kwargs)
@@ -158,7 +158,7 @@ class RemoteVecEnv(VecEnv):
         """The worker's spec, from the one session that answers for it: two answering is an error naming both."""
         replies = list(
             self.session.get(
-                keys.operation_key(self.task, worker, "spec"),
+                keys.operation_key(self.task, worker, keys.SPEC),
                 timeout=min(timeout, 5.0),
                 target=zenoh.QueryTarget.ALL,
                 consolidation=zenoh.ConsolidationMode.NONE,
@@ -168,7 +168,7 @@ class RemoteVecEnv(VecEnv):
         if len(repliers) > 1:
             names = ", ".join(sorted(str(zid) for zid in repliers))
             raise WorkerError(worker, f"{len(repliers)} Zenoh sessions answer as this worker ({names}): none is used")
-        spec = self._receive(worker, "spec", iter(replies), pb.EnvSpec)
+        spec = self._receive(worker, keys.SPEC, iter(replies), pb.EnvSpec)
         if repliers:
             self._repliers[worker] = repliers.pop()
         return spec
@@ -218,10 +218,10 @@ class RemoteVecEnv(VecEnv):
         for worker in self.workers:
             part = self._slices[worker]
             request = pb.ResetRequest(seq=self._seq, seeds=[] if seeds[0] is None else seeds[part])
-            handlers[worker] = self._send(worker, "reset", request)
+            handlers[worker] = self._send(worker, keys.RESET, request)
         observations = np.empty((self.num_envs, *self.observation_space.shape), self.observation_space.dtype)
         for worker, handler in handlers.items():
-            reply = self._receive(worker, "reset", handler, pb.ResetReply)
+            reply = self._receive(worker, keys.RESET, handler, pb.ResetReply)
             self._check_seq(worker, reply)
             part = self._slices[worker]
             observations[part] = from_tensor(reply.observations)
@@ -238,7 +238,7 @@ class RemoteVecEnv(VecEnv):
         self._seq += 1
         self._pending = {
             worker: self._send(
-                worker, "step", pb.StepRequest(seq=self._seq, actions=to_tensor(actions[self._slices[worker]]))
+                worker, keys.STEP, pb.StepRequest(seq=self._seq, actions=to_tensor(actions[self._slices[worker]]))
             )
             for worker in self.workers
         }
@@ -250,7 +250,7 @@ class RemoteVecEnv(VecEnv):
         infos: list[dict[str, Any]] = [{} for _ in range(self.num_envs)]
         pending, self._pending = self._pending, {}
         for worker, handler in pending.items():
-            reply = self._receive(worker, "step", handler, pb.StepReply)
+            reply = self._receive(worker, keys.STEP, handler, pb.StepReply)
             self._check_seq(worker, reply)
             part = self._slices[worker]
             observations[part] = from_tensor(reply.observations)
