@@ -18,7 +18,6 @@ import pytest
 import yaml
 from linguafluid.local import free_port
 from linguafluid.stack import (
-    Service,
     Stack,
     StackError,
     interpolate,
@@ -171,22 +170,17 @@ def test_restart_policies() -> None:
 
 
 def test_a_hung_healthcheck_counts_as_a_failed_probe(tmp_path: Path) -> None:
-    service = Service(
-        "slow",
-        ["true"],
-        {},
-        {},
-        healthcheck=["CMD-SHELL", "sleep 30"],
-        health_interval=0.1,
-        health_timeout=0.3,
-        health_retries=2,
-    )
-    stack = Stack.__new__(Stack)
-    stack.services, stack.cwd, stack._stopping = {"slow": service}, tmp_path, __import__("threading").Event()
+    """A service whose probe hangs past its timeout fails its healthcheck (as compose counts it), and what waits
+    for it to be healthy never starts."""
+    compose = tmp_path / "compose.yml"
+    healthcheck = {"test": ["CMD-SHELL", "sleep 30"], "interval": "0.1s", "timeout": "0.3s", "retries": 2}
+    slow = {"command": ["python", "-c", "import time; time.sleep(60)"], "healthcheck": healthcheck}
+    waiter = {"command": ["python", "-c", "print('started')"], "depends_on": {"slow": {"condition": "service_healthy"}}}
+    compose.write_text(yaml.safe_dump({"services": {"slow": slow, "waiter": waiter}}))
     started = time.monotonic()
-    with pytest.raises(StackError, match="failed its healthcheck 2 times"):
-        stack._wait_healthy(service, [])
-    assert time.monotonic() - started < 5
+    with pytest.raises(StackError, match="slow failed its healthcheck 2 times"):
+        Stack(compose).up([])
+    assert time.monotonic() - started < 10
 
 
 def test_on_failure_restarts_up_to_its_limit_without_blocking_the_others(tmp_path: Path, capsys) -> None:

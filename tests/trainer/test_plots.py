@@ -7,20 +7,34 @@ from pathlib import Path
 import numpy as np
 import pytest
 from linguafluid.sim.tasks import TASKS
+from linguafluid.trainer import plots
 from linguafluid.trainer.plots import plot_rollout
+from PIL import Image
 
 
 @pytest.mark.parametrize("task", sorted(TASKS))
-def test_rollout_plot_of_a_real_rollout(task: str, tmp_path: Path) -> None:
+def test_rollout_plot_of_a_real_rollout(task: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The figure draws this rollout: its physical and semantic rewards step by step, below the task's own panels,
+    and the PNG written is that figure."""
+    drawn = []
+    save = plots._save
+    monkeypatch.setattr(plots, "_save", lambda figure, path: drawn.append(figure) or save(figure, path))
     env = TASKS[task].make()
     obs, info = env.reset(seed=0)
     trace: dict[str, list] = {"obs": [], "action": [], "physical": [], "info": [], "semantic": []}
-    for _ in range(4):
+    for step in range(4):
         action = env.action_space.sample()
         obs, reward, _, _, info = env.step(action)
-        for key, value in (("obs", obs), ("action", action), ("physical", reward), ("info", info), ("semantic", 0.5)):
+        for key, value in (("obs", obs), ("action", action), ("physical", reward), ("info", info)):
             trace[key].append(value)
-    path = plot_rollout(task, trace, tmp_path)
-    assert path.exists() and path.stat().st_size > 10_000
+        trace["semantic"].append(0.1 * step - 0.05)
     env.close()
-    assert np.isfinite(trace["physical"]).all()
+    path = plot_rollout(task, trace, tmp_path)
+    (figure,) = drawn
+    lines = {tuple(np.round(line.get_ydata(), 9)) for axis in figure.axes for line in axis.get_lines()}
+    assert tuple(np.round(trace["physical"], 9)) in lines, "the physical reward per step"
+    assert tuple(np.round(trace["semantic"], 9)) in lines, "the semantic reward per step"
+    assert len(figure.axes) >= 3, "the task's own panels above the two reward axes"
+    assert task in figure.get_suptitle()
+    width, height = (figure.get_size_inches() * 110).round().astype(int)
+    assert Image.open(path).size == (width, height)
