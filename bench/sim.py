@@ -3,7 +3,10 @@
 Prints env-steps/s for both and the round trip per vector step (p50/p99) of the remote one.
 Targets: round trip p50 <= 0.5 ms; >= 10,000 env-steps/s remote.
 
-Usage: python bench/sim.py [--steps 3000]
+Then, through one router, the remote step against the wire's own cost (`bench/remote_step.py`): a bare Zenoh
+query/reply, `RemoteVecEnv.step` with 1 env and with 16 envs on one worker, and their ratios.
+
+Usage: python bench/sim.py [--steps 3000] [--router-steps 1000 --router-rounds 3]
 """
 
 from __future__ import annotations
@@ -20,6 +23,7 @@ import numpy as np
 from linguafluid.trainer.remote import RemoteVecEnv
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import remote_step
 from _results import save_results
 from linguafluid.local import free_port
 from stable_baselines3.common.vec_env import DummyVecEnv
@@ -44,6 +48,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--steps", type=int, default=3000, help="vector steps per measurement")
     parser.add_argument("--json", type=Path, default=Path("bench/results/sim.json"))
+    parser.add_argument("--router-steps", type=int, default=1000, help="requests of each kind per round, via router")
+    parser.add_argument("--router-rounds", type=int, default=3)
     args = parser.parse_args()
 
     local = DummyVecEnv([lambda: gym.make("Pendulum-v1") for _ in range(16)])
@@ -94,8 +100,12 @@ def main() -> None:
         f"p99 {remote_p99:.3f} ms   ({remote_rate / local_rate:.2f}x in-process)"
     )
     print("targets: remote >= 10,000 env-steps/s, round trip p50 <= 0.5 ms")
+    through_router = remote_step.report(
+        remote_step.measure(args.router_steps, args.router_rounds), args.router_steps, args.router_rounds
+    )
     save_results(
         args.json,
+        **through_router,
         local_env_steps_per_s=local_rate,
         remote_env_steps_per_s=remote_rate,
         local_step_p50_ms=local_p50,
