@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from linguafluid.proto import linguafluid_pb2 as pb
 
@@ -20,15 +22,25 @@ def to_tensor(array: np.ndarray) -> pb.Tensor:
     return pb.Tensor(data=array.tobytes(order="C"), shape=array.shape, dtype=name)
 
 
+# name -> (the wire's little-endian dtype, this machine's, whether they are one): looked up once per tensor
+_DECODE = {
+    name: (np.dtype(name).newbyteorder("<"), np.dtype(name), np.dtype(name).newbyteorder("<") == np.dtype(name))
+    for name in ALLOWED_DTYPES
+}
+
+
 def from_tensor(tensor: pb.Tensor) -> np.ndarray:
-    """Decode a Tensor, rejecting one whose bytes do not match its shape and dtype (ValueError)."""
-    if tensor.dtype not in ALLOWED_DTYPES:
+    """Decode a Tensor into a writable array in this machine's byte order, rejecting one whose bytes do not match
+    its shape and dtype (ValueError). A handful of calls: every step decodes a few tensors on each side."""
+    decoded = _DECODE.get(tensor.dtype)
+    if decoded is None:
         raise ValueError(f"unsupported tensor dtype {tensor.dtype!r}")
-    dtype = np.dtype(tensor.dtype).newbyteorder("<")
-    shape = tuple(int(d) for d in tensor.shape)
-    if any(d < 0 for d in shape):
+    wire, native, same = decoded
+    shape = tuple(tensor.shape)
+    if shape and min(shape) < 0:
         raise ValueError(f"negative tensor dimension in {shape}")
-    expected = int(np.prod(shape, dtype=np.int64)) * dtype.itemsize
+    expected = math.prod(shape) * wire.itemsize
     if len(tensor.data) != expected:
         raise ValueError(f"tensor {shape} {tensor.dtype} needs {expected} bytes, got {len(tensor.data)}")
-    return np.frombuffer(tensor.data, dtype=dtype).reshape(shape).astype(dtype.newbyteorder("="))  # writable copy
+    array = np.frombuffer(tensor.data, dtype=wire).reshape(shape)
+    return array.copy() if same else array.astype(native)

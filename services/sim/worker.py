@@ -81,6 +81,13 @@ class SimWorker:
         # the largest request a client of this worker can need: one float64 action vector per env
         self.max_payload = REQUEST_OVERHEAD + 8 * num_envs * int(np.prod(self.batch.action_space.shape))
         self._operations = self._operation_handlers()
+        space = self.batch.action_space  # one low and one high for every component (the tasks here), else none
+        uniform = space.low.size and (space.low == space.low.flat[0]).all() and (space.high == space.high.flat[0]).all()
+        self._uniform_bounds = (
+            (float(space.low.flat[0]), float(space.high.flat[0]), (num_envs, *space.shape))
+            if uniform
+            else (np.inf, -np.inf, ())  # nothing passes: every request takes the full check
+        )
         self.spec = pb.EnvSpec(
             task=task.name,
             env_id=task.env_id,
@@ -255,6 +262,11 @@ class SimWorker:
             actions = from_tensor(tensor)
         except ValueError as error:
             raise BadRequestError("bad_action", str(error)) from error
+        # the common case in two reductions: the right shape, floats, all within one bound for every component
+        # (NaN fails the comparison and takes the full check below, which names what is wrong)
+        low, high, shape = self._uniform_bounds
+        if actions.shape == shape and actions.dtype.kind == "f" and actions.min() >= low and actions.max() <= high:
+            return actions.astype(self.batch.action_space.dtype, copy=False)
         space = self.batch.action_space
         expected = (len(self.batch), *space.shape)
         if actions.shape != expected:
