@@ -10,6 +10,7 @@ POST /v1/specs/{id}/check      sample states + physical rewards -> tau, rho, the
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from fastapi import APIRouter, Depends, Path, Request, Response
@@ -129,12 +130,17 @@ async def _score(
     return runtime, rewards, sentences
 
 
-@router.post(
-    "/{spec_id}/rewards",
-    response_model=SpecRewardsResponse,
-    responses=ERROR_RESPONSES,  # type: ignore[arg-type]
-    openapi_extra=documented_body(SpecRewardsRequest),
-)
+def _spec_action(action: str, request_model: type, response_model: type) -> Any:
+    """`POST /v1/specs/{id}/<action>`, its body parsed by `json_body(request_model)` and documented as FastAPI would."""
+    return router.post(
+        f"/{{spec_id}}/{action}",
+        response_model=response_model,
+        responses=ERROR_RESPONSES,  # type: ignore[arg-type]
+        openapi_extra=documented_body(request_model),
+    )
+
+
+@_spec_action("rewards", SpecRewardsRequest, SpecRewardsResponse)
 async def spec_rewards(
     request: Request,
     spec_id: str = SpecId,
@@ -165,12 +171,7 @@ def _defined(value: float | None) -> float | None:
     return None if value is None or math.isnan(value) else value
 
 
-@router.post(
-    "/{spec_id}/check",
-    response_model=SpecCheckResponse,
-    responses=ERROR_RESPONSES,  # type: ignore[arg-type]
-    openapi_extra=documented_body(SpecCheckRequest),
-)
+@_spec_action("check", SpecCheckRequest, SpecCheckResponse)
 async def check_spec(
     request: Request,
     spec_id: str = SpecId,
