@@ -22,7 +22,9 @@ EncoderFactory = Callable[[str, str, EmbedderSettings], SentenceEncoder]
 WARMUP_TEXT = "A sentence to warm the model up."  # task-neutral: the service knows no task
 
 
-def load_sentence_encoder(name: str, source: str, settings: EmbedderSettings) -> SentenceEncoder:
+def load_sentence_encoder(name: str, spec: str, settings: EmbedderSettings) -> SentenceEncoder:
+    """The model a spec names (`models.resolve_model`: a provisioned known model, a folder, a pinned hub id)."""
+    source = resolve_model(spec, settings.model_dir)
     return SentenceEncoder(name, source, device=settings.device, precision=settings.precision, compile=settings.compile)
 
 
@@ -58,7 +60,7 @@ class EmbedderState:
                     name,
                 )
             started = time.perf_counter()
-            encoder = self._encoder_factory(name, resolve_model(spec, self.settings.model_dir), self.settings)
+            encoder = self._encoder_factory(name, spec, self.settings)
             encoder.encode([WARMUP_TEXT])
             log.info("model %s ready in %.0f s", name, time.perf_counter() - started)
             encoders.append(encoder)
