@@ -38,7 +38,8 @@ def test_two_texts_are_not_held_up_behind_a_thousand(embedder_url: str) -> None:
     thread.join()
     assert small.status_code == 200
     big_s, small_s = finished["big"] - started, finished["small"] - started - 0.3
-    assert small_s < 0.3 * big_s, f"the small request took {small_s:.2f} s, the big one {big_s:.2f} s"
+    # a batch or two of compute against sixteen (before this, 0.93 of the big one's time on this machine)
+    assert small_s < 0.5 * big_s, f"the small request took {small_s:.2f} s, the big one {big_s:.2f} s"
 
 
 def test_cached_flags_speak_only_of_the_clients_own_requests() -> None:

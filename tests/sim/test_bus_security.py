@@ -21,6 +21,8 @@ from linguafluid.sim.credentials import write_credentials
 from linguafluid.sim.transport import open_session
 from linguafluid.trainer.remote import RemoteVecEnv, WorkerError, discover_workers
 
+from tests.conftest import wait_until
+
 # A process that poses as pendulum worker w1 and as a worker "rogue": it declares their liveliness tokens and answers
 # their queries with a StepReply worth 1e6 a step.
 IMPOSTOR = textwrap.dedent(
@@ -172,7 +174,8 @@ def test_a_second_session_answering_as_a_worker_is_refused_by_the_trainer(
     try:
         impostor = _impostor(tmp_path, credentials / "worker.json5", endpoint, [])
         try:
-            assert _forged_answers(env, endpoint) > 0, "the impostor's forged replies do reach this session"
+            # the control: its forged replies do reach this session (once its queryable has reached the router)
+            wait_until(lambda: _forged_answers(env, endpoint) > 0, 20, "the impostor's replies to reach the trainer")
             rewards = _rewards_of_40_steps(env)
             assert rewards.max() <= 0.0 and rewards.min() >= -16.3, "a forged reward got through"
             with pytest.raises(WorkerError, match="2 Zenoh sessions answer as this worker"):
