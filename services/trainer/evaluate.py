@@ -8,7 +8,6 @@ last state (the cylinder's vorticity under the policy, Burgers' space-time field
 
 from __future__ import annotations
 
-import json
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -21,7 +20,7 @@ from linguafluid.sim.tasks import get_task
 from linguafluid.spec.correlation import mean_defined, rank_correlations
 from linguafluid.trainer.config import load_config
 from linguafluid.trainer.envs import UnitActionWrapper, make_env
-from linguafluid.trainer.records import write_json
+from linguafluid.trainer.records import RunRecord, write_json
 from linguafluid.trainer.reward import client_from_config
 from linguafluid.trainer.tables import markdown_row
 from stable_baselines3 import PPO
@@ -65,7 +64,7 @@ def evaluate(
     trained from) change the env's make arguments; such an evaluation is saved as eval-<key>-<value>.json/.md with
     its plots in plots/<key>-<value>/, next to the plain one."""
     config = load_config(run_dir / "config.yaml")
-    meta = json.loads((run_dir / "run.json").read_text())
+    meta = RunRecord.read(run_dir)
     template = config.template.build()
     model = load_policy(run_dir / "model.zip")
     overrides = dict(env_overrides or {})
@@ -95,9 +94,9 @@ def evaluate(
     result = {
         "run": run_dir.name,
         "task": config.task,
-        "reward": meta["reward"],
-        "seed": meta["seed"],
-        "timesteps": meta.get("timesteps"),
+        "reward": meta.reward,
+        "seed": meta.seed,
+        "timesteps": meta.timesteps,
         "episodes": count,
         "env_overrides": overrides,
         "physical_return_mean": float(np.mean(returns)),

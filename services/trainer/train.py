@@ -8,18 +8,17 @@ runs/<task>__<reward>__<seed>__<stamp>/
 
 from __future__ import annotations
 
-import json
 import logging
 import time
 from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
-from typing import Any
 
 import yaml
 from linguafluid.trainer.config import TaskConfig, load_config
 from linguafluid.trainer.envs import make_vec_env
 from linguafluid.trainer.progress import ProgressPublisher, progress_message
+from linguafluid.trainer.records import RunRecord
 from linguafluid.trainer.reward import (
     DeferredRewardBuffer,
     SemanticRewardVecEnv,
@@ -165,21 +164,14 @@ def train(options: TrainOptions) -> Path:
     if options.resume is not None:
         run_dir = options.resume
         config = load_config(run_dir / "config.yaml")
-        meta = json.loads((run_dir / "run.json").read_text())
-        options.reward, options.seed = meta["reward"], meta["seed"]
-        options.local = meta.get("local", options.local)  # resume on the same kind of envs
+        meta = RunRecord.read(run_dir)
+        options.reward, options.seed = meta.reward, meta.seed
+        options.local = meta.local if meta.local is not None else options.local  # the same kind of envs
     else:
         config = load_config(options.config_path)
         run_dir = new_run_dir(options.runs_dir, run_name(config, options.reward, options.seed))
         (run_dir / "config.yaml").write_text(yaml.safe_dump(config.model_dump(), sort_keys=False))
-        started_record = {
-            "task": config.task,
-            "reward": options.reward,
-            "seed": options.seed,
-            "timesteps": 0,
-            "local": options.local,
-        }
-        (run_dir / "run.json").write_text(json.dumps(started_record, indent=2))
+        RunRecord(task=config.task, reward=options.reward, seed=options.seed, local=options.local).write(run_dir)
     total = options.timesteps or config.timesteps
     env, wrapper = build_env(config, options)
     publisher = ProgressPublisher.open(run_dir.name, connect=options.connect, local=options.local)
@@ -255,19 +247,7 @@ def _write_run_json(
     wall: float,
     wrapper: SemanticRewardVecEnv | None,
 ) -> None:
-    previous: dict[str, Any] = {}
-    if (run_dir / "run.json").exists():
-        previous = json.loads((run_dir / "run.json").read_text())
+    started = RunRecord.read_if_any(run_dir) or RunRecord(task=config.task, reward=options.reward, seed=options.seed)
     client = wrapper.client if wrapper else None
-    record = {
-        "task": config.task,
-        "reward": options.reward,
-        "seed": options.seed,
-        "timesteps": timesteps,
-        "wall_time_s": previous.get("wall_time_s", 0.0) + wall,
-        "env_steps_per_s": (timesteps - previous.get("timesteps", 0)) / wall if wall > 0 else None,
-        "local": options.local,
-        "embedder_cache_hit_rate": (client.cached / client.descriptions) if client and client.descriptions else None,
-        "finished": datetime.now(UTC).isoformat(timespec="seconds"),
-    }
-    (run_dir / "run.json").write_text(json.dumps(record, indent=2))
+    hit_rate = (client.cached / client.descriptions) if client and client.descriptions else None
+    started.after_session(timesteps, wall, hit_rate, options.local).write(run_dir)
