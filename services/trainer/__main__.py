@@ -80,7 +80,7 @@ def _evaluate(args: argparse.Namespace) -> None:
 
 def _run(args: argparse.Namespace) -> None:
     """The main job: train, evaluate, plot, and print the table row beside the committed physical baseline."""
-    from linguafluid.trainer.compare import committed_baseline
+    from linguafluid.trainer.compare import committed_baseline, env_id
     from linguafluid.trainer.evaluate import evaluate
     from linguafluid.trainer.plots import plot_training_curves
     from linguafluid.trainer.tables import markdown_row
@@ -93,7 +93,7 @@ def _run(args: argparse.Namespace) -> None:
     print("| task | reward | tau | rho | physical return | episodes | timesteps |")
     print("|---|---|---|---|---|---|---|")
     print(markdown_row(result))
-    baseline = committed_baseline(result["task"])
+    baseline = committed_baseline(result["task"], env=env_id(run_dir / "config.yaml"))
     if baseline:
         print(f"\nfor comparison, {baseline}")
     print(f"\nrun folder: {run_dir}\nplots: {', '.join(str(p) for p in sorted((run_dir / 'plots').glob('*.png')))}")

@@ -1,6 +1,7 @@
 """`compare RUN...`: the paper's table from evaluated runs.
 
-One row per task and semantic reward (the paper's template and our default are separate rows of one task): Kendall
+One row per task, env version and semantic reward (the paper's template and our default are separate rows of one
+task; CylinderWake-v1 and -v2 runs are separate rows, each compared with physical PPO on its own env): Kendall
 tau and Spearman rho between the semantic and the physical reward on the semantic runs' rollouts, the physical
 return of semantic-reward PPO (the paper's "R. Reward") and of physical-reward PPO ("T. PPO Reward"). Each return is
 the mean over seeds of each seed's mean evaluation return, +- the standard deviation across seeds; the per-seed
@@ -14,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import yaml
 from linguafluid.spec import RewardSpec
 from linguafluid.spec.correlation import mean_defined
 from linguafluid.trainer.tables import format_correlation
@@ -34,8 +36,16 @@ def load_evals(run_dirs: list[Path]) -> list[dict[str, Any]]:
             )
         record = json.loads(path.read_text())
         record["reward_label"] = reward_label(run_dir / "config.yaml", record["task"])
+        record["env_id"] = env_id(run_dir / "config.yaml")
         evals.append(record)
     return evals
+
+
+def env_id(config_path: Path) -> str:
+    """The env a run trained on (its saved config's `env.id`), or "" where the folder has no config."""
+    if not config_path.exists():
+        return ""
+    return str(((yaml.safe_load(config_path.read_text()) or {}).get("env") or {}).get("id", ""))
 
 
 def reward_label(config_path: Path, task: str) -> str:
@@ -63,19 +73,29 @@ def paper_table(evals: list[dict[str, Any]]) -> str:
     )
     rows = []
     for task in sorted({e["task"] for e in evals}):
-        physical = [e for e in evals if e["task"] == task and e["reward"] == "physical"]
-        semantic = [e for e in evals if e["task"] == task and e["reward"] == "semantic"]
-        labels = sorted({e["reward_label"] for e in semantic}, key=lambda label: label != "default") or ["-"]
-        for label in labels:
-            runs = [e for e in semantic if e["reward_label"] == label]
-            correlations = runs or physical
-            tau = format_correlation(mean_defined(e["kendall_tau_mean"] for e in correlations))
-            rho = format_correlation(mean_defined(e["spearman_rho_mean"] for e in correlations))
-            rows.append(
-                f"| {task} | {label} | {tau} | {rho} | {_returns(runs)} | {_returns(physical)} | "
-                f"{len(runs)} / {len(physical)} |"
-            )
+        envs = sorted({e.get("env_id", "") for e in evals if e["task"] == task})
+        for env in envs:  # a task trained on two env versions: a row group each, named by the version
+            name = task if len(envs) == 1 else f"{task} ({env.rsplit('/', 1)[-1] or 'unknown env'})"
+            of_env = [e for e in evals if e["task"] == task and e.get("env_id", "") == env]
+            rows += _task_rows(name, of_env)
     return "\n".join([header, *rows])
+
+
+def _task_rows(name: str, evals: list[dict[str, Any]]) -> list[str]:
+    physical = [e for e in evals if e["reward"] == "physical"]
+    semantic = [e for e in evals if e["reward"] == "semantic"]
+    labels = sorted({e["reward_label"] for e in semantic}, key=lambda label: label != "default") or ["-"]
+    rows = []
+    for label in labels:
+        runs = [e for e in semantic if e["reward_label"] == label]
+        correlations = runs or physical
+        tau = format_correlation(mean_defined(e["kendall_tau_mean"] for e in correlations))
+        rho = format_correlation(mean_defined(e["spearman_rho_mean"] for e in correlations))
+        rows.append(
+            f"| {name} | {label} | {tau} | {rho} | {_returns(runs)} | {_returns(physical)} | "
+            f"{len(runs)} / {len(physical)} |"
+        )
+    return rows
 
 
 def _returns(evals: list[dict[str, Any]]) -> str:
@@ -88,13 +108,14 @@ def _returns(evals: list[dict[str, Any]]) -> str:
     return f"{means.mean():.1f} ± {means.std():.1f} ({per_seed})"
 
 
-def committed_baseline(task: str, results: Path = RESULTS) -> str | None:
-    """A line on the physical-reward PPO runs of `task` committed in docs/results (what a new run is compared with),
-    or None where there are none (an installed package without the repository's docs)."""
+def committed_baseline(task: str, results: Path = RESULTS, env: str | None = None) -> str | None:
+    """A line on the physical-reward PPO runs of `task` (on env `env`, where given) committed in docs/results (what
+    a new run is compared with), or None where there are none (an installed package without the repository's
+    docs)."""
     folders = sorted(p.parent for p in results.glob(f"{task}__physical__*/eval.json"))
-    if not folders:
+    evals = [e for e in load_evals(folders) if env is None or e["env_id"] == env]
+    if not evals:
         return None
-    evals = load_evals(folders)
     steps = sorted({e["timesteps"] for e in evals})
     return (
         f"physical-reward PPO on {task}, committed in docs/results ({len(evals)} seed{'s' * (len(evals) != 1)}, "

@@ -51,3 +51,23 @@ def test_rows_per_semantic_reward_and_means_over_seeds(tmp_path: Path) -> None:
     (tmp_path / "pendulum__physical__0__x").mkdir()
     shutil.copytree(runs[3], tmp_path / "pendulum__physical__0__x", dirs_exist_ok=True)
     assert "1 seed," in committed_baseline("pendulum", results=tmp_path)
+
+
+def test_runs_on_two_versions_of_an_env_are_separate_rows(tmp_path: Path) -> None:
+    """CylinderWake-v1 and -v2 share the default spec: each version's semantic runs are compared with physical PPO
+    on that same version, and the committed baseline of a v2 run is v2's."""
+    runs = []
+    for version, returns in (("v1", -17.0), ("v2", -25.0)):
+        for reward, value in (("semantic", returns - 1), ("physical", returns)):
+            name = f"cylinder__{reward}__0__{version}"
+            run = fake_run(tmp_path, name, "cylinder.yaml", reward=reward, seed=0, returns=[value])
+            config = (run / "config.yaml").read_text().replace("CylinderWake-v1", f"CylinderWake-{version}")
+            (run / "config.yaml").write_text(config)
+            record = json.loads((run / "eval.json").read_text()) | {"task": "cylinder"}
+            (run / "eval.json").write_text(json.dumps(record))
+            runs.append(run)
+    lines = paper_table(load_evals(runs)).splitlines()[2:]
+    assert [line.split(" | ")[0] for line in lines] == ["| cylinder (CylinderWake-v1)", "| cylinder (CylinderWake-v2)"]
+    assert "-18.0" in lines[0] and "-17.0" in lines[0] and "-26.0" in lines[1] and "-25.0" in lines[1]
+    v2 = committed_baseline("cylinder", results=tmp_path, env="LinguaFluid/CylinderWake-v2")
+    assert v2 is not None and "-25.0" in v2 and "-17.0" not in v2
