@@ -13,6 +13,7 @@ from linguafluid.settings import TrainerSettings
 from linguafluid.spec.templates import TemplateError
 from linguafluid.spec.transforms import TransformError
 from linguafluid.trainer.config import ConfigError
+from linguafluid.trainer.records import RecordError
 from linguafluid.trainer.remote import WorkerError
 
 if TYPE_CHECKING:
@@ -22,6 +23,7 @@ if TYPE_CHECKING:
 # is a bug and keeps its traceback.
 OPERATIONAL_ERRORS = (
     ConfigError,
+    RecordError,
     TemplateError,
     TransformError,
     EmbedderUnavailableError,

@@ -10,7 +10,6 @@ means follow, so a reader can check a per-seed target.
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any
 
@@ -18,6 +17,7 @@ import numpy as np
 import yaml
 from linguafluid.spec import RewardSpec
 from linguafluid.spec.correlation import mean_defined
+from linguafluid.trainer.records import EvalRecord
 from linguafluid.trainer.tables import format_correlation
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -34,7 +34,7 @@ def load_evals(run_dirs: list[Path]) -> list[dict[str, Any]]:
             raise FileNotFoundError(
                 f"{run_dir} has no eval.json: run `python -m linguafluid.trainer evaluate {run_dir}`"
             )
-        record = json.loads(path.read_text())
+        record = EvalRecord.read(path).model_dump()
         record["reward_label"] = reward_label(run_dir / "config.yaml", record["task"])
         record["env_id"] = env_id(run_dir / "config.yaml")
         evals.append(record)

@@ -20,7 +20,7 @@ from linguafluid.sim.tasks import get_task
 from linguafluid.spec.correlation import mean_defined, rank_correlations
 from linguafluid.trainer.config import load_config
 from linguafluid.trainer.envs import UnitActionWrapper, make_env
-from linguafluid.trainer.records import RunRecord, write_json
+from linguafluid.trainer.records import EvalRecord, RunRecord
 from linguafluid.trainer.reward import client_from_config
 from linguafluid.trainer.tables import markdown_row
 from stable_baselines3 import PPO
@@ -91,28 +91,29 @@ def evaluate(
     finally:
         env.close()
         client.close()
-    result = {
-        "run": run_dir.name,
-        "task": config.task,
-        "reward": meta.reward,
-        "seed": meta.seed,
-        "timesteps": meta.timesteps,
-        "episodes": count,
-        "env_overrides": overrides,
-        "physical_return_mean": float(np.mean(returns)),
-        "physical_return_std": float(np.std(returns)),
-        "semantic_return_mean": float(np.mean(semantic_returns)),
-        "kendall_tau_mean": mean_defined(taus),
-        "spearman_rho_mean": mean_defined(rhos),
-        "kendall_tau_first_rollout": taus[0],
-        "spearman_rho_first_rollout": rhos[0],
-        "rollouts_without_ranking": int(np.isnan(taus).sum()),
-        "returns": returns,
-        "kendall_tau": taus,
-        "spearman_rho": rhos,
-    }
+    record = EvalRecord(
+        run=run_dir.name,
+        task=config.task,
+        reward=meta.reward,
+        seed=meta.seed,
+        timesteps=meta.timesteps,
+        episodes=count,
+        env_overrides=overrides,
+        physical_return_mean=float(np.mean(returns)),
+        physical_return_std=float(np.std(returns)),
+        semantic_return_mean=float(np.mean(semantic_returns)),
+        kendall_tau_mean=mean_defined(taus),
+        spearman_rho_mean=mean_defined(rhos),
+        kendall_tau_first_rollout=taus[0],
+        spearman_rho_first_rollout=rhos[0],
+        rollouts_without_ranking=int(np.isnan(taus).sum()),
+        returns=returns,
+        kendall_tau=taus,
+        spearman_rho=rhos,
+    )
     stem = f"eval-{name}" if name else "eval"
-    write_json(run_dir / f"{stem}.json", result)
+    record.write(run_dir / f"{stem}.json")
+    result = record.model_dump()
     (run_dir / f"{stem}.md").write_text(markdown_row(result) + "\n")
     if first is not None:
         from linguafluid.trainer.plots import plot_rollout, plot_scatter

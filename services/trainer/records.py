@@ -1,18 +1,67 @@
-"""The records a run folder holds, written and read here only: run.json (`RunRecord`), and strict JSON for the
-others (eval.json, report.json), where a NaN or infinity (a constant-reward rollout's undefined rank correlation,
-say) is written as null, so every file parses with any JSON reader."""
+"""The records a run folder holds, written and read here only: run.json (`RunRecord`), eval.json and its
+eval-<override>.json siblings (`EvalRecord`), and strict JSON for all of them and for report.json: a NaN or
+infinity (a constant-reward rollout's undefined rank correlation, say) is written as null, so every file parses
+with any JSON reader."""
 
 from __future__ import annotations
 
 import json
 from datetime import UTC, datetime
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 from linguafluid.figures import finite_or_null
-from pydantic import BaseModel, ConfigDict
+from pydantic import BaseModel, ConfigDict, ValidationError
+
+Record = TypeVar("Record", bound=BaseModel)
 
 RUN_RECORD = "run.json"
+
+
+class RecordError(ValueError):
+    """A run folder's record is malformed or lacks a field: which file, and what is wrong first."""
+
+
+def _validated(model: type[Record], path: Path) -> Record:
+    try:
+        return model.model_validate_json(path.read_bytes())
+    except ValidationError as error:
+        first = error.errors()[0]
+        where = ".".join(str(part) for part in first["loc"]) or "the file"
+        raise RecordError(f"{path} is not a valid {path.name}: {where}: {first['msg']}") from None
+
+
+class EvalRecord(BaseModel):
+    """eval.json: seeded rollouts of a run's policy. Correlations a rollout cannot define (a constant reward) are
+    None; `rollouts_without_ranking` counts them."""
+
+    model_config = ConfigDict(extra="ignore")
+
+    run: str
+    task: str
+    reward: str
+    seed: int
+    timesteps: int
+    episodes: int
+    env_overrides: dict[str, Any] = {}  # e.g. {"xi0": 6.0}: the env made unlike training's
+    physical_return_mean: float
+    physical_return_std: float
+    semantic_return_mean: float
+    kendall_tau_mean: float | None
+    spearman_rho_mean: float | None
+    kendall_tau_first_rollout: float | None
+    spearman_rho_first_rollout: float | None
+    rollouts_without_ranking: int
+    returns: list[float]
+    kendall_tau: list[float | None]
+    spearman_rho: list[float | None]
+
+    @classmethod
+    def read(cls, path: Path) -> EvalRecord:
+        return _validated(cls, path)
+
+    def write(self, path: Path) -> None:
+        write_json(path, self.model_dump())
 
 
 class RunRecord(BaseModel):
@@ -33,7 +82,7 @@ class RunRecord(BaseModel):
 
     @classmethod
     def read(cls, run_dir: Path) -> RunRecord:
-        return cls.model_validate_json((run_dir / RUN_RECORD).read_bytes())
+        return _validated(cls, run_dir / RUN_RECORD)
 
     @classmethod
     def read_if_any(cls, run_dir: Path) -> RunRecord | None:

@@ -17,6 +17,7 @@ def fake_run(root: Path, name: str, config: str, *, reward: str, seed: int, retu
     run.mkdir(parents=True)
     shutil.copy(ROOT / "configs" / config, run / "config.yaml")
     record = {
+        "run": name,
         "task": "pendulum",
         "reward": reward,
         "seed": seed,
@@ -24,8 +25,15 @@ def fake_run(root: Path, name: str, config: str, *, reward: str, seed: int, retu
         "episodes": len(returns),
         "physical_return_mean": float(np.mean(returns)),
         "physical_return_std": float(np.std(returns)),
+        "semantic_return_mean": 10.0,
         "kendall_tau_mean": 0.5,
         "spearman_rho_mean": 0.6,
+        "kendall_tau_first_rollout": 0.5,
+        "spearman_rho_first_rollout": 0.6,
+        "rollouts_without_ranking": 0,
+        "returns": returns,
+        "kendall_tau": [0.5] * len(returns),
+        "spearman_rho": [0.6] * len(returns),
     }
     (run / "eval.json").write_text(json.dumps(record))
     return run

@@ -6,7 +6,8 @@ import json
 import math
 from pathlib import Path
 
-from linguafluid.trainer.records import RunRecord, write_json
+import pytest
+from linguafluid.trainer.records import EvalRecord, RecordError, RunRecord, write_json
 
 
 def test_non_finite_numbers_become_null_at_any_depth(tmp_path: Path) -> None:
@@ -45,3 +46,22 @@ def test_a_resumed_run_adds_its_sessions(tmp_path: Path) -> None:
     assert (record.timesteps, record.wall_time_s, record.env_steps_per_s) == (3000, 50.0, 50.0)
     assert record.embedder_cache_hit_rate is None and record.finished is not None and record.local is True
     assert "embedder_cache_hit_rate" not in json.loads((tmp_path / "run.json").read_text())  # none: left out
+
+
+def test_every_committed_eval_record_reads_as_an_eval_record_and_writes_back_alike(tmp_path: Path) -> None:
+    paths = sorted((ROOT / "docs" / "results").rglob("eval*.json"))
+    assert len(paths) >= 50
+    for path in paths:
+        record = EvalRecord.read(path)
+        record.write(tmp_path / "eval.json")
+        raw, again = json.loads(path.read_text()), json.loads((tmp_path / "eval.json").read_text())
+        assert {key: again[key] for key in raw} == raw, path  # nothing lost or changed; env_overrides {} added
+
+
+def test_a_malformed_record_is_an_error_naming_the_file_and_the_field(tmp_path: Path) -> None:
+    (tmp_path / "eval.json").write_text('{"task": "pendulum"}')
+    (tmp_path / "run.json").write_text('{"task": "pendulum", "reward": "semantic", "seed": "zero"}')
+    with pytest.raises(RecordError, match=r"eval\.json is not a valid eval\.json: run: Field required"):
+        EvalRecord.read(tmp_path / "eval.json")
+    with pytest.raises(RecordError, match=r"run\.json is not a valid run\.json: seed: "):
+        RunRecord.read(tmp_path)
