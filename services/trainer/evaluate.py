@@ -8,7 +8,8 @@ last state (the cylinder's vorticity under the policy, Burgers' space-time field
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -33,20 +34,38 @@ def load_policy(path: Path) -> PPO:
     return PPO.load(path, device="cpu", custom_objects={"rollout_buffer_class": None, "rollout_buffer_kwargs": {}})
 
 
+@dataclass(frozen=True)
+class Step:
+    """What one action led to: the action as given, then what the env returned."""
+
+    action: Any
+    obs: np.ndarray
+    reward: float
+    info: dict[str, Any]
+
+
+def episode_steps(env: gym.Env, act: Callable[[Any], Any], seed: int) -> Iterator[Step]:
+    """One seeded episode, step by step, `act(obs)` choosing each action: the one rollout loop, for evaluation and
+    for the prompt lab's state samples alike (stop iterating to end an episode early)."""
+    obs, _ = env.reset(seed=seed)
+    done = False
+    while not done:
+        action = act(obs)
+        obs, reward, terminated, truncated, info = env.step(action)
+        yield Step(action, np.asarray(obs), float(reward), info)
+        done = terminated or truncated
+
+
 def rollout(model: PPO, env: gym.Env, seed: int, frame: Callable[[gym.Env], Any] | None = None) -> dict[str, Any]:
     """One deterministic episode: observations, actions (in the env's units), physical rewards and the infos
     after each step; with `frame`, also the picture it draws of the last state (trace["final_frame"])."""
-    obs, _ = env.reset(seed=seed)
     trace: dict[str, list[Any]] = {"obs": [], "action": [], "physical": [], "info": []}
-    done = False
-    while not done:
-        action, _ = model.predict(obs, deterministic=True)
-        obs, reward, terminated, truncated, info = env.step(action)
-        trace["obs"].append(np.asarray(obs))
-        trace["action"].append(np.asarray(env.action(action) if isinstance(env, UnitActionWrapper) else action))
-        trace["physical"].append(float(reward))
-        trace["info"].append(info)
-        done = terminated or truncated
+    for step in episode_steps(env, lambda obs: model.predict(obs, deterministic=True)[0], seed):
+        trace["obs"].append(step.obs)
+        action = env.action(step.action) if isinstance(env, UnitActionWrapper) else step.action
+        trace["action"].append(np.asarray(action))
+        trace["physical"].append(step.reward)
+        trace["info"].append(step.info)
     if frame is not None:
         trace["final_frame"] = frame(env)
     return trace

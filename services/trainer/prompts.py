@@ -36,7 +36,7 @@ from linguafluid.spec.judging import MIN_SPREAD, MIN_TAU, goal_excess, misaimed_
 from linguafluid.spec.templates import StateTemplate
 from linguafluid.trainer.config import ConfigError, TaskConfig
 from linguafluid.trainer.envs import make_env
-from linguafluid.trainer.evaluate import load_policy
+from linguafluid.trainer.evaluate import episode_steps, load_policy
 from linguafluid.trainer.records import write_json
 from linguafluid.trainer.reward import client_from_config
 from pydantic import BaseModel, ConfigDict, ValidationError
@@ -175,15 +175,13 @@ def collect_states(
         for policy in chosen:
             collected = 0
             while collected < per_policy:
-                obs, _ = env.reset(seed=seed + episode)
-                episode += 1
-                done = False
-                while not done and collected < per_policy:
-                    obs, reward, terminated, truncated, info = env.step(actors[policy](obs))
-                    samples.append(StateSample(np.asarray(obs), info, float(reward), policy))
+                for step in episode_steps(env, actors[policy], seed + episode):
+                    samples.append(StateSample(step.obs, step.info, step.reward, policy))
                     collected += 1
                     bar.update()
-                    done = terminated or truncated
+                    if collected >= per_policy:
+                        break
+                episode += 1
     finally:
         bar.close()
         env.close()
