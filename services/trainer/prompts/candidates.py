@@ -1,0 +1,84 @@
+"""The candidates a lab judges: (model, goal, template, transform) from a file of candidates, or the config's reward
+crossed with files of templates and goals."""
+
+from __future__ import annotations
+
+import itertools
+from pathlib import Path
+
+import yaml
+from linguafluid.spec import TemplateSpec, TransformSpec
+from linguafluid.trainer.config import ConfigError, TaskConfig
+from pydantic import BaseModel, ConfigDict, ValidationError
+
+
+class CandidateSpec(BaseModel):
+    """One semantic reward to judge: the four things a config's reward is made of."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    name: str
+    model: str | None = None  # None: the embedder's default
+    goal: str
+    template: TemplateSpec
+    reward_transform: TransformSpec = TransformSpec()
+
+    @classmethod
+    def of_config(cls, config: TaskConfig, name: str = "config", model: str | None = None) -> CandidateSpec:
+        return cls(
+            name=name,
+            model=model or config.embedder.model,
+            goal=config.goal,
+            template=config.template,
+            reward_transform=config.reward_transform,
+        )
+
+
+def load_candidates(path: Path) -> list[CandidateSpec]:
+    """A YAML list of candidates: {name, goal, template: {format, quantities, labels}, reward_transform?, model?}."""
+    raw = yaml.safe_load(path.read_text())
+    if not isinstance(raw, list) or not raw:
+        raise ConfigError(f"{path}: expected a list of candidates (name, goal, template, reward_transform, model)")
+    try:
+        specs = [CandidateSpec.model_validate(item) for item in raw]
+        for spec in specs:
+            spec.template.build()
+    except (ValidationError, ValueError) as error:
+        raise ConfigError(f"{path}: {error}") from None
+    return specs
+
+
+def load_templates(config: TaskConfig, path: Path | None) -> dict[str, TemplateSpec]:
+    if path is None:
+        return {"config": config.template}
+    raw = yaml.safe_load(path.read_text())
+    if not isinstance(raw, dict) or not raw:
+        raise ConfigError(f"{path}: expected a mapping of template name -> template (format, quantities, labels)")
+    templates = {name: TemplateSpec.model_validate(spec) for name, spec in raw.items()}
+    for template in templates.values():
+        template.build()
+    return templates
+
+
+def load_goals(config: TaskConfig, path: Path | None) -> list[str]:
+    if path is None:
+        return [config.goal]
+    goals = [line.strip() for line in path.read_text().splitlines() if line.strip() and not line.startswith("#")]
+    if not goals:
+        raise ConfigError(f"{path} holds no goal sentences (one per line)")
+    return goals
+
+
+def cross_candidates(
+    config: TaskConfig, models: list[str | None], goals: list[str], templates: dict[str, TemplateSpec]
+) -> list[CandidateSpec]:
+    """The config's own reward first, then every other (model, goal, template) with the config's transform."""
+    own = CandidateSpec.of_config(config)
+    specs = [own]
+    for model, goal, (name, template) in itertools.product(models, goals, templates.items()):
+        spec = CandidateSpec(
+            name=name, model=model, goal=goal, template=template, reward_transform=config.reward_transform
+        )
+        if (spec.model or own.model, spec.goal, spec.template) != (own.model, own.goal, own.template):
+            specs.append(spec)
+    return specs

@@ -1,0 +1,76 @@
+"""The lab itself: score every candidate on the same states and judge it."""
+
+from __future__ import annotations
+
+import numpy as np
+from linguafluid.sim.tasks import get_task
+from linguafluid.trainer.config import TaskConfig
+from linguafluid.trainer.prompts.analysis import analyse, attractor_check, coordinate_profiles, tau_of
+from linguafluid.trainer.prompts.candidates import CandidateSpec
+from linguafluid.trainer.prompts.judging import Candidate, judge
+from linguafluid.trainer.prompts.sampling import StateSample, policies_in
+from linguafluid.trainer.reward import client_from_config
+
+LAB_TIMEOUT_S = 600.0  # the longest a chunk of the lab's sentences may take to embed
+
+
+def evaluate_candidates(
+    config: TaskConfig,
+    specs: list[CandidateSpec],
+    samples: list[StateSample],
+    *,
+    embedder_url: str | None,
+    flat_fraction: float = 0.01,
+    sentence_samples: list[StateSample] | None = None,
+) -> list[Candidate]:
+    """Every candidate over the same states; in the order given (the config's own first).
+
+    Distinct sentences per 1e5 steps are counted over `sentence_samples` (long rollouts, described but not embedded)
+    where given, else over the rollout states among `samples`; fewer than 1e5 steps are scaled up linearly, which
+    overstates the count of a template whose sentences repeat."""
+    box = get_task(config.task).state_box
+    physical = np.array([s.physical for s in samples])
+    policies = np.array([s.policy for s in samples])
+    is_grid = policies == "grid"
+    rollout_policies = policies_in(samples)
+    grid = [s for s in samples if s.policy == "grid"]
+    counted = sentence_samples if sentence_samples is not None else [s for s in samples if s.policy != "grid"]
+    candidates = []
+    for spec in specs:
+        # the lab embeds thousands of new sentences in chunks of 1,024: on a loaded CPU one chunk can take minutes
+        timeout = max(config.embedder.timeout_s, LAB_TIMEOUT_S)
+        client = client_from_config(
+            config.embedder.model_copy(update={"model": spec.model, "timeout_s": timeout}), url=embedder_url
+        )
+        try:
+            template, transform = spec.template.build(), spec.reward_transform
+            descriptions = [template.describe(s.obs, s.info) for s in samples]
+            distinct = sorted(set(descriptions))
+            index = {text: i for i, text in enumerate(distinct)}
+            scores = client.rewards(spec.goal, distinct, transform=transform)
+            semantic = scores[[index[d] for d in descriptions]]
+            analysis = analyse(physical, semantic, flat_fraction=flat_fraction)
+            analysis.distinct_sentences = len(set(descriptions))
+            sentences = {template.describe(s.obs, s.info) for s in counted}
+            attractor, profiles = None, []
+            if box is not None and grid:
+                attractor = attractor_check(box, grid, semantic[is_grid])
+                profiles = coordinate_profiles(box, spec.goal, template, transform, client)
+            candidate = Candidate(
+                spec=spec,
+                served_model=client.served_model or spec.model or "default",
+                analysis=analysis,
+                box_tau=tau_of(physical[is_grid], semantic[is_grid]),
+                rollout_tau=tau_of(physical[~is_grid], semantic[~is_grid]),
+                policy_tau={p: tau_of(physical[policies == p], semantic[policies == p]) for p in rollout_policies},
+                attractor=attractor,
+                profiles=profiles,
+                sentences_per_1e5_steps=len(sentences) * 1e5 / len(counted) if counted else 0.0,
+                physical=physical,
+                semantic=semantic,
+            )
+            candidate.verdict, candidate.reasons = judge(candidate)
+            candidates.append(candidate)
+        finally:
+            client.close()
+    return candidates
