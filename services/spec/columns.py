@@ -78,23 +78,24 @@ def _constant_index(node: ast.expr) -> int | str | None:
     return None
 
 
+def read_only_by_constant_key(body: ast.expr, name: str, key_type: type) -> bool:
+    """Whether `name` (obs or info) appears in a checked expression only as name[<constant of key_type>]."""
+    keyed = {
+        id(node.value)
+        for node in ast.walk(body)
+        if isinstance(node, ast.Subscript) and type(_constant_index(node.slice)) is key_type
+    }
+    return all(id(node) in keyed for node in ast.walk(body) if isinstance(node, ast.Name) and node.id == name)
+
+
 def columnar(bodies: Mapping[str, ast.expr]) -> bool:
     """Whether checked expressions read obs only as obs[<int>], info only as info["<key>"], and call no vector
     function: then each quantity is a function of a few scalars, and columns of them give the same values."""
-    indexed: set[int] = set()
-    for body in bodies.values():
-        for node in ast.walk(body):
-            if isinstance(node, ast.Name) and node.id in _VECTOR_FUNCTIONS:
-                return False
-            if isinstance(node, ast.Subscript) and isinstance(node.value, ast.Name):
-                key = _constant_index(node.slice)
-                if (node.value.id == "obs" and type(key) is int) or (node.value.id == "info" and type(key) is str):
-                    indexed.add(id(node.value))
     return all(
-        id(node) in indexed
+        not any(isinstance(node, ast.Name) and node.id in _VECTOR_FUNCTIONS for node in ast.walk(body))
+        and read_only_by_constant_key(body, "obs", int)
+        and read_only_by_constant_key(body, "info", str)
         for body in bodies.values()
-        for node in ast.walk(body)
-        if isinstance(node, ast.Name) and node.id in ("obs", "info")
     )
 
 

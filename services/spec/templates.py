@@ -29,7 +29,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from linguafluid.spec.columns import ColumnTemplate, columnar
+from linguafluid.spec.columns import ColumnTemplate, columnar, read_only_by_constant_key
 
 
 class TemplateError(ValueError):
@@ -286,7 +286,7 @@ class StateTemplate:
             raise TemplateError("format must use at least one quantity or label")
         # Where every quantity reads obs only as obs[<int>], obs is read as a list of Python floats: a fifth faster
         # than numpy scalars (the service's batches arrive as lists), with the same float64 arithmetic.
-        self._obs_as_list = all(_obs_only_indexed(source) for source in self.sources.values())
+        self._obs_as_list = all(read_only_by_constant_key(body, "obs", int) for body in bodies.values())
         self._columns = (
             ColumnTemplate(
                 format,
@@ -358,14 +358,3 @@ class StateTemplate:
 
 def _names(source: str) -> set[str]:
     return {node.id for node in ast.walk(ast.parse(source, mode="eval")) if isinstance(node, ast.Name)}
-
-
-def _obs_only_indexed(source: str) -> bool:
-    """Whether `obs` appears only as obs[<integer constant>] in the expression."""
-    tree = ast.parse(source, mode="eval")
-    indexed = {
-        id(node.value)
-        for node in ast.walk(tree)
-        if isinstance(node, ast.Subscript) and isinstance(node.slice, ast.Constant) and type(node.slice.value) is int
-    }
-    return all(id(node) in indexed for node in ast.walk(tree) if isinstance(node, ast.Name) and node.id == "obs")
