@@ -9,7 +9,7 @@ import argparse
 import sys
 
 from linguafluid.proto import keys
-from linguafluid.sim.transport import open_session
+from linguafluid.sim.transport import discover_workers, open_session
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -18,16 +18,14 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--connect", action="append", default=[], metavar="ENDPOINT")
     parser.add_argument("--timeout", type=float, default=3.0, help="seconds to wait for the bus and the answer")
     args = parser.parse_args(argv)
-    pattern = keys.workers_pattern(args.task)
     try:
         with open_session(connect=args.connect, wait_s=args.timeout) as session:
-            replies = session.liveliness().get(pattern, timeout=args.timeout)
-            workers = sorted(str(reply.ok.key_expr) for reply in replies if reply.ok is not None)
+            workers = discover_workers(session, args.task, timeout=args.timeout)
     except ConnectionError as error:
         sys.exit(f"unhealthy: {error}")
     if not workers:
-        sys.exit(f"unhealthy: no liveliness token on {pattern}")
-    print(f"healthy: {', '.join(workers)}")
+        sys.exit(f"unhealthy: no liveliness token on {keys.workers_pattern(args.task)}")
+    print(f"healthy: {args.task} workers {', '.join(workers)}")
 
 
 if __name__ == "__main__":

@@ -11,6 +11,7 @@ import time
 from typing import Any
 
 import zenoh
+from linguafluid.proto import keys
 from linguafluid.settings import ZenohSettings
 from linguafluid.sim.credentials import router_auth
 
@@ -87,3 +88,12 @@ def open_session(*, wait_s: float = 60.0, **options: Any) -> zenoh.Session:
                 log.info("waiting for zenoh endpoints to answer (%s)", str(error).split("!")[0])
                 announced = True
             time.sleep(0.2)
+
+
+def discover_workers(session: zenoh.Session, task: str, timeout: float = 1.0) -> list[str]:
+    """Ids of the workers of `task` whose liveliness tokens are up now, sorted."""
+    found = set()
+    for reply in session.liveliness().get(keys.workers_pattern(task), timeout=timeout):
+        if reply.ok is not None:
+            found.add(keys.parse_worker_key(str(reply.ok.key_expr))[1])
+    return sorted(found)

@@ -23,7 +23,7 @@ from linguafluid.proto import keys
 from linguafluid.proto import linguafluid_pb2 as pb
 from linguafluid.proto.tensors import from_tensor, to_tensor
 from linguafluid.sim.messages import ERROR_ENCODING, box_from_proto, error_from_bytes, info_from_proto
-from linguafluid.sim.transport import open_session
+from linguafluid.sim.transport import discover_workers, open_session
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvObs, VecEnvStepReturn
 
 
@@ -33,15 +33,6 @@ class WorkerError(RuntimeError):
     def __init__(self, worker: str, message: str) -> None:
         super().__init__(f"sim worker {worker!r}: {message}")
         self.worker = worker
-
-
-def discover_workers(session: zenoh.Session, task: str, timeout: float = 1.0) -> list[str]:
-    """Ids of the workers of `task` whose liveliness tokens are up now, sorted."""
-    found = set()
-    for reply in session.liveliness().get(keys.workers_pattern(task), timeout=timeout):
-        if reply.ok is not None:
-            found.add(keys.parse_worker_key(str(reply.ok.key_expr))[1])
-    return sorted(found)
 
 
 def _foreign(reply: zenoh.Reply, pinned: zenoh.ZenohId) -> bool:

@@ -18,8 +18,8 @@ from linguafluid.local import free_port
 from linguafluid.proto import linguafluid_pb2 as pb
 from linguafluid.proto.tensors import from_tensor, to_tensor
 from linguafluid.sim.credentials import write_credentials
-from linguafluid.sim.transport import open_session
-from linguafluid.trainer.remote import RemoteVecEnv, WorkerError, discover_workers
+from linguafluid.sim.transport import discover_workers, open_session
+from linguafluid.trainer.remote import RemoteVecEnv, WorkerError
 
 from tests.conftest import wait_until
 
