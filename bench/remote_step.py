@@ -27,7 +27,7 @@ from linguafluid.sim.transport import open_session
 from linguafluid.trainer.remote import RemoteVecEnv
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _results import save_results
+from _results import latency_ms, save_results
 
 ECHO = textwrap.dedent(
     """
@@ -71,11 +71,6 @@ def step_round_trips(env: RemoteVecEnv, steps: int, rng: np.random.Generator) ->
     return trips
 
 
-def percentiles(trips: list[float]) -> tuple[float, float]:
-    values = np.array(trips) * 1000
-    return float(np.percentile(values, 50)), float(np.percentile(values, 95))
-
-
 def measure(steps: int, rounds: int) -> dict[str, list[float]]:
     """Round trips in seconds of each kind: "bare", "1 env", "16 envs" (router, echo and workers started here)."""
     router = f"tcp/127.0.0.1:{free_port()}"
@@ -112,11 +107,12 @@ def measure(steps: int, rounds: int) -> dict[str, list[float]]:
 
 def report(trips: dict[str, list[float]], steps: int, rounds: int) -> dict[str, float]:
     """Prints p50, p95 and the ratio to the bare query of each kind; returns them for the results file."""
-    stats = {kind: percentiles(values) for kind, values in trips.items()}
-    bare = stats["bare"][0]
+    stats = {kind: latency_ms(values) for kind, values in trips.items()}
+    bare = stats["bare"]["p50_ms"]
     print(f"through one router, {rounds} rounds x {steps} requests of each kind, alternating:")
     results: dict[str, float] = {}
-    for kind, (p50, p95) in stats.items():
+    for kind, latency in stats.items():
+        p50, p95 = latency["p50_ms"], latency["p95_ms"]
         ratio = p50 / bare
         target = {"1 env": " (target <= 1.5x)", "16 envs": " (target <= 2x)"}.get(kind, "")
         print(f"  {kind:>8}: p50 {p50:.3f} ms, p95 {p95:.3f} ms   {ratio:.2f}x the bare query{target}")

@@ -21,7 +21,7 @@ import httpx
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _results import save_results
+from _results import latency_ms, save_results
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -29,11 +29,6 @@ ROOT = Path(__file__).resolve().parents[1]
 def pendulum_batch(rng: np.random.Generator, n: int) -> list[list[float]]:
     theta, theta_dot = rng.uniform(-math.pi, math.pi, n), rng.uniform(-8, 8, n)
     return np.stack([np.cos(theta), np.sin(theta), theta_dot], axis=1).tolist()
-
-
-def percentiles(samples: list[float]) -> dict[str, float]:
-    values = np.array(samples) * 1000
-    return {"p50_ms": float(np.percentile(values, 50)), "p95_ms": float(np.percentile(values, 95))}
 
 
 def main() -> None:
@@ -70,7 +65,7 @@ def main() -> None:
                 response = http.post(path, content=bodies[i % 8], headers=JSON)
                 response.raise_for_status()
                 timings[kind].append(time.perf_counter() - start)
-    spec_stats, reward_stats = percentiles(timings["spec"]), percentiles(timings["reward"])
+    spec_stats, reward_stats = latency_ms(timings["spec"]), latency_ms(timings["reward"])
     ratio = spec_stats["p50_ms"] / reward_stats["p50_ms"]
     print(f"{args.batch} cached states, {args.rounds} requests each, interleaved:")
     print(
