@@ -21,7 +21,12 @@ env:
   n_envs: 1
   rescale_actions: true   # the policy acts in [-1, 1]; the env keeps xi in [-4, 24]
 # 120-step episodes of 0.1 D/U: a rollout of 480 steps is 4 episodes; no entropy bonus, the rest as v1's.
+# The policy starts at std exp(-1.5) = 0.22 of the unit box (3.1 in xi) instead of SB3's 1 (14 in xi): at std 1
+# both first runs pushed the Gaussian's mean past the upper bound by 9,600 steps (2.3 and 2.7 at 24,000, where 97%
+# and 99% of the samples clip to xi = 24), which silences the noise a wide Gaussian puts on every step and leaves
+# no gradient back inside (docs/results/earlier/README.md).
 ppo:
+  log_std_init: -1.5
   learning_rate: 3.0e-4
   n_steps: 480
   batch_size: 60

@@ -38,10 +38,15 @@ class PPOConfig(_Strict):
     vf_coef: float = 0.5
     max_grad_norm: float = 0.5
     net_arch: list[int] = Field(default_factory=lambda: [64, 64])
+    # The Gaussian policy's starting log standard deviation (SB3's default 0: std 1, the whole of a [-1, 1] box).
+    log_std_init: float = Field(default=0.0, ge=-5.0, le=1.0)
 
     def sb3_kwargs(self) -> dict[str, Any]:
-        kwargs = self.model_dump(exclude={"net_arch"})
-        kwargs["policy_kwargs"] = {"net_arch": {"pi": list(self.net_arch), "vf": list(self.net_arch)}}
+        kwargs = self.model_dump(exclude={"net_arch", "log_std_init"})
+        kwargs["policy_kwargs"] = {
+            "net_arch": {"pi": list(self.net_arch), "vf": list(self.net_arch)},
+            "log_std_init": self.log_std_init,
+        }
         return kwargs
 
 

@@ -178,7 +178,7 @@ def train(options: TrainOptions) -> Path:
     run_labels = {"run": run_dir.name, "task": config.task, "reward": options.reward}
     ppo_kwargs = config.ppo.sb3_kwargs()
     if options.net_arch:
-        ppo_kwargs["policy_kwargs"] = {"net_arch": {"pi": options.net_arch, "vf": options.net_arch}}
+        ppo_kwargs["policy_kwargs"]["net_arch"] = {"pi": options.net_arch, "vf": options.net_arch}
     if options.n_steps:
         ppo_kwargs["n_steps"] = options.n_steps
     try:

@@ -4,8 +4,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import gymnasium as gym
 import pytest
 from linguafluid.trainer.config import ConfigError, load_config
+from stable_baselines3 import PPO
 
 ROOT = Path(__file__).resolve().parents[2]
 CONFIGS = sorted((ROOT / "configs").glob("*.yaml")) + sorted((ROOT / "configs" / "paper").glob("*.yaml"))
@@ -61,3 +63,12 @@ def test_paper_configs_hold_the_papers_templates() -> None:
     assert paper.goal == "The state is at angle = 0.00, theta_dot = 0.00"
     assert paper.template.format == "The state is at angle = {theta:.2f}, theta_dot = {theta_dot:.2f}"
     assert paper.reward_transform.kind == "raw"
+
+
+def test_the_policys_starting_std_reaches_sb3() -> None:
+    config = load_config(ROOT / "configs" / "candidates" / "cylinder-v2.yaml")
+    assert config.ppo.log_std_init == -1.5
+    model = PPO("MlpPolicy", gym.make("Pendulum-v1"), device="cpu", **config.ppo.sb3_kwargs())
+    assert model.policy.log_std.detach().numpy().tolist() == [-1.5]
+    default = PPO("MlpPolicy", gym.make("Pendulum-v1"), device="cpu", **load_config(PENDULUM).ppo.sb3_kwargs())
+    assert default.policy.log_std.detach().numpy().tolist() == [0.0]  # SB3's own start, as the paper's runs had
