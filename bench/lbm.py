@@ -48,12 +48,12 @@ def bulk_mlups_of(constants: list, src, dst, rates, cells: int, rounds: int = 7,
     segments = (rates.seg_start, rates.seg_end, rates.seg_omega_p, rates.seg_omega_m, rates.seg_sigma)
     best = [0.0] * len(constants)
     for k in constants:
-        kernels._stream_collide(src, dst, k, rates.sigma_y, *segments)  # compile
+        kernels.stream_collide(src, dst, k, rates.sigma_y, *segments)  # compile
     for _ in range(rounds):
         for index, k in enumerate(constants):
             start = time.perf_counter()
             for _ in range(passes):
-                kernels._stream_collide(src, dst, k, rates.sigma_y, *segments)
+                kernels.stream_collide(src, dst, k, rates.sigma_y, *segments)
             best[index] = max(best[index], passes * cells / (time.perf_counter() - start) / 1e6)
     return best
 
@@ -93,9 +93,9 @@ def main() -> None:
 
     sim = env.sim
     src, dst = sim.g[0], np.empty_like(sim.g[0])
-    rates = sim._kernel_rates
+    rates = sim.scheme.kernel_rates
 
-    trt_k, regularized_k = sim._k.copy(), sim._k.copy()
+    trt_k, regularized_k = sim.scheme.k.copy(), sim.scheme.k.copy()
     trt_k[kernels.K_REGULARIZED], regularized_k[kernels.K_REGULARIZED] = 0.0, 1.0
     bulk_mlups, bulk_regularized_mlups = bulk_mlups_of([trt_k, regularized_k], src, dst, rates, cells)
 

@@ -49,7 +49,7 @@ def test_cuda_batches_probes_and_device_to_device_hand_over() -> None:
     np.testing.assert_allclose(forces[1], alone[0], atol=1e-4)
     rows, columns = np.array([3, 5, 7]), np.array([30, 31, 40])
     on_device = batch.probe_density(1, rows, columns)  # read on the device: the grid stays there
-    assert batch._host_stale
+    assert batch.state_on_device
     np.testing.assert_allclose(on_device, cpu.probe_density(0, rows, columns), atol=1e-5)
     single.load(0, batch.view(1))  # device to device (the spin goes with it, as in step_many)
     single.spin[0] = batch.spin[1]

@@ -38,44 +38,36 @@ def _device(function: Any, namespace: dict[str, Any]) -> Any:
 
 
 def _device_helpers() -> dict[str, Any]:
-    """kernels.py's helpers as device functions, dependencies first (each clone sees those before it)."""
-    namespace: dict[str, Any] = {"_add_force": _add_force_atomic}
-    for name in (
-        "_scalars",
-        "_equilibrium_parts",
-        "_relax_pair",
-        "_equilibrium_pair",
-        "_regularized",
-        "_collide",
-        "_moments",
-        "_equilibrium_i",
-        "_x_edge_row",
-        "_y_edge_column",
-        "_store_absorbed",
-        "_body_node",
-    ):
-        namespace[name] = _device(getattr(kernels, name), namespace)
+    """kernels.DEVICE_HELPERS as device functions, by name; each clone sees the device versions of those before it,
+    and the atomic add_force."""
+    namespace: dict[str, Any] = {kernels.add_force.__name__: _add_force_atomic}
+    for helper in kernels.DEVICE_HELPERS:
+        namespace[helper.__name__] = _device(helper, namespace)
     return namespace
 
 
 _D = _device_helpers()
-_scalars, _collide = _D["_scalars"], _D["_collide"]
-_x_edge_row, _y_edge_column, _body_node = _D["_x_edge_row"], _D["_y_edge_column"], _D["_body_node"]
-_store_absorbed = _D["_store_absorbed"]
+scalars, collide, spin_at = _D["scalars"], _D["collide"], _D["spin_at"]
+x_edge_row, y_edge_column, body_node, store_absorbed = (
+    _D["x_edge_row"],
+    _D["y_edge_column"],
+    _D["body_node"],
+    _D["store_absorbed"],
+)
 
 
 @cuda.jit(fastmath=True)
 def _x_edges(g, outlet, x_edges, inlet, outlet_velocity):
     y, e = cuda.grid(2)
     if e < g.shape[0] and y < g.shape[2] - 2:
-        _x_edge_row(g[e], outlet[e], y + 1, x_edges, inlet, outlet_velocity)
+        x_edge_row(g[e], outlet[e], y + 1, x_edges, inlet, outlet_velocity)
 
 
 @cuda.jit(fastmath=True)
 def _y_edges(g, y_edges, wall_bottom, wall_top):
     x, e = cuda.grid(2)
     if e < g.shape[0] and x < g.shape[3]:
-        _y_edge_column(g[e], x, y_edges, wall_bottom, wall_top)
+        y_edge_column(g[e], x, y_edges, wall_bottom, wall_top)
 
 
 @cuda.jit(fastmath=True)
@@ -86,8 +78,8 @@ def _bulk(src, dst, k, omega_p, omega_m, sigma_x, sigma_y, regularized):
         return
     x, y = x + 1, y + 1
     g, out = src[e], dst[e]
-    s = _scalars(k)
-    r = _collide(
+    s = scalars(k)
+    r = collide(
         g[0, y, x],
         g[1, y, x - 1],
         g[2, y - 1, x],
@@ -102,7 +94,7 @@ def _bulk(src, dst, k, omega_p, omega_m, sigma_x, sigma_y, regularized):
         omega_m[x],
         regularized,
     )
-    _store_absorbed(out, y, x, r, max(sigma_x[x], sigma_y[y]), k)
+    store_absorbed(out, y, x, r, max(sigma_x[x], sigma_y[y]), k)
 
 
 @cuda.jit(fastmath=True)
@@ -112,11 +104,10 @@ def _bodies(src, dst, k, omega_p, omega_m, sigma_x, sigma_y, links, spin_from, s
     if e >= src.shape[0] or n >= links.node_y.shape[0]:
         return
     spin = cuda.local.array(8, dtype=np.float64)  # at most 8 bodies per flow (checked by the host)
-    for b in range(spin_from.shape[1]):
-        spin[b] = spin_from[e, b] + (spin_to[e, b] - spin_from[e, b]) * blend
+    spin_at(spin_from[e], spin_to[e], blend, spin[: spin_from.shape[1]])
     pulled = cuda.local.array(9, dtype=src.dtype)
-    s = _scalars(k)
-    _body_node(n, src[e], dst[e], k, s, omega_p, omega_m, sigma_x, sigma_y, links, spin, forces[e], pulled, regularized)
+    s = scalars(k)
+    body_node(n, src[e], dst[e], k, s, omega_p, omega_m, sigma_x, sigma_y, links, spin, forces[e], pulled, regularized)
 
 
 @cuda.jit
@@ -190,7 +181,7 @@ class DeviceState:
         launch_solids = (_blocks(self.n_solids, THREADS_LINEAR), n_envs), (THREADS_LINEAR, 1)
         src, dst = self.g, self.tmp
         for step in range(n_steps):
-            blend = min(1.0, (step + 1) / max(ramp_steps, 1))
+            blend = kernels.ramp_blend(step, ramp_steps)
             _x_edges[launch_rows](src, self.outlet, edges.x_edges, self.inlet, edges.outlet_velocity)
             _y_edges[launch_columns](src, edges.y_edges, edges.wall_bottom, edges.wall_top)
             _bulk[launch_bulk](

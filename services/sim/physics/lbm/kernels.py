@@ -18,14 +18,30 @@ import numpy as np
 from .boundary import XEdges, YEdges
 from .lattice import CX, CY, MIRROR_Y, OPPOSITE, W
 
-# Layout of the constants vector `k`.
-K_ONE, K_THREE, K_C45, K_C15, K_HALF = range(5)
-K_W = 5  # k[5:14] are the weights, k[14:23] c_x, k[23:32] c_y (as floats)
-K_CX, K_CY = 14, 23
-K_FAR = 32  # k[32:41]: the far-field equilibrium the absorbing layers relax to
-K_REGULARIZED = 41  # 1: regularized collision (see collision.py), 0: TRT
-K_SIXTH, K_TWELFTH, K_QUARTER = 42, 43, 44  # the regularized projection's coefficients
-K_SIZE = 45
+# The constants vector `k`, in order: (name, length, value). None marks a value each Simulation supplies (see
+# `constants`). The K_* offsets the kernels index by are read off this one table.
+K_LAYOUT: tuple[tuple[str, int, object], ...] = (
+    ("one", 1, 1.0),
+    ("three", 1, 3.0),
+    ("c45", 1, 4.5),
+    ("c15", 1, 1.5),
+    ("half", 1, 0.5),
+    ("w", 9, W),  # the weights
+    ("cx", 9, CX),  # the velocities, as floats
+    ("cy", 9, CY),
+    ("far", 9, None),  # the far-field equilibrium the absorbing layers relax to
+    ("regularized", 1, None),  # 1: regularized collision (see collision.py), 0: TRT
+    ("sixth", 1, 1 / 6),  # the regularized projection's coefficients
+    ("twelfth", 1, 1 / 12),
+    ("quarter", 1, 0.25),
+)
+K_OFFSET = {name: sum(length for _, length, _ in K_LAYOUT[:i]) for i, (name, _, _) in enumerate(K_LAYOUT)}
+K_SIZE = sum(length for _, length, _ in K_LAYOUT)
+K_ONE, K_THREE, K_C45, K_C15, K_HALF = (K_OFFSET[name] for name in ("one", "three", "c45", "c15", "half"))
+K_W, K_CX, K_CY, K_FAR = (K_OFFSET[name] for name in ("w", "cx", "cy", "far"))
+K_REGULARIZED, K_SIXTH, K_TWELFTH, K_QUARTER = (
+    K_OFFSET[name] for name in ("regularized", "sixth", "twelfth", "quarter")
+)
 
 # edge kinds as plain ints for numba (the CHANNEL and WALL cases are the `else` branches)
 _X_PERIODIC, _X_WALL = int(XEdges.PERIODIC), int(XEdges.WALL)
@@ -34,7 +50,7 @@ _CX, _CY, _OPP, _MIRROR_Y, _W = CX, CY, OPPOSITE, MIRROR_Y, W  # module globals:
 
 
 class Scalars(NamedTuple):
-    """The collision's constants, in the grid's float type (see `_scalars`)."""
+    """The collision's constants, in the grid's float type (see `scalars`)."""
 
     one: float
     three: float
@@ -91,19 +107,30 @@ class LinkArrays(NamedTuple):
 
 
 def constants(dtype: np.dtype, far_field: np.ndarray, regularized: bool = False) -> np.ndarray:
+    """`k` in the grid's float type, laid out by K_LAYOUT."""
+    supplied = {"far": far_field, "regularized": float(regularized)}
     k = np.zeros(K_SIZE, dtype=dtype)
-    k[:K_W] = [1.0, 3.0, 4.5, 1.5, 0.5]
-    k[K_REGULARIZED] = float(regularized)
-    k[K_SIXTH], k[K_TWELFTH], k[K_QUARTER] = 1 / 6, 1 / 12, 0.25
-    k[K_FAR : K_FAR + 9] = far_field
-    k[K_W : K_W + 9] = W
-    k[K_CX : K_CX + 9] = CX
-    k[K_CY : K_CY + 9] = CY
+    for name, length, value in K_LAYOUT:
+        k[K_OFFSET[name] : K_OFFSET[name] + length] = supplied[name] if value is None else value
     return k
 
 
+@numba.njit(inline="always", error_model="numpy")
+def ramp_blend(step, ramp_steps):
+    """How far a change of spin has come after lattice step `step` (from 0) of a ramp over ramp_steps: linearly to
+    1, then 1. Bodies change speed gradually because a sudden jump sends out pressure waves."""
+    return min(1.0, (step + 1) / max(ramp_steps, 1))
+
+
+@numba.njit(inline="always", error_model="numpy")
+def spin_at(spin_from, spin_to, blend, out):
+    """Each body's angular velocity `blend` of the way from spin_from to spin_to, into out."""
+    for b in range(len(out)):
+        out[b] = spin_from[b] + (spin_to[b] - spin_from[b]) * blend
+
+
 @numba.njit(inline="always", fastmath=True, error_model="numpy")
-def _scalars(k):
+def scalars(k):
     """The collision's constants as scalars: values the loop can keep in registers (LLVM must reload array
     elements after every store, since the output grid might alias `k`)."""
     return Scalars(
@@ -123,38 +150,38 @@ def _scalars(k):
 
 
 @numba.njit(inline="always", fastmath=True, error_model="numpy")
-def _equilibrium_parts(w, cu, base, rho, s):
+def equilibrium_parts(w, cu, base, rho, s):
     """Symmetric and antisymmetric parts of the shifted equilibria of one pair of opposite directions."""
     return w * (base + rho * s.c45 * cu * cu), w * rho * s.three * cu
 
 
 @numba.njit(inline="always", fastmath=True, error_model="numpy")
-def _relax_pair(gi, gj, w, cu, base, rho, s, omega_p, omega_m):
+def relax_pair(gi, gj, w, cu, base, rho, s, omega_p, omega_m):
     """TRT on one pair of opposite directions: symmetric part at omega+, antisymmetric at omega-."""
-    eq_sym, eq_anti = _equilibrium_parts(w, cu, base, rho, s)
+    eq_sym, eq_anti = equilibrium_parts(w, cu, base, rho, s)
     d_sym = omega_p * (s.half * (gi + gj) - eq_sym)
     d_anti = omega_m * (s.half * (gi - gj) - eq_anti)
     return gi - d_sym - d_anti, gj - d_sym + d_anti
 
 
 @numba.njit(inline="always", fastmath=True, error_model="numpy")
-def _equilibrium_pair(w, cu, base, rho, s):
+def equilibrium_pair(w, cu, base, rho, s):
     """Shifted equilibria of one pair of opposite directions."""
-    eq_sym, eq_anti = _equilibrium_parts(w, cu, base, rho, s)
+    eq_sym, eq_anti = equilibrium_parts(w, cu, base, rho, s)
     return eq_sym + eq_anti, eq_sym - eq_anti
 
 
 @numba.njit(inline="always", fastmath=True, error_model="numpy")
-def _regularized(g0, g1, g2, g3, g4, g5, g6, g7, g8, ux, uy, base, rho, s, omega_p):
+def regularized_collision(g0, g1, g2, g3, g4, g5, g6, g7, g8, ux, uy, base, rho, s, omega_p):
     """Regularized collision (see collision.py): equilibrium plus the non-equilibrium part's second-order Hermite
     projection, relaxed at omega+; the odd (ghost) non-equilibrium moments are dropped."""
     one, w0, w1, w5 = s.one, s.w0, s.w1, s.w5
     sixth, twelfth, quarter = s.sixth, s.twelfth, s.quarter
     e0 = w0 * base
-    e1, e3 = _equilibrium_pair(w1, ux, base, rho, s)
-    e2, e4 = _equilibrium_pair(w1, uy, base, rho, s)
-    e5, e7 = _equilibrium_pair(w5, ux + uy, base, rho, s)
-    e6, e8 = _equilibrium_pair(w5, uy - ux, base, rho, s)
+    e1, e3 = equilibrium_pair(w1, ux, base, rho, s)
+    e2, e4 = equilibrium_pair(w1, uy, base, rho, s)
+    e5, e7 = equilibrium_pair(w5, ux + uy, base, rho, s)
+    e6, e8 = equilibrium_pair(w5, uy - ux, base, rho, s)
     n5, n6, n7, n8 = g5 - e5, g6 - e6, g7 - e7, g8 - e8
     diagonal = n5 + n6 + n7 + n8
     pxx = g1 - e1 + g3 - e3 + diagonal
@@ -172,9 +199,9 @@ def _regularized(g0, g1, g2, g3, g4, g5, g6, g7, g8, ux, uy, base, rho, s, omega
 
 
 @numba.njit(inline="always", fastmath=True, error_model="numpy")
-def _collide(g0, g1, g2, g3, g4, g5, g6, g7, g8, s, omega_p, omega_m, regularized):
+def collide(g0, g1, g2, g3, g4, g5, g6, g7, g8, s, omega_p, omega_m, regularized):
     """TRT (or, if `regularized`, the regularized collision) on one node's shifted populations (see collision.py);
-    s = _scalars(k)."""
+    s = scalars(k)."""
     one, c15, w0, w1, w5 = s.one, s.c15, s.w0, s.w1, s.w5
     drho = g0 + g1 + g2 + g3 + g4 + g5 + g6 + g7 + g8
     rho = one + drho
@@ -183,17 +210,17 @@ def _collide(g0, g1, g2, g3, g4, g5, g6, g7, g8, s, omega_p, omega_m, regularize
     uy = (g2 - g4 + g5 + g6 - g7 - g8) * inv
     base = drho - rho * c15 * (ux * ux + uy * uy)
     if regularized:
-        return _regularized(g0, g1, g2, g3, g4, g5, g6, g7, g8, ux, uy, base, rho, s, omega_p)
+        return regularized_collision(g0, g1, g2, g3, g4, g5, g6, g7, g8, ux, uy, base, rho, s, omega_p)
     r0 = g0 - omega_p * (g0 - w0 * base)
-    r1, r3 = _relax_pair(g1, g3, w1, ux, base, rho, s, omega_p, omega_m)
-    r2, r4 = _relax_pair(g2, g4, w1, uy, base, rho, s, omega_p, omega_m)
-    r5, r7 = _relax_pair(g5, g7, w5, ux + uy, base, rho, s, omega_p, omega_m)
-    r6, r8 = _relax_pair(g6, g8, w5, uy - ux, base, rho, s, omega_p, omega_m)
+    r1, r3 = relax_pair(g1, g3, w1, ux, base, rho, s, omega_p, omega_m)
+    r2, r4 = relax_pair(g2, g4, w1, uy, base, rho, s, omega_p, omega_m)
+    r5, r7 = relax_pair(g5, g7, w5, ux + uy, base, rho, s, omega_p, omega_m)
+    r6, r8 = relax_pair(g6, g8, w5, uy - ux, base, rho, s, omega_p, omega_m)
     return r0, r1, r2, r3, r4, r5, r6, r7, r8
 
 
 @numba.njit(fastmath=True, error_model="numpy", cache=True)
-def _stream_collide(src, dst, k, sigma_y, seg_start, seg_end, seg_omega_p, seg_omega_m, seg_sigma):
+def stream_collide(src, dst, k, sigma_y, seg_start, seg_end, seg_omega_p, seg_omega_m, seg_sigma):
     """Bulk pass. The collision is chosen here, once per pass: each inlined copy of the loop then holds one
     collision with a constant flag. A branch per node, even a loop-invariant one, stopped vectorisation and cost
     the TRT pass a third of its speed (bench/lbm.py)."""
@@ -210,7 +237,7 @@ def _bulk_loop(src, dst, k, sigma_y, seg_start, seg_end, seg_omega_p, seg_omega_
     per-column rate array read inside the loop does not). sigma (absorbing layers) is the larger of the segment's
     and the row's."""
     ny = src.shape[1] - 2
-    s = _scalars(k)
+    s = scalars(k)
     one = np.uint64(1)  # unsigned indices: numba skips the negative-index wraparound branch that blocks SIMD
     e0, e1, e2, e3, e4 = k[K_FAR], k[K_FAR + 1], k[K_FAR + 2], k[K_FAR + 3], k[K_FAR + 4]
     e5, e6, e7, e8 = k[K_FAR + 5], k[K_FAR + 6], k[K_FAR + 7], k[K_FAR + 8]
@@ -220,7 +247,7 @@ def _bulk_loop(src, dst, k, sigma_y, seg_start, seg_end, seg_omega_p, seg_omega_
             omega_p, omega_m = seg_omega_p[segment], seg_omega_m[segment]
             sigma = max(seg_sigma[segment], row_sigma)
             for x in range(np.uint64(seg_start[segment]), np.uint64(seg_end[segment])):
-                r0, r1, r2, r3, r4, r5, r6, r7, r8 = _collide(
+                r0, r1, r2, r3, r4, r5, r6, r7, r8 = collide(
                     src[0, y, x],
                     src[1, y, x - one],
                     src[2, y - one, x],
@@ -249,7 +276,7 @@ def _bulk_loop(src, dst, k, sigma_y, seg_start, seg_end, seg_omega_p, seg_omega_
 
 
 @numba.njit(fastmath=True, error_model="numpy", cache=True)
-def _moments(populations):
+def node_moments(populations):
     """(delta_rho, u_x, u_y) of one node's 9 shifted populations, in float64."""
     drho = numba.float64(0.0)
     jx = numba.float64(0.0)
@@ -262,13 +289,13 @@ def _moments(populations):
 
 
 @numba.njit(fastmath=True, error_model="numpy", cache=True)
-def _equilibrium_i(i, drho, ux, uy):
+def equilibrium_i(i, drho, ux, uy):
     cu = _CX[i] * ux + _CY[i] * uy
     return _W[i] * (drho + (1.0 + drho) * (3.0 * cu + 4.5 * cu * cu - 1.5 * (ux * ux + uy * uy)))
 
 
 @numba.njit(inline="always", fastmath=True, error_model="numpy")
-def _x_edge_row(g, outlet, y, x_edges, inlet, outlet_velocity):
+def x_edge_row(g, outlet, y, x_edges, inlet, outlet_velocity):
     """Row y's left and right ghost values (post-collision populations, like the rest of the grid)."""
     nx = g.shape[2] - 2
     if x_edges == _X_PERIODIC:
@@ -283,20 +310,20 @@ def _x_edge_row(g, outlet, y, x_edges, inlet, outlet_velocity):
             elif _CX[i] == -1 and 1 <= y + _CY[i] <= ny:
                 g[i, y, nx + 1] = g[_OPP[i], y + _CY[i], nx]
     else:  # channel: non-equilibrium extrapolation at the inlet, implicit convective outlet
-        drho, ux, uy = _moments(g[:, y, 1])
+        drho, ux, uy = node_moments(g[:, y, 1])
         for i in range(9):
-            g[i, y, 0] = g[i, y, 1] + _equilibrium_i(i, drho, inlet[y - 1], 0.0) - _equilibrium_i(i, drho, ux, uy)
+            g[i, y, 0] = g[i, y, 1] + equilibrium_i(i, drho, inlet[y - 1], 0.0) - equilibrium_i(i, drho, ux, uy)
             outlet[i, y - 1] = (outlet[i, y - 1] + outlet_velocity * g[i, y, nx]) / (1.0 + outlet_velocity)
         # the outlet holds the far-field pressure (rho = 1): with a velocity inlet nothing else fixes the
         # density level, and it would drift (5% over a Schaefer-Turek run)
-        drho, ux, uy = _moments(outlet[:, y - 1])
+        drho, ux, uy = node_moments(outlet[:, y - 1])
         for i in range(9):
-            outlet[i, y - 1] += _equilibrium_i(i, 0.0, ux, uy) - _equilibrium_i(i, drho, ux, uy)
+            outlet[i, y - 1] += equilibrium_i(i, 0.0, ux, uy) - equilibrium_i(i, drho, ux, uy)
             g[i, y, nx + 1] = outlet[i, y - 1]
 
 
 @numba.njit(inline="always", fastmath=True, error_model="numpy")
-def _y_edge_column(g, x, y_edges, wall_bottom, wall_top):
+def y_edge_column(g, x, y_edges, wall_bottom, wall_top):
     """Column x's bottom and top ghost values; run after every row's x edges, so the corners see them."""
     ny, nx = g.shape[1] - 2, g.shape[2] - 2
     if y_edges == _Y_PERIODIC:
@@ -322,20 +349,20 @@ def _fill_ghosts(g, outlet, x_edges, y_edges, inlet, outlet_velocity, wall_botto
     the corners."""
     ny, nx = g.shape[1] - 2, g.shape[2] - 2
     for y in range(1, ny + 1):
-        _x_edge_row(g, outlet, y, x_edges, inlet, outlet_velocity)
+        x_edge_row(g, outlet, y, x_edges, inlet, outlet_velocity)
     for x in range(0, nx + 2):
-        _y_edge_column(g, x, y_edges, wall_bottom, wall_top)
+        y_edge_column(g, x, y_edges, wall_bottom, wall_top)
 
 
 @numba.njit(inline="always", fastmath=True, error_model="numpy")
-def _add_force(forces, b, fx, fy, torque):
+def add_force(forces, b, fx, fy, torque):
     forces[b, 0] += fx
     forces[b, 1] += fy
     forces[b, 2] += torque
 
 
 @numba.njit(inline="always", fastmath=True, error_model="numpy")
-def _store_absorbed(out, y, x, r, sigma, k):
+def store_absorbed(out, y, x, r, sigma, k):
     """Store one node's post-collision populations r, each relaxed towards the far field by sigma (zero outside the
     absorbing layers). The CPU bulk pass writes its stores out instead: a loop over r stops it vectorising."""
     for i in range(9):
@@ -343,7 +370,7 @@ def _store_absorbed(out, y, x, r, sigma, k):
 
 
 @numba.njit(inline="always", fastmath=True, error_model="numpy")
-def _body_node(n, src, dst, k, s, omega_p, omega_m, sigma_x, sigma_y, links, spin, forces, pulled, regularized):
+def body_node(n, src, dst, k, s, omega_p, omega_m, sigma_x, sigma_y, links, spin, forces, pulled, regularized):
     """Redo fluid node n next to a body: Bouzidi bounce-back for its links, then the collision; add the links'
     momentum exchange to forces[body] = (F_x, F_y, torque). `pulled` is scratch space for 9 populations."""
     node_y, node_x, start, direction, q = links.node_y, links.node_x, links.start, links.direction, links.q
@@ -373,8 +400,8 @@ def _body_node(n, src, dst, k, s, omega_p, omega_m, sigma_x, sigma_y, links, spi
         f_in = incoming + k[K_W + i]
         fx = (k[K_CX + o] - uwx) * f_out - (k[K_CX + i] - uwx) * f_in
         fy = (k[K_CY + o] - uwy) * f_out - (k[K_CY + i] - uwy) * f_in
-        _add_force(forces, b, fx, fy, arm_x[link] * fy - arm_y[link] * fx)
-    r = _collide(
+        add_force(forces, b, fx, fy, arm_x[link] * fy - arm_y[link] * fx)
+    r = collide(
         pulled[0],
         pulled[1],
         pulled[2],
@@ -389,18 +416,18 @@ def _body_node(n, src, dst, k, s, omega_p, omega_m, sigma_x, sigma_y, links, spi
         omega_m[x],
         regularized,
     )
-    _store_absorbed(dst, y, x, r, max(sigma_x[x], sigma_y[y]), k)
+    store_absorbed(dst, y, x, r, max(sigma_x[x], sigma_y[y]), k)
 
 
 @numba.njit(fastmath=True, error_model="numpy", cache=True)
 def _body_nodes(src, dst, k, omega_p, omega_m, sigma_x, sigma_y, links, spin, forces):
-    """Redo the nodes next to bodies (see _body_node). spin[body] is each body's angular velocity
+    """Redo the nodes next to bodies (see body_node). spin[body] is each body's angular velocity
     (counter-clockwise > 0)."""
     pulled = np.empty(9, dtype=src.dtype)
-    s = _scalars(k)
+    s = scalars(k)
     regularized = s.regularized != 0
     for n in range(len(links.node_y)):
-        _body_node(n, src, dst, k, s, omega_p, omega_m, sigma_x, sigma_y, links, spin, forces, pulled, regularized)
+        body_node(n, src, dst, k, s, omega_p, omega_m, sigma_x, sigma_y, links, spin, forces, pulled, regularized)
 
 
 @numba.njit(fastmath=True, error_model="numpy", cache=True)
@@ -419,12 +446,9 @@ def _advance_one(g, tmp, outlet, n_steps, k, rates, edges, links, spin_from, spi
     spin = spin_from.copy()
     src, dst = g, tmp
     for step in range(n_steps):
-        # bodies change speed linearly over the first ramp_steps (a sudden jump sends out pressure waves)
-        blend = min(1.0, (step + 1) / max(ramp_steps, 1))
-        for b in range(len(spin)):
-            spin[b] = spin_from[b] + (spin_to[b] - spin_from[b]) * blend
+        spin_at(spin_from, spin_to, ramp_blend(step, ramp_steps), spin)
         _fill_ghosts(src, outlet, x_edges, y_edges, inlet, outlet_velocity, wall_bottom, wall_top)
-        _stream_collide(src, dst, k, sigma_y, seg_start, seg_end, seg_omega_p, seg_omega_m, seg_sigma)
+        stream_collide(src, dst, k, sigma_y, seg_start, seg_end, seg_omega_p, seg_omega_m, seg_sigma)
         _body_nodes(src, dst, k, omega_p, omega_m, sigma_x, sigma_y, links, spin, forces)
         _clear_solids(dst, solid_y, solid_x)
         src, dst = dst, src
@@ -442,3 +466,22 @@ def advance(g, tmp, outlet, n_steps, k, rates, edges, links, spin_from, spin_to,
         _advance_one(
             g[e], tmp[e], outlet[e], n_steps, k, rates, edges, links, spin_from[e], spin_to[e], ramp_steps, forces[e]
         )
+
+
+# The per-node helpers cuda.py compiles again as CUDA device functions, each after the helpers it calls. add_force
+# is left out: the GPU port swaps in an atomic version.
+DEVICE_HELPERS = (
+    scalars,
+    equilibrium_parts,
+    relax_pair,
+    equilibrium_pair,
+    regularized_collision,
+    collide,
+    node_moments,
+    equilibrium_i,
+    x_edge_row,
+    y_edge_column,
+    store_absorbed,
+    body_node,
+    spin_at,
+)

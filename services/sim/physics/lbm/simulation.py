@@ -1,5 +1,6 @@
-"""A batch of identical LBM simulations (one flow set-up, one tau), advanced by the fused CPU kernels, the CUDA
-kernels or the numpy reference. State per env: the padded shifted distributions and the convective outlet's memory.
+"""A batch of identical LBM simulations (one flow set-up, one tau), advanced by the stepper of its backend
+(steppers.py: the fused CPU kernels, the CUDA kernels or the numpy reference), chosen once. State per env: the
+padded shifted distributions and the convective outlet's memory.
 
 With backend="cuda" the state lives on the GPU between calls: `advance`, `probe_density`, `view`/`load` between
 two CUDA simulations stay there; reading `g` or `outlet` brings the state to the host (and a write through them is
@@ -8,19 +9,20 @@ sent back before the next advance)."""
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Literal
 
 import numpy as np
 
-from . import kernels, reference
+from . import kernels
 from .boundary import build_links
 from .collision import TRT
 from .equilibrium import equilibrium, moments
 from .flows import Flow
 from .sponge import column_rates, far_field, rate_segments, row_sigma
+from .steppers import STEPPERS, Scheme
 
 Backend = Literal["numba", "numpy", "cuda"]
-BACKENDS = ("numba", "numpy", "cuda")
+BACKENDS = tuple(STEPPERS)
 Collision = Literal["trt", "regularized"]
 
 
@@ -47,13 +49,6 @@ class Simulation:
     ) -> None:
         if backend not in BACKENDS:
             raise ValueError(f"backend must be one of {', '.join(BACKENDS)}, not {backend!r}")
-        if backend == "cuda":
-            from . import cuda
-
-            if not cuda.available():
-                raise RuntimeError(
-                    "backend='cuda' needs a CUDA GPU with numba-cuda (or NUMBA_ENABLE_CUDASIM=1, the simulator)"
-                )
         if collision not in ("trt", "regularized"):
             raise ValueError(f"collision must be 'trt' or 'regularized', not {collision!r}")
         self.collision = collision
@@ -67,27 +62,29 @@ class Simulation:
         self.n_envs = n_envs
         self._g = np.zeros((n_envs, 9, flow.ny + 2, flow.nx + 2), dtype=self.dtype)
         self._outlet = np.zeros((n_envs, 9, flow.ny), dtype=self.dtype)
-        self._device: Any = None  # cuda.DeviceState, built on the first advance
-        self._host_stale = False  # the device holds newer populations than the host arrays
-        self._device_stale = True  # the host arrays hold newer populations than the device
         self.spin = np.zeros((n_envs, len(flow.bodies)))  # angular velocity of each body (counter-clockwise > 0)
         self.time = np.zeros(n_envs, dtype=np.int64)
-        self._tmp = np.zeros_like(self._g)
-        self._forces = np.zeros((n_envs, len(flow.bodies), 3))
-        self._k = kernels.constants(self.dtype, far_field(flow.sponge, self.dtype), collision == "regularized")
         omega_p, omega_m, sigma_x = column_rates(self.trt, flow.nx, flow.sponge, self.dtype)
-        sigma_y = row_sigma(flow.sponge, flow.ny).astype(self.dtype)
-        self._rates = (omega_p, omega_m, sigma_x, sigma_y)
-        self._kernel_rates = kernels.Rates(*self._rates, *rate_segments(omega_p, omega_m, sigma_x))
-        self._edges = kernels.Edges(
-            x_edges=int(flow.x_edges),
-            y_edges=int(flow.y_edges),
-            inlet=flow.inlet_profile(),
-            outlet_velocity=float(flow.outlet_velocity),
-            wall_bottom=float(flow.wall_velocity[0]),
-            wall_top=float(flow.wall_velocity[1]),
+        rates = (omega_p, omega_m, sigma_x, row_sigma(flow.sponge, flow.ny).astype(self.dtype))
+        scheme = Scheme(
+            flow=flow,
+            links=self.links,
+            regularized=collision == "regularized",
+            k=kernels.constants(self.dtype, far_field(flow.sponge, self.dtype), collision == "regularized"),
+            rates=rates,
+            kernel_rates=kernels.Rates(*rates, *rate_segments(omega_p, omega_m, sigma_x)),
+            edges=kernels.Edges(
+                x_edges=int(flow.x_edges),
+                y_edges=int(flow.y_edges),
+                inlet=flow.inlet_profile(),
+                outlet_velocity=float(flow.outlet_velocity),
+                wall_bottom=float(flow.wall_velocity[0]),
+                wall_top=float(flow.wall_velocity[1]),
+            ),
+            kernel_links=kernels.LinkArrays(**{name: getattr(self.links, name) for name in kernels.LinkArrays._fields}),
         )
-        self._links = kernels.LinkArrays(**{name: getattr(self.links, name) for name in kernels.LinkArrays._fields})
+        self.scheme = scheme
+        self.stepper = STEPPERS[backend](scheme, self._g, self._outlet)
         self.reset()
 
     @property
@@ -98,29 +95,20 @@ class Simulation:
     @property
     def g(self) -> np.ndarray:
         """The populations (n_envs, 9, ny + 2, nx + 2), on the host; writes to it take effect."""
-        self._sync_host()
-        self._device_stale = True
+        self.stepper.to_host()
+        self.stepper.host_changed()
         return self._g
 
     @property
     def outlet(self) -> np.ndarray:
-        self._sync_host()
-        self._device_stale = True
+        self.stepper.to_host()
+        self.stepper.host_changed()
         return self._outlet
 
-    def _sync_host(self) -> None:
-        if self._host_stale:
-            self._device.download(self._g, self._outlet)
-            self._host_stale = False
-
-    def _sync_device(self) -> None:
-        from . import cuda
-
-        if self._device is None:
-            self._device = cuda.DeviceState(self._g, self._outlet, self._k, self._rates, self._edges, self._links)
-        elif self._device_stale:
-            self._device.upload(self._g, self._outlet)
-        self._device_stale = False
+    @property
+    def state_on_device(self) -> bool:
+        """Whether the newest state is on the GPU only (the cuda backend, after an advance and before a host read)."""
+        return self.stepper.device_view(0) is not None
 
     @property
     def solid(self) -> np.ndarray:
@@ -143,36 +131,28 @@ class Simulation:
 
     def state(self, env: int = 0) -> SimulationState:
         """A copy of one env's state, on the host."""
-        self._sync_host()
+        self.stepper.to_host()
         return SimulationState(g=self._g[env].copy(), outlet=self._outlet[env].copy(), time=int(self.time[env]))
 
     def view(self, env: int = 0) -> SimulationState:
         """Like `state`, without the copy: valid until this simulation advances (for handing state to `load`).
         On the cuda backend, while the device holds the newest state, its arrays are device arrays."""
-        if self._host_stale:
-            return SimulationState(g=self._device.g[env], outlet=self._device.outlet[env], time=int(self.time[env]))
-        return SimulationState(g=self._g[env], outlet=self._outlet[env], time=int(self.time[env]))
+        g, outlet = self.stepper.device_view(env) or (self._g[env], self._outlet[env])
+        return SimulationState(g=g, outlet=outlet, time=int(self.time[env]))
 
     def load(self, env: int, state: SimulationState) -> None:
         if tuple(state.g.shape) != self._g.shape[1:]:
             raise ValueError(f"state of shape {state.g.shape} does not fit this grid {self._g.shape[1:]}")
-        if self.backend == "cuda" and hasattr(state.g, "copy_to_host"):  # device to device
-            self._sync_device()
-            self._device.g[env].copy_to_device(state.g)
-            self._device.outlet[env].copy_to_device(state.outlet)
-            self._host_stale = True
-        else:
-            self._sync_host()
+        if not self.stepper.load_on_device(env, state.g, state.outlet):
+            self.stepper.to_host()
             self._g[env] = state.g
             self._outlet[env] = state.outlet
-            self._device_stale = True
+            self.stepper.host_changed()
         self.time[env] = state.time
 
     def probe_density(self, env: int, rows: np.ndarray, columns: np.ndarray) -> np.ndarray:
         """delta_rho (float64) at fluid nodes (rows[i], columns[i]), without bringing the grid to the host."""
-        if self._host_stale:
-            return self._device.probe_density(env, rows, columns)
-        return self._g[env][:, rows + 1, columns + 1].sum(axis=0, dtype=np.float64)
+        return self.stepper.probe_density(env, rows, columns)
 
     def advance(self, n_steps: int, spin: np.ndarray | None = None, ramp_steps: int = 0) -> np.ndarray:
         """Advance every env by n_steps; returns the mean over the steps of (F_x, F_y, torque) on each body, shape
@@ -182,48 +162,13 @@ class Simulation:
             raise ValueError("n_steps must be >= 1")
         start = self.spin.copy()
         target = start if spin is None else np.broadcast_to(np.asarray(spin, dtype=np.float64), start.shape).copy()
-        if self.backend == "cuda":
-            self._sync_device()
-            self._forces[:] = self._device.advance(n_steps, start, target, ramp_steps)
-            self._host_stale = True
-        elif self.backend == "numpy":
-            self._forces[:] = 0
-            for e in range(self.n_envs):
-                for step in range(n_steps):
-                    blend = min(1.0, (step + 1) / max(ramp_steps, 1))
-                    spin_now = start[e] + (target[e] - start[e]) * blend
-                    self._g[e], forces = reference.step(
-                        self._g[e],
-                        self._outlet[e],
-                        self.flow,
-                        self.links,
-                        self._rates,
-                        spin_now,
-                        regularized=self.collision == "regularized",
-                    )
-                    self._forces[e] += forces
-            self._forces /= n_steps
-        else:
-            kernels.advance(
-                self._g,
-                self._tmp,
-                self._outlet,
-                n_steps,
-                self._k,
-                self._kernel_rates,
-                self._edges,
-                self._links,
-                start,
-                target,
-                ramp_steps,
-                self._forces,
-            )
+        forces = self.stepper.advance(n_steps, start, target, ramp_steps)
         self.spin[:] = target
         self.time += n_steps
-        return self._forces.copy()
+        return forces
 
     def macroscopic(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(delta_rho, u_x, u_y) on the fluid grid, each (n_envs, ny, nx), in float64."""
-        self._sync_host()
+        self.stepper.to_host()
         delta_rho, ux, uy = moments(np.moveaxis(self._g[:, :, 1:-1, 1:-1], 1, 0).astype(np.float64))
         return delta_rho, ux, uy
