@@ -1,0 +1,106 @@
+"""What open-loop control can do on `LinguaFluid/CylinderWake-v2`: the return and the late C_P of constant actions
+and of two-phase schedules (one xi for the first k control steps, another after), from the warm-ups xi0 = 0 and 6.
+
+These are the baselines a trained policy is judged against: the best constant action, and whether a policy that
+changes its action over the episode (closed loop, or a schedule) beats every constant. Each case is one episode of
+the registered env (120 control steps of 0.1 D/U, reward -|C_P|). Writes docs/results/cylinder-v2-open-loop/
+{results.json, table.md}.
+
+    python bench/cylinder_open_loop.py                          # the default cases, 2 processes
+    python bench/cylinder_open_loop.py --cases 22 10:20,22 --xi0 0 --processes 1
+
+A case is "xi" (constant) or "xi1:k,xi2" (xi1 for the first k control steps, then xi2).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _results import save_results
+
+ROOT = Path(__file__).resolve().parents[1]
+OUT = ROOT / "docs" / "results" / "cylinder-v2-open-loop"
+ENV_ID = "LinguaFluid/CylinderWake-v2"
+TAIL = 10  # the issue's "late C_P": the mean over the last 10 control steps
+DEFAULT_CASES = ("14", "16", "18", "20", "22", "24", "10:20,22", "10:40,22", "24:40,20", "14:30,20")
+
+
+def schedule(case: str) -> tuple[float, int, float]:
+    """"22" -> (22, 0, 22); "10:20,22" -> (10, 20, 22): xi1 for the first k steps, then xi2."""
+    try:
+        if ":" not in case:
+            return float(case), 0, float(case)
+        first, rest = case.split(":")
+        steps, second = rest.split(",")
+        return float(first), int(steps), float(second)
+    except ValueError:
+        raise SystemExit(f"a case is 'xi' or 'xi1:k,xi2', not {case!r}") from None
+
+
+def run_case(case: str, xi0: float) -> dict:
+    import gymnasium as gym
+    import linguafluid.sim.envs  # noqa: F401  (registers the ids)
+
+    first, switch, second = schedule(case)
+    env = gym.make(ENV_ID, xi0=xi0)
+    env.reset(seed=0)
+    series: list[float] = []
+    started = time.perf_counter()
+    truncated = False
+    while not truncated:
+        xi = first if len(series) < switch else second
+        _, _, _, truncated, info = env.step(np.array([xi], dtype=np.float32))
+        series.append(info["C_P"])
+    seconds = time.perf_counter() - started
+    env.close()
+    return {
+        "case": case,
+        "xi0": xi0,
+        "return": -float(np.abs(series).sum()),
+        "late_C_P": float(np.mean(series[-TAIL:])),
+        "C_P": series,
+        "seconds_per_step": seconds / len(series),
+    }
+
+
+def table(results: list[dict]) -> str:
+    lines = [
+        "| case | xi0 | return | late C_P (last 10 steps) | mean C_P, steps 1-40 | 41-80 | 81-120 |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for r in sorted(results, key=lambda r: (r["xi0"], -r["return"])):
+        thirds = " | ".join(f"{np.mean(part):.3f}" for part in np.array_split(np.array(r["C_P"]), 3))
+        lines.append(f"| {r['case']} | {r['xi0']:g} | {r['return']:.2f} | {r['late_C_P']:.3f} | {thirds} |")
+    return "\n".join(lines)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--cases", nargs="+", default=list(DEFAULT_CASES))
+    parser.add_argument("--xi0", nargs="+", type=float, default=[0.0])
+    parser.add_argument("--processes", type=int, default=2)
+    args = parser.parse_args()
+    for case in args.cases:
+        schedule(case)  # a malformed case fails before any episode runs
+    jobs = [(case, xi0) for xi0 in args.xi0 for case in args.cases]
+    results = []
+    with ProcessPoolExecutor(args.processes) as pool:
+        for result in pool.map(run_case, *zip(*jobs, strict=True)):
+            print(f"{result['case']:>10} from xi0 = {result['xi0']:g}: return {result['return']:.2f}, "
+                  f"late C_P {result['late_C_P']:.3f} ({result['seconds_per_step']:.2f} s per step)", flush=True)
+            results.append(result)
+    OUT.mkdir(parents=True, exist_ok=True)
+    save_results(OUT / "results.json", env=ENV_ID, tail=TAIL, cases=results)
+    (OUT / "table.md").write_text(table(results) + "\n")
+    print(table(results))
+
+
+if __name__ == "__main__":
+    main()
