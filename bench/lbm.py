@@ -64,7 +64,7 @@ def main() -> None:
     args = parser.parse_args()
     os.environ.setdefault("LF_LBM_CACHE_DIR", tempfile.mkdtemp(prefix="lf-lbm-bench-"))
     import numba
-    from linguafluid.sim.envs.cylinder import CylinderWakeEnv
+    from linguafluid.sim.envs.cylinder import CylinderWakeEnv, CylinderWakeVectorEnv
     from linguafluid.sim.physics.lbm import Simulation, kernels
 
     numba.set_num_threads(1)
@@ -88,7 +88,7 @@ def main() -> None:
             env.step(np.array([6.0 if step % 2 else 0.0], dtype=np.float32))
         episodes.append(time.perf_counter() - start)
     episode_s = min(episodes)
-    updates_per_episode = 30 * env._steps_per_control * cells
+    updates_per_episode = 30 * env.steps_per_control * cells
     env_mlups = updates_per_episode / episode_s / 1e6
 
     sim = env.sim
@@ -106,14 +106,13 @@ def main() -> None:
     numpy_mlups = 10 * cells / (time.perf_counter() - start) / 1e6
 
     numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
-    pair = [CylinderWakeEnv(), CylinderWakeEnv()]
-    for e in pair:
-        e.reset()
+    pair = CylinderWakeVectorEnv(2)
+    pair.reset()
     actions = np.array([[3.0], [-2.0]], dtype=np.float32)
-    CylinderWakeEnv.step_many(pair, actions)
+    pair.step(actions)
     start = time.perf_counter()
     for _ in range(10):
-        CylinderWakeEnv.step_many(pair, actions)
+        pair.step(actions)
     batched_rate = 20 / (time.perf_counter() - start)
     single_rate = 30 / episode_s
 

@@ -6,7 +6,7 @@ numba-cuda are needed.
 (1) the device's copy bandwidth (device-to-device, 1 GiB), in GB/s, and the MLUPS it allows at 72 B per update;
 (2) MLUPS of the full lattice step (edges, bulk, body nodes, forces, solids) for 1, 16 and 64 batched envs, and
     their share of that bound;
-(3) cylinder env-steps/s: N CylinderWake-v1 envs stepped together by step_many (one launch per pass for all).
+(3) cylinder env-steps/s: N CylinderWake-v1 envs in one CylinderWakeVectorEnv (one launch per pass for all).
 
 Usage: python bench/lbm_gpu.py [--envs 1 16 64] [--steps 200] [--out FILE]   (figures also in bench/results/)
 Targets (issue 17): >= 50% of the copy bound at 64 envs; >= 1,000 cylinder env-steps/s.
@@ -88,18 +88,17 @@ def lattice_mlups(geometry, n_envs: int, steps: int) -> float:  # type: ignore[n
 
 
 def env_steps_per_second(n_envs: int, control_steps: int) -> tuple[float, float]:
-    from linguafluid.sim.envs.cylinder import CylinderWakeEnv
+    from linguafluid.sim.envs.cylinder import CylinderWakeVectorEnv
 
-    envs = [CylinderWakeEnv(geometry="v1", backend="cuda") for _ in range(n_envs)]
+    envs = CylinderWakeVectorEnv(n_envs, geometry="v1", backend="cuda")
     start = time.perf_counter()
-    for env in envs:
-        env.reset()
+    envs.reset()
     reset_s = time.perf_counter() - start
     rng = np.random.default_rng(0)
-    CylinderWakeEnv.step_many(envs, rng.uniform(-4, 6, (n_envs, 1)))
+    envs.step(rng.uniform(-4, 6, (n_envs, 1)))
     start = time.perf_counter()
     for _ in range(control_steps):
-        CylinderWakeEnv.step_many(envs, rng.uniform(-4, 6, (n_envs, 1)))
+        envs.step(rng.uniform(-4, 6, (n_envs, 1)))
     return n_envs * control_steps / (time.perf_counter() - start), reset_s
 
 

@@ -1,4 +1,9 @@
-"""N envs of one task stepped together, with SB3 VecEnv auto-reset semantics (as DummyVecEnv does it)."""
+"""N envs of one task stepped together, with SB3 VecEnv auto-reset semantics, on a Gymnasium vector env.
+
+The vector env autoresets in Gymnasium's SAME_STEP mode: an env whose episode ended is reset within the step, its
+last observation and info under `final_obs` / `final_info`. That is SB3's convention (DummyVecEnv's), which the
+workers serve: the reset observation in place, the terminal observation and the terminal step's info beside it.
+"""
 
 from __future__ import annotations
 
@@ -7,6 +12,7 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
+from gymnasium.vector import AutoresetMode
 
 
 @dataclass
@@ -19,44 +25,63 @@ class BatchStep:
     infos: list[dict[str, Any]]
 
 
-class EnvBatch:
-    """Steps all envs in one call. Env classes may offer `step_many(envs, actions)` to advance them in one solver
-    call (the Burgers core is batched); the results are the same as stepping one by one."""
+def env_infos(infos: dict[str, Any], num_envs: int) -> list[dict[str, Any]]:
+    """A vector env's infos (arrays with `_key` masks, nested dicts alike) as one dict per env."""
+    per_env: list[dict[str, Any]] = [{} for _ in range(num_envs)]
+    for key, value in infos.items():
+        if key.startswith("_") or key in ("final_obs", "final_info"):
+            continue
+        mask = infos.get(f"_{key}", np.ones(num_envs, dtype=bool))
+        nested = env_infos(value, num_envs) if isinstance(value, dict) else None
+        for env in np.flatnonzero(mask):
+            per_env[env][key] = nested[env] if nested is not None else _item(value[env])
+    return per_env
 
-    def __init__(self, envs: list[gym.Env]) -> None:
-        if not envs:
-            raise ValueError("an EnvBatch needs at least one env")
-        self.envs = envs
-        self.observation_space = envs[0].observation_space
-        self.action_space = envs[0].action_space
-        self._step_many = getattr(type(envs[0].unwrapped), "step_many", None)
+
+def _item(value: Any) -> Any:
+    """numpy scalars as Python numbers (what a single env's info holds); arrays stay arrays."""
+    return value.item() if isinstance(value, np.generic) else value
+
+
+class EnvBatch:
+    """Steps a SAME_STEP vector env and hands its results out per env (SimTask.make_vec builds one)."""
+
+    def __init__(self, vector_env: gym.vector.VectorEnv) -> None:
+        if vector_env.metadata.get("autoreset_mode") is not AutoresetMode.SAME_STEP:
+            raise ValueError("an EnvBatch needs a vector env in Gymnasium's SAME_STEP autoreset mode")
+        self.vector_env = vector_env
+        self.observation_space = vector_env.single_observation_space
+        self.action_space = vector_env.single_action_space
 
     def __len__(self) -> int:
-        return len(self.envs)
+        return self.vector_env.num_envs
+
+    def first_env(self) -> Any:
+        """The first env as a single env, for pictures: SyncVectorEnv's own, or a batched env's view of it."""
+        envs = getattr(self.vector_env, "envs", None)
+        return envs[0] if envs is not None else self.vector_env.unwrapped.env_view(0)
 
     def reset(self, seeds: list[int] | None = None) -> tuple[np.ndarray, list[dict[str, Any]]]:
-        results = [env.reset(seed=None if seeds is None else seeds[i]) for i, env in enumerate(self.envs)]
-        return np.stack([obs for obs, _ in results]), [info for _, info in results]
+        observations, infos = self.vector_env.reset(seed=seeds)
+        return observations, env_infos(infos, len(self))
 
     def step(self, actions: np.ndarray) -> BatchStep:
-        if self._step_many is not None and all(env is env.unwrapped for env in self.envs):  # no wrappers to honour
-            outcomes = self._step_many(self.envs, actions)
-        else:
-            outcomes = [env.step(action) for env, action in zip(self.envs, actions, strict=True)]
-        observations, rewards, terminated, truncated, infos = (list(column) for column in zip(*outcomes, strict=True))
-        terminal = np.stack(observations)
-        for i, env in enumerate(self.envs):
-            if terminated[i] or truncated[i]:
-                observations[i], _ = env.reset()
+        observations, rewards, terminated, truncated, infos = self.vector_env.step(actions)
+        per_env = env_infos(infos, len(self))
+        terminal = observations.copy()
+        ended = np.flatnonzero(infos.get("_final_obs", np.zeros(len(self), dtype=bool)))
+        final_infos = env_infos(infos["final_info"], len(self)) if len(ended) else []
+        for env in ended:
+            terminal[env] = infos["final_obs"][env]
+            per_env[env] = final_infos[env]  # the ended step's info, not the new episode's
         return BatchStep(
-            observations=np.stack(observations),
+            observations=observations,
             rewards=np.asarray(rewards, dtype=np.float64),
             terminated=np.asarray(terminated, dtype=bool),
             truncated=np.asarray(truncated, dtype=bool),
             terminal_observations=terminal,
-            infos=infos,
+            infos=per_env,
         )
 
     def close(self) -> None:
-        for env in self.envs:
-            env.close()
+        self.vector_env.close()

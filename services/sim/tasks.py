@@ -11,6 +11,7 @@ from typing import Any
 import gymnasium as gym
 import linguafluid.sim.envs  # noqa: F401  (registers LinguaFluid ids)
 import yaml
+from gymnasium.vector import AutoresetMode
 from linguafluid.sim import frames, panels, state_boxes
 from linguafluid.sim.state_boxes import StateBox
 
@@ -22,9 +23,6 @@ class SimTask:
     # key of the physical metric in the env's info; "reward" means the env's own reward is the metric
     physical_metric: str
     make_kwargs: dict[str, Any] = field(default_factory=dict)
-    # Hand workers the bare env: its own contract is exact (truncation included), and a bare env can take the
-    # batched `step_many` path. Wrapped envs (Gymnasium's TimeLimit on Pendulum) keep their wrappers.
-    unwrap: bool = False
     state_box: StateBox | None = None  # the prompt lab's sampler, rest state and goal
     rollout_panels: Callable[[dict[str, Any]], panels.Panels] = panels.rewards_only  # evaluation plot
     frame: Callable[[gym.Env], Any] = frames.field  # the dashboard's live picture of an env (RGB array)
@@ -35,9 +33,34 @@ class SimTask:
     def compose_service(self) -> str:
         return f"sim-{self.name}"
 
+    @property
+    def max_episode_steps(self) -> int:
+        """The episode length, from the id's registration."""
+        return int(gym.spec(self.env_id).max_episode_steps or 0)
+
     def make(self, **overrides: Any) -> gym.Env:
-        env = gym.make(self.env_id, **{**self.make_kwargs, **overrides})
-        return env.unwrapped if self.unwrap else env
+        """One env, as `gymnasium.make` builds it (its registration's TimeLimit included)."""
+        return gym.make(self.env_id, **{**self.make_kwargs, **overrides})
+
+    def make_vec(self, num_envs: int, **overrides: Any) -> gym.vector.VectorEnv:
+        """num_envs envs in Gymnasium's SAME_STEP autoreset (SB3's convention): on the id's batched solver where
+        it registers one (`vector_entry_point`), else Gymnasium's SyncVectorEnv over gym.make."""
+        kwargs = {**self.make_kwargs, **overrides}
+        if gym.spec(self.env_id).vector_entry_point is not None:
+            return gym.make_vec(
+                self.env_id,
+                num_envs=num_envs,
+                vectorization_mode="vector_entry_point",
+                autoreset_mode=AutoresetMode.SAME_STEP,
+                **kwargs,
+            )
+        return gym.make_vec(
+            self.env_id,
+            num_envs=num_envs,
+            vectorization_mode="sync",
+            vector_kwargs={"autoreset_mode": AutoresetMode.SAME_STEP},
+            **kwargs,
+        )
 
     def metric(self, reward: float, info: dict[str, Any]) -> float:
         return float(reward if self.physical_metric == "reward" else info[self.physical_metric])
@@ -58,7 +81,6 @@ TASKS: dict[str, SimTask] = {
             "burgers",
             "LinguaFluid/Burgers-v0",
             physical_metric="observation_l2",
-            unwrap=True,
             state_box=state_boxes.BURGERS,
             rollout_panels=panels.burgers,
             worker_envs=4,
@@ -68,10 +90,9 @@ TASKS: dict[str, SimTask] = {
             "cylinder",
             "LinguaFluid/CylinderWake-v1",
             physical_metric="C_P",
-            unwrap=True,
             state_box=state_boxes.CYLINDER,
             rollout_panels=panels.cylinder,
-            worker_envs=2,  # one per core, stepped together (CylinderWakeEnv.step_many)
+            worker_envs=2,  # one per core, one solver call per step (CylinderWakeVectorEnv)
             compose_profile="cylinder",
         ),
     )

@@ -62,7 +62,7 @@ class SimWorker:
         self.worker_id = keys.check_name("worker", worker_id)
         self.session = session
         self.make_kwargs = dict(make_kwargs or {})
-        self.batch = EnvBatch([task.make(**self.make_kwargs) for _ in range(num_envs)])
+        self.batch = EnvBatch(task.make_vec(num_envs, **self.make_kwargs))
         # Reset once before serving: slow first resets (the LBM warm-up, JIT compiles) then happen before the
         # worker announces itself, not inside a client's request timeout.
         self.batch.reset()
@@ -75,9 +75,6 @@ class SimWorker:
         self._next_frame = 0.0
         self._watched = threading.Event()  # set while a frame subscriber matches
         self._frame_stale = True  # the envs changed since the last frame (or a new subscriber has none)
-        max_steps = getattr(self.batch.envs[0].spec, "max_episode_steps", None) or getattr(
-            self.batch.envs[0].unwrapped, "max_steps", 0
-        )
         # the largest request a client of this worker can need: one float64 action vector per env
         self.max_payload = REQUEST_OVERHEAD + 8 * num_envs * int(np.prod(self.batch.action_space.shape))
         self._operations = self._operation_handlers()
@@ -95,7 +92,7 @@ class SimWorker:
             num_envs=num_envs,
             observation_space=box_to_proto(self.batch.observation_space),
             action_space=box_to_proto(self.batch.action_space),
-            max_episode_steps=int(max_steps or 0),
+            max_episode_steps=task.max_episode_steps,
             physical_metric=task.physical_metric,
             make_kwargs_json=json.dumps(self.make_kwargs, sort_keys=True),
         )
@@ -174,7 +171,7 @@ class SimWorker:
             return
         self._next_frame, self._frame_stale = now + self._frame_interval, False
         try:
-            image = self.task.frame(self.batch.envs[0])
+            image = self.task.frame(self.batch.first_env())
         except Exception:  # a picture must never stop the serving
             log.exception("could not draw a frame")
             self._next_frame = now + 60.0

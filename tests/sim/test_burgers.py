@@ -7,7 +7,6 @@ import linguafluid.sim.envs  # noqa: F401  (registers the ids)
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
-from linguafluid.sim.envs.burgers import BurgersEnv
 from linguafluid.sim.physics.burgers import (
     BurgersConfig,
     BurgersSolver,
@@ -173,9 +172,9 @@ def test_a_blow_up_terminates_on_the_last_finite_state_and_never_pays() -> None:
     assert info["diverged"] and np.all(np.isfinite(obs)) and np.isfinite(reward)
     assert reward == pytest.approx(-info["observation_l2"] * (100 - step + 1))  # charged for every step left
     assert sum(rewards) < -info["observation_l2"] * 100 * 0.9  # worse than sitting at that state all episode
-    batch = [gym.make("LinguaFluid/Burgers-v0").unwrapped for _ in range(2)]
-    for e in batch:
-        e.reset(seed=0)
+    vector = gym.make_vec("LinguaFluid/Burgers-v0", num_envs=2, vectorization_mode="vector_entry_point")
+    vector.reset(seed=[0, 0])
     for _ in range(step):
-        results = BurgersEnv.step_many(batch, np.stack([push, push]))
-    assert all(r[2] and r[4]["diverged"] for r in results)  # the batched path agrees
+        _, rewards_now, terminated_now, _, infos = vector.step(np.stack([push, push]))
+    assert terminated_now.all() and infos["diverged"].all()  # the batched solver agrees
+    assert rewards_now.tolist() == [reward, reward]

@@ -78,19 +78,6 @@ def test_xi0_option_starts_from_another_warm_up(env: CylinderWakeEnv) -> None:
     assert not np.allclose(still[:-1], spun[:-1])  # the wake is different after a spun-up warm-up
 
 
-def test_step_many_matches_stepping_one_by_one() -> None:
-    envs = [CylinderWakeEnv(), CylinderWakeEnv()]
-    singles = [CylinderWakeEnv(), CylinderWakeEnv()]
-    for e in (*envs, *singles):
-        e.reset()
-    actions = np.array([[-4.0], [5.0]], dtype=np.float32)
-    batched = CylinderWakeEnv.step_many(envs, actions)
-    one_by_one = [e.step(a) for e, a in zip(singles, actions, strict=True)]
-    for (obs_b, rew_b, *_), (obs_s, rew_s, *_) in zip(batched, one_by_one, strict=True):
-        np.testing.assert_array_equal(obs_b, obs_s)
-        assert rew_b == rew_s
-
-
 def test_bad_input_is_refused(env: CylinderWakeEnv) -> None:
     env.reset()
     with pytest.raises(ValueError, match="finite"):

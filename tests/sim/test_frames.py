@@ -7,6 +7,7 @@ import io
 import numpy as np
 import pytest
 from linguafluid.sim import frames
+from linguafluid.sim.batch import EnvBatch
 from linguafluid.sim.tasks import TASKS
 from linguafluid.sim.transport import MAX_MESSAGE_BYTES
 from PIL import Image
@@ -41,3 +42,19 @@ def test_every_task_draws_a_frame_that_encodes_as_png(task: str) -> None:
     np.testing.assert_array_equal(decoded, image)
     # a frame travels on Zenoh, whose sessions drop messages over MAX_MESSAGE_BYTES: even raw, it fits with room
     assert len(encoded) <= image.nbytes + 4096 and image.nbytes < MAX_MESSAGE_BYTES // 4
+
+
+@pytest.mark.parametrize("task", sorted(TASKS))
+def test_a_workers_batch_draws_its_first_env(task: str) -> None:
+    """The worker draws the first env of its vector env (SyncVectorEnv's own env, or a batched env's view of it):
+    the same picture as a single env seeded and stepped alike."""
+    batch = EnvBatch(TASKS[task].make_vec(2))
+    batch.reset(seeds=[3, 4])
+    action = batch.action_space.high * 0.5
+    batch.step(np.stack([action, action]))
+    single = TASKS[task].make()
+    single.reset(seed=3)
+    single.step(action)
+    picture = TASKS[task].frame(batch.first_env())
+    np.testing.assert_array_equal(picture, TASKS[task].frame(single))
+    assert picture.std() > 0

@@ -1,6 +1,6 @@
 """The CUDA kernels (Simulation(backend="cuda")) against the numpy reference, on numba's CUDA simulator: every
 edge kind, moving bodies, both collisions, state carried between calls, batches, and device-to-device state
-hand-over (what CylinderWakeEnv.step_many does). Grids are small: the simulator runs each GPU thread in Python."""
+hand-over. Grids are small: the simulator runs each GPU thread in Python."""
 
 from __future__ import annotations
 
@@ -51,7 +51,7 @@ def test_cuda_batches_probes_and_device_to_device_hand_over() -> None:
     on_device = batch.probe_density(1, rows, columns)  # read on the device: the grid stays there
     assert batch.state_on_device
     np.testing.assert_allclose(on_device, cpu.probe_density(0, rows, columns), atol=1e-5)
-    single.load(0, batch.view(1))  # device to device (the spin goes with it, as in step_many)
+    single.load(0, batch.view(1))  # device to device
     single.spin[0] = batch.spin[1]
     np.testing.assert_allclose(single.g[0], cpu.g[0], atol=1e-5)
     np.testing.assert_allclose(single.advance(2)[0], cpu.advance(2)[0], atol=1e-4)  # and it goes on from there

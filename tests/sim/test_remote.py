@@ -235,7 +235,9 @@ def test_state_stream_and_sigterm() -> None:
         assert procs[0].stop() == 0  # SIGTERM: clean exit
 
 
-def test_burgers_worker_steps_its_envs_in_one_batched_call() -> None:
+def test_burgers_worker_serves_its_vector_env_bit_for_bit() -> None:
+    """The worker steps BurgersVectorEnv (one solver call for its 3 envs); the trainer sees what DummyVecEnv over
+    3 single envs gives, bit for bit, across the episode's end (SB3's terminal_observation included)."""
     with workers("burgers", [("b0", 3)]) as procs:
         env = RemoteVecEnv("burgers", connect=[procs[0].endpoint], timeout=5.0)
         local = DummyVecEnv([lambda: gym.make("LinguaFluid/Burgers-v0") for _ in range(3)])
@@ -243,13 +245,20 @@ def test_burgers_worker_steps_its_envs_in_one_batched_call() -> None:
             env.seed(5)
             local.seed(5)
             np.testing.assert_array_equal(env.reset(), local.reset())
-            actions = np.random.default_rng(1).uniform(-1, 1, (3, 8)).astype(np.float32)
-            obs_r, rew_r, _, info_r = env.step(actions)
-            obs_l, rew_l, _, info_l = local.step(actions)
-            np.testing.assert_allclose(obs_r, obs_l, atol=1e-6)
-            np.testing.assert_allclose(rew_r, rew_l, atol=1e-6)
+            rng = np.random.default_rng(1)
+            for step in range(101):
+                actions = rng.uniform(-1, 1, (3, 8)).astype(np.float32)
+                obs_r, rew_r, done_r, info_r = env.step(actions)
+                obs_l, rew_l, done_l, info_l = local.step(actions)
+                np.testing.assert_array_equal(obs_r, obs_l)
+                np.testing.assert_array_equal(rew_r, rew_l)
+                np.testing.assert_array_equal(done_r, done_l)
+                assert info_r[0]["observation_l2"] == info_l[0]["observation_l2"]
+                assert done_r.all() == (step == 99)
+                if step == 99:
+                    np.testing.assert_array_equal(info_r[1]["terminal_observation"], info_l[1]["terminal_observation"])
+                    assert info_r[2]["TimeLimit.truncated"] and info_l[2]["TimeLimit.truncated"]
             assert info_r[0]["state"].shape == (256,)
-            assert info_r[0]["observation_l2"] == pytest.approx(info_l[0]["observation_l2"], abs=1e-9)
         finally:
             env.close()
             local.close()

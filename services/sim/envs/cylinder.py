@@ -45,7 +45,9 @@ from typing import Any, ClassVar
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
+from gymnasium.vector import AutoresetMode
 from linguafluid.settings import LbmSettings
+from linguafluid.sim.envs.vector import BatchedVectorEnv
 from linguafluid.sim.physics.lbm import Simulation, SimulationState
 from linguafluid.sim.physics.lbm.flows import WakeGeometry
 from linguafluid.sim.render import colormap_image
@@ -82,27 +84,23 @@ GEOMETRIES: dict[str, WakeGeometry] = {
 }
 
 
-class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": 20}
+class WakeBatch:
+    """n envs of the cylinder task in one Simulation: the physics and the per-env bookkeeping that
+    CylinderWakeEnv (n = 1) and CylinderWakeVectorEnv (n envs, one solver call per step) share."""
+
     _warmups: ClassVar[dict[str, SimulationState]] = {}  # in-memory copies of the on-disk cache
 
     def __init__(
         self,
+        n_envs: int,
         *,
-        xi0: float = 0.0,
-        geometry: WakeGeometry | str = "v0",
-        dtype: str = "float32",
-        backend: str = "numba",
-        render_mode: str | None = None,
-        xi_range: tuple[float, float] = (XI_MIN, XI_MAX),
-        control_steps: int = CONTROL_STEPS,
-        control_interval: float = CONTROL_INTERVAL,
+        geometry: WakeGeometry | str,
+        dtype: str,
+        backend: str,
+        xi_range: tuple[float, float],
+        control_steps: int,
+        control_interval: float,
     ) -> None:
-        """geometry: a WakeGeometry, or the name of a registered one ("v0", "v1"); backend: the solver's, "numba"
-        (CPU) or "cuda" (GPU, the state staying on the device between steps); xi_range: the action box;
-        control_steps, control_interval: the episode is truncated after this many control steps of this many D/U."""
-        if render_mode not in (None, "rgb_array"):
-            raise ValueError(f"render_mode must be None or 'rgb_array', not {render_mode!r}")
         if isinstance(geometry, str):
             if geometry not in GEOMETRIES:
                 raise ValueError(f"unknown geometry {geometry!r}; known: {', '.join(GEOMETRIES)}")
@@ -115,17 +113,10 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
             raise ValueError(f"control_steps must be at least 1, got {control_steps}")
         if not control_interval > 0:
             raise ValueError(f"control_interval must be positive, got {control_interval}")
-        self.xi0 = self._check_xi(xi0, "xi0")
         if backend not in ("numba", "cuda"):
             raise ValueError(f"backend must be 'numba' or 'cuda', not {backend!r}")
-        self.sim = Simulation(
-            self.geometry.flow(),
-            self.geometry.tau,
-            dtype=np.dtype(dtype).type,
-            collision=self.geometry.collision,
-            backend=backend,  # type: ignore[arg-type]
-        )
-        self.render_mode = render_mode
+        self._dtype, self._backend = np.dtype(dtype).type, backend
+        self.sim = self._simulation(n_envs)
         self.action_space = spaces.Box(self.xi_min, self.xi_max, (1,), np.float32)
         n_probes = len(PROBE_X) * len(PROBE_Y)
         self.observation_space = spaces.Box(-np.inf, np.inf, (n_probes + 1,), np.float32)
@@ -134,13 +125,24 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
         px, py = np.meshgrid(np.array(PROBE_X) * g.diameter + g.rear_x, np.array(PROBE_Y) * g.diameter + axis_y)
         self._probes = (np.rint(py.ravel()).astype(int), np.rint(px.ravel()).astype(int))
         self.control_interval = control_interval
-        self._steps_per_control = round(control_interval * g.steps_per_time_unit)
+        self.steps_per_control = round(control_interval * g.steps_per_time_unit)
         self._ramp_steps = round(ACTION_RAMP * g.steps_per_time_unit)
-        self._xi = self.xi0
-        self._steps = 0
         self.max_steps = control_steps
+        self.xi = np.zeros(n_envs)
+        self.steps = np.zeros(n_envs, dtype=int)
 
-    def _check_xi(self, value: float, name: str) -> float:
+    def _simulation(self, n_envs: int) -> Simulation:
+        g = self.geometry
+        return Simulation(
+            g.flow(),
+            g.tau,
+            n_envs=n_envs,
+            dtype=self._dtype,
+            collision=g.collision,
+            backend=self._backend,  # type: ignore[arg-type]
+        )
+
+    def check_xi(self, value: float, name: str) -> float:
         value = float(value)
         if not np.isfinite(value) or not self.xi_min <= value <= self.xi_max:
             raise ValueError(f"{name} must be a finite number in [{self.xi_min}, {self.xi_max}], got {value}")
@@ -155,7 +157,7 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
         text = f"v{CACHE_VERSION} {self.geometry!r} xi0={xi0!r} {self.sim.dtype} end={WARMUP_END} spin_up={SPIN_UP}"
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
-    def _warmup(self, xi0: float) -> SimulationState:
+    def warmup(self, xi0: float) -> SimulationState:
         key = self._warmup_key(xi0)
         if key in self._warmups:
             return self._warmups[key]
@@ -177,7 +179,8 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
         return state
 
     def _compute_warmup(self, xi0: float) -> SimulationState:
-        sim, g = self.sim, self.geometry
+        """On a simulation of one env (this batch's own when it has one env): the same for every batch size."""
+        sim, g = (self.sim if self.sim.n_envs == 1 else self._simulation(1)), self.geometry
         sim.reset()
         sim.spin[:] = 0.0
         spin_up = round(SPIN_UP * g.steps_per_time_unit)
@@ -191,30 +194,28 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
                 bar.update(int(sim.time[0]) - done)
         return sim.state()
 
-    # --- gym API -------------------------------------------------------------------------------------------
-    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):  # type: ignore[override]
-        """options: {"xi0": value} starts this episode from the warm-up at that rotation rate."""
-        super().reset(seed=seed)
-        xi0 = self._check_xi((options or {}).get("xi0", self.xi0), "xi0")
-        self.sim.load(0, self._warmup(xi0))
-        self.sim.spin[0] = [0.0, self.spin_of(xi0)]
-        self._xi, self._steps = xi0, 0
-        self._last = self._measure(None)
-        return self._observation(), self._last
+    # --- one env's episode ---------------------------------------------------------------------------------
+    def reset(self, env: int, xi0: float) -> tuple[np.ndarray, dict[str, Any]]:
+        xi0 = self.check_xi(xi0, "xi0")
+        self.sim.load(env, self.warmup(xi0))
+        self.sim.spin[env] = [0.0, self.spin_of(xi0)]
+        self.xi[env], self.steps[env] = xi0, 0
+        return self.observation(env), self.measure(env, None)
 
-    def _observation(self) -> np.ndarray:
-        delta_rho = self.sim.probe_density(0, *self._probes)
+    def observation(self, env: int) -> np.ndarray:
+        delta_rho = self.sim.probe_density(env, *self._probes)
         pressure = (delta_rho / 3) / (0.5 * self.geometry.inflow**2)
-        return np.append(pressure, self._xi / self.xi_max).astype(np.float32)
+        return np.append(pressure, self.xi[env] / self.xi_max).astype(np.float32)
 
-    def _measure(self, forces: np.ndarray | None) -> dict[str, Any]:
+    def measure(self, env: int, forces: np.ndarray | None) -> dict[str, Any]:
         g = self.geometry
         scale = g.inflow**2 * g.diameter  # rho U^2 D with rho = 1
         if forces is None:  # at reset: no control step has been taken yet
             forces = np.zeros((2, 3))
         coefficients = forces[:, :2] / scale
         torque = forces[1, 2] / (scale * g.diameter)
-        power = -forces[1, 2] * self.spin_of(self._xi) / (scale * g.inflow)
+        xi = float(self.xi[env])
+        power = -forces[1, 2] * self.spin_of(xi) / (scale * g.inflow)
         return {
             "C_P": float(coefficients[:, 0].sum()),
             "C_P_body": float(coefficients[0, 0]),
@@ -222,72 +223,150 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
             "forces": coefficients,
             "torque": float(torque),
             "control_power": float(power),
-            "xi": self._xi,
-            "time": float(self.sim.time[0] / g.steps_per_time_unit),
+            "xi": xi,
+            "time": float(self.sim.time[env] / g.steps_per_time_unit),
         }
 
-    def _target(self, action: np.ndarray) -> float:
+    def target(self, action: np.ndarray) -> float:
         value = float(np.asarray(action, dtype=np.float64).reshape(-1)[0])
         if not np.isfinite(value):
             raise ValueError(f"action must be finite, got {value}")
         return float(np.clip(value, self.xi_min, self.xi_max))
 
-    def step(self, action: np.ndarray):  # type: ignore[override]
-        self._xi = self._target(action)
-        forces = self.sim.advance(
-            self._steps_per_control, spin=np.array([[0.0, self.spin_of(self._xi)]]), ramp_steps=self._ramp_steps
-        )
-        return self._finish_step(forces[0])
+    # --- a control step of every env -------------------------------------------------------------------------
+    def advance(self, targets: dict[int, float]) -> np.ndarray:
+        """Set each listed env's xi, then advance every env one control step in one solver call (an env not
+        listed keeps its spin). The mean forces per env and body, (n_envs, 2, 3)."""
+        for env, xi in targets.items():
+            self.xi[env] = xi
+        spin = np.array([[0.0, self.spin_of(float(xi))] for xi in self.xi])
+        return self.sim.advance(self.steps_per_control, spin=spin, ramp_steps=self._ramp_steps)
 
-    def _finish_step(self, forces: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        self._steps += 1
-        self._last = self._measure(forces)
-        if not np.isfinite(self._last["C_P"]):
-            raise FloatingPointError(f"the flow diverged at tU/D = {self._last['time']:.2f} (xi = {self._xi})")
-        return self._observation(), -abs(self._last["C_P"]), False, self._steps >= self.max_steps, self._last
+    def finish(self, env: int, forces: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        self.steps[env] += 1
+        info = self.measure(env, forces)
+        if not np.isfinite(info["C_P"]):
+            raise FloatingPointError(f"the flow diverged at tU/D = {info['time']:.2f} (xi = {info['xi']})")
+        return self.observation(env), -abs(info["C_P"]), False, bool(self.steps[env] >= self.max_steps), info
 
-    @staticmethod
-    def step_many(envs: list[CylinderWakeEnv], actions: np.ndarray) -> list[tuple]:
-        """Step several envs in one batched solver call, one env per thread: the same results as `env.step`."""
-        batch = _batch_simulation(envs[0], len(envs))
-        for e, env in enumerate(envs):
-            batch.load(e, env.sim.view())
-            batch.spin[e] = env.sim.spin[0]
-            env._xi = env._target(actions[e])
-        target = np.array([[0.0, env.spin_of(env._xi)] for env in envs])
-        forces = batch.advance(envs[0]._steps_per_control, spin=target, ramp_steps=envs[0]._ramp_steps)
-        results = []
-        for e, env in enumerate(envs):
-            env.sim.load(0, batch.view(e))
-            env.sim.spin[0] = target[e]
-            results.append(env._finish_step(forces[e]))
-        return results
-
-    def render(self) -> np.ndarray | None:  # type: ignore[override]
-        return self.image() if self.render_mode == "rgb_array" else None
-
-    def image(self) -> np.ndarray:
+    def image(self, env: int) -> np.ndarray:
         """Vorticity (in U/D, blue clockwise, red counter-clockwise, clipped at +-10) with the bodies in grey."""
         _, ux, uy = self.sim.macroscopic()
-        vorticity = (np.gradient(uy[0], axis=1) - np.gradient(ux[0], axis=0)) * self.geometry.steps_per_time_unit
+        vorticity = (np.gradient(uy[env], axis=1) - np.gradient(ux[env], axis=0)) * self.geometry.steps_per_time_unit
         image = colormap_image(vorticity[::-1], -10.0, 10.0, "RdBu_r", min_size=0)
         image[self.sim.solid[::-1]] = (90, 90, 90)
         return image
 
 
-_batches: dict[tuple, Simulation] = {}
+class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
+    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": 20}
+    _warmups = WakeBatch._warmups  # the shared in-memory warm-up cache (tests clear it)
 
-
-def _batch_simulation(env: CylinderWakeEnv, n: int) -> Simulation:
-    key = (env.geometry, env.sim.dtype, env.sim.backend, n)
-    if key not in _batches:
-        _batches.clear()  # one batch size at a time; each holds n full grids
-        _batches[key] = Simulation(
-            env.geometry.flow(),
-            env.geometry.tau,
-            n_envs=n,
-            dtype=env.sim.dtype.type,
-            collision=env.geometry.collision,
-            backend=env.sim.backend,
+    def __init__(
+        self,
+        *,
+        xi0: float = 0.0,
+        geometry: WakeGeometry | str = "v0",
+        dtype: str = "float32",
+        backend: str = "numba",
+        render_mode: str | None = None,
+        xi_range: tuple[float, float] = (XI_MIN, XI_MAX),
+        control_steps: int = CONTROL_STEPS,
+        control_interval: float = CONTROL_INTERVAL,
+    ) -> None:
+        """geometry: a WakeGeometry, or the name of a registered one ("v0", "v1", "v2"); backend: the solver's,
+        "numba" (CPU) or "cuda" (GPU, the state staying on the device between steps); xi_range: the action box;
+        control_steps, control_interval: the episode is truncated after this many control steps of this many D/U."""
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode must be None or 'rgb_array', not {render_mode!r}")
+        self.batch = WakeBatch(
+            1,
+            geometry=geometry,
+            dtype=dtype,
+            backend=backend,
+            xi_range=xi_range,
+            control_steps=control_steps,
+            control_interval=control_interval,
         )
-    return _batches[key]
+        self.geometry, self.sim = self.batch.geometry, self.batch.sim
+        self.xi_min, self.xi_max = self.batch.xi_min, self.batch.xi_max
+        self.xi0 = self.batch.check_xi(xi0, "xi0")
+        self.render_mode = render_mode
+        self.action_space = self.batch.action_space
+        self.observation_space = self.batch.observation_space
+        self.control_interval = control_interval
+        self.max_steps = control_steps
+        self.steps_per_control = self.batch.steps_per_control
+
+    def spin_of(self, xi: float) -> float:
+        return self.batch.spin_of(xi)
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):  # type: ignore[override]
+        """options: {"xi0": value} starts this episode from the warm-up at that rotation rate."""
+        super().reset(seed=seed)
+        return self.batch.reset(0, (options or {}).get("xi0", self.xi0))
+
+    def step(self, action: np.ndarray):  # type: ignore[override]
+        forces = self.batch.advance({0: self.batch.target(action)})
+        return self.batch.finish(0, forces[0])
+
+    def render(self) -> np.ndarray | None:  # type: ignore[override]
+        return self.image() if self.render_mode == "rgb_array" else None
+
+    def image(self) -> np.ndarray:
+        return self.batch.image(0)
+
+
+class CylinderWakeVectorEnv(BatchedVectorEnv):
+    """`num_envs` cylinder envs in one Simulation, each step one solver call (numba runs one env per thread).
+    Equal, bit for bit, to as many CylinderWakeEnv seeded alike; Gymnasium's `vector_entry_point` of the ids."""
+
+    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": 20}
+
+    def __init__(
+        self,
+        num_envs: int = 1,
+        *,
+        xi0: float = 0.0,
+        geometry: WakeGeometry | str = "v0",
+        dtype: str = "float32",
+        backend: str = "numba",
+        render_mode: str | None = None,
+        xi_range: tuple[float, float] = (XI_MIN, XI_MAX),
+        control_steps: int = CONTROL_STEPS,
+        control_interval: float = CONTROL_INTERVAL,
+        max_episode_steps: int | None = None,
+        autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
+    ) -> None:
+        """As CylinderWakeEnv; max_episode_steps (what the registration passes) must equal control_steps."""
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode must be None or 'rgb_array', not {render_mode!r}")
+        if max_episode_steps not in (None, control_steps):
+            raise ValueError(f"max_episode_steps {max_episode_steps} differs from control_steps {control_steps}")
+        self.batch = WakeBatch(
+            num_envs,
+            geometry=geometry,
+            dtype=dtype,
+            backend=backend,
+            xi_range=xi_range,
+            control_steps=control_steps,
+            control_interval=control_interval,
+        )
+        super().__init__(num_envs, self.batch.observation_space, self.batch.action_space, autoreset_mode)
+        self.xi0 = self.batch.check_xi(xi0, "xi0")
+        self.render_mode = render_mode
+
+    def reset_env(self, env: int, options: dict[str, Any]) -> tuple[np.ndarray, dict[str, Any]]:
+        return self.batch.reset(env, options.get("xi0", self.xi0))
+
+    def step_envs(self, actions: np.ndarray, stepping: np.ndarray) -> dict[int, tuple]:
+        targets = {int(env): self.batch.target(actions[env]) for env in np.flatnonzero(stepping)}
+        forces = self.batch.advance(targets)
+        return {env: self.batch.finish(env, forces[env]) for env in targets}
+
+    def image(self, env: int = 0) -> np.ndarray:
+        """One env's picture (what the single env's `image()` draws)."""
+        return self.batch.image(env)
+
+    def render(self) -> tuple[np.ndarray, ...] | None:
+        return tuple(self.batch.image(env) for env in range(self.num_envs)) if self.render_mode else None

@@ -211,7 +211,9 @@ class BurgersSolver:
     def step(self, u: np.ndarray, action: np.ndarray, steps: int | None = None) -> np.ndarray:
         """Advance states u (B, n) by one control interval under actions (B, n_actuators), held constant."""
         u = np.atleast_2d(u)
-        forcing_hat = np.atleast_2d(action) @ self.actuator_modes
+        # einsum's own loop, not BLAS: BLAS picks gemv or gemm by batch size and they sum in different orders, so a
+        # row's forcing would change in its last bits with the batch around it (einsum: the same at any size)
+        forcing_hat = np.einsum("bk,km->bm", np.atleast_2d(action), self.actuator_modes)
         v = np.fft.rfft(u, axis=-1)
         v = self.advance_spectral(v, forcing_hat, self.config.substeps if steps is None else steps)
         return np.fft.irfft(v, n=self.n, axis=-1)

@@ -1,0 +1,128 @@
+"""The base of LinguaFluid's vector envs: N envs of one task advanced together by one batched solver.
+
+A subclass holds the batch's state and says how to reset some envs and how to step those that are stepping. This
+class adds Gymnasium 1.x's vector conventions on top:
+- autoreset per env. NEXT_STEP (Gymnasium's default): the step after an episode ends resets that env, ignores its
+  action and reports reward 0. SAME_STEP: the env is reset within the step that ended it, its last observation and
+  info under `infos["final_obs"]` and `infos["final_info"]` (what SB3 and our workers want).
+- seeds as SyncVectorEnv takes them: an int seeds env i with seed + i, a list gives one per env.
+- infos as one dict of arrays, each with its `_key` mask.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium.utils import seeding
+from gymnasium.vector import AutoresetMode
+from gymnasium.vector.utils import batch_space
+
+Step = tuple[np.ndarray, float, bool, bool, dict[str, Any]]
+
+
+class EnvView:
+    """One env of a batched vector env, seen as a single env by what only draws it (the dashboard's frames)."""
+
+    def __init__(self, vector_env: BatchedVectorEnv, env: int) -> None:
+        self.vector_env, self.env = vector_env, env
+
+    @property
+    def unwrapped(self) -> EnvView:
+        return self
+
+    def image(self) -> np.ndarray:
+        return self.vector_env.image(self.env)
+
+
+class BatchedVectorEnv(gym.vector.VectorEnv):
+    def __init__(
+        self,
+        num_envs: int,
+        single_observation_space: gym.spaces.Box,
+        single_action_space: gym.spaces.Box,
+        autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
+    ) -> None:
+        if num_envs < 1:
+            raise ValueError(f"num_envs must be at least 1, got {num_envs}")
+        mode = AutoresetMode(autoreset_mode)
+        if mode is AutoresetMode.DISABLED:
+            raise ValueError("autoreset_mode must be NEXT_STEP or SAME_STEP")
+        self.num_envs = num_envs
+        self.single_observation_space = single_observation_space
+        self.single_action_space = single_action_space
+        self.observation_space = batch_space(single_observation_space, num_envs)
+        self.action_space = batch_space(single_action_space, num_envs)
+        self.metadata = {**getattr(type(self), "metadata", {}), "autoreset_mode": mode}
+        self.autoreset_mode = mode
+        self.rngs: list[np.random.Generator] = [seeding.np_random()[0] for _ in range(num_envs)]
+        self._observations = np.zeros(self.observation_space.shape, dtype=single_observation_space.dtype)
+        self._ended = np.zeros(num_envs, dtype=bool)
+
+    # --- what a subclass provides ---------------------------------------------------------------------------
+    def image(self, env: int) -> np.ndarray:
+        """One env's picture, as the single env's `image()` draws it."""
+        raise NotImplementedError
+
+    def env_view(self, env: int) -> EnvView:
+        return EnvView(self, env)
+
+    def reset_env(self, env: int, options: dict[str, Any]) -> tuple[np.ndarray, dict[str, Any]]:
+        """Start a new episode in one env (its generator is `self.rngs[env]`, already seeded)."""
+        raise NotImplementedError
+
+    def step_envs(self, actions: np.ndarray, stepping: np.ndarray) -> dict[int, Step]:
+        """Advance the envs where `stepping` is true by their rows of `actions`, in one solver call; the others'
+        rows are to be ignored. Returns (observation, reward, terminated, truncated, info) per stepped env."""
+        raise NotImplementedError
+
+    # --- Gymnasium's VectorEnv ------------------------------------------------------------------------------
+    def reset(
+        self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        options = dict(options or {})
+        mask = np.asarray(options.pop("reset_mask", np.ones(self.num_envs, dtype=bool)), dtype=bool)
+        if mask.shape != (self.num_envs,):
+            raise ValueError(f"reset_mask must have shape ({self.num_envs},), got {mask.shape}")
+        seeds = self._seeds(seed)
+        infos: dict[str, Any] = {}
+        for env in np.flatnonzero(mask):
+            if seeds[env] is not None:
+                self.rngs[env], _ = seeding.np_random(seeds[env])
+            self._observations[env], info = self.reset_env(int(env), options)
+            infos = self._add_info(infos, info, int(env))
+        self._ended[mask] = False
+        return self._observations.copy(), infos
+
+    def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
+        actions = np.asarray(actions)
+        if actions.shape != self.action_space.shape:
+            raise ValueError(f"actions must have shape {self.action_space.shape}, got {actions.shape}")
+        rewards = np.zeros(self.num_envs)
+        terminated = np.zeros(self.num_envs, dtype=bool)
+        truncated = np.zeros(self.num_envs, dtype=bool)
+        infos: dict[str, Any] = {}
+        restarting = self._ended if self.autoreset_mode is AutoresetMode.NEXT_STEP else np.zeros_like(self._ended)
+        stepped = self.step_envs(actions, ~restarting)
+        for env in range(self.num_envs):
+            if restarting[env]:
+                self._observations[env], info = self.reset_env(env, {})
+            else:
+                self._observations[env], rewards[env], terminated[env], truncated[env], info = stepped[env]
+                if self.autoreset_mode is AutoresetMode.SAME_STEP and (terminated[env] or truncated[env]):
+                    final = {"final_obs": self._observations[env].copy(), "final_info": info}
+                    infos = self._add_info(infos, final, env)
+                    self._observations[env], info = self.reset_env(env, {})
+            infos = self._add_info(infos, info, env)
+        self._ended = terminated | truncated
+        return self._observations.copy(), rewards, terminated, truncated, infos
+
+    def _seeds(self, seed: int | list[int | None] | None) -> list[int | None]:
+        if seed is None:
+            return [None] * self.num_envs
+        if isinstance(seed, int | np.integer):
+            return [int(seed) + env for env in range(self.num_envs)]
+        if len(seed) != self.num_envs:
+            raise ValueError(f"{len(seed)} seeds for {self.num_envs} envs")
+        return list(seed)

@@ -1,0 +1,96 @@
+"""The batched simulators as Gymnasium vector envs: `gym.make_vec(id, vectorization_mode="vector_entry_point")`
+gives, bit for bit, what Gymnasium's own SyncVectorEnv gives over as many single envs seeded alike, autoresets
+included, in both of Gymnasium's autoreset modes."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import linguafluid.sim.envs  # noqa: F401  (registers the ids)
+import numpy as np
+import pytest
+from gymnasium.vector import AutoresetMode
+from linguafluid.sim.envs import ENV_IDS
+from linguafluid.sim.envs.burgers import BurgersVectorEnv
+from linguafluid.sim.envs.cylinder import CylinderWakeVectorEnv
+
+
+def _assert_same_infos(ours: dict, theirs: dict) -> None:
+    assert set(ours) == set(theirs)
+    for key, value in theirs.items():
+        if isinstance(value, dict):
+            _assert_same_infos(ours[key], value)
+        elif isinstance(value, np.ndarray) and value.dtype == object:  # final_obs, final_info: one entry per env
+            assert len(ours[key]) == len(value)
+            for mine, theirs_entry in zip(ours[key], value, strict=True):
+                if isinstance(theirs_entry, dict):
+                    _assert_same_infos(mine, theirs_entry)
+                else:
+                    np.testing.assert_array_equal(mine, theirs_entry, err_msg=key)
+        else:
+            np.testing.assert_array_equal(np.asarray(ours[key]), np.asarray(value), err_msg=key)
+
+
+def _compare(env_id: str, num_envs: int, steps: int, mode: AutoresetMode, actions_of) -> None:  # type: ignore[no-untyped-def]
+    ours = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point", autoreset_mode=mode)
+    reference = gym.make_vec(
+        env_id, num_envs=num_envs, vectorization_mode="sync", vector_kwargs={"autoreset_mode": mode}
+    )
+    assert ours.metadata["autoreset_mode"] is mode
+    assert ours.single_action_space == reference.single_action_space
+    assert ours.observation_space == reference.observation_space
+    obs, infos = ours.reset(seed=7)
+    ref_obs, ref_infos = reference.reset(seed=7)
+    np.testing.assert_array_equal(obs, ref_obs)
+    _assert_same_infos(infos, ref_infos)
+    ended = 0
+    for step in range(steps):
+        actions = actions_of(step, ours.action_space)
+        result, ref = ours.step(actions), reference.step(actions)
+        for a, b in zip(result[:4], ref[:4], strict=True):
+            np.testing.assert_array_equal(a, b)
+        _assert_same_infos(result[4], ref[4])
+        ended += int(np.sum(result[2] | result[3]))
+    assert ended >= num_envs  # the run crossed an autoreset in every env
+    ours.close()
+    reference.close()
+
+
+@pytest.mark.parametrize("mode", [AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP])
+def test_burgers_vector_env_equals_sync_vector_env(mode: AutoresetMode) -> None:
+    rng = np.random.default_rng(0)
+
+    def actions(step: int, space: gym.spaces.Box) -> np.ndarray:
+        return rng.uniform(-12.0, 12.0, space.shape).astype(np.float32)  # some outside the box: clipped alike
+
+    _compare("LinguaFluid/Burgers-v0", 3, 103, mode, actions)
+
+
+@pytest.mark.parametrize("mode", [AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP])
+def test_cylinder_vector_env_equals_sync_vector_env(mode: AutoresetMode) -> None:
+    def actions(step: int, space: gym.spaces.Box) -> np.ndarray:
+        return np.array([[-4.0], [6.0]], dtype=np.float32) if step % 3 else np.array([[2.0], [0.0]], np.float32)
+
+    _compare("LinguaFluid/CylinderWake-v0", 2, 32, mode, actions)
+
+
+def test_every_id_registers_its_vector_env_and_episode_length() -> None:
+    for env_id, entry in ENV_IDS.items():
+        spec = gym.spec(env_id)
+        assert spec.vector_entry_point == entry.vector_entry_point and spec.max_episode_steps == entry.max_episode_steps
+        single = gym.make(env_id).unwrapped
+        assert single.max_steps == spec.max_episode_steps  # the env's own truncation agrees with the registration
+
+
+def test_vector_envs_refuse_bad_arguments() -> None:
+    with pytest.raises(ValueError, match="num_envs"):
+        BurgersVectorEnv(0)
+    with pytest.raises(ValueError, match="autoreset_mode"):
+        BurgersVectorEnv(2, autoreset_mode=AutoresetMode.DISABLED)
+    with pytest.raises(ValueError, match="differs from control_steps"):
+        CylinderWakeVectorEnv(2, max_episode_steps=40)
+    env = BurgersVectorEnv(2)
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="shape"):
+        env.step(np.zeros((3, 8)))
+    with pytest.raises(ValueError, match="seeds"):
+        env.reset(seed=[1, 2, 3])
