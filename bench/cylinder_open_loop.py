@@ -33,7 +33,7 @@ DEFAULT_CASES = ("14", "16", "18", "20", "22", "24", "10:20,22", "10:40,22", "24
 
 
 def schedule(case: str) -> tuple[float, int, float]:
-    """"22" -> (22, 0, 22); "10:20,22" -> (10, 20, 22): xi1 for the first k steps, then xi2."""
+    """A case as (xi1, k, xi2): "22" is (22, 0, 22), "10:20,22" is (10, 20, 22), xi1 for the first k steps."""
     try:
         if ":" not in case:
             return float(case), 0, float(case)
@@ -93,8 +93,11 @@ def main() -> None:
     results = []
     with ProcessPoolExecutor(args.processes) as pool:
         for result in pool.map(run_case, *zip(*jobs, strict=True)):
-            print(f"{result['case']:>10} from xi0 = {result['xi0']:g}: return {result['return']:.2f}, "
-                  f"late C_P {result['late_C_P']:.3f} ({result['seconds_per_step']:.2f} s per step)", flush=True)
+            print(
+                f"{result['case']:>10} from xi0 = {result['xi0']:g}: return {result['return']:.2f}, "
+                f"late C_P {result['late_C_P']:.3f} ({result['seconds_per_step']:.2f} s per step)",
+                flush=True,
+            )
             results.append(result)
     OUT.mkdir(parents=True, exist_ok=True)
     save_results(OUT / "results.json", env=ENV_ID, tail=TAIL, cases=results)

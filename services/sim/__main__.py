@@ -1,5 +1,5 @@
-"""`python -m linguafluid.sim --task TASK [--envs N] [--id W] [--listen E | --connect E] [--env KEY=VALUE ...]`:
-a worker hosting N envs of one task of the registry (linguafluid.sim.tasks)."""
+"""`python -m linguafluid.sim --task TASK [--env-id ID] [--envs N] [--id W] [--listen E | --connect E]
+[--env KEY=VALUE ...]`: a worker hosting N envs of one task of the registry (linguafluid.sim.tasks)."""
 
 from __future__ import annotations
 
@@ -18,6 +18,11 @@ from linguafluid.sim.worker import SimWorker
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(prog="python -m linguafluid.sim", description="Serve N envs over Zenoh.")
     parser.add_argument("--task", required=True, choices=sorted(TASKS))
+    parser.add_argument(
+        "--env-id",
+        default=None,
+        help="a version of the task's env, e.g. LinguaFluid/CylinderWake-v2 (default: the task's)",
+    )
     parser.add_argument("--envs", type=int, default=None, help="envs hosted by this worker (default: the task's)")
     parser.add_argument("--id", default=None, help="worker id (default: <hostname>-<pid>)")
     parser.add_argument("--listen", action="append", default=[], metavar="ENDPOINT", help="e.g. tcp/0.0.0.0:7447")
@@ -39,6 +44,7 @@ def main(argv: list[str] | None = None) -> None:
         parser.error("--envs must be at least 1")
     try:
         make_kwargs = dict(parse_make_argument(item) for item in args.env)
+        task.check_env_id(args.env_id)
     except ValueError as error:
         parser.error(str(error))
     if args.backend is not None:
@@ -51,7 +57,9 @@ def main(argv: list[str] | None = None) -> None:
     signal.signal(signal.SIGTERM, lambda *_: stop.set())
     signal.signal(signal.SIGINT, lambda *_: stop.set())
     with open_session(connect=args.connect, listen=args.listen, mode=args.mode) as session:
-        SimWorker(task, args.envs, worker_id, session, make_kwargs, frame_fps=args.frame_fps).serve(stop)
+        SimWorker(task, args.envs, worker_id, session, make_kwargs, frame_fps=args.frame_fps, env_id=args.env_id).serve(
+            stop
+        )
     logging.getLogger("linguafluid.sim").info("worker %s stopped", worker_id)
 
 

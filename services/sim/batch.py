@@ -38,6 +38,21 @@ def env_infos(infos: dict[str, Any], num_envs: int) -> list[dict[str, Any]]:
     return per_env
 
 
+def sb3_infos(
+    infos: list[dict[str, Any]], terminated: np.ndarray, truncated: np.ndarray, terminal_observations: np.ndarray
+) -> tuple[np.ndarray, list[dict[str, Any]]]:
+    """SB3's dones and infos from one step of N envs, as DummyVecEnv writes them: `TimeLimit.truncated`, and the
+    episode's last observation as `terminal_observation` where it ended. Local and remote training both use it."""
+    dones = np.logical_or(terminated, truncated)
+    out = []
+    for env, info in enumerate(infos):
+        info = {**info, "TimeLimit.truncated": bool(truncated[env] and not terminated[env])}
+        if dones[env]:
+            info["terminal_observation"] = terminal_observations[env]
+        out.append(info)
+    return dones, out
+
+
 def _item(value: Any) -> Any:
     """numpy scalars as Python numbers (what a single env's info holds); arrays stay arrays."""
     return value.item() if isinstance(value, np.generic) else value

@@ -28,34 +28,42 @@ class SimTask:
     frame: Callable[[gym.Env], Any] = frames.field  # the dashboard's live picture of an env (RGB array)
     worker_envs: int = 1  # envs per worker by default (docker-compose.yml's `--envs`)
     compose_profile: str | None = None  # the docker-compose.yml profile of its worker (None: always started)
+    # other registered versions of the task's env that a config or a worker may name instead of env_id
+    other_versions: tuple[str, ...] = ()
 
     @property
     def compose_service(self) -> str:
         return f"sim-{self.name}"
 
-    @property
-    def max_episode_steps(self) -> int:
-        """The episode length, from the id's registration."""
-        return int(gym.spec(self.env_id).max_episode_steps or 0)
+    def check_env_id(self, env_id: str | None) -> str:
+        """env_id if it is a version of this task's env (None: the task's default)."""
+        if env_id is None:
+            return self.env_id
+        if env_id not in (self.env_id, *self.other_versions):
+            known = ", ".join((self.env_id, *self.other_versions))
+            raise ValueError(f"task {self.name!r} runs {known}, not {env_id!r}")
+        return env_id
 
-    def make(self, **overrides: Any) -> gym.Env:
+    def make(self, *, env_id: str | None = None, **overrides: Any) -> gym.Env:
         """One env, as `gymnasium.make` builds it (its registration's TimeLimit included)."""
-        return gym.make(self.env_id, **{**self.make_kwargs, **overrides})
+        return gym.make(self.check_env_id(env_id), **{**self.make_kwargs, **overrides})
 
-    def make_vec(self, num_envs: int, **overrides: Any) -> gym.vector.VectorEnv:
+    def make_vec(self, num_envs: int, *, env_id: str | None = None, **overrides: Any) -> gym.vector.VectorEnv:
         """num_envs envs in Gymnasium's SAME_STEP autoreset (SB3's convention): on the id's batched solver where
-        it registers one (`vector_entry_point`), else Gymnasium's SyncVectorEnv over gym.make."""
+        it registers one (`vector_entry_point`), else Gymnasium's SyncVectorEnv over gym.make. The one factory of
+        the task's envs for training: its workers and `train --local` both step what it builds."""
+        env_id = self.check_env_id(env_id)
         kwargs = {**self.make_kwargs, **overrides}
-        if gym.spec(self.env_id).vector_entry_point is not None:
+        if gym.spec(env_id).vector_entry_point is not None:
             return gym.make_vec(
-                self.env_id,
+                env_id,
                 num_envs=num_envs,
                 vectorization_mode="vector_entry_point",
                 autoreset_mode=AutoresetMode.SAME_STEP,
                 **kwargs,
             )
         return gym.make_vec(
-            self.env_id,
+            env_id,
             num_envs=num_envs,
             vectorization_mode="sync",
             vector_kwargs={"autoreset_mode": AutoresetMode.SAME_STEP},
@@ -93,6 +101,7 @@ TASKS: dict[str, SimTask] = {
             state_box=state_boxes.CYLINDER,
             rollout_panels=panels.cylinder,
             worker_envs=2,  # one per core, one solver call per step (CylinderWakeVectorEnv)
+            other_versions=("LinguaFluid/CylinderWake-v0", "LinguaFluid/CylinderWake-v2"),
             compose_profile="cylinder",
         ),
     )

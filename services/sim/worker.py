@@ -22,6 +22,7 @@ import time
 from collections.abc import Callable
 from typing import Any
 
+import gymnasium as gym
 import numpy as np
 import zenoh
 from linguafluid.proto import keys
@@ -53,6 +54,7 @@ class SimWorker:
         session: zenoh.Session,
         make_kwargs: dict[str, Any] | None = None,
         frame_fps: float = 4.0,
+        env_id: str | None = None,
     ) -> None:
         if num_envs < 1:
             raise ValueError("a worker hosts at least one env")
@@ -62,7 +64,8 @@ class SimWorker:
         self.worker_id = keys.check_name("worker", worker_id)
         self.session = session
         self.make_kwargs = dict(make_kwargs or {})
-        self.batch = EnvBatch(task.make_vec(num_envs, **self.make_kwargs))
+        self.env_id = task.check_env_id(env_id)
+        self.batch = EnvBatch(task.make_vec(num_envs, env_id=self.env_id, **self.make_kwargs))
         # Reset once before serving: slow first resets (the LBM warm-up, JIT compiles) then happen before the
         # worker announces itself, not inside a client's request timeout.
         self.batch.reset()
@@ -87,12 +90,12 @@ class SimWorker:
         )
         self.spec = pb.EnvSpec(
             task=task.name,
-            env_id=task.env_id,
+            env_id=self.env_id,
             worker=self.worker_id,
             num_envs=num_envs,
             observation_space=box_to_proto(self.batch.observation_space),
             action_space=box_to_proto(self.batch.action_space),
-            max_episode_steps=task.max_episode_steps,
+            max_episode_steps=int(gym.spec(self.env_id).max_episode_steps or 0),
             physical_metric=task.physical_metric,
             make_kwargs_json=json.dumps(self.make_kwargs, sort_keys=True),
         )
@@ -106,7 +109,7 @@ class SimWorker:
         if frame_publisher.matching_status.matching:
             self._watched.set()
         token = self.session.liveliness().declare_token(keys.worker_key(self.task.name, self.worker_id))
-        log.info("worker %s serving %d x %s", self.worker_id, len(self.batch), self.task.env_id)
+        log.info("worker %s serving %d x %s", self.worker_id, len(self.batch), self.env_id)
         try:
             while not stop.is_set():
                 try:

@@ -69,6 +69,15 @@ class TaskConfig(_Strict):
     reward_transform: TransformSpec = Field(default_factory=TransformSpec)
 
     @model_validator(mode="after")
+    def _env_is_a_version_of_the_tasks(self) -> TaskConfig:
+        """The config names the task and, in env.id, which version of its env: one its workers can serve."""
+        from linguafluid.sim.tasks import TASKS
+
+        if self.task in TASKS:
+            TASKS[self.task].check_env_id(self.env.id)  # a ValueError names the versions the task has
+        return self
+
+    @model_validator(mode="after")
     def _template_describes_the_tasks_states(self) -> TaskConfig:
         """Describe the task's rest state once, so a quantity that is not a scalar (`obs`) or overflows fails on
         load, not mid-training. Info keys the state box does not model read as 1.0 here."""

@@ -12,9 +12,12 @@ from typing import Any
 import gymnasium as gym
 import linguafluid.sim.envs  # noqa: F401  (registers LinguaFluid ids)
 import numpy as np
+from linguafluid.sim.batch import EnvBatch
+from linguafluid.sim.tasks import get_task
 from linguafluid.trainer.config import TaskConfig
+from linguafluid.trainer.local import LocalVecEnv
 from linguafluid.trainer.remote import RemoteVecEnv
-from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecEnvWrapper, VecMonitor
+from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper, VecMonitor
 
 
 def unit_box(space: gym.spaces.Box) -> gym.spaces.Box:
@@ -58,7 +61,7 @@ class UnitActionWrapper(gym.ActionWrapper):
 
 def make_env(config: TaskConfig, **overrides: Any) -> gym.Env:
     """One in-process env as the policy sees it (make arguments from the config, then `overrides`)."""
-    env = gym.make(config.env.id, **{**config.env.kwargs, **overrides})
+    env = get_task(config.task).make(env_id=config.env.id, **{**config.env.kwargs, **overrides})
     return UnitActionWrapper(env) if config.env.rescale_actions else env
 
 
@@ -71,10 +74,12 @@ def make_vec_env(
     min_workers: int = 1,
     discovery_timeout: float = 60.0,
 ) -> VecEnv:
-    """VecMonitor on top, so episode statistics are those of the env's own (physical) reward."""
+    """The task's envs (`SimTask.make_vec`: in-process, or served by its Zenoh workers), VecMonitor on top, so
+    episode statistics are those of the env's own (physical) reward."""
     if local:
-        count = n_envs or config.env.n_envs
-        venv: VecEnv = DummyVecEnv([lambda: gym.make(config.env.id, **config.env.kwargs) for _ in range(count)])
+        task = get_task(config.task)
+        vector_env = task.make_vec(n_envs or config.env.n_envs, env_id=config.env.id, **config.env.kwargs)
+        venv: VecEnv = LocalVecEnv(EnvBatch(vector_env))
     else:
         venv = RemoteVecEnv(
             config.task,
@@ -82,6 +87,7 @@ def make_vec_env(
             min_workers=min_workers,
             discovery_timeout=discovery_timeout,
             make_kwargs=config.env.kwargs,
+            env_id=config.env.id,
         )
     if config.env.rescale_actions:
         venv = UnitActionVecEnv(venv)

@@ -22,6 +22,7 @@ import zenoh
 from linguafluid.proto import keys
 from linguafluid.proto import linguafluid_pb2 as pb
 from linguafluid.proto.tensors import from_tensor, to_tensor
+from linguafluid.sim.batch import sb3_infos
 from linguafluid.sim.messages import ERROR_ENCODING, box_from_proto, error_from_bytes, info_from_proto
 from linguafluid.sim.transport import discover_workers, open_session
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvObs, VecEnvStepReturn
@@ -55,10 +56,11 @@ class RemoteVecEnv(VecEnv):
         timeout: float = 1.5,
         session: zenoh.Session | None = None,
         make_kwargs: dict[str, Any] | None = None,
+        env_id: str | None = None,
     ) -> None:
         """Connect to `connect` endpoints (or LF_ZENOH_CONNECT), then use `workers` or wait up to
-        `discovery_timeout` s for at least `min_workers` live workers of `task`. With `make_kwargs`, every worker
-        must host envs made with exactly those arguments (a trainer's config and its workers must agree)."""
+        `discovery_timeout` s for at least `min_workers` live workers of `task`. With `env_id` and `make_kwargs`,
+        every worker must host that env made with exactly those arguments (a config and its workers must agree)."""
         self.task = keys.check_name("task", task)
         self.timeout = timeout
         self._owns_session = session is None
@@ -98,6 +100,8 @@ class RemoteVecEnv(VecEnv):
             for worker in self.workers
             for operation in (keys.RESET, keys.STEP)
         }
+        if env_id is not None:
+            self._check_env_id(env_id)
         if make_kwargs is not None:
             self._check_make_kwargs(make_kwargs)
         counts = [self.specs[w].num_envs for w in self.workers]
@@ -117,6 +121,14 @@ class RemoteVecEnv(VecEnv):
     def _check_alive(self) -> None:
         if self._lost and (lost := sorted(set(self.workers) & self._lost)):  # an empty set costs nothing per step
             raise WorkerError(lost[0], "its liveliness token is gone: the worker stopped or died")
+
+    def _check_env_id(self, wanted: str) -> None:
+        for worker, spec in self.specs.items():
+            if spec.env_id != wanted:
+                self.close()
+                raise WorkerError(
+                    worker, f"hosts {spec.env_id}, but this run needs {wanted}: start it with --env-id {wanted}"
+                )
 
     def _check_make_kwargs(self, wanted: dict[str, Any]) -> None:
         for worker, spec in self.specs.items():
@@ -246,15 +258,12 @@ class RemoteVecEnv(VecEnv):
             part = self._slices[worker]
             observations[part] = from_tensor(reply.observations)
             rewards[part] = from_tensor(reply.rewards)
-            terminal = from_tensor(reply.terminal_observations)
-            for offset, index in enumerate(range(part.start, part.stop)):
-                terminated, truncated = reply.terminated[offset], reply.truncated[offset]
-                info = info_from_proto(reply.infos[offset])
-                info["TimeLimit.truncated"] = truncated and not terminated
-                dones[index] = terminated or truncated
-                if dones[index]:
-                    info["terminal_observation"] = terminal[offset]
-                infos[index] = info
+            dones[part], infos[part] = sb3_infos(
+                [info_from_proto(info) for info in reply.infos],
+                np.asarray(reply.terminated, dtype=bool),
+                np.asarray(reply.truncated, dtype=bool),
+                from_tensor(reply.terminal_observations),
+            )
         return observations, rewards, dones, infos
 
     def close(self) -> None:

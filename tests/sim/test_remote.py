@@ -17,8 +17,11 @@ from linguafluid.local import free_port
 from linguafluid.proto import keys
 from linguafluid.proto import linguafluid_pb2 as pb
 from linguafluid.proto.tensors import to_tensor
+from linguafluid.sim.batch import EnvBatch
 from linguafluid.sim.messages import ERROR_ENCODING, error_from_bytes
+from linguafluid.sim.tasks import TASKS
 from linguafluid.sim.transport import MAX_MESSAGE_BYTES, open_session
+from linguafluid.trainer.local import LocalVecEnv
 from linguafluid.trainer.remote import RemoteVecEnv, WorkerError
 from stable_baselines3.common.vec_env import DummyVecEnv
 
@@ -236,32 +239,53 @@ def test_state_stream_and_sigterm() -> None:
 
 
 def test_burgers_worker_serves_its_vector_env_bit_for_bit() -> None:
-    """The worker steps BurgersVectorEnv (one solver call for its 3 envs); the trainer sees what DummyVecEnv over
-    3 single envs gives, bit for bit, across the episode's end (SB3's terminal_observation included)."""
+    """The worker steps BurgersVectorEnv (one solver call for its 3 envs). Remote training (RemoteVecEnv), local
+    training (LocalVecEnv on the same SimTask.make_vec) and DummyVecEnv over 3 single envs see the same thing, bit
+    for bit, across the episode's end (SB3's terminal_observation and TimeLimit.truncated included)."""
     with workers("burgers", [("b0", 3)]) as procs:
-        env = RemoteVecEnv("burgers", connect=[procs[0].endpoint], timeout=5.0)
-        local = DummyVecEnv([lambda: gym.make("LinguaFluid/Burgers-v0") for _ in range(3)])
+        remote = RemoteVecEnv("burgers", connect=[procs[0].endpoint], timeout=5.0, env_id="LinguaFluid/Burgers-v0")
+        local = LocalVecEnv(EnvBatch(TASKS["burgers"].make_vec(3)))
+        dummy = DummyVecEnv([lambda: gym.make("LinguaFluid/Burgers-v0") for _ in range(3)])
+        venvs = (remote, local, dummy)
         try:
-            env.seed(5)
-            local.seed(5)
-            np.testing.assert_array_equal(env.reset(), local.reset())
+            for venv in venvs:
+                venv.seed(5)
+            first = [venv.reset() for venv in venvs]
+            np.testing.assert_array_equal(first[0], first[2])
+            np.testing.assert_array_equal(first[1], first[2])
             rng = np.random.default_rng(1)
             for step in range(101):
                 actions = rng.uniform(-1, 1, (3, 8)).astype(np.float32)
-                obs_r, rew_r, done_r, info_r = env.step(actions)
-                obs_l, rew_l, done_l, info_l = local.step(actions)
-                np.testing.assert_array_equal(obs_r, obs_l)
-                np.testing.assert_array_equal(rew_r, rew_l)
-                np.testing.assert_array_equal(done_r, done_l)
-                assert info_r[0]["observation_l2"] == info_l[0]["observation_l2"]
+                (obs_r, rew_r, done_r, info_r), *others = [venv.step(actions) for venv in venvs]
+                for obs, rew, done, info in others:
+                    np.testing.assert_array_equal(obs_r, obs)
+                    np.testing.assert_array_equal(rew_r, rew)
+                    assert rew_r.dtype == rew.dtype == np.float32
+                    np.testing.assert_array_equal(done_r, done)
+                    assert info_r[0]["observation_l2"] == info[0]["observation_l2"]
+                    if step == 99:
+                        np.testing.assert_array_equal(
+                            info_r[1]["terminal_observation"], info[1]["terminal_observation"]
+                        )
+                        assert info_r[2]["TimeLimit.truncated"] and info[2]["TimeLimit.truncated"]
                 assert done_r.all() == (step == 99)
-                if step == 99:
-                    np.testing.assert_array_equal(info_r[1]["terminal_observation"], info_l[1]["terminal_observation"])
-                    assert info_r[2]["TimeLimit.truncated"] and info_l[2]["TimeLimit.truncated"]
             assert info_r[0]["state"].shape == (256,)
         finally:
+            for venv in venvs:
+                venv.close()
+
+
+def test_a_worker_serving_another_version_of_the_env_is_refused_by_name() -> None:
+    with workers("cylinder", [("v0", 1)], extra=["--env-id", "LinguaFluid/CylinderWake-v0"]) as procs:
+        with pytest.raises(
+            WorkerError, match=r"'v0'.*CylinderWake-v0.*needs LinguaFluid/CylinderWake-v1: start it with --env-id"
+        ):
+            RemoteVecEnv("cylinder", connect=[procs[0].endpoint], timeout=5.0, env_id="LinguaFluid/CylinderWake-v1")
+        env = RemoteVecEnv("cylinder", connect=[procs[0].endpoint], timeout=5.0, env_id="LinguaFluid/CylinderWake-v0")
+        try:
+            assert env.specs["v0"].env_id == "LinguaFluid/CylinderWake-v0" and env.specs["v0"].max_episode_steps == 30
+        finally:
             env.close()
-            local.close()
 
 
 def test_workers_build_the_envs_the_config_asks_for() -> None:
@@ -286,6 +310,9 @@ def test_workers_build_the_envs_the_config_asks_for() -> None:
 def test_worker_cli_rejects_bad_arguments() -> None:
     result = subprocess.run([sys.executable, "-m", "linguafluid.sim", "--task", "nope"], capture_output=True, text=True)
     assert result.returncode == 2 and "invalid choice" in result.stderr
+    other = ["--task", "pendulum", "--env-id", "LinguaFluid/Burgers-v0"]
+    result = subprocess.run([sys.executable, "-m", "linguafluid.sim", *other], capture_output=True, text=True)
+    assert result.returncode == 2 and "task 'pendulum' runs Pendulum-v1, not 'LinguaFluid/Burgers-v0'" in result.stderr
 
 
 def test_watch_prints_a_live_summary_per_worker() -> None:

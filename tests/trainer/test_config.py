@@ -72,3 +72,11 @@ def test_the_policys_starting_std_reaches_sb3() -> None:
     assert model.policy.log_std.detach().numpy().tolist() == [-1.5]
     default = PPO("MlpPolicy", gym.make("Pendulum-v1"), device="cpu", **load_config(PENDULUM).ppo.sb3_kwargs())
     assert default.policy.log_std.detach().numpy().tolist() == [0.0]  # SB3's own start, as the paper's runs had
+
+
+def test_a_config_names_a_version_of_its_tasks_env(tmp_path: Path) -> None:
+    bad = tmp_path / "pendulum.yaml"
+    bad.write_text(PENDULUM.read_text().replace("id: Pendulum-v1", "id: LinguaFluid/CylinderWake-v2"))
+    with pytest.raises(ConfigError, match=r"task 'pendulum' runs Pendulum-v1, not 'LinguaFluid/CylinderWake-v2'"):
+        load_config(bad)
+    assert load_config(ROOT / "configs" / "candidates" / "cylinder-v2.yaml").env.id == "LinguaFluid/CylinderWake-v2"

@@ -1,0 +1,59 @@
+"""In-process envs for SB3 (`linguafluid train --local`): the task's own vector env, the one its workers serve
+(`SimTask.make_vec`), behind SB3's VecEnv interface. Local and remote training thus step the same env stack, and
+turn its results into SB3's infos with the same function (`linguafluid.sim.batch.sb3_infos`)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from linguafluid.sim.batch import EnvBatch, sb3_infos
+from stable_baselines3.common.vec_env import VecEnv
+from stable_baselines3.common.vec_env.base_vec_env import VecEnvObs, VecEnvStepReturn
+
+
+class LocalVecEnv(VecEnv):
+    def __init__(self, batch: EnvBatch) -> None:
+        self.batch = batch
+        super().__init__(len(batch), batch.observation_space, batch.action_space)
+        self._actions: np.ndarray | None = None
+
+    def reset(self) -> VecEnvObs:
+        if any(self._options):
+            raise NotImplementedError("reset options are not passed to the task's vector env")
+        seeds = self._seeds
+        if any(s is None for s in seeds) and not all(s is None for s in seeds):
+            raise ValueError("seed every env or none")
+        observations, infos = self.batch.reset(None if seeds[0] is None else [int(s) for s in seeds])
+        self.reset_infos = infos
+        self._reset_seeds()
+        self._reset_options()
+        return observations
+
+    def step_async(self, actions: np.ndarray) -> None:
+        self._actions = np.asarray(actions)
+
+    def step_wait(self) -> VecEnvStepReturn:
+        if self._actions is None:
+            raise RuntimeError("step_wait without step_async")
+        result = self.batch.step(self._actions)
+        self._actions = None
+        dones, infos = sb3_infos(result.infos, result.terminated, result.truncated, result.terminal_observations)
+        return result.observations, result.rewards.astype(np.float32), dones, infos
+
+    def close(self) -> None:
+        self.batch.close()
+
+    def get_attr(self, attr_name: str, indices: Any = None) -> list[Any]:
+        if attr_name == "render_mode":
+            return [None for _ in self._get_indices(indices)]
+        raise AttributeError(f"LocalVecEnv does not expose its envs' attribute {attr_name!r}")
+
+    def set_attr(self, attr_name: str, value: Any, indices: Any = None) -> None:
+        raise AttributeError("LocalVecEnv cannot set attributes of its envs")
+
+    def env_method(self, method_name: str, *args: Any, indices: Any = None, **kwargs: Any) -> list[Any]:
+        raise AttributeError("LocalVecEnv cannot call methods of its envs")
+
+    def env_is_wrapped(self, wrapper_class: type, indices: Any = None) -> list[bool]:
+        return [False for _ in self._get_indices(indices)]
