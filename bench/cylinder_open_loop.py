@@ -4,7 +4,7 @@ and of two-phase schedules (one xi for the first k control steps, another after)
 These are the baselines a trained policy is judged against: the best constant action, and whether a policy that
 changes its action over the episode (closed loop, or a schedule) beats every constant. Each case is one episode of
 the registered env (120 control steps of 0.1 D/U, reward -|C_P|). Writes docs/results/cylinder-v2-open-loop/
-{results.json, table.md}.
+{results.json, table.md, cp_over_time.png}.
 
     python bench/cylinder_open_loop.py                          # the default cases, 2 processes
     python bench/cylinder_open_loop.py --cases 22 10:20,22 --xi0 0 --processes 1
@@ -15,6 +15,7 @@ A case is "xi" (constant) or "xi1:k,xi2" (xi1 for the first k control steps, the
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
@@ -81,12 +82,41 @@ def table(results: list[dict]) -> str:
     return "\n".join(lines)
 
 
+def figure(results: list[dict]) -> None:
+    """C_P over the episode, one panel per warm-up: the constants, and the schedules dashed."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    starts = sorted({r["xi0"] for r in results})
+    fig, axes = plt.subplots(1, len(starts), figsize=(6.5 * len(starts), 3.8), squeeze=False, sharey=True)
+    for axis, xi0 in zip(axes[0], starts, strict=True):
+        for r in sorted((r for r in results if r["xi0"] == xi0), key=lambda r: r["return"], reverse=True):
+            t = 2.1 + 0.1 * np.arange(1, len(r["C_P"]) + 1)  # tU/D at the end of each control step
+            axis.plot(t, r["C_P"], "--" if ":" in r["case"] else "-", lw=1, label=f"{r['case']} ({r['return']:.2f})")
+        axis.axhline(0, color="grey", lw=0.8)
+        axis.set_title(f"{ENV_ID}, from the warm-up at xi0 = {xi0:g}", fontsize=9)
+        axis.set_xlabel("tU/D")
+        axis.grid(alpha=0.3)
+        axis.legend(fontsize=6, title="case (return)", title_fontsize=7)
+    axes[0][0].set_ylabel("C_P (whole configuration)")
+    axes[0][0].set_ylim(-0.3, 1.2)
+    fig.tight_layout()
+    fig.savefig(OUT / "cp_over_time.png", dpi=110)
+    plt.close(fig)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--cases", nargs="+", default=list(DEFAULT_CASES))
     parser.add_argument("--xi0", nargs="+", type=float, default=[0.0])
     parser.add_argument("--processes", type=int, default=2)
+    parser.add_argument("--figure-only", action="store_true", help="redraw the figure from results.json")
     args = parser.parse_args()
+    if args.figure_only:
+        figure(json.loads((OUT / "results.json").read_text())["cases"])
+        return
     for case in args.cases:
         schedule(case)  # a malformed case fails before any episode runs
     jobs = [(case, xi0) for xi0 in args.xi0 for case in args.cases]
@@ -102,6 +132,7 @@ def main() -> None:
     OUT.mkdir(parents=True, exist_ok=True)
     save_results(OUT / "results.json", env=ENV_ID, tail=TAIL, cases=results)
     (OUT / "table.md").write_text(table(results) + "\n")
+    figure(results)
     print(table(results))
 
 
