@@ -1,35 +1,56 @@
-"""Training cost of the semantic reward on the pendulum, side by side in one run:
+"""Training cost on the pendulum, side by side in one run.
 
-physical reward; semantic reward (all-mpnet-base-v2, the default config's template) with a cold embedder cache;
-with --warm, the same run again with the cache warm. Prints wall time, env-steps/s, the embedder cache hit rate,
-and the ratios to the physical run.
+Default: the semantic reward's cost. Physical reward; semantic reward (all-mpnet-base-v2, the default config's
+template) with a cold embedder cache; with --warm, the same run again with the cache warm. Prints wall time,
+env-steps/s, the embedder cache hit rate, and the ratios to the physical run.
+
+--zenoh: the transport's cost. Physical reward, in-process (`--local`) against the same training through a Zenoh
+router to one worker hosting the run's envs (router and worker started here), in turn, --rounds times each; prints
+env-steps/s of each and the ratio remote / local (the target is 0.8 or more at 20k steps).
 
 Usage: python bench/train.py [--timesteps 1000000] [--config configs/pendulum.yaml] [--warm] [--no-compile]
+       python bench/train.py --zenoh [--timesteps 20000] [--envs 1] [--rounds 2]
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
+import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _results import save_results
-from linguafluid.local import local_embedder
+from linguafluid.local import free_port, local_embedder
+from linguafluid.trainer.config import load_config
 from linguafluid.trainer.train import TrainOptions, train
 
 ROOT = Path(__file__).resolve().parents[1]
+DEFAULT_TIMESTEPS = 1_000_000
 
 
-def run(config: Path, runs: Path, reward: str, timesteps: int, url: str | None) -> dict:
+def run(
+    config: Path,
+    runs: Path,
+    reward: str,
+    timesteps: int,
+    url: str | None,
+    *,
+    connect: list[str] | None = None,
+    n_envs: int | None = None,
+) -> dict:
     options = TrainOptions(
         config_path=config,
         reward=reward,
         timesteps=timesteps,
         seed=0,
-        local=True,
+        local=connect is None,
+        connect=connect,
+        n_envs=n_envs,
         runs_dir=runs,
         progress_bar=False,
         embedder_url=url,
@@ -38,15 +59,61 @@ def run(config: Path, runs: Path, reward: str, timesteps: int, url: str | None) 
     return json.loads((train(options) / "run.json").read_text())
 
 
+def spawn(*argv: str) -> subprocess.Popen[bytes]:
+    """A router or worker on the open loopback bus (no credentials: this bench's own processes only)."""
+    env = {**os.environ, "LF_ZENOH_CONFIG": "", "LF_ZENOH_USERS_FILE": "", "OMP_NUM_THREADS": "1"}
+    return subprocess.Popen([sys.executable, *argv], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+
+def zenoh_against_local(config: Path, timesteps: int, envs: int, rounds: int) -> dict:
+    router = f"tcp/127.0.0.1:{free_port()}"
+    task = load_config(config).task
+    processes = [spawn("-m", "linguafluid.sim.router", "--listen", router)]
+    time.sleep(1.0)
+    worker = ["--task", task, "--envs", str(envs), "--id", "bench-train", "--connect", router, "--frame-fps", "0"]
+    processes.append(spawn("-m", "linguafluid.sim", *worker))
+    os.environ.update(LF_ZENOH_CONFIG="", LF_ZENOH_USERS_FILE="")
+    rates: dict[str, list[float]] = {"local": [], "zenoh": []}
+    try:
+        with tempfile.TemporaryDirectory() as scratch:
+            runs = Path(scratch) / "runs"
+            for _ in range(rounds):
+                local = run(config, runs, "physical", timesteps, None, n_envs=envs)
+                remote = run(config, runs, "physical", timesteps, None, connect=[router])
+                rates["local"].append(local["env_steps_per_s"])
+                rates["zenoh"].append(remote["env_steps_per_s"])
+    finally:
+        for process in processes:
+            process.terminate()
+            process.wait(timeout=20)
+    ratios = [z / loc for z, loc in zip(rates["zenoh"], rates["local"], strict=True)]
+    print(f"{task} PPO, physical reward, {timesteps} steps, {envs} env(s): in-process against one worker via a router")
+    for i, ratio in enumerate(ratios):
+        print(
+            f"round {i + 1}: local {rates['local'][i]:7.0f} env-steps/s, zenoh {rates['zenoh'][i]:7.0f} env-steps/s, "
+            f"zenoh / local {ratio:.2f}"
+        )
+    return {"timesteps": timesteps, "envs": envs, "rates": rates, "ratios": ratios}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--timesteps", type=int, default=1_000_000)
+    parser.add_argument("--timesteps", type=int, default=DEFAULT_TIMESTEPS, help="default 1e6 (20k with --zenoh)")
     parser.add_argument("--config", type=Path, default=ROOT / "configs" / "pendulum.yaml")
     parser.add_argument("--warm", action="store_true", help="also a second semantic run on the warm cache")
     parser.add_argument("--model", default="all-mpnet-base-v2")
     parser.add_argument("--no-compile", action="store_true")
-    parser.add_argument("--json", type=Path, default=ROOT / "bench" / "results" / "train.json")
+    parser.add_argument("--json", type=Path, default=None, help="default: bench/results/train[-zenoh].json")
+    parser.add_argument("--zenoh", action="store_true", help="local against one worker through a router")
+    parser.add_argument("--envs", type=int, default=1, help="--zenoh: envs in-process and on the worker")
+    parser.add_argument("--rounds", type=int, default=2, help="--zenoh: rounds of (local, zenoh)")
     args = parser.parse_args()
+    if args.zenoh:
+        timesteps = args.timesteps if args.timesteps != DEFAULT_TIMESTEPS else 20_000
+        figures = zenoh_against_local(args.config, timesteps, args.envs, args.rounds)
+        save_results(args.json or ROOT / "bench" / "results" / "train-zenoh.json", config=str(args.config), **figures)
+        return
+    args.json = args.json or ROOT / "bench" / "results" / "train.json"
     with tempfile.TemporaryDirectory() as scratch:
         runs = Path(scratch) / "runs"
         physical = run(args.config, runs, "physical", args.timesteps, None)

@@ -4,15 +4,13 @@ turn its results into SB3's infos with the same function (`linguafluid.sim.batch
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 from linguafluid.sim.batch import EnvBatch, sb3_infos
-from stable_baselines3.common.vec_env import VecEnv
+from linguafluid.trainer.opaque import OpaqueVecEnv
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvObs, VecEnvStepReturn
 
 
-class LocalVecEnv(VecEnv):
+class LocalVecEnv(OpaqueVecEnv):
     def __init__(self, batch: EnvBatch) -> None:
         self.batch = batch
         super().__init__(len(batch), batch.observation_space, batch.action_space)
@@ -43,17 +41,3 @@ class LocalVecEnv(VecEnv):
 
     def close(self) -> None:
         self.batch.close()
-
-    def get_attr(self, attr_name: str, indices: Any = None) -> list[Any]:
-        if attr_name == "render_mode":
-            return [None for _ in self._get_indices(indices)]
-        raise AttributeError(f"LocalVecEnv does not expose its envs' attribute {attr_name!r}")
-
-    def set_attr(self, attr_name: str, value: Any, indices: Any = None) -> None:
-        raise AttributeError("LocalVecEnv cannot set attributes of its envs")
-
-    def env_method(self, method_name: str, *args: Any, indices: Any = None, **kwargs: Any) -> list[Any]:
-        raise AttributeError("LocalVecEnv cannot call methods of its envs")
-
-    def env_is_wrapped(self, wrapper_class: type, indices: Any = None) -> list[bool]:
-        return [False for _ in self._get_indices(indices)]

@@ -25,7 +25,8 @@ from linguafluid.proto.tensors import from_tensor, to_tensor
 from linguafluid.sim.batch import sb3_infos
 from linguafluid.sim.messages import ERROR_ENCODING, box_from_proto, error_from_bytes, info_from_proto
 from linguafluid.sim.transport import discover_workers, open_session
-from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvObs, VecEnvStepReturn
+from linguafluid.trainer.opaque import OpaqueVecEnv
+from stable_baselines3.common.vec_env.base_vec_env import VecEnvObs, VecEnvStepReturn
 
 
 class WorkerError(RuntimeError):
@@ -44,7 +45,7 @@ def _foreign(reply: zenoh.Reply, pinned: zenoh.ZenohId) -> bool:
     return reply.replier_id is None or reply.replier_id.zid != pinned
 
 
-class RemoteVecEnv(VecEnv):
+class RemoteVecEnv(OpaqueVecEnv):
     def __init__(
         self,
         task: str,
@@ -273,26 +274,6 @@ class RemoteVecEnv(VecEnv):
         if self._owns_session and self.session is not None:
             self.session.close()
             self.session = None  # type: ignore[assignment]
-
-    def get_attr(self, attr_name: str, indices: Any = None) -> list[Any]:
-        if attr_name == "render_mode":
-            return [None for _ in self._indices(indices)]
-        raise AttributeError(f"RemoteVecEnv does not expose the remote envs' attribute {attr_name!r}")
-
-    def set_attr(self, attr_name: str, value: Any, indices: Any = None) -> None:
-        raise AttributeError("RemoteVecEnv cannot set attributes of remote envs")
-
-    def env_method(self, method_name: str, *args: Any, indices: Any = None, **kwargs: Any) -> list[Any]:
-        raise AttributeError("RemoteVecEnv cannot call methods of remote envs")
-
-    def env_is_wrapped(self, wrapper_class: type, indices: Any = None) -> list[bool]:
-        return [False for _ in self._indices(indices)]
-
-    def _indices(self, indices: Any) -> list[int]:
-        num_envs = getattr(self, "num_envs", 0)
-        if indices is None:
-            return list(range(num_envs))
-        return [indices] if isinstance(indices, int) else list(indices)
 
 
 def _slices(counts: list[int]) -> list[slice]:

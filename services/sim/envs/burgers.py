@@ -1,4 +1,7 @@
-"""`LinguaFluid/Burgers-v0`: steer a 1D viscous Burgers field to zero with 8 rectangular actuators."""
+"""`LinguaFluid/Burgers-v0`: steer a 1D viscous Burgers field to zero with 8 rectangular actuators.
+
+`BurgersBatch` holds the physics of n fields stepped by one solver: `BurgersEnv` is it at n = 1, and
+`BurgersVectorEnv` (the id's `vector_entry_point`) steps all its envs in one solver call."""
 
 from __future__ import annotations
 

@@ -1,7 +1,12 @@
-"""`LinguaFluid/CylinderWake-v0` and `-v1`: cut the drag of a semi-cylinder by spinning a small cylinder beside it.
+"""`LinguaFluid/CylinderWake-v0`, `-v1` and `-v2`: cut the drag of a semi-cylinder by spinning a small cylinder
+beside it.
 
 v1 (the cylinder task's env) differs from v0, described below, only in where the control cylinder sits and in the
-collision operator: see GEOMETRIES and docs/results/cylinder-geometry.md.
+collision operator: see GEOMETRIES and docs/results/cylinder-geometry.md. v2 is v1's placement at a quarter of the
+lattice velocity, with 120 control steps of 0.1 D/U and xi in [-4, 24] (docs/results/cylinder-horizon.md).
+
+`WakeBatch` holds the physics of n envs in one Simulation: `CylinderWakeEnv` is it at n = 1, and
+`CylinderWakeVectorEnv` (the ids' `vector_entry_point`) steps all its envs in one solver call.
 
 Geometry (lattice units, x downstream, y up; see `WakeGeometry`):
 - Domain 16 D x 6 D (768 x 288 cells, D = 48): uniform inflow U on the left (non-equilibrium extrapolation),
