@@ -7,6 +7,7 @@ workers serve: the reset observation in place, the terminal observation and the 
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -39,18 +40,22 @@ def env_infos(infos: dict[str, Any], num_envs: int) -> list[dict[str, Any]]:
 
 
 def sb3_infos(
-    infos: list[dict[str, Any]], terminated: np.ndarray, truncated: np.ndarray, terminal_observations: np.ndarray
+    infos: list[dict[str, Any]],
+    terminated: Sequence[bool],
+    truncated: Sequence[bool],
+    terminal_observations: np.ndarray,
 ) -> tuple[np.ndarray, list[dict[str, Any]]]:
     """SB3's dones and infos from one step of N envs, as DummyVecEnv writes them: `TimeLimit.truncated`, and the
-    episode's last observation as `terminal_observation` where it ended. Local and remote training both use it."""
-    dones = np.logical_or(terminated, truncated)
-    out = []
+    episode's last observation as `terminal_observation` where it ended. Local and remote training both use it.
+    The info dicts are fresh per step and are completed in place (this runs on every step)."""
+    dones = np.zeros(len(infos), dtype=bool)
     for env, info in enumerate(infos):
-        info = {**info, "TimeLimit.truncated": bool(truncated[env] and not terminated[env])}
-        if dones[env]:
+        ended_by_limit = bool(truncated[env])
+        info["TimeLimit.truncated"] = ended_by_limit and not terminated[env]
+        if terminated[env] or ended_by_limit:
+            dones[env] = True
             info["terminal_observation"] = terminal_observations[env]
-        out.append(info)
-    return dones, out
+    return dones, infos
 
 
 def _item(value: Any) -> Any:
@@ -82,13 +87,14 @@ class EnvBatch:
 
     def step(self, actions: np.ndarray) -> BatchStep:
         observations, rewards, terminated, truncated, infos = self.vector_env.step(actions)
-        per_env = env_infos(infos, len(self))
-        terminal = observations.copy()
-        ended = np.flatnonzero(infos.get("_final_obs", np.zeros(len(self), dtype=bool)))
-        final_infos = env_infos(infos["final_info"], len(self)) if len(ended) else []
-        for env in ended:
-            terminal[env] = infos["final_obs"][env]
-            per_env[env] = final_infos[env]  # the ended step's info, not the new episode's
+        per_env = env_infos(infos, len(self)) if infos else [{} for _ in range(len(self))]
+        terminal = observations  # rows are read only where an episode ended: a copy only then (a step's hot path)
+        if "_final_obs" in infos:
+            terminal = observations.copy()
+            final_infos = env_infos(infos["final_info"], len(self))
+            for env in np.flatnonzero(infos["_final_obs"]):
+                terminal[env] = infos["final_obs"][env]
+                per_env[env] = final_infos[env]  # the ended step's info, not the new episode's
         return BatchStep(
             observations=observations,
             rewards=np.asarray(rewards, dtype=np.float64),

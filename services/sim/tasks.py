@@ -13,6 +13,7 @@ import linguafluid.sim.envs  # noqa: F401  (registers LinguaFluid ids)
 import yaml
 from gymnasium.vector import AutoresetMode
 from linguafluid.sim import frames, panels, state_boxes
+from linguafluid.sim.envs.vector import SequentialVectorEnv
 from linguafluid.sim.state_boxes import StateBox
 
 
@@ -50,8 +51,8 @@ class SimTask:
 
     def make_vec(self, num_envs: int, *, env_id: str | None = None, **overrides: Any) -> gym.vector.VectorEnv:
         """num_envs envs in Gymnasium's SAME_STEP autoreset (SB3's convention): on the id's batched solver where
-        it registers one (`vector_entry_point`), else Gymnasium's SyncVectorEnv over gym.make. The one factory of
-        the task's envs for training: its workers and `train --local` both step what it builds."""
+        it registers one (`vector_entry_point`), else SequentialVectorEnv over gym.make (what SyncVectorEnv gives).
+        The one factory of the task's envs for training: its workers and `train --local` both step what it builds."""
         env_id = self.check_env_id(env_id)
         kwargs = {**self.make_kwargs, **overrides}
         if gym.spec(env_id).vector_entry_point is not None:
@@ -62,12 +63,8 @@ class SimTask:
                 autoreset_mode=AutoresetMode.SAME_STEP,
                 **kwargs,
             )
-        return gym.make_vec(
-            env_id,
-            num_envs=num_envs,
-            vectorization_mode="sync",
-            vector_kwargs={"autoreset_mode": AutoresetMode.SAME_STEP},
-            **kwargs,
+        return SequentialVectorEnv(
+            [lambda: gym.make(env_id, **kwargs) for _ in range(num_envs)], autoreset_mode=AutoresetMode.SAME_STEP
         )
 
     def metric(self, reward: float, info: dict[str, Any]) -> float:

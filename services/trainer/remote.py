@@ -261,8 +261,8 @@ class RemoteVecEnv(OpaqueVecEnv):
             rewards[part] = from_tensor(reply.rewards)
             dones[part], infos[part] = sb3_infos(
                 [info_from_proto(info) for info in reply.infos],
-                np.asarray(reply.terminated, dtype=bool),
-                np.asarray(reply.truncated, dtype=bool),
+                reply.terminated,
+                reply.truncated,
                 from_tensor(reply.terminal_observations),
             )
         return observations, rewards, dones, infos

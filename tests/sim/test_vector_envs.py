@@ -12,6 +12,7 @@ from gymnasium.vector import AutoresetMode
 from linguafluid.sim.envs import ENV_IDS
 from linguafluid.sim.envs.burgers import BurgersVectorEnv
 from linguafluid.sim.envs.cylinder import CylinderWakeVectorEnv
+from linguafluid.sim.envs.vector import SequentialVectorEnv
 
 
 def _assert_same_infos(ours: dict, theirs: dict) -> None:
@@ -30,8 +31,9 @@ def _assert_same_infos(ours: dict, theirs: dict) -> None:
             np.testing.assert_array_equal(np.asarray(ours[key]), np.asarray(value), err_msg=key)
 
 
-def _compare(env_id: str, num_envs: int, steps: int, mode: AutoresetMode, actions_of) -> None:  # type: ignore[no-untyped-def]
-    ours = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point", autoreset_mode=mode)
+def _compare(env_id: str, num_envs: int, steps: int, mode: AutoresetMode, actions_of, ours=None) -> None:  # type: ignore[no-untyped-def]
+    if ours is None:
+        ours = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point", autoreset_mode=mode)
     reference = gym.make_vec(
         env_id, num_envs=num_envs, vectorization_mode="sync", vector_kwargs={"autoreset_mode": mode}
     )
@@ -71,6 +73,18 @@ def test_cylinder_vector_env_equals_sync_vector_env(mode: AutoresetMode) -> None
         return np.array([[-4.0], [6.0]], dtype=np.float32) if step % 3 else np.array([[2.0], [0.0]], np.float32)
 
     _compare("LinguaFluid/CylinderWake-v0", 2, 32, mode, actions)
+
+
+@pytest.mark.parametrize("mode", [AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP])
+def test_sequential_vector_env_equals_sync_vector_env(mode: AutoresetMode) -> None:
+    """The pendulum's vector env (no batched solver): single envs one after another, as SyncVectorEnv steps them."""
+    rng = np.random.default_rng(2)
+
+    def actions(step: int, space: gym.spaces.Box) -> np.ndarray:
+        return rng.uniform(-3.0, 3.0, space.shape).astype(np.float32)
+
+    ours = SequentialVectorEnv([lambda: gym.make("Pendulum-v1") for _ in range(3)], autoreset_mode=mode)
+    _compare("Pendulum-v1", 3, 205, mode, actions, ours=ours)
 
 
 def test_every_id_registers_its_vector_env_and_episode_length() -> None:

@@ -173,7 +173,7 @@ class BurgersVectorEnv(BatchedVectorEnv):
         super().__init__(num_envs, self.batch.observation_space, self.batch.action_space, autoreset_mode)
         self.render_mode = render_mode
 
-    def reset_env(self, env: int, options: dict[str, Any]) -> tuple[np.ndarray, dict[str, Any]]:
+    def reset_env(self, env: int, seed: int | None, options: dict[str, Any]) -> tuple[np.ndarray, dict[str, Any]]:
         return self.batch.reset(env, self.rngs[env])
 
     def step_envs(self, actions: np.ndarray, stepping: np.ndarray) -> dict[int, Step]:

@@ -361,7 +361,7 @@ class CylinderWakeVectorEnv(BatchedVectorEnv):
         self.xi0 = self.batch.check_xi(xi0, "xi0")
         self.render_mode = render_mode
 
-    def reset_env(self, env: int, options: dict[str, Any]) -> tuple[np.ndarray, dict[str, Any]]:
+    def reset_env(self, env: int, seed: int | None, options: dict[str, Any]) -> tuple[np.ndarray, dict[str, Any]]:
         return self.batch.reset(env, options.get("xi0", self.xi0))
 
     def step_envs(self, actions: np.ndarray, stepping: np.ndarray) -> dict[int, tuple]:

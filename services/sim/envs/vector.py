@@ -11,6 +11,7 @@ class adds Gymnasium 1.x's vector conventions on top:
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import gymnasium as gym
@@ -68,8 +69,9 @@ class BatchedVectorEnv(gym.vector.VectorEnv):
     def env_view(self, env: int) -> EnvView:
         return EnvView(self, env)
 
-    def reset_env(self, env: int, options: dict[str, Any]) -> tuple[np.ndarray, dict[str, Any]]:
-        """Start a new episode in one env (its generator is `self.rngs[env]`, already seeded)."""
+    def reset_env(self, env: int, seed: int | None, options: dict[str, Any]) -> tuple[np.ndarray, dict[str, Any]]:
+        """Start a new episode in one env. Its generator `self.rngs[env]` is already seeded where `seed` is given
+        (None: an autoreset, or a reset without seeds)."""
         raise NotImplementedError
 
     def step_envs(self, actions: np.ndarray, stepping: np.ndarray) -> dict[int, Step]:
@@ -90,7 +92,7 @@ class BatchedVectorEnv(gym.vector.VectorEnv):
         for env in np.flatnonzero(mask):
             if seeds[env] is not None:
                 self.rngs[env], _ = seeding.np_random(seeds[env])
-            self._observations[env], info = self.reset_env(int(env), options)
+            self._observations[env], info = self.reset_env(int(env), seeds[env], options)
             infos = self._add_info(infos, info, int(env))
         self._ended[mask] = False
         return self._observations.copy(), infos
@@ -107,13 +109,13 @@ class BatchedVectorEnv(gym.vector.VectorEnv):
         stepped = self.step_envs(actions, ~restarting)
         for env in range(self.num_envs):
             if restarting[env]:
-                self._observations[env], info = self.reset_env(env, {})
+                self._observations[env], info = self.reset_env(env, None, {})
             else:
                 self._observations[env], rewards[env], terminated[env], truncated[env], info = stepped[env]
                 if self.autoreset_mode is AutoresetMode.SAME_STEP and (terminated[env] or truncated[env]):
                     final = {"final_obs": self._observations[env].copy(), "final_info": info}
                     infos = self._add_info(infos, final, env)
-                    self._observations[env], info = self.reset_env(env, {})
+                    self._observations[env], info = self.reset_env(env, None, {})
             infos = self._add_info(infos, info, env)
         self._ended = terminated | truncated
         return self._observations.copy(), rewards, terminated, truncated, infos
@@ -126,3 +128,27 @@ class BatchedVectorEnv(gym.vector.VectorEnv):
         if len(seed) != self.num_envs:
             raise ValueError(f"{len(seed)} seeds for {self.num_envs} envs")
         return list(seed)
+
+
+class SequentialVectorEnv(BatchedVectorEnv):
+    """Single Gymnasium envs stepped one after the other, for tasks without a batched solver (the pendulum).
+
+    The same results as Gymnasium's SyncVectorEnv, bit for bit, with less work around each step (no per-step
+    dispatch over the spaces, no deep copy); a worker's step is a fraction of a millisecond, where that shows."""
+
+    def __init__(
+        self, env_fns: list[Callable[[], gym.Env]], autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP
+    ) -> None:
+        self.envs = [make() for make in env_fns]
+        first = self.envs[0]
+        super().__init__(len(self.envs), first.observation_space, first.action_space, autoreset_mode)  # type: ignore[arg-type]
+
+    def reset_env(self, env: int, seed: int | None, options: dict[str, Any]) -> tuple[np.ndarray, dict[str, Any]]:
+        return self.envs[env].reset(seed=seed, options=options or None)
+
+    def step_envs(self, actions: np.ndarray, stepping: np.ndarray) -> dict[int, Step]:
+        return {int(env): self.envs[env].step(actions[env]) for env in np.flatnonzero(stepping)}
+
+    def close_extras(self, **kwargs: Any) -> None:
+        for env in self.envs:
+            env.close()
