@@ -77,7 +77,7 @@ class EnvBatch:
         return self.vector_env.num_envs
 
     def first_env(self) -> Any:
-        """The first env as a single env, for pictures: SyncVectorEnv's own, or a batched env's view of it."""
+        """The first env as a single env, for pictures: SequentialVectorEnv's own, or a batched env's view of it."""
         envs = getattr(self.vector_env, "envs", None)
         return envs[0] if envs is not None else self.vector_env.unwrapped.env_view(0)
 
