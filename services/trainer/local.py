@@ -17,12 +17,7 @@ class LocalVecEnv(OpaqueVecEnv):
         self._actions: np.ndarray | None = None
 
     def reset(self) -> VecEnvObs:
-        if any(self._options):
-            raise NotImplementedError("reset options are not passed to the task's vector env")
-        seeds = self._seeds
-        if any(s is None for s in seeds) and not all(s is None for s in seeds):
-            raise ValueError("seed every env or none")
-        observations, infos = self.batch.reset(None if seeds[0] is None else [int(s) for s in seeds])
+        observations, infos = self.batch.reset(self._seeds_for_reset())
         self.reset_infos = infos
         self._reset_seeds()
         self._reset_options()

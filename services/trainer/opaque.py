@@ -10,6 +10,15 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnv
 
 
 class OpaqueVecEnv(VecEnv):
+    def _seeds_for_reset(self) -> list[int] | None:
+        """The seeds `seed()` set for the next reset: one per env, or None. Reset options have nowhere to go."""
+        if any(self._options):
+            raise NotImplementedError(f"{type(self).__name__} does not pass reset options to its envs")
+        seeds = self._seeds
+        if any(s is None for s in seeds) and not all(s is None for s in seeds):
+            raise ValueError("seed every env or none")
+        return None if seeds[0] is None else [int(s) for s in seeds]
+
     def get_attr(self, attr_name: str, indices: Any = None) -> list[Any]:
         if attr_name == "render_mode":
             return [None for _ in self._indices(indices)]

@@ -211,17 +211,13 @@ class RemoteVecEnv(OpaqueVecEnv):
     # VecEnv ----------------------------------------------------------------------------------------------------
 
     def reset(self) -> VecEnvObs:
-        if any(self._options):
-            raise NotImplementedError("reset options do not travel to remote workers")
-        seeds = self._seeds
-        if any(s is None for s in seeds) and not all(s is None for s in seeds):
-            raise ValueError("seed every env or none")
+        seeds = self._seeds_for_reset()
         self._check_alive()
         self._seq += 1
         handlers = {}
         for worker in self.workers:
             part = self._slices[worker]
-            request = pb.ResetRequest(seq=self._seq, seeds=[] if seeds[0] is None else seeds[part])
+            request = pb.ResetRequest(seq=self._seq, seeds=[] if seeds is None else seeds[part])
             handlers[worker] = self._send(worker, keys.RESET, request)
         observations = np.empty((self.num_envs, *self.observation_space.shape), self.observation_space.dtype)
         for worker, handler in handlers.items():
