@@ -1,6 +1,7 @@
-"""The base of LinguaFluid's vector envs: N envs of one task advanced together by one batched solver.
+"""The base of LinguaFluid's vector envs: N envs of one task stepped together, by one batched solver (Burgers, the
+cylinder) or, in `SequentialVectorEnv`, as single Gymnasium envs in turn (tasks without a batched solver).
 
-A subclass holds the batch's state and says how to reset some envs and how to step those that are stepping. This
+A subclass holds the batch's state and says how to reset one env and how to step those that are stepping. This
 class adds Gymnasium 1.x's vector conventions on top:
 - autoreset per env. NEXT_STEP (Gymnasium's default): the step after an episode ends resets that env, ignores its
   action and reports reward 0. SAME_STEP: the env is reset within the step that ended it, its last observation and
