@@ -4,7 +4,8 @@ and of two-phase schedules (one xi for the first k control steps, another after)
 These are the baselines a trained policy is judged against: the best constant action, and whether a policy that
 changes its action over the episode (closed loop, or a schedule) beats every constant. Each case is one episode of
 the registered env (120 control steps of 0.1 D/U, reward -|C_P|). Writes docs/results/cylinder-v2-open-loop/
-{results.json, table.md, cp_over_time.png}.
+{results.json, table.md, cp_over_time.png}, and the last vorticity picture of each case in vorticity/
+(`--vorticity-only` runs cases for those alone, and draws vorticity.png from them).
 
     python bench/cylinder_open_loop.py                          # the default cases, 2 processes
     python bench/cylinder_open_loop.py --cases 22 10:20,22 --xi0 0 --processes 1
@@ -45,9 +46,15 @@ def schedule(case: str) -> tuple[float, int, float]:
         raise SystemExit(f"a case is 'xi' or 'xi1:k,xi2', not {case!r}") from None
 
 
+def picture_name(case: str, xi0: float) -> str:
+    return f"{case.replace(':', '-for-').replace(',', '-then-')}__xi0-{xi0:g}.png"
+
+
 def run_case(case: str, xi0: float) -> dict:
+    """One episode; its last vorticity picture goes to OUT/vorticity/."""
     import gymnasium as gym
     import linguafluid.sim.envs  # noqa: F401  (registers the ids)
+    from PIL import Image
 
     first, switch, second = schedule(case)
     env = gym.make(ENV_ID, xi0=xi0)
@@ -60,6 +67,8 @@ def run_case(case: str, xi0: float) -> dict:
         _, _, _, truncated, info = env.step(np.array([xi], dtype=np.float32))
         series.append(info["C_P"])
     seconds = time.perf_counter() - started
+    (OUT / "vorticity").mkdir(parents=True, exist_ok=True)
+    Image.fromarray(env.unwrapped.image()).save(OUT / "vorticity" / picture_name(case, xi0))
     env.close()
     return {
         "case": case,
@@ -107,12 +116,34 @@ def figure(results: list[dict]) -> None:
     plt.close(fig)
 
 
+def vorticity_figure(pairs: list[tuple[str, float]]) -> None:
+    """The last vorticity picture of each (case, xi0), one above the other (from OUT/vorticity/)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from PIL import Image
+
+    fig, axes = plt.subplots(len(pairs), 1, figsize=(9, 3.6 * len(pairs)), squeeze=False)
+    for axis, (case, xi0) in zip(axes[:, 0], pairs, strict=True):
+        axis.imshow(np.asarray(Image.open(OUT / "vorticity" / picture_name(case, xi0))))
+        label = f"constant xi = {case}" if ":" not in case else f"schedule {case}"
+        axis.set_title(f"{ENV_ID} at tU/D 14.1, {label}, from xi0 = {xi0:g} (vorticity, +-10 U/D)", fontsize=9)
+        axis.axis("off")
+    fig.tight_layout()
+    fig.savefig(OUT / "vorticity.png", dpi=110)
+    plt.close(fig)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--cases", nargs="+", default=list(DEFAULT_CASES))
     parser.add_argument("--xi0", nargs="+", type=float, default=[0.0])
     parser.add_argument("--processes", type=int, default=2)
     parser.add_argument("--figure-only", action="store_true", help="redraw the figure from results.json")
+    parser.add_argument(
+        "--vorticity-only", action="store_true", help="run the cases for their last vorticity pictures only"
+    )
     args = parser.parse_args()
     if args.figure_only:
         figure(json.loads((OUT / "results.json").read_text())["cases"])
@@ -129,6 +160,9 @@ def main() -> None:
                 flush=True,
             )
             results.append(result)
+    if args.vorticity_only:
+        vorticity_figure(jobs)
+        return
     OUT.mkdir(parents=True, exist_ok=True)
     save_results(OUT / "results.json", env=ENV_ID, tail=TAIL, cases=results)
     (OUT / "table.md").write_text(table(results) + "\n")
