@@ -13,7 +13,6 @@ p50 and p95 of each and the ratios to the bare query. Targets (issue "Fast"): 1 
 from __future__ import annotations
 
 import argparse
-import os
 import subprocess
 import sys
 import textwrap
@@ -22,11 +21,11 @@ from pathlib import Path
 
 import numpy as np
 import zenoh
-from linguafluid.local import free_port
 from linguafluid.sim.transport import open_session
 from linguafluid.trainer.remote import RemoteVecEnv
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import _bus as bus
 from _results import latency_ms, save_results
 
 ECHO = textwrap.dedent(
@@ -40,11 +39,6 @@ ECHO = textwrap.dedent(
     threading.Event().wait()
     """
 )
-
-
-def spawn(*argv: str) -> subprocess.Popen[bytes]:
-    env = {**os.environ, "LF_ZENOH_CONFIG": "", "LF_ZENOH_USERS_FILE": "", "OMP_NUM_THREADS": "1"}
-    return subprocess.Popen([sys.executable, *argv], env=env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
 
 
 def bare_round_trips(session: zenoh.Session, steps: int) -> list[float]:
@@ -73,16 +67,13 @@ def step_round_trips(env: RemoteVecEnv, steps: int, rng: np.random.Generator) ->
 
 def measure(steps: int, rounds: int) -> dict[str, list[float]]:
     """Round trips in seconds of each kind: "bare", "1 env", "16 envs" (router, echo and workers started here)."""
-    router = f"tcp/127.0.0.1:{free_port()}"
-    processes = [spawn("-m", "linguafluid.sim.router", "--listen", router)]
-    time.sleep(1.0)
-    processes += [spawn("-c", ECHO, router)]
-    for envs in (1, 16):
-        worker = ["--task", "pendulum", "--envs", str(envs), "--id", f"bench-{envs}", "--connect", router]
-        processes.append(spawn("-m", "linguafluid.sim", *worker, "--frame-fps", "0"))
-    try:
-        assert processes[1].stdout is not None and processes[1].stdout.readline().strip() == b"ready"
-        os.environ.update(LF_ZENOH_CONFIG="", LF_ZENOH_USERS_FILE="")
+    with bus.router() as (router, processes):
+        echo = bus.spawn("-c", ECHO, router, stdout=subprocess.PIPE)
+        processes.append(echo)
+        for envs in (1, 16):
+            worker = ["--task", "pendulum", "--envs", str(envs), "--id", f"bench-{envs}", "--connect", router]
+            processes.append(bus.spawn("-m", "linguafluid.sim", *worker, "--frame-fps", "0"))
+        assert echo.stdout is not None and echo.stdout.readline().strip() == b"ready"
         session = open_session(connect=[router], wait_s=30)
         envs = {n: RemoteVecEnv("pendulum", session=session, workers=[f"bench-{n}"]) for n in (1, 16)}
         rng = np.random.default_rng(0)
@@ -99,10 +90,6 @@ def measure(steps: int, rounds: int) -> dict[str, list[float]]:
             env.close()
         session.close()
         return trips
-    finally:
-        for process in processes:
-            process.terminate()
-            process.wait(timeout=20)
 
 
 def report(trips: dict[str, list[float]], steps: int, rounds: int) -> dict[str, float]:

@@ -16,16 +16,14 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import _bus as bus
 from _results import save_results
-from linguafluid.local import free_port, local_embedder
+from linguafluid.local import local_embedder
 from linguafluid.trainer.config import load_config
 from linguafluid.trainer.train import TrainOptions, train
 
@@ -59,33 +57,18 @@ def run(
     return json.loads((train(options) / "run.json").read_text())
 
 
-def spawn(*argv: str) -> subprocess.Popen[bytes]:
-    """A router or worker on the open loopback bus (no credentials: this bench's own processes only)."""
-    env = {**os.environ, "LF_ZENOH_CONFIG": "", "LF_ZENOH_USERS_FILE": "", "OMP_NUM_THREADS": "1"}
-    return subprocess.Popen([sys.executable, *argv], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-
-
 def zenoh_against_local(config: Path, timesteps: int, envs: int, rounds: int) -> dict:
-    router = f"tcp/127.0.0.1:{free_port()}"
     task = load_config(config).task
-    processes = [spawn("-m", "linguafluid.sim.router", "--listen", router)]
-    time.sleep(1.0)
-    worker = ["--task", task, "--envs", str(envs), "--id", "bench-train", "--connect", router, "--frame-fps", "0"]
-    processes.append(spawn("-m", "linguafluid.sim", *worker))
-    os.environ.update(LF_ZENOH_CONFIG="", LF_ZENOH_USERS_FILE="")
     rates: dict[str, list[float]] = {"local": [], "zenoh": []}
-    try:
-        with tempfile.TemporaryDirectory() as scratch:
-            runs = Path(scratch) / "runs"
-            for _ in range(rounds):
-                local = run(config, runs, "physical", timesteps, None, n_envs=envs)
-                remote = run(config, runs, "physical", timesteps, None, connect=[router])
-                rates["local"].append(local["env_steps_per_s"])
-                rates["zenoh"].append(remote["env_steps_per_s"])
-    finally:
-        for process in processes:
-            process.terminate()
-            process.wait(timeout=20)
+    with bus.router() as (router, processes), tempfile.TemporaryDirectory() as scratch:
+        worker = ["--task", task, "--envs", str(envs), "--id", "bench-train", "--connect", router, "--frame-fps", "0"]
+        processes.append(bus.spawn("-m", "linguafluid.sim", *worker))
+        runs = Path(scratch) / "runs"
+        for _ in range(rounds):
+            local = run(config, runs, "physical", timesteps, None, n_envs=envs)
+            remote = run(config, runs, "physical", timesteps, None, connect=[router])
+            rates["local"].append(local["env_steps_per_s"])
+            rates["zenoh"].append(remote["env_steps_per_s"])
     ratios = [z / loc for z, loc in zip(rates["zenoh"], rates["local"], strict=True)]
     print(f"{task} PPO, physical reward, {timesteps} steps, {envs} env(s): in-process against one worker via a router")
     for i, ratio in enumerate(ratios):
