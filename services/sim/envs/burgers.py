@@ -10,6 +10,7 @@ from typing import Any, ClassVar
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
+from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode
 from linguafluid.sim.envs.vector import BatchedVectorEnv, Step
 from linguafluid.sim.physics.burgers import (
@@ -172,8 +173,12 @@ class BurgersVectorEnv(BatchedVectorEnv):
         )
         super().__init__(num_envs, self.batch.observation_space, self.batch.action_space, autoreset_mode)
         self.render_mode = render_mode
+        # one generator per env, as each single env has its np_random: seeded by a seeded reset, kept otherwise
+        self.rngs = [seeding.np_random()[0] for _ in range(num_envs)]
 
     def reset_env(self, env: int, seed: int | None, options: dict[str, Any]) -> tuple[np.ndarray, dict[str, Any]]:
+        if seed is not None:
+            self.rngs[env], _ = seeding.np_random(seed)
         return self.batch.reset(env, self.rngs[env])
 
     def step_envs(self, actions: np.ndarray, stepping: np.ndarray) -> dict[int, Step]:

@@ -6,7 +6,7 @@ class adds Gymnasium 1.x's vector conventions on top:
 - autoreset per env. NEXT_STEP (Gymnasium's default): the step after an episode ends resets that env, ignores its
   action and reports reward 0. SAME_STEP: the env is reset within the step that ended it, its last observation and
   info under `infos["final_obs"]` and `infos["final_info"]` (what SB3 and our workers want).
-- seeds as SyncVectorEnv takes them: an int seeds env i with seed + i, a list gives one per env.
+- seeds as SyncVectorEnv hands them out: an int seeds env i with seed + i, a list gives one per env.
 - infos as one dict of arrays, each with its `_key` mask.
 """
 
@@ -17,7 +17,6 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
-from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
@@ -58,7 +57,6 @@ class BatchedVectorEnv(gym.vector.VectorEnv):
         self.action_space = batch_space(single_action_space, num_envs)
         self.metadata = {**getattr(type(self), "metadata", {}), "autoreset_mode": mode}
         self.autoreset_mode = mode
-        self.rngs: list[np.random.Generator] = [seeding.np_random()[0] for _ in range(num_envs)]
         self._observations = np.zeros(self.observation_space.shape, dtype=single_observation_space.dtype)
         self._ended = np.zeros(num_envs, dtype=bool)
 
@@ -71,8 +69,8 @@ class BatchedVectorEnv(gym.vector.VectorEnv):
         return EnvView(self, env)
 
     def reset_env(self, env: int, seed: int | None, options: dict[str, Any]) -> tuple[np.ndarray, dict[str, Any]]:
-        """Start a new episode in one env. Its generator `self.rngs[env]` is already seeded where `seed` is given
-        (None: an autoreset, or a reset without seeds)."""
+        """Start a new episode in one env; `seed` is its seed for this episode (None: an autoreset, or a reset
+        without seeds, which goes on with the env's own random state)."""
         raise NotImplementedError
 
     def step_envs(self, actions: np.ndarray, stepping: np.ndarray) -> dict[int, Step]:
@@ -91,8 +89,6 @@ class BatchedVectorEnv(gym.vector.VectorEnv):
         seeds = self._seeds(seed)
         infos: dict[str, Any] = {}
         for env in np.flatnonzero(mask):
-            if seeds[env] is not None:
-                self.rngs[env], _ = seeding.np_random(seeds[env])
             self._observations[env], info = self.reset_env(int(env), seeds[env], options)
             infos = self._add_info(infos, info, int(env))
         self._ended[mask] = False
