@@ -256,8 +256,8 @@ class WakeBatch:
 
     def image(self, env: int) -> np.ndarray:
         """Vorticity (in U/D, blue clockwise, red counter-clockwise, clipped at +-10) with the bodies in grey."""
-        _, ux, uy = self.sim.macroscopic()
-        vorticity = (np.gradient(uy[env], axis=1) - np.gradient(ux[env], axis=0)) * self.geometry.steps_per_time_unit
+        _, ux, uy = self.sim.macroscopic(env)  # that env's grid alone, not the whole batch's
+        vorticity = (np.gradient(uy[0], axis=1) - np.gradient(ux[0], axis=0)) * self.geometry.steps_per_time_unit
         image = colormap_image(vorticity[::-1], -10.0, 10.0, "RdBu_r", min_size=0)
         image[self.sim.solid[::-1]] = (90, 90, 90)
         return image

@@ -167,8 +167,10 @@ class Simulation:
         self.time += n_steps
         return forces
 
-    def macroscopic(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(delta_rho, u_x, u_y) on the fluid grid, each (n_envs, ny, nx), in float64."""
+    def macroscopic(self, env: int | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(delta_rho, u_x, u_y) on the fluid grid, each (n_envs, ny, nx), in float64; with `env`, of that env
+        alone, each (1, ny, nx)."""
         self.stepper.to_host()
-        delta_rho, ux, uy = moments(np.moveaxis(self._g[:, :, 1:-1, 1:-1], 1, 0).astype(np.float64))
+        envs = slice(None) if env is None else slice(env, env + 1)
+        delta_rho, ux, uy = moments(np.moveaxis(self._g[envs, :, 1:-1, 1:-1], 1, 0).astype(np.float64))
         return delta_rho, ux, uy
