@@ -66,11 +66,12 @@ class Simulation:
         self.time = np.zeros(n_envs, dtype=np.int64)
         omega_p, omega_m, sigma_x = column_rates(self.trt, flow.nx, flow.sponge, self.dtype)
         rates = (omega_p, omega_m, sigma_x, row_sigma(flow.sponge, flow.ny).astype(self.dtype))
-        scheme = Scheme(
+        regularized = collision == "regularized"
+        self.scheme = Scheme(
             flow=flow,
             links=self.links,
-            regularized=collision == "regularized",
-            k=kernels.constants(self.dtype, far_field(flow.sponge, self.dtype), collision == "regularized"),
+            regularized=regularized,
+            k=kernels.constants(self.dtype, far_field(flow.sponge, self.dtype), regularized),
             rates=rates,
             kernel_rates=kernels.Rates(*rates, *rate_segments(omega_p, omega_m, sigma_x)),
             edges=kernels.Edges(
@@ -83,8 +84,7 @@ class Simulation:
             ),
             kernel_links=kernels.LinkArrays(**{name: getattr(self.links, name) for name in kernels.LinkArrays._fields}),
         )
-        self.scheme = scheme
-        self.stepper = STEPPERS[backend](scheme, self._g, self._outlet)
+        self.stepper = STEPPERS[backend](self.scheme, self._g, self._outlet)
         self.reset()
 
     @property
