@@ -21,6 +21,12 @@ log = logging.getLogger("linguafluid.sim")
 # 1 GiB. The largest LinguaFluid sends is a dashboard frame, at most a few hundred KB even as raw RGB
 # (tests/sim/test_frames.py keeps every task's under a quarter of this); requests are a few KB.
 MAX_MESSAGE_BYTES = 8 * 1024 * 1024
+# How long a publication (the state stream, frames) waits for a free batch in a link's send queue before Zenoh drops
+# it. Zenoh's default, 1 ms, is shorter than a scheduling hiccup on a loaded 2-core machine: with both cores busy,
+# 2 of 8 runs of tests/sim/test_remote.py::test_state_stream_and_sigterm lost a step's update (and with it any
+# episode return it carried); at 10 ms, 0 of 8. A link that is really stuck still drops, after 10 ms, and never
+# blocks the sender for good.
+WAIT_BEFORE_DROP_US = 10_000
 
 
 def zenoh_config(
@@ -53,6 +59,7 @@ def zenoh_config(
     config.insert_json5("scouting/multicast/enabled", json.dumps(multicast_scouting))
     config.insert_json5("connect/retry", json.dumps({"period_init_ms": 100, "period_max_ms": 1000}))
     config.insert_json5("transport/link/rx/max_message_size", json.dumps(MAX_MESSAGE_BYTES))
+    config.insert_json5("transport/link/tx/queue/congestion_control/drop/wait_before_drop", str(WAIT_BEFORE_DROP_US))
     if users_file:
         if not os.path.isfile(users_file):
             raise FileNotFoundError(f"LF_ZENOH_USERS_FILE={users_file}: no such file (see linguafluid credentials)")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -20,7 +21,7 @@ from linguafluid.proto.tensors import to_tensor
 from linguafluid.sim.batch import EnvBatch
 from linguafluid.sim.messages import ERROR_ENCODING, error_from_bytes
 from linguafluid.sim.tasks import TASKS
-from linguafluid.sim.transport import MAX_MESSAGE_BYTES, open_session
+from linguafluid.sim.transport import MAX_MESSAGE_BYTES, WAIT_BEFORE_DROP_US, open_session, zenoh_config
 from linguafluid.trainer.local import LocalVecEnv
 from linguafluid.trainer.remote import RemoteVecEnv, WorkerError
 from stable_baselines3.common.vec_env import DummyVecEnv
@@ -199,6 +200,18 @@ def test_a_flood_of_huge_payloads_is_refused_unread_and_the_worker_stays_respons
         observations, *_ = env.step(np.zeros((1, 1), np.float32))
         assert observations.shape == (1, 3)
         env.close()
+
+
+def test_a_publication_waits_out_a_busy_moment_before_zenoh_drops_it(tmp_path, monkeypatch) -> None:  # type: ignore[no-untyped-def]
+    """The state stream below loses updates on a loaded machine at Zenoh's 1 ms; every session and a config file's
+    alike wait WAIT_BEFORE_DROP_US for a free batch."""
+    key = "transport/link/tx/queue/congestion_control/drop/wait_before_drop"
+    assert json.loads(zenoh.Config().get_json(key)) < WAIT_BEFORE_DROP_US  # Zenoh's own default is shorter
+    config_file = tmp_path / "zenoh.json5"
+    config_file.write_text("{transport: {link: {tx: {queue: {congestion_control: {drop: {wait_before_drop: 1}}}}}}}")
+    for config in ("", str(config_file)):
+        monkeypatch.setenv("LF_ZENOH_CONFIG", config)
+        assert json.loads(zenoh_config(connect=["tcp/127.0.0.1:7447"]).get_json(key)) == WAIT_BEFORE_DROP_US
 
 
 def test_state_stream_and_sigterm() -> None:
