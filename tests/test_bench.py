@@ -3,8 +3,10 @@ breaks the suite instead of the next person who runs `make bench`."""
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
+import textwrap
 from pathlib import Path
 
 import pytest
@@ -12,16 +14,48 @@ import pytest
 BENCH = Path(__file__).resolve().parents[1] / "bench"
 SCRIPTS = sorted(p for p in BENCH.glob("*.py") if not p.name.startswith("_"))
 
+# Each script runs as `__main__` with `--help`, all in one fresh interpreter (one start-up and one import of torch
+# for all of them, not one each), and its exit status, output and error come back as JSON.
+RUN_ALL = textwrap.dedent(
+    """
+    import contextlib, io, json, runpy, sys, traceback
+    results = {}
+    for script in sys.argv[1:]:
+        out, err, status = io.StringIO(), io.StringIO(), 0
+        sys.argv = [script, "--help"]
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            try:
+                runpy.run_path(script, run_name="__main__")
+            except SystemExit as stop:
+                status = stop.code if isinstance(stop.code, int) else (0 if stop.code is None else 1)
+            except BaseException:
+                traceback.print_exc()
+                status = 1
+        results[script] = {"status": status, "stdout": out.getvalue(), "stderr": err.getvalue()}
+    print(json.dumps(results))
+    """
+)
+
+
+@pytest.fixture(scope="module")
+def help_runs() -> dict[str, dict[str, object]]:
+    scripts = [str(script) for script in SCRIPTS]
+    result = subprocess.run([sys.executable, "-c", RUN_ALL, *scripts], capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr[-2000:]
+    return json.loads(result.stdout.strip().splitlines()[-1])
+
 
 def test_the_benchmarks_are_found() -> None:
     assert {"train.py", "sim.py", "embedder.py", "lbm.py"} <= {p.name for p in SCRIPTS}
 
 
 @pytest.mark.parametrize("script", SCRIPTS, ids=lambda p: p.name)
-def test_benchmark_script_imports_and_parses_its_arguments(script: Path) -> None:
-    result = subprocess.run([sys.executable, str(script), "--help"], capture_output=True, text=True, timeout=180)
-    assert result.returncode == 0, result.stderr[-2000:]
-    assert "usage:" in result.stdout
+def test_benchmark_script_imports_and_parses_its_arguments(
+    script: Path, help_runs: dict[str, dict[str, object]]
+) -> None:
+    run = help_runs[str(script)]
+    assert run["status"] == 0, str(run["stderr"])[-2000:]
+    assert "usage:" in str(run["stdout"])
 
 
 def test_the_open_loop_study_reads_its_cases_and_refuses_malformed_ones() -> None:
