@@ -52,11 +52,12 @@ models: $(STAMP)
 	$(PY) -m linguafluid.embedder.models fetch $(MODELS)
 
 # The suite on both cores: its slowest files mostly wait on the processes they start (routers, workers, the
-# embedder, a browser). --dist loadfile keeps each file on one worker, so a module's fixtures start once.
+# embedder, a browser). --dist loadgroup with tests/conftest.py's groups keeps each file on one worker, so a
+# module's fixtures start once, and the mpnet embedder's files on one, so it loads once.
 TEST_WORKERS ?= 2
 test: setup
 	$(PY) -m ruff check .
-	$(PY) -m pytest -q -n $(TEST_WORKERS) --dist loadfile
+	$(PY) -m pytest -q -n $(TEST_WORKERS) --dist loadgroup
 
 # `make test` while two busy loops hold both cores: the suite must not depend on an idle machine.
 test-busy: setup
