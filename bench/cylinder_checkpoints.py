@@ -4,7 +4,12 @@ scored as issue "The drag task for real" scores a finished one, beside the open-
 Per checkpoint and warm-up xi0: the physical return, the late C_P (the mean over the last 10 control steps), and
 the policy's actions in xi (mean, range, and the share of steps within 1% of the range of a bound). The baselines
 come from docs/results/cylinder-v2-open-loop/results.json (`bench/cylinder_open_loop.py`): the best constant action
-and the best case of all, from the same warm-up. Appends a markdown table to --out.
+and the best case of all, from the same warm-up. Appends a markdown table to --out. A finished run (with model.zip)
+is scored on model.zip.
+
+With --plots DIR, per policy and warm-up: C_P and xi over the episode against those two baselines
+(<run>__<steps>__xi0-<xi0>.png), and the vorticity at the episode's end beside the uncontrolled wake's, where the
+open-loop study drew it (..._vorticity.png).
 
     python bench/cylinder_checkpoints.py docs/results/unfinished/cylinder__semantic__0__*/ [--xi0 0 6] [--all]
 """
@@ -18,52 +23,56 @@ import sys
 from pathlib import Path
 
 import numpy as np
+from linguafluid.sim.tasks import get_task
 from linguafluid.trainer.config import load_config
 from linguafluid.trainer.envs import make_env
 from linguafluid.trainer.evaluate import load_policy, rollout
 
 ROOT = Path(__file__).resolve().parents[1]
 OPEN_LOOP = ROOT / "docs" / "results" / "cylinder-v2-open-loop" / "results.json"
+UNCONTROLLED = OPEN_LOOP.parent / "vorticity"  # 0__xi0-<xi0>.png: xi = 0 throughout, where it was drawn
 TAIL = 10  # the issue's "late C_P": the mean over the last 10 control steps
 AT_BOUND = 0.01  # an action within 1% of the range of a bound counts as at it
 
 
 def checkpoints(run: Path, every: bool) -> list[Path]:
-    """The run's checkpoints, oldest first (only the latest unless `every`)."""
+    """The run's checkpoints, oldest first (only the latest unless `every`); a finished run's model.zip."""
+    if (run / "model.zip").exists() and not every:
+        return [run / "model.zip"]
     found = sorted(run.glob("checkpoints/rl_model_*_steps.zip"), key=lambda p: int(re.findall(r"\d+", p.name)[-1]))
     if not found:
         raise SystemExit(f"{run}: no checkpoints/rl_model_<steps>_steps.zip")
     return found if every else found[-1:]
 
 
-def open_loop_baselines(xi0: float) -> dict[str, tuple[str, float]]:
-    """{"best constant": (case, return), "best case": (case, return)} from the same warm-up, where measured."""
+def open_loop_baselines(xi0: float) -> dict[str, dict]:
+    """{"best constant": case, "best case": case} from the same warm-up, where measured; a case as the open-loop
+    study wrote it (its "case", "return" and "C_P" over the episode)."""
     if not OPEN_LOOP.exists():
         return {}
     cases = [c for c in json.loads(OPEN_LOOP.read_text())["cases"] if float(c["xi0"]) == xi0]
     constants = [c for c in cases if ":" not in c["case"]]
     best = {}
     if constants:
-        top = max(constants, key=lambda c: c["return"])
-        best["best constant"] = (top["case"], top["return"])
+        best["best constant"] = max(constants, key=lambda c: c["return"])
     if cases:
-        top = max(cases, key=lambda c: c["return"])
-        best["best case"] = (top["case"], top["return"])
+        best["best case"] = max(cases, key=lambda c: c["return"])
     return best
 
 
-def score(run: Path, checkpoint: Path, xi0: float) -> dict[str, float]:
+def score(run: Path, checkpoint: Path, xi0: float) -> tuple[dict[str, float], dict]:
+    """The scores of one deterministic episode, and its trace (with the last state's picture)."""
     config = load_config(run / "config.yaml")
     env = make_env(config, xi0=xi0)
     try:
-        trace = rollout(load_policy(checkpoint), env, seed=0)
+        trace = rollout(load_policy(checkpoint), env, seed=0, frame=get_task(config.task).frame)
     finally:
         env.close()
     low, high = env.unwrapped.action_space.low.item(), env.unwrapped.action_space.high.item()
     actions = np.concatenate([np.ravel(a) for a in trace["action"]])
     near = AT_BOUND * (high - low)
     cp = np.array([info["C_P"] for info in trace["info"]])
-    return {
+    scores = {
         "return": float(np.sum(trace["physical"])),
         "late_cp": float(cp[-TAIL:].mean()),
         "xi_mean": float(actions.mean()),
@@ -71,6 +80,47 @@ def score(run: Path, checkpoint: Path, xi0: float) -> dict[str, float]:
         "xi_max": float(actions.max()),
         "at_bound": float(np.mean((actions <= low + near) | (actions >= high - near))),
     }
+    return scores, trace
+
+
+def plot(trace: dict, label: str, xi0: float, stem: Path) -> None:
+    """C_P and xi over the episode against the open-loop baselines; the last vorticity beside the uncontrolled."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from PIL import Image
+
+    steps = np.arange(1, len(trace["info"]) + 1)
+    figure, (cp_axis, xi_axis) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    cp = [info["C_P"] for info in trace["info"]]
+    cp_axis.plot(steps, cp, label=f"{label}: {np.sum(trace['physical']):.2f}", color="black")
+    for name, case in open_loop_baselines(xi0).items():
+        cp_axis.plot(steps[: len(case["C_P"])], case["C_P"], label=f"{name}, xi {case['case']}: {case['return']:.2f}")
+    cp_axis.axhline(0.0, color="grey", lw=0.8)
+    cp_axis.set_ylabel("C_P (drag > 0)")
+    cp_axis.set_title(f"from the warm-up xi0 = {xi0:g} (legend: return)", fontsize=9)
+    cp_axis.legend(fontsize=8)
+    xi_axis.plot(steps, np.concatenate([np.ravel(a) for a in trace["action"]]), color="black")
+    xi_axis.set_ylabel("xi (policy)")
+    xi_axis.set_xlabel("control step (0.1 D/U)")
+    for axis in (cp_axis, xi_axis):
+        axis.grid(alpha=0.3)
+    figure.tight_layout()
+    figure.savefig(stem.with_suffix(".png"), dpi=110)
+    plt.close(figure)
+    pictures = [("this policy", trace["final_frame"])]
+    uncontrolled = UNCONTROLLED / f"0__xi0-{xi0:g}.png"
+    if uncontrolled.exists():
+        pictures.insert(0, ("uncontrolled (xi = 0)", np.asarray(Image.open(uncontrolled).convert("RGB"))))
+    figure, axes = plt.subplots(len(pictures), 1, figsize=(8, 2.6 * len(pictures)), squeeze=False)
+    for axis, (title, image) in zip(axes[:, 0], pictures, strict=True):
+        axis.imshow(image)
+        axis.set_title(f"{title}, vorticity at the episode's end", fontsize=9)
+        axis.axis("off")
+    figure.tight_layout()
+    figure.savefig(stem.parent / f"{stem.name}_vorticity.png", dpi=110)
+    plt.close(figure)
 
 
 def main() -> None:
@@ -79,18 +129,25 @@ def main() -> None:
     parser.add_argument("--xi0", nargs="+", type=float, default=[0.0, 6.0], help="warm-ups to start from")
     parser.add_argument("--all", action="store_true", help="every checkpoint, not only the latest")
     parser.add_argument("--out", type=Path, default=None, help="append the markdown table here")
+    parser.add_argument("--plots", type=Path, default=None, help="draw each episode into this folder")
     args = parser.parse_args()
     header = "| run | steps | xi0 | return | late C_P | xi mean (min-max) | at a bound | open loop, same xi0 |"
     lines = [header, "|---|---|---|---|---|---|---|---|"]
     print(header)
     for run in args.runs:
         for checkpoint in checkpoints(run, args.all):
-            steps = int(re.findall(r"\d+", checkpoint.name)[-1])
+            numbers = re.findall(r"\d+", checkpoint.name)
+            steps = f"{int(numbers[-1]):,}" if numbers else "final"
             for xi0 in args.xi0:
-                row = score(run, checkpoint, xi0)
-                baselines = "; ".join(f"{k} {case}: {ret:.2f}" for k, (case, ret) in open_loop_baselines(xi0).items())
+                row, trace = score(run, checkpoint, xi0)
+                if args.plots is not None:
+                    args.plots.mkdir(parents=True, exist_ok=True)
+                    stem = args.plots / f"{run.name}__{steps.replace(',', '')}__xi0-{xi0:g}"
+                    plot(trace, f"{steps} steps", xi0, stem)
+                cases = open_loop_baselines(xi0).items()
+                baselines = "; ".join(f"{name} {case['case']}: {case['return']:.2f}" for name, case in cases)
                 line = (
-                    f"| {run.name} | {steps:,} | {xi0:g} | {row['return']:.2f} | {row['late_cp']:+.3f} | "
+                    f"| {run.name} | {steps} | {xi0:g} | {row['return']:.2f} | {row['late_cp']:+.3f} | "
                     f"{row['xi_mean']:.1f} ({row['xi_min']:.1f}-{row['xi_max']:.1f}) | {row['at_bound']:.0%} | "
                     f"{baselines or 'not measured'} |"
                 )
