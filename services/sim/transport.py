@@ -17,7 +17,9 @@ from linguafluid.sim.credentials import router_auth
 
 log = logging.getLogger("linguafluid.sim")
 
-# The largest message a session accepts; Zenoh drops a larger one unread (the link stays up). Zenoh's default is
+# The largest message a session accepts; Zenoh drops one far larger unread (the link stays up). Its check is loose
+# near the bound: probes of 9-12 MiB at this 8 MiB bound were delivered after an earlier oversized message, while
+# 16 MiB and more never were; a worker's own size check (`too_large`) guards what gets through. Zenoh's default is
 # 1 GiB. The largest LinguaFluid sends is a dashboard frame, at most a few hundred KB even as raw RGB
 # (tests/sim/test_frames.py keeps every task's under a quarter of this); requests are a few KB.
 MAX_MESSAGE_BYTES = 8 * 1024 * 1024

@@ -194,8 +194,10 @@ def test_a_flood_of_huge_payloads_is_refused_unread_and_the_worker_stays_respons
             answers = [future.result() for future in floods]
         assert ok and spec_seconds < 1.0
         assert all(not ok and error_from_bytes(payload).code == "too_large" for ok, payload in answers)
-        # beyond Zenoh's own bound the message never reaches the worker: no answer, and the worker serves on
-        replies = list(session.get(step_key, payload=b"\x00" * (MAX_MESSAGE_BYTES + 1), timeout=2))
+        # far beyond Zenoh's own bound the message never reaches the worker: no answer, and the worker serves on.
+        # Near the bound Zenoh's check is loose (12 MiB has got through at 8 MiB), and the worker's too_large is
+        # the guard there; at 4x the bound every probe was dropped.
+        replies = list(session.get(step_key, payload=b"\x00" * (4 * MAX_MESSAGE_BYTES), timeout=2))
         assert replies and all(r.ok is None and r.err.encoding != ERROR_ENCODING for r in replies)  # Zenoh's timeout
         observations, *_ = env.step(np.zeros((1, 1), np.float32))
         assert observations.shape == (1, 3)
