@@ -13,6 +13,7 @@ import linguafluid.sim.envs  # noqa: F401  (registers LinguaFluid ids)
 import yaml
 from gymnasium.vector import AutoresetMode
 from linguafluid.sim import frames, panels, state_boxes
+from linguafluid.sim.envs.pendulum import pendulum_vector_env
 from linguafluid.sim.envs.vector import SequentialVectorEnv
 from linguafluid.sim.state_boxes import StateBox
 
@@ -31,6 +32,9 @@ class SimTask:
     compose_profile: str | None = None  # the docker-compose.yml profile of its worker (None: always started)
     # other registered versions of the task's env that a config or a worker may name instead of env_id
     other_versions: tuple[str, ...] = ()
+    # the batched vector env of env_id where its registration names none (Gymnasium's own ids): (num_envs, *,
+    # autoreset_mode, **make_kwargs) -> VectorEnv
+    vector_env: Callable[..., gym.vector.VectorEnv] | None = None
 
     @property
     def compose_service(self) -> str:
@@ -51,10 +55,13 @@ class SimTask:
 
     def make_vec(self, num_envs: int, *, env_id: str | None = None, **overrides: Any) -> gym.vector.VectorEnv:
         """num_envs envs in Gymnasium's SAME_STEP autoreset (SB3's convention): on the id's batched solver where
-        it registers one (`vector_entry_point`), else SequentialVectorEnv over gym.make (what SyncVectorEnv gives).
-        The one factory of the task's envs for training: its workers and `train --local` both step what it builds."""
+        it registers one (`vector_entry_point`) or the task names one (`vector_env`), else SequentialVectorEnv over
+        gym.make (what SyncVectorEnv gives). The one factory of the task's envs for training: its workers and
+        `train --local` both step what it builds."""
         env_id = self.check_env_id(env_id)
         kwargs = {**self.make_kwargs, **overrides}
+        if self.vector_env is not None and env_id == self.env_id:
+            return self.vector_env(num_envs, autoreset_mode=AutoresetMode.SAME_STEP, **kwargs)
         if gym.spec(env_id).vector_entry_point is not None:
             return gym.make_vec(
                 env_id,
@@ -81,6 +88,7 @@ TASKS: dict[str, SimTask] = {
             state_box=state_boxes.PENDULUM,
             rollout_panels=panels.pendulum,
             frame=frames.pendulum,
+            vector_env=pendulum_vector_env,
         ),
         SimTask(
             "burgers",

@@ -12,7 +12,9 @@ from gymnasium.vector import AutoresetMode
 from linguafluid.sim.envs import ENV_IDS
 from linguafluid.sim.envs.burgers import BurgersVectorEnv
 from linguafluid.sim.envs.cylinder import CylinderWakeVectorEnv
+from linguafluid.sim.envs.pendulum import PendulumVectorEnv, pendulum_vector_env
 from linguafluid.sim.envs.vector import SequentialVectorEnv
+from linguafluid.sim.tasks import get_task
 
 
 def _assert_same_infos(ours: dict, theirs: dict) -> None:
@@ -85,6 +87,36 @@ def test_sequential_vector_env_equals_sync_vector_env(mode: AutoresetMode) -> No
 
     ours = SequentialVectorEnv([lambda: gym.make("Pendulum-v1") for _ in range(3)], autoreset_mode=mode)
     _compare("Pendulum-v1", 3, 205, mode, actions, ours=ours)
+
+
+@pytest.mark.parametrize("mode", [AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP])
+def test_pendulum_vector_env_equals_sync_vector_env(mode: AutoresetMode) -> None:
+    """Gymnasium's pendulum in one numpy step: torques beyond the bound, speeds at the clip, 205 steps (an
+    autoreset at 200 in every env)."""
+    rng = np.random.default_rng(3)
+
+    def actions(step: int, space: gym.spaces.Box) -> np.ndarray:
+        return rng.uniform(-3.0, 3.0, space.shape).astype(np.float32)
+
+    _compare("Pendulum-v1", 4, 205, mode, actions, ours=PendulumVectorEnv(4, autoreset_mode=mode))
+
+
+def test_pendulum_vector_env_takes_reset_options_and_gravity_as_the_single_env_does() -> None:
+    ours = PendulumVectorEnv(2, g=9.81)
+    reference = gym.make_vec("Pendulum-v1", num_envs=2, vectorization_mode="sync", g=9.81)
+    options = {"x_init": 0.5, "y_init": 0.25}
+    np.testing.assert_array_equal(ours.reset(seed=5, options=options)[0], reference.reset(seed=5, options=options)[0])
+    assert np.abs(ours.state[:, 0]).max() <= 0.5 and np.abs(ours.state[:, 1]).max() <= 0.25
+    step = np.array([[1.5], [-0.5]], dtype=np.float32)
+    for a, b in zip(ours.step(step)[:4], reference.step(step)[:4], strict=True):
+        np.testing.assert_array_equal(a, b)
+
+
+def test_the_pendulum_task_steps_one_env_alone_and_several_batched() -> None:
+    task = get_task("pendulum")
+    assert isinstance(task.make_vec(1).unwrapped, SequentialVectorEnv)
+    assert isinstance(task.make_vec(4).unwrapped, PendulumVectorEnv)
+    assert task.make_vec(2, g=9.81).unwrapped.g == 9.81 == pendulum_vector_env(1, g=9.81).envs[0].unwrapped.g
 
 
 def test_every_id_registers_its_vector_env_and_episode_length() -> None:

@@ -1,5 +1,5 @@
 """The base of LinguaFluid's vector envs: N envs of one task stepped together, by one batched solver (Burgers, the
-cylinder) or, in `SequentialVectorEnv`, as single Gymnasium envs in turn (tasks without a batched solver).
+cylinder, the pendulum) or, in `SequentialVectorEnv`, as single Gymnasium envs in turn (an env without one).
 
 A subclass holds the batch's state and says how to reset one env and how to step those that are stepping. This
 class adds Gymnasium 1.x's vector conventions on top:
@@ -128,7 +128,7 @@ class BatchedVectorEnv(gym.vector.VectorEnv):
 
 
 class SequentialVectorEnv(BatchedVectorEnv):
-    """Single Gymnasium envs stepped one after the other, for tasks without a batched solver (the pendulum).
+    """Single Gymnasium envs stepped one after the other, for envs without a batched solver.
 
     The same results as Gymnasium's SyncVectorEnv, bit for bit, with less work around each step (no per-step
     dispatch over the spaces, no deep copy); a worker's step is a fraction of a millisecond, where that shows."""
