@@ -3,7 +3,7 @@
 runs/<task>__<reward>__<seed>__<stamp>/
     config.yaml      the task config as used        run.json     what was run, and how long it took
     model.zip        the final policy               checkpoints/ periodic checkpoints (for --resume)
-    progress.csv     SB3's logger, one row a rollout events.*     TensorBoard logs
+    progress.csv     one row a rollout (run_log.py)  events.*     TensorBoard logs
 """
 
 from __future__ import annotations
@@ -25,9 +25,9 @@ from linguafluid.trainer.reward import (
     client_from_config,
     deferred_reward_kwargs,
 )
+from linguafluid.trainer.run_log import run_logger
 from stable_baselines3 import PPO
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList, CheckpointCallback
-from stable_baselines3.common.logger import configure
 from stable_baselines3.common.vec_env import VecEnv
 
 log = logging.getLogger("linguafluid.trainer")
@@ -183,7 +183,7 @@ def train(options: TrainOptions) -> Path:
         ppo_kwargs["n_steps"] = options.n_steps
     try:
         model = _load_or_create(run_dir, env, wrapper, options, ppo_kwargs)
-        model.set_logger(configure(str(run_dir), ["csv", "tensorboard"]))
+        model.set_logger(run_logger(run_dir, resumed_at=model.num_timesteps if options.resume is not None else None))
         remaining = total - model.num_timesteps
         started = time.perf_counter()
         checkpoints = CheckpointCallback(

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import csv
 import json
 from pathlib import Path
 
@@ -117,11 +118,17 @@ def test_resume_continues_from_the_last_checkpoint(tmp_path: Path, embedder_url:
     assert progress and progress[-1].startswith("step 256/256 (100%)") and "steps/s" in progress[-1]
     checkpoints = sorted((run / "checkpoints").glob("*.zip"))
     assert checkpoints, "checkpoints are written during training"
+    (run / "checkpoints" / "rl_model_256_steps.zip").unlink()  # as if the session had stopped before it
     resumed = train(tiny_options(tmp_path, embedder_url, local=True, timesteps=512, resume=run))
     assert resumed == run
     meta = json.loads((run / "run.json").read_text())
     assert meta["timesteps"] == 512
     assert PPO.load(run / "model.zip").num_timesteps == 512
+    # progress.csv keeps the rollouts before the checkpoint it resumed from (128), drops the one after it (the
+    # first session's 256, done again), and goes on
+    with (run / "progress.csv").open() as file:
+        steps = [int(float(row["time/total_timesteps"])) for row in csv.DictReader(file)]
+    assert steps == [128, 256, 384, 512]
 
 
 def test_compare_refuses_runs_without_evaluation(tmp_path: Path) -> None:
