@@ -114,7 +114,8 @@ class RolloutLogger(BaseCallback):
                     samples=self.wrapper.samples if self.wrapper is not None else (),
                 )
             )
-        eta = (self.total - steps) / rate if rate > 0 else float("inf")
+        # PPO collects whole rollouts, so the last one can end past the total: nothing is left then, not "-0 min"
+        eta = max(self.total - steps, 0) / rate if rate > 0 else float("inf")
         log.info(
             "step %d/%d (%.0f%%), %.0f steps/s, %s, ETA %s",
             steps,

@@ -113,9 +113,10 @@ def test_remote_semantic_training_evaluation_and_table(tmp_path: Path, embedder_
 
 def test_resume_continues_from_the_last_checkpoint(tmp_path: Path, embedder_url: str, caplog) -> None:
     caplog.set_level("INFO", logger="linguafluid.trainer")
-    run = train(tiny_options(tmp_path, embedder_url, local=True, timesteps=256))
+    run = train(tiny_options(tmp_path, embedder_url, local=True, timesteps=200))  # whole rollouts: 256 steps
     progress = [r.getMessage() for r in caplog.records if r.getMessage().startswith("step ")]
-    assert progress and progress[-1].startswith("step 256/256 (100%)") and "steps/s" in progress[-1]
+    assert progress and progress[-1].startswith("step 256/200 (128%)") and "steps/s" in progress[-1]
+    assert progress[-1].endswith("ETA 0 min")  # past the total nothing is left, never a negative time
     checkpoints = sorted((run / "checkpoints").glob("*.zip"))
     assert checkpoints, "checkpoints are written during training"
     (run / "checkpoints" / "rl_model_256_steps.zip").unlink()  # as if the session had stopped before it
