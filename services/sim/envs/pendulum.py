@@ -3,12 +3,13 @@
 Stepped one after another (`SequentialVectorEnv`), 16 single pendulums take about 180 us a step here, most of what
 a 16-env worker spends on a request; this steps them all at once, in 54 us (`EnvBatch.step`, hot). Numpy's fixed
 cost per call makes it slower than the single env for 1 env (23 us against 17), so `pendulum_vector_env` keeps
-SequentialVectorEnv there. It is equal, bit for bit, to Gymnasium's
-SyncVectorEnv over `gym.make("Pendulum-v1")` seeded alike, autoresets included (tests/sim/test_vector_envs.py):
-the same operations on the same dtypes, element by element. The one exception is the cost's squares: on a numpy
-scalar `x ** 2` is libm's pow, which differs from an array's `x * x` in the last bit for about 1 value in 1,000, so
-the cost is the single env's own scalar expression, env by env. The constants and spaces are read from Gymnasium's
-own PendulumEnv, so there is one source of them.
+SequentialVectorEnv there.
+
+It is equal, bit for bit, to Gymnasium's SyncVectorEnv over `gym.make("Pendulum-v1")` seeded alike, autoresets
+included (tests/sim/test_vector_envs.py): the same operations on the same dtypes, element by element. The one
+exception is the cost's squares: on a numpy scalar `x ** 2` is libm's pow, which differs from an array's `x * x` in
+the last bit for about 1 value in 1,000, so the cost is the single env's own scalar expression, env by env. The
+constants and spaces are read from Gymnasium's own PendulumEnv, so there is one source of them.
 """
 
 from __future__ import annotations
