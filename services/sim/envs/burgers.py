@@ -10,9 +10,8 @@ from typing import Any, ClassVar
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
-from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode
-from linguafluid.sim.envs.vector import BatchedVectorEnv, Step
+from linguafluid.sim.envs.vector import BatchedVectorEnv, EnvGenerators, Step
 from linguafluid.sim.physics.burgers import (
     BurgersConfig,
     BurgersSolver,
@@ -173,18 +172,16 @@ class BurgersVectorEnv(BatchedVectorEnv):
         )
         super().__init__(num_envs, self.batch.observation_space, self.batch.action_space, autoreset_mode)
         self.render_mode = render_mode
-        # one generator per env, as each single env has its np_random: seeded by a seeded reset, kept otherwise
-        self.rngs = [seeding.np_random()[0] for _ in range(num_envs)]
+        self.generators = EnvGenerators(num_envs)
 
     def reset_env(self, env: int, seed: int | None, options: dict[str, Any]) -> tuple[np.ndarray, dict[str, Any]]:
-        if seed is not None:
-            self.rngs[env], _ = seeding.np_random(seed)
-        return self.batch.reset(env, self.rngs[env])
+        return self.batch.reset(env, self.generators.for_episode(env, seed))
 
     def step_envs(self, actions: np.ndarray, stepping: np.ndarray) -> dict[int, Step]:
         envs = [int(env) for env in np.flatnonzero(stepping)]
         advanced = self.batch.advance(envs, actions[envs])
-        return {env: self.batch.finish(env, u, self.rngs[env]) for env, u in zip(envs, advanced, strict=True)}
+        rngs = self.generators.rngs
+        return {env: self.batch.finish(env, u, rngs[env]) for env, u in zip(envs, advanced, strict=True)}
 
     def image(self, env: int = 0) -> np.ndarray:
         """One env's picture (what the single env's `image()` draws)."""

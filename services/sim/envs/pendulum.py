@@ -19,9 +19,8 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 from gymnasium.envs.classic_control.pendulum import DEFAULT_X, DEFAULT_Y, PendulumEnv, angle_normalize
-from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode
-from linguafluid.sim.envs.vector import BatchedVectorEnv, EnvView, SequentialVectorEnv, Step
+from linguafluid.sim.envs.vector import BatchedVectorEnv, EnvGenerators, EnvView, SequentialVectorEnv, Step
 
 ENV_ID = "Pendulum-v1"
 
@@ -59,17 +58,14 @@ class PendulumVectorEnv(BatchedVectorEnv):
         self.max_episode_steps = max_episode_steps or int(gym.spec(ENV_ID).max_episode_steps or 200)
         self.state = np.zeros((num_envs, 2))  # theta, theta_dot per env (float64, as the single env keeps them)
         self.elapsed = np.zeros(num_envs, dtype=np.int64)  # steps into the episode (the TimeLimit's count)
-        # one generator per env, as each single env has its np_random: seeded by a seeded reset, kept otherwise
-        self.rngs = [seeding.np_random()[0] for _ in range(num_envs)]
+        self.generators = EnvGenerators(num_envs)
 
     def env_view(self, env: int) -> PendulumView:
         return PendulumView(self, env)
 
     def reset_env(self, env: int, seed: int | None, options: dict[str, Any]) -> tuple[np.ndarray, dict[str, Any]]:
-        if seed is not None:
-            self.rngs[env], _ = seeding.np_random(seed)
         high = np.array([float(options.get("x_init", DEFAULT_X)), float(options.get("y_init", DEFAULT_Y))])
-        self.state[env] = self.rngs[env].uniform(low=-high, high=high)
+        self.state[env] = self.generators.for_episode(env, seed).uniform(low=-high, high=high)
         self.elapsed[env] = 0
         return self._observations_of(np.array([env]))[0], {}
 

@@ -17,6 +17,7 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
+from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
@@ -35,6 +36,20 @@ class EnvView:
 
     def image(self) -> np.ndarray:
         return self.vector_env.image(self.env)
+
+
+class EnvGenerators:
+    """One random generator per env of a vector env whose envs draw randomness (Burgers' noise, the pendulum's
+    start), as each single env has its np_random: seeded by a seeded reset, kept otherwise."""
+
+    def __init__(self, num_envs: int) -> None:
+        self.rngs = [seeding.np_random()[0] for _ in range(num_envs)]
+
+    def for_episode(self, env: int, seed: int | None) -> np.random.Generator:
+        """Env `env`'s generator for the episode a reset starts (reseeded where `seed` is given)."""
+        if seed is not None:
+            self.rngs[env], _ = seeding.np_random(seed)
+        return self.rngs[env]
 
 
 class BatchedVectorEnv(gym.vector.VectorEnv):
