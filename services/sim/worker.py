@@ -30,7 +30,7 @@ from linguafluid.proto import linguafluid_pb2 as pb
 from linguafluid.proto.tensors import from_tensor, to_tensor
 from linguafluid.sim import frames
 from linguafluid.sim.batch import EnvBatch
-from linguafluid.sim.messages import ERROR_ENCODING, box_to_proto, error_bytes, info_to_proto
+from linguafluid.sim.messages import ERROR_ENCODING, add_infos, box_to_proto, error_bytes
 from linguafluid.sim.tasks import SimTask
 
 log = logging.getLogger("linguafluid.sim")
@@ -216,7 +216,7 @@ class SimWorker:
         self._returns[:] = 0.0
         self._needs_reset = False
         reply = pb.ResetReply(seq=request.seq, observations=to_tensor(observations))
-        reply.infos.extend(info_to_proto(info) for info in infos)
+        add_infos(reply.infos, infos)
         return reply.SerializeToString()
 
     def _step(self, request: pb.StepRequest) -> tuple[bytes, Callable[[], bytes]]:
@@ -238,7 +238,7 @@ class SimWorker:
             truncated=result.truncated.tolist(),
             terminal_observations=to_tensor(result.terminal_observations),
         )
-        reply.infos.extend(info_to_proto(info) for info in result.infos)
+        add_infos(reply.infos, result.infos)
         total_steps, episodes = self._total_steps, self._episodes
 
         def state_update() -> bytes:

@@ -12,6 +12,7 @@ import pytest
 from linguafluid.proto import keys
 from linguafluid.proto import linguafluid_pb2 as pb
 from linguafluid.proto.tensors import from_tensor, to_tensor
+from linguafluid.sim.messages import add_infos, infos_from_proto
 
 PROTO_DIR = Path(__file__).resolve().parents[2] / "proto"
 
@@ -66,3 +67,16 @@ def test_malformed_tensors_are_rejected() -> None:
         from_tensor(pb.Tensor(data=b"", shape=[0], dtype="object"))
     with pytest.raises(TypeError):
         to_tensor(np.array(["text"]))
+
+
+def test_step_infos_round_trip_with_empty_ones_in_between() -> None:
+    infos = [{}, {"drag": 1.5, "shedding": True, "forces": np.arange(3.0), "label": "stays on the worker"}, {}]
+    reply = pb.StepReply()
+    add_infos(reply.infos, infos)
+    wire = pb.StepReply()
+    wire.ParseFromString(reply.SerializeToString())
+    decoded = infos_from_proto(wire.infos)
+    assert len(decoded) == 3 and decoded[0] == {} and decoded[2] == {}
+    assert decoded[1].keys() == {"drag", "shedding", "forces"}
+    assert decoded[1]["drag"] == 1.5 and decoded[1]["shedding"] == 1.0
+    np.testing.assert_array_equal(decoded[1]["forces"], np.arange(3.0))
