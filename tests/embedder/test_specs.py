@@ -207,7 +207,9 @@ def test_reward_takes_a_transform_in_one_request(embedder_url: str) -> None:
 def judged(url: str, config: Path) -> dict:
     """/check over the pendulum's state box (a 21 x 21 grid, then the rest state, then the goal)."""
     samples = box_samples(get_task("pendulum").state_box, 21)
-    with RewardClient(url) as client:
+    # the paper's numeric template writes 443 distinct sentences: over a minute of mpnet at fp32 on a busy 2-core CPU
+    # without bf16, where the client's default 30 s per try would give up
+    with RewardClient(url, timeout_s=180.0) as client:
         spec_id = client.register(config)
         return client.check(
             spec_id,
