@@ -11,7 +11,7 @@ TASK ?= pendulum
 TIMESTEPS ?= 160000
 EVAL_EPISODES ?= 20
 
-.PHONY: setup models tools test test-durations test-all test-busy lint lock run bench validate clean
+.PHONY: setup models tools test test-all test-busy lint lock run bench validate clean
 
 setup: $(STAMP) models tools
 
@@ -52,17 +52,12 @@ models: $(STAMP)
 	$(PY) -m linguafluid.embedder.models fetch $(MODELS)
 
 # The suite on both cores: its slowest files mostly wait on the processes they start (routers, workers, the
-# embedder, a browser). --dist loadgroup with tests/scheduling.py's groups keeps each file on one worker, so a
-# module's fixtures start once, and the mpnet embedder's files on one, so it loads once; --no-loadscope-reorder
-# keeps its order, the longest groups first (tests/durations.json).
+# embedder, a browser). --dist loadgroup with tests/conftest.py's groups keeps each file on one worker, so a
+# module's fixtures start once, and the mpnet embedder's files on one, so it loads once.
 TEST_WORKERS ?= 2
 test: setup
 	$(PY) -m ruff check .
-	$(PY) -m pytest -q -n $(TEST_WORKERS) --dist loadgroup --no-loadscope-reorder
-
-# Record each test file's seconds on one worker in tests/durations.json, the order `make test` hands them out in.
-test-durations: setup
-	$(PY) -m pytest -q --store-durations
+	$(PY) -m pytest -q -n $(TEST_WORKERS) --dist loadgroup
 
 # `make test` while two busy loops hold both cores: the suite must not depend on an idle machine.
 test-busy: setup

@@ -15,8 +15,6 @@ from collections.abc import Callable, Iterator
 import pytest
 from linguafluid.local import local_embedder
 
-pytest_plugins = ["tests.scheduling"]  # which worker runs what, and in which order
-
 
 def wait_until(condition: Callable[[], bool], timeout: float, what: str) -> None:
     deadline = time.monotonic() + timeout
@@ -47,6 +45,17 @@ def lbm_cache_dir(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
 def spec_dir(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
     """Embedders started by the tests keep their reward specs here, not in ~/.cache."""
     yield from _session_dir(tmp_path_factory, "LF_EMBEDDER_SPEC_DIR", "specs")
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """`make test` runs on pytest-xdist's workers with --dist loadgroup, where a group runs on one worker. Each file
+    is a group of its own, so its module fixtures start once; the files that ask for the mpnet embedder form one
+    group, so that (the largest) model loads in one worker only."""
+    mpnet_files = {item.path for item in items if "mpnet_embedder_url" in getattr(item, "fixturenames", ())}
+    for item in items:
+        if not any(item.iter_markers("xdist_group")):
+            group = "mpnet-embedder" if item.path in mpnet_files else item.nodeid.split("::")[0]
+            item.add_marker(pytest.mark.xdist_group(group))
 
 
 @pytest.fixture(scope="session")
