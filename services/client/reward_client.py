@@ -96,6 +96,7 @@ class RewardClient:
         headers = {"Authorization": f"Bearer {api_key}"} if api_key else {}
         self.model = model
         self.retry_for_s = retry_for_s
+        self.timeout_s = timeout_s
         self.max_texts = max_texts
         self._http = httpx.Client(base_url=self.url, timeout=timeout_s, headers=headers)
         self.served_model: str | None = None  # the model the embedder answered with
@@ -225,10 +226,16 @@ class RewardClient:
         deadline = time.monotonic() + self.retry_for_s
         delay = 0.1
         while True:
+            answered_late = False
             try:
                 # json.dumps keeps NaN as NaN (httpx's json= refuses it): the service answers which row it is in
                 content = json.dumps(body).encode() if body is not None else None
                 response = self._http.request(method, path, content=content, headers=JSON if body is not None else None)
+            except httpx.ReadTimeout:
+                # it took the request and is still at it: a retry joins the same work (the embedder shares texts in
+                # flight), so the cure is a longer timeout, not a running embedder
+                answered_late = True
+                problem = f"no answer within {self.timeout_s:g}s"
             except httpx.TransportError as error:
                 problem = f"{type(error).__name__}: {error}"
             else:
@@ -241,6 +248,12 @@ class RewardClient:
                     )
                 problem = f"HTTP {response.status_code}: {response.text[:200]}"
             if time.monotonic() + delay > deadline:
+                if answered_late:
+                    raise EmbedderUnavailableError(
+                        f"embedder at {self.url} took {path} but gave no answer within {self.timeout_s:g}s, for "
+                        f"{self.retry_for_s:.0f}s of tries: a large request on a slow CPU needs a longer timeout_s "
+                        "(RewardClient(timeout_s=...), or the config's embedder timeout_s)"
+                    )
                 raise EmbedderUnavailableError(
                     f"embedder at {self.url} unavailable for {self.retry_for_s:.0f}s (last: {problem}); "
                     "is it running? (linguafluid embedder)"
