@@ -13,6 +13,7 @@ before the model serves.
 
 from __future__ import annotations
 
+import logging
 from functools import cache
 from pathlib import Path
 
@@ -22,6 +23,8 @@ from linguafluid.embedder.models import split_revision
 from linguafluid.embedder.settings import Precision
 from linguafluid.proto.rest import EncoderInfo
 from sentence_transformers import SentenceTransformer
+
+log = logging.getLogger("linguafluid.embedder")
 
 
 @cache
@@ -40,6 +43,10 @@ def choose_device(requested: str) -> str:
 
 
 def choose_precision(requested: Precision, device: str) -> str:
+    if requested == "bf16" and device == "cpu" and not cpu_has_fast_bf16():
+        log.warning(
+            "precision bf16 on a CPU without AMX or AVX512-BF16: emulated, and slower than fp32 (auto picks fp32 here)"
+        )
     if requested != "auto":
         return requested
     return "bf16" if device.startswith("cuda") or cpu_has_fast_bf16() else "fp32"

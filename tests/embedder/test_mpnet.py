@@ -1,9 +1,12 @@
-"""The paper's model, all-mpnet-base-v2: known similarities, and bf16 held to fp32."""
+"""The paper's model, all-mpnet-base-v2: known similarities, and bf16 held to fp32; where bf16 is chosen."""
 
 from __future__ import annotations
 
+import logging
+
 import numpy as np
 import pytest
+from linguafluid.embedder import encoder
 from linguafluid.embedder.encoder import SentenceEncoder
 from linguafluid.embedder.models import resolve_model
 from linguafluid.spec import cosine_rewards
@@ -46,3 +49,15 @@ def test_bf16_holds_to_fp32(fp32: SentenceEncoder) -> None:
     assert np.max(np.abs(fast - reference)) <= 2e-3
     tau = kendalltau(fast, reference).statistic
     assert tau >= 0.99, tau
+
+
+@pytest.mark.parametrize("fast", [True, False], ids=["bf16 in hardware", "bf16 emulated"])
+def test_auto_precision_is_bf16_only_where_the_hardware_has_it(
+    fast: bool, monkeypatch: pytest.MonkeyPatch, caplog: pytest.LogCaptureFixture
+) -> None:
+    monkeypatch.setattr(encoder, "cpu_has_fast_bf16", lambda: fast)
+    assert encoder.choose_precision("auto", "cpu") == ("bf16" if fast else "fp32")
+    assert encoder.choose_precision("auto", "cuda") == "bf16"
+    with caplog.at_level(logging.WARNING, logger="linguafluid.embedder"):
+        assert encoder.choose_precision("bf16", "cpu") == "bf16"  # asked for, so given
+    assert ("emulated, and slower than fp32" in caplog.text) == (not fast)  # with a warning where it is emulated
