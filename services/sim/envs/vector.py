@@ -128,7 +128,8 @@ class BatchedVectorEnv(gym.vector.VectorEnv):
                     final = {"final_obs": self._observations[env].copy(), "final_info": info}
                     infos = self._add_info(infos, final, env)
                     self._observations[env], info = self.reset_env(env, None, {})
-            infos = self._add_info(infos, info, env)
+            if info:  # an empty info adds nothing: most steps of most envs (a per-env cost on every step)
+                infos = self._add_info(infos, info, env)
         self._ended = terminated | truncated
         return self._observations.copy(), rewards, terminated, truncated, infos
 
