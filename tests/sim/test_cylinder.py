@@ -62,13 +62,19 @@ def test_resets_start_from_the_same_cached_warm_up(env: CylinderWakeEnv, lbm_cac
 
 
 def test_a_torn_cache_file_is_recomputed(lbm_cache_dir: str) -> None:
+    # The reference is computed here too: a file that an earlier test's worker process wrote once differed from
+    # this process's own warm-up in the last float32 bits, and the claim is about recomputing, not about that.
     env = CylinderWakeEnv()
+    cached = Path(lbm_cache_dir) / f"cylinder-wake-{env.batch._warmup_key(0.0)}.npz"
+    cached.unlink(missing_ok=True)
+    CylinderWakeEnv._warmups.clear()
     reference, _ = env.reset()
-    for path in Path(lbm_cache_dir).glob("cylinder-wake-*.npz"):
-        path.write_bytes(b"not an npz file")
+    cached.write_bytes(b"not an npz file")
     CylinderWakeEnv._warmups.clear()
     recomputed, _ = CylinderWakeEnv().reset()
     np.testing.assert_array_equal(reference, recomputed)
+    with np.load(cached) as data:  # and the torn file is whole again
+        assert data["g"].shape == env.sim.grid_shape
 
 
 def test_xi0_option_starts_from_another_warm_up(env: CylinderWakeEnv) -> None:
