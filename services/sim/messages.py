@@ -28,7 +28,7 @@ def info_to_proto(info: dict[str, Any]) -> pb.Info:
 
 def add_infos(field: Any, infos: Sequence[dict[str, Any]]) -> None:
     """Append one Info per env to a reply's repeated `infos`. Most steps of most envs carry none: an empty one is
-    added in place, a third of the cost of building one and copying it in (every step of every env pays this)."""
+    added in place, about a quarter of the cost of building one and copying it in (every step of every env pays it)."""
     for info in infos:
         if info:
             field.append(info_to_proto(info))
