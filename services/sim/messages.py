@@ -37,15 +37,11 @@ def add_infos(field: Any, infos: Sequence[dict[str, Any]]) -> None:
 
 
 def info_from_proto(message: pb.Info) -> dict[str, Any]:
+    if not message.ListFields():  # most steps of most envs carry none: 1 us, against 5 us to read two empty maps
+        return {}
     info: dict[str, Any] = dict(message.scalars)
     info.update({key: from_tensor(tensor) for key, tensor in message.tensors.items()})
     return info
-
-
-def infos_from_proto(field: Any) -> list[dict[str, Any]]:
-    """One dict per env from a reply's `infos`. An empty Info is known by its lack of set fields, 1 us against the
-    5 us of reading its two empty maps."""
-    return [info_from_proto(message) if message.ListFields() else {} for message in field]
 
 
 def box_to_proto(space: spaces.Space) -> pb.Box:

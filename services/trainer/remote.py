@@ -23,7 +23,7 @@ from linguafluid.proto import keys
 from linguafluid.proto import linguafluid_pb2 as pb
 from linguafluid.proto.tensors import from_tensor, to_tensor
 from linguafluid.sim.batch import sb3_infos
-from linguafluid.sim.messages import ERROR_ENCODING, box_from_proto, error_from_bytes, infos_from_proto
+from linguafluid.sim.messages import ERROR_ENCODING, box_from_proto, error_from_bytes, info_from_proto
 from linguafluid.sim.transport import discover_workers, open_session
 from linguafluid.trainer.opaque import OpaqueVecEnv
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvObs, VecEnvStepReturn
@@ -225,7 +225,7 @@ class RemoteVecEnv(OpaqueVecEnv):
             self._check_seq(worker, reply)
             part = self._slices[worker]
             observations[part] = from_tensor(reply.observations)
-            self.reset_infos[part] = infos_from_proto(reply.infos)
+            self.reset_infos[part] = [info_from_proto(info) for info in reply.infos]
         self._reset_seeds()
         self._reset_options()
         return observations
@@ -256,7 +256,7 @@ class RemoteVecEnv(OpaqueVecEnv):
             observations[part] = from_tensor(reply.observations)
             rewards[part] = from_tensor(reply.rewards)
             dones[part], infos[part] = sb3_infos(
-                infos_from_proto(reply.infos),
+                [info_from_proto(info) for info in reply.infos],
                 reply.terminated,
                 reply.truncated,
                 from_tensor(reply.terminal_observations),

@@ -12,7 +12,7 @@ import pytest
 from linguafluid.proto import keys
 from linguafluid.proto import linguafluid_pb2 as pb
 from linguafluid.proto.tensors import from_tensor, to_tensor
-from linguafluid.sim.messages import add_infos, infos_from_proto
+from linguafluid.sim.messages import add_infos, info_from_proto
 
 PROTO_DIR = Path(__file__).resolve().parents[2] / "proto"
 
@@ -75,7 +75,7 @@ def test_step_infos_round_trip_with_empty_ones_in_between() -> None:
     add_infos(reply.infos, infos)
     wire = pb.StepReply()
     wire.ParseFromString(reply.SerializeToString())
-    decoded = infos_from_proto(wire.infos)
+    decoded = [info_from_proto(info) for info in wire.infos]
     assert len(decoded) == 3 and decoded[0] == {} and decoded[2] == {}
     assert decoded[1].keys() == {"drag", "shedding", "forces"}
     assert decoded[1]["drag"] == 1.5 and decoded[1]["shedding"] == 1.0
