@@ -65,8 +65,10 @@ class EvalRecord(BaseModel):
 
 
 class RunRecord(BaseModel):
-    """run.json: what was run, and, once a training session ends, how far and how fast. A resumed run adds its
-    sessions' wall time. Fields older folders lack read as None; fields they have that this lacks are ignored."""
+    """run.json: what was run, how far and how fast. Written when a run starts, at each checkpoint and when a
+    training session ends, so a session cut off between checkpoints leaves the record of the checkpoint it resumes
+    from. A resumed run adds its sessions' wall time. Fields older folders lack read as None; fields they have that
+    this lacks are ignored."""
 
     model_config = ConfigDict(extra="ignore")
 
@@ -78,7 +80,8 @@ class RunRecord(BaseModel):
     wall_time_s: float = 0.0
     env_steps_per_s: float | None = None
     embedder_cache_hit_rate: float | None = None
-    finished: str | None = None  # ISO time the last session ended
+    finished: str | None = None  # ISO time the last session ended; None while one runs or after one was cut off
+    checkpointed: str | None = None  # ISO time of the last checkpoint's record
 
     @classmethod
     def read(cls, run_dir: Path) -> RunRecord:
@@ -92,9 +95,11 @@ class RunRecord(BaseModel):
         write_json(run_dir / RUN_RECORD, self.model_dump(exclude_none=True))
 
     def after_session(
-        self, timesteps: int, wall_s: float, cache_hit_rate: float | None, local: bool | None
+        self, timesteps: int, wall_s: float, cache_hit_rate: float | None, local: bool | None, ended: bool = True
     ) -> RunRecord:
-        """This record with one more training session counted: `timesteps` reached in `wall_s` seconds."""
+        """This record (as the session started) with the session counted: `timesteps` reached in `wall_s` seconds.
+        `ended` False: the session goes on, and this is its record at a checkpoint."""
+        now = datetime.now(UTC).isoformat(timespec="seconds")
         return self.model_copy(
             update={
                 "timesteps": timesteps,
@@ -102,7 +107,8 @@ class RunRecord(BaseModel):
                 "env_steps_per_s": (timesteps - self.timesteps) / wall_s if wall_s > 0 else None,
                 "local": local,
                 "embedder_cache_hit_rate": cache_hit_rate,
-                "finished": datetime.now(UTC).isoformat(timespec="seconds"),
+                "finished": now if ended else None,
+                "checkpointed": self.checkpointed if ended else now,
             }
         )
 

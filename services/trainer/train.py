@@ -186,10 +186,8 @@ def train(options: TrainOptions) -> Path:
         model = _load_or_create(run_dir, env, wrapper, options, ppo_kwargs)
         model.set_logger(run_logger(run_dir, resumed_at=model.num_timesteps if options.resume is not None else None))
         remaining = total - model.num_timesteps
-        started = time.perf_counter()
-        checkpoints = CheckpointCallback(
-            save_freq=max(options.checkpoint_every // env.num_envs, 1), save_path=str(run_dir / "checkpoints")
-        )
+        session = SessionRecorder(run_dir, config, options, wrapper, model.num_timesteps)
+        checkpoints = RecordedCheckpoints(max(options.checkpoint_every // env.num_envs, 1), run_dir, session)
         if remaining > 0:
             model.learn(
                 remaining,
@@ -197,13 +195,12 @@ def train(options: TrainOptions) -> Path:
                 reset_num_timesteps=False,
                 progress_bar=options.progress_bar,
             )
-        wall = time.perf_counter() - started
         model.save(run_dir / "model.zip")
     finally:
         env.close()
         if publisher is not None:
             publisher.close()
-    _write_run_json(run_dir, config, options, model.num_timesteps, wall, wrapper)
+    wall = session.write(model.num_timesteps, ended=True)
     log.info("run saved in %s (%d timesteps, %.0f s)", run_dir, model.num_timesteps, wall)
     return run_dir
 
@@ -240,15 +237,44 @@ def latest_checkpoint(run_dir: Path) -> Path:
     raise FileNotFoundError(f"{run_dir} has no checkpoint to resume from")
 
 
-def _write_run_json(
-    run_dir: Path,
-    config: TaskConfig,
-    options: TrainOptions,
-    timesteps: int,
-    wall: float,
-    wrapper: SemanticRewardVecEnv | None,
-) -> None:
-    started = RunRecord.read_if_any(run_dir) or RunRecord(task=config.task, reward=options.reward, seed=options.seed)
-    client = wrapper.client if wrapper else None
-    hit_rate = (client.cached / client.descriptions) if client and client.descriptions else None
-    started.after_session(timesteps, wall, hit_rate, options.local).write(run_dir)
+class SessionRecorder:
+    """run.json for one training session: the record as the session found it, plus the session so far."""
+
+    def __init__(
+        self,
+        run_dir: Path,
+        config: TaskConfig,
+        options: TrainOptions,
+        wrapper: SemanticRewardVecEnv | None,
+        from_timesteps: int,
+    ) -> None:
+        self.run_dir = run_dir
+        self.local = options.local
+        self.client = wrapper.client if wrapper else None
+        found = RunRecord.read_if_any(run_dir) or RunRecord(task=config.task, reward=options.reward, seed=options.seed)
+        # the session starts where its checkpoint stands, whatever a later, lost checkpoint's record said
+        self.at_start = found.model_copy(update={"timesteps": from_timesteps})
+        self.started = time.perf_counter()
+
+    def write(self, timesteps: int, ended: bool) -> float:
+        """Write the record at `timesteps`; returns the session's wall time so far."""
+        wall = time.perf_counter() - self.started
+        client = self.client
+        hit_rate = (client.cached / client.descriptions) if client and client.descriptions else None
+        self.at_start.after_session(timesteps, wall, hit_rate, self.local, ended=ended).write(self.run_dir)
+        return wall
+
+
+class RecordedCheckpoints(CheckpointCallback):
+    """Checkpoints in the run's checkpoints/ folder, each followed by run.json's record up to it: a session cut off
+    later resumes from that checkpoint with the record saying how far it got."""
+
+    def __init__(self, save_freq: int, run_dir: Path, session: SessionRecorder) -> None:
+        super().__init__(save_freq=save_freq, save_path=str(run_dir / "checkpoints"))
+        self.session = session
+
+    def _on_step(self) -> bool:
+        if self.n_calls % self.save_freq == 0:
+            super()._on_step()
+            self.session.write(self.num_timesteps, ended=False)
+        return True

@@ -132,6 +132,33 @@ def test_resume_continues_from_the_last_checkpoint(tmp_path: Path, embedder_url:
     assert steps == [128, 256, 384, 512]
 
 
+def test_a_session_cut_off_between_checkpoints_leaves_the_record_of_the_last_one(
+    tmp_path: Path, embedder_url: str, monkeypatch
+) -> None:
+    from linguafluid.trainer.train import RolloutLogger
+
+    def stop_at_300(self: RolloutLogger) -> bool:
+        if self.model.num_timesteps >= 300:  # between the checkpoints at 256 and 384
+            raise KeyboardInterrupt
+        return True
+
+    with monkeypatch.context() as patched:
+        patched.setattr(RolloutLogger, "_on_step", stop_at_300)
+        with pytest.raises(KeyboardInterrupt):
+            train(tiny_options(tmp_path, embedder_url, local=True, timesteps=512))
+    (run,) = tmp_path.iterdir()
+    cut = json.loads((run / "run.json").read_text())
+    assert cut["timesteps"] == 256 and cut["wall_time_s"] > 0 and cut["env_steps_per_s"] > 0
+    assert "finished" not in cut and "checkpointed" in cut  # a session that did not end says so
+    assert cut["embedder_cache_hit_rate"] >= 0
+    train(tiny_options(tmp_path, embedder_url, local=True, timesteps=512, resume=run))
+    ended = json.loads((run / "run.json").read_text())
+    assert ended["timesteps"] == 512 and "finished" in ended
+    assert ended["wall_time_s"] > cut["wall_time_s"]  # both sessions counted
+    second_session = ended["wall_time_s"] - cut["wall_time_s"]
+    assert ended["env_steps_per_s"] == pytest.approx(256 / second_session, rel=0.05)  # from 256, not from 0
+
+
 def test_compare_refuses_runs_without_evaluation(tmp_path: Path) -> None:
     (tmp_path / "run").mkdir()
     with pytest.raises(FileNotFoundError, match="evaluate"):
