@@ -105,6 +105,11 @@ class RewardClient:
         self.descriptions = 0
         self.cached = 0
 
+    @property
+    def cache_hit_rate(self) -> float | None:
+        """The share of the descriptions sent so far that the embedder answered from its cache; None before any."""
+        return self.cached / self.descriptions if self.descriptions else None
+
     def __enter__(self) -> RewardClient:
         return self
 

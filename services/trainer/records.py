@@ -87,10 +87,6 @@ class RunRecord(BaseModel):
     def read(cls, run_dir: Path) -> RunRecord:
         return _validated(cls, run_dir / RUN_RECORD)
 
-    @classmethod
-    def read_if_any(cls, run_dir: Path) -> RunRecord | None:
-        return cls.read(run_dir) if (run_dir / RUN_RECORD).exists() else None
-
     def write(self, run_dir: Path) -> None:
         write_json(run_dir / RUN_RECORD, self.model_dump(exclude_none=True))
 

@@ -80,12 +80,10 @@ class RolloutLogger(BaseCallback):
         buffer = self.model.rollout_buffer
         semantic = buffer.semantic_rewards if isinstance(buffer, DeferredRewardBuffer) else None
         parts = []
-        hit_rate = None
+        hit_rate = self.wrapper.client.cache_hit_rate if self.wrapper is not None else None
         if semantic is not None:
             self.logger.record("rollout/semantic_reward_mean", float(semantic.mean()))
-        if self.wrapper is not None and self.wrapper.client.descriptions:
-            client = self.wrapper.client
-            hit_rate = client.cached / client.descriptions
+        if hit_rate is not None:
             self.logger.record("embedder/cache_hit_rate", hit_rate)
             parts.append(f"cache hits {hit_rate:.0%}")
         steps = self.model.num_timesteps
@@ -165,14 +163,15 @@ def train(options: TrainOptions) -> Path:
     if options.resume is not None:
         run_dir = options.resume
         config = load_config(run_dir / "config.yaml")
-        meta = RunRecord.read(run_dir)
-        options.reward, options.seed = meta.reward, meta.seed
-        options.local = meta.local if meta.local is not None else options.local  # the same kind of envs
+        record = RunRecord.read(run_dir)
+        options.reward, options.seed = record.reward, record.seed
+        options.local = record.local if record.local is not None else options.local  # the same kind of envs
     else:
         config = load_config(options.config_path)
         run_dir = new_run_dir(options.runs_dir, run_name(config, options.reward, options.seed))
         (run_dir / "config.yaml").write_text(yaml.safe_dump(config.model_dump(), sort_keys=False))
-        RunRecord(task=config.task, reward=options.reward, seed=options.seed, local=options.local).write(run_dir)
+        record = RunRecord(task=config.task, reward=options.reward, seed=options.seed, local=options.local)
+        record.write(run_dir)
     total = options.timesteps or config.timesteps
     env, wrapper = build_env(config, options)
     publisher = ProgressPublisher.open(run_dir.name, connect=options.connect, local=options.local)
@@ -186,7 +185,7 @@ def train(options: TrainOptions) -> Path:
         model = _load_or_create(run_dir, env, wrapper, options, ppo_kwargs)
         model.set_logger(run_logger(run_dir, resumed_at=model.num_timesteps if options.resume is not None else None))
         remaining = total - model.num_timesteps
-        session = SessionRecorder(run_dir, config, options, wrapper, model.num_timesteps)
+        session = SessionRecorder(run_dir, record, wrapper, options.local, model.num_timesteps)
         checkpoints = RecordedCheckpoints(max(options.checkpoint_every // env.num_envs, 1), run_dir, session)
         if remaining > 0:
             model.learn(
@@ -238,29 +237,27 @@ def latest_checkpoint(run_dir: Path) -> Path:
 
 
 class SessionRecorder:
-    """run.json for one training session: the record as the session found it, plus the session so far."""
+    """run.json for one training session: the record the session started from, plus the session so far."""
 
     def __init__(
         self,
         run_dir: Path,
-        config: TaskConfig,
-        options: TrainOptions,
+        record: RunRecord,
         wrapper: SemanticRewardVecEnv | None,
+        local: bool,
         from_timesteps: int,
     ) -> None:
         self.run_dir = run_dir
-        self.local = options.local
+        self.local = local
         self.client = wrapper.client if wrapper else None
-        found = RunRecord.read_if_any(run_dir) or RunRecord(task=config.task, reward=options.reward, seed=options.seed)
         # the session starts where its checkpoint stands, whatever a later, lost checkpoint's record said
-        self.at_start = found.model_copy(update={"timesteps": from_timesteps})
+        self.at_start = record.model_copy(update={"timesteps": from_timesteps})
         self.started = time.perf_counter()
 
     def write(self, timesteps: int, ended: bool) -> float:
         """Write the record at `timesteps`; returns the session's wall time so far."""
         wall = time.perf_counter() - self.started
-        client = self.client
-        hit_rate = (client.cached / client.descriptions) if client and client.descriptions else None
+        hit_rate = self.client.cache_hit_rate if self.client else None
         self.at_start.after_session(timesteps, wall, hit_rate, self.local, ended=ended).write(self.run_dir)
         return wall
 
