@@ -1,8 +1,8 @@
 """Where an unfinished cylinder run stands: one deterministic episode of a checkpoint's policy from each warm-up,
 scored as issue "The drag task for real" scores a finished one, beside the open-loop baselines.
 
-Per checkpoint and warm-up xi0: the physical return, the late C_P (the mean over the last 10 control steps), and
-the policy's actions in xi (mean, range, and the share of steps within 1% of the range of a bound). The baselines
+Per checkpoint and warm-up xi0: the scores of `linguafluid.trainer.drag_scores` (the physical return, the late C_P,
+the policy's actions in xi and the share of steps at a bound). The baselines
 come from docs/results/cylinder-v2-open-loop/results.json (`bench/cylinder_open_loop.py`): the best constant action
 and the best case of all, from the same warm-up. Appends a markdown table to --out. A finished run (with model.zip)
 is scored on model.zip.
@@ -23,16 +23,11 @@ import sys
 from pathlib import Path
 
 import numpy as np
-from linguafluid.sim.tasks import get_task
-from linguafluid.trainer.config import load_config
-from linguafluid.trainer.envs import make_env
-from linguafluid.trainer.evaluate import load_policy, rollout
+from linguafluid.trainer.drag_scores import score_policy
 
 ROOT = Path(__file__).resolve().parents[1]
 OPEN_LOOP = ROOT / "docs" / "results" / "cylinder-v2-open-loop" / "results.json"
 UNCONTROLLED = OPEN_LOOP.parent / "vorticity"  # 0__xi0-<xi0>.png: xi = 0 throughout, where it was drawn
-TAIL = 10  # the issue's "late C_P": the mean over the last 10 control steps
-AT_BOUND = 0.01  # an action within 1% of the range of a bound counts as at it
 
 
 def checkpoints(run: Path, every: bool) -> list[Path]:
@@ -58,29 +53,6 @@ def open_loop_baselines(xi0: float) -> dict[str, dict]:
     if cases:
         best["best case"] = max(cases, key=lambda c: c["return"])
     return best
-
-
-def score(run: Path, checkpoint: Path, xi0: float) -> tuple[dict[str, float], dict]:
-    """The scores of one deterministic episode, and its trace (with the last state's picture)."""
-    config = load_config(run / "config.yaml")
-    env = make_env(config, xi0=xi0)
-    try:
-        trace = rollout(load_policy(checkpoint), env, seed=0, frame=get_task(config.task).frame)
-    finally:
-        env.close()
-    low, high = env.unwrapped.action_space.low.item(), env.unwrapped.action_space.high.item()
-    actions = np.concatenate([np.ravel(a) for a in trace["action"]])
-    near = AT_BOUND * (high - low)
-    cp = np.array([info["C_P"] for info in trace["info"]])
-    scores = {
-        "return": float(np.sum(trace["physical"])),
-        "late_cp": float(cp[-TAIL:].mean()),
-        "xi_mean": float(actions.mean()),
-        "xi_min": float(actions.min()),
-        "xi_max": float(actions.max()),
-        "at_bound": float(np.mean((actions <= low + near) | (actions >= high - near))),
-    }
-    return scores, trace
 
 
 def plot(trace: dict, label: str, xi0: float, stem: Path) -> None:
@@ -139,7 +111,7 @@ def main() -> None:
             numbers = re.findall(r"\d+", checkpoint.name)
             steps = f"{int(numbers[-1]):,}" if numbers else "final"
             for xi0 in args.xi0:
-                row, trace = score(run, checkpoint, xi0)
+                row, trace = score_policy(run, checkpoint, xi0)
                 if args.plots is not None:
                     args.plots.mkdir(parents=True, exist_ok=True)
                     stem = args.plots / f"{run.name}__{steps.replace(',', '')}__xi0-{xi0:g}"
