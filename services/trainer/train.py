@@ -258,7 +258,10 @@ class SessionRecorder:
         """Write the record at `timesteps`; returns the session's wall time so far."""
         wall = time.perf_counter() - self.started
         hit_rate = self.client.cache_hit_rate if self.client else None
-        self.at_start.after_session(timesteps, wall, hit_rate, self.local, ended=ended).write(self.run_dir)
+        record = self.at_start.after_session(timesteps, wall, hit_rate, self.local, ended=ended)
+        record.write(self.run_dir)
+        if not ended:  # the record at the session's end names its last checkpoint, not the one it started from
+            self.at_start = self.at_start.model_copy(update={"checkpointed": record.checkpointed})
         return wall
 
 

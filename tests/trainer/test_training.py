@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import csv
 import json
+import time
+from datetime import UTC, datetime
 from pathlib import Path
 
 import gymnasium as gym
@@ -151,9 +153,12 @@ def test_a_session_cut_off_between_checkpoints_leaves_the_record_of_the_last_one
     assert cut["timesteps"] == 256 and cut["wall_time_s"] > 0 and cut["env_steps_per_s"] > 0
     assert "finished" not in cut and "checkpointed" in cut  # a session that did not end says so
     assert cut["embedder_cache_hit_rate"] >= 0
+    time.sleep(1.0)  # the records' times are to the second
+    resumed_at = datetime.now(UTC).isoformat(timespec="seconds")
     train(tiny_options(tmp_path, embedder_url, local=True, timesteps=512, resume=run))
     ended = json.loads((run / "run.json").read_text())
     assert ended["timesteps"] == 512 and "finished" in ended
+    assert ended["checkpointed"] >= resumed_at  # the second session's last checkpoint, not the first's
     assert ended["wall_time_s"] > cut["wall_time_s"]  # both sessions counted
     second_session = ended["wall_time_s"] - cut["wall_time_s"]
     assert ended["env_steps_per_s"] == pytest.approx(256 / second_session, rel=0.05)  # from 256, not from 0
