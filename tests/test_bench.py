@@ -69,3 +69,21 @@ def test_the_open_loop_study_reads_its_cases_and_refuses_malformed_ones() -> Non
     for bad in ("ten", "10:20", "10:x,22"):
         with pytest.raises(SystemExit, match="a case is 'xi' or 'xi1:k,xi2'"):
             schedule(bad)
+
+
+def test_the_episode_ranking_checks_a_policy_against_its_own_evaluation(tmp_path: Path) -> None:
+    sys.path.insert(0, str(BENCH))
+    try:
+        from cylinder_episode_ranking import check_against_evaluation, evaluated_semantic_return, rank_of
+    finally:
+        sys.path.remove(str(BENCH))
+    (tmp_path / "eval.json").write_text(json.dumps({"env_overrides": {}, "semantic_return_mean": 15.5}))
+    (tmp_path / "eval-xi0-6.json").write_text(json.dumps({"env_overrides": {"xi0": 6}, "semantic_return_mean": 13.0}))
+    assert evaluated_semantic_return(tmp_path, 0.0) == 15.5
+    assert evaluated_semantic_return(tmp_path, 6.0) == 13.0
+    assert evaluated_semantic_return(tmp_path, 3.0) is None
+    check_against_evaluation(tmp_path, 6.0, 13.0)
+    check_against_evaluation(tmp_path, 3.0, 99.0)  # nothing recorded there: nothing to disagree with
+    with pytest.raises(SystemExit, match=r"semantic return 13\.1000 here, 13\.0000 in its eval"):
+        check_against_evaluation(tmp_path, 6.0, 13.1)
+    assert rank_of(2.0, [1.0, 2.0, 3.0, 4.0]) == 3
