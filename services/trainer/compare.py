@@ -1,9 +1,10 @@
 """`compare RUN...`: the paper's table from evaluated runs.
 
-One row per task, env version and semantic reward (the paper's template and our default are separate rows of one
-task; CylinderWake-v1 and -v2 runs are separate rows, each compared with physical PPO on its own env): Kendall
-tau and Spearman rho between the semantic and the physical reward on the semantic runs' rollouts, the physical
-return of semantic-reward PPO (the paper's "R. Reward") and of physical-reward PPO ("T. PPO Reward"). Each return is
+One row per task, env version, exploration and semantic reward (the paper's template and our default are separate
+rows of one task; CylinderWake-v1 and -v2 runs are separate rows, each compared with physical PPO on its own env, and
+so are runs that explored with gSDE, compared with physical PPO that did): Kendall tau and Spearman rho between the
+semantic and the physical reward on the semantic runs' rollouts, the physical return of semantic-reward PPO (the
+paper's "R. Reward") and of physical-reward PPO ("T. PPO Reward"). Each return is
 the mean over seeds of each seed's mean evaluation return, +- the standard deviation across seeds; the per-seed
 means follow, so a reader can check a per-seed target.
 """
@@ -37,6 +38,7 @@ def load_evals(run_dirs: list[Path]) -> list[dict[str, Any]]:
         record = EvalRecord.read(path).model_dump()
         record["reward_label"] = reward_label(run_dir / "config.yaml", record["task"])
         record["env_id"] = env_id(run_dir / "config.yaml")
+        record["exploration"] = exploration(run_dir / "config.yaml")
         evals.append(record)
     return evals
 
@@ -46,6 +48,13 @@ def env_id(config_path: Path) -> str:
     if not config_path.exists():
         return ""
     return str(((yaml.safe_load(config_path.read_text()) or {}).get("env") or {}).get("id", ""))
+
+
+def exploration(config_path: Path) -> str:
+    """ "gSDE" where the run explored with state-dependent noise (`ppo.use_sde`), else "" (SB3's per-step noise)."""
+    if not config_path.exists():
+        return ""
+    return "gSDE" if ((yaml.safe_load(config_path.read_text()) or {}).get("ppo") or {}).get("use_sde") else ""
 
 
 def reward_label(config_path: Path, task: str) -> str:
@@ -75,16 +84,20 @@ def paper_table(evals: list[dict[str, Any]]) -> str:
     for task in sorted({e["task"] for e in evals}):
         envs = sorted({e.get("env_id", "") for e in evals if e["task"] == task})
         for env in envs:  # a task trained on two env versions: a row group each, named by the version
-            name = task if len(envs) == 1 else f"{task} ({env.rsplit('/', 1)[-1] or 'unknown env'})"
             of_env = [e for e in evals if e["task"] == task and e.get("env_id", "") == env]
-            rows += _task_rows(name, of_env)
+            # runs that explored differently are compared only with their own kind, physical PPO included
+            for kind in sorted({e.get("exploration", "") for e in of_env}):
+                parts = [env.rsplit("/", 1)[-1] or "unknown env"] if len(envs) > 1 else []
+                parts += [f"{kind} exploration"] if kind else []
+                name = f"{task} ({', '.join(parts)})" if parts else task
+                rows += _task_rows(name, [e for e in of_env if e.get("exploration", "") == kind])
     return "\n".join([header, *rows])
 
 
 def _task_rows(name: str, evals: list[dict[str, Any]]) -> list[str]:
     physical = [e for e in evals if e["reward"] == "physical"]
     semantic = [e for e in evals if e["reward"] == "semantic"]
-    labels = sorted({e["reward_label"] for e in semantic}, key=lambda label: label != "default") or ["-"]
+    labels = sorted({e["reward_label"] for e in semantic}, key=lambda label: (label != "default", label)) or ["-"]
     rows = []
     for label in labels:
         runs = [e for e in semantic if e["reward_label"] == label]

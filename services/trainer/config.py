@@ -40,6 +40,12 @@ class PPOConfig(_Strict):
     net_arch: list[int] = Field(default_factory=lambda: [64, 64])
     # The Gaussian policy's starting log standard deviation (SB3's default 0: std 1, the whole of a [-1, 1] box).
     log_std_init: float = Field(default=0.0, ge=-5.0, le=1.0)
+    # Exploration: SB3's default draws the action noise afresh each step. `use_sde` (gSDE) instead draws a noise
+    # matrix every `sde_sample_freq` steps (-1: once per rollout) and applies it to the policy's last features, so
+    # the noise stays correlated over time, which a wake that answers to the action held over tens of steps can
+    # feel. Under gSDE, log_std_init scales that matrix: the action's std is its product with the features.
+    use_sde: bool = False
+    sde_sample_freq: int = Field(default=-1, ge=-1)
 
     def sb3_kwargs(self) -> dict[str, Any]:
         kwargs = self.model_dump(exclude={"net_arch", "log_std_init"})

@@ -8,6 +8,7 @@ import gymnasium as gym
 import pytest
 from linguafluid.trainer.config import ConfigError, load_config
 from stable_baselines3 import PPO
+from stable_baselines3.common.distributions import StateDependentNoiseDistribution
 
 ROOT = Path(__file__).resolve().parents[2]
 CONFIGS = sorted((ROOT / "configs").glob("*.yaml")) + sorted((ROOT / "configs" / "paper").glob("*.yaml"))
@@ -80,3 +81,15 @@ def test_a_config_names_a_version_of_its_tasks_env(tmp_path: Path) -> None:
     with pytest.raises(ConfigError, match=r"task 'pendulum' runs Pendulum-v1, not 'LinguaFluid/CylinderWake-v2'"):
         load_config(bad)
     assert load_config(ROOT / "configs" / "candidates" / "cylinder-v2.yaml").env.id == "LinguaFluid/CylinderWake-v2"
+
+
+def test_state_dependent_exploration_reaches_sb3() -> None:
+    config = load_config(ROOT / "configs" / "candidates" / "cylinder-v2-sde.yaml")
+    assert (config.ppo.use_sde, config.ppo.sde_sample_freq) == (True, 120)
+    model = PPO("MlpPolicy", gym.make("Pendulum-v1"), device="cpu", **config.ppo.sb3_kwargs())
+    assert model.use_sde and model.sde_sample_freq == 120
+    assert isinstance(model.policy.action_dist, StateDependentNoiseDistribution)
+    # gSDE's log std is one per feature of the policy's last layer, started where the config says
+    assert model.policy.log_std.shape == (64, 1) and float(model.policy.log_std.mean()) == config.ppo.log_std_init
+    default = PPO("MlpPolicy", gym.make("Pendulum-v1"), device="cpu", **load_config(PENDULUM).ppo.sb3_kwargs())
+    assert not default.use_sde and not isinstance(default.policy.action_dist, StateDependentNoiseDistribution)
