@@ -7,6 +7,9 @@ come from docs/results/cylinder-v2-open-loop/results.json (`bench/cylinder_open_
 and the best case of all, from the same warm-up. Appends a markdown table to --out. A finished run (with model.zip)
 is scored on model.zip.
 
+With --embedder URL, also the episode's semantic return under the run's own reward (its config's spec, as
+`linguafluid evaluate` scores it): whether training still climbs its own reward where the physical return stalls.
+
 With --plots DIR, per policy and warm-up: C_P and xi over the episode against those two baselines
 (<run>__<steps>__xi0-<xi0>.png), and the vorticity at the episode's end beside the uncontrolled wake's, where the
 open-loop study drew it (..._vorticity.png).
@@ -23,7 +26,10 @@ import sys
 from pathlib import Path
 
 import numpy as np
+from linguafluid.trainer.config import load_config
 from linguafluid.trainer.drag_scores import score_policy
+from linguafluid.trainer.evaluate import semantic_rewards
+from linguafluid.trainer.reward import client_from_config
 
 ROOT = Path(__file__).resolve().parents[1]
 OPEN_LOOP = ROOT / "docs" / "results" / "cylinder-v2-open-loop" / "results.json"
@@ -102,11 +108,17 @@ def main() -> None:
     parser.add_argument("--all", action="store_true", help="every checkpoint, not only the latest")
     parser.add_argument("--out", type=Path, default=None, help="append the markdown table here")
     parser.add_argument("--plots", type=Path, default=None, help="draw each episode into this folder")
+    parser.add_argument("--embedder", default=None, help="also score each episode's semantic return (embedder URL)")
     args = parser.parse_args()
-    header = "| run | steps | xi0 | return | late C_P | xi mean (min-max) | at a bound | open loop, same xi0 |"
-    lines = [header, "|---|---|---|---|---|---|---|---|"]
+    semantic_column = "semantic return | " if args.embedder else ""
+    header = (
+        f"| run | steps | xi0 | return | {semantic_column}late C_P | xi mean (min-max) | at a bound | "
+        "open loop, same xi0 |"
+    )
+    lines = [header, "|---|---|---|---|---|---|---|---|" + ("---|" if args.embedder else "")]
     print(header)
     for run in args.runs:
+        config = load_config(run / "config.yaml")
         for checkpoint in checkpoints(run, args.all):
             numbers = re.findall(r"\d+", checkpoint.name)
             steps = f"{int(numbers[-1]):,}" if numbers else "final"
@@ -116,10 +128,14 @@ def main() -> None:
                     args.plots.mkdir(parents=True, exist_ok=True)
                     stem = args.plots / f"{run.name}__{steps.replace(',', '')}__xi0-{xi0:g}"
                     plot(trace, f"{steps} steps", xi0, stem)
+                semantic_cell = ""
+                if args.embedder:
+                    with client_from_config(config.embedder, url=args.embedder) as client:
+                        semantic_cell = f"{semantic_rewards(config, trace, client)[0].sum():.2f} | "
                 cases = open_loop_baselines(xi0).items()
                 baselines = "; ".join(f"{name} {case['case']}: {case['return']:.2f}" for name, case in cases)
                 line = (
-                    f"| {run.name} | {steps} | {xi0:g} | {row['return']:.2f} | {row['late_cp']:+.3f} | "
+                    f"| {run.name} | {steps} | {xi0:g} | {row['return']:.2f} | {semantic_cell}{row['late_cp']:+.3f} | "
                     f"{row['xi_mean']:.1f} ({row['xi_min']:.1f}-{row['xi_max']:.1f}) | {row['at_bound']:.0%} | "
                     f"{baselines or 'not measured'} |"
                 )

@@ -16,10 +16,11 @@ from typing import Any
 import gymnasium as gym
 import linguafluid.sim.envs  # noqa: F401  (registers LinguaFluid ids)
 import numpy as np
+from linguafluid.client import RewardClient
 from linguafluid.sim.frames import png
 from linguafluid.sim.tasks import get_task
 from linguafluid.spec.correlation import mean_defined, rank_correlations
-from linguafluid.trainer.config import load_config
+from linguafluid.trainer.config import TaskConfig, load_config
 from linguafluid.trainer.envs import UnitActionWrapper, make_env
 from linguafluid.trainer.records import EvalRecord, RunRecord
 from linguafluid.trainer.reward import client_from_config
@@ -71,6 +72,13 @@ def rollout(model: PPO, env: gym.Env, seed: int, frame: Callable[[gym.Env], Any]
     return trace
 
 
+def semantic_rewards(config: TaskConfig, trace: dict[str, Any], client: RewardClient) -> tuple[np.ndarray, list[str]]:
+    """The config's semantic reward of each step of a rollout's trace, and the sentence of each post-step state."""
+    template = config.template.build()
+    descriptions = [template.describe(o, i) for o, i in zip(trace["obs"], trace["info"], strict=True)]
+    return client.rewards(config.goal, descriptions, transform=config.reward_transform), descriptions
+
+
 def evaluate(
     run_dir: Path,
     *,
@@ -84,7 +92,6 @@ def evaluate(
     its plots in plots/<key>-<value>/, next to the plain one."""
     config = load_config(run_dir / "config.yaml")
     meta = RunRecord.read(run_dir)
-    template = config.template.build()
     model = load_policy(run_dir / "model.zip")
     overrides = dict(env_overrides or {})
     env = make_env(config, **overrides)
@@ -97,8 +104,7 @@ def evaluate(
     try:
         for episode in tqdm(range(count), desc=f"evaluating {run_dir.name}", unit="episode", disable=None):
             trace = rollout(model, env, seed_base + episode, draw if first is None else None)
-            descriptions = [template.describe(o, i) for o, i in zip(trace["obs"], trace["info"], strict=True)]
-            semantic = client.rewards(config.goal, descriptions, transform=config.reward_transform)
+            semantic, descriptions = semantic_rewards(config, trace, client)
             physical = np.asarray(trace["physical"])
             tau, rho = rank_correlations(semantic, physical)
             returns.append(float(physical.sum()))
