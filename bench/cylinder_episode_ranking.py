@@ -75,8 +75,13 @@ def policy_episode(run: Path, xi0: float) -> dict:
     }
 
 
-def semantic_rewards(client, spec_id: str, cp: list[float]) -> np.ndarray:
-    """Per-step rewards of a C_P series under a spec; the cylinder templates read info["C_P"] alone."""
+def reads_only_cp(spec) -> bool:
+    """Whether a spec's sentence depends on info["C_P"] alone: the open-loop cases recorded nothing else."""
+    return all("obs" not in source and 'info["C_P"]' in source for source in spec.template.quantities.values())
+
+
+def cp_series_rewards(client, spec_id: str, cp: list[float]) -> np.ndarray:
+    """Per-step rewards of a C_P series under a spec that reads info["C_P"] alone (`reads_only_cp`)."""
     return client.score(spec_id, [[0.0]] * len(cp), [{"C_P": value} for value in cp]).rewards
 
 
@@ -115,7 +120,11 @@ def main() -> None:
     args = parser.parse_args()
     runs = args.runs if args.runs is not None else finished_v2_runs()
     client = RewardClient(args.embedder)
-    spec_ids = {name: client.register(RewardSpec.from_file(path)) for name, path in SPECS.items()}
+    specs = {name: RewardSpec.from_file(path) for name, path in SPECS.items()}
+    for name, spec in specs.items():
+        if not reads_only_cp(spec):
+            raise SystemExit(f"{SPECS[name]}: its template reads more than info['C_P'], which is all a case recorded")
+    spec_ids = {name: client.register(spec) for name, spec in specs.items()}
     trained_on = {}  # run name -> spec name, for semantic runs on one of SPECS
     for run in runs:
         if json.loads((run / "run.json").read_text())["reward"] == "semantic":
@@ -136,7 +145,7 @@ def main() -> None:
             episodes.append(policy_episode(run, xi0))
         physical = [e["physical"] for e in episodes]
         for spec_name, spec_id in spec_ids.items():
-            semantic = [float(semantic_rewards(client, spec_id, e["C_P"]).sum()) for e in episodes]
+            semantic = [float(cp_series_rewards(client, spec_id, e["C_P"]).sum()) for e in episodes]
             tau, rho = rank_correlations(np.array(semantic), np.array(physical))
             own = [
                 (e["name"], s)
@@ -233,7 +242,7 @@ def plot_steps(client, spec_id: str, item: dict, trained_on: dict, out: Path) ->
     for policy in (e for e in item["episodes"] if trained_on.get(e.get("run")) == item["spec"]):
         figure, (reward_axis, cp_axis) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
         for episode, color in ((policy, "black"), (best, "C0")):
-            rewards = semantic_rewards(client, spec_id, episode["C_P"])
+            rewards = cp_series_rewards(client, spec_id, episode["C_P"])
             steps = np.arange(1, len(rewards) + 1)
             label = f"{episode['name']}: semantic {rewards.sum():.2f}, physical {episode['physical']:.2f}"
             reward_axis.step(steps, rewards, where="mid", color=color, label=label)

@@ -10,6 +10,7 @@ import textwrap
 from pathlib import Path
 
 import pytest
+from linguafluid.spec import RewardSpec
 
 BENCH = Path(__file__).resolve().parents[1] / "bench"
 SCRIPTS = sorted(p for p in BENCH.glob("*.py") if not p.name.startswith("_"))
@@ -74,7 +75,13 @@ def test_the_open_loop_study_reads_its_cases_and_refuses_malformed_ones() -> Non
 def test_the_episode_ranking_checks_a_policy_against_its_own_evaluation(tmp_path: Path) -> None:
     sys.path.insert(0, str(BENCH))
     try:
-        from cylinder_episode_ranking import check_against_evaluation, evaluated_semantic_return, rank_of
+        from cylinder_episode_ranking import (
+            SPECS,
+            check_against_evaluation,
+            evaluated_semantic_return,
+            rank_of,
+            reads_only_cp,
+        )
     finally:
         sys.path.remove(str(BENCH))
     (tmp_path / "eval.json").write_text(json.dumps({"env_overrides": {}, "semantic_return_mean": 15.5}))
@@ -87,3 +94,6 @@ def test_the_episode_ranking_checks_a_policy_against_its_own_evaluation(tmp_path
     with pytest.raises(SystemExit, match=r"semantic return 13\.1000 here, 13\.0000 in its eval"):
         check_against_evaluation(tmp_path, 6.0, 13.1)
     assert rank_of(2.0, [1.0, 2.0, 3.0, 4.0]) == 3
+    # the open-loop cases recorded C_P alone: a spec that reads more cannot be scored on them
+    assert all(reads_only_cp(RewardSpec.from_file(path)) for path in SPECS.values())
+    assert not reads_only_cp(RewardSpec.from_file(BENCH.parent / "configs" / "pendulum.yaml"))
