@@ -119,6 +119,7 @@ def main() -> None:
     print(header)
     for run in args.runs:
         config = load_config(run / "config.yaml")
+        client = client_from_config(config.embedder, url=args.embedder) if args.embedder else None
         for checkpoint in checkpoints(run, args.all):
             numbers = re.findall(r"\d+", checkpoint.name)
             steps = f"{int(numbers[-1]):,}" if numbers else "final"
@@ -128,10 +129,7 @@ def main() -> None:
                     args.plots.mkdir(parents=True, exist_ok=True)
                     stem = args.plots / f"{run.name}__{steps.replace(',', '')}__xi0-{xi0:g}"
                     plot(trace, f"{steps} steps", xi0, stem)
-                semantic_cell = ""
-                if args.embedder:
-                    with client_from_config(config.embedder, url=args.embedder) as client:
-                        semantic_cell = f"{semantic_rewards(config, trace, client)[0].sum():.2f} | "
+                semantic_cell = f"{semantic_rewards(config, trace, client)[0].sum():.2f} | " if client else ""
                 cases = open_loop_baselines(xi0).items()
                 baselines = "; ".join(f"{name} {case['case']}: {case['return']:.2f}" for name, case in cases)
                 line = (
@@ -141,6 +139,8 @@ def main() -> None:
                 )
                 lines.append(line)
                 print(line, flush=True)
+        if client is not None:
+            client.close()
     if args.out is not None:
         with args.out.open("a") as file:
             file.write("\n".join(lines) + "\n")

@@ -23,7 +23,6 @@ import sys
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _results import save_results
@@ -40,10 +39,11 @@ SPECS = {
 
 def finished_v2_runs() -> list[Path]:
     """The committed cylinder runs on v2 that have a model.zip."""
+    from linguafluid.trainer.compare import env_id
+
     runs = []
     for config in sorted((ROOT / "docs" / "results").glob("cylinder__*__*__*/config.yaml")):
-        env_id = (yaml.safe_load(config.read_text()).get("env") or {}).get("id")
-        if env_id == ENV_ID and (config.parent / "model.zip").exists():
+        if env_id(config) == ENV_ID and (config.parent / "model.zip").exists():
             runs.append(config.parent)
     return runs
 
@@ -125,11 +125,11 @@ def main() -> None:
         if not reads_only_cp(spec):
             raise SystemExit(f"{SPECS[name]}: its template reads more than info['C_P'], which is all a case recorded")
     spec_ids = {name: client.register(spec) for name, spec in specs.items()}
-    trained_on = {}  # run name -> spec name, for semantic runs on one of SPECS
+    trained_on = {}  # run name -> spec name, for semantic runs on one of SPECS (a spec's id is its content hash)
     for run in runs:
         if json.loads((run / "run.json").read_text())["reward"] == "semantic":
-            run_spec = client.register(RewardSpec.from_file(run / "config.yaml"))
-            trained_on[run.name] = next((name for name, sid in spec_ids.items() if sid == run_spec), None)
+            run_spec = RewardSpec.from_file(run / "config.yaml").id
+            trained_on[run.name] = next((name for name, spec in specs.items() if spec.id == run_spec), None)
 
     results, lines = [], []
     header = "| spec | xi0 | episode | physical return | semantic return | rank (physical) | rank (semantic) |"
@@ -147,14 +147,11 @@ def main() -> None:
         for spec_name, spec_id in spec_ids.items():
             semantic = [float(cp_series_rewards(client, spec_id, e["C_P"]).sum()) for e in episodes]
             tau, rho = rank_correlations(np.array(semantic), np.array(physical))
-            own = [
-                (e["name"], s)
-                for e, s in zip(episodes, semantic, strict=True)
-                if trained_on.get(e.get("run")) == spec_name
-            ]
+            own = []  # the semantic policies trained on this spec: checked against their evaluation, then ranked
             for episode, value in zip(episodes, semantic, strict=True):
                 if trained_on.get(episode.get("run")) == spec_name:
                     check_against_evaluation(ROOT / episode["path"], xi0, value)
+                    own.append((episode["name"], value))
             best = int(np.argmax(semantic))
             own_text = "; ".join(f"{name}: {s:.2f}, {rank_of(s, semantic)} of {len(semantic)}" for name, s in own)
             summary.append(
