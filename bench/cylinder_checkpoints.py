@@ -10,11 +10,17 @@ is scored on model.zip.
 With --embedder URL, also the episode's semantic return under the run's own reward (its config's spec, as
 `linguafluid evaluate` scores it): whether training still climbs its own reward where the physical return stalls.
 
+With --record FILE.json, each row also goes into that ledger of checkpoint scores (one row per run, steps and
+xi0; a re-score replaces its row), and with --history FILE.png the whole ledger is drawn: the deterministic return
+against training steps, per warm-up, a line per run, beside the open-loop baselines. The committed ledger is
+docs/results/cylinder-v2-training/scores.json.
+
 With --plots DIR, per policy and warm-up: C_P and xi over the episode against those two baselines
 (<run>__<steps>__xi0-<xi0>.png), and the vorticity at the episode's end beside the uncontrolled wake's, where the
 open-loop study drew it (..._vorticity.png).
 
     python bench/cylinder_checkpoints.py docs/results/unfinished/cylinder__semantic__0__*/ [--xi0 0 6] [--all]
+        [--embedder URL] [--record docs/results/cylinder-v2-training/scores.json --history history.png]
 """
 
 from __future__ import annotations
@@ -23,9 +29,11 @@ import argparse
 import json
 import re
 import sys
+from datetime import date
 from pathlib import Path
 
 import numpy as np
+from linguafluid.trainer.compare import exploration
 from linguafluid.trainer.config import load_config
 from linguafluid.trainer.drag_scores import score_policy
 from linguafluid.trainer.evaluate import semantic_rewards
@@ -59,6 +67,61 @@ def open_loop_baselines(xi0: float) -> dict[str, dict]:
     if cases:
         best["best case"] = max(cases, key=lambda c: c["return"])
     return best
+
+
+def checkpoint_steps(run: Path, checkpoint: Path) -> int:
+    """Training steps behind a checkpoint: its name's, or for model.zip the run's total (run.json)."""
+    numbers = re.findall(r"\d+", checkpoint.name)
+    if numbers:
+        return int(numbers[-1])
+    return int(json.loads((run / "run.json").read_text())["timesteps"])
+
+
+def run_label(run: Path) -> str:
+    """ "semantic, seed 1" and the like (", gSDE" where the run explored with gSDE), for the history plot."""
+    meta = json.loads((run / "run.json").read_text())
+    extra = exploration(run / "config.yaml")
+    return f"{meta['reward']}, seed {meta['seed']}" + (f", {extra}" if extra else "")
+
+
+def record(ledger: Path, rows: list[dict]) -> None:
+    """Merge rows into the ledger, keyed by (run, steps, xi0): a re-scored checkpoint replaces its old row."""
+    kept = json.loads(ledger.read_text()) if ledger.exists() else []
+    keys = {(row["run"], row["steps"], row["xi0"]) for row in rows}
+    merged = [row for row in kept if (row["run"], row["steps"], row["xi0"]) not in keys] + rows
+    merged.sort(key=lambda row: (row["run"], row["xi0"], row["steps"]))
+    ledger.parent.mkdir(parents=True, exist_ok=True)
+    ledger.write_text(json.dumps(merged, indent=1) + "\n")
+
+
+def plot_history(ledger: Path, out: Path) -> None:
+    """The ledger's deterministic returns against training steps, a panel per warm-up and a line per run."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = json.loads(ledger.read_text())
+    warmups = sorted({row["xi0"] for row in rows})
+    labels = {row["run"]: row["label"] for row in rows}
+    colours = {run: f"C{i}" for i, run in enumerate(sorted(labels))}  # one colour per run in every panel
+    figure, axes = plt.subplots(1, len(warmups), figsize=(6 * len(warmups), 4.5), squeeze=False, sharey=True)
+    for axis, xi0 in zip(axes[0], warmups, strict=True):
+        for run in sorted({row["run"] for row in rows if row["xi0"] == xi0}):
+            points = sorted((row["steps"], row["return"]) for row in rows if row["run"] == run and row["xi0"] == xi0)
+            label = f"{labels[run]} ({run.split('__')[-1]})"
+            axis.plot(*zip(*points, strict=True), marker="o", color=colours[run], label=label)
+        for (name, case), style in zip(open_loop_baselines(xi0).items(), ("--", ":"), strict=False):
+            axis.axhline(case["return"], color="grey", ls=style, label=f"open loop, {name} (xi {case['case']})")
+        axis.set_title(f"from the warm-up xi0 = {xi0:g}", fontsize=10)
+        axis.set_xlabel("training steps")
+        axis.grid(alpha=0.3)
+        axis.legend(fontsize=7)
+    axes[0][0].set_ylabel("deterministic episode return (physical)")
+    figure.tight_layout()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(out, dpi=110)
+    plt.close(figure)
 
 
 def plot(trace: dict, label: str, xi0: float, stem: Path) -> None:
@@ -109,7 +172,11 @@ def main() -> None:
     parser.add_argument("--out", type=Path, default=None, help="append the markdown table here")
     parser.add_argument("--plots", type=Path, default=None, help="draw each episode into this folder")
     parser.add_argument("--embedder", default=None, help="also score each episode's semantic return (embedder URL)")
+    parser.add_argument("--record", type=Path, default=None, help="merge the scores into this JSON ledger")
+    parser.add_argument("--history", type=Path, default=None, help="draw the ledger's returns over steps here")
     args = parser.parse_args()
+    if args.history is not None and args.record is None:
+        parser.error("--history draws the --record ledger: give both")
     semantic_column = "semantic return | " if args.embedder else ""
     header = (
         f"| run | steps | xi0 | return | {semantic_column}late C_P | xi mean (min-max) | at a bound | "
@@ -117,19 +184,23 @@ def main() -> None:
     )
     lines = [header, "|---|---|---|---|---|---|---|---|" + ("---|" if args.embedder else "")]
     print(header)
+    recorded = []
     for run in args.runs:
         config = load_config(run / "config.yaml")
         client = client_from_config(config.embedder, url=args.embedder) if args.embedder else None
         for checkpoint in checkpoints(run, args.all):
-            numbers = re.findall(r"\d+", checkpoint.name)
-            steps = f"{int(numbers[-1]):,}" if numbers else "final"
+            steps = "final" if checkpoint.name == "model.zip" else f"{checkpoint_steps(run, checkpoint):,}"
             for xi0 in args.xi0:
                 row, trace = score_policy(run, checkpoint, xi0)
                 if args.plots is not None:
                     args.plots.mkdir(parents=True, exist_ok=True)
                     stem = args.plots / f"{run.name}__{steps.replace(',', '')}__xi0-{xi0:g}"
                     plot(trace, f"{steps} steps", xi0, stem)
-                semantic_cell = f"{semantic_rewards(config, trace, client)[0].sum():.2f} | " if client else ""
+                semantic = float(semantic_rewards(config, trace, client)[0].sum()) if client else None
+                semantic_cell = f"{semantic:.2f} | " if client else ""
+                steps_run = checkpoint_steps(run, checkpoint)
+                where = {"run": run.name, "label": run_label(run), "steps": steps_run, "xi0": xi0}
+                recorded.append(where | row | {"semantic_return": semantic, "scored": date.today().isoformat()})
                 cases = open_loop_baselines(xi0).items()
                 baselines = "; ".join(f"{name} {case['case']}: {case['return']:.2f}" for name, case in cases)
                 line = (
@@ -144,6 +215,10 @@ def main() -> None:
     if args.out is not None:
         with args.out.open("a") as file:
             file.write("\n".join(lines) + "\n")
+    if args.record is not None:
+        record(args.record, recorded)
+    if args.history is not None:
+        plot_history(args.record, args.history)
 
 
 if __name__ == "__main__":

@@ -97,3 +97,33 @@ def test_the_episode_ranking_checks_a_policy_against_its_own_evaluation(tmp_path
     # the open-loop cases recorded C_P alone: a spec that reads more cannot be scored on them
     assert all(reads_only_cp(RewardSpec.from_file(path)) for path in SPECS.values())
     assert not reads_only_cp(RewardSpec.from_file(BENCH.parent / "configs" / "pendulum.yaml"))
+
+
+def test_the_checkpoint_ledger_replaces_a_rescored_row_and_keeps_the_rest(tmp_path: Path) -> None:
+    sys.path.insert(0, str(BENCH))
+    try:
+        from cylinder_checkpoints import checkpoint_steps, plot_history, record, run_label
+    finally:
+        sys.path.remove(str(BENCH))
+    run = tmp_path / "cylinder__semantic__1__x"
+    run.mkdir()
+    (run / "run.json").write_text(json.dumps({"reward": "semantic", "seed": 1, "timesteps": 60000}))
+    (run / "config.yaml").write_text("ppo:\n  use_sde: true\n")
+    assert run_label(run) == "semantic, seed 1, gSDE"
+    assert checkpoint_steps(run, run / "checkpoints" / "rl_model_4800_steps.zip") == 4800
+    assert checkpoint_steps(run, run / "model.zip") == 60000
+    ledger = tmp_path / "scores.json"
+
+    def row(steps: int, xi0: float, value: float) -> dict:
+        return {"run": run.name, "label": "semantic, seed 1", "steps": steps, "xi0": xi0, "return": value}
+
+    record(ledger, [row(4800, 0.0, -30.0), row(4800, 6.0, -31.0)])
+    record(ledger, [row(4800, 0.0, -29.0), row(9600, 0.0, -27.0)])
+    rows = json.loads(ledger.read_text())
+    assert [(r["steps"], r["xi0"], r["return"]) for r in rows] == [
+        (4800, 0.0, -29.0),
+        (9600, 0.0, -27.0),
+        (4800, 6.0, -31.0),
+    ]
+    plot_history(ledger, tmp_path / "history.png")
+    assert (tmp_path / "history.png").stat().st_size > 10_000
