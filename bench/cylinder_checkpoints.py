@@ -41,6 +41,7 @@ from linguafluid.trainer.reward import client_from_config
 
 ROOT = Path(__file__).resolve().parents[1]
 OPEN_LOOP = ROOT / "docs" / "results" / "cylinder-v2-open-loop" / "results.json"
+SOURCE = "bench/cylinder_checkpoints.py --record"  # a ledger row scored here, not copied from a note
 UNCONTROLLED = OPEN_LOOP.parent / "vorticity"  # 0__xi0-<xi0>.png: xi = 0 throughout, where it was drawn
 
 
@@ -200,7 +201,8 @@ def main() -> None:
                 semantic_cell = f"{semantic:.2f} | " if client else ""
                 steps_run = checkpoint_steps(run, checkpoint)
                 where = {"run": run.name, "label": run_label(run), "steps": steps_run, "xi0": xi0}
-                recorded.append(where | row | {"semantic_return": semantic, "scored": date.today().isoformat()})
+                scored = {"semantic_return": semantic, "scored": date.today().isoformat(), "source": SOURCE}
+                recorded.append(where | row | scored)
                 cases = open_loop_baselines(xi0).items()
                 baselines = "; ".join(f"{name} {case['case']}: {case['return']:.2f}" for name, case in cases)
                 line = (
