@@ -167,7 +167,9 @@ def plot(trace: dict, label: str, xi0: float, stem: Path) -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("runs", nargs="+", type=Path, help="run folders with checkpoints/ and config.yaml")
+    parser.add_argument(
+        "runs", nargs="*", type=Path, help="run folders with checkpoints/ and config.yaml (none: redraw --history)"
+    )
     parser.add_argument("--xi0", nargs="+", type=float, default=[0.0, 6.0], help="warm-ups to start from")
     parser.add_argument("--all", action="store_true", help="every checkpoint, not only the latest")
     parser.add_argument("--out", type=Path, default=None, help="append the markdown table here")
@@ -178,13 +180,16 @@ def main() -> None:
     args = parser.parse_args()
     if args.history is not None and args.record is None:
         parser.error("--history draws the --record ledger: give both")
+    if not args.runs and args.history is None:
+        parser.error("give run folders to score, or --record and --history to redraw the ledger alone")
     semantic_column = "semantic return | " if args.embedder else ""
     header = (
         f"| run | steps | xi0 | return | {semantic_column}late C_P | xi mean (min-max) | at a bound | "
         "open loop, same xi0 |"
     )
     lines = [header, "|---|---|---|---|---|---|---|---|" + ("---|" if args.embedder else "")]
-    print(header)
+    if args.runs:
+        print(header)
     recorded = []
     for run in args.runs:
         config = load_config(run / "config.yaml")
@@ -214,7 +219,7 @@ def main() -> None:
                 print(line, flush=True)
         if client is not None:
             client.close()
-    if args.out is not None:
+    if args.out is not None and args.runs:
         with args.out.open("a") as file:
             file.write("\n".join(lines) + "\n")
     if args.record is not None:
