@@ -194,8 +194,10 @@ def main() -> None:
     for run in args.runs:
         config = load_config(run / "config.yaml")
         client = client_from_config(config.embedder, url=args.embedder) if args.embedder else None
+        label = run_label(run)
         for checkpoint in checkpoints(run, args.all):
-            steps = "final" if checkpoint.name == "model.zip" else f"{checkpoint_steps(run, checkpoint):,}"
+            steps_run = checkpoint_steps(run, checkpoint)
+            steps = "final" if checkpoint.name == "model.zip" else f"{steps_run:,}"
             for xi0 in args.xi0:
                 row, trace = score_policy(run, checkpoint, xi0)
                 if args.plots is not None:
@@ -204,8 +206,7 @@ def main() -> None:
                     plot(trace, f"{steps} steps", xi0, stem)
                 semantic = float(semantic_rewards(config, trace, client)[0].sum()) if client else None
                 semantic_cell = f"{semantic:.2f} | " if client else ""
-                steps_run = checkpoint_steps(run, checkpoint)
-                where = {"run": run.name, "label": run_label(run), "steps": steps_run, "xi0": xi0}
+                where = {"run": run.name, "label": label, "steps": steps_run, "xi0": xi0}
                 scored = {"semantic_return": semantic, "scored": date.today().isoformat(), "source": SOURCE}
                 recorded.append(where | row | scored)
                 cases = open_loop_baselines(xi0).items()
