@@ -26,6 +26,7 @@ open-loop study drew it (..._vorticity.png).
 from __future__ import annotations
 
 import argparse
+import fcntl
 import json
 import re
 import sys
@@ -33,7 +34,7 @@ from datetime import date
 from pathlib import Path
 
 import numpy as np
-from linguafluid.trainer.compare import exploration
+from linguafluid.trainer.compare import exploration, reward_label
 from linguafluid.trainer.config import load_config
 from linguafluid.trainer.drag_scores import score_policy
 from linguafluid.trainer.evaluate import semantic_rewards
@@ -79,20 +80,30 @@ def checkpoint_steps(run: Path, checkpoint: Path) -> int:
 
 
 def run_label(run: Path) -> str:
-    """ "semantic, seed 1" and the like (", gSDE" where the run explored with gSDE), for the history plot."""
+    """ "semantic (default), seed 1" and the like: the semantic reward's template (`compare.reward_label`), and
+    ", gSDE" where the run explored with gSDE; for the history plot."""
     meta = json.loads((run / "run.json").read_text())
-    extra = exploration(run / "config.yaml")
-    return f"{meta['reward']}, seed {meta['seed']}" + (f", {extra}" if extra else "")
+    config = run / "config.yaml"
+    reward = meta["reward"] + (f" ({reward_label(config, meta['task'])})" if meta["reward"] == "semantic" else "")
+    extra = exploration(config)
+    return f"{reward}, seed {meta['seed']}" + (f", {extra}" if extra else "")
 
 
 def record(ledger: Path, rows: list[dict]) -> None:
-    """Merge rows into the ledger, keyed by (run, steps, xi0): a re-scored checkpoint replaces its old row."""
-    kept = json.loads(ledger.read_text()) if ledger.exists() else []
-    keys = {(row["run"], row["steps"], row["xi0"]) for row in rows}
-    merged = [row for row in kept if (row["run"], row["steps"], row["xi0"]) not in keys] + rows
-    merged.sort(key=lambda row: (row["run"], row["xi0"], row["steps"]))
+    """Merge rows into the ledger, keyed by (run, steps, xi0): a re-scored checkpoint replaces its old row. The
+    ledger is locked while it is read and rewritten, so that two scorings running side by side both land."""
     ledger.parent.mkdir(parents=True, exist_ok=True)
-    ledger.write_text(json.dumps(merged, indent=1) + "\n")
+    with ledger.open("a+") as file:
+        fcntl.flock(file, fcntl.LOCK_EX)
+        file.seek(0)
+        text = file.read()
+        kept = json.loads(text) if text.strip() else []
+        keys = {(row["run"], row["steps"], row["xi0"]) for row in rows}
+        merged = [row for row in kept if (row["run"], row["steps"], row["xi0"]) not in keys] + rows
+        merged.sort(key=lambda row: (row["run"], row["xi0"], row["steps"]))
+        file.seek(0)
+        file.truncate()
+        file.write(json.dumps(merged, indent=1) + "\n")
 
 
 def plot_history(ledger: Path, out: Path) -> None:

@@ -107,9 +107,9 @@ def test_the_checkpoint_ledger_replaces_a_rescored_row_and_keeps_the_rest(tmp_pa
         sys.path.remove(str(BENCH))
     run = tmp_path / "cylinder__semantic__1__x"
     run.mkdir()
-    (run / "run.json").write_text(json.dumps({"reward": "semantic", "seed": 1, "timesteps": 60000}))
-    (run / "config.yaml").write_text("ppo:\n  use_sde: true\n")
-    assert run_label(run) == "semantic, seed 1, gSDE"
+    (run / "run.json").write_text(json.dumps({"task": "cylinder", "reward": "semantic", "seed": 1, "timesteps": 60000}))
+    (run / "config.yaml").write_text((BENCH.parent / "configs" / "candidates" / "cylinder-v2-sde.yaml").read_text())
+    assert run_label(run) == "semantic (default), seed 1, gSDE"  # the default reward, explored with gSDE
     assert checkpoint_steps(run, run / "checkpoints" / "rl_model_4800_steps.zip") == 4800
     assert checkpoint_steps(run, run / "model.zip") == 60000
     ledger = tmp_path / "scores.json"
@@ -117,6 +117,7 @@ def test_the_checkpoint_ledger_replaces_a_rescored_row_and_keeps_the_rest(tmp_pa
     def row(steps: int, xi0: float, value: float) -> dict:
         return {"run": run.name, "label": "semantic, seed 1", "steps": steps, "xi0": xi0, "return": value}
 
+    ledger.write_text("")  # an empty ledger is an empty list
     record(ledger, [row(4800, 0.0, -30.0), row(4800, 6.0, -31.0)])
     record(ledger, [row(4800, 0.0, -29.0), row(9600, 0.0, -27.0)])
     rows = json.loads(ledger.read_text())
