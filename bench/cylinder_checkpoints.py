@@ -28,7 +28,6 @@ from __future__ import annotations
 import argparse
 import fcntl
 import json
-import re
 import sys
 from datetime import date
 from pathlib import Path
@@ -39,6 +38,7 @@ from linguafluid.trainer.config import load_config
 from linguafluid.trainer.drag_scores import score_policy
 from linguafluid.trainer.evaluate import semantic_rewards
 from linguafluid.trainer.reward import client_from_config
+from linguafluid.trainer.train import checkpoint_steps, run_checkpoints
 
 ROOT = Path(__file__).resolve().parents[1]
 OPEN_LOOP = ROOT / "docs" / "results" / "cylinder-v2-open-loop" / "results.json"
@@ -50,7 +50,7 @@ def checkpoints(run: Path, every: bool) -> list[Path]:
     """The run's checkpoints, oldest first (only the latest unless `every`); a finished run's model.zip."""
     if (run / "model.zip").exists() and not every:
         return [run / "model.zip"]
-    found = sorted(run.glob("checkpoints/rl_model_*_steps.zip"), key=lambda p: int(re.findall(r"\d+", p.name)[-1]))
+    found = run_checkpoints(run)
     if not found:
         raise SystemExit(f"{run}: no checkpoints/rl_model_<steps>_steps.zip")
     return found if every else found[-1:]
@@ -71,12 +71,11 @@ def open_loop_baselines(xi0: float) -> dict[str, dict]:
     return best
 
 
-def checkpoint_steps(run: Path, checkpoint: Path) -> int:
-    """Training steps behind a checkpoint: its name's, or for model.zip the run's total (run.json)."""
-    numbers = re.findall(r"\d+", checkpoint.name)
-    if numbers:
-        return int(numbers[-1])
-    return int(json.loads((run / "run.json").read_text())["timesteps"])
+def policy_steps(run: Path, policy: Path) -> int:
+    """Training steps behind a policy: a checkpoint's, or for model.zip the run's total (run.json)."""
+    if policy.name == "model.zip":
+        return int(json.loads((run / "run.json").read_text())["timesteps"])
+    return checkpoint_steps(policy)
 
 
 def run_label(run: Path) -> str:
@@ -207,7 +206,7 @@ def main() -> None:
         client = client_from_config(config.embedder, url=args.embedder) if args.embedder else None
         label = run_label(run)
         for checkpoint in checkpoints(run, args.all):
-            steps_run = checkpoint_steps(run, checkpoint)
+            steps_run = policy_steps(run, checkpoint)
             steps = "final" if checkpoint.name == "model.zip" else f"{steps_run:,}"
             for xi0 in args.xi0:
                 row, trace = score_policy(run, checkpoint, xi0)

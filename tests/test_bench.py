@@ -102,7 +102,7 @@ def test_the_episode_ranking_checks_a_policy_against_its_own_evaluation(tmp_path
 def test_the_checkpoint_ledger_replaces_a_rescored_row_and_keeps_the_rest(tmp_path: Path) -> None:
     sys.path.insert(0, str(BENCH))
     try:
-        from cylinder_checkpoints import checkpoint_steps, plot_history, record, run_label
+        from cylinder_checkpoints import plot_history, policy_steps, record, run_label
     finally:
         sys.path.remove(str(BENCH))
     run = tmp_path / "cylinder__semantic__1__x"
@@ -110,8 +110,8 @@ def test_the_checkpoint_ledger_replaces_a_rescored_row_and_keeps_the_rest(tmp_pa
     (run / "run.json").write_text(json.dumps({"task": "cylinder", "reward": "semantic", "seed": 1, "timesteps": 60000}))
     (run / "config.yaml").write_text((BENCH.parent / "configs" / "candidates" / "cylinder-v2-sde.yaml").read_text())
     assert run_label(run) == "semantic (default), seed 1, gSDE"  # the default reward, explored with gSDE
-    assert checkpoint_steps(run, run / "checkpoints" / "rl_model_4800_steps.zip") == 4800
-    assert checkpoint_steps(run, run / "model.zip") == 60000
+    assert policy_steps(run, run / "checkpoints" / "rl_model_4800_steps.zip") == 4800
+    assert policy_steps(run, run / "model.zip") == 60000
     ledger = tmp_path / "scores.json"
 
     def row(steps: int, xi0: float, value: float) -> dict:

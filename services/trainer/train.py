@@ -224,11 +224,19 @@ def _load_or_create(
     return TrainingPPO("MlpPolicy", env, seed=options.seed, device="cpu", verbose=0, **buffer, **ppo_kwargs)
 
 
+def checkpoint_steps(checkpoint: Path) -> int:
+    """The training steps a checkpoint was saved at, read off its name (rl_model_<steps>_steps.zip)."""
+    return int(checkpoint.stem.split("_")[-2])
+
+
+def run_checkpoints(run_dir: Path) -> list[Path]:
+    """A run's checkpoints, oldest first (by step count)."""
+    return sorted((run_dir / "checkpoints").glob("rl_model_*_steps.zip"), key=checkpoint_steps)
+
+
 def latest_checkpoint(run_dir: Path) -> Path:
     """The newest checkpoint of a run (by step count), else its final model."""
-    checkpoints = sorted(
-        (run_dir / "checkpoints").glob("rl_model_*_steps.zip"), key=lambda p: int(p.stem.split("_")[-2])
-    )
+    checkpoints = run_checkpoints(run_dir)
     if checkpoints:
         return checkpoints[-1]
     if (run_dir / "model.zip").exists():
