@@ -37,6 +37,7 @@ from linguafluid.trainer.compare import exploration, reward_label
 from linguafluid.trainer.config import load_config
 from linguafluid.trainer.drag_scores import score_policy
 from linguafluid.trainer.evaluate import semantic_rewards
+from linguafluid.trainer.records import RunRecord
 from linguafluid.trainer.reward import client_from_config
 from linguafluid.trainer.train import checkpoint_steps, run_checkpoints
 
@@ -74,18 +75,18 @@ def open_loop_baselines(xi0: float) -> dict[str, dict]:
 def policy_steps(run: Path, policy: Path) -> int:
     """Training steps behind a policy: a checkpoint's, or for model.zip the run's total (run.json)."""
     if policy.name == "model.zip":
-        return int(json.loads((run / "run.json").read_text())["timesteps"])
+        return RunRecord.read(run).timesteps
     return checkpoint_steps(policy)
 
 
 def run_label(run: Path) -> str:
     """ "semantic (default), seed 1" and the like: the semantic reward's template (`compare.reward_label`), and
     ", gSDE" where the run explored with gSDE; for the history plot."""
-    meta = json.loads((run / "run.json").read_text())
+    meta = RunRecord.read(run)
     config = run / "config.yaml"
-    reward = meta["reward"] + (f" ({reward_label(config, meta['task'])})" if meta["reward"] == "semantic" else "")
+    reward = meta.reward + (f" ({reward_label(config, meta.task)})" if meta.reward == "semantic" else "")
     extra = exploration(config)
-    return f"{reward}, seed {meta['seed']}" + (f", {extra}" if extra else "")
+    return f"{reward}, seed {meta.seed}" + (f", {extra}" if extra else "")
 
 
 def record(ledger: Path, rows: list[dict]) -> None:

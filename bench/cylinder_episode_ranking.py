@@ -60,15 +60,16 @@ def open_loop_episodes(xi0: float) -> list[dict]:
 def policy_episode(run: Path, xi0: float) -> dict:
     """One deterministic episode of the run's model.zip from the warm-up xi0."""
     from linguafluid.trainer.drag_scores import score_policy
+    from linguafluid.trainer.records import RunRecord
 
     scores, trace = score_policy(run, run / "model.zip", xi0)
-    meta = json.loads((run / "run.json").read_text())
+    meta = RunRecord.read(run)
     return {
-        "name": f"{meta['reward']} PPO, seed {meta['seed']}",
+        "name": f"{meta.reward} PPO, seed {meta.seed}",
         "kind": "policy",
         "run": run.name,
         "path": str(run.resolve().relative_to(ROOT)) if run.resolve().is_relative_to(ROOT) else str(run.resolve()),
-        "reward": meta["reward"],
+        "reward": meta.reward,
         "C_P": [float(info["C_P"]) for info in trace["info"]],
         "xi": [float(np.ravel(a)[0]) for a in trace["action"]],
         "physical": scores["return"],
@@ -111,6 +112,7 @@ def main() -> None:
     from linguafluid.client import RewardClient
     from linguafluid.spec import RewardSpec
     from linguafluid.spec.correlation import rank_correlations
+    from linguafluid.trainer.records import RunRecord
 
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--runs", nargs="*", type=Path, default=None, help="run folders (default: finished v2 runs)")
@@ -127,7 +129,7 @@ def main() -> None:
     spec_ids = {name: client.register(spec) for name, spec in specs.items()}
     trained_on = {}  # run name -> spec name, for semantic runs on one of SPECS (a spec's id is its content hash)
     for run in runs:
-        if json.loads((run / "run.json").read_text())["reward"] == "semantic":
+        if RunRecord.read(run).reward == "semantic":
             run_spec = RewardSpec.from_file(run / "config.yaml").id
             trained_on[run.name] = next((name for name, spec in specs.items() if spec.id == run_spec), None)
 
