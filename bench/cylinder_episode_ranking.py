@@ -88,10 +88,12 @@ def cp_series_rewards(client, spec_id: str, cp: list[float]) -> np.ndarray:
 
 def evaluated_semantic_return(run: Path, xi0: float) -> float | None:
     """The mean semantic return `linguafluid evaluate` recorded for the run from warm-up xi0, where it did."""
+    from linguafluid.trainer.records import EvalRecord
+
     for path in run.glob("eval*.json"):
-        record = json.loads(path.read_text())
-        if float((record.get("env_overrides") or {}).get("xi0", 0.0)) == xi0:
-            return record.get("semantic_return_mean")
+        record = EvalRecord.read(path)
+        if float(record.env_overrides.get("xi0", 0.0)) == xi0:
+            return record.semantic_return_mean
     return None
 
 

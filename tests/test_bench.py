@@ -11,6 +11,7 @@ from pathlib import Path
 
 import pytest
 from linguafluid.spec import RewardSpec
+from linguafluid.trainer.records import EvalRecord
 
 BENCH = Path(__file__).resolve().parents[1] / "bench"
 SCRIPTS = sorted(p for p in BENCH.glob("*.py") if not p.name.startswith("_"))
@@ -72,6 +73,31 @@ def test_the_open_loop_study_reads_its_cases_and_refuses_malformed_ones() -> Non
             schedule(bad)
 
 
+def evaluation(xi0: float, semantic_return: float) -> EvalRecord:
+    """An eval.json record of one deterministic episode from warm-up xi0 (the physical side is not read here)."""
+    overrides = {"xi0": xi0} if xi0 else {}
+    return EvalRecord(
+        run="cylinder__semantic__0__20261216-163344",
+        task="cylinder",
+        reward="semantic",
+        seed=0,
+        timesteps=60000,
+        episodes=1,
+        env_overrides=overrides,
+        physical_return_mean=-25.0,
+        physical_return_std=0.0,
+        semantic_return_mean=semantic_return,
+        kendall_tau_mean=None,
+        spearman_rho_mean=None,
+        kendall_tau_first_rollout=None,
+        spearman_rho_first_rollout=None,
+        rollouts_without_ranking=1,
+        returns=[-25.0],
+        kendall_tau=[None],
+        spearman_rho=[None],
+    )
+
+
 def test_the_episode_ranking_checks_a_policy_against_its_own_evaluation(tmp_path: Path) -> None:
     sys.path.insert(0, str(BENCH))
     try:
@@ -84,8 +110,8 @@ def test_the_episode_ranking_checks_a_policy_against_its_own_evaluation(tmp_path
         )
     finally:
         sys.path.remove(str(BENCH))
-    (tmp_path / "eval.json").write_text(json.dumps({"env_overrides": {}, "semantic_return_mean": 15.5}))
-    (tmp_path / "eval-xi0-6.json").write_text(json.dumps({"env_overrides": {"xi0": 6}, "semantic_return_mean": 13.0}))
+    evaluation(xi0=0, semantic_return=15.5).write(tmp_path / "eval.json")
+    evaluation(xi0=6, semantic_return=13.0).write(tmp_path / "eval-xi0-6.json")
     assert evaluated_semantic_return(tmp_path, 0.0) == 15.5
     assert evaluated_semantic_return(tmp_path, 6.0) == 13.0
     assert evaluated_semantic_return(tmp_path, 3.0) is None
