@@ -23,6 +23,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+from linguafluid.trainer.records import EvalRecord, RunRecord
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _results import save_results
@@ -60,7 +61,6 @@ def open_loop_episodes(xi0: float) -> list[dict]:
 def policy_episode(run: Path, xi0: float) -> dict:
     """One deterministic episode of the run's model.zip from the warm-up xi0."""
     from linguafluid.trainer.drag_scores import score_policy
-    from linguafluid.trainer.records import RunRecord
 
     scores, trace = score_policy(run, run / "model.zip", xi0)
     meta = RunRecord.read(run)
@@ -88,8 +88,6 @@ def cp_series_rewards(client, spec_id: str, cp: list[float]) -> np.ndarray:
 
 def evaluated_semantic_return(run: Path, xi0: float) -> float | None:
     """The mean semantic return `linguafluid evaluate` recorded for the run from warm-up xi0, where it did."""
-    from linguafluid.trainer.records import EvalRecord
-
     for path in run.glob("eval*.json"):
         record = EvalRecord.read(path)
         if float(record.env_overrides.get("xi0", 0.0)) == xi0:
@@ -114,7 +112,6 @@ def main() -> None:
     from linguafluid.client import RewardClient
     from linguafluid.spec import RewardSpec
     from linguafluid.spec.correlation import rank_correlations
-    from linguafluid.trainer.records import RunRecord
 
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--runs", nargs="*", type=Path, default=None, help="run folders (default: finished v2 runs)")
