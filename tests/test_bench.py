@@ -154,3 +154,30 @@ def test_the_checkpoint_ledger_replaces_a_rescored_row_and_keeps_the_rest(tmp_pa
     ]
     plot_history(ledger, tmp_path / "history.png")
     assert (tmp_path / "history.png").stat().st_size > 10_000
+
+
+def test_the_episode_phases_split_a_trace_into_quarters_and_name_their_policies(tmp_path: Path) -> None:
+    sys.path.insert(0, str(BENCH))
+    try:
+        from cylinder_episode_phases import phases, resolve
+    finally:
+        sys.path.remove(str(BENCH))
+    # 10 control steps: rewards 0..-9, xi 10..19 (one control cylinder per step), C_P = -reward / 10
+    trace = {
+        "physical": [-float(k) for k in range(10)],
+        "action": [[10.0 + k] for k in range(10)],
+        "info": [{"C_P": k / 10} for k in range(10)],
+    }
+    parts = phases(trace)
+    assert [p["reward"] for p in parts] == [-3.0, -12.0, -13.0, -17.0]  # steps 0-2, 3-5, 6-7, 8-9
+    assert [p["xi"] for p in parts] == [11.0, 14.0, 16.5, 18.5]
+    assert sum(p["reward"] for p in parts) == sum(trace["physical"])
+    assert parts[-1]["C_P"] == pytest.approx(0.85)
+    run = tmp_path / "run"
+    (run / "checkpoints").mkdir(parents=True)
+    (run / "checkpoints" / "rl_model_480_steps.zip").write_bytes(b"")
+    (run / "checkpoints" / "rl_model_960_steps.zip").write_bytes(b"")
+    assert resolve(f"{run}@480") == (run, run / "checkpoints" / "rl_model_480_steps.zip")
+    assert resolve(str(run)) == (run, run / "checkpoints" / "rl_model_960_steps.zip")  # unfinished: the latest
+    with pytest.raises(SystemExit, match="rl_model_720_steps.zip: no such checkpoint"):
+        resolve(f"{run}@720")

@@ -1,0 +1,96 @@
+"""Where in the episode a cylinder policy gains or loses its return: one deterministic episode per policy and warm-up,
+split into quarters of the control horizon.
+
+Per quarter: the physical reward summed (-|C_P| per step), the mean action xi and the mean C_P. Two policies of one
+run side by side show which part of the episode a change in return comes from: the approach (the first half, while
+the wake still sheds) or the hold (the late C_P, the issue's target).
+
+A policy is RUN (its model.zip, or its latest checkpoint while unfinished) or RUN@STEPS (checkpoint
+checkpoints/rl_model_<STEPS>_steps.zip). Writes a markdown table to --out and the traces to --json.
+
+    python bench/cylinder_episode_phases.py RUN@17280 RUN@32160 --xi0 0 6 \\
+        --out docs/results/cylinder-v2-training/phases.md --json docs/results/cylinder-v2-training/phases.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+from _results import save_results
+from cylinder_checkpoints import checkpoints, policy_steps, run_label
+from linguafluid.trainer.drag_scores import score_policy
+
+PHASES = 4
+CELLS = (("reward", ".2f"), ("xi", ".1f"), ("C_P", ".3f"))  # per-quarter columns and their format
+
+
+def resolve(policy: str) -> tuple[Path, Path]:
+    """(run folder, policy file) of "RUN" or "RUN@STEPS"."""
+    run, _, steps = policy.partition("@")
+    folder = Path(run)
+    if not steps:
+        return folder, checkpoints(folder, every=False)[0]
+    path = folder / "checkpoints" / f"rl_model_{int(steps)}_steps.zip"
+    if not path.exists():
+        raise SystemExit(f"{path}: no such checkpoint")
+    return folder, path
+
+
+def phases(trace: dict, parts: int = PHASES) -> list[dict[str, float]]:
+    """The episode cut into `parts` equal runs of control steps: each one's reward sum, mean xi and mean C_P."""
+    reward = np.asarray(trace["physical"], dtype=float)
+    xi = np.array([np.ravel(a).mean() for a in trace["action"]])
+    cp = np.array([info["C_P"] for info in trace["info"]])
+    return [
+        {"reward": float(reward[i].sum()), "xi": float(xi[i].mean()), "C_P": float(cp[i].mean())}
+        for i in np.array_split(np.arange(len(reward)), parts)
+    ]
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("policies", nargs="+", help="RUN or RUN@STEPS")
+    parser.add_argument("--xi0", nargs="+", type=float, default=[0.0, 6.0], help="warm-ups to start from")
+    parser.add_argument("--out", type=Path, default=None, help="write the markdown table here")
+    parser.add_argument("--json", type=Path, default=None, help="write the scores and per-step traces here")
+    args = parser.parse_args()
+    quarters = " / ".join(f"Q{q + 1}" for q in range(PHASES))
+    lines = [
+        f"| policy | steps | xi0 | return | reward ({quarters}) | mean xi ({quarters}) | mean C_P ({quarters}) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    print(lines[0], flush=True)
+    episodes = []
+    for policy in args.policies:
+        run, path = resolve(policy)
+        steps = policy_steps(run, path)
+        for xi0 in args.xi0:
+            row, trace = score_policy(run, path, xi0)
+            parts = phases(trace)
+            cells = [" / ".join(f"{p[key]:{fmt}}" for p in parts) for key, fmt in CELLS]
+            line = f"| {run_label(run)} | {steps:,} | {xi0:g} | {row['return']:.2f} | " + " | ".join(cells) + " |"
+            lines.append(line)
+            print(line, flush=True)
+            episodes.append(
+                {
+                    "run": run.name,
+                    "steps": steps,
+                    "xi0": xi0,
+                    "return": row["return"],
+                    "phases": parts,
+                    "xi": [float(np.ravel(a).mean()) for a in trace["action"]],
+                    "C_P": [float(info["C_P"]) for info in trace["info"]],
+                }
+            )
+    if args.out is not None:
+        args.out.parent.mkdir(parents=True, exist_ok=True)
+        args.out.write_text("\n".join(lines) + "\n")
+    if args.json is not None:
+        save_results(args.json, episodes=episodes)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
