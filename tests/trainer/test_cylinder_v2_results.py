@@ -8,7 +8,7 @@ from functools import cache
 from pathlib import Path
 
 import pytest
-from linguafluid.trainer.compare import env_id
+from linguafluid.trainer.compare import env_id, reward_label
 from linguafluid.trainer.drag_scores import score_policy
 from linguafluid.trainer.records import EvalRecord, RunRecord
 
@@ -59,6 +59,8 @@ def test_semantic_ppo_is_within_ten_percent_of_physical_ppo(xi0: float) -> None:
     by_seed: dict[int, dict[str, float]] = {}
     for run in RUNS:
         record = RunRecord.read(run)
+        if record.reward == "semantic" and reward_label(run / "config.yaml", record.task) != "default":
+            continue  # the target is the default reward's; other templates (the paper's) are compared in the table
         by_seed.setdefault(record.seed, {})[record.reward] = scores(run, xi0)["return"]
     pairs = [returns for returns in by_seed.values() if len(returns) == 2]
     assert pairs
