@@ -6,21 +6,25 @@ run side by side show which part of the episode a change in return comes from: t
 the wake still sheds) or the hold (the late C_P, the issue's target).
 
 A policy is RUN (its model.zip, or its latest checkpoint while unfinished) or RUN@STEPS (checkpoint
-checkpoints/rl_model_<STEPS>_steps.zip). Writes a markdown table to --out and the traces to --json.
+checkpoints/rl_model_<STEPS>_steps.zip). With --open-loop CASE..., the open-loop study's episodes of those cases
+("20", "10:20,22"; docs/results/cylinder-v2-open-loop/results.json, `bench/cylinder_open_loop.py`) from the same
+warm-ups are split the same way, beside the policies. Writes a markdown table to --out and the traces to --json.
 
-    python bench/cylinder_episode_phases.py RUN@17280 RUN@32160 --xi0 0 6 \\
+    python bench/cylinder_episode_phases.py RUN@17280 RUN@32160 --xi0 0 6 --open-loop 20 24 \\
         --out docs/results/cylinder-v2-training/phases.md --json docs/results/cylinder-v2-training/phases.json
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
 
 import numpy as np
 from _results import save_results
-from cylinder_checkpoints import checkpoints, policy_steps, run_label
+from cylinder_checkpoints import OPEN_LOOP, checkpoints, policy_steps, run_label
+from cylinder_open_loop import schedule
 from linguafluid.trainer.drag_scores import score_policy
 
 PHASES = 4
@@ -39,6 +43,23 @@ def resolve(policy: str) -> tuple[Path, Path]:
     return folder, path
 
 
+def open_loop_trace(case: str, xi0: float) -> dict:
+    """The open-loop study's episode of `case` from warm-up xi0 as a rollout trace: its C_P per step, the physical
+    reward -|C_P| and the schedule's xi."""
+    if not OPEN_LOOP.exists():
+        raise SystemExit(f"{OPEN_LOOP}: no open-loop study (run bench/cylinder_open_loop.py)")
+    found = [c for c in json.loads(OPEN_LOOP.read_text())["cases"] if c["case"] == case and float(c["xi0"]) == xi0]
+    if not found:
+        raise SystemExit(f"the open-loop study has no case {case!r} from xi0 = {xi0:g}")
+    first, switch, second = schedule(case)
+    cp = [float(value) for value in found[0]["C_P"]]
+    return {
+        "physical": [-abs(value) for value in cp],
+        "action": [[first if step < switch else second] for step in range(len(cp))],
+        "info": [{"C_P": value} for value in cp],
+    }
+
+
 def phases(trace: dict, parts: int = PHASES) -> list[dict[str, float]]:
     """The episode cut into `parts` equal runs of control steps: each one's reward sum, mean xi and mean C_P."""
     reward = np.asarray(trace["physical"], dtype=float)
@@ -50,13 +71,29 @@ def phases(trace: dict, parts: int = PHASES) -> list[dict[str, float]]:
     ]
 
 
+def episodes_to_split(policies: list[str], cases: list[str], warm_ups: list[float]):
+    """(label, steps, run, xi0, trace) per policy and warm-up (one deterministic episode each), then per open-loop
+    case and warm-up."""
+    for policy in policies:
+        run, path = resolve(policy)
+        steps = policy_steps(run, path)
+        for xi0 in warm_ups:
+            yield run_label(run), steps, run.name, xi0, score_policy(run, path, xi0)[1]
+    for case in cases:
+        for xi0 in warm_ups:
+            yield f"open loop, xi {case}", None, None, xi0, open_loop_trace(case, xi0)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("policies", nargs="+", help="RUN or RUN@STEPS")
+    parser.add_argument("policies", nargs="*", help="RUN or RUN@STEPS")
+    parser.add_argument("--open-loop", nargs="+", default=[], help="open-loop cases to split beside them")
     parser.add_argument("--xi0", nargs="+", type=float, default=[0.0, 6.0], help="warm-ups to start from")
     parser.add_argument("--out", type=Path, default=None, help="write the markdown table here")
     parser.add_argument("--json", type=Path, default=None, help="write the scores and per-step traces here")
     args = parser.parse_args()
+    if not args.policies and not args.open_loop:
+        parser.error("give policies (RUN or RUN@STEPS) or --open-loop cases")
     quarters = " / ".join(f"Q{q + 1}" for q in range(PHASES))
     lines = [
         f"| policy | steps | xi0 | return | reward ({quarters}) | mean xi ({quarters}) | mean C_P ({quarters}) |",
@@ -64,27 +101,26 @@ def main() -> None:
     ]
     print(lines[0], flush=True)
     episodes = []
-    for policy in args.policies:
-        run, path = resolve(policy)
-        steps = policy_steps(run, path)
-        for xi0 in args.xi0:
-            row, trace = score_policy(run, path, xi0)
-            parts = phases(trace)
-            cells = [" / ".join(f"{p[key]:{fmt}}" for p in parts) for key, fmt in CELLS]
-            line = f"| {run_label(run)} | {steps:,} | {xi0:g} | {row['return']:.2f} | " + " | ".join(cells) + " |"
-            lines.append(line)
-            print(line, flush=True)
-            episodes.append(
-                {
-                    "run": run.name,
-                    "steps": steps,
-                    "xi0": xi0,
-                    "return": row["return"],
-                    "phases": parts,
-                    "xi": [float(np.ravel(a).mean()) for a in trace["action"]],
-                    "C_P": [float(info["C_P"]) for info in trace["info"]],
-                }
-            )
+    for label, steps, run_name, xi0, trace in episodes_to_split(args.policies, args.open_loop, args.xi0):
+        parts = phases(trace)
+        total = float(np.sum(trace["physical"]))
+        cells = [" / ".join(f"{p[key]:{fmt}}" for p in parts) for key, fmt in CELLS]
+        shown = "-" if steps is None else f"{steps:,}"
+        line = f"| {label} | {shown} | {xi0:g} | {total:.2f} | " + " | ".join(cells) + " |"
+        lines.append(line)
+        print(line, flush=True)
+        episodes.append(
+            {
+                "run": run_name,
+                "label": label,
+                "steps": steps,
+                "xi0": xi0,
+                "return": total,
+                "phases": parts,
+                "xi": [float(np.ravel(a).mean()) for a in trace["action"]],
+                "C_P": [float(info["C_P"]) for info in trace["info"]],
+            }
+        )
     if args.out is not None:
         args.out.parent.mkdir(parents=True, exist_ok=True)
         args.out.write_text("\n".join(lines) + "\n")

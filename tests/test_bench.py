@@ -159,7 +159,7 @@ def test_the_checkpoint_ledger_replaces_a_rescored_row_and_keeps_the_rest(tmp_pa
 def test_the_episode_phases_split_a_trace_into_quarters_and_name_their_policies(tmp_path: Path) -> None:
     sys.path.insert(0, str(BENCH))
     try:
-        from cylinder_episode_phases import phases, resolve
+        from cylinder_episode_phases import open_loop_trace, phases, resolve
     finally:
         sys.path.remove(str(BENCH))
     # 10 control steps: rewards 0..-9, xi 10..19 (one control cylinder per step), C_P = -reward / 10
@@ -181,3 +181,11 @@ def test_the_episode_phases_split_a_trace_into_quarters_and_name_their_policies(
     assert resolve(str(run)) == (run, run / "checkpoints" / "rl_model_960_steps.zip")  # unfinished: the latest
     with pytest.raises(SystemExit, match="rl_model_720_steps.zip: no such checkpoint"):
         resolve(f"{run}@720")
+    # the open-loop study's schedule "10 for 20 steps, then 22", as a trace: its reward is -|C_P|, its xi the schedule
+    schedule = open_loop_trace("10:20,22", 0.0)
+    xi = [step[0] for step in schedule["action"]]
+    assert xi[:20] == [10.0] * 20 and set(xi[20:]) == {22.0}
+    assert schedule["physical"] == [-abs(info["C_P"]) for info in schedule["info"]]
+    assert sum(schedule["physical"]) == pytest.approx(-22.31, abs=0.005)  # its return in cylinder-v2-open-loop.md
+    with pytest.raises(SystemExit, match="no case '21' from xi0 = 0"):
+        open_loop_trace("21", 0.0)
