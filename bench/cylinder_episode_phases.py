@@ -37,7 +37,9 @@ def resolve(policy: str) -> tuple[Path, Path]:
     folder = Path(run)
     if not steps:
         return folder, checkpoints(folder, every=False)[0]
-    path = folder / "checkpoints" / f"rl_model_{int(steps)}_steps.zip"
+    if not steps.isdigit():
+        raise SystemExit(f"{policy!r}: a policy is RUN or RUN@STEPS, STEPS a checkpoint's step count")
+    path = folder / "checkpoints" / f"rl_model_{steps}_steps.zip"
     if not path.exists():
         raise SystemExit(f"{path}: no such checkpoint")
     return folder, path

@@ -179,8 +179,10 @@ def test_the_episode_phases_split_a_trace_into_quarters_and_name_their_policies(
     (run / "checkpoints" / "rl_model_960_steps.zip").write_bytes(b"")
     assert resolve(f"{run}@480") == (run, run / "checkpoints" / "rl_model_480_steps.zip")
     assert resolve(str(run)) == (run, run / "checkpoints" / "rl_model_960_steps.zip")  # unfinished: the latest
-    with pytest.raises(SystemExit, match="rl_model_720_steps.zip: no such checkpoint"):
+    with pytest.raises(SystemExit, match=r"rl_model_720_steps\.zip: no such checkpoint"):
         resolve(f"{run}@720")
+    with pytest.raises(SystemExit, match="a policy is RUN or RUN@STEPS"):
+        resolve(f"{run}@latest")
     # the open-loop study's schedule "10 for 20 steps, then 22", as a trace: its reward is -|C_P|, its xi the schedule
     schedule = open_loop_trace("10:20,22", 0.0)
     xi = [step[0] for step in schedule["action"]]
