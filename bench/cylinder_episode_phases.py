@@ -101,7 +101,7 @@ def main() -> None:
         f"| policy | steps | xi0 | return | reward ({quarters}) | mean xi ({quarters}) | mean C_P ({quarters}) |",
         "|---|---|---|---|---|---|---|",
     ]
-    print(lines[0], flush=True)
+    print("\n".join(lines), flush=True)
     episodes = []
     for label, steps, run_name, xi0, trace in episodes_to_split(args.policies, args.open_loop, args.xi0):
         parts = phases(trace)
