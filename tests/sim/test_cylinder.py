@@ -8,7 +8,7 @@ import gymnasium as gym
 import linguafluid  # noqa: F401  (registers the ids)
 import numpy as np
 import pytest
-from linguafluid.sim.envs.cylinder import CONTROL_STEPS, XI_MAX, XI_MIN, CylinderWakeEnv
+from linguafluid.sim.envs.cylinder import CONTROL_STEPS, XI_MAX, XI_MIN, CylinderWakeEnv, CylinderWakeVectorEnv
 
 
 @pytest.fixture(scope="module")
@@ -82,6 +82,28 @@ def test_xi0_option_starts_from_another_warm_up(env: CylinderWakeEnv) -> None:
     spun, info = env.reset(options={"xi0": 6.0})
     assert info["xi"] == 6.0 and spun[-1] == pytest.approx(1.0)
     assert not np.allclose(still[:-1], spun[:-1])  # the wake is different after a spun-up warm-up
+
+
+def test_a_list_of_xi0_draws_each_episode_s_warm_up_from_the_seed(env: CylinderWakeEnv) -> None:
+    """Training from more than one warm-up: with xi0 a list each reset draws one with the env's seeded generator,
+    the vector env's env i as a single env seeded seed + i, and a reset's xi0 option still wins."""
+    env.reset(options={"xi0": 6.0})  # both warm-ups computed (and cached) once
+    single = gym.make("LinguaFluid/CylinderWake-v0", xi0=[0.0, 6.0]).unwrapped
+    drawn = [single.reset(seed=3)[1]["xi"]] + [single.reset()[1]["xi"] for _ in range(11)]
+    assert set(drawn) == {0.0, 6.0}  # seed 3 draws both (12 fair draws show one alone with a chance of 2 in 4,096)
+    again = [single.reset(seed=3)[1]["xi"]] + [single.reset()[1]["xi"] for _ in range(11)]
+    assert again == drawn  # the same seed, the same warm-ups
+    assert single.reset(options={"xi0": 6.0})[1]["xi"] == 6.0
+    vector = CylinderWakeVectorEnv(2, xi0=[0.0, 6.0])
+    try:
+        _, infos = vector.reset(seed=3)
+        other = gym.make("LinguaFluid/CylinderWake-v0", xi0=[0.0, 6.0]).unwrapped
+        assert list(infos["xi"]) == [drawn[0], other.reset(seed=4)[1]["xi"]]
+    finally:
+        vector.close()
+    for bad in ([], [0.0, 7.0], "06"):
+        with pytest.raises(ValueError, match="xi0"):
+            CylinderWakeEnv(xi0=bad)
 
 
 def test_bad_input_is_refused(env: CylinderWakeEnv) -> None:

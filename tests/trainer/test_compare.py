@@ -101,3 +101,13 @@ def test_runs_that_explored_with_gsde_are_compared_among_themselves(tmp_path: Pa
     ]
     assert "-160.0" in lines[0] and "-150.0" in lines[0] and "-130.0" not in lines[0]
     assert "-140.0" in lines[1] and "-130.0" in lines[1] and "-150.0" not in lines[1]
+
+
+def test_the_committed_table_is_what_compare_makes_of_the_committed_runs_and_the_readme_shows_it() -> None:
+    results = ROOT / "docs" / "results"
+    runs = sorted(path for path in results.glob("*__*__*") if (path / "eval.json").exists())
+    table = (results / "table.md").read_text().strip()
+    assert paper_table(load_evals(runs)).strip() == table, "rebuild it: linguafluid compare docs/results/*__*__*/"
+    readme = (ROOT / "README.md").read_text()
+    missing = [row for row in table.splitlines() if row not in readme]
+    assert not missing, f"the README's copy of docs/results/table.md is stale: {missing}"

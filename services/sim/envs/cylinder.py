@@ -27,8 +27,9 @@ stops at -4: sustained xi = -5, whose surface runs upstream at 2.5 U against the
 resolution (tau = 0.5115).
 
 Episode: from rest, a warm-up with xi = xi0 (the spin ramps up over the first 0.5 D/U) runs to tU/D = 2.1, with the
-result cached on disk (and in memory) per configuration; then 30 control steps of 0.05 D/U (60 lattice steps) from
-tU/D = 2.1 to 3.6, after which the episode is truncated.
+result cached on disk (and in memory) per configuration (xi0 a list: each episode draws its warm-up from it, with
+the env's seeded generator, to train from more than one); then 30 control steps of 0.05 D/U (60 lattice steps)
+from tU/D = 2.1 to 3.6, after which the episode is truncated.
 
 Observation (21 float32): the pressure coefficient (p - p_inf) / (rho U^2 / 2) at 20 probes in the near wake, on a
 grid of x = 0.5, 1, 1.5, 2, 3 D behind the base and y = -0.75, -0.25, 0.25, 0.75 D about the axis, then xi / 6.
@@ -44,6 +45,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, ClassVar
 
@@ -52,7 +54,7 @@ import numpy as np
 from gymnasium import spaces
 from gymnasium.vector import AutoresetMode
 from linguafluid.settings import LbmSettings
-from linguafluid.sim.envs.vector import BatchedVectorEnv
+from linguafluid.sim.envs.vector import BatchedVectorEnv, EnvGenerators
 from linguafluid.sim.physics.lbm import Simulation, SimulationState
 from linguafluid.sim.physics.lbm.flows import WakeGeometry
 from linguafluid.sim.render import colormap_image
@@ -152,6 +154,19 @@ class WakeBatch:
         if not np.isfinite(value) or not self.xi_min <= value <= self.xi_max:
             raise ValueError(f"{name} must be a finite number in [{self.xi_min}, {self.xi_max}], got {value}")
         return value
+
+    def check_warmups(self, xi0: float | Sequence[float]) -> tuple[float, ...]:
+        """The env's xi0, a rate or a non-empty list of them, as a tuple of warm-ups inside the action range."""
+        if isinstance(xi0, str | bytes) or (isinstance(xi0, Sequence) and not xi0):
+            raise ValueError(f"xi0 must be a number or a non-empty list of numbers, got {xi0!r}")
+        return tuple(self.check_xi(value, "xi0") for value in (xi0 if isinstance(xi0, Sequence) else [xi0]))
+
+    def episode_xi0(self, options: dict[str, Any], warmups: tuple[float, ...], rng: np.random.Generator) -> float:
+        """The warm-up an episode starts from: the reset's xi0 option, else the env's one, else a draw of its list
+        (only then is the generator used, so a single warm-up leaves the env's random stream as it was)."""
+        if "xi0" in options:
+            return options["xi0"]
+        return warmups[0] if len(warmups) == 1 else float(warmups[rng.integers(len(warmups))])
 
     def spin_of(self, xi: float) -> float:
         """Angular velocity (lattice units, counter-clockwise > 0) for rotation rate xi; xi > 0 is clockwise."""
@@ -270,7 +285,7 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
     def __init__(
         self,
         *,
-        xi0: float = 0.0,
+        xi0: float | Sequence[float] = 0.0,
         geometry: WakeGeometry | str = "v0",
         dtype: str = "float32",
         backend: str = "numba",
@@ -279,9 +294,11 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
         control_steps: int = CONTROL_STEPS,
         control_interval: float = CONTROL_INTERVAL,
     ) -> None:
-        """geometry: a WakeGeometry, or the name of a registered one ("v0", "v1", "v2"); backend: the solver's,
-        "numba" (CPU) or "cuda" (GPU, the state staying on the device between steps); xi_range: the action box;
-        control_steps, control_interval: the episode is truncated after this many control steps of this many D/U."""
+        """xi0: the warm-up every episode starts from, or a list that each episode draws one from (a reset's
+        {"xi0": value} option overrides it); geometry: a WakeGeometry, or the name of a registered one
+        ("v0", "v1", "v2"); backend: the solver's, "numba" (CPU) or "cuda" (GPU, the state staying on the device
+        between steps); xi_range: the action box; control_steps, control_interval: the episode is truncated after
+        this many control steps of this many D/U."""
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode must be None or 'rgb_array', not {render_mode!r}")
         self.batch = WakeBatch(
@@ -295,7 +312,7 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
         )
         self.geometry, self.sim = self.batch.geometry, self.batch.sim
         self.xi_min, self.xi_max = self.batch.xi_min, self.batch.xi_max
-        self.xi0 = self.batch.check_xi(xi0, "xi0")
+        self.warmups = self.batch.check_warmups(xi0)
         self.render_mode = render_mode
         self.action_space = self.batch.action_space
         self.observation_space = self.batch.observation_space
@@ -309,7 +326,7 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):  # type: ignore[override]
         """options: {"xi0": value} starts this episode from the warm-up at that rotation rate."""
         super().reset(seed=seed)
-        return self.batch.reset(0, (options or {}).get("xi0", self.xi0))
+        return self.batch.reset(0, self.batch.episode_xi0(options or {}, self.warmups, self.np_random))
 
     def step(self, action: np.ndarray):  # type: ignore[override]
         forces = self.batch.advance({0: self.batch.target(action)})
@@ -332,7 +349,7 @@ class CylinderWakeVectorEnv(BatchedVectorEnv):
         self,
         num_envs: int = 1,
         *,
-        xi0: float = 0.0,
+        xi0: float | Sequence[float] = 0.0,
         geometry: WakeGeometry | str = "v0",
         dtype: str = "float32",
         backend: str = "numba",
@@ -358,11 +375,13 @@ class CylinderWakeVectorEnv(BatchedVectorEnv):
             control_interval=control_interval,
         )
         super().__init__(num_envs, self.batch.observation_space, self.batch.action_space, autoreset_mode)
-        self.xi0 = self.batch.check_xi(xi0, "xi0")
+        self.warmups = self.batch.check_warmups(xi0)
+        self.generators = EnvGenerators(num_envs)  # each env's draws of its warm-ups, as the single env's np_random
         self.render_mode = render_mode
 
     def reset_env(self, env: int, seed: int | None, options: dict[str, Any]) -> tuple[np.ndarray, dict[str, Any]]:
-        return self.batch.reset(env, options.get("xi0", self.xi0))
+        rng = self.generators.for_episode(env, seed)
+        return self.batch.reset(env, self.batch.episode_xi0(options, self.warmups, rng))
 
     def step_envs(self, actions: np.ndarray, stepping: np.ndarray) -> dict[int, tuple]:
         targets = {int(env): self.batch.target(actions[env]) for env in np.flatnonzero(stepping)}
