@@ -94,6 +94,7 @@ def test_a_list_of_xi0_draws_each_episode_s_warm_up_from_the_seed(env: CylinderW
     again = [single.reset(seed=3)[1]["xi"]] + [single.reset()[1]["xi"] for _ in range(11)]
     assert again == drawn  # the same seed, the same warm-ups
     assert single.reset(options={"xi0": 6.0})[1]["xi"] == 6.0
+    assert single.xi0 == (0.0, 6.0) and env.xi0 == 0.0  # the attribute as given: the list, or the one rate
     vector = CylinderWakeVectorEnv(2, xi0=[0.0, 6.0])
     try:
         _, infos = vector.reset(seed=3)

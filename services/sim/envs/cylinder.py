@@ -313,6 +313,7 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
         self.geometry, self.sim = self.batch.geometry, self.batch.sim
         self.xi_min, self.xi_max = self.batch.xi_min, self.batch.xi_max
         self.warmups = self.batch.check_warmups(xi0)
+        self.xi0 = self.warmups[0] if len(self.warmups) == 1 else self.warmups  # as given: a rate, or the list
         self.render_mode = render_mode
         self.action_space = self.batch.action_space
         self.observation_space = self.batch.observation_space
@@ -376,6 +377,7 @@ class CylinderWakeVectorEnv(BatchedVectorEnv):
         )
         super().__init__(num_envs, self.batch.observation_space, self.batch.action_space, autoreset_mode)
         self.warmups = self.batch.check_warmups(xi0)
+        self.xi0 = self.warmups[0] if len(self.warmups) == 1 else self.warmups  # as given: a rate, or the list
         self.generators = EnvGenerators(num_envs)  # each env's draws of its warm-ups, as the single env's np_random
         self.render_mode = render_mode
 
