@@ -33,6 +33,8 @@ from datetime import date
 from pathlib import Path
 
 import numpy as np
+from cylinder_open_loop import OUT as OPEN_LOOP_DIR
+from cylinder_open_loop import recorded_cases
 from linguafluid.trainer.compare import exploration, reward_label
 from linguafluid.trainer.config import load_config
 from linguafluid.trainer.drag_scores import score_policy
@@ -42,9 +44,8 @@ from linguafluid.trainer.reward import client_from_config
 from linguafluid.trainer.train import checkpoint_steps, run_checkpoints
 
 ROOT = Path(__file__).resolve().parents[1]
-OPEN_LOOP = ROOT / "docs" / "results" / "cylinder-v2-open-loop" / "results.json"
 SOURCE = "bench/cylinder_checkpoints.py --record"  # a ledger row scored here, not copied from a note
-UNCONTROLLED = OPEN_LOOP.parent / "vorticity"  # 0__xi0-<xi0>.png: xi = 0 throughout, where it was drawn
+UNCONTROLLED = OPEN_LOOP_DIR / "vorticity"  # 0__xi0-<xi0>.png: xi = 0 throughout, where it was drawn
 
 
 def checkpoints(run: Path, every: bool) -> list[Path]:
@@ -60,9 +61,7 @@ def checkpoints(run: Path, every: bool) -> list[Path]:
 def open_loop_baselines(xi0: float) -> dict[str, dict]:
     """{"best constant": case, "best case": case} from the same warm-up, where measured; a case as the open-loop
     study wrote it (its "case", "return" and "C_P" over the episode)."""
-    if not OPEN_LOOP.exists():
-        return {}
-    cases = [c for c in json.loads(OPEN_LOOP.read_text())["cases"] if float(c["xi0"]) == xi0]
+    cases = recorded_cases(xi0)
     constants = [c for c in cases if ":" not in c["case"]]
     best = {}
     if constants:

@@ -17,14 +17,13 @@ warm-ups are split the same way, beside the policies. Writes a markdown table to
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
 import numpy as np
 from _results import save_results
-from cylinder_checkpoints import OPEN_LOOP, checkpoints, policy_steps, run_label
-from cylinder_open_loop import schedule
+from cylinder_checkpoints import checkpoints, policy_steps, run_label
+from cylinder_open_loop import recorded_cases, schedule
 from linguafluid.trainer.drag_scores import score_policy
 
 PHASES = 4
@@ -48,11 +47,9 @@ def resolve(policy: str) -> tuple[Path, Path]:
 def open_loop_trace(case: str, xi0: float) -> dict:
     """The open-loop study's episode of `case` from warm-up xi0 as a rollout trace: its C_P per step, the physical
     reward -|C_P| and the schedule's xi."""
-    if not OPEN_LOOP.exists():
-        raise SystemExit(f"{OPEN_LOOP}: no open-loop study (run bench/cylinder_open_loop.py)")
-    found = [c for c in json.loads(OPEN_LOOP.read_text())["cases"] if c["case"] == case and float(c["xi0"]) == xi0]
+    found = [recorded for recorded in recorded_cases(xi0) if recorded["case"] == case]
     if not found:
-        raise SystemExit(f"the open-loop study has no case {case!r} from xi0 = {xi0:g}")
+        raise SystemExit(f"the open-loop study has no case {case!r} from xi0 = {xi0:g} (bench/cylinder_open_loop.py)")
     first, switch, second = schedule(case)
     cp = [float(value) for value in found[0]["C_P"]]
     return {
@@ -62,14 +59,25 @@ def open_loop_trace(case: str, xi0: float) -> dict:
     }
 
 
-def phases(trace: dict, parts: int = PHASES) -> list[dict[str, float]]:
-    """The episode cut into `parts` equal runs of control steps: each one's reward sum, mean xi and mean C_P."""
-    reward = np.asarray(trace["physical"], dtype=float)
-    xi = np.array([np.ravel(a).mean() for a in trace["action"]])
-    cp = np.array([info["C_P"] for info in trace["info"]])
+def step_series(trace: dict) -> dict[str, np.ndarray]:
+    """A trace's physical reward, mean xi and C_P per control step."""
+    return {
+        "reward": np.asarray(trace["physical"], dtype=float),
+        "xi": np.array([np.ravel(a).mean() for a in trace["action"]]),
+        "C_P": np.array([info["C_P"] for info in trace["info"]], dtype=float),
+    }
+
+
+def phases(series: dict[str, np.ndarray], parts: int = PHASES) -> list[dict[str, float]]:
+    """The episode (`step_series`) cut into `parts` equal runs of control steps: each one's reward sum, mean xi
+    and mean C_P."""
     return [
-        {"reward": float(reward[i].sum()), "xi": float(xi[i].mean()), "C_P": float(cp[i].mean())}
-        for i in np.array_split(np.arange(len(reward)), parts)
+        {
+            "reward": float(series["reward"][i].sum()),
+            "xi": float(series["xi"][i].mean()),
+            "C_P": float(series["C_P"][i].mean()),
+        }
+        for i in np.array_split(np.arange(len(series["reward"])), parts)
     ]
 
 
@@ -104,8 +112,9 @@ def main() -> None:
     print("\n".join(lines), flush=True)
     episodes = []
     for label, steps, run_name, xi0, trace in episodes_to_split(args.policies, args.open_loop, args.xi0):
-        parts = phases(trace)
-        total = float(np.sum(trace["physical"]))
+        series = step_series(trace)
+        parts = phases(series)
+        total = float(series["reward"].sum())
         cells = [" / ".join(f"{p[key]:{fmt}}" for p in parts) for key, fmt in CELLS]
         shown = "-" if steps is None else f"{steps:,}"
         line = f"| {label} | {shown} | {xi0:g} | {total:.2f} | " + " | ".join(cells) + " |"
@@ -119,8 +128,8 @@ def main() -> None:
                 "xi0": xi0,
                 "return": total,
                 "phases": parts,
-                "xi": [float(np.ravel(a).mean()) for a in trace["action"]],
-                "C_P": [float(info["C_P"]) for info in trace["info"]],
+                "xi": series["xi"].tolist(),
+                "C_P": series["C_P"].tolist(),
             }
         )
     if args.out is not None:

@@ -18,7 +18,6 @@ Writes docs/results/cylinder-v2-episode-ranking/{results.json, table.md, returns
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
@@ -27,9 +26,9 @@ from linguafluid.trainer.records import EvalRecord, RunRecord
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _results import save_results
+from cylinder_open_loop import RESULTS, recorded_cases
 
 ROOT = Path(__file__).resolve().parents[1]
-OPEN_LOOP = ROOT / "docs" / "results" / "cylinder-v2-open-loop" / "results.json"
 OUT = ROOT / "docs" / "results" / "cylinder-v2-episode-ranking"
 ENV_ID = "LinguaFluid/CylinderWake-v2"
 SPECS = {
@@ -50,12 +49,10 @@ def finished_v2_runs() -> list[Path]:
 
 
 def open_loop_episodes(xi0: float) -> list[dict]:
-    cases = json.loads(OPEN_LOOP.read_text())["cases"]
-    return [
-        {"name": f"xi {c['case']}", "kind": "open loop", "C_P": c["C_P"], "physical": c["return"]}
-        for c in cases
-        if float(c["xi0"]) == xi0
-    ]
+    if not RESULTS.exists():
+        raise SystemExit(f"{RESULTS}: no open-loop study to rank against (run bench/cylinder_open_loop.py)")
+    cases = recorded_cases(xi0)
+    return [{"name": f"xi {c['case']}", "kind": "open loop", "C_P": c["C_P"], "physical": c["return"]} for c in cases]
 
 
 def policy_episode(run: Path, xi0: float) -> dict:

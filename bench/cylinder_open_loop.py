@@ -29,6 +29,7 @@ from _results import save_results
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "docs" / "results" / "cylinder-v2-open-loop"
+RESULTS = OUT / "results.json"
 ENV_ID = "LinguaFluid/CylinderWake-v2"
 TAIL = 10  # the issue's "late C_P": the mean over the last 10 control steps
 DEFAULT_CASES = ("14", "16", "18", "20", "22", "24", "10:20,22", "10:40,22", "24:40,20", "14:30,20")
@@ -44,6 +45,14 @@ def schedule(case: str) -> tuple[float, int, float]:
         return float(first), int(steps), float(second)
     except ValueError:
         raise SystemExit(f"a case is 'xi' or 'xi1:k,xi2', not {case!r}") from None
+
+
+def recorded_cases(xi0: float) -> list[dict]:
+    """The cases this study recorded from warm-up xi0 (each with its "case", "return", "late_C_P" and "C_P" per
+    control step), read from results.json; none where the study has not run."""
+    if not RESULTS.exists():
+        return []
+    return [case for case in json.loads(RESULTS.read_text())["cases"] if float(case["xi0"]) == xi0]
 
 
 def picture_name(case: str, xi0: float) -> str:
@@ -146,7 +155,7 @@ def main() -> None:
     )
     args = parser.parse_args()
     if args.figure_only:
-        figure(json.loads((OUT / "results.json").read_text())["cases"])
+        figure(json.loads(RESULTS.read_text())["cases"])
         return
     for case in args.cases:
         schedule(case)  # a malformed case fails before any episode runs
@@ -164,7 +173,7 @@ def main() -> None:
         vorticity_figure(jobs)
         return
     OUT.mkdir(parents=True, exist_ok=True)
-    save_results(OUT / "results.json", env=ENV_ID, tail=TAIL, cases=results)
+    save_results(RESULTS, env=ENV_ID, tail=TAIL, cases=results)
     (OUT / "table.md").write_text(table(results) + "\n")
     figure(results)
     print(table(results))

@@ -159,7 +159,7 @@ def test_the_checkpoint_ledger_replaces_a_rescored_row_and_keeps_the_rest(tmp_pa
 def test_the_episode_phases_split_a_trace_into_quarters_and_name_their_policies(tmp_path: Path) -> None:
     sys.path.insert(0, str(BENCH))
     try:
-        from cylinder_episode_phases import open_loop_trace, phases, resolve
+        from cylinder_episode_phases import open_loop_trace, phases, resolve, step_series
     finally:
         sys.path.remove(str(BENCH))
     # 10 control steps: rewards 0..-9, xi 10..19 (one control cylinder per step), C_P = -reward / 10
@@ -168,7 +168,7 @@ def test_the_episode_phases_split_a_trace_into_quarters_and_name_their_policies(
         "action": [[10.0 + k] for k in range(10)],
         "info": [{"C_P": k / 10} for k in range(10)],
     }
-    parts = phases(trace)
+    parts = phases(step_series(trace))
     assert [p["reward"] for p in parts] == [-3.0, -12.0, -13.0, -17.0]  # steps 0-2, 3-5, 6-7, 8-9
     assert [p["xi"] for p in parts] == [11.0, 14.0, 16.5, 18.5]
     assert sum(p["reward"] for p in parts) == sum(trace["physical"])
