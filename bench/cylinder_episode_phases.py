@@ -8,7 +8,9 @@ the wake still sheds) or the hold (the late C_P, the issue's target).
 A policy is RUN (its model.zip, or its latest checkpoint while unfinished) or RUN@STEPS (checkpoint
 checkpoints/rl_model_<STEPS>_steps.zip). With --open-loop CASE..., the open-loop study's episodes of those cases
 ("20", "10:20,22"; docs/results/cylinder-v2-open-loop/results.json, `bench/cylinder_open_loop.py`) from the same
-warm-ups are split the same way, beside the policies. Writes a markdown table to --out and the traces to --json.
+warm-ups are split the same way, beside the policies. With --then K,XI... each policy also runs a hybrid episode per
+K,XI: its own actions for the first K control steps, then XI held to the end (how much its opening is worth under
+the best constant's hold). Writes a markdown table to --out and the traces to --json.
 
     python bench/cylinder_episode_phases.py RUN@17280 RUN@32160 --xi0 0 6 --open-loop 20 24 \\
         --out docs/results/cylinder-v2-training/phases.md --json docs/results/cylinder-v2-training/phases.json
@@ -81,14 +83,30 @@ def phases(series: dict[str, np.ndarray], parts: int = PHASES) -> list[dict[str,
     ]
 
 
-def episodes_to_split(policies: list[str], cases: list[str], warm_ups: list[float]):
-    """(label, steps, run, xi0, trace) per policy and warm-up (one deterministic episode each), then per open-loop
-    case and warm-up."""
+def hold_after(text: str) -> tuple[int, float]:
+    """--then's "K,XI" as (K, XI)."""
+    try:
+        steps, xi = text.split(",")
+        return int(steps), float(xi)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"--then is K,XI (K control steps of the policy, then XI), not {text!r}"
+        ) from None
+
+
+def episodes_to_split(
+    policies: list[str], cases: list[str], warm_ups: list[float], then: list[tuple[int, float]] | None = None
+):
+    """(label, steps, run, xi0, trace) per policy and warm-up (one deterministic episode each, then a hybrid one per
+    (K, XI) of `then`), then per open-loop case and warm-up."""
     for policy in policies:
         run, path = resolve(policy)
         steps = policy_steps(run, path)
         for xi0 in warm_ups:
             yield run_label(run), steps, run.name, xi0, score_policy(run, path, xi0)[1]
+            for hold in then or []:
+                label = f"{run_label(run)}, {hold[0]} steps then xi {hold[1]:g}"
+                yield label, steps, run.name, xi0, score_policy(run, path, xi0, hold=hold)[1]
     for case in cases:
         for xi0 in warm_ups:
             yield f"open loop, xi {case}", None, None, xi0, open_loop_trace(case, xi0)
@@ -98,6 +116,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("policies", nargs="*", help="RUN or RUN@STEPS")
     parser.add_argument("--open-loop", nargs="+", default=[], help="open-loop cases to split beside them")
+    parser.add_argument(
+        "--then", type=hold_after, nargs="+", default=[], metavar="K,XI", help="also each policy for K steps, then XI"
+    )
     parser.add_argument("--xi0", nargs="+", type=float, default=[0.0, 6.0], help="warm-ups to start from")
     parser.add_argument("--out", type=Path, default=None, help="write the markdown table here")
     parser.add_argument("--json", type=Path, default=None, help="write the scores and per-step traces here")
@@ -111,7 +132,7 @@ def main() -> None:
     ]
     print("\n".join(lines), flush=True)
     episodes = []
-    for label, steps, run_name, xi0, trace in episodes_to_split(args.policies, args.open_loop, args.xi0):
+    for label, steps, run_name, xi0, trace in episodes_to_split(args.policies, args.open_loop, args.xi0, args.then):
         series = step_series(trace)
         parts = phases(series)
         total = float(series["reward"].sum())

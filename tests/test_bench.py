@@ -3,6 +3,7 @@ breaks the suite instead of the next person who runs `make bench`."""
 
 from __future__ import annotations
 
+import argparse
 import json
 import subprocess
 import sys
@@ -159,7 +160,7 @@ def test_the_checkpoint_ledger_replaces_a_rescored_row_and_keeps_the_rest(tmp_pa
 def test_the_episode_phases_split_a_trace_into_quarters_and_name_their_policies(tmp_path: Path) -> None:
     sys.path.insert(0, str(BENCH))
     try:
-        from cylinder_episode_phases import open_loop_trace, phases, resolve, step_series
+        from cylinder_episode_phases import hold_after, open_loop_trace, phases, resolve, step_series
     finally:
         sys.path.remove(str(BENCH))
     # 10 control steps: rewards 0..-9, xi 10..19 (one control cylinder per step), C_P = -reward / 10
@@ -191,3 +192,6 @@ def test_the_episode_phases_split_a_trace_into_quarters_and_name_their_policies(
     assert sum(schedule["physical"]) == pytest.approx(-22.31, abs=0.005)  # its return in cylinder-v2-open-loop.md
     with pytest.raises(SystemExit, match="no case '21' from xi0 = 0"):
         open_loop_trace("21", 0.0)
+    assert hold_after("60,20") == (60, 20.0)  # --then: 60 steps of the policy, then xi = 20
+    with pytest.raises(argparse.ArgumentTypeError, match="--then is K,XI"):
+        hold_after("60")

@@ -30,6 +30,12 @@ def unit_to_box(action: np.ndarray, space: gym.spaces.Box) -> np.ndarray:
     return (space.low + (unit + 1.0) * 0.5 * (space.high - space.low)).astype(space.dtype)
 
 
+def box_to_unit(action: np.ndarray, space: gym.spaces.Box) -> np.ndarray:
+    """[low, high] -> [-1, 1], the inverse of `unit_to_box` (an action in the env's units as the policy gives it)."""
+    box = np.clip(np.asarray(action, dtype=np.float64), space.low, space.high)
+    return (2.0 * (box - space.low) / (space.high - space.low) - 1.0).astype(np.float32)
+
+
 class UnitActionVecEnv(VecEnvWrapper):
     """Presents the action box as [-1, 1]^n and maps each action back to the env's own box."""
 
