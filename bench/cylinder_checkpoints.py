@@ -35,7 +35,7 @@ from pathlib import Path
 import numpy as np
 from cylinder_open_loop import OUT as OPEN_LOOP_DIR
 from cylinder_open_loop import recorded_cases
-from linguafluid.trainer.compare import exploration, reward_label
+from linguafluid.trainer.compare import env_kwargs, exploration, reward_label
 from linguafluid.trainer.config import load_config
 from linguafluid.trainer.drag_scores import score_policy
 from linguafluid.trainer.evaluate import semantic_rewards
@@ -80,12 +80,13 @@ def policy_steps(run: Path, policy: Path) -> int:
 
 def run_label(run: Path) -> str:
     """ "semantic (default), seed 1" and the like: the semantic reward's template (`compare.reward_label`), and
-    ", gSDE" where the run explored with gSDE; for the history plot."""
+    ", gSDE" where the run explored with gSDE, and the env's make arguments where it took any (", xi0=[0, 12]");
+    for the history plot."""
     meta = RunRecord.read(run)
     config = run / "config.yaml"
     reward = meta.reward + (f" ({reward_label(config, meta.task)})" if meta.reward == "semantic" else "")
-    extra = exploration(config)
-    return f"{reward}, seed {meta.seed}" + (f", {extra}" if extra else "")
+    extras = [extra for extra in (exploration(config), env_kwargs(config)) if extra]
+    return ", ".join([f"{reward}, seed {meta.seed}", *extras])
 
 
 def record(ledger: Path, rows: list[dict]) -> None:

@@ -2,7 +2,8 @@
 
 One row per task, env version, exploration and semantic reward (the paper's template and our default are separate
 rows of one task; CylinderWake-v1 and -v2 runs are separate rows, each compared with physical PPO on its own env, and
-so are runs that explored with gSDE, compared with physical PPO that did): Kendall tau and Spearman rho between the
+so are runs that explored with gSDE, compared with physical PPO that did, and runs whose env took other make arguments,
+such as the cylinder trained from two warm-ups): Kendall tau and Spearman rho between the
 semantic and the physical reward on the semantic runs' rollouts, the physical return of semantic-reward PPO (the
 paper's "R. Reward") and of physical-reward PPO ("T. PPO Reward"). Each return is
 the mean over seeds of each seed's mean evaluation return, +- the standard deviation across seeds; the per-seed
@@ -39,6 +40,7 @@ def load_evals(run_dirs: list[Path]) -> list[dict[str, Any]]:
         record["reward_label"] = reward_label(run_dir / "config.yaml", record["task"])
         record["env_id"] = env_id(run_dir / "config.yaml")
         record["exploration"] = exploration(run_dir / "config.yaml")
+        record["env_kwargs"] = env_kwargs(run_dir / "config.yaml")
         evals.append(record)
     return evals
 
@@ -48,6 +50,15 @@ def env_id(config_path: Path) -> str:
     if not config_path.exists():
         return ""
     return str(((yaml.safe_load(config_path.read_text()) or {}).get("env") or {}).get("id", ""))
+
+
+def env_kwargs(config_path: Path) -> str:
+    """The make arguments a run's env trained with (its saved config's `env.kwargs`) as "xi0=[0, 12]", or "" where
+    it took none."""
+    if not config_path.exists():
+        return ""
+    kwargs = ((yaml.safe_load(config_path.read_text()) or {}).get("env") or {}).get("kwargs") or {}
+    return ", ".join(f"{key}={value}" for key, value in sorted(kwargs.items()))
 
 
 def exploration(config_path: Path) -> str:
@@ -85,13 +96,21 @@ def paper_table(evals: list[dict[str, Any]]) -> str:
         envs = sorted({e.get("env_id", "") for e in evals if e["task"] == task})
         for env in envs:  # a task trained on two env versions: a row group each, named by the version
             of_env = [e for e in evals if e["task"] == task and e.get("env_id", "") == env]
-            # runs that explored differently are compared only with their own kind, physical PPO included
-            for kind in sorted({e.get("exploration", "") for e in of_env}):
+            # runs that explored differently, or whose env took other make arguments, are compared only with
+            # their own kind, physical PPO included
+            for kind in sorted({_variant(e) for e in of_env}):
+                explored, kwargs = kind
                 parts = [env.rsplit("/", 1)[-1] or "unknown env"] if len(envs) > 1 else []
-                parts += [f"{kind} exploration"] if kind else []
+                parts += [f"{explored} exploration"] if explored else []
+                parts += [f"env {kwargs}"] if kwargs else []
                 name = f"{task} ({', '.join(parts)})" if parts else task
-                rows += _task_rows(name, [e for e in of_env if e.get("exploration", "") == kind])
+                rows += _task_rows(name, [e for e in of_env if _variant(e) == kind])
     return "\n".join([header, *rows])
+
+
+def _variant(record: dict[str, Any]) -> tuple[str, str]:
+    """How a run's training departs from the plain one: its exploration and its env's make arguments."""
+    return record.get("exploration", ""), record.get("env_kwargs", "")
 
 
 def _task_rows(name: str, evals: list[dict[str, Any]]) -> list[str]:

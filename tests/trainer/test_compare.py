@@ -7,6 +7,7 @@ import shutil
 from pathlib import Path
 
 import numpy as np
+import pytest
 import yaml
 from linguafluid.trainer.compare import committed_baseline, load_evals, paper_table
 
@@ -82,23 +83,33 @@ def test_runs_on_two_versions_of_an_env_are_separate_rows(tmp_path: Path) -> Non
     assert v2 is not None and "-25.0" in v2 and "-17.0" not in v2
 
 
-def test_runs_that_explored_with_gsde_are_compared_among_themselves(tmp_path: Path) -> None:
-    """The same reward and env trained with state-dependent exploration is another row, against physical PPO that
-    explored the same way: neither kind's returns leak into the other's."""
+def explore_with_gsde(config: dict) -> None:
+    config["ppo"] |= {"use_sde": True, "sde_sample_freq": 120}
+
+
+def train_from_two_warm_ups(config: dict) -> None:
+    config["env"]["kwargs"] = {"xi0": [0, 12]}
+
+
+@pytest.mark.parametrize(
+    ("variant", "row"),
+    [(explore_with_gsde, "| pendulum (gSDE exploration)"), (train_from_two_warm_ups, "| pendulum (env xi0=[0, 12])")],
+    ids=["gSDE", "env kwargs"],
+)
+def test_runs_trained_another_way_are_compared_among_themselves(tmp_path: Path, variant, row: str) -> None:
+    """The same reward and env trained with state-dependent exploration, or with other make arguments for the env,
+    is another row, against physical PPO trained the same way: neither kind's returns leak into the other's."""
     runs = []
-    for kind, returns in (("plain", -150.0), ("gsde", -130.0)):
+    for kind, returns in (("plain", -150.0), ("variant", -130.0)):
         for reward, value in (("semantic", returns - 10), ("physical", returns)):
             run = fake_run(tmp_path, f"{reward}-{kind}", "pendulum.yaml", reward=reward, seed=0, returns=[value])
-            if kind == "gsde":
+            if kind == "variant":
                 config = yaml.safe_load((run / "config.yaml").read_text())
-                config["ppo"] |= {"use_sde": True, "sde_sample_freq": 120}
+                variant(config)
                 (run / "config.yaml").write_text(yaml.safe_dump(config))
             runs.append(run)
     lines = paper_table(load_evals(runs)).splitlines()[2:]
-    assert [line.split(" | ")[:2] for line in lines] == [
-        ["| pendulum", "default"],
-        ["| pendulum (gSDE exploration)", "default"],
-    ]
+    assert [line.split(" | ")[:2] for line in lines] == [["| pendulum", "default"], [row, "default"]]
     assert "-160.0" in lines[0] and "-150.0" in lines[0] and "-130.0" not in lines[0]
     assert "-140.0" in lines[1] and "-130.0" in lines[1] and "-150.0" not in lines[1]
 

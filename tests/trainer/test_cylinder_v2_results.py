@@ -8,7 +8,7 @@ from functools import cache
 from pathlib import Path
 
 import pytest
-from linguafluid.trainer.compare import env_id, reward_label
+from linguafluid.trainer.compare import env_id, env_kwargs, reward_label
 from linguafluid.trainer.drag_scores import score_policy
 from linguafluid.trainer.records import EvalRecord, RunRecord
 
@@ -56,12 +56,13 @@ def test_the_committed_evaluation_is_what_the_model_does(case: tuple[Path, float
 
 @pytest.mark.parametrize("xi0", WARM_UPS, ids=lambda xi0: f"xi0-{xi0:g}")
 def test_semantic_ppo_is_within_ten_percent_of_physical_ppo(xi0: float) -> None:
-    by_seed: dict[int, dict[str, float]] = {}
+    by_seed: dict[tuple[int, str], dict[str, float]] = {}  # a pair: one seed, one set of env arguments
     for run in RUNS:
         record = RunRecord.read(run)
         if record.reward == "semantic" and reward_label(run / "config.yaml", record.task) != "default":
             continue  # the target is the default reward's; other templates (the paper's) are compared in the table
-        by_seed.setdefault(record.seed, {})[record.reward] = scores(run, xi0)["return"]
+        pair = by_seed.setdefault((record.seed, env_kwargs(run / "config.yaml")), {})
+        pair[record.reward] = scores(run, xi0)["return"]
     pairs = [returns for returns in by_seed.values() if len(returns) == 2]
     assert pairs
     for returns in pairs:  # returns are negative: within 10% means no more than 10% of |physical| below it
