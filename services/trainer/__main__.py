@@ -82,7 +82,7 @@ def _evaluate(args: argparse.Namespace) -> None:
 
 def _run(args: argparse.Namespace) -> None:
     """The main job: train, evaluate, plot, and print the table row beside the committed physical baseline."""
-    from linguafluid.trainer.compare import committed_baseline, env_id
+    from linguafluid.trainer.compare import committed_baseline, run_kind
     from linguafluid.trainer.evaluate import evaluate
     from linguafluid.trainer.plots import plot_training_curves
     from linguafluid.trainer.tables import markdown_row
@@ -95,7 +95,7 @@ def _run(args: argparse.Namespace) -> None:
     print("| task | reward | tau | rho | physical return | episodes | timesteps |")
     print("|---|---|---|---|---|---|---|")
     print(markdown_row(result))
-    baseline = committed_baseline(result["task"], env=env_id(run_dir / "config.yaml"))
+    baseline = committed_baseline(result["task"], kind=run_kind(run_dir / "config.yaml"))
     if baseline:
         print(f"\nfor comparison, {baseline}")
     print(f"\nrun folder: {run_dir}\nplots: {', '.join(str(p) for p in sorted((run_dir / 'plots').glob('*.png')))}")

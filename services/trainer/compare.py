@@ -38,9 +38,7 @@ def load_evals(run_dirs: list[Path]) -> list[dict[str, Any]]:
             )
         record = EvalRecord.read(path).model_dump()
         record["reward_label"] = reward_label(run_dir / "config.yaml", record["task"])
-        record["env_id"] = env_id(run_dir / "config.yaml")
-        record["exploration"] = exploration(run_dir / "config.yaml")
-        record["env_kwargs"] = env_kwargs(run_dir / "config.yaml")
+        record["env_id"], record["exploration"], record["env_kwargs"] = run_kind(run_dir / "config.yaml")
         evals.append(record)
     return evals
 
@@ -140,12 +138,17 @@ def _returns(evals: list[dict[str, Any]]) -> str:
     return f"{means.mean():.1f} ± {means.std():.1f} ({per_seed})"
 
 
-def committed_baseline(task: str, results: Path = RESULTS, env: str | None = None) -> str | None:
-    """A line on the physical-reward PPO runs of `task` (on env `env`, where given) committed in docs/results (what
-    a new run is compared with), or None where there are none (an installed package without the repository's
-    docs)."""
+def run_kind(config_path: Path) -> tuple[str, str, str]:
+    """(env id, exploration, env arguments) of a run's saved config: runs of one kind share the table's rows."""
+    return env_id(config_path), exploration(config_path), env_kwargs(config_path)
+
+
+def committed_baseline(task: str, results: Path = RESULTS, kind: tuple[str, str, str] | None = None) -> str | None:
+    """A line on the physical-reward PPO runs of `task` (of `run_kind` `kind`, where given) committed in
+    docs/results (what a new run is compared with), or None where there are none (an installed package without the
+    repository's docs)."""
     folders = sorted(p.parent for p in results.glob(f"{task}__physical__*/eval.json"))
-    evals = [e for e in load_evals(folders) if env is None or e["env_id"] == env]
+    evals = [e for e in load_evals(folders) if kind is None or (e["env_id"], *_variant(e)) == kind]
     if not evals:
         return None
     steps = sorted({e["timesteps"] for e in evals})

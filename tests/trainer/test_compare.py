@@ -79,7 +79,7 @@ def test_runs_on_two_versions_of_an_env_are_separate_rows(tmp_path: Path) -> Non
     lines = paper_table(load_evals(runs)).splitlines()[2:]
     assert [line.split(" | ")[0] for line in lines] == ["| cylinder (CylinderWake-v1)", "| cylinder (CylinderWake-v2)"]
     assert "-18.0" in lines[0] and "-17.0" in lines[0] and "-26.0" in lines[1] and "-25.0" in lines[1]
-    v2 = committed_baseline("cylinder", results=tmp_path, env="LinguaFluid/CylinderWake-v2")
+    v2 = committed_baseline("cylinder", results=tmp_path, kind=("LinguaFluid/CylinderWake-v2", "", ""))
     assert v2 is not None and "-25.0" in v2 and "-17.0" not in v2
 
 
