@@ -1,9 +1,9 @@
 """`compare RUN...`: the paper's table from evaluated runs.
 
-One row per task, env version, exploration and semantic reward (the paper's template and our default are separate
-rows of one task; CylinderWake-v1 and -v2 runs are separate rows, each compared with physical PPO on its own env, and
-so are runs that explored with gSDE, compared with physical PPO that did, and runs whose env took other make arguments,
-such as the cylinder trained from two warm-ups): Kendall tau and Spearman rho between the
+One row per task, env version and arguments, exploration and semantic reward (the paper's template and our default
+are separate rows of one task; CylinderWake-v1 and -v2 runs are separate rows, each compared with physical PPO on its
+own env, and so are runs that explored with gSDE, compared with physical PPO that did, and runs whose env took other
+make arguments, such as the cylinder trained from two warm-ups): Kendall tau and Spearman rho between the
 semantic and the physical reward on the semantic runs' rollouts, the physical return of semantic-reward PPO (the
 paper's "R. Reward") and of physical-reward PPO ("T. PPO Reward"). Each return is
 the mean over seeds of each seed's mean evaluation return, +- the standard deviation across seeds; the per-seed
