@@ -45,6 +45,7 @@ from linguafluid.trainer.train import checkpoint_steps, run_checkpoints
 
 ROOT = Path(__file__).resolve().parents[1]
 SOURCE = "bench/cylinder_checkpoints.py --record"  # a ledger row scored here, not copied from a note
+HISTORY_FLOOR = -60.0  # the history's return axis ends here: every v2 run from rest and most from xi0 = 6 sit above
 UNCONTROLLED = OPEN_LOOP_DIR / "vorticity"  # 0__xi0-<xi0>.png: xi = 0 throughout, where it was drawn
 
 
@@ -106,8 +107,15 @@ def record(ledger: Path, rows: list[dict]) -> None:
         file.write(json.dumps(merged, indent=1) + "\n")
 
 
-def plot_history(ledger: Path, out: Path) -> None:
-    """The ledger's deterministic returns against training steps, a panel per warm-up and a line per run."""
+def clipped(points: list[tuple[int, float]], floor: float) -> tuple[list[float], list[tuple[int, float]]]:
+    """The returns raised to the floor (where the panel's axis ends), and the points that were below it."""
+    return [max(value, floor) for _, value in points], [(steps, value) for steps, value in points if value < floor]
+
+
+def plot_history(ledger: Path, out: Path, floor: float = HISTORY_FLOOR) -> None:
+    """The ledger's deterministic returns against training steps, a panel per warm-up and a line per run. A return
+    below `floor` is drawn on the floor as a downward triangle labelled with its value, so that one collapsed episode
+    (-123) does not squeeze every other line into a band."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -117,18 +125,36 @@ def plot_history(ledger: Path, out: Path) -> None:
     warmups = sorted({row["xi0"] for row in rows})
     labels = {row["run"]: row["label"] for row in rows}
     colours = {run: f"C{i}" for i, run in enumerate(sorted(labels))}  # one colour per run in every panel
-    figure, axes = plt.subplots(1, len(warmups), figsize=(6 * len(warmups), 4.5), squeeze=False, sharey=True)
+    figure, axes = plt.subplots(1, len(warmups), figsize=(6 * len(warmups), 6.5), squeeze=False, sharey=True)
     for axis, xi0 in zip(axes[0], warmups, strict=True):
         for run in sorted({row["run"] for row in rows if row["xi0"] == xi0}):
             points = sorted((row["steps"], row["return"]) for row in rows if row["run"] == run and row["xi0"] == xi0)
             label = f"{labels[run]} ({run.split('__')[-1]})"
-            axis.plot(*zip(*points, strict=True), marker="o", color=colours[run], label=label)
+            shown, below = clipped(points, floor)
+            axis.plot([steps for steps, _ in points], shown, marker="o", color=colours[run], label=label)
+            for steps, value in below:
+                axis.plot(steps, floor, marker="v", markersize=10, color=colours[run])
+                axis.annotate(
+                    f"{value:.1f}",
+                    (steps, floor),
+                    textcoords="offset points",
+                    xytext=(7, 0),
+                    ha="left",
+                    va="center",
+                    fontsize=7,
+                    color=colours[run],
+                )
         for (name, case), style in zip(open_loop_baselines(xi0).items(), ("--", ":"), strict=False):
             axis.axhline(case["return"], color="grey", ls=style, label=f"open loop, {name} (xi {case['case']})")
-        axis.set_title(f"from the warm-up xi0 = {xi0:g}", fontsize=10)
+        axis.set_title(f"from the warm-up xi0 = {xi0:g} (a return below {floor:g}: on the floor, labelled)", fontsize=9)
         axis.set_xlabel("training steps")
         axis.grid(alpha=0.3)
-        axis.legend(fontsize=7)
+        axis.legend(fontsize=7, loc="upper left", bbox_to_anchor=(0, -0.13))  # below: the floor stays readable
+    top = max(
+        max(row["return"] for row in rows),
+        *(case["return"] for xi0 in warmups for case in open_loop_baselines(xi0).values()),
+    )
+    axes[0][0].set_ylim(floor - 3, top + 2)
     axes[0][0].set_ylabel("deterministic episode return (physical)")
     figure.tight_layout()
     out.parent.mkdir(parents=True, exist_ok=True)

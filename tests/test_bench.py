@@ -129,7 +129,7 @@ def test_the_episode_ranking_checks_a_policy_against_its_own_evaluation(tmp_path
 def test_the_checkpoint_ledger_replaces_a_rescored_row_and_keeps_the_rest(tmp_path: Path) -> None:
     sys.path.insert(0, str(BENCH))
     try:
-        from cylinder_checkpoints import plot_history, policy_steps, record, run_label
+        from cylinder_checkpoints import clipped, plot_history, policy_steps, record, run_label
     finally:
         sys.path.remove(str(BENCH))
     run = tmp_path / "cylinder__semantic__1__x"
@@ -157,6 +157,9 @@ def test_the_checkpoint_ledger_replaces_a_rescored_row_and_keeps_the_rest(tmp_pa
         (9600, 0.0, -27.0),
         (4800, 6.0, -31.0),
     ]
+    # a collapsed episode is drawn on the history's floor and kept, with its value, among the points below it
+    assert clipped([(4800, -29.0), (9600, -123.15)], floor=-60.0) == ([-29.0, -60.0], [(9600, -123.15)])
+    record(ledger, [row(14400, 6.0, -123.15)])
     plot_history(ledger, tmp_path / "history.png")
     assert (tmp_path / "history.png").stat().st_size > 10_000
 
