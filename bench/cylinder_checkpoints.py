@@ -12,7 +12,8 @@ With --embedder URL, also the episode's semantic return under the run's own rewa
 
 With --record FILE.json, each row also goes into that ledger of checkpoint scores (one row per run, steps and
 xi0; a re-score replaces its row), and with --history FILE.png the whole ledger is drawn: the deterministic return
-against training steps, per warm-up, a line per run, beside the open-loop baselines. The committed ledger is
+against training steps, per warm-up, a line per run, beside the open-loop baselines (a return below -60 sits on
+the axis' floor, labelled with its value). The committed ledger is
 docs/results/cylinder-v2-training/scores.json.
 
 With --plots DIR, per policy and warm-up: C_P and xi over the episode against those two baselines
