@@ -126,6 +126,7 @@ def plot_history(ledger: Path, out: Path, floor: float = HISTORY_FLOOR) -> None:
     warmups = sorted({row["xi0"] for row in rows})
     labels = {row["run"]: row["label"] for row in rows}
     colours = {run: f"C{i}" for i, run in enumerate(sorted(labels))}  # one colour per run in every panel
+    baselines = {xi0: open_loop_baselines(xi0) for xi0 in warmups}  # read once: the lines and the axis' top
     figure, axes = plt.subplots(1, len(warmups), figsize=(6 * len(warmups), 6.5), squeeze=False, sharey=True)
     for axis, xi0 in zip(axes[0], warmups, strict=True):
         for run in sorted({row["run"] for row in rows if row["xi0"] == xi0}):
@@ -145,7 +146,7 @@ def plot_history(ledger: Path, out: Path, floor: float = HISTORY_FLOOR) -> None:
                     fontsize=7,
                     color=colours[run],
                 )
-        for (name, case), style in zip(open_loop_baselines(xi0).items(), ("--", ":"), strict=False):
+        for (name, case), style in zip(baselines[xi0].items(), ("--", ":"), strict=False):
             axis.axhline(case["return"], color="grey", ls=style, label=f"open loop, {name} (xi {case['case']})")
         axis.set_title(f"from the warm-up xi0 = {xi0:g} (a return below {floor:g}: on the floor, labelled)", fontsize=9)
         axis.set_xlabel("training steps")
@@ -153,7 +154,7 @@ def plot_history(ledger: Path, out: Path, floor: float = HISTORY_FLOOR) -> None:
         axis.legend(fontsize=7, loc="upper left", bbox_to_anchor=(0, -0.13))  # below: the floor stays readable
     top = max(
         max(row["return"] for row in rows),
-        *(case["return"] for xi0 in warmups for case in open_loop_baselines(xi0).values()),
+        *(case["return"] for cases in baselines.values() for case in cases.values()),
     )
     axes[0][0].set_ylim(floor - 3, top + 2)
     axes[0][0].set_ylabel("deterministic episode return (physical)")
