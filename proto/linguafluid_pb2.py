@@ -24,7 +24,7 @@ _sym_db = _symbol_database.Default()
 
 
 
-DESCRIPTOR = _descriptor_pool.Default().AddSerializedFile(b'\n\x11linguafluid.proto\x12\x0blinguafluid\"4\n\x06Tensor\x12\x0c\n\x04\x64\x61ta\x18\x01 \x01(\x0c\x12\r\n\x05shape\x18\x02 \x03(\x03\x12\r\n\x05\x64type\x18\x03 \x01(\t\"J\n\x03\x42ox\x12 \n\x03low\x18\x01 \x01(\x0b\x32\x13.linguafluid.Tensor\x12!\n\x04high\x18\x02 \x01(\x0b\x32\x13.linguafluid.Tensor\"\xec\x01\n\x07\x45nvSpec\x12\x0c\n\x04task\x18\x01 \x01(\t\x12\x0e\n\x06\x65nv_id\x18\x02 \x01(\t\x12\x0e\n\x06worker\x18\x03 \x01(\t\x12\x10\n\x08num_envs\x18\x04 \x01(\r\x12+\n\x11observation_space\x18\x05 \x01(\x0b\x32\x10.linguafluid.Box\x12&\n\x0c\x61\x63tion_space\x18\x06 \x01(\x0b\x32\x10.linguafluid.Box\x12\x19\n\x11max_episode_steps\x18\x07 \x01(\r\x12\x17\n\x0fphysical_metric\x18\x08 \x01(\t\x12\x18\n\x10make_kwargs_json\x18\t \x01(\t\"\xdd\x01\n\x04Info\x12/\n\x07scalars\x18\x01 \x03(\x0b\x32\x1e.linguafluid.Info.ScalarsEntry\x12/\n\x07tensors\x18\x02 \x03(\x0b\x32\x1e.linguafluid.Info.TensorsEntry\x1a.\n\x0cScalarsEntry\x12\x0b\n\x03key\x18\x01 \x01(\t\x12\r\n\x05value\x18\x02 \x01(\x01:\x02\x38\x01\x1a\x43\n\x0cTensorsEntry\x12\x0b\n\x03key\x18\x01 \x01(\t\x12\"\n\x05value\x18\x02 \x01(\x0b\x32\x13.linguafluid.Tensor:\x02\x38\x01\"\r\n\x0bSpecRequest\"*\n\x0cResetRequest\x12\x0b\n\x03seq\x18\x01 \x01(\x04\x12\r\n\x05seeds\x18\x02 \x03(\x03\"f\n\nResetReply\x12\x0b\n\x03seq\x18\x01 \x01(\x04\x12)\n\x0cobservations\x18\x02 \x01(\x0b\x32\x13.linguafluid.Tensor\x12 \n\x05infos\x18\x03 \x03(\x0b\x32\x11.linguafluid.Info\"@\n\x0bStepRequest\x12\x0b\n\x03seq\x18\x01 \x01(\x04\x12$\n\x07\x61\x63tions\x18\x02 \x01(\x0b\x32\x13.linguafluid.Tensor\"\xe6\x01\n\tStepReply\x12\x0b\n\x03seq\x18\x01 \x01(\x04\x12)\n\x0cobservations\x18\x02 \x01(\x0b\x32\x13.linguafluid.Tensor\x12$\n\x07rewards\x18\x03 \x01(\x0b\x32\x13.linguafluid.Tensor\x12\x12\n\nterminated\x18\x04 \x03(\x08\x12\x11\n\ttruncated\x18\x05 \x03(\x08\x12\x32\n\x15terminal_observations\x18\x06 \x01(\x0b\x32\x13.linguafluid.Tensor\x12 \n\x05infos\x18\x07 \x03(\x0b\x32\x11.linguafluid.Info\"+\n\nErrorReply\x12\x0c\n\x04\x63ode\x18\x01 \x01(\t\x12\x0f\n\x07message\x18\x02 \x01(\t\"\xe0\x01\n\x0bStateUpdate\x12\x0c\n\x04task\x18\x01 \x01(\t\x12\x0e\n\x06worker\x18\x02 \x01(\t\x12\x0b\n\x03seq\x18\x03 \x01(\x04\x12\x13\n\x0btotal_steps\x18\x04 \x01(\x04\x12\x10\n\x08\x65pisodes\x18\x05 \x01(\x04\x12$\n\x07rewards\x18\x06 \x01(\x0b\x32\x13.linguafluid.Tensor\x12,\n\x0fphysical_metric\x18\x07 \x01(\x0b\x32\x13.linguafluid.Tensor\x12\x18\n\x10\x66inished_returns\x18\x08 \x03(\x01\x12\x11\n\tunix_time\x18\t \x01(\x01\"\x8f\x01\n\x05\x46rame\x12\x0c\n\x04task\x18\x01 \x01(\t\x12\x0e\n\x06worker\x18\x02 \x01(\t\x12\x13\n\x0btotal_steps\x18\x03 \x01(\x04\x12\x12\n\nmedia_type\x18\x04 \x01(\t\x12\r\n\x05image\x18\x05 \x01(\x0c\x12\r\n\x05width\x18\x06 \x01(\r\x12\x0e\n\x06height\x18\x07 \x01(\r\x12\x11\n\tunix_time\x18\x08 \x01(\x01\"T\n\x0eSentenceSample\x12\x10\n\x08sentence\x18\x01 \x01(\t\x12\x17\n\x0fsemantic_reward\x18\x02 \x01(\x01\x12\x17\n\x0fphysical_reward\x18\x03 \x01(\x01\"\xa1\x02\n\x0fTrainerProgress\x12\x0b\n\x03run\x18\x01 \x01(\t\x12\x0c\n\x04task\x18\x02 \x01(\t\x12\x0e\n\x06reward\x18\x03 \x01(\t\x12\r\n\x05steps\x18\x04 \x01(\x04\x12\x13\n\x0btotal_steps\x18\x05 \x01(\x04\x12\x18\n\x10steps_per_second\x18\x06 \x01(\x01\x12\x17\n\x0fphysical_return\x18\x07 \x01(\x01\x12\x17\n\x0fsemantic_reward\x18\x08 \x01(\x01\x12\x1a\n\x12\x65xplained_variance\x18\t \x01(\x01\x12\x16\n\x0e\x63\x61\x63he_hit_rate\x18\n \x01(\x01\x12,\n\x07samples\x18\x0b \x03(\x0b\x32\x1b.linguafluid.SentenceSample\x12\x11\n\tunix_time\x18\x0c \x01(\x01\x62\x06proto3')
+DESCRIPTOR = _descriptor_pool.Default().AddSerializedFile(b'\n\x11linguafluid.proto\x12\x0blinguafluid\"4\n\x06Tensor\x12\x0c\n\x04\x64\x61ta\x18\x01 \x01(\x0c\x12\r\n\x05shape\x18\x02 \x03(\x03\x12\r\n\x05\x64type\x18\x03 \x01(\t\"J\n\x03\x42ox\x12 \n\x03low\x18\x01 \x01(\x0b\x32\x13.linguafluid.Tensor\x12!\n\x04high\x18\x02 \x01(\x0b\x32\x13.linguafluid.Tensor\"$\n\x08\x44iscrete\x12\t\n\x01n\x18\x01 \x01(\x03\x12\r\n\x05start\x18\x02 \x01(\x03\"V\n\rMultiDiscrete\x12!\n\x04nvec\x18\x01 \x01(\x0b\x32\x13.linguafluid.Tensor\x12\"\n\x05start\x18\x02 \x01(\x0b\x32\x13.linguafluid.Tensor\"\xe3\x02\n\x07\x45nvSpec\x12\x0c\n\x04task\x18\x01 \x01(\t\x12\x0e\n\x06\x65nv_id\x18\x02 \x01(\t\x12\x0e\n\x06worker\x18\x03 \x01(\t\x12\x10\n\x08num_envs\x18\x04 \x01(\r\x12+\n\x11observation_space\x18\x05 \x01(\x0b\x32\x10.linguafluid.Box\x12&\n\x0c\x61\x63tion_space\x18\x06 \x01(\x0b\x32\x10.linguafluid.Box\x12\x19\n\x11max_episode_steps\x18\x07 \x01(\r\x12\x17\n\x0fphysical_metric\x18\x08 \x01(\t\x12\x18\n\x10make_kwargs_json\x18\t \x01(\t\x12\x34\n\x15\x64iscrete_action_space\x18\n \x01(\x0b\x32\x15.linguafluid.Discrete\x12?\n\x1bmulti_discrete_action_space\x18\x0b \x01(\x0b\x32\x1a.linguafluid.MultiDiscrete\"\xdd\x01\n\x04Info\x12/\n\x07scalars\x18\x01 \x03(\x0b\x32\x1e.linguafluid.Info.ScalarsEntry\x12/\n\x07tensors\x18\x02 \x03(\x0b\x32\x1e.linguafluid.Info.TensorsEntry\x1a.\n\x0cScalarsEntry\x12\x0b\n\x03key\x18\x01 \x01(\t\x12\r\n\x05value\x18\x02 \x01(\x01:\x02\x38\x01\x1a\x43\n\x0cTensorsEntry\x12\x0b\n\x03key\x18\x01 \x01(\t\x12\"\n\x05value\x18\x02 \x01(\x0b\x32\x13.linguafluid.Tensor:\x02\x38\x01\"\r\n\x0bSpecRequest\"*\n\x0cResetRequest\x12\x0b\n\x03seq\x18\x01 \x01(\x04\x12\r\n\x05seeds\x18\x02 \x03(\x03\"f\n\nResetReply\x12\x0b\n\x03seq\x18\x01 \x01(\x04\x12)\n\x0cobservations\x18\x02 \x01(\x0b\x32\x13.linguafluid.Tensor\x12 \n\x05infos\x18\x03 \x03(\x0b\x32\x11.linguafluid.Info\"@\n\x0bStepRequest\x12\x0b\n\x03seq\x18\x01 \x01(\x04\x12$\n\x07\x61\x63tions\x18\x02 \x01(\x0b\x32\x13.linguafluid.Tensor\"\xe6\x01\n\tStepReply\x12\x0b\n\x03seq\x18\x01 \x01(\x04\x12)\n\x0cobservations\x18\x02 \x01(\x0b\x32\x13.linguafluid.Tensor\x12$\n\x07rewards\x18\x03 \x01(\x0b\x32\x13.linguafluid.Tensor\x12\x12\n\nterminated\x18\x04 \x03(\x08\x12\x11\n\ttruncated\x18\x05 \x03(\x08\x12\x32\n\x15terminal_observations\x18\x06 \x01(\x0b\x32\x13.linguafluid.Tensor\x12 \n\x05infos\x18\x07 \x03(\x0b\x32\x11.linguafluid.Info\"+\n\nErrorReply\x12\x0c\n\x04\x63ode\x18\x01 \x01(\t\x12\x0f\n\x07message\x18\x02 \x01(\t\"\xe0\x01\n\x0bStateUpdate\x12\x0c\n\x04task\x18\x01 \x01(\t\x12\x0e\n\x06worker\x18\x02 \x01(\t\x12\x0b\n\x03seq\x18\x03 \x01(\x04\x12\x13\n\x0btotal_steps\x18\x04 \x01(\x04\x12\x10\n\x08\x65pisodes\x18\x05 \x01(\x04\x12$\n\x07rewards\x18\x06 \x01(\x0b\x32\x13.linguafluid.Tensor\x12,\n\x0fphysical_metric\x18\x07 \x01(\x0b\x32\x13.linguafluid.Tensor\x12\x18\n\x10\x66inished_returns\x18\x08 \x03(\x01\x12\x11\n\tunix_time\x18\t \x01(\x01\"\x8f\x01\n\x05\x46rame\x12\x0c\n\x04task\x18\x01 \x01(\t\x12\x0e\n\x06worker\x18\x02 \x01(\t\x12\x13\n\x0btotal_steps\x18\x03 \x01(\x04\x12\x12\n\nmedia_type\x18\x04 \x01(\t\x12\r\n\x05image\x18\x05 \x01(\x0c\x12\r\n\x05width\x18\x06 \x01(\r\x12\x0e\n\x06height\x18\x07 \x01(\r\x12\x11\n\tunix_time\x18\x08 \x01(\x01\"T\n\x0eSentenceSample\x12\x10\n\x08sentence\x18\x01 \x01(\t\x12\x17\n\x0fsemantic_reward\x18\x02 \x01(\x01\x12\x17\n\x0fphysical_reward\x18\x03 \x01(\x01\"\xa1\x02\n\x0fTrainerProgress\x12\x0b\n\x03run\x18\x01 \x01(\t\x12\x0c\n\x04task\x18\x02 \x01(\t\x12\x0e\n\x06reward\x18\x03 \x01(\t\x12\r\n\x05steps\x18\x04 \x01(\x04\x12\x13\n\x0btotal_steps\x18\x05 \x01(\x04\x12\x18\n\x10steps_per_second\x18\x06 \x01(\x01\x12\x17\n\x0fphysical_return\x18\x07 \x01(\x01\x12\x17\n\x0fsemantic_reward\x18\x08 \x01(\x01\x12\x1a\n\x12\x65xplained_variance\x18\t \x01(\x01\x12\x16\n\x0e\x63\x61\x63he_hit_rate\x18\n \x01(\x01\x12,\n\x07samples\x18\x0b \x03(\x0b\x32\x1b.linguafluid.SentenceSample\x12\x11\n\tunix_time\x18\x0c \x01(\x01\x62\x06proto3')
 
 _globals = globals()
 _builder.BuildMessageAndEnumDescriptors(DESCRIPTOR, _globals)
@@ -39,32 +39,36 @@ if not _descriptor._USE_C_DESCRIPTORS:
   _globals['_TENSOR']._serialized_end=86
   _globals['_BOX']._serialized_start=88
   _globals['_BOX']._serialized_end=162
-  _globals['_ENVSPEC']._serialized_start=165
-  _globals['_ENVSPEC']._serialized_end=401
-  _globals['_INFO']._serialized_start=404
-  _globals['_INFO']._serialized_end=625
-  _globals['_INFO_SCALARSENTRY']._serialized_start=510
-  _globals['_INFO_SCALARSENTRY']._serialized_end=556
-  _globals['_INFO_TENSORSENTRY']._serialized_start=558
-  _globals['_INFO_TENSORSENTRY']._serialized_end=625
-  _globals['_SPECREQUEST']._serialized_start=627
-  _globals['_SPECREQUEST']._serialized_end=640
-  _globals['_RESETREQUEST']._serialized_start=642
-  _globals['_RESETREQUEST']._serialized_end=684
-  _globals['_RESETREPLY']._serialized_start=686
-  _globals['_RESETREPLY']._serialized_end=788
-  _globals['_STEPREQUEST']._serialized_start=790
-  _globals['_STEPREQUEST']._serialized_end=854
-  _globals['_STEPREPLY']._serialized_start=857
-  _globals['_STEPREPLY']._serialized_end=1087
-  _globals['_ERRORREPLY']._serialized_start=1089
-  _globals['_ERRORREPLY']._serialized_end=1132
-  _globals['_STATEUPDATE']._serialized_start=1135
-  _globals['_STATEUPDATE']._serialized_end=1359
-  _globals['_FRAME']._serialized_start=1362
-  _globals['_FRAME']._serialized_end=1505
-  _globals['_SENTENCESAMPLE']._serialized_start=1507
-  _globals['_SENTENCESAMPLE']._serialized_end=1591
-  _globals['_TRAINERPROGRESS']._serialized_start=1594
-  _globals['_TRAINERPROGRESS']._serialized_end=1883
+  _globals['_DISCRETE']._serialized_start=164
+  _globals['_DISCRETE']._serialized_end=200
+  _globals['_MULTIDISCRETE']._serialized_start=202
+  _globals['_MULTIDISCRETE']._serialized_end=288
+  _globals['_ENVSPEC']._serialized_start=291
+  _globals['_ENVSPEC']._serialized_end=646
+  _globals['_INFO']._serialized_start=649
+  _globals['_INFO']._serialized_end=870
+  _globals['_INFO_SCALARSENTRY']._serialized_start=755
+  _globals['_INFO_SCALARSENTRY']._serialized_end=801
+  _globals['_INFO_TENSORSENTRY']._serialized_start=803
+  _globals['_INFO_TENSORSENTRY']._serialized_end=870
+  _globals['_SPECREQUEST']._serialized_start=872
+  _globals['_SPECREQUEST']._serialized_end=885
+  _globals['_RESETREQUEST']._serialized_start=887
+  _globals['_RESETREQUEST']._serialized_end=929
+  _globals['_RESETREPLY']._serialized_start=931
+  _globals['_RESETREPLY']._serialized_end=1033
+  _globals['_STEPREQUEST']._serialized_start=1035
+  _globals['_STEPREQUEST']._serialized_end=1099
+  _globals['_STEPREPLY']._serialized_start=1102
+  _globals['_STEPREPLY']._serialized_end=1332
+  _globals['_ERRORREPLY']._serialized_start=1334
+  _globals['_ERRORREPLY']._serialized_end=1377
+  _globals['_STATEUPDATE']._serialized_start=1380
+  _globals['_STATEUPDATE']._serialized_end=1604
+  _globals['_FRAME']._serialized_start=1607
+  _globals['_FRAME']._serialized_end=1750
+  _globals['_SENTENCESAMPLE']._serialized_start=1752
+  _globals['_SENTENCESAMPLE']._serialized_end=1836
+  _globals['_TRAINERPROGRESS']._serialized_start=1839
+  _globals['_TRAINERPROGRESS']._serialized_end=2128
 # @@protoc_insertion_point(module_scope)

@@ -24,8 +24,24 @@ class Box(_message.Message):
     high: Tensor
     def __init__(self, low: _Optional[_Union[Tensor, _Mapping]] = ..., high: _Optional[_Union[Tensor, _Mapping]] = ...) -> None: ...
 
+class Discrete(_message.Message):
+    __slots__ = ("n", "start")
+    N_FIELD_NUMBER: _ClassVar[int]
+    START_FIELD_NUMBER: _ClassVar[int]
+    n: int
+    start: int
+    def __init__(self, n: _Optional[int] = ..., start: _Optional[int] = ...) -> None: ...
+
+class MultiDiscrete(_message.Message):
+    __slots__ = ("nvec", "start")
+    NVEC_FIELD_NUMBER: _ClassVar[int]
+    START_FIELD_NUMBER: _ClassVar[int]
+    nvec: Tensor
+    start: Tensor
+    def __init__(self, nvec: _Optional[_Union[Tensor, _Mapping]] = ..., start: _Optional[_Union[Tensor, _Mapping]] = ...) -> None: ...
+
 class EnvSpec(_message.Message):
-    __slots__ = ("task", "env_id", "worker", "num_envs", "observation_space", "action_space", "max_episode_steps", "physical_metric", "make_kwargs_json")
+    __slots__ = ("task", "env_id", "worker", "num_envs", "observation_space", "action_space", "max_episode_steps", "physical_metric", "make_kwargs_json", "discrete_action_space", "multi_discrete_action_space")
     TASK_FIELD_NUMBER: _ClassVar[int]
     ENV_ID_FIELD_NUMBER: _ClassVar[int]
     WORKER_FIELD_NUMBER: _ClassVar[int]
@@ -35,6 +51,8 @@ class EnvSpec(_message.Message):
     MAX_EPISODE_STEPS_FIELD_NUMBER: _ClassVar[int]
     PHYSICAL_METRIC_FIELD_NUMBER: _ClassVar[int]
     MAKE_KWARGS_JSON_FIELD_NUMBER: _ClassVar[int]
+    DISCRETE_ACTION_SPACE_FIELD_NUMBER: _ClassVar[int]
+    MULTI_DISCRETE_ACTION_SPACE_FIELD_NUMBER: _ClassVar[int]
     task: str
     env_id: str
     worker: str
@@ -44,7 +62,9 @@ class EnvSpec(_message.Message):
     max_episode_steps: int
     physical_metric: str
     make_kwargs_json: str
-    def __init__(self, task: _Optional[str] = ..., env_id: _Optional[str] = ..., worker: _Optional[str] = ..., num_envs: _Optional[int] = ..., observation_space: _Optional[_Union[Box, _Mapping]] = ..., action_space: _Optional[_Union[Box, _Mapping]] = ..., max_episode_steps: _Optional[int] = ..., physical_metric: _Optional[str] = ..., make_kwargs_json: _Optional[str] = ...) -> None: ...
+    discrete_action_space: Discrete
+    multi_discrete_action_space: MultiDiscrete
+    def __init__(self, task: _Optional[str] = ..., env_id: _Optional[str] = ..., worker: _Optional[str] = ..., num_envs: _Optional[int] = ..., observation_space: _Optional[_Union[Box, _Mapping]] = ..., action_space: _Optional[_Union[Box, _Mapping]] = ..., max_episode_steps: _Optional[int] = ..., physical_metric: _Optional[str] = ..., make_kwargs_json: _Optional[str] = ..., discrete_action_space: _Optional[_Union[Discrete, _Mapping]] = ..., multi_discrete_action_space: _Optional[_Union[MultiDiscrete, _Mapping]] = ...) -> None: ...
 
 class Info(_message.Message):
     __slots__ = ("scalars", "tensors")

@@ -1,5 +1,6 @@
-"""`python -m linguafluid.sim --task TASK [--env-id ID] [--envs N] [--id W] [--listen E | --connect E]
-[--env KEY=VALUE ...]`: a worker hosting N envs of one task of the registry (linguafluid.sim.tasks)."""
+"""`python -m linguafluid.sim (--task TASK | --env-id ID [--import MOD ...]) [--envs N] [--id W] [--listen E |
+--connect E] [--env KEY=VALUE ...]`: a worker hosting N envs of one task of the registry (linguafluid.sim.tasks),
+or of any registered Gymnasium id."""
 
 from __future__ import annotations
 
@@ -10,18 +11,28 @@ import signal
 import socket
 import threading
 
-from linguafluid.sim.tasks import TASKS, get_task, parse_make_argument
+from linguafluid.sim.tasks import TASKS, parse_make_argument, task_for
 from linguafluid.sim.transport import open_session
 from linguafluid.sim.worker import SimWorker
 
 
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(prog="python -m linguafluid.sim", description="Serve N envs over Zenoh.")
-    parser.add_argument("--task", required=True, choices=sorted(TASKS))
+    parser.add_argument(
+        "--task", default=None, help=f"{', '.join(sorted(TASKS))}, or a name for the --env-id's task (default: derived)"
+    )
     parser.add_argument(
         "--env-id",
         default=None,
-        help="a version of the task's env, e.g. LinguaFluid/CylinderWake-v2 (default: the task's)",
+        help="any registered Gymnasium id (CartPole-v1), or a version of the task's env (LinguaFluid/CylinderWake-v2)",
+    )
+    parser.add_argument(
+        "--import",
+        dest="imports",
+        action="append",
+        default=[],
+        metavar="MODULE",
+        help="import this module first, for the ids it registers (repeatable)",
     )
     parser.add_argument("--envs", type=int, default=None, help="envs hosted by this worker (default: the task's)")
     parser.add_argument("--id", default=None, help="worker id (default: <hostname>-<pid>)")
@@ -38,17 +49,18 @@ def main(argv: list[str] | None = None) -> None:
         "--env", action="append", default=[], metavar="KEY=VALUE", help="env make argument, e.g. xi0=6 (repeatable)"
     )
     args = parser.parse_args(argv)
-    task = get_task(args.task)
+    if args.task is None and args.env_id is None:
+        parser.error("give --task TASK or --env-id ID")
+    try:
+        task = task_for(args.task, args.env_id, args.imports)
+        make_kwargs = dict(parse_make_argument(item) for item in args.env)
+    except ValueError as error:
+        parser.error(str(error))
     args.envs = task.worker_envs if args.envs is None else args.envs
     if args.envs < 1:
         parser.error("--envs must be at least 1")
-    try:
-        make_kwargs = dict(parse_make_argument(item) for item in args.env)
-        task.check_env_id(args.env_id)
-    except ValueError as error:
-        parser.error(str(error))
     if args.backend is not None:
-        if args.task != "cylinder":
+        if task.name != "cylinder":
             parser.error("--backend applies to the cylinder task (the LBM solver) only")
         make_kwargs["backend"] = args.backend
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(name)s: %(message)s")

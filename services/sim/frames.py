@@ -40,3 +40,13 @@ def png(image: np.ndarray) -> bytes:
     buffer = io.BytesIO()
     Image.fromarray(np.ascontiguousarray(image, dtype=np.uint8)).save(buffer, format="PNG", compress_level=1)
     return buffer.getvalue()
+
+
+def rendered(env: Any) -> np.ndarray:
+    """What a Gymnasium env draws of itself (`render()`, made with render_mode="rgb_array"): a derived task's frame."""
+    image = env.render()
+    if isinstance(image, list | tuple):  # a vector env's render gives one picture per env
+        image = image[0]
+    if not isinstance(image, np.ndarray) or image.ndim != 3:
+        raise ValueError(f"the env renders no RGB array (render_mode {getattr(env, 'render_mode', None)!r})")
+    return image

@@ -46,13 +46,41 @@ def info_from_proto(message: pb.Info) -> dict[str, Any]:
 
 def box_to_proto(space: spaces.Space) -> pb.Box:
     if not isinstance(space, spaces.Box):
-        raise TypeError(f"only Box spaces travel over the wire, not {type(space).__name__}")
+        raise TypeError(f"only Box observation spaces travel over the wire, not {type(space).__name__}")
     return pb.Box(low=to_tensor(space.low), high=to_tensor(space.high))
 
 
 def box_from_proto(message: pb.Box) -> spaces.Box:
     low, high = from_tensor(message.low), from_tensor(message.high)
     return spaces.Box(low=low, high=high, dtype=low.dtype)
+
+
+ACTION_SPACES = (spaces.Box, spaces.Discrete, spaces.MultiDiscrete)  # what a worker can serve
+
+
+def set_action_space(spec: pb.EnvSpec, space: spaces.Space) -> None:
+    """Write an action space into an EnvSpec: a Box, Discrete or MultiDiscrete, each in its own field."""
+    if isinstance(space, spaces.Discrete):
+        spec.discrete_action_space.CopyFrom(pb.Discrete(n=int(space.n), start=int(space.start)))
+    elif isinstance(space, spaces.MultiDiscrete):
+        spec.multi_discrete_action_space.CopyFrom(
+            pb.MultiDiscrete(nvec=to_tensor(space.nvec.astype(np.int64)), start=to_tensor(space.start.astype(np.int64)))
+        )
+    elif isinstance(space, spaces.Box):
+        spec.action_space.CopyFrom(box_to_proto(space))
+    else:
+        names = ", ".join(kind.__name__ for kind in ACTION_SPACES)
+        raise TypeError(f"a {type(space).__name__} action space cannot be served (only {names})")
+
+
+def action_space_of(spec: pb.EnvSpec) -> spaces.Space:
+    """The action space an EnvSpec describes (`set_action_space`'s inverse)."""
+    if spec.HasField("discrete_action_space"):
+        return spaces.Discrete(spec.discrete_action_space.n, start=spec.discrete_action_space.start)
+    if spec.HasField("multi_discrete_action_space"):
+        message = spec.multi_discrete_action_space
+        return spaces.MultiDiscrete(from_tensor(message.nvec), start=from_tensor(message.start))
+    return box_from_proto(spec.action_space)
 
 
 # Error replies of workers carry this encoding; an error without it comes from Zenoh itself (a query timeout).

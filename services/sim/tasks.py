@@ -1,10 +1,16 @@
 """The task registry: one record per task, read by everything else that needs to know a task (the worker, the
 trainer's env builder and plots, the prompt lab, `linguafluid up --task`); tests/test_registry.py checks that the
-configs and docker-compose.yml agree with it."""
+configs and docker-compose.yml agree with it.
+
+Our three tasks are records in `TASKS`. Any other registered Gymnasium id gets a derived record (`task_for`): the
+env's own reward is its physical metric, its states are sampled from seeded rollouts, its plot panels are
+rewards-only, and its frame is `render()` where the env renders rgb_array."""
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import importlib
+import re
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -12,6 +18,7 @@ import gymnasium as gym
 import linguafluid.sim.envs  # noqa: F401  (registers LinguaFluid ids)
 import yaml
 from gymnasium.vector import AutoresetMode
+from linguafluid.proto.keys import check_name
 from linguafluid.sim import frames, panels, state_boxes
 from linguafluid.sim.envs.pendulum import pendulum_vector_env
 from linguafluid.sim.envs.vector import SequentialVectorEnv
@@ -35,6 +42,9 @@ class SimTask:
     # the batched vector env of env_id where its registration names none (Gymnasium's own ids): (num_envs, *,
     # autoreset_mode, **make_kwargs) -> VectorEnv
     vector_env: Callable[..., gym.vector.VectorEnv] | None = None
+    # modules imported before the env is made (their registration side effects), for a derived task
+    imports: tuple[str, ...] = ()
+    derived: bool = False  # not one of ours: a record made from a Gymnasium id by `task_for`
 
     @property
     def compose_service(self) -> str:
@@ -60,6 +70,10 @@ class SimTask:
         `train --local` both step what it builds."""
         env_id = self.check_env_id(env_id)
         kwargs = {**self.make_kwargs, **overrides}
+        if self.derived:  # exactly what gym.make gives, wrappers included, whatever the id registers beside it
+            return SequentialVectorEnv(
+                [lambda: gym.make(env_id, **kwargs) for _ in range(num_envs)], autoreset_mode=AutoresetMode.SAME_STEP
+            )
         if self.vector_env is not None and env_id == self.env_id:
             return self.vector_env(num_envs, autoreset_mode=AutoresetMode.SAME_STEP, **kwargs)
         if gym.spec(env_id).vector_entry_point is not None:
@@ -74,9 +88,20 @@ class SimTask:
             [lambda: gym.make(env_id, **kwargs) for _ in range(num_envs)], autoreset_mode=AutoresetMode.SAME_STEP
         )
 
+    def frame_kwargs(self, env_id: str) -> dict[str, Any]:
+        """The make arguments that let a derived task's env draw its frame (`render_mode="rgb_array"`, where its
+        class lists that mode); ours draw without any."""
+        if not self.derived:
+            return {}
+        creator = gym.envs.registration.load_env_creator(gym.spec(env_id).entry_point)
+        modes = getattr(creator, "metadata", {}).get("render_modes", ())
+        return {"render_mode": "rgb_array"} if "rgb_array" in modes else {}
+
     def metric(self, reward: float, info: dict[str, Any]) -> float:
         return float(reward if self.physical_metric == "reward" else info[self.physical_metric])
 
+
+GYM_PROFILE = "gym"  # the docker-compose.yml profile of the generic worker (`sim-gym`, any Gymnasium id)
 
 TASKS: dict[str, SimTask] = {
     task.name: task
@@ -127,3 +152,56 @@ def get_task(name: str) -> SimTask:
         return TASKS[name]
     except KeyError:
         raise ValueError(f"unknown task {name!r}; known: {', '.join(TASKS)}") from None
+
+
+def import_modules(modules: Sequence[str]) -> None:
+    """Import each module for its side effects (a package that registers Gymnasium ids); a ValueError names one
+    that cannot be imported."""
+    for module in modules:
+        try:
+            importlib.import_module(module)
+        except ImportError as error:
+            raise ValueError(f"cannot import module {module!r} (env imports): {error}") from None
+
+
+def derived_task_name(env_id: str) -> str:
+    """A Gymnasium id as a task name, one Zenoh key chunk: CartPole-v1 stays, ALE/Pong-v5 becomes ALE.Pong-v5."""
+    return re.sub(r"[^A-Za-z0-9_.-]", "_", env_id.replace("/", "."))
+
+
+def _versions(task: SimTask) -> tuple[str, ...]:
+    return (task.env_id, *task.other_versions)
+
+
+def task_for(task: str | None = None, env_id: str | None = None, imports: Sequence[str] = ()) -> SimTask:
+    """The record that runs `env_id` (under the name `task`, where given): one of ours by name or by any of its env
+    versions, else one derived from the Gymnasium registration of `env_id`, after importing `imports`. A ValueError
+    of one line names what is unknown and what is known."""
+    if task is not None and task in TASKS:
+        TASKS[task].check_env_id(env_id)
+        return TASKS[task]
+    if env_id is None:
+        raise ValueError(
+            f"unknown task {task!r}; known: {', '.join(TASKS)}, or any registered Gymnasium id (--env-id ID)"
+        )
+    import_modules(imports)
+    ours = [known for known in TASKS.values() if env_id in _versions(known)]
+    if ours and task is None:
+        return ours[0]
+    try:
+        registered = gym.spec(env_id)
+    except gym.error.Error as error:
+        raise ValueError(
+            f"unknown env id {env_id!r}: {error} Known tasks: {', '.join(TASKS)}; any id Gymnasium registers works "
+            f"(add the module that registers it to env.imports / --import)"
+        ) from None
+    name = check_name("task", task) if task is not None else derived_task_name(registered.id)
+    return SimTask(
+        name,
+        registered.id,
+        physical_metric="reward",
+        frame=frames.rendered,
+        compose_profile=GYM_PROFILE,
+        imports=tuple(imports),
+        derived=True,
+    )

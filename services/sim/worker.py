@@ -29,8 +29,9 @@ from linguafluid.proto import keys
 from linguafluid.proto import linguafluid_pb2 as pb
 from linguafluid.proto.tensors import from_tensor, to_tensor
 from linguafluid.sim import frames
+from linguafluid.sim.actions import action_checker
 from linguafluid.sim.batch import EnvBatch
-from linguafluid.sim.messages import ERROR_ENCODING, add_infos, box_to_proto, error_bytes
+from linguafluid.sim.messages import ERROR_ENCODING, add_infos, box_to_proto, error_bytes, set_action_space
 from linguafluid.sim.tasks import SimTask
 
 log = logging.getLogger("linguafluid.sim")
@@ -65,7 +66,9 @@ class SimWorker:
         self.session = session
         self.make_kwargs = dict(make_kwargs or {})
         self.env_id = task.check_env_id(env_id)
-        self.batch = EnvBatch(task.make_vec(num_envs, env_id=self.env_id, **self.make_kwargs))
+        # a derived task's envs are made to render (for the dashboard's frames), which their spec does not report
+        drawing = task.frame_kwargs(self.env_id) if frame_fps > 0 else {}
+        self.batch = EnvBatch(task.make_vec(num_envs, env_id=self.env_id, **self.make_kwargs, **drawing))
         # Reset once before serving: slow first resets (the LBM warm-up, JIT compiles) then happen before the
         # worker announces itself, not inside a client's request timeout.
         self.batch.reset()
@@ -81,24 +84,18 @@ class SimWorker:
         # the largest request a client of this worker can need: one float64 action vector per env
         self.max_payload = REQUEST_OVERHEAD + 8 * num_envs * int(np.prod(self.batch.action_space.shape))
         self._operations = self._operation_handlers()
-        space = self.batch.action_space  # one low and one high for every component (the tasks here), else none
-        uniform = space.low.size and (space.low == space.low.flat[0]).all() and (space.high == space.high.flat[0]).all()
-        self._uniform_bounds = (
-            (float(space.low.flat[0]), float(space.high.flat[0]), (num_envs, *space.shape))
-            if uniform
-            else (np.inf, -np.inf, ())  # nothing passes: every request takes the full check
-        )
+        self._checked_actions = action_checker(self.batch.action_space, num_envs)
         self.spec = pb.EnvSpec(
             task=task.name,
             env_id=self.env_id,
             worker=self.worker_id,
             num_envs=num_envs,
             observation_space=box_to_proto(self.batch.observation_space),
-            action_space=box_to_proto(self.batch.action_space),
             max_episode_steps=int(gym.spec(self.env_id).max_episode_steps or 0),
             physical_metric=task.physical_metric,
             make_kwargs_json=json.dumps(self.make_kwargs, sort_keys=True),
         )
+        set_action_space(self.spec, self.batch.action_space)
 
     def serve(self, stop: threading.Event) -> None:
         """Serve until `stop` is set; declares and undeclares everything it owns."""
@@ -259,31 +256,9 @@ class SimWorker:
 
     def _check_actions(self, tensor: pb.Tensor) -> np.ndarray:
         try:
-            actions = from_tensor(tensor)
-        except ValueError as error:
+            return self._checked_actions(from_tensor(tensor))
+        except ValueError as error:  # a malformed tensor (ValueError), or actions outside the space (BadActionError)
             raise BadRequestError("bad_action", str(error)) from error
-        # the common case in two reductions: the right shape, floats, all within one bound for every component
-        # (NaN fails the comparison and takes the full check below, which names what is wrong)
-        low, high, shape = self._uniform_bounds
-        if actions.shape == shape and actions.dtype.kind == "f" and actions.min() >= low and actions.max() <= high:
-            return actions.astype(self.batch.action_space.dtype, copy=False)
-        space = self.batch.action_space
-        expected = (len(self.batch), *space.shape)
-        if actions.shape != expected:
-            raise BadRequestError("bad_action", f"actions of shape {actions.shape}, expected {expected}")
-        if actions.dtype.kind != "f":
-            raise BadRequestError("bad_action", f"actions must be floating point, not {actions.dtype}")
-        if not np.all(np.isfinite(actions)):
-            raise BadRequestError("bad_action", "actions contain NaN or infinity")
-        low, high = space.low, space.high
-        outside = (actions < low) | (actions > high)
-        if outside.any():
-            env_index = int(np.argwhere(outside)[0][0])
-            raise BadRequestError(
-                "bad_action",
-                f"action of env {env_index} outside [{low.min():g}, {high.max():g}]: {actions[env_index].tolist()}",
-            )
-        return actions.astype(space.dtype)
 
 
 def _parse(message_type: Any, payload: bytes) -> Any:

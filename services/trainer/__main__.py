@@ -104,7 +104,6 @@ def _run(args: argparse.Namespace) -> None:
 def _prompts(args: argparse.Namespace) -> None:
     from datetime import UTC, datetime
 
-    from linguafluid.sim.tasks import get_task
     from linguafluid.trainer.config import load_config
     from linguafluid.trainer.prompts import (
         box_samples,
@@ -123,7 +122,7 @@ def _prompts(args: argparse.Namespace) -> None:
     else:
         models = [m.strip() for m in args.models.split(",")] if args.models else [config.embedder.model]
         specs = cross_candidates(config, models, load_goals(config, args.goals), load_templates(config, args.templates))
-    box = get_task(config.task).state_box
+    box = config.sim_task.state_box
     samples = box_samples(box, args.grid) if box is not None and args.grid > 1 else []
     samples += collect_states(config, args.states, run=args.policy, seed=args.seed)
     counted = collect_states(config, args.sentence_steps, seed=args.seed + 1) if args.sentence_steps else None

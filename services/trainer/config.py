@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+from functools import cached_property
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import yaml
-from linguafluid.sim.state_boxes import StateBox
 from linguafluid.spec import RewardSpec, TemplateError, TemplateSpec, TransformSpec
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+if TYPE_CHECKING:
+    from linguafluid.sim.tasks import SimTask
 
 
 class _Strict(BaseModel):
@@ -16,7 +19,8 @@ class _Strict(BaseModel):
 
 
 class EnvConfig(_Strict):
-    id: str
+    id: str  # one of our tasks' env versions, or any registered Gymnasium id
+    imports: list[str] = Field(default_factory=list)  # modules imported first, for the ids they register
     n_envs: int = Field(default=1, ge=1)
     kwargs: dict[str, Any] = Field(default_factory=dict)
     # The policy acts in [-1, 1]^n, mapped affinely onto the env's action box (the env keeps physical units).
@@ -64,7 +68,9 @@ class EmbedderClientConfig(_Strict):
 
 
 class TaskConfig(_Strict):
-    task: str
+    model_config = ConfigDict(extra="forbid", ignored_types=(cached_property,))
+
+    task: str = Field(default="", description="pendulum, burgers, cylinder, or a name; default: derived from env.id")
     goal: str = Field(min_length=1)
     template: TemplateSpec
     env: EnvConfig
@@ -76,18 +82,23 @@ class TaskConfig(_Strict):
 
     @model_validator(mode="after")
     def _env_is_a_version_of_the_tasks(self) -> TaskConfig:
-        """The config names the task and, in env.id, which version of its env: one its workers can serve."""
-        from linguafluid.sim.tasks import TASKS
-
-        if self.task in TASKS:
-            TASKS[self.task].check_env_id(self.env.id)  # a ValueError names the versions the task has
+        """env.id is a version of the named task's env (one its workers can serve), or a registered Gymnasium id
+        whose task is derived from it: the task's name is then filled in where the config gives none."""
+        self.task = self.sim_task.name  # a ValueError names what is unknown and what is known
         return self
+
+    @cached_property
+    def sim_task(self) -> SimTask:
+        """The registry's record of this config's task (`linguafluid.sim.tasks.task_for`)."""
+        from linguafluid.sim.tasks import task_for
+
+        return task_for(self.task or None, self.env.id, self.env.imports)
 
     @model_validator(mode="after")
     def _template_describes_the_tasks_states(self) -> TaskConfig:
         """Describe the task's rest state once, so a quantity that is not a scalar (`obs`) or overflows fails on
         load, not mid-training. Info keys the state box does not model read as 1.0 here."""
-        box = state_box_of(self.task)
+        box = self.sim_task.state_box
         if box is not None:
             obs, info, _ = box.point(box.rest)
             try:
@@ -106,13 +117,6 @@ class TaskConfig(_Strict):
 class _AnyInfo(dict):
     def __missing__(self, key: str) -> float:
         return 1.0
-
-
-def state_box_of(task: str) -> StateBox | None:
-    from linguafluid.sim.tasks import TASKS
-
-    known = TASKS.get(task)
-    return known.state_box if known else None
 
 
 class ConfigError(ValueError):

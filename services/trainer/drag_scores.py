@@ -11,7 +11,6 @@ from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
-from linguafluid.sim.tasks import get_task
 from linguafluid.trainer.config import load_config
 from linguafluid.trainer.envs import UnitActionWrapper, box_to_unit, make_env
 from linguafluid.trainer.evaluate import load_policy, rollout
@@ -73,7 +72,7 @@ def score_policy(
         if hold is not None:
             steps, xi = hold
             model = HoldAfter(model, steps, held_action(env, xi))
-        trace = rollout(model, env, seed=0, frame=get_task(config.task).frame)
+        trace = rollout(model, env, seed=0, frame=config.sim_task.frame)
     finally:
         env.close()
     space = env.unwrapped.action_space

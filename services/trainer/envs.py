@@ -13,7 +13,6 @@ import gymnasium as gym
 import linguafluid.sim.envs  # noqa: F401  (registers LinguaFluid ids)
 import numpy as np
 from linguafluid.sim.batch import EnvBatch
-from linguafluid.sim.tasks import get_task
 from linguafluid.trainer.config import TaskConfig
 from linguafluid.trainer.local import LocalVecEnv
 from linguafluid.trainer.remote import RemoteVecEnv
@@ -67,7 +66,7 @@ class UnitActionWrapper(gym.ActionWrapper):
 
 def make_env(config: TaskConfig, **overrides: Any) -> gym.Env:
     """One in-process env as the policy sees it (make arguments from the config, then `overrides`)."""
-    env = get_task(config.task).make(env_id=config.env.id, **{**config.env.kwargs, **overrides})
+    env = config.sim_task.make(env_id=config.env.id, **{**config.env.kwargs, **overrides})
     return UnitActionWrapper(env) if config.env.rescale_actions else env
 
 
@@ -83,7 +82,7 @@ def make_vec_env(
     """The task's envs (`SimTask.make_vec`: in-process, or served by its Zenoh workers), VecMonitor on top, so
     episode statistics are those of the env's own (physical) reward."""
     if local:
-        task = get_task(config.task)
+        task = config.sim_task
         vector_env = task.make_vec(n_envs or config.env.n_envs, env_id=config.env.id, **config.env.kwargs)
         venv: VecEnv = LocalVecEnv(EnvBatch(vector_env))
     else:

@@ -8,6 +8,7 @@ last state (the cylinder's vorticity under the policy, Burgers' space-time field
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -18,7 +19,6 @@ import linguafluid.sim.envs  # noqa: F401  (registers LinguaFluid ids)
 import numpy as np
 from linguafluid.client import RewardClient
 from linguafluid.sim.frames import png
-from linguafluid.sim.tasks import get_task
 from linguafluid.spec.correlation import mean_defined, rank_correlations
 from linguafluid.trainer.config import TaskConfig, load_config
 from linguafluid.trainer.envs import UnitActionWrapper, make_env
@@ -27,6 +27,8 @@ from linguafluid.trainer.reward import client_from_config
 from linguafluid.trainer.tables import markdown_row
 from stable_baselines3 import PPO
 from tqdm import tqdm
+
+log = logging.getLogger("linguafluid.trainer")
 
 
 def load_policy(path: Path) -> PPO:
@@ -68,7 +70,10 @@ def rollout(model: PPO, env: gym.Env, seed: int, frame: Callable[[gym.Env], Any]
         trace["physical"].append(step.reward)
         trace["info"].append(step.info)
     if frame is not None:
-        trace["final_frame"] = frame(env)
+        try:
+            trace["final_frame"] = frame(env)
+        except Exception as error:  # a picture is a nicety: an env that cannot draw (no pygame, no GL) has none
+            log.warning("no final frame: %s: %s", type(error).__name__, error)
     return trace
 
 
@@ -94,13 +99,13 @@ def evaluate(
     meta = RunRecord.read(run_dir)
     model = load_policy(run_dir / "model.zip")
     overrides = dict(env_overrides or {})
-    env = make_env(config, **overrides)
+    env = make_env(config, **config.sim_task.frame_kwargs(config.env.id), **overrides)
     name = "-".join(f"{key}-{value}" for key, value in sorted(overrides.items()))
     client = client_from_config(config.embedder, url=embedder_url)
     count = episodes or config.eval_episodes
     returns, semantic_returns, taus, rhos = [], [], [], []
     first: dict[str, Any] | None = None
-    draw = get_task(config.task).frame  # only the first rollout's last state is drawn
+    draw = config.sim_task.frame  # only the first rollout's last state is drawn
     try:
         for episode in tqdm(range(count), desc=f"evaluating {run_dir.name}", unit="episode", disable=None):
             trace = rollout(model, env, seed_base + episode, draw if first is None else None)
@@ -146,5 +151,6 @@ def evaluate(
         plots = run_dir / "plots" / name if name else run_dir / "plots"
         plot_rollout(config.task, first, plots)
         plot_scatter(first["semantic"], np.asarray(first["physical"]), taus[0], rhos[0], plots)
-        (plots / "final-frame.png").write_bytes(png(first["final_frame"]))
+        if "final_frame" in first:
+            (plots / "final-frame.png").write_bytes(png(first["final_frame"]))
     return result

@@ -23,7 +23,13 @@ from linguafluid.proto import keys
 from linguafluid.proto import linguafluid_pb2 as pb
 from linguafluid.proto.tensors import from_tensor, to_tensor
 from linguafluid.sim.batch import sb3_infos
-from linguafluid.sim.messages import ERROR_ENCODING, box_from_proto, error_from_bytes, info_from_proto
+from linguafluid.sim.messages import (
+    ERROR_ENCODING,
+    action_space_of,
+    box_from_proto,
+    error_from_bytes,
+    info_from_proto,
+)
 from linguafluid.sim.transport import discover_workers, open_session
 from linguafluid.trainer.opaque import OpaqueVecEnv
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvObs, VecEnvStepReturn
@@ -81,12 +87,9 @@ class RemoteVecEnv(OpaqueVecEnv):
             raise
         first = self.specs[self.workers[0]]
         observation_space = box_from_proto(first.observation_space)
-        action_space = box_from_proto(first.action_space)
+        action_space = action_space_of(first)
         for worker, spec in self.specs.items():
-            if (
-                box_from_proto(spec.observation_space) != observation_space
-                or box_from_proto(spec.action_space) != action_space
-            ):
+            if box_from_proto(spec.observation_space) != observation_space or action_space_of(spec) != action_space:
                 raise WorkerError(worker, "its spaces differ from those of the other workers")
         # Pre-declared queriers: about 2x cheaper per request than session.get on the hot path. Every queryable on
         # the key is asked and every reply kept (no consolidation), so a foreign reply cannot hide the worker's own.

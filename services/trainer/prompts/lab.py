@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-from linguafluid.sim.tasks import get_task
 from linguafluid.trainer.config import TaskConfig
 from linguafluid.trainer.prompts.analysis import analyse, attractor_check, coordinate_profiles, tau_of
 from linguafluid.trainer.prompts.candidates import CandidateSpec
@@ -28,7 +27,7 @@ def evaluate_candidates(
     Distinct sentences per 1e5 steps are counted over `sentence_samples` (long rollouts, described but not embedded)
     where given, else over the rollout states among `samples`; fewer than 1e5 steps are scaled up linearly, which
     overstates the count of a template whose sentences repeat."""
-    box = get_task(config.task).state_box
+    box = config.sim_task.state_box
     physical = np.array([s.physical for s in samples])
     policies = np.array([s.policy for s in samples])
     is_grid = policies == "grid"

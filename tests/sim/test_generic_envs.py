@@ -1,0 +1,91 @@
+"""Any registered Gymnasium id through a real worker process: a derived task's envs stepped remotely equal the
+same envs in-process and SB3's DummyVecEnv, bit for bit, for Discrete and Box action spaces."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from linguafluid.sim.batch import EnvBatch
+from linguafluid.sim.tasks import task_for
+from linguafluid.trainer.local import LocalVecEnv
+from linguafluid.trainer.remote import RemoteVecEnv, WorkerError
+from stable_baselines3.common.vec_env import DummyVecEnv
+
+from tests.sim.workers import workers
+
+CASES = {
+    # id: (envs, steps: past at least one episode's end, a random action batch)
+    "CartPole-v1": (3, 120, lambda rng, n: rng.integers(0, 2, n).astype(np.int64)),
+    "MountainCarContinuous-v0": (2, 1010, lambda rng, n: rng.uniform(-1, 1, (n, 1)).astype(np.float32)),
+}
+
+
+@pytest.mark.parametrize("env_id", sorted(CASES))
+def test_a_gymnasium_id_served_by_a_worker_steps_bit_for_bit(env_id: str) -> None:
+    envs, steps, sample = CASES[env_id]
+    task = task_for(env_id=env_id)
+    with workers(task.name, [("g0", envs)], extra=["--env-id", env_id]) as procs:
+        remote = RemoteVecEnv(task.name, connect=[procs[0].endpoint], timeout=5.0, env_id=env_id, make_kwargs={})
+        local = LocalVecEnv(EnvBatch(task.make_vec(envs)))
+        dummy = DummyVecEnv([lambda: gym.make(env_id) for _ in range(envs)])
+        venvs = (remote, local, dummy)
+        try:
+            assert remote.action_space == dummy.action_space and remote.observation_space == dummy.observation_space
+            for venv in venvs:
+                venv.seed(11)
+            first = [venv.reset() for venv in venvs]
+            for other in first[1:]:
+                np.testing.assert_array_equal(first[0], other)
+            rng = np.random.default_rng(3)
+            ended = 0
+            for _ in range(steps):
+                actions = sample(rng, envs)
+                (obs_r, rew_r, done_r, info_r), *others = [venv.step(actions) for venv in venvs]
+                for obs, rew, done, info in others:
+                    np.testing.assert_array_equal(obs_r, obs)
+                    np.testing.assert_array_equal(rew_r, rew)
+                    np.testing.assert_array_equal(done_r, done)
+                    for a, b in zip(info_r, info, strict=True):
+                        assert a["TimeLimit.truncated"] == b["TimeLimit.truncated"]
+                        if "terminal_observation" in b:
+                            np.testing.assert_array_equal(a["terminal_observation"], b["terminal_observation"])
+                ended += int(done_r.sum())
+            assert ended >= envs  # every env's episode ended at least once: autoreset is covered
+        finally:
+            for venv in venvs:
+                venv.close()
+
+
+def test_discrete_actions_outside_the_space_are_refused_by_name() -> None:
+    with workers("CartPole-v1", [("d0", 2)], extra=["--env-id", "CartPole-v1"]) as procs:
+        remote = RemoteVecEnv("CartPole-v1", connect=[procs[0].endpoint], timeout=5.0)
+        try:
+            remote.reset()
+            with pytest.raises(WorkerError, match=r"bad_action.*outside Discrete\(2\)"):
+                remote.step(np.array([0, 2], dtype=np.int64))
+            with pytest.raises(WorkerError, match=r"bad_action.*must be integers, not float32"):
+                remote.step(np.array([0.0, 1.0], dtype=np.float32))
+            obs, *_ = remote.step(np.array([1, 0], dtype=np.int64))  # and it keeps serving
+            assert obs.shape == (2, 4)
+        finally:
+            remote.close()
+
+
+@pytest.mark.parametrize(
+    ("arguments", "message"),
+    [
+        (["--env-id", "NoSuchEnv-v0"], "unknown env id 'NoSuchEnv-v0'"),
+        (["--env-id", "CartPole-v1", "--import", "no_such_module"], "cannot import module 'no_such_module'"),
+        (["--task", "nosuchtask"], "unknown task 'nosuchtask'; known: pendulum, burgers, cylinder"),
+    ],
+)
+def test_an_unknown_id_task_or_module_is_one_line_of_error(arguments: list[str], message: str) -> None:
+    import subprocess
+    import sys
+
+    done = subprocess.run(
+        [sys.executable, "-m", "linguafluid.sim", *arguments], capture_output=True, text=True, timeout=60
+    )
+    assert done.returncode == 2
+    assert message in done.stderr and "Traceback" not in done.stderr
