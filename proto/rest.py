@@ -70,8 +70,23 @@ class SpecCheckRequest(SpecRewardsRequest):
     """Sample states with the client's own physical rewards; which sample is the rest state and which the goal."""
 
     physical_rewards: list[Number] = Field(min_length=1)
-    rest_index: int | None = Field(default=None, ge=0, description="the passive rest state's sample")
-    goal_index: int | None = Field(default=None, ge=0, description="the goal state's sample")
+    rest_index: int | None = Field(
+        default=None,
+        ge=0,
+        description="the sample where the system settles with zero action (what a bad reward may prefer to the "
+        "goal); leave it out for a task with no such state",
+    )
+    goal_index: int | None = Field(
+        default=None, ge=0, description="the goal state's sample; leave it out where no sample is the goal"
+    )
+    termination: Literal["failure", "success"] | None = Field(
+        default=None,
+        description="how the env ends an episode before its time limit, where it does: on failure (CartPole) the "
+        "reward must not be negative, on success (MountainCar) it must not be positive before success",
+    )
+    terminal: list[bool] | None = Field(
+        default=None, description="one per observation: the samples that ended an episode (success states)"
+    )
 
 
 class SpecCheckResponse(SpecRewardsResponse):
@@ -81,7 +96,11 @@ class SpecCheckResponse(SpecRewardsResponse):
     rest_share: float | None = Field(description="share of the samples scoring below the rest state")
     rest_physical_share: float | None = Field(description="the same share by the physical reward")
     goal_excess: float | None = Field(description="how far the best sample scores above the goal, share of range")
-    verdict: str = Field(description="ok, or trapped / misaimed / flat / weak joined by +")
+    termination: Literal["failure", "success"] | None = Field(description="as the request gave it")
+    suggested_shift: float = Field(
+        description="the transform shift that passes the termination check (0: none needed), 1% of range to spare"
+    )
+    verdict: str = Field(description="ok, or trapped / misaimed / flat / weak / quits / stalls joined by +")
     reasons: list[str]
 
 
@@ -156,3 +175,56 @@ class ErrorResponse(BaseModel):
     """Every non-2xx answer of the embedder has this shape."""
 
     error: ErrorDetail
+
+
+# --- proposals (`/v1/proposals`) ------------------------------------------------------------------------------
+
+
+class QuantityRequest(_Request):
+    """A named number of a state (an expression over `obs`/`info` in the template grammar) and, optionally, the
+    value it should reach."""
+
+    name: StrictStr = Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]{0,63}$")
+    expression: StrictStr = Field(min_length=1, max_length=400)
+    target: Number | None = None
+
+
+class ProposalRequest(SpecRewardsRequest):
+    """Sample states with the client's own (proxy) rewards, a goal and quantities: candidate specs come back,
+    judged on the samples and ranked (`linguafluid.spec.proposals`)."""
+
+    goal: StrictStr = Field(min_length=1, max_length=2000)
+    quantities: list[QuantityRequest] = Field(
+        default_factory=list, max_length=4, description="empty: obs[i] of each observation component, at most 6"
+    )
+    physical_rewards: list[Number] = Field(min_length=2)
+    termination: Literal["failure", "success"] | None = Field(
+        default=None, description="how the env ends an episode before its time limit, where it does"
+    )
+    terminal: list[bool] | None = Field(default=None, description="one per observation: the samples that ended one")
+    model: StrictStr | None = None
+
+
+class ProposalRecord(BaseModel):
+    rank: int = Field(description="1 = best: ok verdicts first, then fewer failed checks, then Kendall tau-a")
+    name: str
+    id: str = Field(description="the spec's id: POST /v1/specs with `spec` registers it under this id")
+    spec: RewardSpec
+    verdict: str
+    reasons: list[str]
+    kendall_tau: float | None
+    kendall_tau_a: float | None = Field(description="ties count against: the ranking's key")
+    spearman_rho: float | None
+    spread: float
+    distinct_sentences: int
+    unexplained_by_words: float = Field(description="share of the proxy's variance within states that share a sentence")
+
+
+class ProposalResponse(BaseModel):
+    model: str
+    precision: str
+    termination: Literal["failure", "success"] | None
+    unexplained_by_quantities: float = Field(
+        description="1 - R^2 of a least-squares fit of the proxy on each quantity and its square"
+    )
+    proposals: list[ProposalRecord]

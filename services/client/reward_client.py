@@ -197,14 +197,19 @@ class RewardClient:
         infos: Sequence[Mapping] | None = None,
         rest_index: int | None = None,
         goal_index: int | None = None,
+        termination: str | None = None,
+        terminal: Sequence[bool] | None = None,
     ) -> SpecCheckResponse:
-        """Judge a spec on sample states against their physical rewards: tau, rho, the lab's checks, a verdict."""
+        """Judge a spec on sample states against their physical rewards: tau, rho, the lab's checks, a verdict
+        (`termination`: "failure" or "success" where the env ends episodes early; `terminal`: which samples did)."""
         body = SpecCheckRequest(
             observations=_rows(observations),
             infos=list(infos) if infos is not None else None,
             physical_rewards=[float(r) for r in physical_rewards],
             rest_index=rest_index,
             goal_index=goal_index,
+            termination=termination,  # type: ignore[arg-type]
+            terminal=[bool(t) for t in terminal] if terminal is not None else None,
         )
         return SpecCheckResponse.model_validate_json(
             self._post(f"/v1/specs/{spec_id}/check", body.model_dump(exclude_none=True))

@@ -13,7 +13,7 @@ from linguafluid.embedder.clients import ClientIdentity
 from linguafluid.embedder.errors import install_error_handlers
 from linguafluid.embedder.middleware import ApiKeyCheck, BodySizeLimit, RequestMetrics
 from linguafluid.embedder.openapi import install_openapi
-from linguafluid.embedder.routes import embed, ops, reward, specs
+from linguafluid.embedder.routes import embed, ops, proposals, reward, specs
 from linguafluid.embedder.settings import EmbedderSettings
 from linguafluid.embedder.state import EmbedderState, EncoderFactory, load_sentence_encoder
 
@@ -57,6 +57,7 @@ def create_app(
     app.include_router(reward.router)
     app.include_router(embed.router)
     app.include_router(specs.router)
+    app.include_router(proposals.router)
     app.include_router(ops.router)
     app.add_middleware(ClientIdentity)  # innermost: the routes and the micro-batcher see who is asking
     app.add_middleware(BodySizeLimit, max_bytes=settings.max_body_bytes)

@@ -6,7 +6,14 @@
 - `misaimed`: some state scores more than `GOAL_TOP_MARGIN` of the reward's range above the goal's own sentence,
   so a policy that maximises the reward settles beside the goal, not at it;
 - `flat`: the reward hardly varies;
-- `weak`: it ranks the states with Kendall tau below `MIN_TAU` against the physical reward.
+- `weak`: it ranks the states with Kendall tau below `MIN_TAU` against the physical reward;
+- `quits`: on an env that ends an episode on failure (CartPole, most MuJoCo tasks), some state scores below 0, so
+  ending the episode early pays there;
+- `stalls`: on an env that ends an episode on success (Acrobot, MountainCar), some state before success scores
+  above 0, so putting success off pays.
+
+How an env terminates (`termination_of`) is read off seeded rollouts of its own reward: episodes that end before
+their time limit, in an env whose steps pay on average, end on failure; in one whose steps cost, on success.
 
 A verdict is `ok`, or the failing words joined by '+', each with its reason. docs/results/prompt-search.md shows how
 the thresholds separate the rewards that trained from those that did not.
@@ -74,6 +81,61 @@ def misaimed_reason(excess: float) -> str | None:
     )
 
 
+TERMINATIONS = ("failure", "success")  # how an env ends an episode before its time limit; None: it never does
+
+
+def termination_of(rewards: np.ndarray, terminated: np.ndarray) -> str | None:
+    """How an env terminates, from the env's own rewards and `terminated` flags of rollout steps: None where no
+    episode terminated; "failure" where the steps before a termination pay on average (an alive bonus: ending is
+    losing), "success" where they cost (ending is winning) or, at an average of 0, where the ending step pays more
+    than the others."""
+    rewards, terminated = np.asarray(rewards, dtype=np.float64), np.asarray(terminated, dtype=bool)
+    if not terminated.any():
+        return None
+    ongoing = rewards[~terminated]
+    per_step = float(ongoing.mean()) if ongoing.size else 0.0
+    if per_step == 0.0:
+        return "success" if float(rewards[terminated].mean()) > 0.0 else "failure"
+    return "failure" if per_step > 0.0 else "success"
+
+
+def termination_failures(semantic: np.ndarray, termination: str | None, terminal: np.ndarray | None) -> dict[str, str]:
+    """The `quits` or `stalls` check for an env that terminates as `termination` says; `terminal` marks the samples
+    that ended an episode (a success state is allowed to score above 0)."""
+    if termination is None:
+        return {}
+    if termination == "failure":
+        below = semantic < 0
+        if below.any():
+            low = float(semantic.min())
+            return {
+                "quits": f"{below.mean():.0%} of the states score below 0 (down to {low:.3f}): the env ends an "
+                f"episode on failure, so ending early pays there (a shift of +{-low:.3f} or more removes it)"
+            }
+        return {}
+    before = semantic if terminal is None else semantic[~np.asarray(terminal, dtype=bool)]
+    above = before > 0
+    if above.any():
+        high = float(before.max())
+        return {
+            "stalls": f"{above.mean():.0%} of the states before success score above 0 (up to {high:.3f}): the env "
+            f"ends an episode on success, so putting it off pays (a shift of {-high:.3f} or less removes it)"
+        }
+    return {}
+
+
+def suggested_shift(semantic: np.ndarray, termination: str | None, terminal: np.ndarray | None = None) -> float:
+    """The smallest shift that passes the termination check, with 1% of the reward's range to spare; 0 where
+    none is needed."""
+    if not termination_failures(semantic, termination, terminal):
+        return 0.0
+    spare = 0.01 * max(float(np.ptp(semantic)), 1e-3)
+    if termination == "failure":
+        return -float(semantic.min()) + spare
+    before = semantic if terminal is None else semantic[~np.asarray(terminal, dtype=bool)]
+    return -float(before.max()) - spare
+
+
 def verdict_of(failures: dict[str, str]) -> tuple[str, list[str]]:
     """`ok`, or the failing checks joined by '+', with one reason each."""
     if not failures:
@@ -91,18 +153,26 @@ class SampleJudgement:
     rest_share: float | None = None  # share of the samples scoring below the rest state
     rest_physical_share: float | None = None
     goal_excess: float | None = None
+    termination: str | None = None  # how the env ends an episode, where it does: "failure" or "success"
     verdict: str = "ok"
     reasons: list[str] = field(default_factory=list)
 
 
 def judge_samples(
-    semantic: np.ndarray, physical: np.ndarray, *, rest_index: int | None = None, goal_index: int | None = None
+    semantic: np.ndarray,
+    physical: np.ndarray,
+    *,
+    rest_index: int | None = None,
+    goal_index: int | None = None,
+    termination: str | None = None,
+    terminal: np.ndarray | None = None,
 ) -> SampleJudgement:
-    """Rank agreement and the trap, goal-at-the-top, flatness and weakness checks over sample states."""
+    """Rank agreement and the trap, goal-at-the-top, flatness, weakness and termination checks over sample states
+    (`termination`: how the env ends an episode, where it does; `terminal`: which samples ended one)."""
     from linguafluid.spec.correlation import rank_correlations  # scipy: only where states are judged
 
     tau, rho = rank_correlations(semantic, physical)
-    judged = SampleJudgement(kendall_tau=tau, spearman_rho=rho, spread=float(np.std(semantic)))
+    judged = SampleJudgement(kendall_tau=tau, spearman_rho=rho, spread=float(np.std(semantic)), termination=termination)
     failures: dict[str, str] = {}
     if rest_index is not None:
         judged.rest_share = share_below(semantic, float(semantic[rest_index]))
@@ -129,5 +199,6 @@ def judge_samples(
         failures["flat"] = f"the reward hardly varies (std {judged.spread:.2e})"
     if not math.isnan(tau) and tau < MIN_TAU:
         failures["weak"] = f"it ranks the states with tau {tau:.2f} (needs {MIN_TAU})"
+    failures.update(termination_failures(semantic, termination, terminal))
     judged.verdict, judged.reasons = verdict_of(failures)
     return judged

@@ -88,7 +88,7 @@ class RewardSpec(_Strict):
     @classmethod
     def from_config(cls, config: Mapping[str, Any]) -> RewardSpec:
         """The reward part of a task config (goal, template, reward_transform, embedder.model), or a spec itself."""
-        if "reward_transform" in config or "task" in config:
+        if "reward_transform" in config or "task" in config or "env" in config:
             embedder = config.get("embedder") or {}
             config = {
                 "goal": config.get("goal"),

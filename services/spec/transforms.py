@@ -9,6 +9,11 @@
               b (baseline prompt), d = g - b, P = alpha d d^T / |d|^2 + (1 - alpha) I, r = 1 - |(x - g) P|^2 / 2;
               alpha = 0 gives back the raw cosine (up to the factor 1 - |x - g|^2 / 2 = cos).
 
+Any kind takes a `shift`, a constant added to every reward (default 0). It changes no ranking, only the sign where
+that matters: on an env that ends an episode on failure (CartPole) a reward below 0 anywhere makes ending early
+pay, on one that ends it on success (MountainCar, Acrobot) a reward above 0 before success makes waiting pay. The
+judging checks (`quits`, `stalls`) say which shift removes either; proposals set it.
+
 A transform names the anchor sentences it needs beside the goal (`anchors`) and maps the unit vectors of the goal,
 the anchors and the states to rewards (`apply`): whoever holds vectors (the embedder, a test) embeds
 [goal, *anchors, *states] in one pass and applies it. Pure numpy: no torch, no HTTP.
@@ -20,6 +25,8 @@ from typing import Literal, Protocol
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+MAX_SHIFT = 10.0  # cosines lie in [-1, 1] and every transform's rewards within a few units: a larger shift is a typo
 
 
 class TransformError(ValueError):
@@ -52,6 +59,7 @@ class TransformSpec(BaseModel):
     worst: str | None = Field(default=None, min_length=1)  # minmax: a sentence of the worst state
     baseline: str | None = Field(default=None, min_length=1)  # projection: the baseline; contrast: the anti-goal
     alpha: float = Field(default=0.5, ge=0, le=1)
+    shift: float = Field(default=0.0, ge=-MAX_SHIFT, le=MAX_SHIFT, allow_inf_nan=False)  # added to every reward
 
     @model_validator(mode="after")
     def _has_its_anchors(self) -> TransformSpec:
@@ -64,9 +72,14 @@ class TransformSpec(BaseModel):
     def canonical(self) -> dict[str, object]:
         """Only the fields this kind reads: two specs that score alike compare (and hash) alike."""
         used = {"raw": (), "minmax": ("best", "worst"), "contrast": ("baseline",), "projection": ("baseline", "alpha")}
-        return {"kind": self.kind, **{name: getattr(self, name) for name in used[self.kind]}}
+        shifted = {"shift": self.shift} if self.shift else {}  # a spec without one keeps the id it always had
+        return {"kind": self.kind, **{name: getattr(self, name) for name in used[self.kind]}, **shifted}
 
     def build(self) -> RewardTransform:
+        unshifted = self._build_kind()
+        return Shifted(unshifted, self.shift) if self.shift else unshifted
+
+    def _build_kind(self) -> RewardTransform:
         if self.kind == "raw":
             return RawCosine()
         if self.kind == "minmax":
@@ -126,3 +139,15 @@ class GoalBaselineProjection:
         along = (residual @ direction)[:, None] * direction[None, :] / norm2
         projected = self.alpha * along + (1 - self.alpha) * residual  # (x - g) P, P symmetric
         return 1.0 - 0.5 * np.sum(projected**2, axis=1)
+
+
+class Shifted:
+    """Another transform's rewards plus a constant."""
+
+    def __init__(self, inner: RewardTransform, shift: float) -> None:
+        self.inner, self.shift = inner, shift
+        self.anchors = inner.anchors
+        self.name = f"{inner.name}{shift:+g}"
+
+    def apply(self, goal: np.ndarray, anchors: np.ndarray, states: np.ndarray) -> np.ndarray:
+        return self.inner.apply(goal, anchors, states) + self.shift

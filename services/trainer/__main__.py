@@ -12,7 +12,7 @@ from linguafluid.client import EmbedderUnavailableError, RewardRequestError
 from linguafluid.settings import TrainerSettings
 from linguafluid.spec.templates import TemplateError
 from linguafluid.spec.transforms import TransformError
-from linguafluid.trainer.config import ConfigError
+from linguafluid.trainer.config import ConfigError, EmbedderClientConfig
 from linguafluid.trainer.records import RecordError
 from linguafluid.trainer.remote import WorkerError
 
@@ -133,6 +133,50 @@ def _prompts(args: argparse.Namespace) -> None:
     print(f"report, JSON and plots in {out}")
 
 
+def _propose(args: argparse.Namespace) -> None:
+    from datetime import UTC, datetime
+
+    from linguafluid.sim.tasks import derived_task_name, parse_make_argument
+    from linguafluid.spec.proposals import ProposalError, parse_quantity
+    from linguafluid.trainer.prompts.propose import propose, write_proposals
+    from linguafluid.trainer.reward import client_from_config
+
+    try:
+        quantities = [parse_quantity(text) for text in args.quantity]
+        env_kwargs = dict(parse_make_argument(item) for item in args.env)
+    except ValueError as error:
+        raise ConfigError(str(error)) from None
+    client = client_from_config(EmbedderClientConfig(model=args.model, timeout_s=600.0), url=args.embedder)
+    try:
+        run = propose(
+            args.env_id,
+            args.goal,
+            quantities,
+            client=client,
+            imports=args.imports,
+            env_kwargs=env_kwargs,
+            rollout_steps=args.rollout_steps,
+            states=args.states,
+            seed=args.seed,
+            termination=args.termination,
+            proxy=args.proxy,
+            model=args.model,
+        )
+    except ProposalError as error:
+        raise ConfigError(str(error)) from None
+    finally:
+        client.close()
+    stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
+    out = write_proposals(
+        args.out or Path("prompts") / f"{derived_task_name(run.env_id)}__proposals__{stamp}",
+        run,
+        args.imports,
+        env_kwargs,
+    )
+    print((out / "report.md").read_text())
+    print(f"the winner as a config: {out / 'config.yaml'}\nall candidates: {out / 'proposals.json'}")
+
+
 def _compare(args: argparse.Namespace) -> None:
     from linguafluid.trainer.compare import load_evals, paper_table
 
@@ -181,11 +225,10 @@ def main(argv: list[str] | None = None) -> None:
     evaluate_cmd.set_defaults(handler=_evaluate)
 
     prompts_cmd = sub.add_parser(
-        "prompts", help="judge semantic rewards (model, goal, template, transform) before training"
+        "prompts",
+        help="judge semantic rewards (model, goal, template, transform) before training; `prompts propose` writes them",
     )
-    prompts_cmd.add_argument(
-        "--config", type=Path, required=True, help="the task; its own reward is the first candidate"
-    )
+    prompts_cmd.add_argument("--config", type=Path, help="the task; its own reward is the first candidate")
     prompts_cmd.add_argument(
         "--candidates", type=Path, default=None, help="YAML list of candidates (instead of the below)"
     )
@@ -205,12 +248,44 @@ def main(argv: list[str] | None = None) -> None:
     prompts_cmd.add_argument("--out", type=Path, default=None, help="default: prompts/<task>__<stamp>")
     prompts_cmd.add_argument("--embedder", default=None, help="embedder URL (default: $LF_EMBEDDER_URL or config)")
     prompts_cmd.set_defaults(handler=_prompts)
+    prompts_sub = prompts_cmd.add_subparsers(dest="prompts_command")
+    propose_cmd = prompts_sub.add_parser(
+        "propose", help="candidate specs from named quantities, judged and ranked; the winner as a config"
+    )
+    propose_cmd.add_argument("--env-id", required=True, help="any registered Gymnasium id, e.g. Acrobot-v1")
+    propose_cmd.add_argument("--goal", required=True, help='the goal sentence, e.g. "The tip is high above the bar"')
+    propose_cmd.add_argument(
+        "--quantity",
+        action="append",
+        default=[],
+        metavar="NAME=EXPR[@TARGET]",
+        help="a quantity over obs/info in the template grammar, and the value it should reach (repeatable; "
+        "default: obs[i] of each observation component, at most 6)",
+    )
+    propose_cmd.add_argument("--import", dest="imports", action="append", default=[], metavar="MODULE")
+    propose_cmd.add_argument("--env", action="append", default=[], metavar="KEY=VALUE", help="env make argument")
+    propose_cmd.add_argument(
+        "--termination",
+        choices=("auto", "failure", "success", "none"),
+        default="auto",
+        help="how the env ends an episode early (default: detected from the rollouts)",
+    )
+    propose_cmd.add_argument("--proxy", default=None, metavar="EXPR", help="judge against this, not the env's reward")
+    propose_cmd.add_argument("--rollout-steps", type=int, default=12000, help="rollout steps sampled (default 12000)")
+    propose_cmd.add_argument("--states", type=int, default=600, help="states the candidates are judged on (600)")
+    propose_cmd.add_argument("--seed", type=int, default=0)
+    propose_cmd.add_argument("--model", default=None, help="served model (default: the embedder's)")
+    propose_cmd.add_argument("--out", type=Path, default=None, help="default: prompts/<env>__proposals__<stamp>")
+    propose_cmd.add_argument("--embedder", default=None, help="embedder URL (default: $LF_EMBEDDER_URL or local)")
+    propose_cmd.set_defaults(handler=_propose)
 
     compare_cmd = sub.add_parser("compare", help="the paper's table from evaluated runs")
     compare_cmd.add_argument("runs", type=Path, nargs="+")
     compare_cmd.set_defaults(handler=_compare)
 
     args = parser.parse_args(argv)
+    if args.command == "prompts" and args.prompts_command is None and args.config is None:
+        prompts_cmd.error("prompts needs --config (judge a config's reward), or `prompts propose` (write them)")
     if args.command in ("train", "run") and args.config is None and getattr(args, "resume", None) is None:
         parser.error(f"{args.command} needs --config" + (" (or --resume RUN)" if args.command == "train" else ""))
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(name)s: %(message)s")

@@ -45,6 +45,7 @@ class Step:
     obs: np.ndarray
     reward: float
     info: dict[str, Any]
+    terminated: bool = False  # the episode ended here before its time limit (on failure, or on success)
 
 
 def episode_steps(env: gym.Env, act: Callable[[Any], Any], seed: int) -> Iterator[Step]:
@@ -55,7 +56,7 @@ def episode_steps(env: gym.Env, act: Callable[[Any], Any], seed: int) -> Iterato
     while not done:
         action = act(obs)
         obs, reward, terminated, truncated, info = env.step(action)
-        yield Step(action, np.asarray(obs), float(reward), info)
+        yield Step(action, np.asarray(obs), float(reward), info, bool(terminated))
         done = terminated or truncated
 
 

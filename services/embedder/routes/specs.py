@@ -5,6 +5,7 @@ GET  /v1/specs                 every registered spec
 GET  /v1/specs/{id}            one spec
 POST /v1/specs/{id}/rewards    {observations, infos?} -> {rewards, sentences, model, precision}
 POST /v1/specs/{id}/check      sample states + physical rewards -> tau, rho, the lab's checks, a verdict
+POST /v1/proposals             quantities, sample states + physical rewards -> ranked candidate specs (proposals.py)
 """
 
 from __future__ import annotations
@@ -37,7 +38,7 @@ from linguafluid.proto.rest import (
     SpecRewardsResponse,
 )
 from linguafluid.spec import RewardSpec, TemplateError
-from linguafluid.spec.judging import judge_samples
+from linguafluid.spec.judging import judge_samples, suggested_shift
 
 router = APIRouter(prefix="/v1/specs", tags=["reward specs"])
 
@@ -189,9 +190,17 @@ async def check_spec(
     for name, index in (("rest_index", body.rest_index), ("goal_index", body.goal_index)):
         if index is not None and index >= rows:
             raise ApiError(422, "invalid_request", f"{name}: {index} is not a sample (there are {rows})")
+    if body.terminal is not None and len(body.terminal) != rows:
+        raise ApiError(422, "invalid_request", f"terminal: {len(body.terminal)} flags for {rows} observations")
     runtime, rewards, sentences = await _score(state, entry, body)
+    terminal = np.asarray(body.terminal, dtype=bool) if body.terminal is not None else None
     judged = judge_samples(
-        rewards, np.asarray(body.physical_rewards), rest_index=body.rest_index, goal_index=body.goal_index
+        rewards,
+        np.asarray(body.physical_rewards),
+        rest_index=body.rest_index,
+        goal_index=body.goal_index,
+        termination=body.termination,
+        terminal=terminal,
     )
     return _json(
         SpecCheckResponse(
@@ -206,6 +215,8 @@ async def check_spec(
             rest_share=judged.rest_share,
             rest_physical_share=judged.rest_physical_share,
             goal_excess=judged.goal_excess,
+            termination=body.termination,
+            suggested_shift=suggested_shift(rewards, body.termination, terminal),
             verdict=judged.verdict,
             reasons=judged.reasons,
         )

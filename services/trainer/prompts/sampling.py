@@ -1,14 +1,16 @@
-"""The lab's states: a grid over the task's state box, and states from seeded rollouts of random, zero-action
-and trained policies, each with its physical reward."""
+"""The lab's states: a grid over the task's state box, and states from seeded rollouts of random, zero-action,
+held-random and trained policies, each with its physical reward and whether its step ended the episode."""
 
 from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import gymnasium as gym
 import numpy as np
 from linguafluid.sim.state_boxes import StateBox
 from linguafluid.trainer.config import TaskConfig
@@ -17,6 +19,9 @@ from linguafluid.trainer.evaluate import episode_steps, load_policy
 from tqdm import tqdm
 
 ROLLOUT_POLICIES = ("random", "zero")
+# A random action held for a random number of steps (mean HOLD_STEPS): it drifts much further than per-step noise,
+# far enough to reach MountainCar's flag or Acrobot's bar now and then, so rollouts show how an env terminates.
+HOLD_STEPS = 8  # Acrobot and MountainCarContinuous reach their goals most often from 10,000 steps at 8 (of 4-50)
 
 
 @dataclass
@@ -24,8 +29,9 @@ class StateSample:
     obs: np.ndarray
     info: dict[str, Any]
     physical: float
-    policy: str  # "grid", "random", "zero", "trained"
+    policy: str  # "grid", "random", "zero", "held", "trained"
     point: dict[str, float] | None = None  # the state box coordinates, for grid states
+    terminated: bool = False  # this step ended its episode before the time limit
 
 
 def box_samples(box: StateBox, per_axis: int) -> list[StateSample]:
@@ -50,28 +56,59 @@ def collect_states(
     run: Path | None = None,
     seed: int = 0,
 ) -> list[StateSample]:
-    """About `count` states, shared among the policies, from seeded episodes."""
-    env = make_env(config)
-    env.action_space.seed(seed)
-    actors: dict[str, Any] = {
-        "random": lambda obs: env.action_space.sample(),
-        "zero": lambda obs: np.zeros(env.action_space.shape, dtype=env.action_space.dtype),
+    """About `count` states, shared among the policies (and a trained policy's, with `run`), from seeded episodes
+    of the config's env."""
+    model = load_policy(run / "model.zip") if run is not None else None
+    trained = (lambda obs: model.predict(obs, deterministic=True)[0]) if model is not None else None
+    return rollout_states(lambda: make_env(config), count, policies=policies, trained=trained, seed=seed)
+
+
+def rollout_states(
+    make: Callable[[], gym.Env],
+    count: int,
+    *,
+    policies: tuple[str, ...] = ROLLOUT_POLICIES,
+    trained: Callable[[Any], Any] | None = None,
+    seed: int = 0,
+) -> list[StateSample]:
+    """About `count` states from seeded episodes of `make()`'s env, shared among `policies` ("random", "zero",
+    "held") and `trained`, where given."""
+    env = make()
+    space = env.action_space
+    space.seed(seed)
+    hold = np.random.default_rng(seed)
+    held: dict[str, Any] = {"action": None, "left": 0}
+
+    def held_random(obs: Any) -> Any:
+        if held["left"] <= 0:
+            held["action"], held["left"] = space.sample(), int(hold.geometric(1.0 / HOLD_STEPS))
+        held["left"] -= 1
+        return held["action"]
+
+    actors: dict[str, Callable[[Any], Any]] = {
+        "random": lambda obs: space.sample(),
+        "zero": lambda obs: _zero_action(space),
+        "held": held_random,
     }
+    unknown = set(policies) - set(actors)
+    if unknown:
+        raise ValueError(f"unknown rollout policies {sorted(unknown)}; known: {', '.join(actors)}")
     chosen = list(policies)
-    if run is not None:
-        model = load_policy(run / "model.zip")
-        actors["trained"] = lambda obs: model.predict(obs, deterministic=True)[0]
+    if trained is not None:
+        actors["trained"] = trained
         chosen.append("trained")
     samples: list[StateSample] = []
     per_policy = math.ceil(count / len(chosen))
     episode = 0
-    bar = tqdm(total=per_policy * len(chosen), desc=f"collecting {config.task} states", unit="state", disable=None)
+    name = getattr(env.spec, "id", "env")
+    bar = tqdm(total=per_policy * len(chosen), desc=f"collecting {name} states", unit="state", disable=None)
     try:
         for policy in chosen:
             collected = 0
             while collected < per_policy:
+                held["left"] = 0
                 for step in episode_steps(env, actors[policy], seed + episode):
-                    samples.append(StateSample(step.obs, step.info, step.reward, policy))
+                    samples.append(StateSample(step.obs, step.info, step.reward, policy, terminated=step.terminated))
                     collected += 1
                     bar.update()
                     if collected >= per_policy:
@@ -81,6 +118,15 @@ def collect_states(
         bar.close()
         env.close()
     return samples
+
+
+def _zero_action(space: gym.Space) -> Any:
+    """The action that does nothing where there is one: zeros of a Box; a discrete space's first action."""
+    if isinstance(space, gym.spaces.Box):
+        return np.zeros(space.shape, dtype=space.dtype)
+    if isinstance(space, gym.spaces.Discrete):
+        return space.start
+    return np.asarray(space.start if hasattr(space, "start") else np.zeros(space.shape), dtype=space.dtype)
 
 
 def policies_in(samples: list[StateSample]) -> list[str]:

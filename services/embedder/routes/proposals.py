@@ -1,0 +1,92 @@
+"""`POST /v1/proposals`: candidate reward specs from a goal, named quantities and sample states with the client's
+own rewards, each judged on the samples and ranked (`linguafluid.spec.proposals`), so a client in any language gets
+what `linguafluid prompts propose` gives. Nothing is registered: `POST /v1/specs` with a proposal's `spec` does
+that, under the proposal's `id`."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from fastapi import APIRouter, Depends, Request, Response
+from linguafluid.embedder.deps import (
+    ERROR_RESPONSES,
+    check_texts,
+    documented_body,
+    get_runtime,
+    get_state,
+    json_body,
+    transform_rewards,
+)
+from linguafluid.embedder.errors import ApiError
+from linguafluid.proto.rest import ProposalRecord, ProposalRequest, ProposalResponse
+from linguafluid.spec import TemplateError
+from linguafluid.spec.proposals import ProposalError, Quantity, build_candidates, observation_quantities, rank
+
+router = APIRouter(prefix="/v1/proposals", tags=["reward specs"])
+
+
+@router.post(
+    "", response_model=ProposalResponse, responses=ERROR_RESPONSES, openapi_extra=documented_body(ProposalRequest)
+)  # type: ignore[arg-type]
+async def propose(
+    request: Request,
+    body: ProposalRequest = Depends(json_body(ProposalRequest)),  # noqa: B008 (FastAPI's dependency idiom)
+) -> Response:
+    state = get_state(request)
+    runtime = get_runtime(state, body.model)
+    rows = len(body.observations)
+    if rows > state.settings.max_texts:
+        raise ApiError(413, "payload_too_large", f"observations: {rows} states, limit {state.settings.max_texts}")
+    for name, values in (
+        ("infos", body.infos),
+        ("physical_rewards", body.physical_rewards),
+        ("terminal", body.terminal),
+    ):
+        if values is not None and len(values) != rows:
+            raise ApiError(422, "invalid_request", f"{name}: {len(values)} for {rows} observations")
+    if not all(math.isfinite(r) for r in body.physical_rewards):
+        raise ApiError(422, "invalid_request", "physical_rewards: every reward must be finite")
+    try:
+        observations = np.array(body.observations, dtype=np.float64)
+    except (OverflowError, ValueError):
+        raise ApiError(422, "invalid_request", "observations: rows of finite numbers, all of one length") from None
+    if not np.isfinite(observations).all():
+        raise ApiError(
+            422,
+            "invalid_request",
+            f"observations[{int(np.argmin(np.isfinite(observations).all(1)))}]: not finite (NaN or infinite)",
+        )
+    check_texts(state, [body.goal], "goal")
+    quantities = [
+        Quantity(q.name, q.expression, None if q.target is None else float(q.target)) for q in body.quantities
+    ]
+    try:
+        proposals = build_candidates(
+            body.goal,
+            quantities or observation_quantities(observations.shape[1]),
+            observations,
+            [dict(info) for info in body.infos] if body.infos is not None else None,
+            np.asarray(body.physical_rewards, dtype=np.float64),
+            model=runtime.name,
+            termination=body.termination,
+            terminal=np.asarray(body.terminal, dtype=bool) if body.terminal is not None else None,
+        )
+    except (ProposalError, TemplateError) as error:
+        raise ApiError(422, "invalid_request", f"quantities: {error}") from error
+    rewards = []
+    for candidate in proposals.candidates:
+        distinct = candidate.sentences
+        check_texts(state, distinct, "sentences")
+        scores, _ = await transform_rewards(runtime, candidate.spec.goal, distinct, candidate.spec.transform.build())
+        by_sentence = dict(zip(distinct, scores.tolist(), strict=True))
+        rewards.append(np.array([by_sentence[d] for d in candidate.descriptions]))
+    ranked = rank(proposals, rewards)
+    answer = ProposalResponse(
+        model=runtime.name,
+        precision=runtime.precision,
+        termination=body.termination,
+        unexplained_by_quantities=proposals.unexplained_by_quantities,
+        proposals=[ProposalRecord.model_validate(candidate.summary()) for candidate in ranked],
+    )
+    return Response(answer.model_dump_json(), media_type="application/json")

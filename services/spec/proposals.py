@@ -1,0 +1,414 @@
+"""Proposals: reward specs written from named quantities alone, then judged and ranked, so that a template for a
+new task is found rather than written.
+
+From a goal sentence, quantities (`NAME=EXPR[@TARGET]`: an expression over `obs`/`info` in the template grammar,
+and optionally the value it should reach) and sample states with the env's own (proxy) rewards:
+
+1. **Ladders.** Each quantity becomes words: with a target, its distance to the target ("at its target", "near
+   its target", ..., "very far from its target"); without one, its level ("very low" ... "very high").
+   Granularities of 3, 5 and 7 words, each placed two ways over the sampled states: by quantiles (every word
+   holds an equal share of the samples: resolution where random play goes) and by range (distance edges at (i/k)^2
+   of the sampled distances' 95th percentile, so "at its target" means near in absolute terms however rarely
+   random play gets there; level edges evenly between the 5th and 95th percentiles). And the plain number
+   (`{value:.2f}`).
+2. **Goals.** The user's goal sentence, and the template's own sentence of the best words (the target's words; for
+   a level, the end the proxy reward prefers).
+3. **Transforms.** Raw cosine; contrast with, and goal-baseline projection against, the sentence of the worst
+   words (the baseline: what to leave).
+4. **Termination.** Where the env ends episodes on failure or on success, each candidate gets the smallest shift
+   that passes the `quits` / `stalls` check (`judging.suggested_shift`), so no proposal pays for ending early or
+   for waiting.
+5. **Judging and ranking.** Every candidate goes through `judging.judge_samples`; `ok` verdicts first, then fewer
+   failed checks, then Kendall's tau-a against the proxy reward (ties count against: a coarse ladder that orders
+   its few levels rightly but cannot tell most states apart ranks below a finer one).
+
+Beside each candidate: how much of the proxy reward's variance its words leave unexplained (the variance within
+states that share a sentence, which no reward built on those words can tell apart), and for the proposal as a
+whole, how much the quantities themselves leave (a least-squares fit of the proxy on each quantity and its square):
+an env's reward that charges for what the quantities do not show (effort, an action cost) shows up there.
+
+Pure numpy: the caller scores each candidate's distinct sentences (`Candidate.sentences`) through whatever embeds
+them (the embedder's `/reward` over HTTP, or the service itself for `POST /v1/proposals`) and hands the rewards to
+`rank`.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import re
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from linguafluid.spec.correlation import kendall_tau_a
+from linguafluid.spec.judging import SampleJudgement, judge_samples, suggested_shift
+from linguafluid.spec.reward_spec import RewardSpec, TemplateSpec
+from linguafluid.spec.templates import StateTemplate, TemplateError
+from linguafluid.spec.transforms import TransformSpec
+
+GRANULARITIES = (3, 5, 7)
+MAX_QUANTITIES = 4  # words for more than four quantities make long sentences and thousands of combinations
+MAX_OBSERVATION_QUANTITIES = 6  # obs[i] quantities proposed where none are named
+PROJECTION_ALPHA = 0.5
+FAR_QUANTILE = 0.95  # the distance to a target that counts as far: robust to a few outlying samples
+
+DISTANCE_WORDS = {
+    3: ("at its target", "near its target", "far from its target"),
+    5: ("at its target", "very near its target", "near its target", "far from its target", "very far from its target"),
+    7: (
+        "at its target",
+        "very near its target",
+        "near its target",
+        "fairly near its target",
+        "fairly far from its target",
+        "far from its target",
+        "very far from its target",
+    ),
+}
+LEVEL_WORDS = {
+    3: ("low", "moderate", "high"),
+    5: ("very low", "low", "moderate", "high", "very high"),
+    7: ("extremely low", "very low", "low", "moderate", "high", "very high", "extremely high"),
+}
+_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]{0,63}$")
+
+
+class ProposalError(ValueError):
+    """The quantities or samples cannot make proposals (a malformed quantity, one that is constant)."""
+
+
+@dataclass(frozen=True)
+class Quantity:
+    """A named number of a state: `expression` over obs/info, and the value it should reach, if any."""
+
+    name: str
+    expression: str
+    target: float | None = None
+
+    @property
+    def field(self) -> str:
+        """Its name as a template's field: `obs[2]` -> `obs_2`."""
+        return re.sub(r"\W", "_", self.name).strip("_")
+
+    @property
+    def words(self) -> str:
+        """How a sentence names it: `pole_angle` -> "pole angle", `obs[2]` -> "observation 2"."""
+        match = re.fullmatch(r"obs\[(\d+)\]", self.name)
+        return f"observation {match.group(1)}" if match else self.name.replace("_", " ")
+
+
+def parse_quantity(text: str) -> Quantity:
+    """`NAME=EXPR` or `NAME=EXPR@TARGET` (the CLI's `--quantity`)."""
+    name, sep, rest = text.partition("=")
+    if not sep or not _NAME.match(name.strip()):
+        raise ProposalError(f"--quantity takes NAME=EXPR[@TARGET] with NAME a word of at most 64 characters: {text!r}")
+    expression, at, target = rest.rpartition("@") if "@" in rest else (rest, "", "")
+    try:
+        value = float(target) if at else None
+    except ValueError:
+        raise ProposalError(f"quantity {name!r}: the target {target!r} is not a number") from None
+    return Quantity(name.strip(), expression.strip(), value)
+
+
+def observation_quantities(size: int) -> list[Quantity]:
+    """Quantities from the observation alone where the user names none: `obs[i]`, levels without targets."""
+    return [Quantity(f"obs[{i}]", f"obs[{i}]") for i in range(min(size, MAX_OBSERVATION_QUANTITIES))]
+
+
+@dataclass
+class Candidate:
+    """One proposed spec, and what it was built from and judged with."""
+
+    name: str
+    spec: RewardSpec
+    descriptions: list[str]  # each sample's sentence
+    unexplained_by_words: float  # share of the proxy's variance within states that share a sentence
+    judgement: SampleJudgement | None = None
+    tau_a: float = math.nan  # the ranking's key (correlation.kendall_tau_a)
+    rank: int = 0
+
+    @property
+    def sentences(self) -> list[str]:
+        """The distinct sentences to embed, in first-seen order."""
+        return list(dict.fromkeys(self.descriptions))
+
+    def summary(self) -> dict[str, Any]:
+        judged = self.judgement
+        return {
+            "rank": self.rank,
+            "name": self.name,
+            "id": self.spec.id,
+            "spec": self.spec.model_dump(exclude_none=True),
+            "verdict": judged.verdict if judged else None,
+            "reasons": judged.reasons if judged else [],
+            "kendall_tau": _finite(judged.kendall_tau) if judged else None,
+            "kendall_tau_a": _finite(self.tau_a),
+            "spearman_rho": _finite(judged.spearman_rho) if judged else None,
+            "spread": judged.spread if judged else None,
+            "distinct_sentences": len(self.sentences),
+            "unexplained_by_words": self.unexplained_by_words,
+        }
+
+
+@dataclass
+class ProposalSet:
+    """Every candidate for one task, and what is known about its samples."""
+
+    goal: str
+    quantities: list[Quantity]
+    candidates: list[Candidate]
+    unexplained_by_quantities: float
+    termination: str | None
+    physical: np.ndarray = field(repr=False)
+    terminal: np.ndarray | None = field(repr=False, default=None)
+
+
+def quantity_values(quantities: Sequence[Quantity], observations: np.ndarray, infos: Sequence[Mapping]) -> np.ndarray:
+    """(samples, quantities): each quantity of each sample, through the template grammar's evaluator."""
+    names = [q.field for q in quantities]
+    template = StateTemplate(" ".join(f"{{{name}}}" for name in names), {q.field: q.expression for q in quantities})
+    try:
+        rows = [template.values(obs, info) for obs, info in zip(observations, infos, strict=True)]
+    except TemplateError as error:
+        raise ProposalError(str(error)) from None
+    return np.array([[row[name] for name in names] for row in rows], dtype=np.float64)
+
+
+def unexplained_by_groups(physical: np.ndarray, groups: Sequence[str]) -> float:
+    """The share of `physical`'s variance left within groups (0: the groups explain it all)."""
+    total = float(np.sum((physical - physical.mean()) ** 2))
+    if total == 0.0:
+        return 0.0
+    index = {name: i for i, name in enumerate(dict.fromkeys(groups))}
+    labels = np.array([index[g] for g in groups])
+    means = np.bincount(labels, weights=physical) / np.bincount(labels)
+    return float(np.sum((physical - means[labels]) ** 2)) / total
+
+
+def unexplained_by_fit(physical: np.ndarray, values: np.ndarray) -> float:
+    """1 - R^2 of a least-squares fit of `physical` on each quantity and its square."""
+    total = float(np.sum((physical - physical.mean()) ** 2))
+    if total == 0.0:
+        return 0.0
+    design = np.column_stack([np.ones(len(physical)), values, values**2])
+    coefficients, *_ = np.linalg.lstsq(design, physical, rcond=None)
+    return float(np.clip(np.sum((physical - design @ coefficients) ** 2) / total, 0.0, 1.0))
+
+
+@dataclass(frozen=True)
+class _Ladder:
+    """One quantity's words at one granularity: the label over it, and its best and worst words."""
+
+    expression: str  # the quantity the label is over (a distance to the target, or the quantity itself)
+    edges: list[float]
+    names: list[str]
+    best: str
+    worst: str
+
+
+PLACEMENTS = ("quantiles", "range")
+
+
+def _ladder(quantity: Quantity, values: np.ndarray, physical: np.ndarray, words: int, placement: str) -> _Ladder | None:
+    shares = [i / words for i in range(1, words)]
+    if quantity.target is not None:
+        distance = np.abs(values - quantity.target)
+        far = float(np.quantile(distance, FAR_QUANTILE))
+        cuts = np.quantile(distance, shares) if placement == "quantiles" else np.array([far * f**2 for f in shares])
+        edges = _strict_edges(cuts)
+        if not edges:
+            return None
+        names = _spread_words(DISTANCE_WORDS[words], len(edges) + 1)
+        expression = f"abs({quantity.expression} - ({quantity.target!r}))"
+        return _Ladder(expression, edges, names, best=names[0], worst=names[-1])
+    if placement == "quantiles":
+        cuts = np.quantile(values, shares)
+    else:
+        low, high = np.quantile(values, [1 - FAR_QUANTILE, FAR_QUANTILE])
+        cuts = low + (high - low) * np.array(shares)
+    edges = _strict_edges(cuts)
+    if not edges:
+        return None
+    names = _spread_words(LEVEL_WORDS[words], len(edges) + 1)
+    higher_is_better = _correlation_sign(values, physical) >= 0
+    best, worst = (names[-1], names[0]) if higher_is_better else (names[0], names[-1])
+    return _Ladder(quantity.expression, edges, names, best=best, worst=worst)
+
+
+def _strict_edges(edges: np.ndarray) -> list[float]:
+    """Quantile edges as strictly increasing floats (a quantity that takes few values gives repeated quantiles)."""
+    kept: list[float] = []
+    for edge in edges.tolist():
+        if math.isfinite(edge) and (not kept or edge > kept[-1]):
+            kept.append(float(edge))
+    return kept
+
+
+def _spread_words(words: Sequence[str], count: int) -> list[str]:
+    """`count` of the words, spread from the first to the last (fewer bins than words where quantiles repeat)."""
+    if count >= len(words):
+        return list(words)
+    return [words[round(i * (len(words) - 1) / (count - 1))] for i in range(count)]
+
+
+def _correlation_sign(values: np.ndarray, physical: np.ndarray) -> float:
+    if np.ptp(values) == 0 or np.ptp(physical) == 0:
+        return 0.0
+    return float(np.sign(np.corrcoef(values, physical)[0, 1]))
+
+
+def _sentence(quantities: Sequence[Quantity], words: Sequence[str]) -> str:
+    parts = [f"the {q.words} is {w}" for q, w in zip(quantities, words, strict=True)]
+    text = ", ".join(parts[:-1]) + (" and " if len(parts) > 1 else "") + parts[-1]
+    return text[0].upper() + text[1:]
+
+
+def _format(quantities: Sequence[Quantity], fields: Sequence[str]) -> str:
+    return _sentence(quantities, [f"{{{f}}}" for f in fields])
+
+
+def _transforms(baseline: str) -> list[tuple[str, TransformSpec]]:
+    return [
+        ("raw", TransformSpec()),
+        ("contrast", TransformSpec(kind="contrast", baseline=baseline)),
+        ("projection", TransformSpec(kind="projection", baseline=baseline, alpha=PROJECTION_ALPHA)),
+    ]
+
+
+def build_candidates(
+    goal: str,
+    quantities: Sequence[Quantity],
+    observations: np.ndarray,
+    infos: Sequence[Mapping] | None,
+    physical: np.ndarray,
+    *,
+    model: str | None = None,
+    termination: str | None = None,
+    terminal: np.ndarray | None = None,
+) -> ProposalSet:
+    """Every candidate spec for these quantities over these samples (not yet scored: see `rank`)."""
+    if not quantities:
+        raise ProposalError("no quantities: name at least one (NAME=EXPR[@TARGET])")
+    if len(quantities) > MAX_QUANTITIES:
+        raise ProposalError(f"{len(quantities)} quantities, at most {MAX_QUANTITIES}")
+    if len({q.field for q in quantities}) != len(quantities):
+        raise ProposalError("quantity names must differ")
+    observations = np.asarray(observations, dtype=np.float64)
+    infos = list(infos) if infos is not None else [{} for _ in range(len(observations))]
+    physical = np.asarray(physical, dtype=np.float64)
+    if not (len(observations) == len(infos) == len(physical)) or len(physical) < 2:
+        raise ProposalError(
+            f"{len(observations)} observations, {len(infos)} infos and {len(physical)} physical rewards: "
+            "give the same number, at least 2"
+        )
+    values = quantity_values(quantities, observations, infos)
+    constant = [q.name for q, column in zip(quantities, values.T, strict=True) if np.ptp(column) == 0]
+    if constant:
+        raise ProposalError(f"quantities {constant} take one value over every sample: no words can rank by them")
+    candidates: list[Candidate] = []
+    for words, placement in itertools.product(GRANULARITIES, PLACEMENTS):
+        ladders = [_ladder(q, values[:, i], physical, words, placement) for i, q in enumerate(quantities)]
+        if any(ladder is None for ladder in ladders):
+            continue
+        fields = [f"{q.field}_words" for q in quantities]
+        template = TemplateSpec.model_validate(
+            {
+                "format": _format(quantities, fields),
+                "quantities": {f"{f}_value": ladder.expression for f, ladder in zip(fields, ladders, strict=True)},
+                "labels": {
+                    f: {"of": f"{f}_value", "edges": ladder.edges, "names": ladder.names}
+                    for f, ladder in zip(fields, ladders, strict=True)
+                },
+            }
+        )
+        baseline = _sentence(quantities, [ladder.worst for ladder in ladders])
+        own_goal = _sentence(quantities, [ladder.best for ladder in ladders])
+        for goal_name, goal_text in (("goal", goal), ("own goal", own_goal)):
+            for transform_name, transform in _transforms(baseline):
+                if goal_text == baseline:
+                    continue
+                spec = RewardSpec(goal=goal_text, template=template, transform=transform, model=model)
+                candidates.append(
+                    _candidate(
+                        f"{words} words by {placement}, {goal_name}, {transform_name}",
+                        spec,
+                        observations,
+                        infos,
+                        physical,
+                    )
+                )
+    numbers = [f"{q.field}_number" for q in quantities]
+    numeric = TemplateSpec.model_validate(
+        {
+            "format": _format(quantities, [f"{f}:.2f" for f in numbers]),
+            "quantities": {f: q.expression for f, q in zip(numbers, quantities, strict=True)},
+        }
+    )
+    worst_numbers = _sentence(quantities, [_worst_number(values[:, i], q, physical) for i, q in enumerate(quantities)])
+    for transform_name, transform in _transforms(worst_numbers):
+        spec = RewardSpec(goal=goal, template=numeric, transform=transform, model=model)
+        candidates.append(_candidate(f"numbers, goal, {transform_name}", spec, observations, infos, physical))
+    return ProposalSet(
+        goal=goal,
+        quantities=list(quantities),
+        candidates=candidates,
+        unexplained_by_quantities=unexplained_by_fit(physical, values),
+        termination=termination,
+        physical=physical,
+        terminal=None if terminal is None else np.asarray(terminal, dtype=bool),
+    )
+
+
+def _worst_number(values: np.ndarray, quantity: Quantity, physical: np.ndarray) -> str:
+    """The sampled value farthest from the target (or at the end the proxy dislikes), as the numbers write it."""
+    if quantity.target is not None:
+        value = values[np.argmax(np.abs(values - quantity.target))]
+    else:
+        value = values.min() if _correlation_sign(values, physical) >= 0 else values.max()
+    return f"{value:.2f}"
+
+
+def _candidate(
+    name: str, spec: RewardSpec, observations: np.ndarray, infos: Sequence[Mapping], physical: np.ndarray
+) -> Candidate:
+    descriptions = spec.template.build().describe_many(observations, infos)
+    return Candidate(name, spec, descriptions, unexplained_by_words=unexplained_by_groups(physical, descriptions))
+
+
+def rank(proposals: ProposalSet, rewards: Sequence[np.ndarray]) -> list[Candidate]:
+    """Judge each candidate on its rewards (one per sample, in `descriptions`' order, unshifted), shift it where
+    the env's termination asks, and return them best first with `rank` set (1 = best)."""
+    for candidate, semantic in zip(proposals.candidates, rewards, strict=True):
+        semantic = np.asarray(semantic, dtype=np.float64)
+        shift = _rounded_out(suggested_shift(semantic, proposals.termination, proposals.terminal))
+        if shift:
+            transform = candidate.spec.transform.model_copy(update={"shift": shift})
+            candidate.spec = candidate.spec.model_copy(update={"transform": transform})
+            semantic = semantic + shift
+        candidate.judgement = judge_samples(
+            semantic, proposals.physical, termination=proposals.termination, terminal=proposals.terminal
+        )
+        candidate.tau_a = kendall_tau_a(semantic, proposals.physical)
+    ordered = sorted(proposals.candidates, key=_order)
+    for position, candidate in enumerate(ordered, start=1):
+        candidate.rank = position
+    return ordered
+
+
+def _rounded_out(shift: float) -> float:
+    """A shift to 4 decimals, rounded away from 0 so that it still passes the check it was made for."""
+    scaled = shift * 1e4
+    return (math.ceil(scaled) if shift > 0 else math.floor(scaled)) / 1e4
+
+
+def _order(candidate: Candidate) -> tuple[bool, int, float]:
+    judged = candidate.judgement
+    assert judged is not None
+    tau = candidate.tau_a if not math.isnan(candidate.tau_a) else -math.inf
+    return judged.verdict != "ok", len(judged.reasons), -tau
+
+
+def _finite(value: float) -> float | None:
+    return None if math.isnan(value) else value

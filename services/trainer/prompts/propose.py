@@ -1,0 +1,281 @@
+"""`prompts propose`: reward specs for any Gymnasium env from a goal sentence and named quantities, judged and
+ranked (`linguafluid.spec.proposals`), the winner written as a config ready for `train`.
+
+The states come from seeded rollouts of a random and a held-random policy (`sampling.rollout_states`): all of
+them tell how the env terminates (`judging.termination_of`), an even subsample of them (every terminal state
+kept) is what the candidates are judged on. The proxy reward is the env's own, or an expression over obs/info;
+where the env's own is constant before termination (Acrobot's -1 a step, CartPole's +1) it ranks nothing, and the
+quantities' distance to their targets stands in for it (`target_distance`), said in the report.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+from linguafluid.client import RewardClient
+from linguafluid.sim.tasks import task_for
+from linguafluid.spec.judging import termination_of
+from linguafluid.spec.proposals import (
+    Candidate,
+    ProposalError,
+    ProposalSet,
+    Quantity,
+    build_candidates,
+    observation_quantities,
+    quantity_values,
+    rank,
+)
+from linguafluid.spec.templates import StateTemplate, TemplateError
+from linguafluid.trainer.config import ConfigError
+from linguafluid.trainer.prompts.sampling import StateSample, rollout_states
+from linguafluid.trainer.records import write_json
+from linguafluid.trainer.zoo import zoo_ppo
+
+TERMINATION_CHOICES = ("auto", "failure", "success", "none")
+
+
+@dataclass
+class ProposalRun:
+    """What `propose` did: the ranked candidates, the set they came from, and the run's figures."""
+
+    env_id: str
+    proxy: str  # what the candidates were ranked against
+    ranked: list[Candidate]
+    proposals: ProposalSet
+    rollout_steps: int
+    judged_states: int
+    terminations_seen: int
+    termination_source: str  # "detected", "declared" or "never seen"
+    seconds: float
+    sentences_embedded: int
+
+
+def sampled_for_judging(samples: list[StateSample], count: int) -> list[StateSample]:
+    """About `count` of the samples, evenly spaced, with every terminal one kept (success states matter)."""
+    if len(samples) <= count:
+        return samples
+    picked = set(np.linspace(0, len(samples) - 1, count).round().astype(int).tolist())
+    picked |= {i for i, s in enumerate(samples) if s.terminated}
+    return [samples[i] for i in sorted(picked)]
+
+
+def proxy_rewards(
+    samples: list[StateSample], expression: str | None, quantities: list[Quantity]
+) -> tuple[np.ndarray, str]:
+    """What the candidates are ranked against, and its name: `expression` over each sample's obs/info (the
+    template grammar), else the env's own reward, else (where that is constant before termination and the
+    quantities have targets) minus their summed distance to the targets, each in units of its spread."""
+    if expression is not None:
+        try:
+            template = StateTemplate("{proxy}", {"proxy": expression})
+            values = [template.values(s.obs, s.info)["proxy"] for s in samples]
+        except TemplateError as error:
+            raise ConfigError(f"--proxy: {error}") from None
+        return np.array(values, dtype=np.float64), f"the expression {expression}"
+    own = np.array([s.physical for s in samples], dtype=np.float64)
+    ongoing = own[~np.array([s.terminated for s in samples])]
+    targeted = [q for q in quantities if q.target is not None]
+    if ongoing.size and np.ptp(ongoing) == 0 and targeted:
+        return target_distance(samples, targeted), (
+            f"minus the distance to the targets: the env's own reward is {ongoing[0]:g} at every step before "
+            "termination and ranks nothing"
+        )
+    return own, "the env's own reward"
+
+
+def target_distance(samples: list[StateSample], quantities: list[Quantity]) -> np.ndarray:
+    """-sum_i |q_i - target_i| / std(q_i) over the samples: 0 at the targets, lower the farther."""
+    values = quantity_values(
+        quantities, np.array([np.asarray(s.obs, dtype=np.float64).ravel() for s in samples]), [s.info for s in samples]
+    )
+    targets = np.array([q.target for q in quantities], dtype=np.float64)
+    spread = np.where(values.std(axis=0) > 0, values.std(axis=0), 1.0)
+    return -np.sum(np.abs(values - targets) / spread, axis=1)
+
+
+def propose(
+    env_id: str,
+    goal: str,
+    quantities: list[Quantity],
+    *,
+    client: RewardClient,
+    imports: list[str] | None = None,
+    env_kwargs: dict[str, Any] | None = None,
+    rollout_steps: int = 12000,
+    states: int = 600,
+    seed: int = 0,
+    termination: str = "auto",
+    proxy: str | None = None,
+    model: str | None = None,
+) -> ProposalRun:
+    started = time.perf_counter()
+    try:
+        task = task_for(None, env_id, imports or [])
+    except ValueError as error:
+        raise ConfigError(str(error)) from None
+    kwargs = dict(env_kwargs or {})
+    samples = rollout_states(lambda: task.make(**kwargs), rollout_steps, policies=("random", "held"), seed=seed)
+    all_rewards = np.array([s.physical for s in samples])
+    all_terminated = np.array([s.terminated for s in samples])
+    detected = termination_of(all_rewards, all_terminated)
+    if termination == "auto":
+        kind, source = detected, ("detected" if detected else "never seen")
+    else:
+        kind, source = (None if termination == "none" else termination), "declared"
+    judged = sampled_for_judging(samples, states)
+    observations = np.array([np.asarray(s.obs, dtype=np.float64).ravel() for s in judged])
+    infos = [_numeric(s.info) for s in judged]
+    quantities = quantities or observation_quantities(observations.shape[1])
+    try:
+        physical, proxy_name = proxy_rewards(judged, proxy, quantities)
+    except ProposalError as error:
+        raise ConfigError(str(error)) from None
+    proposals = build_candidates(
+        goal,
+        quantities,
+        observations,
+        infos,
+        physical,
+        model=model,
+        termination=kind,
+        terminal=np.array([s.terminated for s in judged]),
+    )
+    embedded: set[tuple[str, str]] = set()
+    rewards = []
+    for candidate in proposals.candidates:
+        distinct = candidate.sentences
+        scores = client.rewards(candidate.spec.goal, distinct, transform=candidate.spec.transform)
+        by_sentence = dict(zip(distinct, scores.tolist(), strict=True))
+        rewards.append(np.array([by_sentence[d] for d in candidate.descriptions]))
+        embedded |= {(candidate.spec.goal, d) for d in distinct}
+    ranked = rank(proposals, rewards)
+    return ProposalRun(
+        env_id=task.env_id,
+        proxy=proxy_name,
+        ranked=ranked,
+        proposals=proposals,
+        rollout_steps=len(samples),
+        judged_states=len(judged),
+        terminations_seen=int(all_terminated.sum()),
+        termination_source=source,
+        seconds=time.perf_counter() - started,
+        sentences_embedded=len({d for _, d in embedded}),
+    )
+
+
+def _numeric(info: dict[str, Any]) -> dict[str, Any]:
+    """The numbers of a step's info (what a template can read): nested or non-numeric entries dropped."""
+    kept: dict[str, Any] = {}
+    for key, value in info.items():
+        if isinstance(value, bool | int | float | np.number):
+            kept[key] = float(value)
+        elif isinstance(value, np.ndarray) and value.dtype.kind in "fiub":
+            kept[key] = value.astype(np.float64)
+    return kept
+
+
+def winner_config(run: ProposalRun, imports: list[str], env_kwargs: dict[str, Any]) -> dict[str, Any]:
+    """The best candidate as a task config for `linguafluid train --config`: its spec as written, the env, PPO's
+    settings (RL-Zoo's where it has them for the id, else the paper's) and the budget."""
+    best = run.ranked[0].spec
+    ppo, n_envs, timesteps = zoo_ppo(run.env_id)
+    env: dict[str, Any] = {"id": run.env_id, "n_envs": n_envs}
+    if imports:
+        env["imports"] = list(imports)
+    if env_kwargs:
+        env["kwargs"] = dict(env_kwargs)
+    config: dict[str, Any] = {
+        "goal": best.goal,
+        "template": best.template.model_dump(),
+        "reward_transform": best.transform.model_dump(exclude_none=True),
+        "env": env,
+        "ppo": ppo,
+        "timesteps": timesteps,
+    }
+    if best.model:
+        config["embedder"] = {"model": best.model}
+    return config
+
+
+def write_proposals(out: Path, run: ProposalRun, imports: list[str], env_kwargs: dict[str, Any]) -> Path:
+    """out/report.md (the ranked table), out/proposals.json (every candidate) and out/config.yaml (the winner)."""
+    out.mkdir(parents=True, exist_ok=True)
+    config = winner_config(run, imports, env_kwargs)
+    header = (
+        f"# Proposed by `linguafluid prompts propose` for {run.env_id}: rank 1 of {len(run.ranked)} candidates\n"
+        f"# ({run.ranked[0].name}; verdict {run.ranked[0].judgement.verdict if run.ranked[0].judgement else '?'}).\n"
+        f"# Train it: linguafluid train --config {out / 'config.yaml'} --local\n"
+    )
+    (out / "config.yaml").write_text(header + yaml.safe_dump(config, sort_keys=False, width=120))
+    write_json(out / "proposals.json", proposals_summary(run))
+    (out / "report.md").write_text(report_markdown(run))
+    return out
+
+
+def proposals_summary(run: ProposalRun) -> dict[str, Any]:
+    return {
+        "env_id": run.env_id,
+        "goal": run.proposals.goal,
+        "quantities": [q.__dict__ for q in run.proposals.quantities],
+        "termination": run.proposals.termination,
+        "termination_source": run.termination_source,
+        "proxy": run.proxy,
+        "terminations_seen": run.terminations_seen,
+        "rollout_steps": run.rollout_steps,
+        "judged_states": run.judged_states,
+        "unexplained_by_quantities": run.proposals.unexplained_by_quantities,
+        "seconds": run.seconds,
+        "sentences_embedded": run.sentences_embedded,
+        "proposals": [c.summary() for c in run.ranked],
+    }
+
+
+def report_markdown(run: ProposalRun) -> str:
+    p = run.proposals
+    ending = {
+        "failure": "on failure: no proposal scores below 0 (ending early must not pay)",
+        "success": "on success: no proposal scores above 0 before success (waiting must not pay)",
+        None: "never, as far as the rollouts show: no sign rule applies",
+    }[p.termination]
+    lines = [
+        f"# Proposals for {run.env_id}",
+        "",
+        f'Goal: "{p.goal}". Quantities: {", ".join(_quantity_text(q) for q in p.quantities)}.',
+        f"{run.rollout_steps} rollout steps (random and held-random actions), {run.terminations_seen} of them ending "
+        f"an episode early; termination {run.termination_source}: the env ends an episode {ending}.",
+        f"{len(run.ranked)} candidates judged on {run.judged_states} states in {run.seconds:.0f} s "
+        f"({run.sentences_embedded} distinct sentences), ranked against {run.proxy}.",
+        f"The quantities leave {p.unexplained_by_quantities:.0%} of the proxy reward's variance unexplained "
+        "(a least-squares fit on each quantity and its square): what the env charges for beyond them, no words "
+        "built on them can reward.",
+        "",
+        "| rank | candidate | verdict | tau-a | tau | rho | shift | distinct sentences | unexplained by the words |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for candidate in run.ranked:
+        s = candidate.summary()
+        tau_a, tau, rho = (_figure(s[key]) for key in ("kendall_tau_a", "kendall_tau", "spearman_rho"))
+        lines.append(
+            f"| {s['rank']} | {s['name']} | {s['verdict']} | {tau_a} | {tau} | {rho} | "
+            f"{candidate.spec.transform.shift:+g} | "
+            f"{s['distinct_sentences']} | {s['unexplained_by_words']:.0%} |"
+        )
+    best = run.ranked[0]
+    lines += ["", f'Winner: {best.name}. Goal "{best.spec.goal}"; format "{best.spec.template.format}".']
+    if best.judgement and best.judgement.reasons:
+        lines += ["", "Its failed checks:", *(f"- {reason}" for reason in best.judgement.reasons)]
+    return "\n".join(lines) + "\n"
+
+
+def _figure(value: float | None) -> str:
+    return "n/a" if value is None else f"{value:.2f}"
+
+
+def _quantity_text(quantity: Quantity) -> str:
+    target = f" (target {quantity.target:g})" if quantity.target is not None else ""
+    return f"{quantity.name} = {quantity.expression}{target}"
