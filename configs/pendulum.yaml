@@ -1,9 +1,13 @@
-# Gymnasium Pendulum-v1 on a semantic reward that swings up: the default. The paper's numeric template
-# (configs/paper/pendulum.yaml) makes hanging still score above 96% of the state box, and PPO learns to hang still.
-# Here the state is written in words (how far from upright, how fast), and the reward contrasts the goal sentence
-# with the rest state's: r = cos(goal, s) - cos("hanging straight down and still", s). The prompt lab judges it `ok`
-# (hanging still scores below every other state); it writes at most 45 distinct sentences, so after the first few
-# rollouts every reward is a cache hit. Search, probes and seeds: docs/results/prompt-search.md.
+# Gymnasium Pendulum-v1 on a semantic reward that swings up: the default since 2026-12-21. The paper's numeric
+# template (configs/paper/pendulum.yaml) makes hanging still score above 96% of the state box, and PPO learns to
+# hang still. Here the state is written in words (how far from upright, how fast), and VLM-RM's goal-baseline
+# projection (Rocamonde et al. 2023) scores it against the goal along the direction from the rest state's sentence:
+# on a 181 x 81 grid of (theta, theta_dot) with all-mpnet-base-v2 the goal's own sentence scores highest (1.0) and
+# hanging still lowest; the prompt lab and POST /v1/specs/{id}/check judge it `ok`. alpha = 0.75: grid Kendall tau
+# 0.58 (alpha 0.5: 0.46; alpha 1.0 puts "nearly upright and spinning wildly" second). 3 seeds x 1e6 steps return
+# -141.1 +- 3.7, better on every seed than the contrast it replaced (configs/candidates/pendulum-contrast.yaml:
+# -144.1 +- 1.3, judged `misaimed`). It writes at most 45 distinct sentences, so after the first few rollouts every
+# reward is a cache hit. Search, probes and seeds: docs/results/prompt-search.md.
 task: pendulum
 goal: "The pendulum is upright and still"
 template:
@@ -22,8 +26,9 @@ template:
       edges: [0.25, 1.0, 2.5, 5.0]
       names: ["still", "moving slowly", "swinging", "swinging fast", "spinning wildly"]
 reward_transform:
-  kind: contrast
+  kind: projection
   baseline: "The pendulum is hanging straight down and still"
+  alpha: 0.75
 env:
   id: Pendulum-v1
   n_envs: 1

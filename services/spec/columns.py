@@ -3,9 +3,9 @@ with one `searchsorted`, each distinct sentence formatted once.
 
 The batch path must give the very sentences the one-state path gives (a reward must not depend on how many states
 arrived together), so it takes numpy only where IEEE 754 makes it bit-identical to Python's float (+ - * /, abs,
-sqrt) and calls Python's own atan2, **, %, min and max (of two) per element. Anything else (vector functions such
-as norm over obs, info values that are not floats, a division by zero, a non-finite value anywhere) makes it
-return None, and the caller describes the batch state by state, which names the state and the reason.
+sqrt) and calls Python's own atan2, sin, cos, exp, **, %, min and max (of two) per element. Anything else (vector
+functions such as norm over obs, info values that are not floats, a division by zero, a non-finite value anywhere)
+makes it return None, and the caller describes the batch state by state, which names the state and the reason.
 """
 
 from __future__ import annotations
@@ -38,6 +38,22 @@ def _per_element(function: Callable[[float, float], float]) -> Callable[[Any, An
     return apply
 
 
+def _per_element_of_one(function: Callable[[float], float]) -> Callable[[Any], Any]:
+    """A one-argument math function by element: Python's own, so each element rounds as the one-state path does."""
+
+    def apply(a: Any) -> Any:
+        if np.ndim(a) == 0:
+            return function(float(a))
+        try:
+            return np.array([function(x) for x in np.asarray(a, dtype=np.float64).ravel().tolist()]).reshape(
+                np.shape(a)
+            )
+        except (ArithmeticError, ValueError) as error:
+            raise NotColumnar from error
+
+    return apply
+
+
 def _two(function: Callable[[Any, Any], Any]) -> Callable[..., Any]:
     def apply(*args: Any) -> Any:
         if len(args) != 2:  # min(obs[0], obs[1], obs[2]) and min(<vector>) are left to the scalar path
@@ -54,6 +70,9 @@ _SCOPE: dict[str, Any] = {
     "_pow": _per_element(math.pow),
     "_mod": _per_element(operator.mod),  # the sign rules of Python's %, and its ZeroDivisionError
     "sqrt": np.sqrt,
+    "sin": _per_element_of_one(math.sin),
+    "cos": _per_element_of_one(math.cos),
+    "exp": _per_element_of_one(math.exp),
     "abs": np.abs,
     "min": _two(_per_element(min)),  # Python's min keeps the first of 0.0 and -0.0; a SIMD minimum may not
     "max": _two(_per_element(max)),

@@ -65,6 +65,9 @@ COLUMNS_FROM = 12
 _FUNCTIONS: dict[str, Callable[..., float]] = {
     "atan2": math.atan2,
     "sqrt": math.sqrt,
+    "sin": math.sin,
+    "cos": math.cos,
+    "exp": math.exp,
     "abs": abs,
     "min": min,
     "max": max,

@@ -40,6 +40,7 @@ def _train_options(args: argparse.Namespace) -> TrainOptions:
 
     return TrainOptions(
         config_path=args.config,
+        config=_config_from_spec(args) if getattr(args, "env_id", None) else None,
         reward=args.reward,
         timesteps=args.timesteps,
         seed=args.seed,
@@ -53,6 +54,24 @@ def _train_options(args: argparse.Namespace) -> TrainOptions:
         embedder_url=args.embedder,
         checkpoint_every=args.checkpoint_every,
     )
+
+
+def _config_from_spec(args: argparse.Namespace) -> object:
+    """`--env-id ID --spec SPEC`: a config made of the env and a spec (a YAML or JSON file of a spec or a config, or
+    a registered spec's id, asked of the embedder)."""
+    from linguafluid.spec import RewardSpec
+    from linguafluid.trainer.config import config_for_env
+    from linguafluid.trainer.reward import client_from_config
+
+    if args.spec.startswith("rs-") and not Path(args.spec).exists():
+        with client_from_config(EmbedderClientConfig(), url=args.embedder) as client:
+            spec = client.spec(args.spec)
+    else:
+        try:
+            spec = RewardSpec.from_file(args.spec)
+        except (OSError, ValueError) as error:
+            raise ConfigError(f"--spec {args.spec}: {error}") from None
+    return config_for_env(args.env_id, spec, args.imports)
 
 
 def _train(args: argparse.Namespace) -> None:
@@ -106,6 +125,7 @@ def _prompts(args: argparse.Namespace) -> None:
 
     from linguafluid.trainer.config import load_config
     from linguafluid.trainer.prompts import (
+        ROLLOUT_POLICIES,
         box_samples,
         collect_states,
         cross_candidates,
@@ -124,7 +144,9 @@ def _prompts(args: argparse.Namespace) -> None:
         specs = cross_candidates(config, models, load_goals(config, args.goals), load_templates(config, args.templates))
     box = config.sim_task.state_box
     samples = box_samples(box, args.grid) if box is not None and args.grid > 1 else []
-    samples += collect_states(config, args.states, run=args.policy, seed=args.seed)
+    # a task that is not ours has no box: held-random actions reach further, and show how its episodes end
+    policies = (*ROLLOUT_POLICIES, "held") if config.sim_task.derived else ROLLOUT_POLICIES
+    samples += collect_states(config, args.states, policies=policies, run=args.policy, seed=args.seed)
     counted = collect_states(config, args.sentence_steps, seed=args.seed + 1) if args.sentence_steps else None
     candidates = evaluate_candidates(config, specs, samples, embedder_url=args.embedder, sentence_samples=counted)
     stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
@@ -188,7 +210,14 @@ def main(argv: list[str] | None = None) -> None:
     sub = parser.add_subparsers(dest="command", required=True)
 
     def add_training_arguments(command: argparse.ArgumentParser) -> None:
-        command.add_argument("--config", type=Path, help="configs/<task>.yaml")
+        command.add_argument("--config", type=Path, help="configs/<task>.yaml, or a config `prompts propose` wrote")
+        command.add_argument("--env-id", default=None, help="instead of --config: any Gymnasium id, with --spec")
+        command.add_argument(
+            "--spec", default=None, help="with --env-id: a spec or config file, or a registered spec id (rs-...)"
+        )
+        command.add_argument(
+            "--import", dest="imports", action="append", default=[], metavar="MODULE", help="with --env-id"
+        )
         command.add_argument("--reward", choices=("semantic", "physical"), default="semantic")
         command.add_argument("--timesteps", type=int, default=None, help="default: the config's")
         command.add_argument("--seed", type=int, default=0)
@@ -286,8 +315,16 @@ def main(argv: list[str] | None = None) -> None:
     args = parser.parse_args(argv)
     if args.command == "prompts" and args.prompts_command is None and args.config is None:
         prompts_cmd.error("prompts needs --config (judge a config's reward), or `prompts propose` (write them)")
-    if args.command in ("train", "run") and args.config is None and getattr(args, "resume", None) is None:
-        parser.error(f"{args.command} needs --config" + (" (or --resume RUN)" if args.command == "train" else ""))
+    if args.command in ("train", "run"):
+        if (args.env_id is None) != (args.spec is None):
+            parser.error("--env-id and --spec go together: the env, and the reward spec to train it on")
+        if args.config is not None and args.env_id is not None:
+            parser.error("give --config FILE or --env-id ID --spec SPEC, not both")
+        if args.config is None and args.env_id is None and getattr(args, "resume", None) is None:
+            parser.error(
+                f"{args.command} needs --config FILE or --env-id ID --spec SPEC"
+                + (" (or --resume RUN)" if args.command == "train" else "")
+            )
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
     logging.getLogger("httpx").setLevel(logging.WARNING)  # one line per reward request otherwise
     try:

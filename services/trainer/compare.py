@@ -19,7 +19,7 @@ import numpy as np
 import yaml
 from linguafluid.spec import RewardSpec
 from linguafluid.spec.correlation import mean_defined
-from linguafluid.trainer.records import EvalRecord
+from linguafluid.trainer.records import RUN_RECORD, EvalRecord, RunRecord
 from linguafluid.trainer.tables import format_correlation
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -37,7 +37,9 @@ def load_evals(run_dirs: list[Path]) -> list[dict[str, Any]]:
                 f"{run_dir} has no eval.json: run `python -m linguafluid.trainer evaluate {run_dir}`"
             )
         record = EvalRecord.read(path).model_dump()
-        record["reward_label"] = reward_label(run_dir / "config.yaml", record["task"])
+        run = RunRecord.read(run_dir) if (run_dir / RUN_RECORD).exists() else None
+        own = run.reward_label if run is not None else None  # fixed when it trained; older runs: from the configs
+        record["reward_label"] = own or reward_label(run_dir / "config.yaml", record["task"])
         record["env_id"], record["exploration"], record["env_kwargs"] = run_kind(run_dir / "config.yaml")
         evals.append(record)
     return evals
@@ -67,19 +69,23 @@ def exploration(config_path: Path) -> str:
 
 
 def reward_label(config_path: Path, task: str) -> str:
-    """ "paper's template" or "default" where the run's semantic reward (its spec id: defaults filled in, so a run's
-    saved config and the YAML it came from agree) is that of configs/paper/<task>.yaml or configs/<task>.yaml as
-    they are now, a candidate's name for configs/candidates/<task>-<name>.yaml, else "custom"."""
+    """The label of a run folder's semantic reward (`spec_label` of its saved config's spec), "custom" without one."""
     if not config_path.exists():
         return "custom"
-    own = RewardSpec.from_file(config_path).id
+    return spec_label(RewardSpec.from_file(config_path).id, task)
+
+
+def spec_label(spec_id: str, task: str) -> str:
+    """ "paper's template" or "default" where a spec id (defaults filled in, so a run's saved config and the YAML it
+    came from agree) is that of configs/paper/<task>.yaml or configs/<task>.yaml as they are now, a candidate's name
+    for configs/candidates/<task>-<name>.yaml, else "custom"."""
     shipped = [
         ("paper's template", CONFIGS / "paper" / f"{task}.yaml"),
         ("default", CONFIGS / f"{task}.yaml"),
         *((path.stem.removeprefix(f"{task}-"), path) for path in sorted(CONFIGS.glob(f"candidates/{task}-*.yaml"))),
     ]
     for label, path in shipped:
-        if path.exists() and RewardSpec.from_file(path).id == own:
+        if path.exists() and RewardSpec.from_file(path).id == spec_id:
             return label
     return "custom"
 

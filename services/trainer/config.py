@@ -79,6 +79,8 @@ class TaskConfig(_Strict):
     embedder: EmbedderClientConfig = Field(default_factory=EmbedderClientConfig)
     eval_episodes: int = Field(default=100, ge=1)
     reward_transform: TransformSpec = Field(default_factory=TransformSpec)
+    # what the results table calls this reward; default: the shipped config it matches (compare.reward_label)
+    label: str | None = Field(default=None, min_length=1, max_length=80)
 
     @model_validator(mode="after")
     def _env_is_a_version_of_the_tasks(self) -> TaskConfig:
@@ -137,6 +139,33 @@ def load_config(path: str | Path) -> TaskConfig:
         return TaskConfig.model_validate(raw)
     except ValidationError as error:
         problems = "; ".join(
-            f"{'.'.join(str(p) for p in item['loc']) or 'config'}: {item['msg']}" for item in error.errors()
+            f"{'.'.join(str(p) for p in item['loc']) or 'config'}: {_message(item)}" for item in error.errors()
         )
         raise ConfigError(f"config {path}: {problems}") from None
+
+
+def config_for_env(env_id: str, spec: RewardSpec, imports: list[str] | None = None) -> TaskConfig:
+    """A config from an env id and a reward spec alone (`train --env-id ID --spec SPEC`): the spec as the reward,
+    PPO's settings and budget from RL-Zoo where it has the id, else the paper's (`linguafluid.trainer.zoo`)."""
+    from linguafluid.trainer.zoo import zoo_ppo
+
+    ppo, n_envs, timesteps = zoo_ppo(env_id)
+    raw: dict[str, Any] = {
+        "goal": spec.goal,
+        "template": spec.template.model_dump(),
+        "reward_transform": spec.transform.model_dump(exclude_none=True),
+        "env": {"id": env_id, "n_envs": n_envs, "imports": list(imports or [])},
+        "ppo": ppo,
+        "timesteps": timesteps,
+    }
+    if spec.model:
+        raw["embedder"] = {"model": spec.model}
+    try:
+        return TaskConfig.model_validate(raw)
+    except ValidationError as error:
+        raise ConfigError(f"--env-id {env_id} --spec: {_message(error.errors()[0])}") from None
+
+
+def _message(problem: Any) -> str:
+    """pydantic's message of a validation problem, without its "Value error, " prefix."""
+    return str(problem["msg"]).removeprefix("Value error, ")

@@ -63,8 +63,9 @@ def episode_steps(env: gym.Env, act: Callable[[Any], Any], seed: int) -> Iterato
 def rollout(model: PPO, env: gym.Env, seed: int, frame: Callable[[gym.Env], Any] | None = None) -> dict[str, Any]:
     """One deterministic episode: observations, actions (in the env's units), physical rewards and the infos
     after each step; with `frame`, also the picture it draws of the last state (trace["final_frame"])."""
-    trace: dict[str, list[Any]] = {"obs": [], "action": [], "physical": [], "info": []}
+    trace: dict[str, Any] = {"obs": [], "action": [], "physical": [], "info": [], "terminated": False}
     for step in episode_steps(env, lambda obs: model.predict(obs, deterministic=True)[0], seed):
+        trace["terminated"] = step.terminated
         trace["obs"].append(step.obs)
         action = env.action(step.action) if isinstance(env, UnitActionWrapper) else step.action
         trace["action"].append(np.asarray(action))
@@ -104,7 +105,7 @@ def evaluate(
     name = "-".join(f"{key}-{value}" for key, value in sorted(overrides.items()))
     client = client_from_config(config.embedder, url=embedder_url)
     count = episodes or config.eval_episodes
-    returns, semantic_returns, taus, rhos = [], [], [], []
+    returns, semantic_returns, taus, rhos, terminated = [], [], [], [], []
     first: dict[str, Any] | None = None
     draw = config.sim_task.frame  # only the first rollout's last state is drawn
     try:
@@ -114,6 +115,7 @@ def evaluate(
             physical = np.asarray(trace["physical"])
             tau, rho = rank_correlations(semantic, physical)
             returns.append(float(physical.sum()))
+            terminated.append(bool(trace["terminated"]))
             semantic_returns.append(float(semantic.sum()))
             taus.append(tau)
             rhos.append(rho)
@@ -139,6 +141,7 @@ def evaluate(
         spearman_rho_first_rollout=rhos[0],
         rollouts_without_ranking=int(np.isnan(taus).sum()),
         returns=returns,
+        terminated=terminated,
         kendall_tau=taus,
         spearman_rho=rhos,
     )

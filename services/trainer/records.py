@@ -53,6 +53,8 @@ class EvalRecord(BaseModel):
     spearman_rho_first_rollout: float | None
     rollouts_without_ranking: int
     returns: list[float]
+    # per episode: whether it ended before its time limit (on success or on failure, as the env terminates)
+    terminated: list[bool] = []
     kendall_tau: list[float | None]
     spearman_rho: list[float | None]
 
@@ -82,6 +84,10 @@ class RunRecord(BaseModel):
     embedder_cache_hit_rate: float | None = None
     finished: str | None = None  # ISO time the last session ended; None while one runs or after one was cut off
     checkpointed: str | None = None  # ISO time of the last checkpoint's record
+    spec_id: str | None = None  # the semantic reward's spec id (RewardSpec.id), fixed when the run started
+    # what the results table calls that reward ("default", "paper's template", a candidate's or proposal's name):
+    # the run's own, so a config edited later relabels nothing
+    reward_label: str | None = None
 
     @classmethod
     def read(cls, run_dir: Path) -> RunRecord:

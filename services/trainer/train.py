@@ -15,7 +15,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 
 import yaml
-from linguafluid.trainer.config import TaskConfig, load_config
+from linguafluid.trainer.config import ConfigError, TaskConfig, load_config
 from linguafluid.trainer.envs import make_vec_env
 from linguafluid.trainer.progress import ProgressPublisher, progress_message
 from linguafluid.trainer.records import RunRecord
@@ -36,7 +36,7 @@ REWARDS = ("semantic", "physical")
 
 @dataclass
 class TrainOptions:
-    config_path: Path
+    config_path: Path | None
     reward: str = "semantic"
     timesteps: int | None = None
     seed: int = 0
@@ -51,6 +51,7 @@ class TrainOptions:
     embedder_url: str | None = None
     net_arch: list[int] | None = None  # overrides the config (tests use tiny nets)
     n_steps: int | None = None
+    config: TaskConfig | None = None  # the config itself, where it is not a file (train --env-id ID --spec SPEC)
 
 
 class RolloutLogger(BaseCallback):
@@ -125,6 +126,14 @@ class RolloutLogger(BaseCallback):
         )
 
 
+def run_label(config: TaskConfig) -> str:
+    """The label a semantic run carries in the results table: its config's `label`, else the shipped config its
+    reward matches ("default", "paper's template", a candidate's name), else "custom"."""
+    from linguafluid.trainer.compare import spec_label
+
+    return config.label or spec_label(config.reward_spec().id, config.task)
+
+
 def run_name(config: TaskConfig, reward: str, seed: int) -> str:
     stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
     return f"{config.task}__{reward}__{seed}__{stamp}"
@@ -167,10 +176,22 @@ def train(options: TrainOptions) -> Path:
         options.reward, options.seed = record.reward, record.seed
         options.local = record.local if record.local is not None else options.local  # the same kind of envs
     else:
-        config = load_config(options.config_path)
+        if options.config is not None:
+            config = options.config
+        elif options.config_path is not None:
+            config = load_config(options.config_path)
+        else:
+            raise ConfigError("train needs a config (--config FILE, or --env-id ID --spec SPEC)")
         run_dir = new_run_dir(options.runs_dir, run_name(config, options.reward, options.seed))
         (run_dir / "config.yaml").write_text(yaml.safe_dump(config.model_dump(), sort_keys=False))
-        record = RunRecord(task=config.task, reward=options.reward, seed=options.seed, local=options.local)
+        record = RunRecord(
+            task=config.task,
+            reward=options.reward,
+            seed=options.seed,
+            local=options.local,
+            spec_id=config.reward_spec().id if options.reward == "semantic" else None,
+            reward_label=run_label(config) if options.reward == "semantic" else None,
+        )
         record.write(run_dir)
     total = options.timesteps or config.timesteps
     env, wrapper = build_env(config, options)

@@ -221,11 +221,12 @@ def judged(url: str, config: Path) -> dict:
 
 
 def test_check_judges_pendulum_rewards_as_the_lab_does(mpnet_embedder_url: str) -> None:
-    """With the paper's model: its numeric template is trapped, the contrast of words scores states beside the goal
-    above it (misaimed), the projection of the same words passes."""
+    """With the paper's model: its numeric template is trapped, the contrast of words (the default until
+    2026-12-21) scores states beside the goal above it (misaimed), the projection of the same words (the default)
+    passes."""
     paper = judged(mpnet_embedder_url, ROOT / "configs" / "paper" / "pendulum.yaml")
-    contrast = judged(mpnet_embedder_url, CONFIGS["pendulum"])
-    projection = judged(mpnet_embedder_url, ROOT / "configs" / "candidates" / "pendulum-projection.yaml")
+    contrast = judged(mpnet_embedder_url, ROOT / "configs" / "candidates" / "pendulum-contrast.yaml")
+    projection = judged(mpnet_embedder_url, CONFIGS["pendulum"])  # the default
     assert "trapped" in paper["verdict"], paper["reasons"]
     assert contrast["verdict"] == "misaimed" and contrast["goal_excess"] > 0.05, contrast["reasons"]
     assert projection["verdict"] == "ok" and projection["goal_excess"] == 0.0, projection["reasons"]

@@ -145,3 +145,14 @@ def test_small_batches_go_state_by_state_and_large_ones_by_columns(monkeypatch: 
     for rows in (1, COLUMNS_FROM - 1, COLUMNS_FROM, 100):
         _expect_same(ARITHMETIC, _states(rng, rows, 4), [{"x": 0.5}] * rows)
     assert calls == [COLUMNS_FROM, 100]
+
+
+def test_sin_cos_and_exp_by_columns_equal_them_state_by_state() -> None:
+    from linguafluid.spec.templates import StateTemplate
+
+    template = StateTemplate(
+        "{energy:.6f} {tilt:.6f}",
+        {"energy": "500 * obs[1] ** 2 + 0.8333 * sin(3 * obs[0])", "tilt": "cos(obs[0]) * exp(-abs(obs[1]))"},
+    )
+    observations = np.random.default_rng(4).uniform(-1.2, 0.6, (64, 2))
+    assert template.describe_many(observations) == [template.describe(o, {}) for o in observations]

@@ -34,3 +34,42 @@ def test_flat_and_weak_rewards_are_named() -> None:
     noise = np.random.default_rng(0).normal(size=50)
     judged = judge_samples(noise, PHYSICAL)
     assert "weak" in judged.verdict and abs(judged.kendall_tau) < 0.3
+
+
+def test_termination_is_read_off_the_rewards_before_it() -> None:
+    from linguafluid.spec.judging import termination_of
+
+    alive = np.ones(20)  # CartPole: +1 a step, the episode ends when the pole falls
+    ended = np.zeros(20, dtype=bool)
+    assert termination_of(alive, ended) is None  # never seen: no rule
+    ended[[9, 19]] = True
+    assert termination_of(alive, ended) == "failure"
+    assert termination_of(-alive, ended) == "success"  # Acrobot: -1 a step, it ends at the bar
+    bonus = np.zeros(20)
+    bonus[[9, 19]] = 100.0  # MountainCarContinuous without effort: 0 a step, +100 at the flag
+    assert termination_of(bonus, ended) == "success"
+
+
+def test_a_negative_reward_on_an_env_that_ends_on_failure_quits_and_the_shift_mends_it() -> None:
+    from linguafluid.spec.judging import suggested_shift
+
+    semantic = 0.1 * PHYSICAL + 0.5  # ordered like the physics, but below 0 for the worse half
+    judged = judge_samples(semantic, PHYSICAL, termination="failure")
+    assert judged.verdict == "quits" and "ending early pays" in judged.reasons[0]
+    shift = suggested_shift(semantic, "failure")
+    assert shift > 0 and judge_samples(semantic + shift, PHYSICAL, termination="failure").verdict == "ok"
+    assert judge_samples(semantic, PHYSICAL, termination=None).verdict == "ok"  # no termination: no sign rule
+
+
+def test_a_positive_reward_before_success_stalls_but_success_itself_may_pay() -> None:
+    from linguafluid.spec.judging import suggested_shift
+
+    semantic = 0.1 * PHYSICAL + 0.5
+    terminal = np.zeros(50, dtype=bool)
+    judged = judge_samples(semantic, PHYSICAL, termination="success", terminal=terminal)
+    assert judged.verdict == "stalls" and "putting it off pays" in judged.reasons[0]
+    shift = suggested_shift(semantic, "success", terminal)
+    assert shift < 0 and judge_samples(semantic + shift, PHYSICAL, termination="success").verdict == "ok"
+    terminal[:5] = True  # the five best samples are the success states: only they score above 0 now
+    cut = 0.5 * (semantic[4] + semantic[5])
+    assert judge_samples(semantic - cut, PHYSICAL, termination="success", terminal=terminal).verdict == "ok"

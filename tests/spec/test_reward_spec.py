@@ -78,3 +78,29 @@ def test_transforms_apply_to_unit_vectors() -> None:
     np.testing.assert_allclose(projection.apply(goal, anchor, states), raw, atol=1e-6)  # alpha 0: the cosine
     at_goal = TransformSpec(kind="projection", baseline="b", alpha=0.75).build().apply(goal, anchor, goal[None])
     assert at_goal[0] == pytest.approx(1.0)
+
+
+def test_a_shift_adds_to_every_transform_and_changes_no_id_without_one() -> None:
+    import numpy as np
+    from linguafluid.spec import TransformSpec
+
+    rng = np.random.default_rng(1)
+    vectors = rng.normal(size=(6, 8))
+    vectors /= np.linalg.norm(vectors, axis=1, keepdims=True)
+    goal, anchors, states = vectors[0], vectors[1:3], vectors[3:]
+    for kind, extra in (
+        ("raw", {}),
+        ("contrast", {"baseline": "b"}),
+        ("projection", {"baseline": "b"}),
+        ("minmax", {"best": "b", "worst": "w"}),
+    ):
+        plain = TransformSpec(kind=kind, **extra)
+        shifted = TransformSpec(kind=kind, shift=-0.25, **extra)
+        assert "shift" not in plain.canonical() and shifted.canonical()["shift"] == -0.25
+        used = anchors[: len(plain.build().anchors)]
+        if kind == "minmax":
+            used = np.stack([goal * 0.9 + 0.1 * states[0], states[1]])  # best above worst
+            used /= np.linalg.norm(used, axis=1, keepdims=True)
+        np.testing.assert_array_equal(
+            shifted.build().apply(goal, used, states), plain.build().apply(goal, used, states) - 0.25
+        )

@@ -122,3 +122,16 @@ def test_the_committed_table_is_what_compare_makes_of_the_committed_runs_and_the
     readme = (ROOT / "README.md").read_text()
     missing = [row for row in table.splitlines() if row not in readme]
     assert not missing, f"the README's copy of docs/results/table.md is stale: {missing}"
+
+
+def test_a_run_keeps_the_label_it_trained_under_when_the_configs_change(tmp_path: Path) -> None:
+    """run.json's reward_label is fixed when the run starts: a config edited (or a default moved) later relabels
+    nothing; a folder from before the field is labelled from the configs as they are."""
+    from linguafluid.trainer.records import RunRecord
+
+    labelled = fake_run(tmp_path, "old-default", "paper/pendulum.yaml", reward="semantic", seed=0, returns=[-150])
+    RunRecord(task="pendulum", reward="semantic", seed=0, reward_label="what it was called").write(labelled)
+    unlabelled = fake_run(tmp_path, "older", "paper/pendulum.yaml", reward="semantic", seed=1, returns=[-160])
+    RunRecord(task="pendulum", reward="semantic", seed=1).write(unlabelled)
+    labels = {e["run"]: e["reward_label"] for e in load_evals([labelled, unlabelled])}
+    assert labels == {"old-default": "what it was called", "older": "paper's template"}

@@ -27,8 +27,8 @@ from scipy.stats import kendalltau
 ROOT = Path(__file__).resolve().parents[2]
 BURGERS = load_config(ROOT / "configs" / "burgers.yaml")
 PAPER_PENDULUM = load_config(ROOT / "configs" / "paper" / "pendulum.yaml")
-PENDULUM_CONTRAST = load_config(ROOT / "configs" / "pendulum.yaml")
-PENDULUM_PROJECTION = load_config(ROOT / "configs" / "candidates" / "pendulum-projection.yaml")
+PENDULUM_CONTRAST = load_config(ROOT / "configs" / "candidates" / "pendulum-contrast.yaml")
+PENDULUM_PROJECTION = load_config(ROOT / "configs" / "pendulum.yaml")  # the default
 
 
 def test_monotone_relationship_has_tau_one_and_no_flat_range() -> None:

@@ -7,7 +7,14 @@ from dataclasses import asdict, dataclass, field
 from typing import Any
 
 import numpy as np
-from linguafluid.spec.judging import MIN_SPREAD, MIN_TAU, misaimed_reason, trap_reasons, verdict_of
+from linguafluid.spec.judging import (
+    MIN_SPREAD,
+    MIN_TAU,
+    misaimed_reason,
+    termination_failures,
+    trap_reasons,
+    verdict_of,
+)
 from linguafluid.trainer.prompts.analysis import Analysis, AttractorCheck, Profile
 from linguafluid.trainer.prompts.candidates import CandidateSpec
 
@@ -28,6 +35,8 @@ class Candidate:
     policy_tau: dict[str, float] = field(default_factory=dict)
     physical: np.ndarray = field(repr=False, default_factory=lambda: np.zeros(0))
     semantic: np.ndarray = field(repr=False, default_factory=lambda: np.zeros(0))
+    termination: str | None = None  # how the env ends an episode early, read off the rollouts (judging.termination_of)
+    terminal: np.ndarray | None = field(repr=False, default=None)  # the samples that ended one
 
     def summary(self) -> dict[str, Any]:
         return {
@@ -37,6 +46,7 @@ class Candidate:
             "template": self.spec.template.model_dump(),
             "reward_transform": self.spec.reward_transform.model_dump(exclude_none=True),
             "verdict": self.verdict,
+            "termination": self.termination,
             "reasons": self.reasons,
             "box_kendall_tau": self.box_tau,
             "rollout_kendall_tau": self.rollout_tau,
@@ -62,6 +72,11 @@ def judge(candidate: Candidate) -> tuple[str, list[str]]:
             failures["misaimed"] = reason
     if candidate.analysis.spread < MIN_SPREAD:
         failures["flat"] = f"the reward hardly varies (std {candidate.analysis.spread:.2e})"
-    if not math.isnan(candidate.box_tau) and candidate.box_tau < MIN_TAU:
-        failures["weak"] = f"it ranks the box's states with tau {candidate.box_tau:.2f} (needs {MIN_TAU})"
+    # the box's states where the task declares a box, else the rollouts' (a task that is not ours)
+    tau, where = (
+        (candidate.box_tau, "the box's") if not math.isnan(candidate.box_tau) else (candidate.rollout_tau, "rollout")
+    )
+    if not math.isnan(tau) and tau < MIN_TAU:
+        failures["weak"] = f"it ranks {where} states with tau {tau:.2f} (needs {MIN_TAU})"
+    failures.update(termination_failures(candidate.semantic, candidate.termination, candidate.terminal))
     return verdict_of(failures)

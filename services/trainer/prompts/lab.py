@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+from linguafluid.spec.judging import termination_of
 from linguafluid.trainer.config import TaskConfig
 from linguafluid.trainer.prompts.analysis import analyse, attractor_check, coordinate_profiles, tau_of
 from linguafluid.trainer.prompts.candidates import CandidateSpec
@@ -29,8 +30,10 @@ def evaluate_candidates(
     overstates the count of a template whose sentences repeat."""
     box = config.sim_task.state_box
     physical = np.array([s.physical for s in samples])
+    terminal = np.array([s.terminated for s in samples])
     policies = np.array([s.policy for s in samples])
     is_grid = policies == "grid"
+    termination = termination_of(physical[~is_grid], terminal[~is_grid])  # rollout steps only: a grid has no time
     rollout_policies = policies_in(samples)
     grid = [s for s in samples if s.policy == "grid"]
     counted = sentence_samples if sentence_samples is not None else [s for s in samples if s.policy != "grid"]
@@ -67,6 +70,8 @@ def evaluate_candidates(
                 sentences_per_1e5_steps=len(sentences) * 1e5 / len(counted) if counted else 0.0,
                 physical=physical,
                 semantic=semantic,
+                termination=termination,
+                terminal=terminal,
             )
             candidate.verdict, candidate.reasons = judge(candidate)
             candidates.append(candidate)

@@ -16,12 +16,22 @@ def _fmt(value: float | None, digits: int = 3) -> str:
     return "n/a" if value is None or math.isnan(value) else f"{value:.{digits}f}"
 
 
+def _termination_line(candidates: list[Candidate], samples: list[StateSample]) -> str:
+    kind = candidates[0].termination if candidates else None
+    ended = sum(s.terminated for s in samples)
+    if kind is None:
+        return f"No rollout episode ended before its time limit ({ended} terminal steps): no sign rule applies."
+    rule = "below 0 anywhere quits" if kind == "failure" else "above 0 before success stalls"
+    return f"The env ends episodes on {kind} ({ended} terminal steps): a reward {rule}."
+
+
 def report_markdown(config: TaskConfig, candidates: list[Candidate], samples: list[StateSample]) -> str:
     sources = ", ".join(f"{sum(s.policy == p for s in samples)} {p}" for p in dict.fromkeys(s.policy for s in samples))
     lines = [
         f"# Prompt lab: {config.task}",
         "",
         f"{len(samples)} states ({sources}); physical metric: the env's reward.",
+        _termination_line(candidates, samples),
         "",
         "| candidate | model | transform | verdict | tau box | tau rollouts | rest | near goal | "
         "rest above (physics) | margin (of physics') | far & high | sentences / 1e5 steps |",

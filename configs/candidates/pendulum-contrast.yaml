@@ -1,9 +1,8 @@
-# A pendulum reward candidate: the default's words (configs/pendulum.yaml) with the goal-baseline projection
-# (VLM-RM, Rocamonde et al. 2023) against the rest state's sentence instead of the contrast. On a 181 x 81 grid of
-# (theta, theta_dot) with all-mpnet-base-v2 it scores the goal's own sentence highest (1.0) and the rest state
-# lowest; the contrast scores "nearly upright and swinging" above the goal (+0.203 against +0.170). alpha = 0.75:
-# grid Kendall tau 0.58 (alpha 0.5: 0.46; alpha 1.0 puts "nearly upright and spinning wildly" second).
-# Trained 3 seeds x 1e6 against the default: docs/results/prompt-search.md.
+# A pendulum reward candidate: the default until 2026-12-21. The default's words (configs/pendulum.yaml), with the
+# goal sentence contrasted with the rest state's: r = cos(goal, s) - cos("hanging straight down and still", s).
+# Hanging still scores below every other state, but "nearly upright and swinging" scores above the goal's own
+# sentence (+0.203 against +0.170), which the check calls `misaimed`. 3 seeds x 1e6 steps: -144.1 +- 1.3, behind
+# the projection that replaced it (-141.1 +- 3.7) on every seed. docs/results/prompt-search.md.
 task: pendulum
 goal: "The pendulum is upright and still"
 template:
@@ -22,9 +21,8 @@ template:
       edges: [0.25, 1.0, 2.5, 5.0]
       names: ["still", "moving slowly", "swinging", "swinging fast", "spinning wildly"]
 reward_transform:
-  kind: projection
+  kind: contrast
   baseline: "The pendulum is hanging straight down and still"
-  alpha: 0.75
 env:
   id: Pendulum-v1
   n_envs: 1
