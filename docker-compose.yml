@@ -6,6 +6,10 @@
 #   docker compose up --scale sim-pendulum=4   # four pendulum workers: the trainer finds them by discovery
 #   docker compose --profile tools up          # plus TensorBoard on http://localhost:6006
 #   LF_TASK=cylinder docker compose --profile cylinder up   # the LBM cylinder task (likewise burgers)
+#   LF_TASK=my-task LF_ENV_ID=Acrobot-v1 docker compose --profile gym up   # any Gymnasium id on the generic
+#                                              # worker, trained with configs/my-task.yaml (the trainer reads
+#                                              # ${LF_CONFIG_DIR:-configs}/${LF_TASK}.yaml; `linguafluid up
+#                                              # --config FILE` sets the three for FILE)
 #   docker compose -f docker-compose.yml -f docker-compose.gpu.yml up   # embedder and trainer on a GPU
 #   docker compose -f docker-compose.yml -f docker-compose.multihost.yml up   # router reachable by other hosts
 #
@@ -96,10 +100,20 @@ services:
     healthcheck: {<<: *sim-health, test: ["CMD", "python", "-m", "linguafluid.sim.health", "--task", "cylinder"]}
     profiles: [cylinder]
 
+  # Any registered Gymnasium id, LF_ENV_ID (its task is named after it): the worker of a config that is not ours.
+  sim-gym:
+    <<: *sim
+    command: ["python", "-m", "linguafluid.sim", "--env-id", "${LF_ENV_ID:-CartPole-v1}", "--envs", "1"]
+    healthcheck:
+      <<: *sim-health
+      test: ["CMD", "python", "-m", "linguafluid.sim.health", "--env-id", "${LF_ENV_ID:-CartPole-v1}"]
+    profiles: [gym]
+
   trainer:
     build: {context: ., dockerfile: services/trainer/Dockerfile}
     image: linguafluid-trainer
-    command: ["python", "-m", "linguafluid.trainer", "run", "--config", "configs/${LF_TASK:-pendulum}.yaml",
+    command: ["python", "-m", "linguafluid.trainer", "run", "--config",
+              "${LF_CONFIG_DIR:-configs}/${LF_TASK:-pendulum}.yaml",
               "--timesteps", "${LF_TIMESTEPS:-160000}", "--episodes", "${LF_EVAL_EPISODES:-20}",
               "--runs", "${LF_RUNS_DIR:-runs}", "--no-progress"]
     environment:

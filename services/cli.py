@@ -1,7 +1,9 @@
 """The `linguafluid` command: one entry point for every service and tool.
 
-    linguafluid up [SERVICE...] [--task T] [--scale S=N] [--profile P] [--exit-code-from S]   docker-compose.yml
-                                                    as processes (--task: train T, with its worker's profile)
+    linguafluid up [SERVICE...] [--task T | --config F] [--scale S=N] [--profile P] [--exit-code-from S]
+                                                    docker-compose.yml as processes (--task: train T, with its
+                                                    worker's profile; --config: train any config, a Gymnasium
+                                                    id's on the generic worker)
     linguafluid embedder [--port 8100 ...]          the reward service        (python -m linguafluid.embedder)
     linguafluid sim --task pendulum --envs 8 ...    a simulation worker       (python -m linguafluid.sim)
     linguafluid router --listen tcp/0.0.0.0:7447    a Zenoh router            (python -m linguafluid.sim.router)
@@ -54,17 +56,27 @@ def up(argv: list[str]) -> None:
     parser.add_argument(
         "--task", default=None, help="the task to train (sets LF_TASK, adds its worker's profile); default: pendulum"
     )
+    parser.add_argument(
+        "--config",
+        type=Path,
+        default=None,
+        help="train this config instead (any env id: its worker is the generic sim-gym); sets LF_CONFIG_DIR, LF_TASK",
+    )
     parser.add_argument("--exit-code-from", default=None, metavar="SERVICE", help="stop all when it exits; its code")
     parser.add_argument("--abort-on-container-exit", action="store_true", help="stop all when any service exits")
     args = parser.parse_args(argv)
+    if args.task is not None and args.config is not None:
+        parser.error("give --task or --config, not both")
     if args.task is not None:
         from linguafluid.sim.tasks import TASKS
 
         if args.task not in TASKS:
-            parser.error(f"unknown task {args.task!r}; known: {', '.join(TASKS)}")
+            parser.error(f"unknown task {args.task!r}; known: {', '.join(TASKS)}; for any other env: --config FILE")
         os.environ["LF_TASK"] = args.task  # docker-compose.yml's trainer reads configs/${LF_TASK}.yaml
         profile = TASKS[args.task].compose_profile
         args.profile += [profile] if profile else []
+    if args.config is not None:
+        args.profile += _config_profile(parser, args.config)
     from linguafluid.sim.credentials import default_directory, ensure_credentials
 
     # docker-compose.yml mounts the Zenoh passwords and the embedder key from here: made on first use, kept after
@@ -76,6 +88,24 @@ def up(argv: list[str]) -> None:
         print(f"linguafluid up: error: {error}", file=sys.stderr)
         raise SystemExit(1) from None
     raise SystemExit(code)
+
+
+def _config_profile(parser: argparse.ArgumentParser, path: Path) -> list[str]:
+    """Point docker-compose.yml's trainer at a config (${LF_CONFIG_DIR}/${LF_TASK}.yaml) and its env's worker at the
+    config's env (LF_ENV_ID, for the generic sim-gym); the profile of the worker that serves it."""
+    from linguafluid.trainer.config import ConfigError, load_config
+
+    try:
+        config = load_config(path)
+    except ConfigError as error:
+        parser.error(str(error))
+    os.environ["LF_CONFIG_DIR"] = str(path.resolve().parent)
+    os.environ["LF_TASK"] = path.stem
+    os.environ["LF_ENV_ID"] = config.env.id
+    if config.env.imports:
+        parser.error("a config with env.imports runs natively only (linguafluid sim --import MODULE, then train)")
+    profile = config.sim_task.compose_profile
+    return [profile] if profile else []
 
 
 def _usage() -> str:

@@ -56,7 +56,7 @@ def test_every_command_has_help(command: str, capsys: pytest.CaptureFixture[str]
 def test_commands_reach_their_modules(capsys: pytest.CaptureFixture[str]) -> None:
     with pytest.raises(SystemExit):
         main(["sim", "--task", "nope"])
-    assert "invalid choice: 'nope'" in capsys.readouterr().err  # the worker's own parser
+    assert "unknown task 'nope'; known: pendulum" in capsys.readouterr().err  # the worker's own parser
     with pytest.raises(SystemExit) as stopped:
         main(["compare", "/no/such/run"])
     assert stopped.value.code == 1 and "has no eval.json" in capsys.readouterr().err  # the trainer's error line
@@ -93,3 +93,37 @@ def test_up_task_sets_the_trainer_config_and_the_worker_profile(
     with pytest.raises(SystemExit) as stopped:
         main(["up", "--task", "juggling"])
     assert stopped.value.code == 2 and "unknown task 'juggling'" in capsys.readouterr().err
+
+
+def test_up_config_trains_any_gymnasium_id_on_the_generic_worker(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    import linguafluid.stack
+
+    started: dict[str, object] = {}
+
+    class RecordingStack:
+        def __init__(self, compose_file: Path, *, scale: dict, profiles: list[str]) -> None:
+            started["profiles"] = profiles
+            started["services"] = linguafluid.stack.load_services(compose_file)
+
+        def up(self, services: list[str], **_: object) -> int:
+            return 0
+
+    config = tmp_path / "balance.yaml"
+    config.write_text(
+        "goal: The pole is upright\n"
+        "template: {format: 'The pole leans {a:.1f} degrees', quantities: {a: 'abs(obs[2]) * 57.3'}}\n"
+        "env: {id: CartPole-v1}\n"
+    )
+    monkeypatch.setattr(linguafluid.stack, "Stack", RecordingStack)
+    for variable in ("LF_TASK", "LF_CONFIG_DIR", "LF_ENV_ID"):
+        monkeypatch.setenv(variable, "unset")  # recorded, so the values `up` sets are undone after the test
+    monkeypatch.setenv("LF_CREDENTIALS_DIR", str(tmp_path / "credentials"))
+    with pytest.raises(SystemExit) as stopped:
+        main(["up", "--config", str(config), "-f", str(ROOT / "docker-compose.yml")])
+    assert stopped.value.code == 0 and started["profiles"] == ["gym"]
+    services = started["services"]
+    assert str(config.resolve()) in services["trainer"].command  # type: ignore[index]
+    worker = services["sim-gym"].command  # type: ignore[index]
+    assert worker[worker.index("--env-id") + 1] == "CartPole-v1"

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 import yaml
 from linguafluid.sim import panels
-from linguafluid.sim.tasks import TASKS
+from linguafluid.sim.tasks import GYM_PROFILE, TASKS, task_for
 
 ROOT = Path(__file__).resolve().parents[1]
 COMPOSE = yaml.safe_load((ROOT / "docker-compose.yml").read_text())["services"]
@@ -35,6 +35,23 @@ def test_every_task_has_its_configs_worker_and_plot(name: str) -> None:
     assert task.state_box is not None  # the prompt lab's sampler, rest state and goal
 
 
-def test_every_worker_in_the_compose_file_is_a_registered_task() -> None:
+def test_every_worker_in_the_compose_file_is_a_registered_task_or_the_generic_one() -> None:
     workers = [name for name in COMPOSE if name.startswith("sim-")]
-    assert sorted(workers) == sorted(task.compose_service for task in TASKS.values())
+    assert sorted(workers) == sorted([*(task.compose_service for task in TASKS.values()), "sim-gym"])
+    generic = COMPOSE["sim-gym"]
+    assert generic["profiles"] == [GYM_PROFILE] and "--env-id" in generic["command"]
+    derived = task_for(env_id="CartPole-v1")
+    assert derived.derived and derived.compose_profile == GYM_PROFILE and derived.physical_metric == "reward"
+    assert derived.state_box is None and derived.rollout_panels is panels.rewards_only
+
+
+# every config but configs/prompt-search/ (files of templates the lab reads, not configs)
+SHIPPED = sorted(p for p in (ROOT / "configs").rglob("*.yaml") if "prompt-search" not in p.parts)
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=lambda p: str(p.relative_to(ROOT)))
+def test_every_shipped_config_loads(path: Path) -> None:
+    from linguafluid.trainer.config import load_config
+
+    config = load_config(path)
+    assert config.sim_task.check_env_id(config.env.id) == yaml.safe_load(path.read_text())["env"]["id"]

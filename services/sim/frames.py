@@ -4,6 +4,7 @@ and their PNG encoding. Drawn with numpy alone: a frame costs milliseconds, not 
 from __future__ import annotations
 
 import io
+import os
 from typing import Any
 
 import numpy as np
@@ -44,6 +45,7 @@ def png(image: np.ndarray) -> bytes:
 
 def rendered(env: Any) -> np.ndarray:
     """What a Gymnasium env draws of itself (`render()`, made with render_mode="rgb_array"): a derived task's frame."""
+    os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")  # classic control draws with pygame, which greets stdout
     image = env.render()
     if isinstance(image, list | tuple):  # a vector env's render gives one picture per env
         image = image[0]

@@ -190,6 +190,7 @@ def winner_config(run: ProposalRun, imports: list[str], env_kwargs: dict[str, An
     if env_kwargs:
         env["kwargs"] = dict(env_kwargs)
     config: dict[str, Any] = {
+        "label": "proposal #1",  # the results table's name for this reward
         "goal": best.goal,
         "template": best.template.model_dump(),
         "reward_transform": best.transform.model_dump(exclude_none=True),

@@ -1,0 +1,96 @@
+"""A task the project does not ship, end to end: `prompts propose` on CartPole-v1 (real rollouts, the real
+MiniLM embedder) ranks candidate specs and writes the winner as a config; that config trains on a generic worker
+over Zenoh and in-process, is evaluated on unseen seeds, and has its own row in the results table."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+import yaml
+from linguafluid.trainer.__main__ import main
+from linguafluid.trainer.compare import load_evals, paper_table
+from linguafluid.trainer.config import load_config
+from linguafluid.trainer.evaluate import evaluate
+from linguafluid.trainer.train import TrainOptions, train
+
+from tests.sim.workers import workers
+
+TINY = {"net_arch": [8], "n_steps": 64, "progress_bar": False, "checkpoint_every": 10_000}
+
+
+@pytest.fixture(scope="module")
+def proposal(tmp_path_factory: pytest.TempPathFactory, embedder_url: str) -> Path:
+    out = tmp_path_factory.mktemp("proposals") / "cartpole"
+    main(
+        [
+            "prompts",
+            "propose",
+            "--env-id",
+            "CartPole-v1",
+            "--goal",
+            "The pole stands upright on the cart",
+            "--quantity",
+            "pole_angle=abs(obs[2]) * 57.29578@0",
+            "--rollout-steps",
+            "3000",
+            "--states",
+            "300",
+            "--out",
+            str(out),
+            "--embedder",
+            embedder_url,
+        ]
+    )
+    return out
+
+
+def test_propose_ranks_judged_candidates_and_writes_the_winner_as_a_config(proposal: Path) -> None:
+    summary = json.loads((proposal / "proposals.json").read_text())
+    assert summary["env_id"] == "CartPole-v1" and summary["termination"] == "failure"
+    assert summary["termination_source"] == "detected" and summary["terminations_seen"] > 0
+    # CartPole pays +1 a step whatever the state: the words are ranked against the pole's distance to upright
+    assert summary["proxy"].startswith("minus the distance to the targets")
+    candidates = summary["proposals"]
+    assert [c["rank"] for c in candidates] == list(range(1, len(candidates) + 1)) and len(candidates) == 39
+    assert all("quits" not in c["verdict"] for c in candidates)  # shifted where the rewards went below 0
+    assert candidates[0]["verdict"] == "ok" and candidates[0]["kendall_tau"] > 0.5
+    config = load_config(proposal / "config.yaml")  # the winner, as written
+    assert config.reward_spec().id == candidates[0]["id"] and config.label == "proposal #1"
+    assert config.env.id == "CartPole-v1" and config.env.n_envs == 8 and config.ppo.n_steps == 32  # RL-Zoo's
+    report = (proposal / "report.md").read_text()
+    assert "| 1 | " in report and "termination detected: the env ends an episode on failure" in report
+
+
+def test_the_winner_trains_on_a_generic_worker_and_gets_its_own_table_row(
+    proposal: Path, tmp_path: Path, embedder_url: str
+) -> None:
+    config = proposal / "config.yaml"
+    with workers("CartPole-v1", [("g0", 8)], extra=["--env-id", "CartPole-v1"]) as procs:
+        semantic = train(
+            TrainOptions(
+                config_path=config,
+                timesteps=512,
+                runs_dir=tmp_path,
+                embedder_url=embedder_url,
+                connect=[procs[0].endpoint],
+                **TINY,  # type: ignore[arg-type]
+            )
+        )
+    physical = train(
+        TrainOptions(config_path=config, reward="physical", local=True, timesteps=512, runs_dir=tmp_path, **TINY)  # type: ignore[arg-type]
+    )
+    record = json.loads((semantic / "run.json").read_text())
+    assert semantic.name.startswith("CartPole-v1__semantic__0__") and not record["local"]
+    assert record["reward_label"] == "proposal #1" and record["spec_id"] == load_config(config).reward_spec().id
+    for run in (semantic, physical):
+        result = evaluate(run, episodes=2, embedder_url=embedder_url)
+        assert len(result["returns"]) == len(result["terminated"]) == 2
+        assert all(1 <= r <= 500 for r in result["returns"])  # CartPole: +1 a step, at most 500
+        assert (run / "plots" / "rollout.png").exists()
+        assert (run / "plots" / "final-frame.png").read_bytes().startswith(b"\x89PNG")  # render(), rgb_array
+    rows = paper_table(load_evals([semantic, physical])).splitlines()[2:]
+    assert len(rows) == 1 and rows[0].startswith("| CartPole-v1 | proposal #1 |") and rows[0].endswith("1 / 1 |")
+    saved = yaml.safe_load((semantic / "config.yaml").read_text())
+    assert saved["task"] == "CartPole-v1" and saved["env"]["id"] == "CartPole-v1"
