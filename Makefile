@@ -8,6 +8,7 @@ MODELS ?= all-mpnet-base-v2 all-MiniLM-L6-v2
 TORCH_VERSION := 2.13.0
 
 TASK ?= pendulum
+CONFIG ?=
 TIMESTEPS ?= 160000
 EVAL_EPISODES ?= 20
 
@@ -73,11 +74,12 @@ lint: $(STAMP)
 	$(PY) -m ruff format --check .
 
 # The main job: the docker-compose.yml topology as local processes (router, embedder, workers, trainer);
-# semantic-reward PPO on $(TASK) for $(TIMESTEPS) steps, then evaluation and the table row.
+# semantic-reward PPO on $(TASK) for $(TIMESTEPS) steps, then evaluation and the table row. CONFIG=FILE trains
+# any config instead (a Gymnasium id's on the generic worker), e.g. the one `linguafluid prompts propose` wrote.
 run: setup
 	@echo "linguafluid: the live dashboard is on http://localhost:$${LF_DASHBOARD_PORT:-8200}/ while the run lasts"
-	LF_TASK=$(TASK) LF_TIMESTEPS=$(TIMESTEPS) LF_EVAL_EPISODES=$(EVAL_EPISODES) \
-	  $(VENV)/bin/linguafluid up --exit-code-from trainer --task $(TASK)
+	LF_TIMESTEPS=$(TIMESTEPS) LF_EVAL_EPISODES=$(EVAL_EPISODES) \
+	  $(VENV)/bin/linguafluid up --exit-code-from trainer $(if $(CONFIG),--config $(CONFIG),--task $(TASK))
 
 bench: setup
 	$(PY) bench/embedder.py

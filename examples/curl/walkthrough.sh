@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The reward service from curl alone: register the default pendulum reward spec, then score five raw
-# observations (cos theta, sin theta, theta_dot) of Gymnasium's Pendulum-v1.
+# The reward service from curl alone: register the default pendulum reward spec, score five raw observations
+# (cos theta, sin theta, theta_dot) of Gymnasium's Pendulum-v1, then have specs proposed for CartPole-v1.
 #   bash examples/curl/walkthrough.sh [URL]        (default http://127.0.0.1:8100; LF_EMBEDDER_API_KEY if set)
 set -euo pipefail
 URL="${1:-http://127.0.0.1:8100}"
@@ -17,4 +17,10 @@ id=$(printf '%s' "$registered" | sed -E 's/.*"id":"(rs-[0-9a-f]+)".*/\1/')
 # 2. Score raw observations: upright and still, nearly upright, horizontal and swinging, hanging, spinning.
 curl -sS --fail-with-body "${AUTH[@]}" -H 'content-type: application/json' "$URL/v1/specs/$id/rewards" -d '{
   "observations": [[1.0, 0.0, 0.0], [0.99, 0.14, 0.5], [0.0, 1.0, 3.0], [-1.0, 0.0, 0.0], [-0.5, 0.87, 7.5]]}'
+echo
+
+# 3. Propose specs for a task of your own (CartPole-v1 here): a goal, a quantity with its target, sample states
+#    with your own reward for each. The answer ranks 39 judged candidates; the first one's spec registers as in 1.
+curl -sS --fail-with-body "${AUTH[@]}" -H 'content-type: application/json' \
+  -d @"$HERE/cartpole-proposal.json" "$URL/v1/proposals" | head -c 600
 echo

@@ -45,7 +45,13 @@ def png(image: np.ndarray) -> bytes:
 
 def rendered(env: Any) -> np.ndarray:
     """What a Gymnasium env draws of itself (`render()`, made with render_mode="rgb_array"): a derived task's frame."""
-    os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")  # classic control draws with pygame, which greets stdout
+    # classic control draws with pygame: off screen, no sound, and no greeting on stdout
+    for variable, value in (
+        ("PYGAME_HIDE_SUPPORT_PROMPT", "1"),
+        ("SDL_VIDEODRIVER", "dummy"),
+        ("SDL_AUDIODRIVER", "dummy"),
+    ):
+        os.environ.setdefault(variable, value)
     image = env.render()
     if isinstance(image, list | tuple):  # a vector env's render gives one picture per env
         image = image[0]

@@ -194,6 +194,7 @@ def _propose(args: argparse.Namespace) -> None:
         run,
         args.imports,
         env_kwargs,
+        every=args.every,
     )
     print((out / "report.md").read_text())
     print(f"the winner as a config: {out / 'config.yaml'}\nall candidates: {out / 'proposals.json'}")
@@ -305,6 +306,7 @@ def main(argv: list[str] | None = None) -> None:
     propose_cmd.add_argument("--seed", type=int, default=0)
     propose_cmd.add_argument("--model", default=None, help="served model (default: the embedder's)")
     propose_cmd.add_argument("--out", type=Path, default=None, help="default: prompts/<env>__proposals__<stamp>")
+    propose_cmd.add_argument("--every", action="store_true", help="also every candidate's config, configs/rank-NN")
     propose_cmd.add_argument("--embedder", default=None, help="embedder URL (default: $LF_EMBEDDER_URL or local)")
     propose_cmd.set_defaults(handler=_propose)
 

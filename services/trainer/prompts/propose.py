@@ -56,12 +56,21 @@ class ProposalRun:
 
 
 def sampled_for_judging(samples: list[StateSample], count: int) -> list[StateSample]:
-    """About `count` of the samples, evenly spaced, with every terminal one kept (success states matter)."""
+    """About `count` of the samples, evenly spaced, and the terminal ones (success states matter), at most a quarter
+    of `count` more of them, evenly spaced too (an env that fails often ends thousands of episodes)."""
     if len(samples) <= count:
         return samples
-    picked = set(np.linspace(0, len(samples) - 1, count).round().astype(int).tolist())
-    picked |= {i for i, s in enumerate(samples) if s.terminated}
+    picked = set(_evenly(len(samples), count))
+    ended = [i for i, s in enumerate(samples) if s.terminated]
+    picked |= {ended[i] for i in _evenly(len(ended), max(count // 4, 1))}
     return [samples[i] for i in sorted(picked)]
+
+
+def _evenly(size: int, count: int) -> list[int]:
+    """`count` indices of `size`, evenly spaced (all of them where there are fewer)."""
+    if size <= count:
+        return list(range(size))
+    return np.linspace(0, size - 1, count).round().astype(int).tolist()
 
 
 def proxy_rewards(
@@ -179,10 +188,10 @@ def _numeric(info: dict[str, Any]) -> dict[str, Any]:
     return kept
 
 
-def winner_config(run: ProposalRun, imports: list[str], env_kwargs: dict[str, Any]) -> dict[str, Any]:
-    """The best candidate as a task config for `linguafluid train --config`: its spec as written, the env, PPO's
-    settings (RL-Zoo's where it has them for the id, else the paper's) and the budget."""
-    best = run.ranked[0].spec
+def candidate_config(run: ProposalRun, imports: list[str], env_kwargs: dict[str, Any], rank: int = 1) -> dict[str, Any]:
+    """The candidate of rank `rank` (1: the winner) as a task config for `linguafluid train --config`: its spec as
+    written, the env, PPO's settings (RL-Zoo's where it has them for the id, else the paper's) and the budget."""
+    best = run.ranked[rank - 1].spec
     ppo, n_envs, timesteps = zoo_ppo(run.env_id)
     env: dict[str, Any] = {"id": run.env_id, "n_envs": n_envs}
     if imports:
@@ -190,7 +199,7 @@ def winner_config(run: ProposalRun, imports: list[str], env_kwargs: dict[str, An
     if env_kwargs:
         env["kwargs"] = dict(env_kwargs)
     config: dict[str, Any] = {
-        "label": "proposal #1",  # the results table's name for this reward
+        "label": f"proposal #{rank}",  # the results table's name for this reward
         "goal": best.goal,
         "template": best.template.model_dump(),
         "reward_transform": best.transform.model_dump(exclude_none=True),
@@ -203,19 +212,32 @@ def winner_config(run: ProposalRun, imports: list[str], env_kwargs: dict[str, An
     return config
 
 
-def write_proposals(out: Path, run: ProposalRun, imports: list[str], env_kwargs: dict[str, Any]) -> Path:
-    """out/report.md (the ranked table), out/proposals.json (every candidate) and out/config.yaml (the winner)."""
+def write_proposals(
+    out: Path, run: ProposalRun, imports: list[str], env_kwargs: dict[str, Any], every: bool = False
+) -> Path:
+    """out/report.md (the ranked table), out/proposals.json (every candidate) and out/config.yaml (the winner);
+    with `every`, each candidate's config too, as out/configs/rank-NN.yaml."""
     out.mkdir(parents=True, exist_ok=True)
-    config = winner_config(run, imports, env_kwargs)
-    header = (
-        f"# Proposed by `linguafluid prompts propose` for {run.env_id}: rank 1 of {len(run.ranked)} candidates\n"
-        f"# ({run.ranked[0].name}; verdict {run.ranked[0].judgement.verdict if run.ranked[0].judgement else '?'}).\n"
-        f"# Train it: linguafluid train --config {out / 'config.yaml'} --local\n"
-    )
-    (out / "config.yaml").write_text(header + yaml.safe_dump(config, sort_keys=False, width=120))
+    _write_config(out / "config.yaml", run, imports, env_kwargs, 1)
+    if every:
+        (out / "configs").mkdir(exist_ok=True)
+        for position in range(1, len(run.ranked) + 1):
+            _write_config(out / "configs" / f"rank-{position:02d}.yaml", run, imports, env_kwargs, position)
     write_json(out / "proposals.json", proposals_summary(run))
     (out / "report.md").write_text(report_markdown(run))
     return out
+
+
+def _write_config(path: Path, run: ProposalRun, imports: list[str], env_kwargs: dict[str, Any], rank: int) -> None:
+    candidate = run.ranked[rank - 1]
+    verdict = candidate.judgement.verdict if candidate.judgement else "?"
+    header = (
+        f"# Proposed by `linguafluid prompts propose` for {run.env_id}: rank {rank} of {len(run.ranked)} candidates\n"
+        f"# ({candidate.name}; verdict {verdict}).\n"
+        f"# Train it: linguafluid train --config {path} --local\n"
+    )
+    config = candidate_config(run, imports, env_kwargs, rank)
+    path.write_text(header + yaml.safe_dump(config, sort_keys=False, width=120))
 
 
 def proposals_summary(run: ProposalRun) -> dict[str, Any]:

@@ -1,6 +1,7 @@
 # Proposed by `linguafluid prompts propose` for Acrobot-v1: rank 1 of 39 candidates
 # (7 words by quantiles, own goal, projection; verdict ok).
 # Train it: linguafluid train --config docs/results/proposals/Acrobot-v1/config.yaml --local
+label: 'proposal #1'
 goal: The tip height is at its target
 template:
   format: The tip height is {tip_height_words}

@@ -1,6 +1,7 @@
 # Proposed by `linguafluid prompts propose` for MountainCarContinuous-v0: rank 1 of 39 candidates
 # (7 words by quantiles, goal, contrast; verdict ok).
 # Train it: linguafluid train --config docs/results/proposals/MountainCarContinuous-v0/config.yaml --local
+label: 'proposal #1'
 goal: The car has the energy to reach the flag on top of the right hill
 template:
   format: The energy is {energy_words}
