@@ -40,7 +40,7 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--connect", action="append", default=[], metavar="ENDPOINT", help="e.g. tcp/router:7447")
     parser.add_argument("--mode", choices=("peer", "client"), default=None, help="zenoh mode (default peer)")
     parser.add_argument(
-        "--backend", choices=("numba", "cuda"), default=None, help="the LBM solver's (cylinder only; default numba)"
+        "--backend", default=None, help="the task's compute backend, where it has several (cylinder: numba, cuda)"
     )
     parser.add_argument(
         "--frame-fps", type=float, default=4.0, help="most frames a second while a dashboard watches (0: none)"
@@ -60,8 +60,9 @@ def main(argv: list[str] | None = None) -> None:
     if args.envs < 1:
         parser.error("--envs must be at least 1")
     if args.backend is not None:
-        if task.name != "cylinder":
-            parser.error("--backend applies to the cylinder task (the LBM solver) only")
+        if args.backend not in task.backends:
+            known = ", ".join(task.backends) or "none: its env takes no backend"
+            parser.error(f"task {task.name!r} has no backend {args.backend!r} (its backends: {known})")
         make_kwargs["backend"] = args.backend
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
     worker_id = args.id or f"{socket.gethostname()}-{os.getpid()}"

@@ -42,6 +42,8 @@ class SimTask:
     # the batched vector env of env_id where its registration names none (Gymnasium's own ids): (num_envs, *,
     # autoreset_mode, **make_kwargs) -> VectorEnv
     vector_env: Callable[..., gym.vector.VectorEnv] | None = None
+    # compute backends its env takes as a `backend` make argument (the worker's --backend), first the default
+    backends: tuple[str, ...] = ()
     # modules imported before the env is made (their registration side effects), for a derived task
     imports: tuple[str, ...] = ()
     derived: bool = False  # not one of ours: a record made from a Gymnasium id by `task_for`
@@ -131,6 +133,7 @@ TASKS: dict[str, SimTask] = {
             state_box=state_boxes.CYLINDER,
             rollout_panels=panels.cylinder,
             worker_envs=2,  # one per core, one solver call per step (CylinderWakeVectorEnv)
+            backends=("numba", "cuda"),
             other_versions=("LinguaFluid/CylinderWake-v0", "LinguaFluid/CylinderWake-v2"),
             compose_profile="cylinder",
         ),

@@ -39,9 +39,9 @@ class Topology:
     url: str  # the dashboard's
     processes: dict[str, subprocess.Popen[bytes]]
 
-    def start_worker(self, worker_id: str, task: str = "pendulum", envs: int = 1) -> None:
+    def start_worker(self, worker_id: str, task: str = "pendulum", envs: int = 1, *extra: str) -> None:
         self.processes[worker_id] = spawn(
-            "linguafluid.sim", "--task", task, "--envs", str(envs), "--id", worker_id, "--connect", self.router
+            "linguafluid.sim", "--task", task, "--envs", str(envs), "--id", worker_id, "--connect", self.router, *extra
         )
 
     def stop_worker(self, worker_id: str) -> None:
@@ -83,11 +83,10 @@ def stepping(router: str, task: str = "pendulum") -> Iterator[RemoteVecEnv]:
     done = threading.Event()
 
     def run() -> None:
-        rng = np.random.default_rng(0)
+        env.action_space.seed(0)
         env.reset()
         while not done.is_set():
-            low, high = env.action_space.low, env.action_space.high
-            env.step(rng.uniform(low, high, (env.num_envs, *env.action_space.shape)).astype(np.float32))
+            env.step(np.stack([env.action_space.sample() for _ in range(env.num_envs)]))
             time.sleep(0.005)
 
     thread = threading.Thread(target=run, daemon=True)

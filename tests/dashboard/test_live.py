@@ -50,6 +50,24 @@ class EventReader:
         self._client.close()
 
 
+def test_a_gymnasium_id_is_watched_as_our_tasks_are() -> None:
+    """A worker of a task the project does not ship (CartPole-v1, a derived task) shows up with its steps, and its
+    frame is the env's own render() as a PNG."""
+    with topology() as stack:
+        stack.start_worker("cart", "CartPole-v1", 2, "--env-id", "CartPole-v1")
+        wait_until(lambda: stack.worker("cart") is not None, 60, "the CartPole worker on the dashboard")
+        with stepping(stack.router, task="CartPole-v1"):
+            wait_until(lambda: stack.worker("cart")["steps"] > 0, 30, "its steps to be counted")
+            assert stack.worker("cart")["task"] == "CartPole-v1"
+            reader = EventReader(stack.url)
+            try:
+                wait_until(lambda: "frame" in reader.names(), 30, "a frame event once a browser watches")
+                response = httpx.get(f"{stack.url}/frames/cart", timeout=5)
+                assert response.status_code == 200 and response.content.startswith(b"\x89PNG")
+            finally:
+                reader.close()
+
+
 def test_workers_and_frames_live(tmp_path: Path) -> None:
     with topology() as stack:
         stack.start_worker("w-a")

@@ -94,3 +94,20 @@ def test_the_winner_trains_on_a_generic_worker_and_gets_its_own_table_row(
     assert len(rows) == 1 and rows[0].startswith("| CartPole-v1 | proposal #1 |") and rows[0].endswith("1 / 1 |")
     saved = yaml.safe_load((semantic / "config.yaml").read_text())
     assert saved["task"] == "CartPole-v1" and saved["env"]["id"] == "CartPole-v1"
+
+
+@pytest.mark.parametrize(("env_id", "ends_on"), [("MountainCarContinuous-v0", "success"), ("CartPole-v1", "failure")])
+def test_how_an_env_terminates_is_read_off_seeded_rollouts(env_id: str, ends_on: str) -> None:
+    """The held-random policy reaches MountainCarContinuous's flag within 6,000 steps (per-step noise alone does
+    not); CartPole's pole falls under either."""
+    import gymnasium as gym
+    import numpy as np
+    from linguafluid.spec.judging import termination_of
+    from linguafluid.trainer.prompts.sampling import rollout_states
+
+    samples = rollout_states(lambda: gym.make(env_id), 12000, policies=("random", "held"), seed=0)
+    rewards = np.array([s.physical for s in samples])
+    ended = np.array([s.terminated for s in samples])
+    assert termination_of(rewards, ended) == ends_on
+    by_policy = {p: sum(s.terminated for s in samples if s.policy == p) for p in ("random", "held")}
+    assert by_policy["held"] > 0
