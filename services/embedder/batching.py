@@ -7,6 +7,9 @@ texts waiting or in flight share one computation.
 Waiting texts queue per request, and a batch takes one text from each waiting request in turn: a request of 1,024
 texts holds up a concurrent request of two by at most the batch in flight. (HTTP/1.1 carries one request at a time
 per connection, so this is fairness between connections too.)
+
+A forward pass that fails is split in halves and each half tried again, down to single texts: only the text that
+fails fails, and every other request in its batch gets its vectors.
 """
 
 from __future__ import annotations
@@ -132,12 +135,21 @@ class MicroBatcher(Generic[Result]):
                     await asyncio.wait_for(self._arrived.wait(), remaining)
                 except TimeoutError:
                     break
-            batch = self._take(self.max_batch)
-            try:
-                results = await loop.run_in_executor(self._executor, self._compute, batch)
-            except Exception as error:  # the encoder failed: every request waiting on this batch learns why
-                for text in batch:
-                    self._futures.pop(text).set_exception(error)
-            else:
-                for text, result in zip(batch, results, strict=True):
-                    self._futures.pop(text).set_result(result)
+            await self._settle(loop, self._take(self.max_batch))
+
+    async def _settle(self, loop: asyncio.AbstractEventLoop, batch: list[str]) -> None:
+        """Compute a batch and hand each text its result; where the encoder fails, halve the batch and try each half,
+        so that a failure reaches only the texts that cause it (log2 of the batch's size extra passes per bad text)."""
+        try:
+            results = await loop.run_in_executor(self._executor, self._compute, batch)
+        except Exception as error:
+            if len(batch) == 1:
+                self._futures.pop(batch[0]).set_exception(error)
+                return
+            log.warning("a batch of %d texts failed (%r); retrying it in halves", len(batch), error)
+            middle = len(batch) // 2
+            await self._settle(loop, batch[:middle])
+            await self._settle(loop, batch[middle:])
+        else:
+            for text, result in zip(batch, results, strict=True):
+                self._futures.pop(text).set_result(result)

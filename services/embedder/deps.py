@@ -72,12 +72,25 @@ def check_texts(state: EmbedderState, texts: list[str], field: str) -> None:
     for index, text in enumerate(texts):
         if not text.strip():
             raise ApiError(422, "invalid_request", f"{field}[{index}]: empty text")
+        if not text.isascii() and not _is_unicode(text):
+            raise ApiError(
+                422, "invalid_request", f"{field}[{index}]: not valid Unicode (a lone surrogate such as \\ud800)"
+            )
         if len(text) > settings.max_chars:
             raise ApiError(
                 422,
                 "invalid_request",
                 f"{field}[{index}]: {len(text)} characters, limit {settings.max_chars}",
             )
+
+
+def _is_unicode(text: str) -> bool:
+    """Whether a text encodes as UTF-8: JSON's \\ud800 escapes decode to lone surrogates, which no tokenizer takes."""
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError:
+        return False
+    return True
 
 
 async def embed_texts(runtime: ModelRuntime, texts: list[str]) -> tuple[np.ndarray, list[bool]]:

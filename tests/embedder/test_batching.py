@@ -94,6 +94,27 @@ def test_encoder_failure_reaches_every_waiting_request_and_batcher_survives() ->
     assert after == ["Z"]
 
 
+def test_a_text_that_fails_the_encoder_fails_alone_and_its_batch_mates_get_their_vectors() -> None:
+    class FailsOn(RecordingCompute):
+        def __call__(self, texts: list[str]) -> list[str]:
+            self.batches.append(list(texts))
+            if "poison" in texts:
+                raise ValueError("cannot tokenize")
+            return [text.upper() for text in texts]
+
+    compute = FailsOn()
+
+    async def scenario(batcher):  # type: ignore[no-untyped-def]
+        others = [batcher.submit([f"text {i}"]) for i in range(20)]
+        return await asyncio.gather(batcher.submit(["poison"]), *others, return_exceptions=True)
+
+    bad, *good = run_with_batcher(compute, scenario)
+    assert isinstance(bad, ValueError) and "cannot tokenize" in str(bad)
+    assert good == [[f"TEXT {i}"] for i in range(20)]
+    assert compute.batches[0] == ["poison", *(f"text {i}" for i in range(20))]  # one batch, then its halves
+    assert ["poison"] in compute.batches and len(compute.batches) <= 2 * 5 + 1
+
+
 def test_queue_limit() -> None:
     compute = RecordingCompute(delay=0.05)
 
