@@ -42,7 +42,8 @@ def plotly_bundle() -> Path:
 
 # The page loads and runs only what this server sends. Inline styles are allowed: plotly.js sets its own (a
 # `default-src 'self'` alone blocks them, measured in chromium); a style runs no script.
-CONTENT_SECURITY_POLICY = "default-src 'self'; style-src 'self' 'unsafe-inline'"
+# frame-ancestors 'none': no other page may frame the dashboard (clickjacking)
+CONTENT_SECURITY_POLICY = "default-src 'self'; style-src 'self' 'unsafe-inline'; frame-ancestors 'none'"
 SECURITY_HEADERS = [
     (b"content-security-policy", CONTENT_SECURITY_POLICY.encode()),
     (b"x-content-type-options", b"nosniff"),

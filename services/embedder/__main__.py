@@ -1,7 +1,9 @@
 """`python -m linguafluid.embedder [--port 9000 --models all-MiniLM-L6-v2 ...]`: serve the embedder with uvicorn.
 
 Every setting is an `LF_EMBEDDER_*` environment variable and, with the same name in kebab case, a flag; a flag
-wins over the environment. Unknown arguments are refused.
+wins over the environment. Unknown arguments are refused. The API key is the exception: a flag would put it on the
+command line, which every user of the machine can read (ps), so it comes from LF_EMBEDDER_API_KEY or the file that
+LF_EMBEDDER_API_KEY_FILE names only.
 """
 
 from __future__ import annotations
@@ -16,9 +18,14 @@ from linguafluid.embedder.settings import EmbedderSettings
 from pydantic import ValidationError
 
 
+NO_FLAG = frozenset({"api_key"})  # secrets: the environment or a file only, never argv
+
+
 def parse_settings(argv: list[str] | None = None) -> EmbedderSettings:
     parser = argparse.ArgumentParser(prog="python -m linguafluid.embedder", description=__doc__.splitlines()[0])
     for name, field in EmbedderSettings.model_fields.items():
+        if name in NO_FLAG:
+            continue
         parser.add_argument(
             f"--{name.replace('_', '-')}",
             dest=name,

@@ -50,6 +50,10 @@ def create_app(
         summary="Semantic rewards: cosine similarity of SBERT embeddings, served over HTTP",
         version="0.1.0",
         lifespan=lifespan,
+        # FastAPI's /docs and /redoc pages load their scripts from a CDN: offline (and to a strict operator) they
+        # are blank pages that reach outside. The schema itself is served, at /openapi.json.
+        docs_url=None,
+        redoc_url=None,
     )
     app.state.embedder = state
     install_error_handlers(app)

@@ -87,6 +87,7 @@ def test_workers_and_frames_live(tmp_path: Path) -> None:
                 response = httpx.get(f"{stack.url}/frames/w-a", timeout=5)
                 assert response.status_code == 200 and response.headers["content-type"] == "image/png"
                 assert response.headers["x-content-type-options"] == "nosniff"
+                assert "frame-ancestors 'none'" in response.headers["content-security-policy"]  # never framed
                 assert response.content.startswith(b"\x89PNG")
                 assert httpx.get(f"{stack.url}/health", timeout=5).json()["browsers"] == 1
             finally:

@@ -202,9 +202,11 @@ def test_api_key() -> None:
             == 200
         )
         assert client.get("/health").status_code == 200 and client.get("/ready").status_code == 200  # probes: open
-        for path in ("/metrics", "/docs", "/redoc", "/openapi.json"):  # all else behind the key
+        for path in ("/metrics", "/openapi.json"):  # all else behind the key
             assert_error(client.get(path), 401, "unauthorized")
             assert client.get(path, headers=key).status_code == 200, path
+        for path in ("/docs", "/redoc"):  # pages that load scripts from a CDN: not served
+            assert client.get(path, headers=key).status_code == 404, path
         broken = client.post("/reward", content=b'{"goal": ', headers={"content-type": "application/json"})
         assert_error(broken, 401, "unauthorized")  # the key first: a body is not parsed for a stranger
         assert broken.headers["www-authenticate"] == "Bearer"

@@ -162,3 +162,14 @@ def test_unknown_or_invalid_flags_are_refused(capsys) -> None:
     with pytest.raises(SystemExit):
         parse_settings(["--port", "nine"])
     assert "--port" in capsys.readouterr().err
+
+
+def test_the_api_key_has_no_flag_so_it_never_lands_on_argv(capsys, monkeypatch) -> None:
+    import pytest
+    from linguafluid.embedder.__main__ import parse_settings
+
+    with pytest.raises(SystemExit):
+        parse_settings(["--api-key", "s3cret"])
+    assert "unrecognized arguments: --api-key" in capsys.readouterr().err
+    monkeypatch.setenv("LF_EMBEDDER_API_KEY", "s3cret")  # the environment, or LF_EMBEDDER_API_KEY_FILE
+    assert parse_settings([]).api_key == "s3cret"
