@@ -99,6 +99,11 @@ def termination_of(rewards: np.ndarray, terminated: np.ndarray) -> str | None:
     return "failure" if per_step > 0.0 else "success"
 
 
+def before_success(semantic: np.ndarray, terminal: np.ndarray | None) -> np.ndarray:
+    """The rewards of the samples that did not end an episode (on an env that ends on success: before success)."""
+    return semantic if terminal is None else semantic[~np.asarray(terminal, dtype=bool)]
+
+
 def termination_failures(semantic: np.ndarray, termination: str | None, terminal: np.ndarray | None) -> dict[str, str]:
     """The `quits` or `stalls` check for an env that terminates as `termination` says; `terminal` marks the samples
     that ended an episode (a success state is allowed to score above 0)."""
@@ -113,7 +118,7 @@ def termination_failures(semantic: np.ndarray, termination: str | None, terminal
                 f"episode on failure, so ending early pays there (a shift of +{-low:.3f} or more removes it)"
             }
         return {}
-    before = semantic if terminal is None else semantic[~np.asarray(terminal, dtype=bool)]
+    before = before_success(semantic, terminal)
     above = before > 0
     if above.any():
         high = float(before.max())
@@ -132,8 +137,7 @@ def suggested_shift(semantic: np.ndarray, termination: str | None, terminal: np.
     spare = 0.01 * max(float(np.ptp(semantic)), 1e-3)
     if termination == "failure":
         return -float(semantic.min()) + spare
-    before = semantic if terminal is None else semantic[~np.asarray(terminal, dtype=bool)]
-    return -float(before.max()) - spare
+    return -float(before_success(semantic, terminal).max()) - spare
 
 
 def verdict_of(failures: dict[str, str]) -> tuple[str, list[str]]:
