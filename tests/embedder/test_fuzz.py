@@ -2,8 +2,8 @@
 them over real HTTP to `python -m linguafluid.embedder`; every default check must hold: no server error, every
 status documented, responses matching their schema, schema-valid data accepted and invalid data rejected.
 
-The reward-spec routes take templates and observations whose meaning no JSON schema states (a template must
-compile, an observation must have the entries the template reads), and so does a `/reward` transform (a minmax
+The reward-spec and proposal routes take templates, quantities and observations whose meaning no JSON schema states
+(a template must compile, an observation must have the entries the template reads), and so does a `/reward` transform (a minmax
 transform's best anchor must score above its worst): there schema-valid data may get a 422. Every other check holds
 there too, and the routes' `{spec_id}` is that of a registered spec, so the scoring path is fuzzed."""
 
@@ -26,7 +26,7 @@ EXAMPLES = 40  # per operation: enough for each check to see positive and negati
 
 def fuzz_operation(operation: schemathesis.APIOperation, spec_id: str) -> str | None:
     """Run the generated cases of one operation; returns the failure report or None."""
-    on_specs = operation.path.startswith("/v1/specs")
+    on_specs = operation.path.startswith(("/v1/specs", "/v1/proposals"))
 
     def semantic(case: schemathesis.Case) -> bool:
         transform = case.body.get("transform") if isinstance(case.body, dict) else None
@@ -67,5 +67,6 @@ def test_generated_requests_meet_the_openapi_schema(tmp_path: Path) -> None:
         "GET /v1/specs/{spec_id}",
         "POST /v1/specs/{spec_id}/rewards",
         "POST /v1/specs/{spec_id}/check",
+        "POST /v1/proposals",
     }
     assert not failures, "\n\n".join(failures)

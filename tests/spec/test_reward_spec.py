@@ -19,7 +19,7 @@ def test_a_configs_reward_part_is_its_spec() -> None:
 
 
 def test_the_id_ignores_what_does_not_change_the_reward() -> None:
-    spec = RewardSpec.from_file(PENDULUM)
+    spec = RewardSpec.from_file(ROOT / "configs" / "candidates" / "pendulum-contrast.yaml")
     same = spec.model_copy(
         update={"transform": TransformSpec(kind="contrast", baseline=spec.transform.baseline, alpha=0.9)}
     )
