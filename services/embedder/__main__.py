@@ -17,7 +17,6 @@ from linguafluid.embedder.cache import StoreOpenError
 from linguafluid.embedder.settings import EmbedderSettings
 from pydantic import ValidationError
 
-
 NO_FLAG = frozenset({"api_key"})  # secrets: the environment or a file only, never argv
 
 

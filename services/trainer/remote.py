@@ -7,6 +7,10 @@ the worker, so a trainer never hangs on a dead worker.
 Each worker is pinned to the Zenoh session that answered its spec, the only one that did: a reply from any other
 session (one posing as the worker, which the router's access control refuses in the first place) is dropped and
 counted in `foreign_replies`, never turned into a reward.
+
+No Python callback runs on a Zenoh thread: liveliness changes wait in a channel that each request drains. A callback
+would hold a non-daemon thread that keeps the interpreter from exiting when a script forgets `close()`; with the
+channel, a script that exits (or raises) without closing ends at once. `RemoteVecEnv` is also a context manager.
 """
 
 from __future__ import annotations
@@ -33,6 +37,8 @@ from linguafluid.sim.messages import (
 from linguafluid.sim.transport import discover_workers, open_session
 from linguafluid.trainer.opaque import OpaqueVecEnv
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvObs, VecEnvStepReturn
+
+LIVELINESS_EVENTS = 1024  # liveliness changes kept between two requests; the oldest go first beyond it
 
 
 class WorkerError(RuntimeError):
@@ -72,14 +78,14 @@ class RemoteVecEnv(OpaqueVecEnv):
         self.timeout = timeout
         self._owns_session = session is None
         self.session = session or open_session(connect=connect or [], wait_s=discovery_timeout)
-        self._lost: set[str] = set()  # workers whose liveliness token went away (written by Zenoh's thread)
+        self._lost: set[str] = set()  # workers whose liveliness token went away
         self._repliers: dict[str, zenoh.ZenohId] = {}  # worker -> the session that answers for it
         self.foreign_replies = 0
         self._liveliness = None
         try:
             self.workers = self._wait_for_workers(list(workers or []), min_workers, discovery_timeout)
             self._liveliness = self.session.liveliness().declare_subscriber(
-                keys.workers_pattern(self.task), self._on_liveliness
+                keys.workers_pattern(self.task), zenoh.handlers.RingChannel(LIVELINESS_EVENTS)
             )
             self.specs = {w: self._fetch_spec(w, discovery_timeout) for w in self.workers}
         except Exception:
@@ -116,14 +122,22 @@ class RemoteVecEnv(OpaqueVecEnv):
 
     # discovery -------------------------------------------------------------------------------------------------
 
-    def _on_liveliness(self, sample: zenoh.Sample) -> None:
+    def _drain_liveliness(self) -> None:
         """A worker's token is undeclared when it stops or its session drops (kill -9 closes its connections at
         once): the next request to it fails at once, naming it, instead of waiting out a query timeout."""
-        if sample.kind == zenoh.SampleKind.DELETE:
-            self._lost.add(keys.parse_worker_key(str(sample.key_expr))[1])
+        if self._liveliness is None:
+            return
+        while (sample := self._liveliness.try_recv()) is not None:
+            if sample.kind == zenoh.SampleKind.DELETE:
+                self._lost.add(keys.parse_worker_key(str(sample.key_expr))[1])
+
+    def lost_workers(self) -> list[str]:
+        """This env's workers whose liveliness token is gone (they stopped or died), as far as the bus has said."""
+        self._drain_liveliness()
+        return sorted(set(self.workers) & self._lost) if self._lost else []  # an empty set costs nothing per step
 
     def _check_alive(self) -> None:
-        if self._lost and (lost := sorted(set(self.workers) & self._lost)):  # an empty set costs nothing per step
+        if lost := self.lost_workers():
             raise WorkerError(lost[0], "its liveliness token is gone: the worker stopped or died")
 
     def _check_env_id(self, wanted: str) -> None:
@@ -200,6 +214,7 @@ class RemoteVecEnv(OpaqueVecEnv):
                 break
             error = error_from_bytes(reply.err.payload.to_bytes())
             raise WorkerError(worker, f"{operation} failed ({error.code}): {error.message}")
+        self._drain_liveliness()
         if worker in self._lost:
             raise WorkerError(worker, f"no reply to {operation}: its liveliness token is gone, the worker died")
         self.foreign_replies += foreign
@@ -265,6 +280,12 @@ class RemoteVecEnv(OpaqueVecEnv):
                 from_tensor(reply.terminal_observations),
             )
         return observations, rewards, dones, infos
+
+    def __enter__(self) -> RemoteVecEnv:
+        return self
+
+    def __exit__(self, *_: object) -> None:
+        self.close()
 
     def close(self) -> None:
         if self._liveliness is not None:

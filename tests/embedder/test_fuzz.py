@@ -3,9 +3,10 @@ them over real HTTP to `python -m linguafluid.embedder`; every default check mus
 status documented, responses matching their schema, schema-valid data accepted and invalid data rejected.
 
 The reward-spec and proposal routes take templates, quantities and observations whose meaning no JSON schema states
-(a template must compile, an observation must have the entries the template reads), and so does a `/reward` transform (a minmax
-transform's best anchor must score above its worst): there schema-valid data may get a 422. Every other check holds
-there too, and the routes' `{spec_id}` is that of a registered spec, so the scoring path is fuzzed."""
+(a template must compile, an observation must have the entries the template reads), and so does a `/reward`
+transform (a minmax transform's best anchor must score above its worst): there schema-valid data may get a 422.
+Every other check holds there too, and the routes' `{spec_id}` is that of a registered spec, so the scoring path is
+fuzzed."""
 
 from __future__ import annotations
 

@@ -90,7 +90,7 @@ def test_a_dead_worker_is_noticed_through_its_liveliness_token() -> None:
             procs[1].process.send_signal(signal.SIGKILL)
             procs[1].process.wait()
             deadline = time.monotonic() + 5
-            while "gone" not in env._lost and time.monotonic() < deadline:
+            while "gone" not in env.lost_workers() and time.monotonic() < deadline:
                 time.sleep(0.01)
             start = time.monotonic()
             with pytest.raises(WorkerError, match=r"'gone'.*liveliness token is gone"):
@@ -360,3 +360,31 @@ def test_watch_prints_a_live_summary_per_worker() -> None:
     assert rows, output
     _, worker, rate, steps, episodes = rows[-1][:5]
     assert worker == "seen" and float(rate) > 0 and int(steps) > 400 and int(episodes) >= 2
+
+
+@pytest.mark.parametrize("ending", ["sys.exit(0)", "raise RuntimeError('a bug in the script')"])
+def test_a_script_that_forgets_close_still_exits(ending: str) -> None:
+    """A RemoteVecEnv made, reset and left open by a script that exits or raises: the interpreter still ends (no
+    Zenoh callback thread holds it), well within the timeout."""
+    script = (
+        "import sys\n"
+        "from linguafluid.trainer.remote import RemoteVecEnv\n"
+        "env = RemoteVecEnv('pendulum', connect=[sys.argv[1]], timeout=5.0)\n"
+        "env.reset()\n"
+        "print('reset', flush=True)\n"
+        f"{ending}\n"
+    )
+    with workers("pendulum", [("open", 1)]) as procs:
+        done = subprocess.run(
+            [sys.executable, "-c", script, procs[0].endpoint], capture_output=True, text=True, timeout=60
+        )
+    assert done.stdout == "reset\n", done.stderr[-500:]  # it got as far as the open, reset env
+    assert done.returncode == (0 if ending.startswith("sys.exit") else 1), done.stderr[-500:]
+    assert ending.startswith("sys.exit") or "RuntimeError: a bug in the script" in done.stderr
+
+
+def test_remote_vec_env_is_a_context_manager() -> None:
+    with workers("pendulum", [("ctx", 1)]) as procs:
+        with RemoteVecEnv("pendulum", connect=[procs[0].endpoint], timeout=5.0) as env:
+            assert env.reset().shape == (1, 3)
+        assert env.session is None  # closed on the way out
