@@ -89,3 +89,43 @@ def test_an_unknown_id_task_or_module_is_one_line_of_error(arguments: list[str],
     )
     assert done.returncode == 2
     assert message in done.stderr and "Traceback" not in done.stderr
+
+
+@pytest.mark.parametrize(
+    "space",
+    [
+        gym.spaces.Discrete(3, start=-1),
+        gym.spaces.MultiDiscrete([3, 5]),
+        gym.spaces.MultiDiscrete([2, 4], start=[1, -2]),
+        gym.spaces.Box(-2.0, 2.0, (1,), np.float32),
+    ],
+    ids=str,
+)
+def test_action_spaces_travel_in_the_spec_and_their_actions_are_checked(space: gym.spaces.Space) -> None:
+    from linguafluid.proto import linguafluid_pb2 as pb
+    from linguafluid.sim.actions import BadActionError, action_checker
+    from linguafluid.sim.messages import action_space_of, set_action_space
+
+    spec = pb.EnvSpec()
+    set_action_space(spec, space)
+    wire = pb.EnvSpec()
+    wire.ParseFromString(spec.SerializeToString())
+    assert action_space_of(wire) == space
+    check = action_checker(space, num_envs=2)
+    space.seed(0)
+    actions = np.stack([space.sample() for _ in range(2)])
+    np.testing.assert_array_equal(check(actions), actions)  # in range: through, bit for bit
+    outside = actions.copy()
+    outside.flat[0] = space.high.flat[0] + 1 if isinstance(space, gym.spaces.Box) else 99
+    with pytest.raises(BadActionError, match="outside"):
+        check(outside)
+    with pytest.raises(BadActionError, match="shape"):
+        check(actions[:1])
+
+
+def test_a_space_that_cannot_be_served_is_named() -> None:
+    from linguafluid.proto import linguafluid_pb2 as pb
+    from linguafluid.sim.messages import set_action_space
+
+    with pytest.raises(TypeError, match="a Dict action space cannot be served"):
+        set_action_space(pb.EnvSpec(), gym.spaces.Dict({"a": gym.spaces.Discrete(2)}))
