@@ -99,9 +99,7 @@ def proxy_rewards(
 
 def target_distance(samples: list[StateSample], quantities: list[Quantity]) -> np.ndarray:
     """-sum_i |q_i - target_i| / std(q_i) over the samples: 0 at the targets, lower the farther."""
-    values = quantity_values(
-        quantities, np.array([np.asarray(s.obs, dtype=np.float64).ravel() for s in samples]), [s.info for s in samples]
-    )
+    values = quantity_values(quantities, _observations(samples), [_numeric(s.info) for s in samples])
     targets = np.array([q.target for q in quantities], dtype=np.float64)
     spread = np.where(values.std(axis=0) > 0, values.std(axis=0), 1.0)
     return -np.sum(np.abs(values - targets) / spread, axis=1)
@@ -122,6 +120,9 @@ def propose(
     proxy: str | None = None,
     model: str | None = None,
 ) -> ProposalRun:
+    """Sample `env_id`'s states, build the candidates for `goal` and `quantities` (obs[i] where none), score them
+    through `client` (the embedder's `/reward`, with each candidate's transform), judge and rank them.
+    `termination`: "auto" (read off the rollouts), "failure", "success" or "none"."""
     started = time.perf_counter()
     try:
         task = task_for(None, env_id, imports or [])
@@ -137,7 +138,7 @@ def propose(
     else:
         kind, source = (None if termination == "none" else termination), "declared"
     judged = sampled_for_judging(samples, states)
-    observations = np.array([np.asarray(s.obs, dtype=np.float64).ravel() for s in judged])
+    observations = _observations(judged)
     infos = [_numeric(s.info) for s in judged]
     quantities = quantities or observation_quantities(observations.shape[1])
     try:
@@ -154,14 +155,14 @@ def propose(
         termination=kind,
         terminal=np.array([s.terminated for s in judged]),
     )
-    embedded: set[tuple[str, str]] = set()
+    embedded: set[str] = set()
     rewards = []
-    for candidate in proposals.candidates:
+    for candidate in proposals.candidates:  # one request per candidate: its distinct sentences, its transform
         distinct = candidate.sentences
         scores = client.rewards(candidate.spec.goal, distinct, transform=candidate.spec.transform)
         by_sentence = dict(zip(distinct, scores.tolist(), strict=True))
         rewards.append(np.array([by_sentence[d] for d in candidate.descriptions]))
-        embedded |= {(candidate.spec.goal, d) for d in distinct}
+        embedded.update(distinct)
     ranked = rank(proposals, rewards)
     return ProposalRun(
         env_id=task.env_id,
@@ -173,8 +174,12 @@ def propose(
         terminations_seen=int(all_terminated.sum()),
         termination_source=source,
         seconds=time.perf_counter() - started,
-        sentences_embedded=len({d for _, d in embedded}),
+        sentences_embedded=len(embedded),
     )
+
+
+def _observations(samples: list[StateSample]) -> np.ndarray:
+    return np.array([np.asarray(s.obs, dtype=np.float64).ravel() for s in samples])
 
 
 def _numeric(info: dict[str, Any]) -> dict[str, Any]:
