@@ -1,8 +1,9 @@
 """A sim worker: hosts N envs of one task and serves them over Zenoh.
 
 One queryable answers `lf/sim/<task>/<worker>/*` (spec, reset, step; anything else is an error reply); every step
-is published on `.../state`; a liveliness token `lf/sim/<task>/<worker>` announces the worker. Zenoh callbacks only
-enqueue queries: the envs are stepped on the worker's own loop, never inside a Zenoh thread.
+is published on `.../state` while a subscriber matches (nobody watching: no state is built); a liveliness token
+`lf/sim/<task>/<worker>` announces the worker. Zenoh callbacks only enqueue queries: the envs are stepped on the
+worker's own loop, never inside a Zenoh thread.
 
 A picture of the first env goes out on `.../frame` at most `frame_fps` times a second, and only while a subscriber
 matches (Zenoh's matching status): with no dashboard watching, training pays nothing for it.
@@ -80,6 +81,7 @@ class SimWorker:
         self._frame_interval = 1.0 / frame_fps if frame_fps > 0 else float("inf")
         self._next_frame = 0.0
         self._watched = threading.Event()  # set while a frame subscriber matches
+        self._states_watched = threading.Event()  # set while a state subscriber matches
         self._frame_stale = True  # the envs changed since the last frame (or a new subscriber has none)
         # the largest request a client of this worker can need: one float64 action vector per env
         self.max_payload = REQUEST_OVERHEAD + 8 * num_envs * int(np.prod(self.batch.action_space.shape))
@@ -105,6 +107,9 @@ class SimWorker:
         matching = frame_publisher.declare_matching_listener(self._on_matching)
         if frame_publisher.matching_status.matching:
             self._watched.set()
+        state_matching = publisher.declare_matching_listener(self._on_state_matching)
+        if publisher.matching_status.matching:
+            self._states_watched.set()
         token = self.session.liveliness().declare_token(keys.worker_key(self.task.name, self.worker_id))
         log.info("worker %s serving %d x %s", self.worker_id, len(self.batch), self.env_id)
         try:
@@ -120,6 +125,7 @@ class SimWorker:
         finally:
             token.undeclare()
             matching.undeclare()
+            state_matching.undeclare()
             frame_publisher.undeclare()
             publisher.undeclare()
             queryable.undeclare()
@@ -155,7 +161,8 @@ class SimWorker:
                 query.reply_err(error_bytes("internal", f"{type(error).__name__}: {error}"), encoding=ERROR_ENCODING)
                 return
             query.reply(query.key_expr, reply)
-        if after_reply is not None:  # the state update is built and published off the caller's round trip
+        # the state update is built and published off the caller's round trip, and only for someone to read it
+        if after_reply is not None and self._states_watched.is_set():
             publisher.put(after_reply())
 
     def _on_matching(self, status: zenoh.MatchingStatus) -> None:
@@ -164,6 +171,12 @@ class SimWorker:
             self._watched.set()
         else:
             self._watched.clear()
+
+    def _on_state_matching(self, status: zenoh.MatchingStatus) -> None:
+        if status.matching:
+            self._states_watched.set()
+        else:
+            self._states_watched.clear()
 
     def _publish_frame_if_due(self, publisher: zenoh.Publisher) -> None:
         now = time.monotonic()

@@ -53,6 +53,7 @@ MAX_QUANTITIES = 4  # words for more than four quantities make long sentences an
 MAX_OBSERVATION_QUANTITIES = 6  # obs[i] quantities proposed where none are named
 PROJECTION_ALPHA = 0.5
 FAR_QUANTILE = 0.95  # the distance to a target that counts as far: robust to a few outlying samples
+PLACEMENTS = ("quantiles", "range")  # how a ladder's edges are placed over the samples
 
 DISTANCE_WORDS = {
     3: ("at its target", "near its target", "far from its target"),
@@ -206,9 +207,6 @@ class _Ladder:
     names: list[str]
     best: str
     worst: str
-
-
-PLACEMENTS = ("quantiles", "range")
 
 
 def _ladder(quantity: Quantity, values: np.ndarray, physical: np.ndarray, words: int, placement: str) -> _Ladder | None:
