@@ -111,3 +111,22 @@ def test_how_an_env_terminates_is_read_off_seeded_rollouts(env_id: str, ends_on:
     assert termination_of(rewards, ended) == ends_on
     by_policy = {p: sum(s.terminated for s in samples if s.policy == p) for p in ("random", "held")}
     assert by_policy["held"] > 0
+
+
+def test_the_committed_acrobot_proposal_is_what_propose_gives(mpnet_embedder_url: str) -> None:
+    """docs/results/proposals/Acrobot-v1 re-checked from what it records (goal, quantity, defaults), with the
+    paper's model: the same winner and template, its shift within what bf16 against fp32 moves a cosine."""
+    from linguafluid.client import RewardClient
+    from linguafluid.spec.proposals import Quantity
+    from linguafluid.trainer.prompts.propose import propose
+
+    committed = Path(__file__).resolve().parents[2] / "docs" / "results" / "proposals" / "Acrobot-v1"
+    record = json.loads((committed / "proposals.json").read_text())
+    with RewardClient(mpnet_embedder_url, timeout_s=600) as client:
+        run = propose(record["env_id"], record["goal"], [Quantity(**q) for q in record["quantities"]], client=client)
+    assert (run.judged_states, run.proposals.termination) == (record["judged_states"], record["termination"])
+    best, shipped = run.ranked[0], record["proposals"][0]
+    assert best.name == shipped["name"] and best.judgement is not None and best.judgement.verdict == "ok"
+    assert best.spec.template.model_dump() == shipped["spec"]["template"]
+    assert abs(best.spec.transform.shift - shipped["spec"]["transform"]["shift"]) < 0.005
+    assert load_config(committed / "config.yaml").reward_spec().template == best.spec.template
