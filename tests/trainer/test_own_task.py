@@ -130,3 +130,16 @@ def test_the_committed_acrobot_proposal_is_what_propose_gives(mpnet_embedder_url
     assert best.spec.template.model_dump() == shipped["spec"]["template"]
     assert abs(best.spec.transform.shift - shipped["spec"]["transform"]["shift"]) < 0.005
     assert load_config(committed / "config.yaml").reward_spec().template == best.spec.template
+
+
+def test_a_proxy_that_ranks_nothing_is_said_in_the_report() -> None:
+    import numpy as np
+    from linguafluid.spec.proposals import Quantity, build_candidates
+    from linguafluid.trainer.prompts.propose import ProposalRun, report_markdown
+
+    observations = np.random.default_rng(0).normal(size=(50, 2))
+    proposals = build_candidates("g", [Quantity("x", "obs[0]")], observations, None, np.ones(50))
+    run = ProposalRun(
+        "CartPole-v1", "the env's own reward", proposals.candidates, proposals, 50, 50, 0, "never seen", 1.0, 9
+    )
+    assert "is the same for every judged state: nothing ranks the candidates" in report_markdown(run)

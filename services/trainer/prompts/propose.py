@@ -293,6 +293,12 @@ def report_markdown(run: ProposalRun) -> str:
             f"{candidate.spec.transform.shift:+g} | "
             f"{s['distinct_sentences']} | {s['unexplained_by_words']:.0%} |"
         )
+    if np.ptp(p.physical) == 0:
+        lines += [
+            "",
+            f"**The proxy ({run.proxy}) is the same for every judged state: nothing ranks the candidates.** Name "
+            "quantities with targets, or give `--proxy EXPR`.",
+        ]
     best = run.ranked[0]
     lines += ["", f'Winner: {best.name}. Goal "{best.spec.goal}"; format "{best.spec.template.format}".']
     if best.judgement and best.judgement.reasons:
