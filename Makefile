@@ -58,6 +58,7 @@ models: $(STAMP)
 TEST_WORKERS ?= 2
 test: setup
 	$(PY) -m ruff check .
+	$(PY) -m ruff format --check .
 	$(PY) -m pytest -q -n $(TEST_WORKERS) --dist loadgroup
 
 # `make test` while two busy loops hold both cores: the suite must not depend on an idle machine.
