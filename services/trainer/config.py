@@ -144,24 +144,42 @@ def load_config(path: str | Path) -> TaskConfig:
         raise ConfigError(f"config {path}: {problems}") from None
 
 
-def config_for_env(env_id: str, spec: RewardSpec, imports: list[str] | None = None) -> TaskConfig:
-    """A config from an env id and a reward spec alone (`train --env-id ID --spec SPEC`): the spec as the reward,
-    PPO's settings and budget from RL-Zoo where it has the id, else the paper's (`linguafluid.trainer.zoo`)."""
+def config_of_spec(
+    env_id: str,
+    spec: RewardSpec,
+    *,
+    imports: list[str] | None = None,
+    env_kwargs: dict[str, Any] | None = None,
+    label: str | None = None,
+) -> dict[str, Any]:
+    """A config, as the mapping a YAML file holds, from an env id and a reward spec: the spec as the reward, PPO's
+    settings and budget from RL-Zoo where it has the id, else the paper's (`linguafluid.trainer.zoo`)."""
     from linguafluid.trainer.zoo import zoo_ppo
 
     ppo, n_envs, timesteps = zoo_ppo(env_id)
+    env: dict[str, Any] = {"id": env_id, "n_envs": n_envs}
+    if imports:
+        env["imports"] = list(imports)
+    if env_kwargs:
+        env["kwargs"] = dict(env_kwargs)
     raw: dict[str, Any] = {
+        **({"label": label} if label else {}),
         "goal": spec.goal,
         "template": spec.template.model_dump(),
         "reward_transform": spec.transform.model_dump(exclude_none=True),
-        "env": {"id": env_id, "n_envs": n_envs, "imports": list(imports or [])},
+        "env": env,
         "ppo": ppo,
         "timesteps": timesteps,
     }
     if spec.model:
         raw["embedder"] = {"model": spec.model}
+    return raw
+
+
+def config_for_env(env_id: str, spec: RewardSpec, imports: list[str] | None = None) -> TaskConfig:
+    """`train --env-id ID --spec SPEC`: the config of `config_of_spec`, validated."""
     try:
-        return TaskConfig.model_validate(raw)
+        return TaskConfig.model_validate(config_of_spec(env_id, spec, imports=imports))
     except ValidationError as error:
         raise ConfigError(f"--env-id {env_id} --spec: {_message(error.errors()[0])}") from None
 

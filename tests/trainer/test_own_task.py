@@ -143,3 +143,19 @@ def test_a_proxy_that_ranks_nothing_is_said_in_the_report() -> None:
         "CartPole-v1", "the env's own reward", proposals.candidates, proposals, 50, 50, 0, "never seen", 1.0, 9
     )
     assert "is the same for every judged state: nothing ranks the candidates" in report_markdown(run)
+
+
+def test_train_takes_an_env_id_and_a_spec_without_a_config(
+    proposal: Path, tmp_path: Path, embedder_url: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    spec = tmp_path / "spec.json"
+    spec.write_text(load_config(proposal / "config.yaml").reward_spec().model_dump_json(exclude_none=True))
+    arguments = ["--local", "--timesteps", "64", "--runs", str(tmp_path / "runs"), "--no-progress"]
+    main(["train", "--env-id", "CartPole-v1", "--spec", str(spec), "--embedder", embedder_url, *arguments])
+    (run,) = (tmp_path / "runs").iterdir()
+    saved = load_config(run / "config.yaml")
+    assert saved.env.id == "CartPole-v1" and saved.env.n_envs == 8  # RL-Zoo's settings for the id
+    assert json.loads((run / "run.json").read_text())["spec_id"] == saved.reward_spec().id
+    with pytest.raises(SystemExit) as stopped:
+        main(["train", "--env-id", "CartPole-v1", *arguments])
+    assert stopped.value.code == 2 and "--env-id and --spec go together" in capsys.readouterr().err

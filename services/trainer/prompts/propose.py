@@ -31,10 +31,9 @@ from linguafluid.spec.proposals import (
     rank,
 )
 from linguafluid.spec.templates import StateTemplate, TemplateError
-from linguafluid.trainer.config import ConfigError
+from linguafluid.trainer.config import ConfigError, config_of_spec
 from linguafluid.trainer.prompts.sampling import StateSample, rollout_states
 from linguafluid.trainer.records import write_json
-from linguafluid.trainer.zoo import zoo_ppo
 
 TERMINATION_CHOICES = ("auto", "failure", "success", "none")
 
@@ -195,26 +194,9 @@ def _numeric(info: dict[str, Any]) -> dict[str, Any]:
 
 def candidate_config(run: ProposalRun, imports: list[str], env_kwargs: dict[str, Any], rank: int = 1) -> dict[str, Any]:
     """The candidate of rank `rank` (1: the winner) as a task config for `linguafluid train --config`: its spec as
-    written, the env, PPO's settings (RL-Zoo's where it has them for the id, else the paper's) and the budget."""
-    best = run.ranked[rank - 1].spec
-    ppo, n_envs, timesteps = zoo_ppo(run.env_id)
-    env: dict[str, Any] = {"id": run.env_id, "n_envs": n_envs}
-    if imports:
-        env["imports"] = list(imports)
-    if env_kwargs:
-        env["kwargs"] = dict(env_kwargs)
-    config: dict[str, Any] = {
-        "label": f"proposal #{rank}",  # the results table's name for this reward
-        "goal": best.goal,
-        "template": best.template.model_dump(),
-        "reward_transform": best.transform.model_dump(exclude_none=True),
-        "env": env,
-        "ppo": ppo,
-        "timesteps": timesteps,
-    }
-    if best.model:
-        config["embedder"] = {"model": best.model}
-    return config
+    written, labelled "proposal #<rank>" for the results table (`config.config_of_spec`)."""
+    spec = run.ranked[rank - 1].spec
+    return config_of_spec(run.env_id, spec, imports=imports, env_kwargs=env_kwargs, label=f"proposal #{rank}")
 
 
 def write_proposals(
