@@ -19,6 +19,7 @@ from linguafluid.embedder.deps import (
     transform_rewards,
 )
 from linguafluid.embedder.errors import ApiError
+from linguafluid.embedder.routes.specs import checked_states
 from linguafluid.proto.rest import ProposalRecord, ProposalRequest, ProposalResponse
 from linguafluid.spec import TemplateError
 from linguafluid.spec.proposals import ProposalError, Quantity, build_candidates, observation_quantities, rank
@@ -35,28 +36,13 @@ async def propose(
 ) -> Response:
     state = get_state(request)
     runtime = get_runtime(state, body.model)
-    rows = len(body.observations)
-    if rows > state.settings.max_texts:
-        raise ApiError(413, "payload_too_large", f"observations: {rows} states, limit {state.settings.max_texts}")
-    for name, values in (
-        ("infos", body.infos),
-        ("physical_rewards", body.physical_rewards),
-        ("terminal", body.terminal),
-    ):
+    observations, infos = checked_states(state, body)
+    rows = len(observations)
+    for name, values in (("physical_rewards", body.physical_rewards), ("terminal", body.terminal)):
         if values is not None and len(values) != rows:
             raise ApiError(422, "invalid_request", f"{name}: {len(values)} for {rows} observations")
     if not all(math.isfinite(r) for r in body.physical_rewards):
         raise ApiError(422, "invalid_request", "physical_rewards: every reward must be finite")
-    try:
-        observations = np.array(body.observations, dtype=np.float64)
-    except (OverflowError, ValueError):
-        raise ApiError(422, "invalid_request", "observations: rows of finite numbers, all of one length") from None
-    if not np.isfinite(observations).all():
-        raise ApiError(
-            422,
-            "invalid_request",
-            f"observations[{int(np.argmin(np.isfinite(observations).all(1)))}]: not finite (NaN or infinite)",
-        )
     check_texts(state, [body.goal], "goal")
     quantities = [
         Quantity(q.name, q.expression, None if q.target is None else float(q.target)) for q in body.quantities
@@ -66,7 +52,7 @@ async def propose(
             body.goal,
             quantities or observation_quantities(observations.shape[1]),
             observations,
-            [dict(info) for info in body.infos] if body.infos is not None else None,
+            infos,
             np.asarray(body.physical_rewards, dtype=np.float64),
             model=runtime.name,
             termination=body.termination,

@@ -102,6 +102,25 @@ async def _score(
 ) -> tuple[ModelRuntime, np.ndarray, list[str]]:
     """The spec's reward and sentence of each observation; 413/422 naming the row for what cannot be scored."""
     runtime = get_runtime(state, entry.spec.model)
+    observations, infos = checked_states(state, body)
+    try:
+        sentences = entry.template.describe_many(observations, infos)
+    except TemplateError as error:
+        raise ApiError(422, "invalid_request", f"observations[{error.row}]: {error}") from error
+    try:  # each distinct sentence once (a labelled template writes a few dozen); the full list to name the row
+        check_texts(state, list(dict.fromkeys(sentences)), "sentences")
+    except ApiError:
+        check_texts(state, sentences, "sentences")
+        raise
+    rewards, _ = await transform_rewards(runtime, entry.spec.goal, sentences, entry.transform)
+    return runtime, rewards, sentences
+
+
+def checked_states(
+    state: EmbedderState, body: SpecRewardsRequest
+) -> tuple[np.ndarray, list[dict[str, float | np.ndarray]] | None]:
+    """A body's observations as one float64 array and its infos as a template reads them; 413/422 naming the row
+    for too many states, ragged or non-finite ones, or infos that do not pair with them."""
     rows = len(body.observations)
     if rows > state.settings.max_texts:
         raise ApiError(413, "payload_too_large", f"observations: {rows} states, limit {state.settings.max_texts}")
@@ -118,17 +137,7 @@ async def _score(
         row = int(np.argmin(finite))
         raise ApiError(422, "invalid_request", f"observations[{row}]: not finite (NaN or infinite): no reward")
     infos = [_numbers(info, i) for i, info in enumerate(body.infos)] if body.infos is not None else None
-    try:
-        sentences = entry.template.describe_many(observations, infos)
-    except TemplateError as error:
-        raise ApiError(422, "invalid_request", f"observations[{error.row}]: {error}") from error
-    try:  # each distinct sentence once (a labelled template writes a few dozen); the full list to name the row
-        check_texts(state, list(dict.fromkeys(sentences)), "sentences")
-    except ApiError:
-        check_texts(state, sentences, "sentences")
-        raise
-    rewards, _ = await transform_rewards(runtime, entry.spec.goal, sentences, entry.transform)
-    return runtime, rewards, sentences
+    return observations, infos
 
 
 def _spec_action(action: str, request_model: type, response_model: type) -> Any:
