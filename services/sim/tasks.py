@@ -72,13 +72,10 @@ class SimTask:
         `train --local` both step what it builds."""
         env_id = self.check_env_id(env_id)
         kwargs = {**self.make_kwargs, **overrides}
-        if self.derived:  # exactly what gym.make gives, wrappers included, whatever the id registers beside it
-            return SequentialVectorEnv(
-                [lambda: gym.make(env_id, **kwargs) for _ in range(num_envs)], autoreset_mode=AutoresetMode.SAME_STEP
-            )
         if self.vector_env is not None and env_id == self.env_id:
             return self.vector_env(num_envs, autoreset_mode=AutoresetMode.SAME_STEP, **kwargs)
-        if gym.spec(env_id).vector_entry_point is not None:
+        # a derived task's envs are exactly what gym.make gives, wrappers included, whatever its id registers beside
+        if not self.derived and gym.spec(env_id).vector_entry_point is not None:
             return gym.make_vec(
                 env_id,
                 num_envs=num_envs,
