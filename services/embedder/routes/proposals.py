@@ -5,8 +5,6 @@ that, under the proposal's `id`."""
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from fastapi import APIRouter, Depends, Request, Response
 from linguafluid.embedder.deps import (
@@ -19,7 +17,7 @@ from linguafluid.embedder.deps import (
     transform_rewards,
 )
 from linguafluid.embedder.errors import ApiError
-from linguafluid.embedder.routes.specs import checked_states
+from linguafluid.embedder.routes.specs import checked_physical_rewards, checked_states
 from linguafluid.proto.rest import ProposalRecord, ProposalRequest, ProposalResponse
 from linguafluid.spec import TemplateError
 from linguafluid.spec.proposals import ProposalError, Quantity, build_candidates, observation_quantities, rank
@@ -38,11 +36,9 @@ async def propose(
     runtime = get_runtime(state, body.model)
     observations, infos = checked_states(state, body)
     rows = len(observations)
-    for name, values in (("physical_rewards", body.physical_rewards), ("terminal", body.terminal)):
-        if values is not None and len(values) != rows:
-            raise ApiError(422, "invalid_request", f"{name}: {len(values)} for {rows} observations")
-    if not all(math.isfinite(r) for r in body.physical_rewards):
-        raise ApiError(422, "invalid_request", "physical_rewards: every reward must be finite")
+    physical = checked_physical_rewards(body.physical_rewards, rows)
+    if body.terminal is not None and len(body.terminal) != rows:
+        raise ApiError(422, "invalid_request", f"terminal: {len(body.terminal)} for {rows} observations")
     check_texts(state, [body.goal], "goal")
     quantities = [
         Quantity(q.name, q.expression, None if q.target is None else float(q.target)) for q in body.quantities
@@ -53,7 +49,7 @@ async def propose(
             quantities or observation_quantities(observations.shape[1]),
             observations,
             infos,
-            np.asarray(body.physical_rewards, dtype=np.float64),
+            physical,
             model=runtime.name,
             termination=body.termination,
             terminal=np.asarray(body.terminal, dtype=bool) if body.terminal is not None else None,

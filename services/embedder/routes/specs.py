@@ -140,6 +140,15 @@ def checked_states(
     return observations, infos
 
 
+def checked_physical_rewards(rewards: list[float | int], rows: int) -> np.ndarray:
+    """A body's own rewards, one finite number per observation; else a 422 saying which rule they break."""
+    if len(rewards) != rows:
+        raise ApiError(422, "invalid_request", f"physical_rewards: {len(rewards)} for {rows} observations")
+    if not all(math.isfinite(r) for r in rewards):
+        raise ApiError(422, "invalid_request", "physical_rewards: every reward must be finite")
+    return np.asarray(rewards, dtype=np.float64)
+
+
 def _spec_action(action: str, request_model: type, response_model: type) -> Any:
     """`POST /v1/specs/{id}/<action>`, its body parsed by `json_body(request_model)` and documented as FastAPI would."""
     return router.post(
@@ -190,12 +199,7 @@ async def check_spec(
     state = get_state(request)
     entry = _registered(state, spec_id)
     rows = len(body.observations)
-    if len(body.physical_rewards) != rows:
-        raise ApiError(
-            422, "invalid_request", f"physical_rewards: {len(body.physical_rewards)} for {rows} observations"
-        )
-    if not all(math.isfinite(r) for r in body.physical_rewards):
-        raise ApiError(422, "invalid_request", "physical_rewards: every reward must be finite")
+    physical = checked_physical_rewards(body.physical_rewards, rows)
     for name, index in (("rest_index", body.rest_index), ("goal_index", body.goal_index)):
         if index is not None and index >= rows:
             raise ApiError(422, "invalid_request", f"{name}: {index} is not a sample (there are {rows})")
@@ -205,7 +209,7 @@ async def check_spec(
     terminal = np.asarray(body.terminal, dtype=bool) if body.terminal is not None else None
     judged = judge_samples(
         rewards,
-        np.asarray(body.physical_rewards),
+        physical,
         rest_index=body.rest_index,
         goal_index=body.goal_index,
         termination=body.termination,
