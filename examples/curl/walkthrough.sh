@@ -21,6 +21,6 @@ echo
 
 # 3. Propose specs for a task of your own (CartPole-v1 here): a goal, a quantity with its target, sample states
 #    with your own reward for each. The answer ranks 39 judged candidates; the first one's spec registers as in 1.
-curl -sS --fail-with-body "${AUTH[@]}" -H 'content-type: application/json' \
-  -d @"$HERE/cartpole-proposal.json" "$URL/v1/proposals" | head -c 600
-echo
+proposals=$(curl -sS --fail-with-body "${AUTH[@]}" -H 'content-type: application/json' \
+  -d @"$HERE/cartpole-proposal.json" "$URL/v1/proposals")
+echo "${proposals:0:600} ..."   # the answer's start: the top-ranked proposal
