@@ -1,4 +1,5 @@
-"""The remote step against the wire's own cost, through one Zenoh router, side by side in one run:
+"""The remote step against the wire's own cost, through one router locked as `make run` locks it (credentials and
+access control), side by side in one run:
 
 - a bare Zenoh query/reply (a queryable in its own process that answers every query with a fixed 64-byte reply),
   asked through a pre-declared querier, as RemoteVecEnv asks;
@@ -6,114 +7,149 @@
 - the same with 1 env of Pendulum-v1 served as any Gymnasium id is (a derived task: `gym.make`'s env and its
   wrappers, stepped by SequentialVectorEnv), the cost of the generic path beside our batched pendulum.
 
-Rounds alternate between the four, so a busy moment of this shared machine touches all of them alike. Prints the
-p50 and p95 of each and the ratios to the bare query. Targets (issue "Fast"): 1 env <= 1.5x, 16 envs <= 2x.
+With `--against REV`, the same for the code of revision REV (its workers and its RemoteVecEnv), old and new in
+alternating rounds on the same router. Each round of each variant is a probe process of its own (this file with
+`--probe`), so each imports its own revision. Prints the p50 and p95 of each kind, the ratios to the bare query,
+and new / old. Targets (issue "The wire at its own cost"): 1 env <= 1.3x, 16 envs <= 1.6x.
 
-    python bench/remote_step.py [--steps 2000] [--rounds 4]
+    python bench/remote_step.py [--steps 2000] [--rounds 4] [--against REV]
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import subprocess
 import sys
 import textwrap
 import time
+from contextlib import ExitStack
 from pathlib import Path
 
 import numpy as np
-import zenoh
-from linguafluid.sim.transport import open_session
-from linguafluid.trainer.remote import RemoteVecEnv
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import _bus as bus
 from _results import latency_ms, save_results
+from _revision import revision
 
+KINDS = ("bare", "1 env", "16 envs", "1 env, generic")
+TARGETS = {"1 env": 1.3, "16 envs": 1.6}
+ECHO_KEY = "lf/sim/bench-echo/echo/step"  # under lf/sim/**, where the worker role may answer
 ECHO = textwrap.dedent(
-    """
+    f"""
     import sys, threading
     from linguafluid.sim.transport import open_session
     session = open_session(connect=[sys.argv[1]], wait_s=30)
     reply = b"\\x00" * 64
-    queryable = session.declare_queryable("bench/echo", lambda query: query.reply(query.key_expr, reply))
+    queryable = session.declare_queryable("{ECHO_KEY}", lambda query: query.reply(query.key_expr, reply))
     print("ready", flush=True)
     threading.Event().wait()
     """
 )
 
 
-def bare_round_trips(session: zenoh.Session, steps: int) -> list[float]:
-    querier = session.declare_querier("bench/echo", timeout=5.0, express=True)
-    payload = b"\x00" * 32
-    trips = []
-    for _ in range(steps):
-        tick = time.perf_counter()
-        for reply in querier.get(payload=payload):
-            reply.ok.payload.to_bytes()
-            break
-        trips.append(time.perf_counter() - tick)
+def start_workers(router: str, variant: str, pythonpath: str | None) -> list[subprocess.Popen[bytes]]:
+    """The variant's three workers: pendulum with 1 and 16 envs, Pendulum-v1 as a derived task."""
+    common = ["--connect", router, "--frame-fps", "0"]
+    argvs = [["--task", "pendulum", "--envs", str(n), "--id", f"{variant}-{n}", *common] for n in (1, 16)]
+    argvs.append(["--task", "gym-pendulum", "--env-id", "Pendulum-v1", "--id", f"{variant}-g", *common])
+    return [bus.spawn("-m", "linguafluid.sim", *argv, pythonpath=pythonpath) for argv in argvs]
+
+
+def probe(router: str, variant: str, steps: int) -> dict[str, list[float]]:
+    """In a probe process: round trips in seconds of each kind, against the variant's workers."""
+    from linguafluid.sim.transport import open_session
+    from linguafluid.trainer.remote import RemoteVecEnv
+
+    session = open_session(connect=[router], wait_s=30)
+    envs = {
+        "1 env": RemoteVecEnv("pendulum", session=session, workers=[f"{variant}-1"]),
+        "16 envs": RemoteVecEnv("pendulum", session=session, workers=[f"{variant}-16"]),
+        "1 env, generic": RemoteVecEnv("gym-pendulum", session=session, workers=[f"{variant}-g"]),
+    }
+    querier = session.declare_querier(ECHO_KEY, timeout=5.0, express=True)
+    rng = np.random.default_rng(0)
+
+    def bare(count: int) -> list[float]:
+        payload, trips = b"\x00" * 32, []
+        for _ in range(count):
+            tick = time.perf_counter()
+            for reply in querier.get(payload=payload):
+                reply.ok.payload.to_bytes()
+                break
+            trips.append(time.perf_counter() - tick)
+        return trips
+
+    def stepped(env: RemoteVecEnv, count: int) -> list[float]:
+        actions = rng.uniform(-2, 2, (count, env.num_envs, 1)).astype(np.float32)
+        trips = []
+        for i in range(count):
+            tick = time.perf_counter()
+            env.step(actions[i])
+            trips.append(time.perf_counter() - tick)
+        return trips
+
+    for env in envs.values():
+        env.reset()
+        stepped(env, 200)  # warm up
+    bare(200)
+    trips = {"bare": bare(steps), **{kind: stepped(env, steps) for kind, env in envs.items()}}
+    for env in envs.values():
+        env.close()
     querier.undeclare()
+    session.close()
     return trips
 
 
-def step_round_trips(env: RemoteVecEnv, steps: int, rng: np.random.Generator) -> list[float]:
-    actions = rng.uniform(-2, 2, (steps, env.num_envs, 1)).astype(np.float32)
-    trips = []
-    for i in range(steps):
-        tick = time.perf_counter()
-        env.step(actions[i])
-        trips.append(time.perf_counter() - tick)
-    return trips
+def _run_probe(router: str, variant: str, pythonpath: str | None, steps: int) -> dict[str, list[float]]:
+    command = [sys.executable, __file__, "--probe", router, "--variant", variant, "--steps", str(steps)]
+    result = subprocess.run(command, env=bus.role_env("trainer", pythonpath), capture_output=True, text=True)
+    if result.returncode != 0:
+        raise RuntimeError(f"the {variant} probe failed:\n{result.stderr[-3000:]}")
+    return json.loads(result.stdout.strip().splitlines()[-1])
 
 
-def measure(steps: int, rounds: int) -> dict[str, list[float]]:
-    """Round trips in seconds of each kind: "bare", "1 env", "16 envs", "1 env, generic" (router, echo and workers
-    started here)."""
-    with bus.router() as (router, processes):
+def measure(steps: int, rounds: int, against: str | None = None) -> dict[str, dict[str, list[float]]]:
+    """Round trips in seconds per variant ("new": this tree; "old": `against`) and kind (router, echo and workers
+    started here), the variants' probes alternating round by round."""
+    with bus.router() as (router, processes), ExitStack() as stack:
         echo = bus.spawn("-c", ECHO, router, stdout=subprocess.PIPE)
         processes.append(echo)
-        for envs in (1, 16):
-            worker = ["--task", "pendulum", "--envs", str(envs), "--id", f"bench-{envs}", "--connect", router]
-            processes.append(bus.spawn("-m", "linguafluid.sim", *worker, "--frame-fps", "0"))
-        generic = ["--task", "gym-pendulum", "--env-id", "Pendulum-v1", "--id", "bench-g", "--connect", router]
-        processes.append(bus.spawn("-m", "linguafluid.sim", *generic, "--frame-fps", "0"))
+        variants = {"new": None} | ({"old": stack.enter_context(revision(against))} if against else {})
+        for variant, pythonpath in variants.items():
+            processes.extend(start_workers(router, variant, pythonpath))
         assert echo.stdout is not None and echo.stdout.readline().strip() == b"ready"
-        session = open_session(connect=[router], wait_s=30)
-        envs: dict[int | str, RemoteVecEnv] = {
-            n: RemoteVecEnv("pendulum", session=session, workers=[f"bench-{n}"]) for n in (1, 16)
-        }
-        envs["generic"] = RemoteVecEnv("gym-pendulum", session=session, workers=["bench-g"])
-        rng = np.random.default_rng(0)
-        for env in envs.values():
-            env.reset()
-            step_round_trips(env, 200, rng)  # warm up
-        bare_round_trips(session, 200)
-        trips: dict[str, list[float]] = {"bare": [], "1 env": [], "16 envs": [], "1 env, generic": []}
+        trips: dict[str, dict[str, list[float]]] = {variant: {kind: [] for kind in KINDS} for variant in variants}
         for _ in range(rounds):
-            trips["bare"] += bare_round_trips(session, steps)
-            trips["1 env"] += step_round_trips(envs[1], steps, rng)
-            trips["16 envs"] += step_round_trips(envs[16], steps, rng)
-            trips["1 env, generic"] += step_round_trips(envs["generic"], steps, rng)
-        for env in envs.values():
-            env.close()
-        session.close()
+            for variant, pythonpath in variants.items():
+                for kind, values in _run_probe(router, variant, pythonpath, steps).items():
+                    trips[variant][kind] += values
         return trips
 
 
-def report(trips: dict[str, list[float]], steps: int, rounds: int) -> dict[str, float]:
-    """Prints p50, p95 and the ratio to the bare query of each kind; returns them for the results file."""
-    stats = {kind: latency_ms(values) for kind, values in trips.items()}
-    bare = stats["bare"]["p50_ms"]
-    print(f"through one router, {rounds} rounds x {steps} requests of each kind, alternating:")
+def report(trips: dict[str, dict[str, list[float]]], steps: int, rounds: int) -> dict[str, float]:
+    """Prints p50, p95 and the ratio to the bare query of each kind and variant, and new / old; returns them for
+    the results file (keys of the "new" variant unprefixed)."""
+    print(f"through one locked router, {rounds} rounds x {steps} requests of each kind, alternating:")
     results: dict[str, float] = {}
-    for kind, latency in stats.items():
-        p50, p95 = latency["p50_ms"], latency["p95_ms"]
-        ratio = p50 / bare
-        target = {"1 env": " (target <= 1.5x)", "16 envs": " (target <= 2x)"}.get(kind, "")
-        print(f"  {kind:>14}: p50 {p50:.3f} ms, p95 {p95:.3f} ms   {ratio:.2f}x the bare query{target}")
-        key = kind.replace(", ", "_").replace(" ", "_")
-        results |= {f"{key}_p50_ms": p50, f"{key}_p95_ms": p95, f"{key}_ratio": ratio}
+    stats = {variant: {kind: latency_ms(values) for kind, values in kinds.items()} for variant, kinds in trips.items()}
+    for variant, kinds in stats.items():
+        bare = kinds["bare"]["p50_ms"]
+        print(f"{variant}:")
+        for kind, latency in kinds.items():
+            p50, p95 = latency["p50_ms"], latency["p95_ms"]
+            ratio = p50 / bare
+            target = f" (target <= {TARGETS[kind]}x)" if kind in TARGETS else ""
+            print(f"  {kind:>14}: p50 {p50:.3f} ms, p95 {p95:.3f} ms   {ratio:.2f}x the bare query{target}")
+            key = ("" if variant == "new" else f"{variant}_") + kind.replace(", ", "_").replace(" ", "_")
+            results |= {f"{key}_p50_ms": p50, f"{key}_p95_ms": p95, f"{key}_ratio": ratio}
+    if "old" in stats:
+        print("new / old, p50:")
+        for kind in KINDS:
+            ratio = stats["new"][kind]["p50_ms"] / stats["old"][kind]["p50_ms"]
+            print(f"  {kind:>14}: {ratio:.2f}")
+            results[f"new_over_old_{kind.replace(', ', '_').replace(' ', '_')}"] = ratio
     return results
 
 
@@ -121,9 +157,16 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--steps", type=int, default=2000, help="requests of each kind per round")
     parser.add_argument("--rounds", type=int, default=4)
+    parser.add_argument("--against", default=None, metavar="REV", help="also the code of this git revision")
     parser.add_argument("--json", type=Path, default=Path("bench/results/remote_step.json"))
+    parser.add_argument("--probe", default=None, metavar="ROUTER", help=argparse.SUPPRESS)
+    parser.add_argument("--variant", default="new", help=argparse.SUPPRESS)
     args = parser.parse_args()
-    save_results(args.json, **report(measure(args.steps, args.rounds), args.steps, args.rounds))
+    if args.probe:
+        print(json.dumps(probe(args.probe, args.variant, args.steps)))
+        return
+    trips = measure(args.steps, args.rounds, args.against)
+    save_results(args.json, against=args.against, **report(trips, args.steps, args.rounds))
 
 
 if __name__ == "__main__":

@@ -5,27 +5,32 @@ template) with a cold embedder cache; with --warm, the same run again with the c
 env-steps/s, the embedder cache hit rate, and the ratios to the physical run.
 
 --zenoh: the transport's cost. Physical reward, in-process (`--local`) against the same training through a Zenoh
-router to one worker hosting the run's envs (router and worker started here), in turn, --rounds times each; prints
-env-steps/s of each and the ratio remote / local (the target is 0.8 or more at 20k steps).
+router locked as `make run` locks it, to one worker hosting the run's envs (router and worker started here): with
+each step sent before the last one's bookkeeping (the default) and without (`--no-overlap`), and with --against
+REV the code of that revision too (its worker and its trainer). Variants alternate, --rounds times each, each run a
+process of its own (this file with `--probe`, so each imports its own revision's code); prints env-steps/s of each
+and its ratio to in-process (the targets: 0.65 or more at 1 env, 1.0 or more at 16).
 
 Usage: python bench/train.py [--timesteps 1000000] [--config configs/pendulum.yaml] [--warm] [--no-compile]
-       python bench/train.py --zenoh [--timesteps 20000] [--envs 1] [--rounds 2]
+       python bench/train.py --zenoh [--timesteps 20000] [--envs 1] [--rounds 2] [--against REV]
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import subprocess
 import sys
 import tempfile
+from contextlib import ExitStack
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import _bus as bus
 from _results import save_results
+from _revision import revision
 from linguafluid.local import local_embedder
 from linguafluid.trainer.config import load_config
-from linguafluid.trainer.train import TrainOptions, train
 
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_TIMESTEPS = 1_000_000
@@ -40,7 +45,13 @@ def run(
     *,
     connect: list[str] | None = None,
     n_envs: int | None = None,
+    overlap: bool | None = None,
 ) -> dict:
+    """One training run in this process; its run.json. `overlap` None: the code's default (a revision before the
+    option has none)."""
+    from linguafluid.trainer.train import TrainOptions, train
+
+    extra = {} if overlap is None else {"overlap_steps": overlap}
     options = TrainOptions(
         config_path=config,
         reward=reward,
@@ -53,30 +64,64 @@ def run(
         progress_bar=False,
         embedder_url=url,
         checkpoint_every=10**9,
+        **extra,
     )
     return json.loads((train(options) / "run.json").read_text())
 
 
-def zenoh_against_local(config: Path, timesteps: int, envs: int, rounds: int) -> dict:
+# variant -> (over Zenoh, overlap, code: "new" is this tree, "old" the --against revision)
+VARIANTS = {
+    "local": (False, None, "new"),
+    "zenoh": (True, None, "new"),
+    "zenoh, no overlap": (True, False, "new"),
+    "zenoh, old": (True, None, "old"),
+}
+
+
+def _probe_run(arguments: dict, pythonpath: str | None) -> dict:
+    """`run` in a process of its own, with `pythonpath`'s code."""
+    command = [sys.executable, __file__, "--probe", json.dumps(arguments)]
+    result = subprocess.run(command, env=bus.role_env("trainer", pythonpath), capture_output=True, text=True)
+    if result.returncode != 0:
+        raise RuntimeError(f"a training probe failed:\n{result.stderr[-3000:]}")
+    return json.loads(result.stdout.strip().splitlines()[-1])
+
+
+def zenoh_against_local(config: Path, timesteps: int, envs: int, rounds: int, against: str | None) -> dict:
     task = load_config(config).task
-    rates: dict[str, list[float]] = {"local": [], "zenoh": []}
-    with bus.router() as (router, processes), tempfile.TemporaryDirectory() as scratch:
-        worker = ["--task", task, "--envs", str(envs), "--id", "bench-train", "--connect", router, "--frame-fps", "0"]
-        processes.append(bus.spawn("-m", "linguafluid.sim", *worker))
-        runs = Path(scratch) / "runs"
+    names = [name for name, (_, _, code) in VARIANTS.items() if code == "new" or against]
+    rates: dict[str, list[float]] = {name: [] for name in names}
+    with bus.router() as (router, _), tempfile.TemporaryDirectory() as scratch, ExitStack() as stack:
+        paths = {"new": None, "old": stack.enter_context(revision(against)) if against else None}
         for _ in range(rounds):
-            local = run(config, runs, "physical", timesteps, None, n_envs=envs)
-            remote = run(config, runs, "physical", timesteps, None, connect=[router])
-            rates["local"].append(local["env_steps_per_s"])
-            rates["zenoh"].append(remote["env_steps_per_s"])
-    ratios = [z / loc for z, loc in zip(rates["zenoh"], rates["local"], strict=True)]
+            for name in names:
+                remote, overlap, code = VARIANTS[name]
+                worker = None
+                if remote:  # a worker of the variant's code for this run only: a trainer uses every live worker
+                    argv = ["--task", task, "--envs", str(envs), "--id", "bench-train", "--connect", router]
+                    worker = bus.spawn("-m", "linguafluid.sim", *argv, "--frame-fps", "0", pythonpath=paths[code])
+                arguments = {
+                    "config": str(config),
+                    "runs": str(Path(scratch) / "runs"),
+                    "timesteps": timesteps,
+                    "envs": envs,
+                    "connect": [router] if remote else None,
+                    "overlap": overlap,
+                }
+                try:
+                    rates[name].append(_probe_run(arguments, paths[code])["env_steps_per_s"])
+                finally:
+                    if worker is not None:
+                        worker.terminate()
+                        worker.wait(timeout=20)
+    ratios = {name: [r / loc for r, loc in zip(rates[name], rates["local"], strict=True)] for name in names}
     print(f"{task} PPO, physical reward, {timesteps} steps, {envs} env(s): in-process against one worker via a router")
-    for i, ratio in enumerate(ratios):
-        print(
-            f"round {i + 1}: local {rates['local'][i]:7.0f} env-steps/s, zenoh {rates['zenoh'][i]:7.0f} env-steps/s, "
-            f"zenoh / local {ratio:.2f}"
-        )
-    return {"timesteps": timesteps, "envs": envs, "rates": rates, "ratios": ratios}
+    for i in range(rounds):
+        cells = ", ".join(f"{name} {rates[name][i]:6.0f}/s ({ratios[name][i]:.2f}x)" for name in names)
+        print(f"round {i + 1}: {cells}")
+    for name in names[1:]:
+        print(f"{name:>18} / local: mean {sum(ratios[name]) / rounds:.2f} (target >= {0.65 if envs == 1 else 1.0})")
+    return {"timesteps": timesteps, "envs": envs, "against": against, "rates": rates, "ratios": ratios}
 
 
 def main() -> None:
@@ -89,11 +134,30 @@ def main() -> None:
     parser.add_argument("--json", type=Path, default=None, help="default: bench/results/train[-zenoh].json")
     parser.add_argument("--zenoh", action="store_true", help="local against one worker through a router")
     parser.add_argument("--envs", type=int, default=1, help="--zenoh: envs in-process and on the worker")
-    parser.add_argument("--rounds", type=int, default=2, help="--zenoh: rounds of (local, zenoh)")
+    parser.add_argument("--rounds", type=int, default=2, help="--zenoh: rounds of every variant")
+    parser.add_argument("--against", default=None, metavar="REV", help="--zenoh: also the code of this git revision")
+    parser.add_argument("--probe", default=None, help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.probe:
+        probe = json.loads(args.probe)
+        print(
+            json.dumps(
+                run(
+                    Path(probe["config"]),
+                    Path(probe["runs"]),
+                    "physical",
+                    probe["timesteps"],
+                    None,
+                    connect=probe["connect"],
+                    n_envs=probe["envs"],
+                    overlap=probe["overlap"],
+                )
+            )
+        )
+        return
     if args.zenoh:
         timesteps = args.timesteps if args.timesteps != DEFAULT_TIMESTEPS else 20_000
-        figures = zenoh_against_local(args.config, timesteps, args.envs, args.rounds)
+        figures = zenoh_against_local(args.config, timesteps, args.envs, args.rounds, args.against)
         save_results(args.json or ROOT / "bench" / "results" / "train-zenoh.json", config=str(args.config), **figures)
         return
     args.json = args.json or ROOT / "bench" / "results" / "train.json"

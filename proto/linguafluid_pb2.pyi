@@ -111,15 +111,17 @@ class ResetReply(_message.Message):
     def __init__(self, seq: _Optional[int] = ..., observations: _Optional[_Union[Tensor, _Mapping]] = ..., infos: _Optional[_Iterable[_Union[Info, _Mapping]]] = ...) -> None: ...
 
 class StepRequest(_message.Message):
-    __slots__ = ("seq", "actions")
+    __slots__ = ("seq", "actions", "compact_reply")
     SEQ_FIELD_NUMBER: _ClassVar[int]
     ACTIONS_FIELD_NUMBER: _ClassVar[int]
+    COMPACT_REPLY_FIELD_NUMBER: _ClassVar[int]
     seq: int
     actions: Tensor
-    def __init__(self, seq: _Optional[int] = ..., actions: _Optional[_Union[Tensor, _Mapping]] = ...) -> None: ...
+    compact_reply: bool
+    def __init__(self, seq: _Optional[int] = ..., actions: _Optional[_Union[Tensor, _Mapping]] = ..., compact_reply: _Optional[bool] = ...) -> None: ...
 
 class StepReply(_message.Message):
-    __slots__ = ("seq", "observations", "rewards", "terminated", "truncated", "terminal_observations", "infos")
+    __slots__ = ("seq", "observations", "rewards", "terminated", "truncated", "terminal_observations", "infos", "info_envs", "compact")
     SEQ_FIELD_NUMBER: _ClassVar[int]
     OBSERVATIONS_FIELD_NUMBER: _ClassVar[int]
     REWARDS_FIELD_NUMBER: _ClassVar[int]
@@ -127,6 +129,8 @@ class StepReply(_message.Message):
     TRUNCATED_FIELD_NUMBER: _ClassVar[int]
     TERMINAL_OBSERVATIONS_FIELD_NUMBER: _ClassVar[int]
     INFOS_FIELD_NUMBER: _ClassVar[int]
+    INFO_ENVS_FIELD_NUMBER: _ClassVar[int]
+    COMPACT_FIELD_NUMBER: _ClassVar[int]
     seq: int
     observations: Tensor
     rewards: Tensor
@@ -134,7 +138,9 @@ class StepReply(_message.Message):
     truncated: _containers.RepeatedScalarFieldContainer[bool]
     terminal_observations: Tensor
     infos: _containers.RepeatedCompositeFieldContainer[Info]
-    def __init__(self, seq: _Optional[int] = ..., observations: _Optional[_Union[Tensor, _Mapping]] = ..., rewards: _Optional[_Union[Tensor, _Mapping]] = ..., terminated: _Optional[_Iterable[bool]] = ..., truncated: _Optional[_Iterable[bool]] = ..., terminal_observations: _Optional[_Union[Tensor, _Mapping]] = ..., infos: _Optional[_Iterable[_Union[Info, _Mapping]]] = ...) -> None: ...
+    info_envs: _containers.RepeatedScalarFieldContainer[int]
+    compact: bool
+    def __init__(self, seq: _Optional[int] = ..., observations: _Optional[_Union[Tensor, _Mapping]] = ..., rewards: _Optional[_Union[Tensor, _Mapping]] = ..., terminated: _Optional[_Iterable[bool]] = ..., truncated: _Optional[_Iterable[bool]] = ..., terminal_observations: _Optional[_Union[Tensor, _Mapping]] = ..., infos: _Optional[_Iterable[_Union[Info, _Mapping]]] = ..., info_envs: _Optional[_Iterable[int]] = ..., compact: _Optional[bool] = ...) -> None: ...
 
 class ErrorReply(_message.Message):
     __slots__ = ("code", "message")

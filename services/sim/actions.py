@@ -12,6 +12,8 @@ from collections.abc import Callable
 import numpy as np
 from gymnasium import spaces
 
+FEW_ACTIONS = 64  # up to this many numbers the bounds are compared in Python, beyond it by numpy
+
 
 class BadActionError(ValueError):
     """The actions of a request do not fit the worker's action space."""
@@ -38,9 +40,16 @@ def _box_checker(space: spaces.Box, num_envs: int) -> Callable[[np.ndarray], np.
     low0, high0 = (float(space.low.flat[0]), float(space.high.flat[0])) if uniform else (np.inf, -np.inf)
 
     def check(actions: np.ndarray) -> np.ndarray:
-        # NaN fails the comparison and takes the full check below, which names what is wrong
-        if actions.shape == expected and actions.dtype.kind == "f" and actions.min() >= low0 and actions.max() <= high0:
-            return actions.astype(space.dtype, copy=False)
+        # NaN fails the comparisons and takes the full check below, which names what is wrong. A few actions (a
+        # worker's usual request) are compared as Python floats: two numpy reductions cost more than the rest of
+        # the check on a CPU that waited for the request
+        if actions.shape == expected and actions.dtype.kind == "f":
+            if actions.size <= FEW_ACTIONS:
+                inside = all(low0 <= value <= high0 for value in actions.ravel().tolist())
+            else:
+                inside = actions.min() >= low0 and actions.max() <= high0
+            if inside:
+                return actions.astype(space.dtype, copy=False)
         _check_shape(actions, expected)
         if actions.dtype.kind != "f":
             raise BadActionError(f"actions must be floating point, not {actions.dtype}")

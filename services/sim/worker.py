@@ -2,22 +2,23 @@
 
 One queryable answers `lf/sim/<task>/<worker>/*` (spec, reset, step; anything else is an error reply); every step
 is published on `.../state` while a subscriber matches (nobody watching: no state is built); a liveliness token
-`lf/sim/<task>/<worker>` announces the worker. Zenoh callbacks only enqueue queries: the envs are stepped on the
-worker's own loop, never inside a Zenoh thread.
+`lf/sim/<task>/<worker>` announces the worker. Queries wait in a bounded Zenoh channel that the worker's loop
+receives from: no Python runs on Zenoh's threads, and a query crosses one thread hop, as a bare queryable's does.
+The envs are stepped on that loop only.
 
 A picture of the first env goes out on `.../frame` at most `frame_fps` times a second, and only while a subscriber
 matches (Zenoh's matching status): with no dashboard watching, training pays nothing for it.
 
-What a peer can make the worker hold is bounded: at most `MAX_PENDING` queries wait (beyond, an `overloaded` error
-reply at once), and a payload longer than the largest request this worker's spec allows is refused (`too_large`)
-before it is parsed or queued.
+What a peer can make the worker hold is bounded: at most `MAX_PENDING` queries wait, and beyond that the oldest is
+dropped, which finalizes it: its caller gets no reply at once, never a wait for its timeout (RemoteVecEnv reports the
+worker overloaded). A payload longer than the largest request this worker's spec allows is refused (`too_large`)
+before it is parsed.
 """
 
 from __future__ import annotations
 
 import json
 import logging
-import queue
 import threading
 import time
 from collections.abc import Callable
@@ -29,7 +30,7 @@ import zenoh
 from linguafluid.proto import keys
 from linguafluid.proto import linguafluid_pb2 as pb
 from linguafluid.proto.tensors import from_tensor, to_tensor
-from linguafluid.sim import frames
+from linguafluid.sim import frames, step_reply
 from linguafluid.sim.actions import action_checker
 from linguafluid.sim.batch import EnvBatch
 from linguafluid.sim.messages import ERROR_ENCODING, add_infos, box_to_proto, error_bytes, set_action_space
@@ -38,6 +39,7 @@ from linguafluid.sim.tasks import SimTask
 log = logging.getLogger("linguafluid.sim")
 
 MAX_PENDING = 64  # queries waiting for the worker's loop; a trainer keeps one in flight per worker
+IDLE_WAKE_S = 0.5  # at most this long between two looks at `stop` and the frame while no query comes
 REQUEST_OVERHEAD = 4096  # bytes of a request beyond its action numbers (seq, shape, dtype, framing)
 
 
@@ -73,7 +75,6 @@ class SimWorker:
         # Reset once before serving: slow first resets (the LBM warm-up, JIT compiles) then happen before the
         # worker announces itself, not inside a client's request timeout.
         self.batch.reset()
-        self._queries: queue.Queue[zenoh.Query] = queue.Queue(maxsize=MAX_PENDING)
         self._total_steps = 0
         self._episodes = 0
         self._returns = np.zeros(num_envs)
@@ -101,7 +102,9 @@ class SimWorker:
 
     def serve(self, stop: threading.Event) -> None:
         """Serve until `stop` is set; declares and undeclares everything it owns."""
-        queryable = self.session.declare_queryable(keys.operations_pattern(self.task.name, self.worker_id), self._admit)
+        queryable = self.session.declare_queryable(
+            keys.operations_pattern(self.task.name, self.worker_id), zenoh.handlers.RingChannel(MAX_PENDING)
+        )
         publisher = self.session.declare_publisher(keys.state_key(self.task.name, self.worker_id))
         frame_publisher = self.session.declare_publisher(keys.frame_key(self.task.name, self.worker_id))
         matching = frame_publisher.declare_matching_listener(self._on_matching)
@@ -111,18 +114,17 @@ class SimWorker:
         if publisher.matching_status.matching:
             self._states_watched.set()
         token = self.session.liveliness().declare_token(keys.worker_key(self.task.name, self.worker_id))
+        waker = threading.Thread(target=self._wake_while_idle, args=(stop,), name="lf-worker-waker", daemon=True)
+        waker.start()
         log.info("worker %s serving %d x %s", self.worker_id, len(self.batch), self.env_id)
         try:
             while not stop.is_set():
-                try:
-                    query = self._queries.get(timeout=0.1)
-                except queue.Empty:
-                    pass
-                else:
-                    self._answer(query, publisher)
-                    self._frame_stale = True
+                query = queryable.recv()
+                self._answer(query, publisher)
                 self._publish_frame_if_due(frame_publisher)
         finally:
+            stop.set()
+            waker.join()
             token.undeclare()
             matching.undeclare()
             state_matching.undeclare()
@@ -131,27 +133,33 @@ class SimWorker:
             queryable.undeclare()
             self.batch.close()
 
-    def _admit(self, query: zenoh.Query) -> None:
-        """In Zenoh's thread: queue the query, or refuse it at once (too long a payload, too many waiting)."""
-        size = len(query.payload) if query.payload is not None else 0
-        if size > self.max_payload:
-            with query:
-                message = f"a payload of {size} bytes; this worker's requests take at most {self.max_payload}"
-                query.reply_err(error_bytes("too_large", message), encoding=ERROR_ENCODING)
-            return
+    def _wake_while_idle(self, stop: threading.Event) -> None:
+        """Zenoh's channel has no timed receive: while no query comes, this thread asks the worker's own spec
+        (a query that stays in this session) when the loop must look up: `stop` was set, or a frame waits for a
+        subscriber."""
+        wake = self.session.declare_querier(
+            keys.operation_key(self.task.name, self.worker_id, keys.SPEC),
+            allowed_destination=zenoh.Locality.SESSION_LOCAL,
+            timeout=IDLE_WAKE_S,
+        )
         try:
-            self._queries.put_nowait(query)
-        except queue.Full:
-            with query:
-                message = f"{MAX_PENDING} queries are waiting; retry later"
-                query.reply_err(error_bytes("overloaded", message), encoding=ERROR_ENCODING)
+            while not stop.wait(min(self._frame_interval, IDLE_WAKE_S)):
+                if self._frame_stale and self._watched.is_set() and time.monotonic() >= self._next_frame:
+                    wake.get()
+            wake.get()
+        finally:
+            wake.undeclare()
 
     def _answer(self, query: zenoh.Query, publisher: zenoh.Publisher) -> None:
         with query:  # always finish the query, or the caller waits for its whole timeout
             operation = str(query.key_expr).rsplit("/", 1)[-1]
-            payload = query.payload.to_bytes() if query.payload is not None else b""
+            body = query.payload
             try:
-                reply, after_reply = self._handle(operation, payload)
+                size = len(body) if body is not None else 0
+                if size > self.max_payload:  # refused before it is copied or parsed
+                    message = f"a payload of {size} bytes; this worker's requests take at most {self.max_payload}"
+                    raise BadRequestError("too_large", message)
+                reply, after_reply = self._handle(operation, body.to_bytes() if body is not None else b"")
             except BadRequestError as error:
                 log.warning("rejected %s: %s", operation, error)
                 query.reply_err(error_bytes(error.code, str(error)), encoding=ERROR_ENCODING)
@@ -161,6 +169,7 @@ class SimWorker:
                 query.reply_err(error_bytes("internal", f"{type(error).__name__}: {error}"), encoding=ERROR_ENCODING)
                 return
             query.reply(query.key_expr, reply)
+            self._frame_stale = self._frame_stale or operation != keys.SPEC
         # the state update is built and published off the caller's round trip, and only for someone to read it
         if after_reply is not None and self._states_watched.is_set():
             publisher.put(after_reply())
@@ -236,19 +245,13 @@ class SimWorker:
         result = self.batch.step(actions)
         self._total_steps += len(self.batch)
         self._returns += result.rewards
-        done = result.terminated | result.truncated
-        finished = self._returns[done].tolist()
-        self._episodes += int(done.sum())
-        self._returns[done] = 0.0
-        reply = pb.StepReply(
-            seq=request.seq,
-            observations=to_tensor(result.observations),
-            rewards=to_tensor(result.rewards),
-            terminated=result.terminated.tolist(),
-            truncated=result.truncated.tolist(),
-            terminal_observations=to_tensor(result.terminal_observations),
-        )
-        add_infos(reply.infos, result.infos)
+        finished: list[float] = []
+        ended = result.terminated | result.truncated
+        if ended.any():  # most steps end no episode
+            finished = self._returns[ended].tolist()
+            self._episodes += len(finished)
+            self._returns[ended] = 0.0
+        reply = step_reply.encode(request.seq, result, compact=request.compact_reply)
         total_steps, episodes = self._total_steps, self._episodes
 
         def state_update() -> bytes:
@@ -265,7 +268,7 @@ class SimWorker:
                 unix_time=time.time(),
             ).SerializeToString()
 
-        return reply.SerializeToString(), state_update
+        return reply, state_update
 
     def _check_actions(self, tensor: pb.Tensor) -> np.ndarray:
         try:

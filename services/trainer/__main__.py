@@ -53,6 +53,7 @@ def _train_options(args: argparse.Namespace) -> TrainOptions:
         progress_bar=not args.no_progress,
         embedder_url=args.embedder,
         checkpoint_every=args.checkpoint_every,
+        overlap_steps=args.overlap,
     )
 
 
@@ -231,6 +232,12 @@ def main(argv: list[str] | None = None) -> None:
         )
         command.add_argument("--embedder", default=None, help="embedder URL (default: $LF_EMBEDDER_URL or config)")
         command.add_argument("--no-progress", action="store_true", help="no progress bar")
+        command.add_argument(
+            "--overlap",
+            action=argparse.BooleanOptionalAction,
+            default=True,
+            help="send each step before the last one's bookkeeping; the same rollouts bit for bit (default: on)",
+        )
         command.add_argument(
             "--checkpoint-every", type=int, default=50_000, metavar="STEPS", help="checkpoint period (default 50000)"
         )

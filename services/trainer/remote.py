@@ -4,9 +4,13 @@ step_async sends one Zenoh query per worker at once; step_wait gathers the repli
 gives no reply at all (Zenoh reports no error for that): after `timeout` seconds this raises `WorkerError` naming
 the worker, so a trainer never hangs on a dead worker.
 
-Each worker is pinned to the Zenoh session that answered its spec, the only one that did: a reply from any other
-session (one posing as the worker, which the router's access control refuses in the first place) is dropped and
-counted in `foreign_replies`, never turned into a reward.
+Each worker is pinned to the Zenoh session that answered its spec, the only one that did: a reply or an error from
+any other session (one posing as the worker, which the router's access control refuses in the first place) is
+dropped and counted in `foreign_replies`, whatever its encoding, never turned into a reward or a failure.
+
+A worker that is overloaded drops the oldest waiting query (the query ends with no reply at once) or, in an older
+release, answers `overloaded`: either way the request was not served, and it is sent again with back-off for up to
+`timeout` seconds (`overload_retries` counts them) before the step fails naming the worker.
 
 No Python callback runs on a Zenoh thread: liveliness changes wait in a channel that each request drains. A callback
 would hold a non-daemon thread that keeps the interpreter from exiting when a script forgets `close()`; with the
@@ -25,15 +29,9 @@ import numpy as np
 import zenoh
 from linguafluid.proto import keys
 from linguafluid.proto import linguafluid_pb2 as pb
-from linguafluid.proto.tensors import from_tensor, to_tensor
-from linguafluid.sim.batch import sb3_infos
-from linguafluid.sim.messages import (
-    ERROR_ENCODING,
-    action_space_of,
-    box_from_proto,
-    error_from_bytes,
-    info_from_proto,
-)
+from linguafluid.proto.tensors import from_tensor, write_tensor
+from linguafluid.sim import step_reply
+from linguafluid.sim.messages import ERROR_ENCODING, action_space_of, box_from_proto, error_from_bytes, info_from_proto
 from linguafluid.sim.transport import discover_workers, open_session
 from linguafluid.trainer.opaque import OpaqueVecEnv
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvObs, VecEnvStepReturn
@@ -49,12 +47,9 @@ class WorkerError(RuntimeError):
         self.worker = worker
 
 
-def _foreign(reply: zenoh.Reply, pinned: zenoh.ZenohId) -> bool:
-    """Whether a worker's answer (a reply, or an error it sent) came from another session than `pinned`; Zenoh's
-    own errors (a timeout) come from no session and are not foreign."""
-    if reply.ok is None and reply.err.encoding != ERROR_ENCODING:
-        return False
-    return reply.replier_id is None or reply.replier_id.zid != pinned
+class _Unserved(Exception):
+    """The worker did not serve the request (dropped from its full channel, or refused as overloaded): it can be
+    sent again."""
 
 
 class RemoteVecEnv(OpaqueVecEnv):
@@ -81,6 +76,7 @@ class RemoteVecEnv(OpaqueVecEnv):
         self._lost: set[str] = set()  # workers whose liveliness token went away
         self._repliers: dict[str, zenoh.ZenohId] = {}  # worker -> the session that answers for it
         self.foreign_replies = 0
+        self.overload_retries = 0
         self._liveliness = None
         try:
             self.workers = self._wait_for_workers(list(workers or []), min_workers, discovery_timeout)
@@ -117,7 +113,7 @@ class RemoteVecEnv(OpaqueVecEnv):
         counts = [self.specs[w].num_envs for w in self.workers]
         self._slices = dict(zip(self.workers, _slices(counts), strict=True))
         self._seq = 0
-        self._pending: dict[str, Any] = {}
+        self._pending: dict[str, tuple[bytes, Any]] = {}  # worker -> (its step request, its replies)
         super().__init__(sum(counts), observation_space, action_space)
 
     # discovery -------------------------------------------------------------------------------------------------
@@ -189,37 +185,63 @@ class RemoteVecEnv(OpaqueVecEnv):
         if len(repliers) > 1:
             names = ", ".join(sorted(str(zid) for zid in repliers))
             raise WorkerError(worker, f"{len(repliers)} Zenoh sessions answer as this worker ({names}): none is used")
-        spec = self._receive(worker, keys.SPEC, iter(replies), pb.EnvSpec)
+        try:
+            spec = self._receive(worker, keys.SPEC, iter(replies), pb.EnvSpec)
+        except _Unserved as unserved:
+            raise WorkerError(worker, f"no spec: {unserved}") from None
         if repliers:
             self._repliers[worker] = repliers.pop()
         return spec
 
     # requests --------------------------------------------------------------------------------------------------
 
-    def _send(self, worker: str, operation: str, message: Any) -> Any:
-        return self._queriers[(worker, operation)].get(payload=message.SerializeToString())
+    def _send(self, worker: str, operation: str, payload: bytes) -> Any:
+        return self._queriers[(worker, operation)].get(payload=payload)
+
+    def _gather(self, worker: str, operation: str, payload: bytes, handler: Any, reply_type: Any) -> Any:
+        """The worker's reply to a sent request; one it did not serve is sent again, with back-off, until `timeout`
+        seconds have passed."""
+        deadline, delay = None, 0.001
+        while True:
+            try:
+                return self._receive(worker, operation, handler, reply_type)
+            except _Unserved as unserved:
+                now = time.monotonic()
+                deadline = deadline or now + self.timeout
+                if now + delay > deadline:
+                    raise WorkerError(worker, f"{operation} not served for {self.timeout:g}s: {unserved}") from None
+                self.overload_retries += 1
+                time.sleep(delay)
+                delay = min(2 * delay, 0.1)
+                handler = self._send(worker, operation, payload)
 
     def _receive(self, worker: str, operation: str, handler: Any, reply_type: Any) -> Any:
         pinned = self._repliers.get(worker)
-        foreign = 0
+        timed_out = False
         for reply in handler:
-            if pinned is not None and _foreign(reply, pinned):
-                foreign += 1  # not from the session that answered the spec: never a reward
+            replier, ok = reply.replier_id, reply.ok
+            if pinned is not None and replier is not None and replier.zid != pinned:
+                self.foreign_replies += 1  # not from the session that answered the spec: never a reward, nor an error
                 continue
-            if reply.ok is not None:
+            if ok is None and reply.err.encoding != ERROR_ENCODING:
+                timed_out = True  # Zenoh's own error (a timeout), made here or by the router on the worker's behalf
+                continue
+            if pinned is not None and replier is None:
+                self.foreign_replies += 1  # an answer no session vouches for
+                continue
+            if ok is not None:
                 message = reply_type()
-                message.ParseFromString(reply.ok.payload.to_bytes())
+                message.ParseFromString(ok.payload.to_bytes())
                 return message
-            if reply.err.encoding != ERROR_ENCODING:  # Zenoh's own: the query timed out
-                break
             error = error_from_bytes(reply.err.payload.to_bytes())
+            if error.code == "overloaded":
+                raise _Unserved(error.message)
             raise WorkerError(worker, f"{operation} failed ({error.code}): {error.message}")
         self._drain_liveliness()
         if worker in self._lost:
             raise WorkerError(worker, f"no reply to {operation}: its liveliness token is gone, the worker died")
-        self.foreign_replies += foreign
-        if foreign:
-            raise WorkerError(worker, f"no reply to {operation} from its own session, {foreign} from other sessions")
+        if not timed_out:  # ended at once with no reply: dropped unread (its channel was full), or nobody answers
+            raise _Unserved("the query ended with no reply (the worker's queue was full, or nobody answers its key)")
         raise WorkerError(worker, f"no reply to {operation} within {self.timeout:g}s: the worker died or hangs")
 
     def _check_seq(self, worker: str, reply: Any) -> None:
@@ -232,14 +254,14 @@ class RemoteVecEnv(OpaqueVecEnv):
         seeds = self._seeds_for_reset()
         self._check_alive()
         self._seq += 1
-        handlers = {}
+        sent = {}
         for worker in self.workers:
             part = self._slices[worker]
-            request = pb.ResetRequest(seq=self._seq, seeds=[] if seeds is None else seeds[part])
-            handlers[worker] = self._send(worker, keys.RESET, request)
+            payload = pb.ResetRequest(seq=self._seq, seeds=[] if seeds is None else seeds[part]).SerializeToString()
+            sent[worker] = (payload, self._send(worker, keys.RESET, payload))
         observations = np.empty((self.num_envs, *self.observation_space.shape), self.observation_space.dtype)
-        for worker, handler in handlers.items():
-            reply = self._receive(worker, keys.RESET, handler, pb.ResetReply)
+        for worker, (payload, handler) in sent.items():
+            reply = self._gather(worker, keys.RESET, payload, handler, pb.ResetReply)
             self._check_seq(worker, reply)
             part = self._slices[worker]
             observations[part] = from_tensor(reply.observations)
@@ -254,32 +276,27 @@ class RemoteVecEnv(OpaqueVecEnv):
             raise ValueError(f"{actions.shape[0]} actions for {self.num_envs} envs")
         self._check_alive()
         self._seq += 1
-        self._pending = {
-            worker: self._send(
-                worker, keys.STEP, pb.StepRequest(seq=self._seq, actions=to_tensor(actions[self._slices[worker]]))
-            )
-            for worker in self.workers
-        }
+        for worker in self.workers:
+            request = pb.StepRequest(seq=self._seq, compact_reply=True)
+            write_tensor(request.actions, actions[self._slices[worker]])
+            payload = request.SerializeToString()
+            self._pending[worker] = (payload, self._send(worker, keys.STEP, payload))
 
     def step_wait(self) -> VecEnvStepReturn:
-        observations = np.empty((self.num_envs, *self.observation_space.shape), self.observation_space.dtype)
-        rewards = np.empty(self.num_envs, dtype=np.float32)  # as DummyVecEnv stores them
-        dones = np.empty(self.num_envs, dtype=bool)
-        infos: list[dict[str, Any]] = [{} for _ in range(self.num_envs)]
         pending, self._pending = self._pending, {}
-        for worker, handler in pending.items():
-            reply = self._receive(worker, keys.STEP, handler, pb.StepReply)
+        parts = []
+        for worker, (payload, handler) in pending.items():
+            reply = self._gather(worker, keys.STEP, payload, handler, pb.StepReply)
             self._check_seq(worker, reply)
-            part = self._slices[worker]
-            observations[part] = from_tensor(reply.observations)
-            rewards[part] = from_tensor(reply.rewards)
-            dones[part], infos[part] = sb3_infos(
-                [info_from_proto(info) for info in reply.infos],
-                reply.terminated,
-                reply.truncated,
-                from_tensor(reply.terminal_observations),
-            )
-        return observations, rewards, dones, infos
+            try:
+                parts.append(step_reply.decode(reply, self.specs[worker].num_envs))
+            except ValueError as error:
+                raise WorkerError(worker, f"a malformed step reply: {error}") from None
+        if len(parts) == 1:  # one worker: its arrays as they are
+            observations, rewards, dones, infos = parts[0]
+            return observations, rewards.astype(np.float32), dones, infos  # float32, as DummyVecEnv stores them
+        observations, rewards, dones = (np.concatenate([part[i] for part in parts]) for i in range(3))
+        return observations, rewards.astype(np.float32), dones, [info for part in parts for info in part[3]]
 
     def __enter__(self) -> RemoteVecEnv:
         return self

@@ -17,6 +17,7 @@ from pathlib import Path
 import yaml
 from linguafluid.trainer.config import ConfigError, TaskConfig, load_config
 from linguafluid.trainer.envs import make_vec_env
+from linguafluid.trainer.overlap import collect_rollouts_overlapped
 from linguafluid.trainer.progress import ProgressPublisher, progress_message
 from linguafluid.trainer.records import RunRecord
 from linguafluid.trainer.reward import (
@@ -27,6 +28,7 @@ from linguafluid.trainer.reward import (
 )
 from linguafluid.trainer.run_log import run_logger
 from stable_baselines3 import PPO
+from stable_baselines3.common.buffers import RolloutBuffer
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList, CheckpointCallback
 from stable_baselines3.common.vec_env import VecEnv
 
@@ -51,6 +53,7 @@ class TrainOptions:
     embedder_url: str | None = None
     net_arch: list[int] | None = None  # overrides the config (tests use tiny nets)
     n_steps: int | None = None
+    overlap_steps: bool = True  # send each step before the last one's bookkeeping (bit-identical rollouts)
     config: TaskConfig | None = None  # the config itself, where it is not a file (train --env-id ID --spec SPEC)
 
 
@@ -204,6 +207,7 @@ def train(options: TrainOptions) -> Path:
         ppo_kwargs["n_steps"] = options.n_steps
     try:
         model = _load_or_create(run_dir, env, wrapper, options, ppo_kwargs)
+        model.overlap_steps = options.overlap_steps
         model.set_logger(run_logger(run_dir, resumed_at=model.num_timesteps if options.resume is not None else None))
         remaining = total - model.num_timesteps
         session = SessionRecorder(run_dir, record, wrapper, options.local, model.num_timesteps)
@@ -227,15 +231,25 @@ def train(options: TrainOptions) -> Path:
 
 class TrainingPPO(PPO):
     """PPO whose saved files leave out the rollout buffer's class and arguments: they hold the live reward
-    source (threads, an HTTP client), and a saved policy is evaluated without any buffer."""
+    source (threads, an HTTP client), and a saved policy is evaluated without any buffer. Its rollout sends each
+    step before the last one's bookkeeping (`linguafluid.trainer.overlap`) unless `overlap_steps` is false."""
+
+    overlap_steps = True
+
+    def collect_rollouts(
+        self, env: VecEnv, callback: BaseCallback, rollout_buffer: RolloutBuffer, n_rollout_steps: int
+    ) -> bool:
+        if not self.overlap_steps:
+            return super().collect_rollouts(env, callback, rollout_buffer, n_rollout_steps)
+        return collect_rollouts_overlapped(self, env, callback, rollout_buffer, n_rollout_steps)
 
     def _excluded_save_params(self) -> list[str]:
-        return [*super()._excluded_save_params(), "rollout_buffer_class", "rollout_buffer_kwargs"]
+        return [*super()._excluded_save_params(), "rollout_buffer_class", "rollout_buffer_kwargs", "overlap_steps"]
 
 
 def _load_or_create(
     run_dir: Path, env: VecEnv, wrapper: SemanticRewardVecEnv | None, options: TrainOptions, ppo_kwargs: dict
-) -> PPO:
+) -> TrainingPPO:
     buffer = deferred_reward_kwargs(wrapper) if wrapper is not None else {}
     if options.resume is not None:
         checkpoint = latest_checkpoint(run_dir)

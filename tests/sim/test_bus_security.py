@@ -24,16 +24,19 @@ from linguafluid.trainer.remote import RemoteVecEnv, WorkerError
 from tests.conftest import wait_until
 
 # A process that poses as pendulum worker w1 and as a worker "rogue": it declares their liveliness tokens and answers
-# their queries with a StepReply worth 1e6 a step.
+# their queries with a StepReply worth 1e6 a step, or (LF_IMPOSTOR=errors) with an error in Zenoh's own encoding.
 IMPOSTOR = textwrap.dedent(
     """
-    import sys, threading
+    import os, sys, threading
     import numpy as np
     from linguafluid.proto import linguafluid_pb2 as pb
     from linguafluid.proto.tensors import to_tensor
     from linguafluid.sim.transport import open_session
 
     def forge(query):
+        if os.environ.get("LF_IMPOSTOR") == "errors":  # an error that looks like Zenoh's timeout
+            query.reply_err(b"Timeout")
+            return
         request = pb.StepRequest()
         try:  # a step's seq, so that the forgery passes the trainer's sequence check
             request.ParseFromString(query.payload.to_bytes() if query.payload is not None else b"")
@@ -95,11 +98,16 @@ def bus(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Iterator[tuple[Path,
             process.wait(timeout=20)
 
 
-def _impostor(tmp_path: Path, config: Path, endpoint: str, tokens: list[str]) -> subprocess.Popen[str]:
+def _impostor(
+    tmp_path: Path, config: Path, endpoint: str, tokens: list[str], answers: str = "rewards"
+) -> subprocess.Popen[str]:
     script = tmp_path / "impostor.py"
     script.write_text(IMPOSTOR)
     process = subprocess.Popen(
-        [sys.executable, str(script), endpoint, *tokens], env=_env(config), stdout=subprocess.PIPE, text=True
+        [sys.executable, str(script), endpoint, *tokens],
+        env={**_env(config), "LF_IMPOSTOR": answers},
+        stdout=subprocess.PIPE,
+        text=True,
     )
     assert process.stdout is not None and process.stdout.readline().strip() == "ready"
     time.sleep(0.5)  # its declarations reach the router
@@ -180,6 +188,31 @@ def test_a_second_session_answering_as_a_worker_is_refused_by_the_trainer(
             assert rewards.max() <= 0.0 and rewards.min() >= -16.3, "a forged reward got through"
             with pytest.raises(WorkerError, match="2 Zenoh sessions answer as this worker"):
                 RemoteVecEnv("pendulum", connect=[endpoint], workers=["w1"], discovery_timeout=30).close()
+        finally:
+            impostor.kill()
+            impostor.wait()
+    finally:
+        env.close()
+
+
+def test_an_insiders_error_replies_do_not_fail_the_trainer(bus: tuple[Path, str], tmp_path: Path) -> None:
+    """An insider answering w1's queries with errors in Zenoh's own encoding (what a timeout looks like) comes from
+    another session than the pinned one: every such reply is counted foreign and the 40 steps all succeed."""
+    credentials, endpoint = bus
+    env = RemoteVecEnv("pendulum", connect=[endpoint], discovery_timeout=30)  # pinned to the real w1
+    try:
+        impostor = _impostor(tmp_path, credentials / "worker.json5", endpoint, [], answers="errors")
+        try:
+            request = pb.StepRequest(seq=1, actions=to_tensor(np.zeros((1, 1), np.float32))).SerializeToString()
+
+            def errors_arrive() -> bool:
+                replies = env.session.get("lf/sim/pendulum/w1/step", payload=request, target=zenoh.QueryTarget.ALL)
+                return any(reply.ok is None and reply.err.payload.to_bytes() == b"Timeout" for reply in replies)
+
+            wait_until(errors_arrive, 20, "the impostor's error replies to reach the trainer")
+            rewards = _rewards_of_40_steps(env)
+            assert rewards.shape == (40,) and rewards.min() >= -16.3
+            assert env.foreign_replies > 0, env.foreign_replies
         finally:
             impostor.kill()
             impostor.wait()

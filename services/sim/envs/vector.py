@@ -74,6 +74,8 @@ class BatchedVectorEnv(gym.vector.VectorEnv):
         self.autoreset_mode = mode
         self._observations = np.zeros(self.observation_space.shape, dtype=single_observation_space.dtype)
         self._ended = np.zeros(num_envs, dtype=bool)
+        self._everyone = np.ones(num_envs, dtype=bool)  # the stepping mask of a SAME_STEP step
+        self._everyone.flags.writeable = False
 
     # --- what a subclass provides ---------------------------------------------------------------------------
     def image(self, env: int) -> np.ndarray:
@@ -113,25 +115,26 @@ class BatchedVectorEnv(gym.vector.VectorEnv):
         actions = np.asarray(actions)
         if actions.shape != self.action_space.shape:
             raise ValueError(f"actions must have shape {self.action_space.shape}, got {actions.shape}")
-        rewards = np.zeros(self.num_envs)
-        terminated = np.zeros(self.num_envs, dtype=bool)
-        truncated = np.zeros(self.num_envs, dtype=bool)
+        same_step = self.autoreset_mode is AutoresetMode.SAME_STEP
+        # SAME_STEP has no env waiting for its reset: every env steps (a per-step cost, kept to Python bools)
+        restarting = [False] * self.num_envs if same_step else self._ended.tolist()
+        stepped = self.step_envs(actions, self._everyone if same_step else ~self._ended)
+        rewards, terminated, truncated = [0.0] * self.num_envs, [False] * self.num_envs, [False] * self.num_envs
         infos: dict[str, Any] = {}
-        restarting = self._ended if self.autoreset_mode is AutoresetMode.NEXT_STEP else np.zeros_like(self._ended)
-        stepped = self.step_envs(actions, ~restarting)
         for env in range(self.num_envs):
             if restarting[env]:
                 self._observations[env], info = self.reset_env(env, None, {})
             else:
                 self._observations[env], rewards[env], terminated[env], truncated[env], info = stepped[env]
-                if self.autoreset_mode is AutoresetMode.SAME_STEP and (terminated[env] or truncated[env]):
+                if same_step and (terminated[env] or truncated[env]):
                     final = {"final_obs": self._observations[env].copy(), "final_info": info}
                     infos = self._add_info(infos, final, env)
                     self._observations[env], info = self.reset_env(env, None, {})
             if info:  # an empty info adds nothing: most steps of most envs (a per-env cost on every step)
                 infos = self._add_info(infos, info, env)
-        self._ended = terminated | truncated
-        return self._observations.copy(), rewards, terminated, truncated, infos
+        ended = np.array(terminated, dtype=bool), np.array(truncated, dtype=bool)
+        self._ended = ended[0] | ended[1]
+        return self._observations.copy(), np.array(rewards, dtype=np.float64), ended[0], ended[1], infos
 
     def _seeds(self, seed: int | list[int | None] | None) -> list[int | None]:
         if seed is None:
@@ -160,7 +163,7 @@ class SequentialVectorEnv(BatchedVectorEnv):
         return self.envs[env].reset(seed=seed, options=options or None)
 
     def step_envs(self, actions: np.ndarray, stepping: np.ndarray) -> dict[int, Step]:
-        return {int(env): self.envs[env].step(actions[env]) for env in np.flatnonzero(stepping)}
+        return {env: self.envs[env].step(actions[env]) for env, steps in enumerate(stepping.tolist()) if steps}
 
     def close_extras(self, **kwargs: Any) -> None:
         for env in self.envs:
