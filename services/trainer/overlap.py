@@ -9,10 +9,16 @@ The rollout buffer is bit-identical to SB3's for the same seed (tests/trainer/te
 draws happen in the same order, since what moves ahead of them (the value of a terminal observation, the buffer)
 draws none. A callback whose `on_step` draws torch random numbers would see them in another order; LinguaFluid's
 do not. The last step of a rollout is not sent ahead: the policy changes before the next rollout's first step.
+
+The rollout's own policy calls run in torch's inference mode and without torch.distributions' argument checks:
+about a quarter of a step's policy call on a 64x64 MLP (313 against 235 us, one process, hot), with the same
+numbers. The update that follows still checks its distributions, so a NaN from the network still raises there.
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from contextlib import contextmanager
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -32,11 +38,21 @@ class _Chosen(NamedTuple):
     clipped_actions: np.ndarray
 
 
+@contextmanager
+def _unchecked_distributions() -> Iterator[None]:
+    checked = th.distributions.Distribution._validate_args
+    th.distributions.Distribution.set_default_validate_args(False)
+    try:
+        yield
+    finally:
+        th.distributions.Distribution.set_default_validate_args(checked)
+
+
 def _choose(model: OnPolicyAlgorithm, observations: Any, n_steps: int, num_envs: int) -> _Chosen:
     """The policy's step for `observations`, exactly as SB3's rollout takes it (noise, clipping, unscaling)."""
     if model.use_sde and model.sde_sample_freq > 0 and n_steps % model.sde_sample_freq == 0:
         model.policy.reset_noise(num_envs)
-    with th.no_grad():
+    with th.inference_mode(), _unchecked_distributions():
         actions, values, log_probs = model.policy(obs_as_tensor(observations, model.device))
     actions = actions.cpu().numpy()
     clipped_actions = actions
