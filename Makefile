@@ -78,7 +78,7 @@ lint: $(STAMP)
 # semantic-reward PPO on $(TASK) for $(TIMESTEPS) steps, then evaluation and the table row. CONFIG=FILE trains
 # any config instead (a Gymnasium id's on the generic worker), e.g. the one `linguafluid prompts propose` wrote.
 run: setup
-	@echo "linguafluid: the live dashboard is on http://localhost:$${LF_DASHBOARD_PORT:-8200}/ while the run lasts"
+	@echo "linguafluid: the live dashboard is on http://localhost:$${LF_DASHBOARD_PORT:-8200}/?key=<dashboard.key> while the run lasts"
 	LF_TIMESTEPS=$(TIMESTEPS) LF_EVAL_EPISODES=$(EVAL_EPISODES) \
 	  $(VENV)/bin/linguafluid up --exit-code-from trainer $(if $(CONFIG),--config $(CONFIG),--task $(TASK))
 

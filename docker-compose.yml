@@ -13,10 +13,10 @@
 #   docker compose -f docker-compose.yml -f docker-compose.gpu.yml up   # embedder and trainer on a GPU
 #   docker compose -f docker-compose.yml -f docker-compose.multihost.yml up   # router reachable by other hosts
 #
-# Credentials first: `eval "$(linguafluid credentials)"` writes Zenoh passwords per role and an embedder key once
-# (`linguafluid up` does it itself) and exports LF_CREDENTIALS_DIR. They reach the services as compose secrets
-# (files under /run/secrets), never on a command line. The router admits only those passwords and enforces each
-# role's access; the embedder requires its key. Ports are published on 127.0.0.1 only; Zenoh's not at all.
+# Credentials first: `eval "$(linguafluid credentials)"` writes Zenoh passwords per role, an embedder key and a
+# dashboard key once (`linguafluid up` does it itself) and exports LF_CREDENTIALS_DIR. They reach the services as
+# compose secrets (files under /run/secrets), never on a command line. The router admits only those passwords and
+# enforces each role's access; the embedder requires its key, the dashboard its own (open /?key=<it> once). Ports are published on 127.0.0.1 only; Zenoh's not at all.
 
 
 x-sim: &sim
@@ -136,7 +136,8 @@ services:
               "--host", "0.0.0.0", "--port", "${LF_DASHBOARD_PORT:-8200}"]
     environment:
       LF_ZENOH_CONFIG: /run/secrets/zenoh-observer
-    secrets: [zenoh-observer]
+      LF_DASHBOARD_API_KEY_FILE: /run/secrets/dashboard-key  # a browser opens /?key=<dashboard.key> once
+    secrets: [zenoh-observer, dashboard-key]
     ports: ["127.0.0.1:${LF_DASHBOARD_PORT:-8200}:${LF_DASHBOARD_PORT:-8200}"]
     healthcheck:
       test: ["CMD", "python", "-c",
@@ -174,3 +175,4 @@ secrets:
   zenoh-trainer: {file: "${LF_CREDENTIALS_DIR:?run linguafluid credentials}/trainer.json5"}
   zenoh-observer: {file: "${LF_CREDENTIALS_DIR:?run linguafluid credentials}/observer.json5"}
   embedder-key: {file: "${LF_CREDENTIALS_DIR:?run linguafluid credentials}/embedder.key"}
+  dashboard-key: {file: "${LF_CREDENTIALS_DIR:?run linguafluid credentials}/dashboard.key"}

@@ -48,7 +48,10 @@ class SpecRecord(BaseModel):
 
 
 class SpecListResponse(BaseModel):
+    """One page of the registered specs, by id; `next`: the `after` of the next page (null on the last one)."""
+
     specs: list[SpecRecord]
+    next: str | None = None
 
 
 class SpecRewardsRequest(_Request):

@@ -7,7 +7,7 @@
     linguafluid embedder [--port 8100 ...]          the reward service        (python -m linguafluid.embedder)
     linguafluid sim --task pendulum --envs 8 ...    a simulation worker       (python -m linguafluid.sim)
     linguafluid router --listen tcp/0.0.0.0:7447    a Zenoh router            (python -m linguafluid.sim.router)
-    linguafluid credentials                         Zenoh passwords, roles and the embedder key, written once
+    linguafluid credentials                         Zenoh passwords, roles, embedder and dashboard keys, once
     linguafluid watch                               live per-worker summary   (python -m linguafluid.sim.watch)
     linguafluid dashboard --connect E --port 8200   the live dashboard        (python -m linguafluid.dashboard)
     linguafluid train | evaluate | compare | prompts | run    the trainer     (python -m linguafluid.trainer ...)
@@ -31,7 +31,7 @@ COMMANDS: dict[str, tuple[str, str]] = {  # command -> (module whose main(argv) 
     "embedder": ("linguafluid.embedder.__main__", "serve semantic rewards over HTTP"),
     "sim": ("linguafluid.sim.__main__", "serve a batch of envs over Zenoh"),
     "router": ("linguafluid.sim.router", "a Zenoh router for workers and trainers on several hosts"),
-    "credentials": ("linguafluid.sim.credentials", "the stack's Zenoh passwords and embedder key (LF_CREDENTIALS_DIR)"),
+    "credentials": ("linguafluid.sim.credentials", "the stack's Zenoh passwords and keys (LF_CREDENTIALS_DIR)"),
     "watch": ("linguafluid.sim.watch", "a live summary of every worker's state stream"),
     "dashboard": ("linguafluid.dashboard.__main__", "the live dashboard in a browser (port 8200)"),
     **{command: ("linguafluid.trainer.__main__", f"trainer: {command}") for command in TRAINER_COMMANDS},
@@ -79,8 +79,10 @@ def up(argv: list[str]) -> None:
         args.profile += _config_profile(parser, args.config)
     from linguafluid.sim.credentials import default_directory, ensure_credentials
 
-    # docker-compose.yml mounts the Zenoh passwords and the embedder key from here: made on first use, kept after
-    os.environ["LF_CREDENTIALS_DIR"] = str(ensure_credentials(default_directory()))
+    # docker-compose.yml mounts the Zenoh passwords and the keys from here: made on first use, kept after
+    credentials = ensure_credentials(default_directory())
+    os.environ["LF_CREDENTIALS_DIR"] = str(credentials)
+    print(f"linguafluid up: the dashboard's key is in {credentials / 'dashboard.key'} (open /?key=<it> once)")
     try:
         stack = Stack(args.file, scale=dict(args.scale), profiles=args.profile)
         code = stack.up(args.services, exit_code_from=args.exit_code_from, abort_on_exit=args.abort_on_container_exit)

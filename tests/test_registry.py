@@ -31,7 +31,7 @@ def test_every_task_has_its_configs_worker_and_plot(name: str) -> None:
     assert command[command.index("--task") + 1] == name
     assert int(command[command.index("--envs") + 1]) == task.worker_envs
     assert service.get("profiles") == ([task.compose_profile] if task.compose_profile else None)
-    assert task.rollout_panels is not panels.rewards_only  # each shipped task draws its own state panels
+    assert task.rollout_panels != "rewards_only" and callable(getattr(panels, task.rollout_panels))  # its own panels
     assert task.state_box is not None  # the prompt lab's sampler, rest state and goal
 
 
@@ -42,7 +42,7 @@ def test_every_worker_in_the_compose_file_is_a_registered_task_or_the_generic_on
     assert generic["profiles"] == [GYM_PROFILE] and "--env-id" in generic["command"]
     derived = task_for(env_id="CartPole-v1")
     assert derived.derived and derived.compose_profile == GYM_PROFILE and derived.physical_metric == "reward"
-    assert derived.state_box is None and derived.rollout_panels is panels.rewards_only
+    assert derived.state_box is None and derived.rollout_panels == "rewards_only"
 
 
 # every config but configs/prompt-search/ (files of templates the lab reads, not configs)

@@ -165,8 +165,14 @@ class RewardClient:
         return SpecRecord.model_validate_json(self._get(f"/v1/specs/{spec_id}")).spec
 
     def specs(self) -> dict[str, RewardSpec]:
-        answer = SpecListResponse.model_validate_json(self._get("/v1/specs"))
-        return {record.id: record.spec for record in answer.specs}
+        """Every registered spec, by id (the pages of GET /v1/specs, followed to the last)."""
+        found: dict[str, RewardSpec] = {}
+        page = SpecListResponse.model_validate_json(self._get("/v1/specs"))
+        while True:
+            found.update({record.id: record.spec for record in page.specs})
+            if page.next is None:
+                return found
+            page = SpecListResponse.model_validate_json(self._get(f"/v1/specs?after={page.next}"))
 
     def score(
         self, spec_id: str, observations: Sequence[Sequence[float]] | np.ndarray, infos: Sequence[Mapping] | None = None

@@ -1,14 +1,18 @@
 """`python -m linguafluid.dashboard [--connect ENDPOINT] [--host H] [--port 8200]` (also `linguafluid dashboard`):
-the live dashboard on http://HOST:PORT/."""
+the live dashboard on http://HOST:PORT/. Its key comes from LF_DASHBOARD_API_KEY or the file LF_DASHBOARD_API_KEY_FILE
+names (never a flag: argv is public); without one it serves loopback only, unless LF_DASHBOARD_ALLOW_OPEN=true."""
 
 from __future__ import annotations
 
 import argparse
 import logging
+import os
 from functools import partial
 
-import uvicorn
+from linguafluid.dashboard.access import open_to_the_network
 from linguafluid.dashboard.app import create_app
+from linguafluid.http_server import serve
+from linguafluid.settings import read_secret
 from linguafluid.sim.transport import open_session
 
 DEFAULT_PORT = 8200
@@ -26,12 +30,25 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> None:
-    args = build_parser().parse_args(argv)
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        key = read_secret("LF_DASHBOARD_API_KEY")
+    except ValueError as error:
+        parser.error(str(error))
+    allow_open = os.environ.get("LF_DASHBOARD_ALLOW_OPEN", "").lower() in ("1", "true", "yes")
+    if open_to_the_network(args.host, key) and not allow_open:
+        parser.error(
+            f"refusing to serve {args.host} with no key: anyone who reaches it would see every run. Set "
+            "LF_DASHBOARD_API_KEY_FILE (linguafluid credentials writes dashboard.key), serve 127.0.0.1, or set "
+            "LF_DASHBOARD_ALLOW_OPEN=true."
+        )
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
-    app = create_app(partial(open_session, connect=args.connect, listen=args.listen))
+    app = create_app(partial(open_session, connect=args.connect, listen=args.listen), api_key=key)
     shown = "localhost" if args.host in ("0.0.0.0", "::") else args.host
-    logging.getLogger("linguafluid.dashboard").info("dashboard on http://%s:%d/", shown, args.port)
-    uvicorn.run(app, host=args.host, port=args.port, log_level="warning")
+    access = "its key required: open /?key=<dashboard.key> once" if key else "no key: open to whoever reaches it"
+    logging.getLogger("linguafluid.dashboard").info("dashboard on http://%s:%d/ (%s)", shown, args.port, access)
+    serve(app, args.host, args.port, log_level="warning")
 
 
 if __name__ == "__main__":

@@ -7,6 +7,8 @@ GET /events         text/event-stream: `snapshot` first, then `workers`, `worker
 GET /api/state      the snapshot as JSON (workers, runs)
 GET /frames/{id}    the worker's latest frame (404 until one arrived)
 GET /health         {"status": "ok", "browsers": N, "dropped": N}
+
+With a key (`LF_DASHBOARD_API_KEY[_FILE]`), all but /health ask for it: `linguafluid.dashboard.access`.
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ from typing import Any
 import zenoh
 from fastapi import FastAPI, HTTPException, Request
 from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, Response, StreamingResponse
+from linguafluid.dashboard.access import KeyRequired
 from linguafluid.dashboard.bridge import ZenohBridge
 from linguafluid.dashboard.hub import Event, Hub
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
@@ -69,8 +72,11 @@ def sse(event: Event) -> str:
     return f"event: {event.kind}\ndata: {json.dumps(event.data, separators=(',', ':'))}\n\n"
 
 
-def create_app(open_session: Callable[[], zenoh.Session] | None = None, hub: Hub | None = None) -> FastAPI:
-    """The app; `open_session` gives the Zenoh session it subscribes on (None: no Zenoh, a hub fed by the caller)."""
+def create_app(
+    open_session: Callable[[], zenoh.Session] | None = None, hub: Hub | None = None, api_key: str | None = None
+) -> FastAPI:
+    """The app; `open_session` gives the Zenoh session it subscribes on (None: no Zenoh, a hub fed by the caller);
+    with `api_key`, every path but /health asks for it (`linguafluid.dashboard.access`)."""
     hub = hub or Hub()
     plotly_path = plotly_bundle()
 
@@ -92,7 +98,9 @@ def create_app(open_session: Callable[[], zenoh.Session] | None = None, hub: Hub
 
     app = FastAPI(title="LinguaFluid dashboard", lifespan=lifespan)
     app.state.hub = hub
-    app.add_middleware(SecurityHeaders)
+    if api_key:
+        app.add_middleware(KeyRequired, key=api_key)
+    app.add_middleware(SecurityHeaders)  # added last, so outermost: the 401s carry the headers too
 
     @app.get("/", response_class=HTMLResponse)
     async def page() -> FileResponse:

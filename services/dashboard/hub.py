@@ -37,6 +37,7 @@ class HubLimits:
     runs: int = 32
     samples: int = 32  # sentence samples kept per run (a trainer sends 8)
     sentence_chars: int = 300
+    name_chars: int = 128  # a run's, task's or reward's name in a trainer's progress (a run name is ~50)
     frame_bytes: int = 2 * 1024 * 1024  # a PNG; the largest task's is a few hundred KB
     browsers: int = 32  # open event streams; beyond, 503
     worker_expiry_s: float = 30.0  # a worker with no liveliness token, silent this long, is forgotten
@@ -172,7 +173,7 @@ class Hub:
         """The worker's view, made if new and there is room; None (and counted) when the cap is reached."""
         view = self.workers.get(worker)
         if view is None:
-            if len(self.workers) >= self.limits.workers:
+            if len(self.workers) >= self.limits.workers and not (token and self._evict_tokenless()):
                 self.refused += 1
                 return None
             view = self.workers[worker] = WorkerView(worker, task)
@@ -180,6 +181,15 @@ class Hub:
         view.token = view.token or token
         view.last_seen = time.monotonic()
         return view
+
+    def _evict_tokenless(self) -> bool:
+        """Make room for a worker with a liveliness token: the longest-silent worker seen only by its state updates
+        goes (those cost nothing to fake); False where every worker has a token."""
+        tokenless = [view for view in self.workers.values() if not view.token]
+        if not tokenless:
+            return False
+        self.worker_gone(min(tokenless, key=lambda view: view.last_seen).worker)
+        return True
 
     def expire(self, now: float | None = None) -> None:
         """Forget workers that never had a liveliness token and have been silent for `worker_expiry_s`."""
@@ -243,6 +253,8 @@ class Hub:
     def progress(
         self, run: str, task: str, reward: str, total_steps: int, point: dict[str, Any], samples: list[dict[str, Any]]
     ) -> None:
+        cut = self.limits.name_chars
+        run, task, reward = run[:cut], task[:cut], reward[:cut]
         view = self.runs.get(run)
         if view is None or (view.points and point["steps"] < view.points[-1]["steps"]):
             # a new run, or the same run restarted from an earlier checkpoint: the curve starts again
@@ -252,9 +264,9 @@ class Hub:
         view.total_steps = total_steps
         view.updated = time.monotonic()
         view.points.append(finite_or_null(point))
-        cut = self.limits.sentence_chars
+        chars = self.limits.sentence_chars
         view.samples = finite_or_null(
-            [{**sample, "sentence": str(sample["sentence"])[:cut]} for sample in samples[: self.limits.samples]]
+            [{**sample, "sentence": str(sample["sentence"])[:chars]} for sample in samples[: self.limits.samples]]
         )
         self._snapshot = None
         self._broadcast(

@@ -11,10 +11,10 @@ from __future__ import annotations
 import argparse
 import logging
 
-import uvicorn
 from linguafluid.embedder.app import create_app
 from linguafluid.embedder.cache import StoreOpenError
 from linguafluid.embedder.settings import EmbedderSettings
+from linguafluid.http_server import serve
 from pydantic import ValidationError
 
 NO_FLAG = frozenset({"api_key"})  # secrets: the environment or a file only, never argv
@@ -59,7 +59,7 @@ def main(argv: list[str] | None = None) -> None:
         raise SystemExit(f"linguafluid embedder: {error}") from None
     access = "an API key required" if settings.api_key else "no API key: open to whoever reaches it"
     logging.getLogger("linguafluid.embedder").info("serving %s:%d (%s)", settings.host, settings.port, access)
-    uvicorn.run(app, host=settings.host, port=settings.port, log_level="info", access_log=False)
+    serve(app, settings.host, settings.port, log_level="info", access_log=False)
 
 
 if __name__ == "__main__":

@@ -7,6 +7,7 @@
     trainer.json5    trainers: query workers, watch their tokens (lf/sim/**), publish progress (lf/train/**)
     observer.json5   dashboards and `watch`: subscribe and watch tokens, nothing else
     embedder.key     an API key for the embedder (LF_EMBEDDER_API_KEY_FILE)
+    dashboard.key    the dashboard's key (LF_DASHBOARD_API_KEY_FILE): a browser opens /?key=<it> once
 
 Every session the project opens reads the Zenoh config file named by `LF_ZENOH_CONFIG` (`transport.zenoh_config`),
 so a process gets its role by that one variable. A router given the dictionary (`LF_ZENOH_USERS_FILE`) admits only
@@ -26,7 +27,9 @@ from pathlib import Path
 from typing import Any
 
 ROLES = ("worker", "trainer", "observer")
-FILES = ("users.txt", "embedder.key", *(f"{role}.json5" for role in ROLES))
+KEYS = ("embedder.key", "dashboard.key")
+PASSWORD_FILES = ("users.txt", *(f"{role}.json5" for role in ROLES))
+FILES = (*PASSWORD_FILES, *KEYS)
 
 # (role, flow) -> what the router lets that role's sessions send (ingress) and receive (egress), and where.
 _SIM, _TRAIN, _ALL = ["lf/sim/**"], ["lf/train/**"], ["lf/**"]
@@ -96,15 +99,21 @@ def write_credentials(directory: Path) -> Path:
     for role in ROLES:
         config = {"transport": {"auth": {"usrpwd": {"user": role, "password": passwords[role]}}}}
         _write_private(directory / f"{role}.json5", json.dumps(config, indent=2))
-    _write_private(directory / "embedder.key", secrets.token_urlsafe(32))
+    for name in KEYS:
+        _write_private(directory / name, secrets.token_urlsafe(32))
     return directory
 
 
 def ensure_credentials(directory: Path) -> Path:
-    """The credentials in `directory`, written first where any file is missing."""
-    if all((Path(directory) / name).is_file() for name in FILES):
-        return Path(directory).resolve()
-    return write_credentials(directory)
+    """The credentials in `directory`: all written afresh where a password file is missing; a missing key alone
+    (one that an older release did not write) is added, and the passwords stay."""
+    directory = Path(directory)
+    if not all((directory / name).is_file() for name in PASSWORD_FILES):
+        return write_credentials(directory)
+    for name in KEYS:
+        if not (directory / name).is_file():
+            _write_private(directory / name, secrets.token_urlsafe(32))
+    return directory.resolve()
 
 
 def default_directory() -> Path:

@@ -19,7 +19,7 @@ import linguafluid.sim.envs  # noqa: F401  (registers LinguaFluid ids)
 import yaml
 from gymnasium.vector import AutoresetMode
 from linguafluid.proto.keys import check_name
-from linguafluid.sim import frames, panels, state_boxes
+from linguafluid.sim import frames, state_boxes
 from linguafluid.sim.envs.pendulum import pendulum_vector_env
 from linguafluid.sim.envs.vector import SequentialVectorEnv
 from linguafluid.sim.state_boxes import StateBox
@@ -33,7 +33,9 @@ class SimTask:
     physical_metric: str
     make_kwargs: dict[str, Any] = field(default_factory=dict)
     state_box: StateBox | None = None  # the prompt lab's sampler, rest state and goal
-    rollout_panels: Callable[[dict[str, Any]], panels.Panels] = panels.rewards_only  # evaluation plot
+    # its evaluation plot's panels: a function of `linguafluid.sim.panels`, by name (matplotlib is imported only
+    # where a plot is drawn, never by a worker)
+    rollout_panels: str = "rewards_only"
     frame: Callable[[gym.Env], Any] = frames.field  # the dashboard's live picture of an env (RGB array)
     worker_envs: int = 1  # envs per worker by default (docker-compose.yml's `--envs`)
     compose_profile: str | None = None  # the docker-compose.yml profile of its worker (None: always started)
@@ -110,7 +112,7 @@ TASKS: dict[str, SimTask] = {
             "Pendulum-v1",
             physical_metric="reward",
             state_box=state_boxes.PENDULUM,
-            rollout_panels=panels.pendulum,
+            rollout_panels="pendulum",
             frame=frames.pendulum,
             vector_env=pendulum_vector_env,
         ),
@@ -119,7 +121,7 @@ TASKS: dict[str, SimTask] = {
             "LinguaFluid/Burgers-v0",
             physical_metric="observation_l2",
             state_box=state_boxes.BURGERS,
-            rollout_panels=panels.burgers,
+            rollout_panels="burgers",
             worker_envs=4,
             compose_profile="burgers",
         ),
@@ -128,7 +130,7 @@ TASKS: dict[str, SimTask] = {
             "LinguaFluid/CylinderWake-v1",
             physical_metric="C_P",
             state_box=state_boxes.CYLINDER,
-            rollout_panels=panels.cylinder,
+            rollout_panels="cylinder",
             worker_envs=2,  # one per core, one solver call per step (CylinderWakeVectorEnv)
             backends=("numba", "cuda"),
             other_versions=("LinguaFluid/CylinderWake-v0", "LinguaFluid/CylinderWake-v2"),

@@ -29,6 +29,12 @@ MAX_MESSAGE_BYTES = 8 * 1024 * 1024
 # episode return it carried); at 10 ms, 0 of 8. A link that is really stuck still drops, after 10 ms, and never
 # blocks the sender for good.
 WAIT_BEFORE_DROP_US = 10_000
+# A link that has not finished its handshake (and so its authentication) within ACCEPT_TIMEOUT_MS is closed, and
+# at most ACCEPT_PENDING such links wait at once. Zenoh's defaults, 10 s and 100, let about 120 idle TCP sockets
+# opened by anyone, with no credentials, keep every new session out of a router; a handshake here takes a few ms
+# (tens over a WAN). tests/sim/test_bus_security.py holds 300 idle sockets open while sessions join.
+ACCEPT_TIMEOUT_MS = 2_000
+ACCEPT_PENDING = 1_024
 
 
 def zenoh_config(
@@ -62,6 +68,8 @@ def zenoh_config(
     config.insert_json5("connect/retry", json.dumps({"period_init_ms": 100, "period_max_ms": 1000}))
     config.insert_json5("transport/link/rx/max_message_size", json.dumps(MAX_MESSAGE_BYTES))
     config.insert_json5("transport/link/tx/queue/congestion_control/drop/wait_before_drop", str(WAIT_BEFORE_DROP_US))
+    config.insert_json5("transport/unicast/accept_timeout", str(ACCEPT_TIMEOUT_MS))
+    config.insert_json5("transport/unicast/accept_pending", str(ACCEPT_PENDING))
     if users_file:
         if not os.path.isfile(users_file):
             raise FileNotFoundError(f"LF_ZENOH_USERS_FILE={users_file}: no such file (see linguafluid credentials)")

@@ -116,7 +116,8 @@ class SimWorker:
         token = self.session.liveliness().declare_token(keys.worker_key(self.task.name, self.worker_id))
         waker = threading.Thread(target=self._wake_while_idle, args=(stop,), name="lf-worker-waker", daemon=True)
         waker.start()
-        log.info("worker %s serving %d x %s", self.worker_id, len(self.batch), self.env_id)
+        zid = self.session.info.zid()  # what a trainer pins it by: workers: ["<name>@<this>"]
+        log.info("worker %s serving %d x %s (Zenoh session %s)", self.worker_id, len(self.batch), self.env_id, zid)
         try:
             while not stop.is_set():
                 query = queryable.recv()

@@ -50,7 +50,8 @@ class TemplateLimits:
     quantities: int = 16
     labels: int = 16
     names_per_label: int = 64
-    name_chars: int = 200
+    name_chars: int = 200  # a label's words ("nearly upright")
+    key_chars: int = 64  # the name of a quantity or a label (a format field), e.g. "deviation"
     format_chars: int = 1000
     field_width: int = 40  # widths and precisions inside a format field, e.g. {x:8.3f}
 
@@ -266,6 +267,10 @@ class StateTemplate:
             raise TemplateError(f"{len(quantities)} quantities, limit {LIMITS.quantities}")
         if len(labels) > LIMITS.labels:
             raise TemplateError(f"{len(labels)} labels, limit {LIMITS.labels}")
+        for kind, keys in (("quantity", quantities), ("label", labels)):
+            for key in keys:
+                if len(key) > LIMITS.key_chars:
+                    raise TemplateError(f"a {kind} name of {len(key)} characters, limit {LIMITS.key_chars}")
         self.format = format
         self.sources = dict(quantities)
         bodies = {name: checked_expression(name, source) for name, source in self.sources.items()}

@@ -25,6 +25,9 @@ class EnvConfig(_Strict):
     kwargs: dict[str, Any] = Field(default_factory=dict)
     # The policy acts in [-1, 1]^n, mapped affinely onto the env's action box (the env keeps physical units).
     rescale_actions: bool = False
+    # Train on exactly these workers ("name", or "name@<zenoh session id>" to pin the session that must answer for
+    # it), instead of every live worker of the task: where other hosts may declare workers of the same task.
+    workers: list[str] = Field(default_factory=list)
 
 
 class PPOConfig(_Strict):

@@ -93,6 +93,7 @@ def make_vec_env(
             discovery_timeout=discovery_timeout,
             make_kwargs=config.env.kwargs,
             env_id=config.env.id,
+            workers=config.env.workers or None,
         )
     if config.env.rescale_actions:
         venv = UnitActionVecEnv(venv)

@@ -47,14 +47,14 @@ def plot_training_curves(run_dir: Path) -> Path | None:
 
 def plot_rollout(task: str, trace: dict[str, Any], out_dir: Path) -> Path:
     """The task's own panels (from the task registry), then physical and semantic reward per step."""
-    from linguafluid.sim.panels import rewards_only
+    from linguafluid.sim import panels
     from linguafluid.sim.tasks import TASKS
 
     semantic = np.asarray(trace["semantic"])
     physical = np.asarray(trace["physical"])
     steps = np.arange(1, len(physical) + 1)
-    panels = TASKS[task].rollout_panels if task in TASKS else rewards_only
-    figure, reward_axis = panels(trace)
+    draw = getattr(panels, TASKS[task].rollout_panels if task in TASKS else "rewards_only")
+    figure, reward_axis = draw(trace)
     reward_axis.plot(steps, physical, label="physical", color="tab:blue")
     reward_axis.set_ylabel("physical reward", color="tab:blue")
     twin = reward_axis.twinx()

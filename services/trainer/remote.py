@@ -67,8 +67,10 @@ class RemoteVecEnv(OpaqueVecEnv):
         env_id: str | None = None,
     ) -> None:
         """Connect to `connect` endpoints (or LF_ZENOH_CONNECT), then use `workers` or wait up to
-        `discovery_timeout` s for at least `min_workers` live workers of `task`. With `env_id` and `make_kwargs`,
-        every worker must host that env made with exactly those arguments (a config and its workers must agree)."""
+        `discovery_timeout` s for at least `min_workers` live workers of `task`. A worker named "name@<session id>"
+        must be answered for by that Zenoh session (its id in hex, as `linguafluid watch` and the worker's log show
+        it). With `env_id` and `make_kwargs`, every worker must host that env made with exactly those arguments (a
+        config and its workers must agree)."""
         self.task = keys.check_name("task", task)
         self.timeout = timeout
         self._owns_session = session is None
@@ -78,12 +80,17 @@ class RemoteVecEnv(OpaqueVecEnv):
         self.foreign_replies = 0
         self.overload_retries = 0
         self._liveliness = None
+        pinned_sessions = dict(_pinned(entry) for entry in workers or [])
         try:
-            self.workers = self._wait_for_workers(list(workers or []), min_workers, discovery_timeout)
+            self.workers = self._wait_for_workers(list(pinned_sessions), min_workers, discovery_timeout)
             self._liveliness = self.session.liveliness().declare_subscriber(
                 keys.workers_pattern(self.task), zenoh.handlers.RingChannel(LIVELINESS_EVENTS)
             )
             self.specs = {w: self._fetch_spec(w, discovery_timeout) for w in self.workers}
+            for worker, session_id in pinned_sessions.items():
+                answering = str(self._repliers.get(worker, ""))
+                if session_id is not None and answering != session_id:
+                    raise WorkerError(worker, f"answered by Zenoh session {answering}, not the pinned {session_id}")
         except Exception:
             self.close()
             raise
@@ -311,6 +318,12 @@ class RemoteVecEnv(OpaqueVecEnv):
         if self._owns_session and self.session is not None:
             self.session.close()
             self.session = None  # type: ignore[assignment]
+
+
+def _pinned(entry: str) -> tuple[str, str | None]:
+    """ "name" or "name@<session id>" -> (name, the session id or None)."""
+    name, _, session_id = entry.partition("@")
+    return keys.check_name("worker", name), session_id.lower() or None
 
 
 def _slices(counts: list[int]) -> list[slice]:

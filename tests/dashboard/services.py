@@ -3,6 +3,7 @@ each connected to the router (as docker-compose.yml connects them), and a steppi
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 import threading
@@ -19,8 +20,10 @@ from linguafluid.trainer.remote import RemoteVecEnv
 from tests.conftest import wait_until
 
 
-def spawn(*args: str) -> subprocess.Popen[bytes]:
-    return subprocess.Popen([sys.executable, "-m", *args], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+def spawn(*args: str, env: dict[str, str] | None = None) -> subprocess.Popen[bytes]:
+    return subprocess.Popen(
+        [sys.executable, "-m", *args], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env
+    )
 
 
 def stop(process: subprocess.Popen[bytes]) -> None:
@@ -55,11 +58,13 @@ class Topology:
 
 
 @contextmanager
-def topology() -> Iterator[Topology]:
+def topology(dashboard_env: dict[str, str] | None = None) -> Iterator[Topology]:
+    """`dashboard_env`: variables for the dashboard's process on top of this one's (its key, for one)."""
     router = f"tcp/127.0.0.1:{free_port()}"
     port = free_port()
     processes = {"router": spawn("linguafluid.sim.router", "--listen", router)}
-    processes["dashboard"] = spawn("linguafluid.dashboard", "--connect", router, "--port", str(port))
+    env = {**os.environ, **dashboard_env} if dashboard_env else None
+    processes["dashboard"] = spawn("linguafluid.dashboard", "--connect", router, "--port", str(port), env=env)
     stack = Topology(router, f"http://127.0.0.1:{port}", processes)
     try:
 

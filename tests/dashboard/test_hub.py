@@ -105,6 +105,26 @@ def test_what_anyone_on_the_bus_can_publish_is_bounded() -> None:
         assert sorted(hub.runs) == ["b", "c"]
         kept = hub.runs["c"].samples
         assert len(kept) == 4 and all(len(s["sentence"]) == 20 for s in kept)
+        for i in range(2):  # names of megabytes are cut: 2 runs of 6 MiB names would hold 12 MiB
+            hub.progress(f"{i}" + "r" * 6_000_000, "t" * 6_000_000, "s" * 6_000_000, 10, point(1), [])
+        snapshot = hub.snapshot_json()
+        assert len(snapshot) < 10_000 and all(len(name) <= hub.limits.name_chars for name in hub.runs)
+
+    run_on_loop(scenario, limits)
+
+
+def test_a_worker_with_a_token_displaces_a_tokenless_one_when_the_page_is_full() -> None:
+    """State updates cost nothing to fake: a page full of token-less workers still takes a real one."""
+    limits = HubLimits(workers=3)
+
+    async def scenario(hub: Hub) -> None:
+        for i in range(3):
+            hub.state("pendulum", f"fake{i}", 1, 0, 0.0, [])
+        hub.worker_alive("pendulum", "real")
+        assert "real" in hub.workers and len(hub.workers) == 3 and "fake0" not in hub.workers
+        for i in range(3):
+            hub.worker_alive("pendulum", f"t{i}")  # tokens displace the token-less, never each other
+        assert sorted(hub.workers) == ["real", "t0", "t1"] and hub.refused == 1
 
     run_on_loop(scenario, limits)
 

@@ -135,6 +135,8 @@ HOSTILE = [
     (with_template(labels={"motion": {"of": "speed", "edges": list(range(9999)), "names": ["x"] * 10_000}}), "names"),
     (with_template(labels={"position": {"of": "deviation", "edges": [5, 1], "names": ["a", "b", "c"]}}), "increase"),
     (with_template(format="{position} " * 100_000), "format"),
+    (with_template(quantities={"d" * 65: "obs[0]", "speed": "obs[2]"}), "quantity name of 65 characters"),
+    (with_template(labels={"p" * 3_600_000: {"of": "speed", "edges": [], "names": ["x"]}}), "label name of"),
     (with_template(format="{position:99999999}"), "widths"),
     (with_template(format="{position.__class__}"), "unknown fields"),
     (with_template(format="{position:{motion}}"), "nested"),
@@ -158,6 +160,24 @@ def test_hostile_specs_get_a_4xx_fast(embedder_url: str) -> None:
         assert named in text, (named, text[:300])
         assert seconds < 2.0, (named, seconds)
     assert {status for _, status, _, _ in answers} <= {413, 422}
+
+
+def test_the_spec_list_comes_in_pages(embedder_url: str) -> None:
+    """Three more specs registered; pages of two follow `next` to the end, and the client reads them all."""
+    with httpx.Client(base_url=embedder_url, timeout=30) as http:
+        for i in range(3):
+            assert http.post("/v1/specs", json={**PENDULUM, "goal": f"The pendulum is upright, page {i}"}).is_success
+        ids, after = [], None
+        while True:
+            page = http.get("/v1/specs", params={"limit": 2, **({"after": after} if after else {})}).json()
+            assert len(page["specs"]) <= 2
+            ids += [record["id"] for record in page["specs"]]
+            after = page["next"]
+            if after is None:
+                break
+        assert len(ids) >= 3 and ids == sorted(set(ids))
+        assert http.get("/v1/specs", params={"limit": 101}).status_code == 422
+    assert set(RewardClient(embedder_url).specs()) == set(ids)
 
 
 def test_observations_that_cannot_be_scored_name_their_row(embedder_url: str) -> None:

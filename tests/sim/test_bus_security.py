@@ -218,3 +218,48 @@ def test_an_insiders_error_replies_do_not_fail_the_trainer(bus: tuple[Path, str]
             impostor.wait()
     finally:
         env.close()
+
+
+def test_sessions_join_while_hundreds_of_idle_sockets_are_held_open(bus: tuple[Path, str]) -> None:
+    """300 TCP sockets opened to the router by someone without credentials, never handshaking: with Zenoh's
+    defaults (100 pending links, 10 s to authenticate) they keep every new session out; here sessions still join
+    and find the worker, and the router closes the idle sockets after its accept timeout."""
+    import contextlib
+    import socket
+
+    from linguafluid.sim.transport import ACCEPT_TIMEOUT_MS
+
+    _, endpoint = bus
+    with open_session(connect=[endpoint], wait_s=30) as session:  # the router is up and w1 has joined
+        wait_until(lambda: "w1" in discover_workers(session, "pendulum"), 30, "worker w1")
+    host, port = endpoint.removeprefix("tcp/").rsplit(":", 1)
+    idle = [socket.create_connection((host, int(port)), timeout=5) for _ in range(300)]
+    try:
+        joined, slowest = 0, 0.0
+        for _ in range(5):
+            start = time.monotonic()
+            with open_session(connect=[endpoint], wait_s=10) as session:
+                slowest = max(slowest, time.monotonic() - start)
+                joined += "w1" in discover_workers(session, "pendulum", timeout=2.0)
+        # with Zenoh's defaults the first join waits out the 10 s accept timeout of the sockets ahead of it
+        assert joined == 5 and slowest < 5.0, f"{joined} joined, the slowest in {slowest:.1f} s"
+        time.sleep(ACCEPT_TIMEOUT_MS / 1000 + 1.0)
+        for sock in idle[:20]:  # the router has closed them: a read sees the end of the stream (or a reset)
+            sock.settimeout(2.0)
+            with contextlib.suppress(ConnectionResetError):
+                assert sock.recv(1) == b""
+    finally:
+        for sock in idle:
+            sock.close()
+
+
+def test_a_trainer_pins_a_worker_by_name_and_session(bus: tuple[Path, str]) -> None:
+    """`workers=["w1@<session id>"]` (a config's env.workers): the right session is used, another is refused."""
+    _, endpoint = bus
+    with RemoteVecEnv("pendulum", connect=[endpoint], discovery_timeout=30) as discovered:
+        session_id = str(discovered._repliers["w1"])
+    with RemoteVecEnv("pendulum", connect=[endpoint], workers=[f"w1@{session_id}"], discovery_timeout=30) as env:
+        env.reset()
+        assert env.step(np.zeros((1, 1), np.float32))[0].shape == (1, 3)
+    with pytest.raises(WorkerError, match="not the pinned 0123"):
+        RemoteVecEnv("pendulum", connect=[endpoint], workers=["w1@0123abcd"], discovery_timeout=30)

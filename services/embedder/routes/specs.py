@@ -14,7 +14,7 @@ import math
 from typing import Any
 
 import numpy as np
-from fastapi import APIRouter, Depends, Path, Request, Response
+from fastapi import APIRouter, Depends, Path, Query, Request, Response
 from linguafluid.embedder.deps import (
     ERROR_RESPONSES,
     check_texts,
@@ -85,10 +85,22 @@ async def register_spec(body: RewardSpec, request: Request) -> Response:
     return _json(SpecRecord(id=entry.id, spec=entry.spec), 201 if new else 200)
 
 
+SPECS_PAGE = 100  # specs per page of GET /v1/specs, at most
+
+
 @router.get("", response_model=SpecListResponse, responses=ERROR_RESPONSES)  # type: ignore[arg-type]
-async def list_specs(request: Request) -> Response:
-    entries = get_state(request).specs.all()
-    return _json(SpecListResponse(specs=[SpecRecord(id=e.id, spec=e.spec) for e in entries]))
+async def list_specs(
+    request: Request,
+    limit: int = Query(SPECS_PAGE, ge=1, le=SPECS_PAGE, description="specs on this page"),
+    after: str | None = Query(None, max_length=64, description="the `next` of the page before"),
+) -> Response:
+    """The registered specs in id order, a page at a time: follow `next` until it is null."""
+    entries = sorted(get_state(request).specs.all(), key=lambda entry: entry.id)
+    if after is not None:
+        entries = [entry for entry in entries if entry.id > after]
+    page = entries[:limit]
+    following = page[-1].id if len(entries) > limit else None
+    return _json(SpecListResponse(specs=[SpecRecord(id=e.id, spec=e.spec) for e in page], next=following))
 
 
 @router.get("/{spec_id}", response_model=SpecRecord, responses=ERROR_RESPONSES)  # type: ignore[arg-type]
