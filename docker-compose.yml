@@ -41,7 +41,7 @@ services:
   zenoh-router:
     build: {context: ., dockerfile: services/sim/Dockerfile}
     image: linguafluid-sim
-    command: ["python", "-m", "linguafluid.sim.router", "--listen", "tcp/0.0.0.0:${LF_ZENOH_PORT:-7447}"]
+    command: ["python", "-m", "linguafluid.bus.router", "--listen", "tcp/0.0.0.0:${LF_ZENOH_PORT:-7447}"]
     environment:
       LF_ZENOH_USERS_FILE: /run/secrets/zenoh-users
     secrets: [zenoh-users]

@@ -16,8 +16,8 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
+from linguafluid.bus.credentials import write_credentials
 from linguafluid.local import free_port
-from linguafluid.sim.credentials import write_credentials
 
 _credentials: list[Path] = []  # the credentials of the router running now
 
@@ -54,7 +54,7 @@ def router() -> Iterator[tuple[str, list[subprocess.Popen[bytes]]]]:
         router_env = {**os.environ, "LF_ZENOH_CONFIG": "", "LF_ZENOH_USERS_FILE": str(credentials / "users.txt")}
         processes = [
             subprocess.Popen(
-                [sys.executable, "-m", "linguafluid.sim.router", "--listen", endpoint],
+                [sys.executable, "-m", "linguafluid.bus.router", "--listen", endpoint],
                 env=router_env,
                 stdout=subprocess.DEVNULL,
                 stderr=subprocess.DEVNULL,

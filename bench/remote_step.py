@@ -39,7 +39,7 @@ ECHO_KEY = "lf/sim/bench-echo/echo/step"  # under lf/sim/**, where the worker ro
 ECHO = textwrap.dedent(
     f"""
     import sys, threading
-    from linguafluid.sim.transport import open_session
+    from linguafluid.bus.session import open_session
     session = open_session(connect=[sys.argv[1]], wait_s=30)
     reply = b"\\x00" * 64
     queryable = session.declare_queryable("{ECHO_KEY}", lambda query: query.reply(query.key_expr, reply))
@@ -59,7 +59,7 @@ def start_workers(router: str, variant: str, pythonpath: str | None) -> list[sub
 
 def probe(router: str, variant: str, steps: int) -> dict[str, list[float]]:
     """In a probe process: round trips in seconds of each kind, against the variant's workers."""
-    from linguafluid.sim.transport import open_session
+    from linguafluid.bus.session import open_session
     from linguafluid.trainer.remote import RemoteVecEnv
 
     session = open_session(connect=[router], wait_s=30)

@@ -6,7 +6,7 @@
                                                     id's on the generic worker)
     linguafluid embedder [--port 8100 ...]          the reward service        (python -m linguafluid.embedder)
     linguafluid sim --task pendulum --envs 8 ...    a simulation worker       (python -m linguafluid.sim)
-    linguafluid router --listen tcp/0.0.0.0:7447    a Zenoh router            (python -m linguafluid.sim.router)
+    linguafluid router --listen tcp/0.0.0.0:7447    a Zenoh router            (python -m linguafluid.bus.router)
     linguafluid credentials                         Zenoh passwords, roles, embedder and dashboard keys, once
     linguafluid watch                               live per-worker summary   (python -m linguafluid.sim.watch)
     linguafluid dashboard --connect E --port 8200   the live dashboard        (python -m linguafluid.dashboard)
@@ -30,8 +30,8 @@ COMMANDS: dict[str, tuple[str, str]] = {  # command -> (module whose main(argv) 
     "up": ("linguafluid.cli", "run docker-compose.yml's services natively as processes"),
     "embedder": ("linguafluid.embedder.__main__", "serve semantic rewards over HTTP"),
     "sim": ("linguafluid.sim.__main__", "serve a batch of envs over Zenoh"),
-    "router": ("linguafluid.sim.router", "a Zenoh router for workers and trainers on several hosts"),
-    "credentials": ("linguafluid.sim.credentials", "the stack's Zenoh passwords and keys (LF_CREDENTIALS_DIR)"),
+    "router": ("linguafluid.bus.router", "a Zenoh router for workers and trainers on several hosts"),
+    "credentials": ("linguafluid.bus.credentials", "the stack's Zenoh passwords and keys (LF_CREDENTIALS_DIR)"),
     "watch": ("linguafluid.sim.watch", "a live summary of every worker's state stream"),
     "dashboard": ("linguafluid.dashboard.__main__", "the live dashboard in a browser (port 8200)"),
     **{command: ("linguafluid.trainer.__main__", f"trainer: {command}") for command in TRAINER_COMMANDS},
@@ -77,7 +77,7 @@ def up(argv: list[str]) -> None:
         args.profile += [profile] if profile else []
     if args.config is not None:
         args.profile += _config_profile(parser, args.config)
-    from linguafluid.sim.credentials import default_directory, ensure_credentials
+    from linguafluid.bus.credentials import default_directory, ensure_credentials
 
     # docker-compose.yml mounts the Zenoh passwords and the keys from here: made on first use, kept after
     credentials = ensure_credentials(default_directory())

@@ -69,7 +69,7 @@ def test_up_task_sets_the_trainer_config_and_the_worker_profile(
     monkeypatch: pytest.MonkeyPatch, capsys, tmp_path: Path
 ) -> None:
     import linguafluid.stack
-    from linguafluid.sim.credentials import FILES
+    from linguafluid.bus.credentials import FILES
 
     started: dict[str, object] = {}
 

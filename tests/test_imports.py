@@ -1,5 +1,6 @@
 """What each part of the project needs, checked in a fresh interpreter where the heavy packages cannot be imported:
-the reward spec and the client stay light, and the embedder needs nothing of RL (no SB3, no gymnasium)."""
+the reward spec and the client stay light, the embedder needs nothing of RL (no SB3, no gymnasium), the dashboard
+and the bus nothing of the simulation, and a worker draws no plots (no matplotlib)."""
 
 from __future__ import annotations
 
@@ -9,6 +10,9 @@ import sys
 import pytest
 
 HEAVY = ("torch", "stable_baselines3", "gymnasium", "sentence_transformers", "zenoh")
+HEAVY_BUT_ZENOH = tuple(name for name in HEAVY if name != "zenoh")
+# the simulation stack, which the dashboard installs without (its extra takes the bus, not the sim)
+SIMULATION = ("numba", "scipy", "matplotlib", "mujoco", "pygame", "linguafluid.sim")
 
 BLOCKED_IMPORT = """
 import importlib.abc, sys
@@ -30,7 +34,11 @@ print(" ".join(name for name in blocked if name in sys.modules))
         ("linguafluid.client", HEAVY),
         ("linguafluid.client.wrappers", ("torch", "stable_baselines3", "sentence_transformers", "zenoh")),
         ("linguafluid.embedder.app", ("stable_baselines3", "gymnasium", "zenoh")),
-        ("linguafluid.dashboard.app", ("torch", "stable_baselines3", "sentence_transformers", "linguafluid.trainer")),
+        ("linguafluid.dashboard.app", (*HEAVY_BUT_ZENOH, *SIMULATION, "linguafluid.trainer")),
+        ("linguafluid.dashboard.__main__", (*HEAVY_BUT_ZENOH, *SIMULATION, "linguafluid.trainer")),
+        ("linguafluid.bus.session", (*HEAVY_BUT_ZENOH, *SIMULATION)),
+        ("linguafluid.sim.__main__", ("torch", "stable_baselines3", "sentence_transformers", "matplotlib", "fastapi")),
+        ("linguafluid.trainer.remote", ("sentence_transformers", "fastapi", "matplotlib")),
     ],
 )
 def test_a_module_imports_without_what_it_does_not_need(module: str, blocked: tuple[str, ...]) -> None:

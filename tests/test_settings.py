@@ -5,8 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from linguafluid.bus.session import zenoh_config
 from linguafluid.settings import LbmSettings, ModelStoreSettings, TrainerSettings, ZenohSettings
-from linguafluid.sim.transport import zenoh_config
 from pydantic import ValidationError
 
 

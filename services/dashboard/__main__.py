@@ -9,11 +9,11 @@ import logging
 import os
 from functools import partial
 
+from linguafluid.bus.session import open_session
 from linguafluid.dashboard.access import open_to_the_network
 from linguafluid.dashboard.app import create_app
 from linguafluid.http_server import serve
 from linguafluid.settings import read_secret
-from linguafluid.sim.transport import open_session
 
 DEFAULT_PORT = 8200
 

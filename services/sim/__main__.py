@@ -11,8 +11,8 @@ import signal
 import socket
 import threading
 
+from linguafluid.bus.session import open_session
 from linguafluid.sim.tasks import TASKS, parse_make_argument, task_for
-from linguafluid.sim.transport import open_session
 from linguafluid.sim.worker import SimWorker
 
 

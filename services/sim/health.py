@@ -8,8 +8,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+from linguafluid.bus.session import discover_workers, open_session
 from linguafluid.proto import keys
-from linguafluid.sim.transport import discover_workers, open_session
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -9,10 +9,10 @@ import time
 from collections.abc import Sequence
 
 import zenoh
+from linguafluid.bus.session import open_session
 from linguafluid.proto import keys
 from linguafluid.proto import linguafluid_pb2 as pb
 from linguafluid.settings import ZenohSettings
-from linguafluid.sim.transport import open_session
 
 log = logging.getLogger("linguafluid.trainer")
 NAN = math.nan

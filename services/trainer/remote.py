@@ -27,12 +27,12 @@ from typing import Any
 
 import numpy as np
 import zenoh
+from linguafluid.bus.session import discover_workers, open_session
 from linguafluid.proto import keys
 from linguafluid.proto import linguafluid_pb2 as pb
 from linguafluid.proto.tensors import from_tensor, write_tensor
 from linguafluid.sim import step_reply
 from linguafluid.sim.messages import ERROR_ENCODING, action_space_of, box_from_proto, error_from_bytes, info_from_proto
-from linguafluid.sim.transport import discover_workers, open_session
 from linguafluid.trainer.opaque import OpaqueVecEnv
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvObs, VecEnvStepReturn
 

@@ -62,7 +62,7 @@ def topology(dashboard_env: dict[str, str] | None = None) -> Iterator[Topology]:
     """`dashboard_env`: variables for the dashboard's process on top of this one's (its key, for one)."""
     router = f"tcp/127.0.0.1:{free_port()}"
     port = free_port()
-    processes = {"router": spawn("linguafluid.sim.router", "--listen", router)}
+    processes = {"router": spawn("linguafluid.bus.router", "--listen", router)}
     env = {**os.environ, **dashboard_env} if dashboard_env else None
     processes["dashboard"] = spawn("linguafluid.dashboard", "--connect", router, "--port", str(port), env=env)
     stack = Topology(router, f"http://127.0.0.1:{port}", processes)

@@ -9,10 +9,10 @@ import time
 from pathlib import Path
 
 import httpx
+from linguafluid.bus.session import open_session
 from linguafluid.local import free_port
 from linguafluid.proto import keys
 from linguafluid.proto import linguafluid_pb2 as pb
-from linguafluid.sim.transport import open_session
 from linguafluid.trainer.train import TrainOptions, train
 
 from tests.conftest import wait_until
@@ -109,7 +109,7 @@ def test_a_worker_up_before_the_dashboard_shows_without_stepping() -> None:
     """The liveliness history a new dashboard receives at once is not lost (the hub runs before the bridge)."""
     router = f"tcp/127.0.0.1:{free_port()}"
     port = free_port()
-    processes = [spawn("linguafluid.sim.router", "--listen", router)]
+    processes = [spawn("linguafluid.bus.router", "--listen", router)]
     try:
         processes.append(
             spawn("linguafluid.sim", "--task", "pendulum", "--envs", "1", "--id", "early", "--connect", router)

@@ -14,11 +14,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 import zenoh
+from linguafluid.bus.credentials import write_credentials
+from linguafluid.bus.session import discover_workers, open_session
 from linguafluid.local import free_port
 from linguafluid.proto import linguafluid_pb2 as pb
 from linguafluid.proto.tensors import from_tensor, to_tensor
-from linguafluid.sim.credentials import write_credentials
-from linguafluid.sim.transport import discover_workers, open_session
 from linguafluid.trainer.remote import RemoteVecEnv, WorkerError
 
 from tests.conftest import wait_until
@@ -31,7 +31,7 @@ IMPOSTOR = textwrap.dedent(
     import numpy as np
     from linguafluid.proto import linguafluid_pb2 as pb
     from linguafluid.proto.tensors import to_tensor
-    from linguafluid.sim.transport import open_session
+    from linguafluid.bus.session import open_session
 
     def forge(query):
         if os.environ.get("LF_IMPOSTOR") == "errors":  # an error that looks like Zenoh's timeout
@@ -67,7 +67,7 @@ def bus(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Iterator[tuple[Path,
     credentials = write_credentials(tmp_path / "credentials")
     endpoint = f"tcp/127.0.0.1:{free_port()}"
     router = subprocess.Popen(
-        [sys.executable, "-m", "linguafluid.sim.router", "--listen", endpoint],
+        [sys.executable, "-m", "linguafluid.bus.router", "--listen", endpoint],
         env={**_env(None), "LF_ZENOH_USERS_FILE": str(credentials / "users.txt")},
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
@@ -227,7 +227,7 @@ def test_sessions_join_while_hundreds_of_idle_sockets_are_held_open(bus: tuple[P
     import contextlib
     import socket
 
-    from linguafluid.sim.transport import ACCEPT_TIMEOUT_MS
+    from linguafluid.bus.session import ACCEPT_TIMEOUT_MS
 
     _, endpoint = bus
     with open_session(connect=[endpoint], wait_s=30) as session:  # the router is up and w1 has joined

@@ -6,10 +6,10 @@ import io
 
 import numpy as np
 import pytest
+from linguafluid.bus.session import MAX_MESSAGE_BYTES
 from linguafluid.sim import frames
 from linguafluid.sim.batch import EnvBatch
 from linguafluid.sim.tasks import TASKS
-from linguafluid.sim.transport import MAX_MESSAGE_BYTES
 from PIL import Image
 
 

@@ -14,6 +14,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 import zenoh
+from linguafluid.bus.session import MAX_MESSAGE_BYTES, WAIT_BEFORE_DROP_US, open_session, zenoh_config
 from linguafluid.local import free_port
 from linguafluid.proto import keys
 from linguafluid.proto import linguafluid_pb2 as pb
@@ -21,7 +22,6 @@ from linguafluid.proto.tensors import to_tensor
 from linguafluid.sim.batch import EnvBatch
 from linguafluid.sim.messages import ERROR_ENCODING, error_from_bytes
 from linguafluid.sim.tasks import TASKS
-from linguafluid.sim.transport import MAX_MESSAGE_BYTES, WAIT_BEFORE_DROP_US, open_session, zenoh_config
 from linguafluid.trainer.local import LocalVecEnv
 from linguafluid.trainer.remote import RemoteVecEnv, WorkerError
 from stable_baselines3.common.vec_env import DummyVecEnv
