@@ -224,6 +224,33 @@ def test_reward_takes_a_transform_in_one_request(embedder_url: str) -> None:
     np.testing.assert_array_equal(contrast["rewards"], expected)
 
 
+TRANSFORMS = [
+    {"kind": "raw"},
+    {"kind": "minmax", "best": "The pendulum is upright and still", "worst": "The pendulum is hanging straight down"},
+    {"kind": "contrast", "baseline": "The pendulum is hanging straight down and still"},
+    {"kind": "projection", "baseline": "The pendulum is hanging straight down and still", "alpha": 0.75},
+    {"kind": "projection", "baseline": "The pendulum is hanging straight down and still", "shift": -1.0},
+]
+
+
+@pytest.mark.parametrize("transform", TRANSFORMS, ids=lambda t: t["kind"] + ("+shift" if "shift" in t else ""))
+def test_a_sentence_gets_the_same_reward_bit_for_bit_wherever_it_stands(embedder_url: str, transform: dict) -> None:
+    """The same sentence at row 0 of one batch, row 37 of another among 63 others, and alone: one reward to the bit
+    (a reward that depended on its neighbours, say through a matrix product's blocking, would differ in the last
+    bits), for every transform kind."""
+    goal, sentence = "The pendulum is upright and still", "The pendulum is slightly tilted and swinging"
+    others = [f"The pendulum is tilted and swinging, case {i}" for i in range(63)]
+    batches = [[sentence, *others], [*others[:37], sentence, *others[37:]], [sentence]]
+    rows = [0, 37, 0]
+    with httpx.Client(base_url=embedder_url, timeout=60) as http:
+        rewards = [
+            http.post("/reward", json={"goal": goal, "descriptions": texts, "transform": transform}).json()["rewards"]
+            for texts in batches
+        ]
+    picked = [answer[row] for answer, row in zip(rewards, rows, strict=True)]
+    assert picked[0] == picked[1] == picked[2], picked
+
+
 def judged(url: str, config: Path) -> dict:
     """/check over the pendulum's state box (a 21 x 21 grid, then the rest state, then the goal)."""
     samples = box_samples(get_task("pendulum").state_box, 21)
