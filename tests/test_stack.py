@@ -28,6 +28,8 @@ from linguafluid.stack import (
     to_loopback,
 )
 
+from tests.conftest import wait_until
+
 ROOT = Path(__file__).resolve().parents[1]
 COMPOSE = ROOT / "docker-compose.yml"
 CREDENTIALS = {"LF_CREDENTIALS_DIR": "/credentials"}  # what docker-compose.yml requires to be read at all
@@ -263,8 +265,45 @@ def test_native_stack_trains_and_evaluates(tmp_path: Path) -> None:
     for service in ("zenoh-router", "embedder", "sim-pendulum", "trainer"):
         assert f"\n{service}" in result.stdout, f"no log lines of {service}"
     assert "| pendulum | semantic |" in result.stdout
-    # the bus and the embedder were locked: the router admitted the roles' passwords, the trainer sent the key
-    assert "(credentials and access control)" in result.stdout and "(an API key required)" in result.stdout
+
+
+def test_the_native_stack_is_locked(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """`linguafluid up`'s embedder answers 401 without the key it wrote and 200 with it; its router refuses a
+    session without a password and admits the trainer role's; its dashboard asks for its own key."""
+    import httpx
+    from linguafluid.bus.session import open_session
+
+    env = stack_env(tmp_path, LF_DASHBOARD_PORT=str(free_port()))
+    command = [sys.executable, "-m", "linguafluid.cli", "up", "embedder", "dashboard"]
+    up = subprocess.Popen(command, cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    embedder = f"http://127.0.0.1:{env['LF_EMBEDDER_PORT']}"
+    dashboard = f"http://127.0.0.1:{env['LF_DASHBOARD_PORT']}"
+    router = f"tcp/127.0.0.1:{env['LF_ZENOH_PORT']}"
+    credentials = tmp_path / "credentials"
+    try:
+
+        def ready() -> bool:
+            try:
+                return httpx.get(f"{embedder}/ready", timeout=2).status_code == 200
+            except httpx.HTTPError:
+                return False
+
+        wait_until(ready, 180, "the stack's embedder")
+        body = {"goal": "The pendulum is upright", "descriptions": ["The pendulum is hanging down"]}
+        assert httpx.post(f"{embedder}/reward", json=body, timeout=30).status_code == 401
+        key = {"Authorization": f"Bearer {(credentials / 'embedder.key').read_text().strip()}"}
+        assert httpx.post(f"{embedder}/reward", json=body, headers=key, timeout=30).status_code == 200
+        assert httpx.get(f"{dashboard}/api/state", timeout=5).status_code == 401
+        dashboard_key = {"Authorization": f"Bearer {(credentials / 'dashboard.key').read_text().strip()}"}
+        assert httpx.get(f"{dashboard}/api/state", headers=dashboard_key, timeout=5).status_code == 200
+        monkeypatch.setenv("LF_ZENOH_CONFIG", "")  # no password
+        with pytest.raises(ConnectionError):
+            open_session(connect=[router], wait_s=3).close()
+        monkeypatch.setenv("LF_ZENOH_CONFIG", str(credentials / "trainer.json5"))
+        open_session(connect=[router], wait_s=10).close()
+    finally:
+        up.send_signal(signal.SIGTERM)
+        up.wait(timeout=60)
 
 
 def test_a_killed_worker_is_reported_and_restarted(tmp_path: Path) -> None:

@@ -3,7 +3,8 @@ server-sent event stream, the latest frame per worker, and a JSON snapshot.
 
 GET /               the page
 GET /events         text/event-stream: `snapshot` first, then `workers`, `worker-gone`, `frame`, `progress`
-                    (503 beyond `HubLimits.browsers` open streams)
+                    (503 beyond `HubLimits.browsers` open streams; each ends after `HubLimits.stream_s`, and the
+                    browser reconnects)
 GET /api/state      the snapshot as JSON (workers, runs)
 GET /frames/{id}    the worker's latest frame (404 until one arrived)
 GET /health         {"status": "ok", "browsers": N, "dropped": N}
@@ -15,6 +16,7 @@ from __future__ import annotations
 
 import asyncio
 import json
+import time
 from collections.abc import AsyncIterator, Callable
 from contextlib import asynccontextmanager
 from importlib import resources
@@ -140,12 +142,13 @@ def create_app(
             return JSONResponse({"error": message}, status_code=503, headers={"Retry-After": "10"})
 
         async def stream() -> AsyncIterator[str]:
+            ends = time.monotonic() + hub.limits.stream_s  # no stream holds its slot for good
             try:
                 yield f"retry: {RECONNECT_MS}\n\n"
                 yield f"event: snapshot\ndata: {hub.snapshot_json()}\n\n"
-                while not client.dropped:
+                while not client.dropped and (left := ends - time.monotonic()) > 0:
                     try:
-                        event = await asyncio.wait_for(client.queue.get(), timeout=KEEPALIVE_S)
+                        event = await asyncio.wait_for(client.queue.get(), timeout=min(KEEPALIVE_S, left))
                     except TimeoutError:
                         if await request.is_disconnected():
                             break

@@ -40,6 +40,7 @@ class HubLimits:
     name_chars: int = 128  # a run's, task's or reward's name in a trainer's progress (a run name is ~50)
     frame_bytes: int = 2 * 1024 * 1024  # a PNG; the largest task's is a few hundred KB
     browsers: int = 32  # open event streams; beyond, 503
+    stream_s: float = 600.0  # an event stream ends after this long; a browser's EventSource reconnects in 2 s
     worker_expiry_s: float = 30.0  # a worker with no liveliness token, silent this long, is forgotten
 
 

@@ -45,8 +45,8 @@ def plot_training_curves(run_dir: Path) -> Path | None:
     return _save(figure, run_dir / "plots" / "training.png")
 
 
-def plot_rollout(task: str, trace: dict[str, Any], out_dir: Path) -> Path:
-    """The task's own panels (from the task registry), then physical and semantic reward per step."""
+def rollout_figure(task: str, trace: dict[str, Any]) -> Any:
+    """The task's own panels (from the task registry), then physical and semantic reward per step: the figure."""
     from linguafluid.sim import panels
     from linguafluid.sim.tasks import TASKS
 
@@ -62,7 +62,12 @@ def plot_rollout(task: str, trace: dict[str, Any], out_dir: Path) -> Path:
     twin.set_ylabel("semantic reward", color="tab:orange")
     reward_axis.set_xlabel("step")
     figure.suptitle(f"{task}: one evaluation rollout", fontsize=10)
-    return _save(figure, out_dir / "rollout.png")
+    return figure
+
+
+def plot_rollout(task: str, trace: dict[str, Any], out_dir: Path) -> Path:
+    """`rollout_figure`, saved as out_dir/rollout.png."""
+    return _save(rollout_figure(task, trace), out_dir / "rollout.png")
 
 
 def plot_scatter(semantic: np.ndarray, physical: np.ndarray, tau: float, rho: float, out_dir: Path) -> Path:

@@ -163,3 +163,20 @@ def test_a_browser_beyond_the_cap_gets_503() -> None:
     with TestClient(create_app(hub=Hub(limits=HubLimits(browsers=0)))) as client:
         response = client.get("/events")
     assert response.status_code == 503 and response.headers["retry-after"] == "10"
+
+
+def test_an_event_stream_ends_after_its_time_and_frees_its_slot() -> None:
+    """A stream nobody reads events from (it gets only keep-alives) ends after `stream_s`; the slot it held is free
+    again for the next browser (a real one reconnects by itself, `retry:` tells it when)."""
+    from fastapi.testclient import TestClient
+    from linguafluid.dashboard.app import create_app
+
+    hub = Hub(limits=HubLimits(browsers=1, stream_s=0.5))
+    with TestClient(create_app(hub=hub)) as client:
+        for _ in range(2):  # the second stream gets the one slot because the first ended
+            start = time.monotonic()
+            with client.stream("GET", "/events") as response:
+                assert response.status_code == 200
+                lines = list(response.iter_lines())
+            assert time.monotonic() - start < 5.0 and any(line.startswith("retry:") for line in lines)
+            assert not hub.clients

@@ -7,18 +7,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 from linguafluid.sim.tasks import TASKS
-from linguafluid.trainer import plots
-from linguafluid.trainer.plots import plot_rollout
+from linguafluid.trainer.plots import plot_rollout, rollout_figure
 from PIL import Image
 
 
 @pytest.mark.parametrize("task", sorted(TASKS))
-def test_rollout_plot_of_a_real_rollout(task: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_rollout_plot_of_a_real_rollout(task: str, tmp_path: Path) -> None:
     """The figure draws this rollout: its physical and semantic rewards step by step, below the task's own panels,
-    and the PNG written is that figure."""
-    drawn = []
-    save = plots._save
-    monkeypatch.setattr(plots, "_save", lambda figure, path: drawn.append(figure) or save(figure, path))
+    and the PNG written is a figure of that size."""
     env = TASKS[task].make()
     obs, info = env.reset(seed=0)
     trace: dict[str, list] = {"obs": [], "action": [], "physical": [], "info": [], "semantic": []}
@@ -29,8 +25,8 @@ def test_rollout_plot_of_a_real_rollout(task: str, tmp_path: Path, monkeypatch: 
             trace[key].append(value)
         trace["semantic"].append(0.1 * step - 0.05)
     env.close()
+    figure = rollout_figure(task, trace)
     path = plot_rollout(task, trace, tmp_path)
-    (figure,) = drawn
     lines = {tuple(np.round(line.get_ydata(), 9)) for axis in figure.axes for line in axis.get_lines()}
     assert tuple(np.round(trace["physical"], 9)) in lines, "the physical reward per step"
     assert tuple(np.round(trace["semantic"], 9)) in lines, "the semantic reward per step"
