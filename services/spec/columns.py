@@ -63,7 +63,7 @@ def _two(function: Callable[[Any, Any], Any]) -> Callable[..., Any]:
     return apply
 
 
-# Column versions of templates._SCOPE's names, where numpy rounds exactly as Python's float does.
+# Column versions of expressions._SCOPE's names, where numpy rounds exactly as Python's float does.
 _SCOPE: dict[str, Any] = {
     "__builtins__": {},
     "atan2": _per_element(math.atan2),
