@@ -16,6 +16,16 @@ import pytest
 from linguafluid.local import local_embedder
 
 
+def answers_200(url: str) -> bool:
+    """Whether a GET of `url` answers 200 now (a service that is not up yet does not)."""
+    import httpx
+
+    try:
+        return httpx.get(url, timeout=2).status_code == 200
+    except httpx.HTTPError:
+        return False
+
+
 def wait_until(condition: Callable[[], bool], timeout: float, what: str) -> None:
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:

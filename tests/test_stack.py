@@ -28,7 +28,7 @@ from linguafluid.stack import (
     to_loopback,
 )
 
-from tests.conftest import wait_until
+from tests.conftest import answers_200, wait_until
 
 ROOT = Path(__file__).resolve().parents[1]
 COMPOSE = ROOT / "docker-compose.yml"
@@ -281,14 +281,7 @@ def test_the_native_stack_is_locked(tmp_path: Path, monkeypatch: pytest.MonkeyPa
     router = f"tcp/127.0.0.1:{env['LF_ZENOH_PORT']}"
     credentials = tmp_path / "credentials"
     try:
-
-        def ready() -> bool:
-            try:
-                return httpx.get(f"{embedder}/ready", timeout=2).status_code == 200
-            except httpx.HTTPError:
-                return False
-
-        wait_until(ready, 180, "the stack's embedder")
+        wait_until(lambda: answers_200(f"{embedder}/ready"), 180, "the stack's embedder")
         body = {"goal": "The pendulum is upright", "descriptions": ["The pendulum is hanging down"]}
         assert httpx.post(f"{embedder}/reward", json=body, timeout=30).status_code == 401
         key = {"Authorization": f"Bearer {(credentials / 'embedder.key').read_text().strip()}"}

@@ -17,7 +17,7 @@ import numpy as np
 from linguafluid.local import free_port
 from linguafluid.trainer.remote import RemoteVecEnv
 
-from tests.conftest import wait_until
+from tests.conftest import answers_200, wait_until
 
 
 def spawn(*args: str, env: dict[str, str] | None = None) -> subprocess.Popen[bytes]:
@@ -67,14 +67,7 @@ def topology(dashboard_env: dict[str, str] | None = None) -> Iterator[Topology]:
     processes["dashboard"] = spawn("linguafluid.dashboard", "--connect", router, "--port", str(port), env=env)
     stack = Topology(router, f"http://127.0.0.1:{port}", processes)
     try:
-
-        def up() -> bool:
-            try:
-                return httpx.get(f"{stack.url}/health", timeout=2).status_code == 200
-            except httpx.HTTPError:
-                return False
-
-        wait_until(up, 60, "the dashboard to answer /health")
+        wait_until(lambda: answers_200(f"{stack.url}/health"), 60, "the dashboard to answer /health")
         yield stack
     finally:
         for process in reversed(list(processes.values())):
