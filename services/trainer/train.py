@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import logging
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from datetime import UTC, datetime
 from pathlib import Path
 
@@ -176,8 +176,8 @@ def train(options: TrainOptions) -> Path:
         run_dir = options.resume
         config = load_config(run_dir / "config.yaml")
         record = RunRecord.read(run_dir)
-        options.reward, options.seed = record.reward, record.seed
-        options.local = record.local if record.local is not None else options.local  # the same kind of envs
+        local = record.local if record.local is not None else options.local  # the same kind of envs
+        options = replace(options, reward=record.reward, seed=record.seed, local=local)  # the caller's stays as it was
     else:
         if options.config is not None:
             config = options.config

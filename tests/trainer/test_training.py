@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 import time
 from datetime import UTC, datetime
@@ -122,8 +123,10 @@ def test_resume_continues_from_the_last_checkpoint(tmp_path: Path, embedder_url:
     checkpoints = sorted((run / "checkpoints").glob("*.zip"))
     assert checkpoints, "checkpoints are written during training"
     (run / "checkpoints" / "rl_model_256_steps.zip").unlink()  # as if the session had stopped before it
-    resumed = train(tiny_options(tmp_path, embedder_url, local=True, timesteps=512, resume=run))
-    assert resumed == run
+    options = tiny_options(tmp_path, embedder_url, local=False, timesteps=512, resume=run, seed=7, reward="physical")
+    asked = dataclasses.replace(options)
+    resumed = train(options)  # the run's own reward, seed and kind of envs (local), whatever the options said
+    assert resumed == run and options == asked, "train() changed the options it was given"
     meta = json.loads((run / "run.json").read_text())
     assert meta["timesteps"] == 512
     assert PPO.load(run / "model.zip").num_timesteps == 512
