@@ -51,8 +51,6 @@ class TrainOptions:
     checkpoint_every: int = 50_000
     progress_bar: bool = True
     embedder_url: str | None = None
-    net_arch: list[int] | None = None  # overrides the config (tests use tiny nets)
-    n_steps: int | None = None
     overlap_steps: bool = True  # send each step before the last one's bookkeeping (bit-identical rollouts)
     config: TaskConfig | None = None  # the config itself, where it is not a file (train --env-id ID --spec SPEC)
 
@@ -201,10 +199,6 @@ def train(options: TrainOptions) -> Path:
     publisher = ProgressPublisher.open(run_dir.name, connect=options.connect, local=options.local)
     run_labels = {"run": run_dir.name, "task": config.task, "reward": options.reward}
     ppo_kwargs = config.ppo.sb3_kwargs()
-    if options.net_arch:
-        ppo_kwargs["policy_kwargs"]["net_arch"] = {"pi": options.net_arch, "vf": options.net_arch}
-    if options.n_steps:
-        ppo_kwargs["n_steps"] = options.n_steps
     try:
         model = _load_or_create(run_dir, env, wrapper, options, ppo_kwargs)
         model.overlap_steps = options.overlap_steps

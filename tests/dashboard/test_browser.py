@@ -18,6 +18,7 @@ from playwright.sync_api import sync_playwright
 
 from tests.conftest import wait_until
 from tests.dashboard.services import stepping, topology
+from tests.trainer.tiny import tiny_config
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 WAIT_MS = 60_000
@@ -35,7 +36,7 @@ def test_page_shows_live_worker_frame_curve_and_sentences(tmp_path: Path, embedd
         stack.start_worker("w-browser")
         wait_until(lambda: stack.worker("w-browser") is not None, 60, "the worker on the dashboard")
         options = TrainOptions(
-            config_path=CONFIGS / "pendulum.yaml",
+            config_path=tiny_config(CONFIGS / "pendulum.yaml", tmp_path, n_steps=128),
             reward="semantic",
             embedder_url=embedder_url,
             timesteps=1024,
@@ -43,8 +44,6 @@ def test_page_shows_live_worker_frame_curve_and_sentences(tmp_path: Path, embedd
             connect=[stack.router],
             runs_dir=tmp_path / "runs",
             progress_bar=False,
-            net_arch=[8],
-            n_steps=128,
         )
         trainer = threading.Thread(target=train, args=(options,), daemon=True)
         with stepping(stack.router), sync_playwright() as playwright:

@@ -17,6 +17,7 @@ from linguafluid.trainer.train import TrainOptions, train
 
 from tests.conftest import wait_until
 from tests.dashboard.services import spawn, stepping, stop, topology
+from tests.trainer.tiny import tiny_config
 
 CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 
@@ -179,7 +180,7 @@ def test_a_stranger_on_the_bus_can_neither_speak_for_a_worker_nor_serve_script()
 def tiny_semantic_run(stack, tmp_path: Path, embedder_url: str, **overrides: object) -> TrainOptions:  # type: ignore[no-untyped-def]
     """A real semantic pendulum run on local envs whose progress goes to the topology's router."""
     options = {
-        "config_path": CONFIGS / "pendulum.yaml",
+        "config_path": tiny_config(CONFIGS / "pendulum.yaml", tmp_path, n_steps=64),
         "reward": "semantic",
         "timesteps": 256,
         "local": True,
@@ -187,8 +188,6 @@ def tiny_semantic_run(stack, tmp_path: Path, embedder_url: str, **overrides: obj
         "runs_dir": tmp_path,
         "progress_bar": False,
         "embedder_url": embedder_url,
-        "net_arch": [8],
-        "n_steps": 64,
         **overrides,
     }
     return TrainOptions(**options)  # type: ignore[arg-type]

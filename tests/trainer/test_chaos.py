@@ -16,6 +16,7 @@ from linguafluid.local import EmbedderProcess
 from linguafluid.trainer.train import TrainOptions, train
 
 from tests.conftest import wait_until
+from tests.trainer.tiny import tiny_config
 
 ROOT = Path(__file__).resolve().parents[2]
 ROLLOUT, ROLLOUTS = 128, 12
@@ -47,13 +48,11 @@ def test_training_survives_the_embedder_killed_and_restarted(tmp_path: Path, cap
     service = EmbedderProcess("all-MiniLM-L6-v2", cache_dir=str(tmp_path / "cache"), log=tmp_path / "embedder.log")
     service.start(180)
     options = TrainOptions(
-        config_path=raw_cosine_config(tmp_path),
+        config_path=tiny_config(raw_cosine_config(tmp_path), tmp_path, n_steps=ROLLOUT),
         timesteps=ROLLOUT * ROLLOUTS,
         runs_dir=tmp_path / "runs",
         embedder_url=service.url,
         local=True,
-        net_arch=[8],
-        n_steps=ROLLOUT,
         progress_bar=False,
         checkpoint_every=ROLLOUT * 4,
     )

@@ -16,8 +16,9 @@ from linguafluid.trainer.evaluate import evaluate
 from linguafluid.trainer.train import TrainOptions, train
 
 from tests.sim.workers import workers
+from tests.trainer.tiny import tiny_config
 
-TINY = {"net_arch": [8], "n_steps": 64, "progress_bar": False, "checkpoint_every": 10_000}
+TINY = {"progress_bar": False, "checkpoint_every": 10_000}
 
 
 @pytest.fixture(scope="module")
@@ -66,7 +67,7 @@ def test_propose_ranks_judged_candidates_and_writes_the_winner_as_a_config(propo
 def test_the_winner_trains_on_a_generic_worker_and_gets_its_own_table_row(
     proposal: Path, tmp_path: Path, embedder_url: str
 ) -> None:
-    config = proposal / "config.yaml"
+    config = tiny_config(proposal / "config.yaml", tmp_path, n_steps=64)
     with workers("CartPole-v1", [("g0", 8)], extra=["--env-id", "CartPole-v1"]) as procs:
         semantic = train(
             TrainOptions(

@@ -23,15 +23,17 @@ from scipy.stats import kendalltau, spearmanr
 from stable_baselines3 import PPO
 
 from tests.sim.workers import workers
+from tests.trainer.tiny import tiny_config
 
 ROOT = Path(__file__).resolve().parents[2]
 PENDULUM = ROOT / "configs" / "pendulum.yaml"
 PAPER_PENDULUM = ROOT / "configs" / "paper" / "pendulum.yaml"
-TINY = {"net_arch": [8], "n_steps": 128, "progress_bar": False, "checkpoint_every": 128}
+TINY = {"progress_bar": False, "checkpoint_every": 128}
 
 
 def tiny_options(tmp_path: Path, embedder_url: str, **overrides: object) -> TrainOptions:
-    options = {"config_path": PENDULUM, "timesteps": 256, "runs_dir": tmp_path, "embedder_url": embedder_url, **TINY}
+    config = tiny_config(PENDULUM, tmp_path, n_steps=128)
+    options = {"config_path": config, "timesteps": 256, "runs_dir": tmp_path, "embedder_url": embedder_url, **TINY}
     return TrainOptions(**{**options, **overrides})  # type: ignore[arg-type]
 
 
@@ -151,7 +153,7 @@ def test_a_session_cut_off_between_checkpoints_leaves_the_record_of_the_last_one
         patched.setattr(RolloutLogger, "_on_step", stop_at_300)
         with pytest.raises(KeyboardInterrupt):
             train(tiny_options(tmp_path, embedder_url, local=True, timesteps=512))
-    (run,) = tmp_path.iterdir()
+    (run,) = [path for path in tmp_path.iterdir() if path.is_dir()]  # the run folder, beside the tiny config
     cut = json.loads((run / "run.json").read_text())
     assert cut["timesteps"] == 256 and cut["wall_time_s"] > 0 and cut["env_steps_per_s"] > 0
     assert "finished" not in cut and "checkpointed" in cut  # a session that did not end says so
