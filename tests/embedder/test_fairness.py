@@ -11,7 +11,15 @@ import httpx
 from linguafluid.embedder.app import create_app
 from linguafluid.embedder.settings import EmbedderSettings
 
+from tests.conftest import wait_until
+
 GOAL = "The pendulum is upright and still"
+
+
+def queued_texts(url: str) -> float:
+    """Texts waiting for the encoder now, by the service's `lf_embedder_queue_depth` gauge (all models)."""
+    lines = httpx.get(f"{url}/metrics", timeout=5).text.splitlines()
+    return sum(float(line.rsplit(" ", 1)[1]) for line in lines if line.startswith("lf_embedder_queue_depth{"))
 
 
 def test_two_texts_are_not_held_up_behind_a_thousand(embedder_url: str) -> None:
@@ -31,13 +39,15 @@ def test_two_texts_are_not_held_up_behind_a_thousand(embedder_url: str) -> None:
     started = time.monotonic()
     thread = threading.Thread(target=big)
     thread.start()
-    time.sleep(0.3)  # the big request's first batches are in flight
+    # in flight: the big request's texts wait for the encoder (the service's own gauge says so)
+    wait_until(lambda: queued_texts(embedder_url) > 0, 60, "the big request's texts in the encoder's queue")
+    sent = time.monotonic()
     with httpx.Client(base_url=embedder_url, timeout=300) as http:
         small = http.post("/reward", json={"goal": GOAL, "descriptions": [f"{stamp} a", f"{stamp} b"]})
     finished["small"] = time.monotonic()
     thread.join()
     assert small.status_code == 200
-    big_s, small_s = finished["big"] - started, finished["small"] - started - 0.3
+    big_s, small_s = finished["big"] - started, finished["small"] - sent
     # a batch or two of compute against sixteen (before this, 0.93 of the big one's time on this machine)
     assert small_s < 0.5 * big_s, f"the small request took {small_s:.2f} s, the big one {big_s:.2f} s"
 
