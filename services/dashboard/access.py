@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import hmac
 import ipaddress
-from http.cookies import SimpleCookie
 from urllib.parse import parse_qs, urlencode
 
 from starlette.types import ASGIApp, Receive, Scope, Send
@@ -57,8 +56,7 @@ class KeyRequired:
             await self._exchange(scope, send, query)
             return
         bearer = headers.get(b"authorization", "")
-        cookies = SimpleCookie(headers.get(b"cookie", ""))
-        cookie = cookies[COOKIE].value if COOKIE in cookies else None
+        cookie = _cookie(headers.get(b"cookie", ""))
         if self._matches(bearer.removeprefix("Bearer ").strip() or None) or self._matches(cookie):
             await self.app(scope, receive, send)
             return
@@ -73,6 +71,16 @@ class KeyRequired:
         location = scope["path"] + (f"?{rest}" if rest else "")
         cookie = f"{COOKIE}={self.key.decode()}; HttpOnly; SameSite=Strict; Path=/"
         await _respond(send, 303, [(b"location", location.encode()), (b"set-cookie", cookie.encode())], b"")
+
+
+def _cookie(header: str) -> str | None:
+    """Our cookie's value in a Cookie header. Split by hand: the header holds every cookie of this host, whatever
+    its port (another local app's too), and the standard library's parser drops them all at one it cannot read."""
+    for part in header.split(";"):
+        name, _, value = part.strip().partition("=")
+        if name == COOKIE:
+            return value.strip().strip('"')
+    return None
 
 
 async def _respond(send: Send, status: int, headers: list[tuple[bytes, bytes]], body: bytes) -> None:

@@ -51,6 +51,9 @@ def test_the_key_in_the_address_becomes_a_strict_cookie(keyed) -> None:  # type:
     assert cookie.startswith(f"{COOKIE}={KEY};") and "HttpOnly" in cookie and "SameSite=Strict" in cookie
     page = httpx.get(f"{keyed.url}/", cookies={COOKIE: KEY}, timeout=5)
     assert page.status_code == 200 and "<html" in page.text.lower()
+    # another local app's odd cookie beside ours (cookies are per host, not per port) does not hide ours
+    odd = {"cookie": f'other app="a b; {COOKIE}={KEY}; x'}
+    assert httpx.get(f"{keyed.url}/api/state", headers=odd, timeout=5).status_code == 200
 
 
 def test_a_browser_gets_in_once_and_sees_the_live_worker(keyed) -> None:  # type: ignore[no-untyped-def]
