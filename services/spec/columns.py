@@ -19,6 +19,7 @@ from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
+from linguafluid.spec.expressions import OperatorToCall
 
 
 class NotColumnar(Exception):
@@ -80,14 +81,6 @@ _SCOPE: dict[str, Any] = {
 _VECTOR_FUNCTIONS = {"norm", "mean", "sum"}
 
 
-class _ModByElement(ast.NodeTransformer):
-    def visit_BinOp(self, node: ast.BinOp) -> ast.AST:
-        self.generic_visit(node)
-        if isinstance(node.op, ast.Mod):
-            return ast.Call(func=ast.Name(id="_mod", ctx=ast.Load()), args=[node.left, node.right], keywords=[])
-        return node
-
-
 def _constant_index(node: ast.expr) -> int | str | None:
     """The key of obs[<int>] (negative ones too) or info["<key>"], else None."""
     if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub) and isinstance(node.operand, ast.Constant):
@@ -140,8 +133,9 @@ class ColumnTemplate:
         labels: Mapping[str, tuple[str, tuple[float, ...], tuple[str, ...]]],
         lambda_of: Callable[[ast.expr, dict[str, Any]], Callable[..., Any]],
     ) -> None:
+        by_element = OperatorToCall(ast.Mod, "_mod")
         self.quantities = {
-            name: lambda_of(ast.fix_missing_locations(_ModByElement().visit(copy.deepcopy(body))), _SCOPE)
+            name: lambda_of(ast.fix_missing_locations(by_element.visit(copy.deepcopy(body))), _SCOPE)
             for name, body in bodies.items()
         }
         self.keys = sorted(

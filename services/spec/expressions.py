@@ -122,7 +122,7 @@ def checked_expression(name: str, source: str) -> ast.expr:
             raise TemplateError(f"quantity {name!r}: unknown name {node.id!r} (use obs, info, {', '.join(_FUNCTIONS)})")
         if isinstance(node, ast.Call) and not (isinstance(node.func, ast.Name) and node.func.id in _FUNCTIONS):
             raise TemplateError(f"quantity {name!r}: only {', '.join(_FUNCTIONS)} may be called")
-    body = _FloatPower().visit(tree).body
+    body = OperatorToCall(ast.Pow, "_pow").visit(tree).body
     expression_function(body, name, source)  # compiles, or says why not
     try:
         _check_constant_parts(body)
@@ -169,9 +169,15 @@ def _float_power(base: Any, exponent: Any) -> float:
 _SCOPE: dict[str, Any] = {"__builtins__": {}, **_FUNCTIONS, "_pow": _float_power}  # what a quantity can reach
 
 
-class _FloatPower(ast.NodeTransformer):
+class OperatorToCall(ast.NodeTransformer):
+    """Rewrites every `a <operator> b` as `function(a, b)`: how a quantity's powers stay in floating point (`_pow`),
+    and how its remainders are taken element by element over columns (`_mod`, linguafluid.spec.columns)."""
+
+    def __init__(self, operator: type[ast.operator], function: str) -> None:
+        self.operator, self.function = operator, function
+
     def visit_BinOp(self, node: ast.BinOp) -> ast.AST:
         self.generic_visit(node)
-        if isinstance(node.op, ast.Pow):
-            return ast.Call(func=ast.Name(id="_pow", ctx=ast.Load()), args=[node.left, node.right], keywords=[])
+        if isinstance(node.op, self.operator):
+            return ast.Call(func=ast.Name(id=self.function, ctx=ast.Load()), args=[node.left, node.right], keywords=[])
         return node
