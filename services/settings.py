@@ -4,6 +4,7 @@ a bad value fails there with the variable's name. The README's settings table li
 
 from __future__ import annotations
 
+import ipaddress
 import os
 from pathlib import Path
 from typing import Literal
@@ -27,6 +28,16 @@ def read_secret(name: str) -> str | None:
         return Path(path).read_text().strip() or None
     except OSError as error:
         raise ValueError(f"{name}_FILE={path}: cannot read the secret: {error.strerror}") from None
+
+
+def is_loopback(host: str) -> bool:
+    """Whether a host (an address, or "localhost") is this machine only: a host name may resolve to anything."""
+    if host == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        return False
 
 
 def split_endpoints(value: str | None) -> list[str]:

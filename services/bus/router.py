@@ -9,24 +9,18 @@ role's access (`linguafluid.bus.credentials`); `linguafluid up` and docker-compo
 from __future__ import annotations
 
 import argparse
-import ipaddress
 import logging
 import os
 import signal
 import threading
 
 from linguafluid.bus.session import open_session
+from linguafluid.settings import is_loopback
 
 
 def _loopback(endpoint: str) -> bool:
     """Whether a Zenoh endpoint (tcp/127.0.0.1:7447, tcp/[::1]:7447, tcp/localhost:7447) stays on this machine."""
-    host = endpoint.split("/", 1)[-1].rsplit(":", 1)[0].strip("[]")
-    if host == "localhost":
-        return True
-    try:
-        return ipaddress.ip_address(host).is_loopback
-    except ValueError:
-        return False
+    return is_loopback(endpoint.split("/", 1)[-1].rsplit(":", 1)[0].strip("[]"))
 
 
 def main(argv: list[str] | None = None) -> None:

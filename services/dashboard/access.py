@@ -13,9 +13,9 @@ dashboard is open, which `python -m linguafluid.dashboard` allows on loopback on
 from __future__ import annotations
 
 import hmac
-import ipaddress
 from urllib.parse import parse_qs, urlencode
 
+from linguafluid.settings import is_loopback
 from starlette.types import ASGIApp, Receive, Scope, Send
 
 COOKIE = "lf_dashboard_key"
@@ -28,12 +28,7 @@ REFUSAL = (
 
 def open_to_the_network(host: str, key: str | None) -> bool:
     """Whether serving `host` with `key` would show the dashboard beyond this machine to anyone."""
-    if key or host == "localhost":
-        return False
-    try:
-        return not ipaddress.ip_address(host).is_loopback
-    except ValueError:  # a host name: it may resolve to anything
-        return True
+    return not key and not is_loopback(host)
 
 
 class KeyRequired:

@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-import ipaddress
 from pathlib import Path
 from typing import Literal
 
 from linguafluid.embedder.models import served_name
-from linguafluid.settings import read_secret
+from linguafluid.settings import is_loopback, read_secret
 from pydantic import Field, field_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
@@ -59,12 +58,7 @@ class EmbedderSettings(BaseSettings):
     @property
     def open_to_the_network(self) -> bool:
         """Whether it would serve beyond this machine with no key: refused at start unless `allow_open`."""
-        if self.api_key or self.host == "localhost":
-            return False
-        try:
-            return not ipaddress.ip_address(self.host).is_loopback
-        except ValueError:  # a host name: it may resolve to anything
-            return True
+        return not self.api_key and not is_loopback(self.host)
 
     @field_validator("models")
     @classmethod
