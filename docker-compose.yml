@@ -13,17 +13,19 @@
 #   docker compose -f docker-compose.yml -f docker-compose.gpu.yml up   # embedder and trainer on a GPU
 #   docker compose -f docker-compose.yml -f docker-compose.multihost.yml up   # router reachable by other hosts
 #
-# Credentials first: `eval "$(linguafluid credentials)"` writes Zenoh passwords per role, an embedder key and a
-# dashboard key once (`linguafluid up` does it itself) and exports LF_CREDENTIALS_DIR. They reach the services as
-# compose secrets (files under /run/secrets), never on a command line. The router admits only those passwords and
-# enforces each role's access; the embedder requires its key, the dashboard its own (open /?key=<it> once). Ports are published on 127.0.0.1 only; Zenoh's not at all.
+# Credentials first: `eval "$(linguafluid credentials)"` writes Zenoh passwords and TLS certificates per role (from
+# a CA of its own), an embedder key and a dashboard key once (`linguafluid up` does it itself) and exports
+# LF_CREDENTIALS_DIR. They reach the services as compose secrets (files under /run/secrets), never on a command
+# line. The bus is mutual TLS (tls/ endpoints): the router admits only sessions with a certificate from that CA and
+# a password from users.txt, and enforces each role's access; the embedder requires its key, the dashboard its own
+# (open /?key=<it> once). Ports are published on 127.0.0.1 only; Zenoh's not at all.
 
 
 x-sim: &sim
   build: {context: ., dockerfile: services/sim/Dockerfile}
   image: linguafluid-sim
   environment: &sim-environment
-    LF_ZENOH_CONNECT: tcp/zenoh-router:${LF_ZENOH_PORT:-7447}
+    LF_ZENOH_CONNECT: tls/zenoh-router:${LF_ZENOH_PORT:-7447}
     LF_ZENOH_CONFIG: /run/secrets/zenoh-worker
   secrets: [zenoh-worker]
   depends_on:
@@ -41,10 +43,11 @@ services:
   zenoh-router:
     build: {context: ., dockerfile: services/sim/Dockerfile}
     image: linguafluid-sim
-    command: ["python", "-m", "linguafluid.bus.router", "--listen", "tcp/0.0.0.0:${LF_ZENOH_PORT:-7447}"]
+    command: ["python", "-m", "linguafluid.bus.router", "--listen", "tls/0.0.0.0:${LF_ZENOH_PORT:-7447}"]
     environment:
       LF_ZENOH_USERS_FILE: /run/secrets/zenoh-users
-    secrets: [zenoh-users]
+      LF_ZENOH_CONFIG: /run/secrets/zenoh-router  # its TLS certificate, and the CA every session's must chain to
+    secrets: [zenoh-users, zenoh-router]
     healthcheck:
       test: ["CMD", "python", "-c",
              "import socket; socket.create_connection(('localhost', ${LF_ZENOH_PORT:-7447}), timeout=2)"]
@@ -117,7 +120,7 @@ services:
               "--timesteps", "${LF_TIMESTEPS:-160000}", "--episodes", "${LF_EVAL_EPISODES:-20}",
               "--runs", "${LF_RUNS_DIR:-runs}", "--no-progress"]
     environment:
-      LF_ZENOH_CONNECT: tcp/zenoh-router:${LF_ZENOH_PORT:-7447}
+      LF_ZENOH_CONNECT: tls/zenoh-router:${LF_ZENOH_PORT:-7447}
       LF_ZENOH_CONFIG: /run/secrets/zenoh-trainer
       LF_EMBEDDER_URL: http://embedder:${LF_EMBEDDER_PORT:-8100}
       LF_EMBEDDER_API_KEY_FILE: /run/secrets/embedder-key
@@ -132,7 +135,7 @@ services:
   dashboard:
     build: {context: ., dockerfile: services/dashboard/Dockerfile}
     image: linguafluid-dashboard
-    command: ["python", "-m", "linguafluid.dashboard", "--connect", "tcp/zenoh-router:${LF_ZENOH_PORT:-7447}",
+    command: ["python", "-m", "linguafluid.dashboard", "--connect", "tls/zenoh-router:${LF_ZENOH_PORT:-7447}",
               "--host", "0.0.0.0", "--port", "${LF_DASHBOARD_PORT:-8200}"]
     environment:
       LF_ZENOH_CONFIG: /run/secrets/zenoh-observer
@@ -167,10 +170,11 @@ volumes:
   embedding-cache:
   lbm-cache:
 
-# Written by `linguafluid credentials` (or `linguafluid up`): one Zenoh password per role, the router's user list,
-# the embedder's key.
+# Written by `linguafluid credentials` (or `linguafluid up`): one Zenoh password and certificate per role, the
+# router's user list and certificate, the embedder's and the dashboard's keys.
 secrets:
   zenoh-users: {file: "${LF_CREDENTIALS_DIR:?run linguafluid credentials}/users.txt"}
+  zenoh-router: {file: "${LF_CREDENTIALS_DIR:?run linguafluid credentials}/router.json5"}
   zenoh-worker: {file: "${LF_CREDENTIALS_DIR:?run linguafluid credentials}/worker.json5"}
   zenoh-trainer: {file: "${LF_CREDENTIALS_DIR:?run linguafluid credentials}/trainer.json5"}
   zenoh-observer: {file: "${LF_CREDENTIALS_DIR:?run linguafluid credentials}/observer.json5"}

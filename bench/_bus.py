@@ -1,12 +1,14 @@
 """A Zenoh router and its processes for a benchmark, locked as `make run` locks it: fresh credentials, the router
-admitting only their passwords and enforcing each role's access control. Workers and echoes join as workers, this
-process (and its probes) as a trainer.
+admitting only their certificates (mutual TLS) and passwords and enforcing each role's access control. Workers and
+echoes join as workers, this process (and its probes) as a trainer. Several may run at once (a plain-TCP one beside
+the TLS one, to measure what TLS costs).
 
 A process can run another revision's code (`bench/_revision.py`): `spawn(..., pythonpath=...)`.
 """
 
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
@@ -16,17 +18,20 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
-from linguafluid.bus.credentials import write_credentials
+from linguafluid.bus.credentials import ROLES, write_credentials
 from linguafluid.local import free_port
 
 _credentials: list[Path] = []  # the credentials of the router running now
+_credentials: dict[str, Path] = {}  # the credentials of each router running now, by its endpoint
 
 
-def role_env(role: str, pythonpath: str | None = None) -> dict[str, str]:
-    """The environment of a process of `role` (worker, trainer) on the running router's bus, one thread."""
+def role_env(role: str, pythonpath: str | None = None, router: str | None = None) -> dict[str, str]:
+    """The environment of a process of `role` (worker, trainer) on a running router's bus (`router`, by its
+    endpoint; default: the one started last), one thread."""
     if not _credentials:
         raise RuntimeError("no bench router is running: use `with router():`")
-    env = {**os.environ, "LF_ZENOH_CONFIG": str(_credentials[-1] / f"{role}.json5"), "LF_ZENOH_USERS_FILE": ""}
+    credentials = _credentials[router] if router else list(_credentials.values())[-1]
+    env = {**os.environ, "LF_ZENOH_CONFIG": str(credentials / f"{role}.json5"), "LF_ZENOH_USERS_FILE": ""}
     env["OMP_NUM_THREADS"] = "1"
     if pythonpath:
         env["PYTHONPATH"] = pythonpath
@@ -34,24 +39,37 @@ def role_env(role: str, pythonpath: str | None = None) -> dict[str, str]:
 
 
 def spawn(
-    *argv: str, stdout: int = subprocess.DEVNULL, role: str = "worker", pythonpath: str | None = None
+    *argv: str,
+    stdout: int = subprocess.DEVNULL,
+    role: str = "worker",
+    pythonpath: str | None = None,
+    router: str | None = None,
 ) -> subprocess.Popen[bytes]:
-    """`python *argv` on the bench's bus in `role` (a worker, an echo), one thread."""
+    """`python *argv` on a bench bus (`router`: as in role_env) in `role` (a worker, an echo), one thread."""
     return subprocess.Popen(
-        [sys.executable, *argv], env=role_env(role, pythonpath), stdout=stdout, stderr=subprocess.DEVNULL
+        [sys.executable, *argv], env=role_env(role, pythonpath, router), stdout=stdout, stderr=subprocess.DEVNULL
     )
 
 
 @contextmanager
-def router() -> Iterator[tuple[str, list[subprocess.Popen[bytes]]]]:
-    """(its endpoint, the processes to stop with it): a locked router on a free loopback port. This process's own
-    sessions join as a trainer. Whatever is appended to the list is terminated on the way out."""
-    endpoint = f"tcp/127.0.0.1:{free_port()}"
+def router(*, tls: bool = True) -> Iterator[tuple[str, list[subprocess.Popen[bytes]]]]:
+    """(its endpoint, the processes to stop with it): a locked router on a free loopback port, over mutual TLS as
+    `make run`'s, or (`tls=False`) over plain TCP with the same passwords and access control. This process's own
+    sessions join as a trainer of the router started last. Whatever is appended to the list is terminated on the
+    way out."""
+    # named tls/ outright: an older revision's sessions (--against) take the endpoint as is
+    endpoint = f"{'tls' if tls else 'tcp'}/127.0.0.1:{free_port()}"
     with tempfile.TemporaryDirectory() as scratch:
         credentials = write_credentials(Path(scratch) / "credentials")
-        _credentials.append(credentials)
+        if not tls:
+            _strip_tls(credentials)
+        _credentials[endpoint] = credentials
         saved = {name: os.environ.get(name) for name in ("LF_ZENOH_CONFIG", "LF_ZENOH_USERS_FILE")}
-        router_env = {**os.environ, "LF_ZENOH_CONFIG": "", "LF_ZENOH_USERS_FILE": str(credentials / "users.txt")}
+        router_env = {
+            **os.environ,
+            "LF_ZENOH_CONFIG": str(credentials / "router.json5") if tls else "",
+            "LF_ZENOH_USERS_FILE": str(credentials / "users.txt"),
+        }
         processes = [
             subprocess.Popen(
                 [sys.executable, "-m", "linguafluid.bus.router", "--listen", endpoint],
@@ -68,9 +86,18 @@ def router() -> Iterator[tuple[str, list[subprocess.Popen[bytes]]]]:
             for process in processes:
                 process.terminate()
                 process.wait(timeout=20)
-            _credentials.pop()
+            del _credentials[endpoint]
             for name, value in saved.items():
                 if value is None:
                     os.environ.pop(name, None)
                 else:
                     os.environ[name] = value
+
+
+def _strip_tls(credentials: Path) -> None:
+    """The role files without their certificates: passwords only, over plain TCP."""
+    for role in ROLES:
+        path = credentials / f"{role}.json5"
+        config = json.loads(path.read_text())
+        del config["transport"]["link"]
+        path.write_text(json.dumps(config))

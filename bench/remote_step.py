@@ -8,11 +8,13 @@ access control), side by side in one run:
   wrappers, stepped by SequentialVectorEnv), the cost of the generic path beside our batched pendulum.
 
 With `--against REV`, the same for the code of revision REV (its workers and its RemoteVecEnv), old and new in
-alternating rounds on the same router. Each round of each variant is a probe process of its own (this file with
-`--probe`), so each imports its own revision. Prints the p50 and p95 of each kind, the ratios to the bare query,
-and new / old. Targets (issue "The wire at its own cost"): 1 env <= 1.3x, 16 envs <= 1.6x.
+alternating rounds on the same router. With `--plain`, the same for this tree's code on a second router, locked
+by the same passwords and access control over plain TCP instead of mutual TLS: what TLS costs. Each round of each
+variant is a probe process of its own (this file with `--probe`), so each imports its own revision. Prints the p50
+and p95 of each kind, the ratios to the bare query, and new / old and TLS / plain. Targets (issue "The wire at
+its own cost"): 1 env <= 1.3x, 16 envs <= 1.6x.
 
-    python bench/remote_step.py [--steps 2000] [--rounds 4] [--against REV]
+    python bench/remote_step.py [--steps 2000] [--rounds 4] [--against REV] [--plain]
 """
 
 from __future__ import annotations
@@ -54,7 +56,7 @@ def start_workers(router: str, variant: str, pythonpath: str | None) -> list[sub
     common = ["--connect", router, "--frame-fps", "0"]
     argvs = [["--task", "pendulum", "--envs", str(n), "--id", f"{variant}-{n}", *common] for n in (1, 16)]
     argvs.append(["--task", "gym-pendulum", "--env-id", "Pendulum-v1", "--id", f"{variant}-g", *common])
-    return [bus.spawn("-m", "linguafluid.sim", *argv, pythonpath=pythonpath) for argv in argvs]
+    return [bus.spawn("-m", "linguafluid.sim", *argv, pythonpath=pythonpath, router=router) for argv in argvs]
 
 
 def probe(router: str, variant: str, steps: int) -> dict[str, list[float]]:
@@ -104,25 +106,38 @@ def probe(router: str, variant: str, steps: int) -> dict[str, list[float]]:
 
 def _run_probe(router: str, variant: str, pythonpath: str | None, steps: int) -> dict[str, list[float]]:
     command = [sys.executable, __file__, "--probe", router, "--variant", variant, "--steps", str(steps)]
-    result = subprocess.run(command, env=bus.role_env("trainer", pythonpath), capture_output=True, text=True)
+    env = bus.role_env("trainer", pythonpath, router)
+    result = subprocess.run(command, env=env, capture_output=True, text=True)
     if result.returncode != 0:
         raise RuntimeError(f"the {variant} probe failed:\n{result.stderr[-3000:]}")
     return json.loads(result.stdout.strip().splitlines()[-1])
 
 
-def measure(steps: int, rounds: int, against: str | None = None) -> dict[str, dict[str, list[float]]]:
-    """Round trips in seconds per variant ("new": this tree; "old": `against`) and kind (router, echo and workers
-    started here), the variants' probes alternating round by round."""
-    with bus.router() as (router, processes), ExitStack() as stack:
-        echo = bus.spawn("-c", ECHO, router, stdout=subprocess.PIPE)
-        processes.append(echo)
-        variants = {"new": None} | ({"old": stack.enter_context(revision(against))} if against else {})
-        for variant, pythonpath in variants.items():
-            processes.extend(start_workers(router, variant, pythonpath))
-        assert echo.stdout is not None and echo.stdout.readline().strip() == b"ready"
+def measure(
+    steps: int, rounds: int, against: str | None = None, plain: bool = False
+) -> dict[str, dict[str, list[float]]]:
+    """Round trips in seconds per variant ("new": this tree; "old": `against`; "plain": this tree over plain TCP)
+    and kind (routers, echoes and workers started here), the variants' probes alternating round by round."""
+    with ExitStack() as stack:
+        routers = {"tls": stack.enter_context(bus.router())}
+        if plain:
+            routers["plain"] = stack.enter_context(bus.router(tls=False))
+        echoes = []
+        for router, processes in routers.values():
+            echoes.append(bus.spawn("-c", ECHO, router, stdout=subprocess.PIPE, router=router))
+            processes.append(echoes[-1])
+        variants = {"new": (routers["tls"][0], None)}
+        if against:
+            variants["old"] = (routers["tls"][0], stack.enter_context(revision(against)))
+        if plain:
+            variants["plain"] = (routers["plain"][0], None)
+        for variant, (router, pythonpath) in variants.items():
+            routers["plain" if variant == "plain" else "tls"][1].extend(start_workers(router, variant, pythonpath))
+        for echo in echoes:
+            assert echo.stdout is not None and echo.stdout.readline().strip() == b"ready"
         trips: dict[str, dict[str, list[float]]] = {variant: {kind: [] for kind in KINDS} for variant in variants}
         for _ in range(rounds):
-            for variant, pythonpath in variants.items():
+            for variant, (router, pythonpath) in variants.items():
                 for kind, values in _run_probe(router, variant, pythonpath, steps).items():
                     trips[variant][kind] += values
         return trips
@@ -144,12 +159,13 @@ def report(trips: dict[str, dict[str, list[float]]], steps: int, rounds: int) ->
             print(f"  {kind:>14}: p50 {p50:.3f} ms, p95 {p95:.3f} ms   {ratio:.2f}x the bare query{target}")
             key = ("" if variant == "new" else f"{variant}_") + kind.replace(", ", "_").replace(" ", "_")
             results |= {f"{key}_p50_ms": p50, f"{key}_p95_ms": p95, f"{key}_ratio": ratio}
-    if "old" in stats:
-        print("new / old, p50:")
-        for kind in KINDS:
-            ratio = stats["new"][kind]["p50_ms"] / stats["old"][kind]["p50_ms"]
-            print(f"  {kind:>14}: {ratio:.2f}")
-            results[f"new_over_old_{kind.replace(', ', '_').replace(' ', '_')}"] = ratio
+    for other, label in (("old", "new / old"), ("plain", "TLS / plain TCP")):
+        if other in stats:
+            print(f"{label}, p50:")
+            for kind in KINDS:
+                ratio = stats["new"][kind]["p50_ms"] / stats[other][kind]["p50_ms"]
+                print(f"  {kind:>14}: {ratio:.2f}")
+                results[f"new_over_{other}_{kind.replace(', ', '_').replace(' ', '_')}"] = ratio
     return results
 
 
@@ -158,6 +174,7 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=2000, help="requests of each kind per round")
     parser.add_argument("--rounds", type=int, default=4)
     parser.add_argument("--against", default=None, metavar="REV", help="also the code of this git revision")
+    parser.add_argument("--plain", action="store_true", help="also this tree over plain TCP (what TLS costs)")
     parser.add_argument("--json", type=Path, default=Path("bench/results/remote_step.json"))
     parser.add_argument("--probe", default=None, metavar="ROUTER", help=argparse.SUPPRESS)
     parser.add_argument("--variant", default="new", help=argparse.SUPPRESS)
@@ -165,8 +182,8 @@ def main() -> None:
     if args.probe:
         print(json.dumps(probe(args.probe, args.variant, args.steps)))
         return
-    trips = measure(args.steps, args.rounds, args.against)
-    save_results(args.json, against=args.against, **report(trips, args.steps, args.rounds))
+    trips = measure(args.steps, args.rounds, args.against, args.plain)
+    save_results(args.json, against=args.against, plain=args.plain, **report(trips, args.steps, args.rounds))
 
 
 if __name__ == "__main__":

@@ -63,10 +63,17 @@ def test_compose_publishes_loopback_only_checks_every_service_and_keeps_secrets_
     assert "ports" not in raw["services"]["zenoh-router"], "Zenoh is not published unless asked (multihost file)"
     assert set(services["trainer"].depends_on.values()) == {"service_healthy"}
     assert services["embedder"].environment["LF_EMBEDDER_API_KEY_FILE"] == "/run/secrets/embedder-key"
-    assert services["zenoh-router"].secrets == {"/run/secrets/zenoh-users": "/credentials/users.txt"}
+    assert services["zenoh-router"].secrets == {
+        "/run/secrets/zenoh-users": "/credentials/users.txt",
+        "/run/secrets/zenoh-router": "/credentials/router.json5",
+    }
     roles = {name: service.environment.get("LF_ZENOH_CONFIG") for name, service in services.items()}
+    assert roles["zenoh-router"] == "/run/secrets/zenoh-router"
     assert roles["sim-pendulum"] == roles["sim-cylinder"] == "/run/secrets/zenoh-worker"
     assert roles["trainer"] == "/run/secrets/zenoh-trainer" and roles["dashboard"] == "/run/secrets/zenoh-observer"
+    # the bus is TLS: every endpoint the file names (router, workers, trainer, dashboard) says so
+    endpoints = re.findall(r"\b[a-z]+/(?:zenoh-router|0\.0\.0\.0):\$\{LF_ZENOH_PORT", COMPOSE.read_text())
+    assert len(endpoints) == 4 and all(endpoint.startswith("tls/") for endpoint in endpoints), endpoints
 
 
 def python_module(command: list[str]) -> str | None:

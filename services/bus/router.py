@@ -14,7 +14,7 @@ import os
 import signal
 import threading
 
-from linguafluid.bus.session import open_session
+from linguafluid.bus.session import carries_certificate, configured, open_session, over_tls
 from linguafluid.settings import is_loopback
 
 
@@ -42,6 +42,8 @@ def main(argv: list[str] | None = None) -> None:
         )
     with open_session(listen=listen, mode="router", users_file=users_file):
         access = "credentials and access control" if users_file else "no authentication: anyone who reaches it may join"
+        if carries_certificate(configured()):
+            listen, access = over_tls(listen), f"mutual TLS, {access}"
         logging.getLogger("linguafluid.sim").info("zenoh router listening on %s (%s)", ", ".join(listen), access)
         stop.wait()
 

@@ -53,6 +53,10 @@ def zenoh_config(
 
     `users_file` (a router's): admit only sessions with a password from this user:password dictionary, and
     enforce LinguaFluid's roles (`credentials.access_control`).
+
+    A config file with a certificate (every role's file from `linguafluid credentials`) makes the session speak
+    TLS: `tcp/host:port` endpoints become `tls/host:port`, so LF_ZENOH_CONNECT and the commands' --connect read
+    the same with or without TLS.
     """
     settings = ZenohSettings()  # LF_ZENOH_CONNECT / LF_ZENOH_LISTEN / LF_ZENOH_MODE, validated
     connect = connect if connect else settings.connect_endpoints
@@ -61,6 +65,8 @@ def zenoh_config(
     if mode not in ("peer", "client", "router"):
         raise ValueError(f"zenoh mode must be peer, client or router, not {mode!r}")
     config = _base_config(settings.config)
+    if carries_certificate(config):  # mutual TLS, from the role's file: a tcp/ endpoint is taken as its tls/ twin
+        connect, listen = over_tls(connect), [_with_handshake_timeout(endpoint) for endpoint in over_tls(listen)]
     config.insert_json5("mode", json.dumps(mode))
     config.insert_json5("connect/endpoints", json.dumps(connect))
     config.insert_json5("listen/endpoints", json.dumps(listen))
@@ -76,6 +82,39 @@ def zenoh_config(
         for key, value in router_auth(users_file).items():
             config.insert_json5(key, json.dumps(value))
     return config
+
+
+_CERTIFICATES = [
+    f"transport/link/tls/{side}_certificate{form}" for side in ("connect", "listen") for form in ("", "_base64")
+]
+
+
+def carries_certificate(config: zenoh.Config) -> bool:
+    """Whether a Zenoh config presents a TLS certificate of its own (a client's or a listener's)."""
+    return any(json.loads(config.get_json(key)) for key in _CERTIFICATES)
+
+
+def configured() -> zenoh.Config:
+    """The config file LF_ZENOH_CONFIG names, as read (Zenoh's defaults where none is named)."""
+    return _base_config(ZenohSettings().config)
+
+
+def configured_user() -> str | None:
+    """The usrpwd user of the config file LF_ZENOH_CONFIG names, if any."""
+    return json.loads(configured().get_json("transport/auth/usrpwd/user"))
+
+
+def over_tls(endpoints: list[str]) -> list[str]:
+    """The endpoints with tcp/ ones as tls/ (what a session whose config carries a certificate connects to)."""
+    return [f"tls/{endpoint[4:]}" if endpoint.startswith("tcp/") else endpoint for endpoint in endpoints]
+
+
+def _with_handshake_timeout(endpoint: str) -> str:
+    """A tls/ listening endpoint that closes a link still short of its TLS handshake after ACCEPT_TIMEOUT_MS: the
+    TLS listener's own bound (10 s by default), which it applies before Zenoh's accept_timeout starts."""
+    if not endpoint.startswith("tls/") or "tls_handshake_timeout_ms" in endpoint:
+        return endpoint
+    return f"{endpoint}{';' if '#' in endpoint else '#'}tls_handshake_timeout_ms={ACCEPT_TIMEOUT_MS}"
 
 
 def _base_config(path: str) -> zenoh.Config:

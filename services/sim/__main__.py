@@ -11,7 +11,8 @@ import signal
 import socket
 import threading
 
-from linguafluid.bus.session import open_session
+from linguafluid.bus.credentials import worker_name
+from linguafluid.bus.session import configured_user, open_session
 from linguafluid.sim.tasks import TASKS, parse_make_argument, task_for
 from linguafluid.sim.worker import SimWorker
 
@@ -35,7 +36,9 @@ def main(argv: list[str] | None = None) -> None:
         help="import this module first, for the ids it registers (repeatable)",
     )
     parser.add_argument("--envs", type=int, default=None, help="envs hosted by this worker (default: the task's)")
-    parser.add_argument("--id", default=None, help="worker id (default: <hostname>-<pid>)")
+    parser.add_argument(
+        "--id", default=None, help="worker id (default: the name its credentials are for, else <hostname>-<pid>)"
+    )
     parser.add_argument("--listen", action="append", default=[], metavar="ENDPOINT", help="e.g. tcp/0.0.0.0:7447")
     parser.add_argument("--connect", action="append", default=[], metavar="ENDPOINT", help="e.g. tcp/router:7447")
     parser.add_argument("--mode", choices=("peer", "client"), default=None, help="zenoh mode (default peer)")
@@ -65,7 +68,13 @@ def main(argv: list[str] | None = None) -> None:
             parser.error(f"task {task.name!r} has no backend {args.backend!r} (its backends: {known})")
         make_kwargs["backend"] = args.backend
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
-    worker_id = args.id or f"{socket.gethostname()}-{os.getpid()}"
+    own_name = worker_name(configured_user())  # credentials of a worker of its own allow only its own keys
+    if own_name and args.id not in (None, own_name):
+        parser.error(
+            f"--id {args.id}: these credentials (LF_ZENOH_CONFIG) are worker {own_name}'s, which may declare only its "
+            f"own keys: leave --id out or give --id {own_name}"
+        )
+    worker_id = args.id or own_name or f"{socket.gethostname()}-{os.getpid()}"
     stop = threading.Event()
     signal.signal(signal.SIGTERM, lambda *_: stop.set())
     signal.signal(signal.SIGINT, lambda *_: stop.set())

@@ -3,18 +3,19 @@ credentials and ACL, a real pendulum worker, and impostors in processes of their
 
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
 import textwrap
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import numpy as np
 import pytest
 import zenoh
-from linguafluid.bus.credentials import write_credentials
+from linguafluid.bus.credentials import add_worker, write_credentials
 from linguafluid.bus.session import discover_workers, open_session
 from linguafluid.local import free_port
 from linguafluid.proto import linguafluid_pb2 as pb
@@ -63,12 +64,14 @@ def _env(config: Path | None) -> dict[str, str]:
 
 @pytest.fixture
 def bus(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Iterator[tuple[Path, str]]:
-    """(credentials dir, router endpoint): a router enforcing the credentials, and pendulum worker w1 behind it."""
+    """(credentials dir, router endpoint): a router enforcing the credentials over mutual TLS, and pendulum worker w1
+    behind it. The endpoint reads tcp/ and is spoken as tls/ by every session whose config carries a certificate."""
     credentials = write_credentials(tmp_path / "credentials")
+    add_worker(credentials, "w2")  # a worker of its own, allowed only its keys (the router reads users.txt at start)
     endpoint = f"tcp/127.0.0.1:{free_port()}"
     router = subprocess.Popen(
         [sys.executable, "-m", "linguafluid.bus.router", "--listen", endpoint],
-        env={**_env(None), "LF_ZENOH_USERS_FILE": str(credentials / "users.txt")},
+        env={**_env(credentials / "router.json5"), "LF_ZENOH_USERS_FILE": str(credentials / "users.txt")},
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
     )
@@ -137,24 +140,80 @@ def _forged_answers(env: RemoteVecEnv, endpoint: str) -> int:
     return forged
 
 
-def test_a_session_without_the_password_cannot_join(bus: tuple[Path, str], tmp_path: Path) -> None:
+def _edited(source: Path, destination: Path, edit: Callable[[dict], None]) -> Path:
+    config = json.loads(source.read_text())
+    edit(config)
+    destination.write_text(json.dumps(config))
+    return destination
+
+
+def _refused(config: Path | None, endpoint: str) -> bool:
+    os.environ["LF_ZENOH_CONFIG"] = str(config) if config else ""
+    try:
+        open_session(connect=[endpoint], wait_s=1.0).close()
+    except ConnectionError:
+        return True
+    return False
+
+
+def test_a_session_without_the_password_cannot_join_even_over_tls(bus: tuple[Path, str], tmp_path: Path) -> None:
+    """Inside a TLS link with a valid certificate, the usrpwd check still applies: no password, a guessed one, or
+    another role's name with this one's password are refused."""
     credentials, endpoint = bus
-    wrong = tmp_path / "wrong.json5"
-    wrong.write_text('{transport: {auth: {usrpwd: {user: "trainer", password: "guessed"}}}}')
-    for config in (None, wrong):
-        os.environ["LF_ZENOH_CONFIG"] = str(config) if config else ""
-        with pytest.raises(ConnectionError):
-            open_session(connect=[endpoint], wait_s=1.0)
-    os.environ["LF_ZENOH_CONFIG"] = str(credentials / "trainer.json5")
-    open_session(connect=[endpoint], wait_s=10.0).close()
+    trainer = credentials / "trainer.json5"
+    guessed = _edited(
+        trainer, tmp_path / "guessed.json5", lambda c: c["transport"]["auth"]["usrpwd"].update(password="x")
+    )
+    no_password = _edited(trainer, tmp_path / "no-password.json5", lambda c: c["transport"].pop("auth"))
+    as_worker = _edited(
+        trainer, tmp_path / "as-worker.json5", lambda c: c["transport"]["auth"]["usrpwd"].update(user="worker")
+    )
+    for config in (guessed, no_password, as_worker):
+        assert _refused(config, endpoint), config.name
+    assert not _refused(trainer, endpoint)
 
 
-@pytest.mark.parametrize("role", ["trainer", "observer"])
+def test_the_bus_speaks_mutual_tls_only(bus: tuple[Path, str], tmp_path: Path) -> None:
+    """The right password is not enough: plain tcp/ (no certificate), TLS without a client certificate, and a
+    client certificate from another CA are all refused; so is a session that trusts another CA (the router's
+    certificate does not verify for it)."""
+    credentials, endpoint = bus
+    trainer = credentials / "trainer.json5"
+    ours = json.loads(trainer.read_text())["transport"]["link"]["tls"]
+    theirs = json.loads((write_credentials(tmp_path / "stranger") / "trainer.json5").read_text())  # another CA
+    their_tls = theirs["transport"]["link"]["tls"]
+
+    def with_tls(name: str, tls: dict | None) -> Path:
+        def edit(config: dict) -> None:
+            if tls is None:
+                del config["transport"]["link"]
+            else:
+                config["transport"]["link"]["tls"] = tls
+
+        return _edited(trainer, tmp_path / name, edit)
+
+    ca = "root_ca_certificate_base64"
+    plain = with_tls("plain.json5", None)
+    refused = [
+        plain,
+        with_tls("no-client-certificate.json5", {ca: ours[ca]}),
+        with_tls("their-certificate.json5", {**their_tls, ca: ours[ca]}),
+        with_tls("trusts-their-ca.json5", {**ours, ca: their_tls[ca]}),
+    ]
+    for config in refused:
+        assert _refused(config, endpoint), config.name
+    tls_endpoint = "tls/" + endpoint.removeprefix("tcp/")
+    assert _refused(plain, tls_endpoint) and _refused(None, endpoint)  # (no config at all: plain tcp/)
+    assert not _refused(trainer, tls_endpoint)  # the control: ours joins, by either name
+
+
+@pytest.mark.parametrize("role", ["trainer", "observer", "worker-w2"])
 def test_a_session_outside_the_worker_role_cannot_pose_as_a_worker(
     bus: tuple[Path, str], tmp_path: Path, role: str
 ) -> None:
     """The impostor scenario of the review: a token for "rogue" and a queryable on w1's keys, here refused by the
-    router's access control, so the trainer sees w1 only and every reward is the pendulum's (-16.3 to 0)."""
+    router's access control, so the trainer sees w1 only and every reward is the pendulum's (-16.3 to 0). A worker
+    of its own (worker-w2) is refused too: it may declare w2's keys only."""
     credentials, endpoint = bus
     impostor = _impostor(tmp_path, credentials / f"{role}.json5", endpoint, ["rogue"])
     try:
@@ -263,3 +322,23 @@ def test_a_trainer_pins_a_worker_by_name_and_session(bus: tuple[Path, str]) -> N
         assert env.step(np.zeros((1, 1), np.float32))[0].shape == (1, 3)
     with pytest.raises(WorkerError, match="not the pinned 0123"):
         RemoteVecEnv("pendulum", connect=[endpoint], workers=["w1@0123abcd"], discovery_timeout=30)
+
+
+def test_a_worker_of_its_own_serves_under_the_name_its_credentials_are_for(bus: tuple[Path, str]) -> None:
+    """`linguafluid credentials --worker w2` credentials: the worker takes the name w2 by itself and serves; asked
+    to serve as w1 it stops at once with the reason, rather than declaring keys the router drops."""
+    credentials, endpoint = bus
+    command = [sys.executable, "-m", "linguafluid.sim", "--task", "pendulum", "--envs", "1", "--connect", endpoint]
+    impostor = subprocess.run(
+        [*command, "--id", "w1"], env=_env(credentials / "worker-w2.json5"), capture_output=True, text=True, timeout=60
+    )
+    assert impostor.returncode == 2 and "are worker w2's" in impostor.stderr, impostor.stderr
+    worker = subprocess.Popen(command, env=_env(credentials / "worker-w2.json5"), stdout=subprocess.DEVNULL)
+    try:
+        with RemoteVecEnv("pendulum", connect=[endpoint], workers=["w2"], discovery_timeout=30) as env:
+            assert discover_workers(env.session, "pendulum") == ["w1", "w2"]
+            env.reset()
+            assert env.step(np.zeros((1, 1), np.float32))[0].shape == (1, 3)
+    finally:
+        worker.terminate()
+        worker.wait(timeout=20)

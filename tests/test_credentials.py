@@ -1,0 +1,111 @@
+"""`linguafluid credentials`: the files it writes, the certificates in them and the access control built from them.
+The bus refusing what they do not allow is tests/sim/test_bus_security.py's, between real processes."""
+
+from __future__ import annotations
+
+import base64
+import json
+import stat
+from pathlib import Path
+
+import pytest
+from cryptography import x509
+from cryptography.exceptions import InvalidSignature
+from cryptography.x509.oid import ExtendedKeyUsageOID
+from linguafluid.bus import credentials as creds
+
+
+def _tls(path: Path) -> dict:
+    return json.loads(path.read_text())["transport"]["link"]["tls"]
+
+
+def _certificate(tls: dict, side: str) -> x509.Certificate:
+    return x509.load_pem_x509_certificate(base64.b64decode(tls[f"{side}_certificate_base64"]))
+
+
+def _usages(certificate: x509.Certificate) -> list:
+    return list(certificate.extensions.get_extension_for_class(x509.ExtendedKeyUsage).value)
+
+
+def test_every_file_is_private_and_every_certificate_chains_to_the_bus_ca(tmp_path: Path) -> None:
+    directory = creds.write_credentials(tmp_path / "credentials")
+    assert sorted(p.name for p in directory.iterdir()) == sorted(creds.FILES)
+    assert stat.S_IMODE(directory.stat().st_mode) == 0o700
+    assert all(stat.S_IMODE(p.stat().st_mode) == 0o600 for p in directory.iterdir())
+    authority = x509.load_pem_x509_certificate((directory / "ca.pem").read_bytes())
+    router = _certificate(_tls(directory / "router.json5"), "listen")
+    router.verify_directly_issued_by(authority)
+    names = router.extensions.get_extension_for_class(x509.SubjectAlternativeName).value
+    assert {"localhost", "zenoh-router"} <= set(names.get_values_for_type(x509.DNSName))
+    assert "127.0.0.1" in {str(ip) for ip in names.get_values_for_type(x509.IPAddress)}
+    assert _usages(router) == [ExtendedKeyUsageOID.SERVER_AUTH]
+    for role in creds.ROLES:
+        tls = _tls(directory / f"{role}.json5")
+        client = _certificate(tls, "connect")
+        client.verify_directly_issued_by(authority)
+        assert _usages(client) == [ExtendedKeyUsageOID.CLIENT_AUTH]  # it cannot serve as the router
+        assert client.subject.rfc4514_string() == f"CN={role}"
+        assert base64.b64decode(tls["root_ca_certificate_base64"]) == (directory / "ca.pem").read_bytes()
+        assert tls["enable_mtls"] is True and tls["verify_name_on_connect"] is True
+    other = x509.load_pem_x509_certificate((creds.write_credentials(tmp_path / "other") / "ca.pem").read_bytes())
+    with pytest.raises(InvalidSignature):  # a fresh CA each time: another bus's certificates do not chain to it
+        router.verify_directly_issued_by(other)
+
+
+def test_an_older_release_gains_tls_and_keeps_its_passwords(tmp_path: Path) -> None:
+    directory = creds.write_credentials(tmp_path / "credentials")
+    passwords = (directory / "users.txt").read_text()
+    for name in ("router.json5", "ca.pem", "ca.key", "dashboard.key"):
+        (directory / name).unlink()
+    for role in creds.ROLES:  # as an older release wrote them: a password, no certificate
+        config = json.loads((directory / f"{role}.json5").read_text())
+        del config["transport"]["link"]
+        (directory / f"{role}.json5").write_text(json.dumps(config))
+    creds.ensure_credentials(directory)
+    assert (directory / "users.txt").read_text() == passwords
+    assert sorted(p.name for p in directory.iterdir()) == sorted(creds.FILES)
+    trainer = json.loads((directory / "trainer.json5").read_text())
+    assert f"trainer:{trainer['transport']['auth']['usrpwd']['password']}\n" in passwords
+    _certificate(trainer["transport"]["link"]["tls"], "connect").verify_directly_issued_by(
+        x509.load_pem_x509_certificate((directory / "ca.pem").read_bytes())
+    )
+
+
+def test_a_worker_of_its_own_may_declare_only_its_own_keys(tmp_path: Path) -> None:
+    directory = creds.write_credentials(tmp_path / "credentials")
+    path = creds.add_worker(directory, "gpu-box-1")
+    config = json.loads(path.read_text())
+    user = config["transport"]["auth"]["usrpwd"]
+    assert path.name == "worker-gpu-box-1.json5" and user["user"] == "worker-gpu-box-1"
+    assert creds.worker_name(user["user"]) == "gpu-box-1" and creds.worker_name("worker") is None
+    assert f"worker-gpu-box-1:{user['password']}\n" in (directory / "users.txt").read_text()
+    assert _certificate(config["transport"]["link"]["tls"], "connect").subject.rfc4514_string() == "CN=worker-gpu-box-1"
+    acl = creds.router_auth(str(directory / "users.txt"))["access_control"]
+    rules = {rule["id"]: rule for rule in acl["rules"]}
+    mine = [
+        rules[rule_id]
+        for policy in acl["policies"]
+        if policy["subjects"] == ["worker-gpu-box-1"]
+        for rule_id in policy["rules"]
+    ]
+    sent = [rule for rule in mine if "ingress" in rule["flows"] and "declare_queryable" in rule["messages"]]
+    assert sent and all(key.split("/")[3] == "gpu-box-1" for rule in sent for key in rule["key_exprs"])
+    assert {"id": "worker-gpu-box-1", "usernames": ["worker-gpu-box-1"]} in acl["subjects"]
+    with pytest.raises(ValueError, match="worker"):
+        creds.add_worker(directory, "a/b")
+    again = creds.add_worker(directory, "gpu-box-1")  # again: a fresh password, still one line for the user
+    lines = (directory / "users.txt").read_text().splitlines()
+    assert [line.split(":")[0] for line in lines].count("worker-gpu-box-1") == 1
+    assert json.loads(again.read_text())["transport"]["auth"]["usrpwd"]["password"] != user["password"]
+
+
+def test_router_host_reissues_only_the_routers_certificate(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    directory = creds.write_credentials(tmp_path / "credentials")
+    trainer = (directory / "trainer.json5").read_text()
+    creds.main(["--dir", str(directory), "--router-host", "bus.example.org", "--router-host", "10.1.2.3"])
+    assert capsys.readouterr().out.strip() == f"export LF_CREDENTIALS_DIR={directory}"
+    router = _certificate(_tls(directory / "router.json5"), "listen")
+    names = router.extensions.get_extension_for_class(x509.SubjectAlternativeName).value
+    assert "bus.example.org" in names.get_values_for_type(x509.DNSName)
+    assert "10.1.2.3" in {str(ip) for ip in names.get_values_for_type(x509.IPAddress)}
+    assert (directory / "trainer.json5").read_text() == trainer
