@@ -131,6 +131,7 @@ class Stack:
             raise StackError(f"--exit-code-from {exit_code_from}: that service is not started")
         hostnames = list(self.services)
         width = max(len(n) for n in order) + 3
+        own_workers = self._workers_of_their_own(order, hostnames)
         for sig in (signal.SIGINT, signal.SIGTERM):
             signal.signal(sig, lambda *_: self._stopping.set())
         try:
@@ -138,15 +139,37 @@ class Stack:
                 self._wait_for_dependencies(self.services[name])
                 if self._stopping.is_set():
                     break
-                for replica in range(1, self.scale.get(name, 1) + 1):
-                    label = name if self.scale.get(name, 1) == 1 else f"{name}-{replica}"
+                for label in self.replica_labels(name):
                     child = Child(label, self.services[name], hostnames, self.cwd, width)
+                    if label in own_workers:
+                        child.env["LF_ZENOH_CONFIG"] = str(own_workers[label])
                     child.start()
                     self.children.append(child)
                     self.log(f"started {label} (pid {child.process.pid if child.process else '?'})")
             return self._supervise(exit_code_from, abort_on_exit)
         finally:
             self.down()
+
+    def replica_labels(self, name: str) -> list[str]:
+        """The replicas' names: the service's alone, or <service>-1 ... <service>-N when scaled."""
+        count = self.scale.get(name, 1)
+        return [name] if count == 1 else [f"{name}-{replica}" for replica in range(1, count + 1)]
+
+    def _workers_of_their_own(self, order: list[str], hostnames: list[str]) -> dict[str, Path]:
+        """Each replica of a service that joins the bus with the shared worker credentials (worker.json5) gets a
+        worker of its own, named after the replica (`sim-pendulum`, or `sim-pendulum-2` when scaled): the router,
+        started after this, allows each only its own keys. (Compose mounts one file for every replica.)"""
+        from linguafluid.bus.credentials import add_worker
+
+        own: dict[str, Path] = {}
+        for name in order:
+            service = self.services[name]
+            config = Path(native(service.environment.get("LF_ZENOH_CONFIG", ""), service, hostnames))
+            if config.name != "worker.json5" or not config.is_file():
+                continue
+            for label in self.replica_labels(name):
+                own[label] = add_worker(config.parent, label)
+        return own
 
     def _wait_for_dependencies(self, service: Service) -> None:
         for dependency, condition in service.depends_on.items():

@@ -321,6 +321,8 @@ def test_a_killed_worker_is_reported_and_restarted(tmp_path: Path) -> None:
             if pid and "serving" in lines[-1] and lines[-1].startswith("sim-pendulum-2"):
                 break
         assert pid, "".join(lines)
+        # a worker of its own, named after its replica (its credentials allow only that name's keys)
+        assert "worker sim-pendulum-2 serving" in lines[-1], lines[-1]
         os.kill(pid, signal.SIGKILL)
         while time.monotonic() < deadline:
             lines.append(up.stdout.readline())
@@ -328,6 +330,10 @@ def test_a_killed_worker_is_reported_and_restarted(tmp_path: Path) -> None:
                 break
         else:
             pytest.fail("the death was not reported:\n" + "".join(lines))
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and "worker sim-pendulum-2 serving" not in lines[-1]:
+            lines.append(up.stdout.readline())
+        assert "worker sim-pendulum-2 serving" in lines[-1], "not back under its name:\n" + "".join(lines[-20:])
     finally:
         up.send_signal(signal.SIGTERM)
         rest, _ = up.communicate(timeout=60)
