@@ -4,6 +4,7 @@
 #   docker compose up                          # router, embedder, workers, a pendulum training run, and the
 #                                              # live dashboard on http://localhost:8200
 #   docker compose up --scale sim-pendulum=4   # four pendulum workers: the trainer finds them by discovery
+#   docker compose up --scale embedder=2       # two embedder replicas: the trainer fails over between them
 #   docker compose --profile tools up          # plus TensorBoard on http://localhost:6006
 #   LF_TASK=cylinder docker compose --profile cylinder up   # the LBM cylinder task (likewise burgers)
 #   LF_TASK=my-task LF_ENV_ID=Acrobot-v1 docker compose --profile gym up   # any Gymnasium id on the generic
@@ -68,7 +69,9 @@ services:
       LF_EMBEDDER_CACHE_DIR: .cache/embeddings
       LF_EMBEDDER_API_KEY_FILE: /run/secrets/embedder-key
     secrets: [embedder-key]
-    ports: ["127.0.0.1:${LF_EMBEDDER_PORT:-8100}:${LF_EMBEDDER_PORT:-8100}"]
+    # a host port per replica (`--scale embedder=2`: 8100 and 8101); the trainer reaches every replica by the
+    # service's name, and natively replica k listens on LF_EMBEDDER_PORT + k with the trainer given each URL
+    ports: ["127.0.0.1:${LF_EMBEDDER_HOST_PORTS:-8100-8101}:${LF_EMBEDDER_PORT:-8100}"]
     volumes:
       - embedding-cache:/app/.cache
     healthcheck:

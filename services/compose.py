@@ -75,6 +75,12 @@ class Service:
     restart: str = "no"
     profiles: list[str] = field(default_factory=list)
     secrets: dict[str, str] = field(default_factory=dict)  # where compose mounts a secret -> its file here
+    ports: list[int] = field(default_factory=list)  # the container ports it publishes
+
+
+# Natively, replica k (from 0) of a scaled service listens on each port it publishes plus k, as compose publishes
+# replicas on a host port range ("127.0.0.1:8100-8101:8100"); the others reach every replica (`replica_urls`).
+Scaled = dict[str, tuple[int, list[int]]]  # a service scaled past one replica -> (replicas, its container ports)
 
 
 SECRETS_DIR = "/run/secrets"
@@ -175,12 +181,22 @@ def load_services(path: Path, environ: dict[str, str] | None = None) -> dict[str
             restart=_restart_policy(spec.get("restart", "no"), name),
             profiles=list(spec.get("profiles") or []),
             secrets=parse_secrets(spec.get("secrets"), name, secret_files),
+            ports=[_container_port(entry, name) for entry in spec.get("ports") or []],
         )
     for service in services.values():
         for dependency in service.depends_on:
             if dependency not in services:
                 raise StackError(f"service {service.name!r} depends on unknown service {dependency!r}")
     return services
+
+
+def _container_port(entry: Any, service: str) -> int:
+    """The container side of a `ports` entry: "127.0.0.1:8100-8101:8100", "8100:8100/tcp", {target: 8100}."""
+    text = str(entry.get("target", "")) if isinstance(entry, dict) else str(entry)
+    port = text.rsplit(":", 1)[-1].split("/")[0]
+    if not port.isdigit():
+        raise StackError(f"service {service!r}: ports entry {entry!r} has no single container port")
+    return int(port)
 
 
 def _restart_policy(value: Any, service: str) -> str:
@@ -226,14 +242,39 @@ def to_loopback(text: str, hostnames: list[str]) -> str:
     return "127.0.0.1" if text == "0.0.0.0" else re.sub(hosts, "127.0.0.1", text)
 
 
-def native(text: str, service: Service, hostnames: list[str]) -> str:
-    """A command argument or environment value as it reads outside a container: hosts and secrets mapped."""
+def port_shifted(text: str, ports: list[int], shift: int) -> str:
+    """A replica's own values with each port its service publishes moved up by `shift` (its index)."""
+    if not shift or not ports:
+        return text
+    pattern = r"(?<![\w.])(" + "|".join(str(port) for port in ports) + r")(?![\w.])"
+    return re.sub(pattern, lambda match: str(int(match.group(1)) + shift), text)
+
+
+def replica_urls(text: str, scaled: Scaled) -> str:
+    """A value that names one scaled service by host and published port (`http://embedder:8100`) names each of
+    its replicas instead, comma-separated (`http://embedder:8100,http://embedder:8101`): clients that take
+    several URLs (LF_EMBEDDER_URL) fail over between them."""
+    for name, (count, ports) in scaled.items():
+        match = re.fullmatch(rf"(.*(?<![\w.-]){re.escape(name)}:)({'|'.join(map(str, ports))})(\b.*)", text)
+        if match:
+            head, port, tail = match.group(1), int(match.group(2)), match.group(3)
+            return ",".join(f"{head}{port + index}{tail}" for index in range(count))
+    return text
+
+
+def native(text: str, service: Service, hostnames: list[str], *, shift: int = 0, scaled: Scaled | None = None) -> str:
+    """A command argument or environment value as it reads outside a container: hosts and secrets mapped, and for
+    replica `shift` of a scaled service its ports (`port_shifted`), and other scaled services' replicas listed."""
+    text = port_shifted(replica_urls(text, scaled or {}), service.ports, shift)
     return to_host_paths(to_loopback(text, hostnames), service.secrets)
 
 
-def native_environment(service: Service, hostnames: list[str]) -> dict[str, str]:
+def native_environment(
+    service: Service, hostnames: list[str], *, shift: int = 0, scaled: Scaled | None = None
+) -> dict[str, str]:
     """This process's environment with the service's own on top, mapped (a child's, and its healthcheck's)."""
     missing = [path for path in service.secrets.values() if not Path(path).is_file()]
     if missing:
         raise StackError(f"service {service.name!r}: secret file {missing[0]} does not exist")
-    return {**os.environ, **{k: native(v, service, hostnames) for k, v in service.environment.items()}}
+    mapped = {k: native(v, service, hostnames, shift=shift, scaled=scaled) for k, v in service.environment.items()}
+    return {**os.environ, **mapped}

@@ -21,6 +21,7 @@ from pathlib import Path
 
 from linguafluid.compose import (  # the compose model; these names also stay importable from here
     SECRETS_DIR,
+    Scaled,
     Service,
     StackError,
     interpolate,
@@ -78,12 +79,24 @@ def resolve_executable(program: str) -> str:
 class Child:
     """One running replica of a service, its output relayed line by line with a prefix."""
 
-    def __init__(self, label: str, service: Service, hostnames: list[str], cwd: Path, width: int) -> None:
+    def __init__(
+        self,
+        label: str,
+        service: Service,
+        hostnames: list[str],
+        cwd: Path,
+        width: int,
+        *,
+        index: int = 0,
+        scaled: Scaled | None = None,
+    ) -> None:
         self.label = label
         self.service = service
+        self.index = index  # among its service's replicas: natively it listens on its published ports + index
         program, *arguments = service.command
-        self.argv = [resolve_executable(program), *(native(arg, service, hostnames) for arg in arguments)]
-        self.env = native_environment(service, hostnames)
+        mapped = (native(arg, service, hostnames, shift=index, scaled=scaled) for arg in arguments)
+        self.argv = [resolve_executable(program), *mapped]
+        self.env = native_environment(service, hostnames, shift=index, scaled=scaled)
         self.env["PYTHONUNBUFFERED"] = "1"
         self.cwd = cwd
         self.prefix = f"{label:<{width}} | "
@@ -132,6 +145,7 @@ class Stack:
         hostnames = list(self.services)
         width = max(len(n) for n in order) + 3
         own_workers = self._workers_of_their_own(order, hostnames)
+        scaled = self.scaled()
         for sig in (signal.SIGINT, signal.SIGTERM):
             signal.signal(sig, lambda *_: self._stopping.set())
         try:
@@ -139,8 +153,8 @@ class Stack:
                 self._wait_for_dependencies(self.services[name])
                 if self._stopping.is_set():
                     break
-                for label in self.replica_labels(name):
-                    child = Child(label, self.services[name], hostnames, self.cwd, width)
+                for index, label in enumerate(self.replica_labels(name)):
+                    child = Child(label, self.services[name], hostnames, self.cwd, width, index=index, scaled=scaled)
                     if label in own_workers:
                         child.env["LF_ZENOH_CONFIG"] = str(own_workers[label])
                     child.start()
@@ -149,6 +163,14 @@ class Stack:
             return self._supervise(exit_code_from, abort_on_exit)
         finally:
             self.down()
+
+    def scaled(self) -> Scaled:
+        """The services scaled past one replica that publish ports: natively, each replica gets its own."""
+        return {
+            name: (count, self.services[name].ports)
+            for name, count in self.scale.items()
+            if count > 1 and name in self.services and self.services[name].ports
+        }
 
     def replica_labels(self, name: str) -> list[str]:
         """The replicas' names: the service's alone, or <service>-1 ... <service>-N when scaled."""
@@ -184,28 +206,33 @@ class Stack:
                         raise StackError(f"{child.label} exited with {code}; {service.name} needs it to succeed")
 
     def _wait_healthy(self, service: Service, replicas: list[Child]) -> None:
+        """Until every replica passes the service's healthcheck (each probed as compose would, inside its own
+        container: with its environment and, natively, its own ports)."""
         if service.healthcheck is None:
             raise StackError(f"{service.name} has no healthcheck, but a dependency waits for it to be healthy")
         kind, *test = service.healthcheck
-        argv = ["sh", "-c", test[0]] if kind == "CMD-SHELL" else [resolve_executable(test[0]), *test[1:]]
         hostnames = list(self.services)
-        argv = [native(arg, service, hostnames) for arg in argv]
-        env = native_environment(service, hostnames)  # as compose runs it: inside the service's container
         self.log(f"waiting for {service.name} to be healthy")
         started = time.monotonic()
         failures = 0
+        pending = {child.label: child for child in replicas}
         while not self._stopping.is_set():
-            for child in replicas:
+            for child in list(pending.values()):
                 if child.poll() is not None:
                     raise StackError(f"{child.label} exited with {child.poll()} before it became healthy")
-            try:
-                healthy = subprocess.run(
-                    argv, cwd=self.cwd, env=env, capture_output=True, timeout=service.health_timeout
-                )
-                passed = healthy.returncode == 0
-            except subprocess.TimeoutExpired:  # a hung probe is a failed probe, as compose counts it
-                passed = False
-            if passed:
+                argv = ["sh", "-c", test[0]] if kind == "CMD-SHELL" else [resolve_executable(test[0]), *test[1:]]
+                argv = [native(arg, service, hostnames, shift=child.index) for arg in argv]
+                env = native_environment(service, hostnames, shift=child.index)
+                try:
+                    healthy = subprocess.run(
+                        argv, cwd=self.cwd, env=env, capture_output=True, timeout=service.health_timeout
+                    )
+                    passed = healthy.returncode == 0
+                except subprocess.TimeoutExpired:  # a hung probe is a failed probe, as compose counts it
+                    passed = False
+                if passed:
+                    del pending[child.label]
+            if not pending:
                 self.log(f"{service.name} is healthy ({time.monotonic() - started:.0f} s)")
                 return
             if time.monotonic() - started > service.health_start_period:

@@ -16,8 +16,10 @@ from pathlib import Path
 
 import pytest
 import yaml
+from linguafluid.compose import port_shifted, replica_urls
 from linguafluid.local import free_port
 from linguafluid.stack import (
+    Child,
     Stack,
     StackError,
     interpolate,
@@ -339,3 +341,39 @@ def test_a_killed_worker_is_reported_and_restarted(tmp_path: Path) -> None:
         rest, _ = up.communicate(timeout=60)
     assert up.returncode == 130
     assert "stopping" in rest
+
+
+def test_a_scaled_service_gets_a_port_per_replica_and_its_clients_every_url(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Natively, `--scale embedder=2` runs replica k on the published port + k (as compose publishes replicas on
+    a host port range) and probes each; the trainer's LF_EMBEDDER_URL lists both, so its client fails over."""
+    from linguafluid.bus.credentials import write_credentials
+
+    monkeypatch.setenv("LF_CREDENTIALS_DIR", str(write_credentials(tmp_path / "credentials")))
+    for variable in ("LF_EMBEDDER_PORT", "LF_ZENOH_PORT"):
+        monkeypatch.delenv(variable, raising=False)
+    stack = Stack(COMPOSE, scale={"embedder": 2})
+    names = list(stack.services)
+    scaled = stack.scaled()
+    assert scaled == {"embedder": (2, [8100])} and stack.replica_labels("embedder") == ["embedder-1", "embedder-2"]
+    replicas = [Child(f"embedder-{i + 1}", stack.services["embedder"], names, ROOT, 10, index=i) for i in (0, 1)]
+    assert [child.env["LF_EMBEDDER_PORT"] for child in replicas] == ["8100", "8101"]
+    trainer = Child("trainer", stack.services["trainer"], names, ROOT, 10, scaled=scaled)
+    assert trainer.env["LF_EMBEDDER_URL"] == "http://127.0.0.1:8100,http://127.0.0.1:8101"
+    assert replica_urls("tls/zenoh-router:7447", scaled) == "tls/zenoh-router:7447"  # not scaled: as written
+    assert port_shifted("urlopen('http://localhost:8100/ready')", [8100], 1) == "urlopen('http://localhost:8101/ready')"
+    assert port_shifted("18100 8100.5 8100", [8100], 1) == "18100 8100.5 8101"  # the port alone, not digits in others
+
+
+def test_up_scale_embedder_runs_two_replicas(tmp_path: Path) -> None:
+    env = stack_env(tmp_path)
+    port = int(env["LF_EMBEDDER_PORT"])
+    command = [sys.executable, "-m", "linguafluid.cli", "up", "embedder", "--scale", "embedder=2"]
+    up = subprocess.Popen(command, cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        for replica in (port, port + 1):
+            wait_until(lambda replica=replica: answers_200(f"http://127.0.0.1:{replica}/ready"), 240, f"{replica}")
+    finally:
+        up.send_signal(signal.SIGTERM)
+        up.wait(timeout=60)

@@ -3,6 +3,11 @@
 Connection failures, 429 and 503 are retried with exponential back-off for up to `retry_for_s` seconds, then
 `EmbedderUnavailableError` says so; any other refusal raises `RewardRequestError` at once with the service's
 message. A reward is never made up: no zero stands in for an answer that did not come.
+
+Given several URLs (replicas of the embedder), a request that one cannot answer goes to the next at once, and the
+client stays with the one that answered. Specs live in each replica's own folder; their ids are content hashes, so
+a spec this client registered and a replica does not know is registered there again from the content the client
+holds, under the same id, and the request is sent again.
 """
 
 from __future__ import annotations
@@ -74,16 +79,29 @@ def as_spec(spec: RewardSpec | Mapping[str, Any] | str | Path) -> RewardSpec:
     return RewardSpec.from_file(spec)
 
 
+def replica_urls(url: str | Sequence[str] | None) -> list[str]:
+    """The embedder URLs a client may use, in order: a list, or one string with commas between replicas; default
+    $LF_EMBEDDER_URL (which may list several the same way), then http://127.0.0.1:8100."""
+    if url is None or url == "":
+        url = os.environ.get("LF_EMBEDDER_URL") or DEFAULT_URL
+    parts = url.split(",") if isinstance(url, str) else list(url)
+    urls = list(dict.fromkeys(part.strip().rstrip("/") for part in parts if part.strip()))
+    if not urls:
+        raise ValueError(f"no embedder URL in {url!r}")
+    return urls
+
+
 class RewardClient:
     """Sync client of the embedder: `/reward`, `/embed` and the reward-spec routes under `/v1/specs`.
 
-    `url` defaults to $LF_EMBEDDER_URL, then http://127.0.0.1:8100; `api_key` to $LF_EMBEDDER_API_KEY. Batches
-    larger than the service takes in one request (`max_texts`) are split and joined back in order.
+    `url` defaults to $LF_EMBEDDER_URL, then http://127.0.0.1:8100; several replicas may be given (a list, or
+    commas between them), and the client fails over between them. `api_key` defaults to $LF_EMBEDDER_API_KEY.
+    Batches larger than the service takes in one request (`max_texts`) are split and joined back in order.
     """
 
     def __init__(
         self,
-        url: str | None = None,
+        url: str | Sequence[str] | None = None,
         *,
         model: str | None = None,
         api_key: str | None = None,
@@ -91,19 +109,27 @@ class RewardClient:
         retry_for_s: float = 60.0,
         max_texts: int = MAX_TEXTS_PER_REQUEST,
     ) -> None:
-        self.url = (url or os.environ.get("LF_EMBEDDER_URL") or DEFAULT_URL).rstrip("/")
+        self.urls = replica_urls(url)
         api_key = api_key if api_key is not None else read_secret("LF_EMBEDDER_API_KEY")
         headers = {"Authorization": f"Bearer {api_key}"} if api_key else {}
         self.model = model
         self.retry_for_s = retry_for_s
         self.timeout_s = timeout_s
         self.max_texts = max_texts
-        self._http = httpx.Client(base_url=self.url, timeout=timeout_s, headers=headers)
+        self._replicas = [httpx.Client(base_url=u, timeout=timeout_s, headers=headers) for u in self.urls]
+        self._current = 0  # the replica requests go to, until it fails to answer one
+        self._held: dict[str, RewardSpec] = {}  # specs registered by this client, by id, as the service stored them
+        self.failovers = 0  # requests moved to another replica
         self.served_model: str | None = None  # the model the embedder answered with
         self.precision: str | None = None  # and the precision it ran at
         self.calls = 0
         self.descriptions = 0
         self.cached = 0
+
+    @property
+    def url(self) -> str:
+        """The replica requests go to now."""
+        return self.urls[self._current]
 
     @property
     def cache_hit_rate(self) -> float | None:
@@ -117,7 +143,8 @@ class RewardClient:
         self.close()
 
     def close(self) -> None:
-        self._http.close()
+        for replica in self._replicas:
+            replica.close()
 
     # --- cosines and embeddings ---------------------------------------------------------------------------------
 
@@ -159,7 +186,9 @@ class RewardClient:
         """Register a spec and return the service's record of it: the id and the spec as stored (with the serving
         model filled in)."""
         body = as_spec(spec).model_dump(exclude_none=True)
-        return SpecRecord.model_validate_json(self._post("/v1/specs", body, ok=(200, 201)))
+        record = SpecRecord.model_validate_json(self._post("/v1/specs", body, ok=(200, 201)))
+        self._held[record.id] = record.spec
+        return record
 
     def spec(self, spec_id: str) -> RewardSpec:
         return SpecRecord.model_validate_json(self._get(f"/v1/specs/{spec_id}")).spec
@@ -241,12 +270,15 @@ class RewardClient:
     def _request(self, method: str, path: str, body: dict[str, Any] | None, ok: tuple[int, ...]) -> bytes:
         deadline = time.monotonic() + self.retry_for_s
         delay = 0.1
+        failed_in_a_row = 0  # replicas that failed this request since the last pause
+        registered_again = 0
         while True:
             answered_late = False
             try:
                 # json.dumps keeps NaN as NaN (httpx's json= refuses it): the service answers which row it is in
                 content = json.dumps(body).encode() if body is not None else None
-                response = self._http.request(method, path, content=content, headers=JSON if body is not None else None)
+                headers = JSON if body is not None else None
+                response = self._replicas[self._current].request(method, path, content=content, headers=headers)
             except httpx.ReadTimeout:
                 # it took the request and is still at it: a retry joins the same work (the embedder shares texts in
                 # flight), so the cure is a longer timeout, not a running embedder
@@ -257,26 +289,61 @@ class RewardClient:
             else:
                 if response.status_code in ok:
                     return response.content
+                if registered_again <= len(self.urls) and self._register_again(path, response):
+                    registered_again += 1
+                    continue
                 if response.status_code not in (429, 503):
                     raise RewardRequestError(
                         f"embedder at {self.url} refused {path}: {response.status_code} {response.text[:500]}",
                         status=response.status_code,
                     )
                 problem = f"HTTP {response.status_code}: {response.text[:200]}"
+            failed_in_a_row += 1
+            if len(self.urls) > 1:
+                failed = self.url
+                self._current = (self._current + 1) % len(self.urls)
+                self.failovers += 1
+                log.warning("embedder at %s not answering (%s); trying %s", failed, problem, self.url)
+                if failed_in_a_row < len(self.urls):
+                    continue  # the next replica at once; a pause only once every one has failed
+            failed_in_a_row = 0
             if time.monotonic() + delay > deadline:
+                where = f"at {self.url}" if len(self.urls) == 1 else f"(any of {', '.join(self.urls)})"
                 if answered_late:
                     raise EmbedderUnavailableError(
-                        f"embedder at {self.url} took {path} but gave no answer within {self.timeout_s:g}s, for "
+                        f"embedder {where} took {path} but gave no answer within {self.timeout_s:g}s, for "
                         f"{self.retry_for_s:.0f}s of tries: a large request on a slow CPU needs a longer timeout_s "
                         "(RewardClient(timeout_s=...), or the config's embedder timeout_s)"
                     )
                 raise EmbedderUnavailableError(
-                    f"embedder at {self.url} unavailable for {self.retry_for_s:.0f}s (last: {problem}); "
+                    f"embedder {where} unavailable for {self.retry_for_s:.0f}s (last: {problem}); "
                     "is it running? (linguafluid embedder)"
                 )
             log.warning("embedder not answering (%s); retrying in %.1fs", problem, delay)
             time.sleep(delay)
             delay = min(delay * 2, 5.0)
+
+    def _register_again(self, path: str, response: httpx.Response) -> bool:
+        """Whether `response` was a replica not knowing a spec this client registered, now registered there again
+        from the content held (the same id: ids are content hashes), so that the request can be sent again."""
+        spec_id = path.removeprefix("/v1/specs/").split("/")[0].split("?")[0] if path.startswith("/v1/specs/") else ""
+        if response.status_code != 404 or spec_id not in self._held:
+            return False
+        try:
+            code = response.json()["error"]["type"]
+        except (ValueError, KeyError, TypeError):
+            return False
+        if code != "spec_not_found":
+            return False
+        log.info("embedder at %s does not know spec %s; registering it there again", self.url, spec_id)
+        body = self._held[spec_id].model_dump(exclude_none=True)
+        record = SpecRecord.model_validate_json(self._post("/v1/specs", body, ok=(200, 201)))
+        if record.id != spec_id:
+            raise RewardRequestError(
+                f"embedder at {self.url} registers spec {spec_id} as {record.id}: the replicas differ (their "
+                "models or versions), so their rewards would too"
+            )
+        return True
 
 
 def _rows(observations: Sequence[Sequence[float]] | np.ndarray) -> list[list[float]]:
