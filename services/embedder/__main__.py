@@ -21,7 +21,10 @@ NO_FLAG = frozenset({"api_key"})  # secrets: the environment or a file only, nev
 
 
 def parse_settings(argv: list[str] | None = None) -> EmbedderSettings:
-    parser = argparse.ArgumentParser(prog="python -m linguafluid.embedder", description=__doc__.splitlines()[0])
+    # no abbreviations: `--api-key` must not pass for `--api-keys-file` (there is no flag that takes a key)
+    parser = argparse.ArgumentParser(
+        prog="python -m linguafluid.embedder", description=__doc__.splitlines()[0], allow_abbrev=False
+    )
     for name, field in EmbedderSettings.model_fields.items():
         if name in NO_FLAG:
             continue
@@ -57,7 +60,8 @@ def main(argv: list[str] | None = None) -> None:
         app = create_app(settings)
     except StoreOpenError as error:  # a setting to fix, not a crash to read: one line, and exit status 1
         raise SystemExit(f"linguafluid embedder: {error}") from None
-    access = "an API key required" if settings.api_key else "no API key: open to whoever reaches it"
+    keys = len(settings.api_keys())
+    access = f"an API key required ({keys} known)" if keys else "no API key: open to whoever reaches it"
     logging.getLogger("linguafluid.embedder").info("serving %s:%d (%s)", settings.host, settings.port, access)
     serve(app, settings.host, settings.port, log_level="info", access_log=False)
 

@@ -65,6 +65,6 @@ def create_app(
     app.include_router(ops.router)
     app.add_middleware(ClientIdentity)  # innermost: the routes and the micro-batcher see who is asking
     app.add_middleware(BodySizeLimit, max_bytes=settings.max_body_bytes)
-    app.add_middleware(ApiKeyCheck, api_key=settings.api_key)  # before the body limit: no key, no body read
+    app.add_middleware(ApiKeyCheck, api_keys=settings.api_keys())  # before the body limit: no key, no body read
     app.add_middleware(RequestMetrics, metrics=state.metrics)
     return app

@@ -4,9 +4,12 @@ A batch starts when the first text arrives and closes when it holds `max_batch` 
 while a forward pass runs, new texts pile up and form the next batch, so load itself grows the batches. Identical
 texts waiting or in flight share one computation.
 
-Waiting texts queue per request, and a batch takes one text from each waiting request in turn: a request of 1,024
-texts holds up a concurrent request of two by at most the batch in flight. (HTTP/1.1 carries one request at a time
-per connection, so this is fairness between connections too.)
+Waiting texts queue per client (its API key, else its address: `clients.py`) and, within a client, per request. A
+batch takes one text from each waiting client in turn, and within a client from each of its requests in turn: a
+request of 1,024 texts holds up a concurrent request of two by at most the batch in flight, and two clients with
+many large requests each hold up a third by no more (per request alone, they would take all but one text of every
+batch). A batch also stops at `max_batch_chars` padded characters (its texts times its longest), so the batch in
+flight is bounded in time as well as in texts: long texts make small batches.
 
 A forward pass that fails is split in halves and each half tried again, down to single texts: only the text that
 fails fails, and every other request in its batch gets its vectors.
@@ -39,13 +42,16 @@ class MicroBatcher(Generic[Result]):
         max_batch: int,
         max_wait_s: float,
         max_queue: int,
+        max_batch_chars: int | None = None,
     ) -> None:
         self._compute = compute
         self._executor = executor
         self.max_batch = max_batch
+        self.max_batch_chars = max_batch_chars
         self.max_wait_s = max_wait_s
         self.max_queue = max_queue
-        self._waiting: dict[int, deque[str]] = {}  # request -> its texts in arrival order; requests in turn
+        # client -> (request -> its texts in arrival order): clients in turn, and each client's requests in turn
+        self._waiting: dict[str, dict[int, deque[str]]] = {}
         self._requests = count()
         self._count = 0  # texts waiting, all clients
         self._futures: dict[str, asyncio.Future[Result]] = {}  # waiting or in flight
@@ -59,14 +65,26 @@ class MicroBatcher(Generic[Result]):
         return self._count
 
     def _take(self, size: int) -> list[str]:
-        """Up to `size` waiting texts, one from each request in turn (a request served goes to the back)."""
+        """Up to `size` waiting texts (and at most `max_batch_chars` padded characters, one text at least): one
+        from each client in turn, each client's from its requests in turn; a client or request served goes to the
+        back. A text that would overflow the characters waits at the front for the next batch."""
         batch: list[str] = []
+        longest = 0
         while len(batch) < size and self._waiting:
-            request = next(iter(self._waiting))
-            queue = self._waiting.pop(request)
-            batch.append(queue.popleft())
+            client, requests = next(iter(self._waiting.items()))
+            request, queue = next(iter(requests.items()))
+            padded = max(longest, len(queue[0])) * (len(batch) + 1)
+            if batch and self.max_batch_chars is not None and padded > self.max_batch_chars:
+                break
+            text = queue.popleft()
+            batch.append(text)
+            longest = max(longest, len(text))
+            del requests[request]
             if queue:
-                self._waiting[request] = queue
+                requests[request] = queue
+            del self._waiting[client]
+            if requests:
+                self._waiting[client] = requests
         self._count -= len(batch)
         return batch
 
@@ -103,7 +121,9 @@ class MicroBatcher(Generic[Result]):
             if not future.done():
                 future.set_exception(RuntimeError("the embedder is shutting down"))
 
-    async def submit(self, texts: list[str]) -> list[Result]:
+    async def submit(self, texts: list[str], client: str = "") -> list[Result]:
+        """The results of `texts`, computed in batches shared with other requests; `client` takes turns with the
+        other clients waiting."""
         loop = asyncio.get_running_loop()
         new = [text for text in dict.fromkeys(texts) if text not in self._futures]
         if self._count + len(new) > self.max_queue:
@@ -111,7 +131,7 @@ class MicroBatcher(Generic[Result]):
         for text in new:
             self._futures[text] = loop.create_future()
         if new:
-            self._waiting[next(self._requests)] = deque(new)
+            self._waiting.setdefault(client, {})[next(self._requests)] = deque(new)
             self._count += len(new)
             self._arrived.set()
         futures = [self._futures[text] for text in texts]

@@ -1,21 +1,22 @@
-"""Who is asking, for `cached` flags that tell a client only about texts it asked for itself: another client's
-requests stay private. A client is its API key where the request carries one, else its address."""
+"""Who is asking: a client is its API key where the request carries one (`LF_EMBEDDER_API_KEYS_FILE` gives each
+client a key of its own), else its address. The routes read it (`client_of`) and hand it to the core explicitly:
+the micro-batcher serves clients in turn, the spec registry counts each one's specs, and `cached` flags tell a
+client only about texts it asked for itself (another client's requests stay private)."""
 
 from __future__ import annotations
 
 import hashlib
 from collections import OrderedDict
-from contextvars import ContextVar
 
+from starlette.requests import Request
 from starlette.types import ASGIApp, Receive, Scope, Send
 
-# "key:<digest>" or "host:<address>" of the request ("" outside a request: tests, warm-up)
-CURRENT_CLIENT: ContextVar[str] = ContextVar("linguafluid_embedder_client", default="")
+ANONYMOUS = ""  # the client of work that no request asked for (warm-up, tests of the core)
 
 
 class ClientIdentity:
-    """Pure-ASGI: sets CURRENT_CLIENT for the request, from its bearer token (hashed: the key itself is never
-    kept) or, without one, its peer's host."""
+    """Pure-ASGI: records the request's client in its scope state ("key:<digest>" from its bearer token, hashed:
+    the key itself is never kept; or "host:<address>" without one)."""
 
     def __init__(self, app: ASGIApp) -> None:
         self.app = app
@@ -24,10 +25,16 @@ class ClientIdentity:
         if scope["type"] == "http":
             token = next((value for name, value in scope["headers"] if name == b"authorization"), b"")
             if token:
-                CURRENT_CLIENT.set("key:" + hashlib.sha256(token).hexdigest()[:16])
+                client = "key:" + hashlib.sha256(token).hexdigest()[:16]
             else:
-                CURRENT_CLIENT.set("host:" + str((scope.get("client") or ("",))[0]))
+                client = "host:" + str((scope.get("client") or ("",))[0])
+            scope.setdefault("state", {})["client"] = client
         await self.app(scope, receive, send)
+
+
+def client_of(request: Request) -> str:
+    """The client ClientIdentity recorded for a request."""
+    return str(getattr(request.state, "client", ANONYMOUS))
 
 
 class SeenTexts:

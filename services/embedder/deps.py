@@ -93,10 +93,10 @@ def _is_unicode(text: str) -> bool:
     return True
 
 
-async def embed_texts(runtime: ModelRuntime, texts: list[str]) -> tuple[np.ndarray, list[bool]]:
-    """`runtime.embed`, with overload and encoder failures turned into honest HTTP errors."""
+async def embed_texts(runtime: ModelRuntime, texts: list[str], client: str) -> tuple[np.ndarray, list[bool]]:
+    """`runtime.embed` for `client`, with overload and encoder failures turned into honest HTTP errors."""
     try:
-        return await runtime.embed(texts)
+        return await runtime.embed(texts, client)
     except QueueFullError as error:
         raise ApiError(429, "overloaded", str(error), headers={"Retry-After": "1"}) from error
     except Exception as error:
@@ -105,13 +105,13 @@ async def embed_texts(runtime: ModelRuntime, texts: list[str]) -> tuple[np.ndarr
 
 
 async def transform_rewards(
-    runtime: ModelRuntime, goal: str, sentences: list[str], transform: RewardTransform
+    runtime: ModelRuntime, goal: str, sentences: list[str], transform: RewardTransform, client: str
 ) -> tuple[np.ndarray, list[bool]]:
     """The transform's reward of each sentence, and whether its vector came from a cache. One pass embeds the
     goal, the transform's anchors and each distinct sentence once (their vectors are cached like any text)."""
     distinct = list(dict.fromkeys(sentences))
     head = 1 + len(transform.anchors)
-    vectors, cached = await embed_texts(runtime, [goal, *transform.anchors, *distinct])
+    vectors, cached = await embed_texts(runtime, [goal, *transform.anchors, *distinct], client)
     try:
         scores = transform.apply(vectors[0], vectors[1:head], vectors[head:])
     except TransformError as error:

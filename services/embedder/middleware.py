@@ -50,21 +50,25 @@ OPEN_PATHS = frozenset({"/health", "/ready"})  # the probes an orchestrator call
 
 
 class ApiKeyCheck:
-    """With a key set, every path but the probes needs `Authorization: Bearer <key>`: the API, the spec routes,
-    /metrics and the docs alike. Checked before anything reads the body, so a request without the key learns
+    """With keys set, every path but the probes needs `Authorization: Bearer <one of them>`: the API, the spec
+    routes, /metrics and the docs alike. Checked before anything reads the body, so a request without a key learns
     nothing from how its body would have been parsed."""
 
-    def __init__(self, app: ASGIApp, api_key: str | None) -> None:
+    def __init__(self, app: ASGIApp, api_keys: list[str]) -> None:
         self.app = app
-        self.expected = api_key.encode() if api_key else None
+        self.expected = [key.encode() for key in api_keys]
+
+    def _known(self, token: bytes) -> bool:
+        # every key compared, in constant time each: how long a refusal takes says nothing of which key is near
+        return sum(hmac.compare_digest(token, key) for key in self.expected) > 0
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
-        if self.expected is None or scope["type"] != "http" or scope["path"] in OPEN_PATHS:
+        if not self.expected or scope["type"] != "http" or scope["path"] in OPEN_PATHS:
             await self.app(scope, receive, send)
             return
         header = next((value for name, value in scope["headers"] if name == b"authorization"), b"")
         scheme, _, token = header.partition(b" ")
-        if scheme.lower() != b"bearer" or not hmac.compare_digest(token.strip(), self.expected):
+        if scheme.lower() != b"bearer" or not self._known(token.strip()):
             challenge = [(b"www-authenticate", b"Bearer")]
             await _send_error(send, 401, "unauthorized", "missing or wrong API key", challenge)
             return

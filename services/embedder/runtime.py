@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 from linguafluid.embedder.batching import MicroBatcher
 from linguafluid.embedder.cache import EmbeddingLRU, PersistentEmbeddingStore, StoreHealth
-from linguafluid.embedder.clients import CURRENT_CLIENT, SeenTexts
+from linguafluid.embedder.clients import ANONYMOUS, SeenTexts
 from linguafluid.embedder.encoder import SentenceEncoder
 from linguafluid.embedder.metrics import EmbedderMetrics
 
@@ -34,6 +34,7 @@ class ModelRuntime:
         metrics: EmbedderMetrics,
         executor: Executor,
         max_batch: int,
+        max_batch_chars: int,
         max_wait_s: float,
         max_queue: int,
     ) -> None:
@@ -46,7 +47,12 @@ class ModelRuntime:
         self._metrics = metrics
         self._seen = SeenTexts()
         self.batcher: MicroBatcher[_Computed] = MicroBatcher(
-            self._compute, executor=executor, max_batch=max_batch, max_wait_s=max_wait_s, max_queue=max_queue
+            self._compute,
+            executor=executor,
+            max_batch=max_batch,
+            max_batch_chars=max_batch_chars,
+            max_wait_s=max_wait_s,
+            max_queue=max_queue,
         )
 
     @property
@@ -58,9 +64,9 @@ class ModelRuntime:
         """fp32 or bf16: what computes this model's vectors (compiled or not)."""
         return self.encoder.info.dtype.split("+")[0]
 
-    async def embed(self, texts: list[str]) -> tuple[np.ndarray, list[bool]]:
-        """Unit vectors for `texts` (one row each) and, per text, whether it came from a cache and this client
-        (`clients.CURRENT_CLIENT`) had asked for it before: a flag says nothing about other clients' requests."""
+    async def embed(self, texts: list[str], client: str = ANONYMOUS) -> tuple[np.ndarray, list[bool]]:
+        """Unit vectors for `texts` (one row each) and, per text, whether it came from a cache and `client` had
+        asked for it before: a flag says nothing about other clients' requests. Clients take turns at the encoder."""
         vectors: list[np.ndarray | None] = [self._lru.get(self.cache_key, text) for text in texts]
         cached = [vector is not None for vector in vectors]
         missing = [text for text, vector in zip(texts, vectors, strict=True) if vector is None]
@@ -69,7 +75,7 @@ class ModelRuntime:
             self._metrics.cache_hits.labels(self.name, "memory").inc(hits)
         if missing:
             self._metrics.queue_depth.labels(self.name).set(self.batcher.depth + len(missing))
-            computed = dict(zip(missing, await self.batcher.submit(missing), strict=True))
+            computed = dict(zip(missing, await self.batcher.submit(missing, client), strict=True))
             self._metrics.queue_depth.labels(self.name).set(self.batcher.depth)
             for index, text in enumerate(texts):
                 if vectors[index] is None:
@@ -78,7 +84,7 @@ class ModelRuntime:
                     cached[index] = result.from_disk
                     self._lru.put(self.cache_key, text, result.vector)
             self._metrics.cache_entries.labels(self.name).set(len(self._lru))
-        asked_before = self._seen.mark(CURRENT_CLIENT.get(), texts)
+        asked_before = self._seen.mark(client, texts)
         return np.stack(vectors), [c and b for c, b in zip(cached, asked_before, strict=True)]  # type: ignore[arg-type]
 
     def _compute(self, texts: list[str]) -> list[_Computed]:

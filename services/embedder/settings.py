@@ -30,6 +30,8 @@ class EmbedderSettings(BaseSettings):
     # when set, API endpoints require `Authorization: Bearer <key>`; LF_EMBEDDER_API_KEY, or the file that
     # LF_EMBEDDER_API_KEY_FILE names (compose's secrets)
     api_key: str | None = Field(default_factory=lambda: read_secret("LF_EMBEDDER_API_KEY"))
+    # a key per client, one per line ('#' starts a comment): each is a client of its own for fairness and quotas
+    api_keys_file: Path | None = None
     allow_open: bool = Field(default=False, description="serve a non-loopback address without an API key")
 
     max_texts: int = Field(default=1024, ge=1)
@@ -38,6 +40,9 @@ class EmbedderSettings(BaseSettings):
     max_queue: int = Field(default=8192, ge=1, description="texts waiting for the encoder before 429")
 
     max_batch: int = Field(default=64, ge=1)
+    # a forward pass costs about its texts times the longest one (padding): a batch stops at this many padded
+    # characters, so that long texts make smaller batches and a short request waits behind a bounded pass
+    max_batch_chars: int = Field(default=32_768, ge=1, description="texts x longest text per batch, in characters")
     max_wait_ms: float = Field(default=2.0, ge=0)
 
     cache_bytes: int = Field(default=512 * 1024 * 1024, ge=0)
@@ -47,6 +52,7 @@ class EmbedderSettings(BaseSettings):
     # Registered reward specs, one JSON file each: default <cache_dir>/specs, else ~/.cache/linguafluid/specs.
     spec_dir: Path | None = None
     max_specs: int = Field(default=10_000, ge=1, description="registered specs before 507")
+    max_specs_per_client: int = Field(default=1_000, ge=1, description="specs one client (API key) may register")
 
     def spec_directory(self) -> Path:
         if self.spec_dir is not None:
@@ -58,7 +64,25 @@ class EmbedderSettings(BaseSettings):
     @property
     def open_to_the_network(self) -> bool:
         """Whether it would serve beyond this machine with no key: refused at start unless `allow_open`."""
-        return not self.api_key and not is_loopback(self.host)
+        return not self.api_keys() and not is_loopback(self.host)
+
+    def api_keys(self) -> list[str]:
+        """Every key a request may carry: `api_key`, and each line of `api_keys_file`."""
+        keys = [self.api_key] if self.api_key else []
+        if self.api_keys_file is not None:
+            try:
+                lines = self.api_keys_file.read_text().splitlines()
+            except OSError as error:
+                raise ValueError(f"LF_EMBEDDER_API_KEYS_FILE={self.api_keys_file}: {error.strerror}") from None
+            keys += [line.strip() for line in lines if line.strip() and not line.lstrip().startswith("#")]
+        return keys
+
+    @field_validator("api_keys_file")
+    @classmethod
+    def _readable_keys_file(cls, value: Path | None) -> Path | None:
+        if value is not None and not value.is_file():
+            raise ValueError(f"{value}: no such file (one API key per line)")
+        return value
 
     @field_validator("models")
     @classmethod

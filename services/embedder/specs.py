@@ -3,6 +3,10 @@
 A spec is stored as registered (canonical, with the serving model filled in), written to a temporary file and
 renamed into place, so a crash mid-write leaves either the whole spec or none. Its built template and transform are
 kept beside it in memory: a request never recompiles a template.
+
+Each spec counts against the client that registered it first (`<id>.owner` beside it holds that client's
+digest): one client may hold at most `max_per_client`, so no one key fills the registry for everyone. Registering
+a spec that is already there costs nothing.
 """
 
 from __future__ import annotations
@@ -25,6 +29,10 @@ class RegistryFullError(RuntimeError):
     pass
 
 
+class QuotaExceededError(RegistryFullError):
+    """The client holds its limit of specs."""
+
+
 @dataclass(frozen=True)
 class RegisteredSpec:
     id: str
@@ -38,10 +46,12 @@ class RegisteredSpec:
 
 
 class SpecRegistry:
-    def __init__(self, directory: Path, max_specs: int) -> None:
+    def __init__(self, directory: Path, max_specs: int, max_per_client: int | None = None) -> None:
         self.directory = directory
         self.max_specs = max_specs
+        self.max_per_client = max_per_client
         self._specs: dict[str, RegisteredSpec] = {}
+        self._owners: dict[str, str] = {}  # spec id -> the client that registered it first
         self._lock = threading.Lock()
         self._load()
 
@@ -58,6 +68,9 @@ class SpecRegistry:
                 log.warning("skipping spec %s: its content hashes to %s", path, entry.id)
                 continue
             self._specs[entry.id] = entry
+            owner = path.with_suffix(".owner")
+            if owner.is_file():
+                self._owners[entry.id] = owner.read_text().strip()
         log.info("%d reward specs loaded from %s", len(self._specs), self.directory)
 
     def get(self, spec_id: str) -> RegisteredSpec | None:
@@ -66,18 +79,31 @@ class SpecRegistry:
     def all(self) -> list[RegisteredSpec]:
         return list(self._specs.values())
 
-    def add(self, spec: RewardSpec) -> tuple[RegisteredSpec, bool]:
-        """(the registered spec, whether it is new). Raises RegistryFullError, or OSError if it cannot be stored."""
+    def held_by(self, client: str) -> int:
+        return sum(owner == client for owner in self._owners.values())
+
+    def add(self, spec: RewardSpec, client: str = "") -> tuple[RegisteredSpec, bool]:
+        """(the registered spec, whether it is new), a new one counted against `client`. Raises RegistryFullError
+        (QuotaExceededError for the client's own limit), or OSError if it cannot be stored."""
         entry = RegisteredSpec.of(spec)
         with self._lock:
             if entry.id in self._specs:
                 return self._specs[entry.id], False
             if len(self._specs) >= self.max_specs:
                 raise RegistryFullError(f"the registry holds its limit of {self.max_specs} specs")
+            if client and self.max_per_client is not None and self.held_by(client) >= self.max_per_client:
+                raise QuotaExceededError(f"this client holds its limit of {self.max_per_client} specs")
             self.directory.mkdir(parents=True, exist_ok=True)
             path = self.directory / f"{entry.id}.json"
-            temporary = path.with_suffix(f".{os.getpid()}.tmp")
-            temporary.write_text(spec.model_dump_json(indent=2))
-            temporary.replace(path)
+            if client:  # the owner first: a spec file is never left without the count it belongs to
+                _write_atomically(path.with_suffix(".owner"), client)
+                self._owners[entry.id] = client
+            _write_atomically(path, spec.model_dump_json(indent=2))
             self._specs[entry.id] = entry
         return entry, True
+
+
+def _write_atomically(path: Path, text: str) -> None:
+    temporary = path.with_suffix(f"{path.suffix}.{os.getpid()}.tmp")
+    temporary.write_text(text)
+    temporary.replace(path)

@@ -43,7 +43,7 @@ class EmbedderState:
         self.store = (
             PersistentEmbeddingStore(settings.cache_dir, settings.disk_cache_bytes) if settings.cache_dir else None
         )
-        self.specs = SpecRegistry(settings.spec_directory(), settings.max_specs)
+        self.specs = SpecRegistry(settings.spec_directory(), settings.max_specs, settings.max_specs_per_client)
         self._encoder_factory = encoder_factory
 
     def load_encoders(self) -> list[SentenceEncoder]:
@@ -77,6 +77,7 @@ class EmbedderState:
                 metrics=self.metrics,
                 executor=self.executor,
                 max_batch=self.settings.max_batch,
+                max_batch_chars=self.settings.max_batch_chars,
                 max_wait_s=self.settings.max_wait_ms / 1000,
                 max_queue=self.settings.max_queue,
             )

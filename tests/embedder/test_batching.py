@@ -165,3 +165,42 @@ def test_a_small_request_waits_for_at_most_the_batch_in_flight() -> None:
     carrying = [i for i, batch in enumerate(compute.batches) if "small 0" in batch]
     assert carrying == [1], [len(b) for b in compute.batches]  # the second batch, mixed with the big request's
     assert "small 1" in compute.batches[1] and len(compute.batches[1]) == 64
+
+
+def test_clients_take_turns_however_many_requests_each_sends() -> None:
+    """Two heavy clients with 8 requests of 64 texts in flight each, and a third with one request of 8 texts: every
+    batch is shared out by client (about a third each), not by request (where the third would get 1 text in 17).
+    The third's texts all ride in the first batch after they arrive."""
+    compute = RecordingCompute(delay=0.02)
+
+    async def scenario(batcher):  # type: ignore[no-untyped-def]
+        heavy = [
+            asyncio.ensure_future(batcher.submit([f"{client} {r}-{i}" for i in range(64)], client))
+            for client in ("heavy-a", "heavy-b")
+            for r in range(8)
+        ]
+        await asyncio.sleep(0.005)  # the first batch is in flight
+        light = await batcher.submit([f"light {i}" for i in range(8)], "light")
+        await asyncio.gather(*heavy)
+        return light
+
+    assert run_with_batcher(compute, scenario, max_batch=24, max_queue=2000) == [f"LIGHT {i}" for i in range(8)]
+    carrying = [i for i, batch in enumerate(compute.batches) if any(t.startswith("light") for t in batch)]
+    assert carrying == [1], [len(b) for b in compute.batches]
+    shares = [sum(t.startswith(client) for t in compute.batches[1]) for client in ("heavy-a", "heavy-b", "light")]
+    assert shares == [8, 8, 8], shares
+
+
+def test_long_texts_make_smaller_batches() -> None:
+    """At most max_batch_chars padded characters a pass (texts x the longest): 2,000-character texts go 4 at a
+    time under 8,192; short ones still fill max_batch; a text longer than the budget goes alone."""
+    compute = RecordingCompute()
+
+    async def scenario(batcher):  # type: ignore[no-untyped-def]
+        await batcher.submit(["x" * 1990 + f"{i:04d}" + "y" * 6 for i in range(12)])
+        await batcher.submit([f"short {i:03d}" for i in range(128)])
+        await batcher.submit(["z" * 9000, "a short one"])
+
+    run_with_batcher(compute, scenario, max_batch=64, max_batch_chars=8192)
+    sizes = [len(batch) for batch in compute.batches]
+    assert sizes == [4, 4, 4, 64, 64, 1, 1], sizes

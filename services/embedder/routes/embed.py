@@ -7,6 +7,7 @@ import base64
 
 import numpy as np
 from fastapi import APIRouter, Request, Response
+from linguafluid.embedder.clients import client_of
 from linguafluid.embedder.deps import ERROR_RESPONSES, check_texts, embed_texts, get_runtime, get_state
 from linguafluid.embedder.errors import ApiError
 from linguafluid.proto.rest import (
@@ -26,7 +27,7 @@ async def embed(body: EmbedRequest, request: Request) -> Response:
     state = get_state(request)
     runtime = get_runtime(state, body.model)
     check_texts(state, body.texts, "texts")
-    vectors, _ = await embed_texts(runtime, body.texts)
+    vectors, _ = await embed_texts(runtime, body.texts, client_of(request))
     answer = EmbedResponse.model_construct(model=runtime.name, dim=runtime.dim, embeddings=vectors.tolist())
     return Response(answer.model_dump_json(), media_type="application/json")
 
@@ -52,7 +53,7 @@ async def openai_embeddings(body: OpenAIEmbeddingsRequest, request: Request) -> 
             "invalid_request",
             f"dimensions: at most {runtime.dim} for model {runtime.name}",
         )
-    vectors, _ = await embed_texts(runtime, texts)
+    vectors, _ = await embed_texts(runtime, texts, client_of(request))
     if body.dimensions is not None and body.dimensions < runtime.dim:
         vectors = shorten(vectors, body.dimensions)
     # The tokenizer is not safe to share across threads: count tokens on the encoder thread.

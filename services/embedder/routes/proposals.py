@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 from fastapi import APIRouter, Depends, Request, Response
+from linguafluid.embedder.clients import client_of
 from linguafluid.embedder.deps import (
     ERROR_RESPONSES,
     check_texts,
@@ -60,7 +61,8 @@ async def propose(
     for candidate in proposals.candidates:
         distinct = candidate.sentences
         check_texts(state, distinct, "sentences")
-        scores, _ = await transform_rewards(runtime, candidate.spec.goal, distinct, candidate.spec.transform.build())
+        transform = candidate.spec.transform.build()
+        scores, _ = await transform_rewards(runtime, candidate.spec.goal, distinct, transform, client_of(request))
         by_sentence = dict(zip(distinct, scores.tolist(), strict=True))
         rewards.append(np.array([by_sentence[d] for d in candidate.descriptions]))
     ranked = rank(proposals, rewards)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from fastapi import APIRouter, Request, Response
+from linguafluid.embedder.clients import client_of
 from linguafluid.embedder.deps import (
     ERROR_RESPONSES,
     check_texts,
@@ -24,7 +25,7 @@ async def reward(body: RewardRequest, request: Request) -> Response:
     check_texts(state, [body.goal], "goal")
     check_texts(state, list(transform.anchors), "transform")
     check_texts(state, body.descriptions, "descriptions")
-    rewards, cached = await transform_rewards(runtime, body.goal, body.descriptions, transform)
+    rewards, cached = await transform_rewards(runtime, body.goal, body.descriptions, transform, client_of(request))
     answer = RewardResponse.model_construct(
         model=runtime.name, precision=runtime.precision, rewards=rewards.tolist(), cached=cached
     )

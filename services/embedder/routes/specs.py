@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 from fastapi import APIRouter, Depends, Path, Query, Request, Response
+from linguafluid.embedder.clients import client_of
 from linguafluid.embedder.deps import (
     ERROR_RESPONSES,
     check_texts,
@@ -26,7 +27,7 @@ from linguafluid.embedder.deps import (
 )
 from linguafluid.embedder.errors import ApiError
 from linguafluid.embedder.runtime import ModelRuntime
-from linguafluid.embedder.specs import RegisteredSpec, RegistryFullError
+from linguafluid.embedder.specs import QuotaExceededError, RegisteredSpec, RegistryFullError
 from linguafluid.embedder.state import EmbedderState
 from linguafluid.proto.rest import (
     ErrorResponse,
@@ -77,7 +78,9 @@ async def register_spec(body: RewardSpec, request: Request) -> Response:
     check_texts(state, list(transform.anchors), "transform")
     spec = body.model_copy(update={"model": runtime.name})  # the id pins the model that scores it
     try:
-        entry, new = state.specs.add(spec)
+        entry, new = state.specs.add(spec, client_of(request))
+    except QuotaExceededError as error:
+        raise ApiError(507, "quota_exceeded", str(error)) from error
     except RegistryFullError as error:
         raise ApiError(507, "registry_full", str(error)) from error
     except OSError as error:
@@ -110,9 +113,10 @@ async def get_spec(request: Request, spec_id: str = SpecId) -> Response:
 
 
 async def _score(
-    state: EmbedderState, entry: RegisteredSpec, body: SpecRewardsRequest
+    state: EmbedderState, entry: RegisteredSpec, body: SpecRewardsRequest, client: str
 ) -> tuple[ModelRuntime, np.ndarray, list[str]]:
-    """The spec's reward and sentence of each observation; 413/422 naming the row for what cannot be scored."""
+    """The spec's reward and sentence of each observation, for `client`; 413/422 naming the row for what cannot be
+    scored."""
     runtime = get_runtime(state, entry.spec.model)
     observations, infos = checked_states(state, body)
     try:
@@ -124,7 +128,7 @@ async def _score(
     except ApiError:
         check_texts(state, sentences, "sentences")
         raise
-    rewards, _ = await transform_rewards(runtime, entry.spec.goal, sentences, entry.transform)
+    rewards, _ = await transform_rewards(runtime, entry.spec.goal, sentences, entry.transform, client)
     return runtime, rewards, sentences
 
 
@@ -179,7 +183,7 @@ async def spec_rewards(
 ) -> Response:
     state = get_state(request)
     entry = _registered(state, spec_id)
-    runtime, rewards, sentences = await _score(state, entry, body)
+    runtime, rewards, sentences = await _score(state, entry, body, client_of(request))
     return _json(
         SpecRewardsResponse.model_construct(
             id=entry.id, model=runtime.name, precision=runtime.precision, rewards=rewards.tolist(), sentences=sentences
@@ -217,7 +221,7 @@ async def check_spec(
             raise ApiError(422, "invalid_request", f"{name}: {index} is not a sample (there are {rows})")
     if body.terminal is not None and len(body.terminal) != rows:
         raise ApiError(422, "invalid_request", f"terminal: {len(body.terminal)} flags for {rows} observations")
-    runtime, rewards, sentences = await _score(state, entry, body)
+    runtime, rewards, sentences = await _score(state, entry, body, client_of(request))
     terminal = np.asarray(body.terminal, dtype=bool) if body.terminal is not None else None
     judged = judge_samples(
         rewards,
