@@ -12,12 +12,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from linguafluid.client.reward_client import (
-    EmbedderUnavailableError,
-    RewardClient,
-    RewardRequestError,
-    ScoredStates,
-)
+from linguafluid.client.replicas import EmbedderUnavailableError, RewardRequestError
+from linguafluid.client.reward_client import RewardClient, ScoredStates
 from linguafluid.spec import RewardSpec
 
 __all__ = [

@@ -1,28 +1,26 @@
 """`RewardClient`: the embedder's HTTP API from Python, with the retries and chunking a training loop needs.
 
-Connection failures, 429 and 503 are retried with exponential back-off for up to `retry_for_s` seconds, then
-`EmbedderUnavailableError` says so; any other refusal raises `RewardRequestError` at once with the service's
-message. A reward is never made up: no zero stands in for an answer that did not come.
-
-Given several URLs (replicas of the embedder), a request that one cannot answer goes to the next at once, and the
-client stays with the one that answered. Specs live in each replica's own folder; their ids are content hashes, so
-a spec this client registered and a replica does not know is registered there again from the content the client
-holds, under the same id, and the request is sent again.
+Requests go through `linguafluid.client.replicas` (retries with back-off, failover between replicas, clear errors
+when the budget runs out). A reward is never made up: no zero stands in for an answer that did not come. Specs live
+in each replica's own folder; their ids are content hashes, so a spec this client registered and a replica does
+not know is registered there again from the content the client holds, under the same id, and the request is sent
+again.
 """
 
 from __future__ import annotations
 
-import json
 import logging
-import os
-import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import httpx
 import numpy as np
+from linguafluid.client.replicas import (
+    Replicas,
+    RewardRequestError,
+    replica_urls,
+)
 from linguafluid.proto.rest import (
     EmbedRequest,
     EmbedResponse,
@@ -40,21 +38,7 @@ from linguafluid.spec import RewardSpec, TransformSpec
 
 log = logging.getLogger("linguafluid.client")
 
-DEFAULT_URL = "http://127.0.0.1:8100"
-JSON = {"content-type": "application/json"}
 MAX_TEXTS_PER_REQUEST = 1024  # the embedder's default LF_EMBEDDER_MAX_TEXTS
-
-
-class EmbedderUnavailableError(RuntimeError):
-    """The embedder did not answer within the retry budget."""
-
-
-class RewardRequestError(RuntimeError):
-    """The embedder refused a request (bad input, unknown model or spec...): its status and message."""
-
-    def __init__(self, message: str, status: int | None = None) -> None:
-        super().__init__(message)
-        self.status = status
 
 
 @dataclass(frozen=True)
@@ -79,18 +63,6 @@ def as_spec(spec: RewardSpec | Mapping[str, Any] | str | Path) -> RewardSpec:
     return RewardSpec.from_file(spec)
 
 
-def replica_urls(url: str | Sequence[str] | None) -> list[str]:
-    """The embedder URLs a client may use, in order: a list, or one string with commas between replicas; default
-    $LF_EMBEDDER_URL (which may list several the same way), then http://127.0.0.1:8100."""
-    if url is None or url == "":
-        url = os.environ.get("LF_EMBEDDER_URL") or DEFAULT_URL
-    parts = url.split(",") if isinstance(url, str) else list(url)
-    urls = list(dict.fromkeys(part.strip().rstrip("/") for part in parts if part.strip()))
-    if not urls:
-        raise ValueError(f"no embedder URL in {url!r}")
-    return urls
-
-
 class RewardClient:
     """Sync client of the embedder: `/reward`, `/embed` and the reward-spec routes under `/v1/specs`.
 
@@ -109,17 +81,19 @@ class RewardClient:
         retry_for_s: float = 60.0,
         max_texts: int = MAX_TEXTS_PER_REQUEST,
     ) -> None:
-        self.urls = replica_urls(url)
         api_key = api_key if api_key is not None else read_secret("LF_EMBEDDER_API_KEY")
-        headers = {"Authorization": f"Bearer {api_key}"} if api_key else {}
+        self._transport = Replicas(
+            replica_urls(url),
+            api_key=api_key,
+            timeout_s=timeout_s,
+            retry_for_s=retry_for_s,
+            on_unknown_spec=self._register_again,
+        )
         self.model = model
         self.retry_for_s = retry_for_s
         self.timeout_s = timeout_s
         self.max_texts = max_texts
-        self._replicas = [httpx.Client(base_url=u, timeout=timeout_s, headers=headers) for u in self.urls]
-        self._current = 0  # the replica requests go to, until it fails to answer one
         self._held: dict[str, RewardSpec] = {}  # specs registered by this client, by id, as the service stored them
-        self.failovers = 0  # requests moved to another replica
         self.served_model: str | None = None  # the model the embedder answered with
         self.precision: str | None = None  # and the precision it ran at
         self.calls = 0
@@ -127,9 +101,19 @@ class RewardClient:
         self.cached = 0
 
     @property
+    def urls(self) -> list[str]:
+        """Every replica's URL, in order."""
+        return self._transport.urls
+
+    @property
     def url(self) -> str:
         """The replica requests go to now."""
-        return self.urls[self._current]
+        return self._transport.url
+
+    @property
+    def failovers(self) -> int:
+        """Requests moved to another replica so far."""
+        return self._transport.failovers
 
     @property
     def cache_hit_rate(self) -> float | None:
@@ -143,8 +127,7 @@ class RewardClient:
         self.close()
 
     def close(self) -> None:
-        for replica in self._replicas:
-            replica.close()
+        self._transport.close()
 
     # --- cosines and embeddings ---------------------------------------------------------------------------------
 
@@ -268,72 +251,12 @@ class RewardClient:
         return self._request("POST", path, body, ok)
 
     def _request(self, method: str, path: str, body: dict[str, Any] | None, ok: tuple[int, ...]) -> bytes:
-        deadline = time.monotonic() + self.retry_for_s
-        delay = 0.1
-        failed_in_a_row = 0  # replicas that failed this request since the last pause
-        registered_again = 0
-        while True:
-            answered_late = False
-            try:
-                # json.dumps keeps NaN as NaN (httpx's json= refuses it): the service answers which row it is in
-                content = json.dumps(body).encode() if body is not None else None
-                headers = JSON if body is not None else None
-                response = self._replicas[self._current].request(method, path, content=content, headers=headers)
-            except httpx.ReadTimeout:
-                # it took the request and is still at it: a retry joins the same work (the embedder shares texts in
-                # flight), so the cure is a longer timeout, not a running embedder
-                answered_late = True
-                problem = f"no answer within {self.timeout_s:g}s"
-            except httpx.TransportError as error:
-                problem = f"{type(error).__name__}: {error}"
-            else:
-                if response.status_code in ok:
-                    return response.content
-                if registered_again <= len(self.urls) and self._register_again(path, response):
-                    registered_again += 1
-                    continue
-                if response.status_code not in (429, 503):
-                    raise RewardRequestError(
-                        f"embedder at {self.url} refused {path}: {response.status_code} {response.text[:500]}",
-                        status=response.status_code,
-                    )
-                problem = f"HTTP {response.status_code}: {response.text[:200]}"
-            failed_in_a_row += 1
-            if len(self.urls) > 1:
-                failed = self.url
-                self._current = (self._current + 1) % len(self.urls)
-                self.failovers += 1
-                log.warning("embedder at %s not answering (%s); trying %s", failed, problem, self.url)
-                if failed_in_a_row < len(self.urls):
-                    continue  # the next replica at once; a pause only once every one has failed
-            failed_in_a_row = 0
-            if time.monotonic() + delay > deadline:
-                where = f"at {self.url}" if len(self.urls) == 1 else f"(any of {', '.join(self.urls)})"
-                if answered_late:
-                    raise EmbedderUnavailableError(
-                        f"embedder {where} took {path} but gave no answer within {self.timeout_s:g}s, for "
-                        f"{self.retry_for_s:.0f}s of tries: a large request on a slow CPU needs a longer timeout_s "
-                        "(RewardClient(timeout_s=...), or the config's embedder timeout_s)"
-                    )
-                raise EmbedderUnavailableError(
-                    f"embedder {where} unavailable for {self.retry_for_s:.0f}s (last: {problem}); "
-                    "is it running? (linguafluid embedder)"
-                )
-            log.warning("embedder not answering (%s); retrying in %.1fs", problem, delay)
-            time.sleep(delay)
-            delay = min(delay * 2, 5.0)
+        return self._transport.request(method, path, body, ok)
 
-    def _register_again(self, path: str, response: httpx.Response) -> bool:
-        """Whether `response` was a replica not knowing a spec this client registered, now registered there again
-        from the content held (the same id: ids are content hashes), so that the request can be sent again."""
-        spec_id = path.removeprefix("/v1/specs/").split("/")[0].split("?")[0] if path.startswith("/v1/specs/") else ""
-        if response.status_code != 404 or spec_id not in self._held:
-            return False
-        try:
-            code = response.json()["error"]["type"]
-        except (ValueError, KeyError, TypeError):
-            return False
-        if code != "spec_not_found":
+    def _register_again(self, spec_id: str) -> bool:
+        """A replica did not know spec `spec_id`: whether this client holds it and registered it there again (under
+        the same id: ids are content hashes), so that the request can be sent again."""
+        if spec_id not in self._held:
             return False
         log.info("embedder at %s does not know spec %s; registering it there again", self.url, spec_id)
         body = self._held[spec_id].model_dump(exclude_none=True)
