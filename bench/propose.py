@@ -15,7 +15,7 @@ from pathlib import Path
 
 from linguafluid.client import RewardClient
 from linguafluid.local import local_embedder
-from linguafluid.spec.proposals import parse_quantity
+from linguafluid.spec.quantities import parse_quantity
 from linguafluid.trainer.prompts.propose import propose
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))

@@ -36,7 +36,6 @@ from __future__ import annotations
 
 import itertools
 import math
-import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -44,78 +43,24 @@ from typing import Any
 import numpy as np
 from linguafluid.spec.correlation import kendall_tau_a
 from linguafluid.spec.judging import SampleJudgement, judge_samples, suggested_shift
+
+# named quantities and their ladders of words
+from linguafluid.spec.quantities import (
+    ProposalError,
+    Quantity,
+    correlation_sign,
+    ladder,
+    quantity_values,
+    unexplained_by_fit,
+    unexplained_by_groups,
+)
 from linguafluid.spec.reward_spec import RewardSpec, TemplateSpec
-from linguafluid.spec.templates import StateTemplate, TemplateError
 from linguafluid.spec.transforms import TransformSpec
 
 GRANULARITIES = (3, 5, 7)
 MAX_QUANTITIES = 4  # words for more than four quantities make long sentences and thousands of combinations
-MAX_OBSERVATION_QUANTITIES = 6  # obs[i] quantities proposed where none are named
 PROJECTION_ALPHA = 0.5
-FAR_QUANTILE = 0.95  # the distance to a target that counts as far: robust to a few outlying samples
 PLACEMENTS = ("quantiles", "range")  # how a ladder's edges are placed over the samples
-
-DISTANCE_WORDS = {
-    3: ("at its target", "near its target", "far from its target"),
-    5: ("at its target", "very near its target", "near its target", "far from its target", "very far from its target"),
-    7: (
-        "at its target",
-        "very near its target",
-        "near its target",
-        "fairly near its target",
-        "fairly far from its target",
-        "far from its target",
-        "very far from its target",
-    ),
-}
-LEVEL_WORDS = {
-    3: ("low", "moderate", "high"),
-    5: ("very low", "low", "moderate", "high", "very high"),
-    7: ("extremely low", "very low", "low", "moderate", "high", "very high", "extremely high"),
-}
-_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]{0,63}$")
-
-
-class ProposalError(ValueError):
-    """The quantities or samples cannot make proposals (a malformed quantity, one that is constant)."""
-
-
-@dataclass(frozen=True)
-class Quantity:
-    """A named number of a state: `expression` over obs/info, and the value it should reach, if any."""
-
-    name: str
-    expression: str
-    target: float | None = None
-
-    @property
-    def field(self) -> str:
-        """Its name as a template's field: `obs[2]` -> `obs_2`."""
-        return re.sub(r"\W", "_", self.name).strip("_")
-
-    @property
-    def words(self) -> str:
-        """How a sentence names it: `pole_angle` -> "pole angle", `obs[2]` -> "observation 2"."""
-        match = re.fullmatch(r"obs\[(\d+)\]", self.name)
-        return f"observation {match.group(1)}" if match else self.name.replace("_", " ")
-
-
-def parse_quantity(text: str) -> Quantity:
-    """`NAME=EXPR` or `NAME=EXPR@TARGET` (the CLI's `--quantity`)."""
-    name, sep, rest = text.partition("=")
-    if not sep or not _NAME.match(name.strip()):
-        raise ProposalError(f"--quantity takes NAME=EXPR[@TARGET] with NAME a word of at most 64 characters: {text!r}")
-    expression, at, target = rest.rpartition("@") if "@" in rest else (rest, "", "")
-    try:
-        value = float(target) if at else None
-    except ValueError:
-        raise ProposalError(f"quantity {name!r}: the target {target!r} is not a number") from None
-    return Quantity(name.strip(), expression.strip(), value)
-
-
-def observation_quantities(size: int) -> list[Quantity]:
-    """Quantities from the observation alone where the user names none: `obs[i]`, levels without targets."""
-    return [Quantity(f"obs[{i}]", f"obs[{i}]") for i in range(min(size, MAX_OBSERVATION_QUANTITIES))]
 
 
 @dataclass
@@ -164,97 +109,6 @@ class ProposalSet:
     termination: str | None
     physical: np.ndarray = field(repr=False)
     terminal: np.ndarray | None = field(repr=False, default=None)
-
-
-def quantity_values(quantities: Sequence[Quantity], observations: np.ndarray, infos: Sequence[Mapping]) -> np.ndarray:
-    """(samples, quantities): each quantity of each sample, through the template grammar's evaluator."""
-    names = [q.field for q in quantities]
-    template = StateTemplate(" ".join(f"{{{name}}}" for name in names), {q.field: q.expression for q in quantities})
-    try:
-        rows = [template.values(obs, info) for obs, info in zip(observations, infos, strict=True)]
-    except TemplateError as error:
-        raise ProposalError(str(error)) from None
-    return np.array([[row[name] for name in names] for row in rows], dtype=np.float64)
-
-
-def unexplained_by_groups(physical: np.ndarray, groups: Sequence[str]) -> float:
-    """The share of `physical`'s variance left within groups (0: the groups explain it all)."""
-    total = float(np.sum((physical - physical.mean()) ** 2))
-    if total == 0.0:
-        return 0.0
-    index = {name: i for i, name in enumerate(dict.fromkeys(groups))}
-    labels = np.array([index[g] for g in groups])
-    means = np.bincount(labels, weights=physical) / np.bincount(labels)
-    return float(np.sum((physical - means[labels]) ** 2)) / total
-
-
-def unexplained_by_fit(physical: np.ndarray, values: np.ndarray) -> float:
-    """1 - R^2 of a least-squares fit of `physical` on each quantity and its square."""
-    total = float(np.sum((physical - physical.mean()) ** 2))
-    if total == 0.0:
-        return 0.0
-    design = np.column_stack([np.ones(len(physical)), values, values**2])
-    coefficients, *_ = np.linalg.lstsq(design, physical, rcond=None)
-    return float(np.clip(np.sum((physical - design @ coefficients) ** 2) / total, 0.0, 1.0))
-
-
-@dataclass(frozen=True)
-class _Ladder:
-    """One quantity's words at one granularity: the label over it, and its best and worst words."""
-
-    expression: str  # the quantity the label is over (a distance to the target, or the quantity itself)
-    edges: list[float]
-    names: list[str]
-    best: str
-    worst: str
-
-
-def _ladder(quantity: Quantity, values: np.ndarray, physical: np.ndarray, words: int, placement: str) -> _Ladder | None:
-    shares = [i / words for i in range(1, words)]
-    if quantity.target is not None:
-        distance = np.abs(values - quantity.target)
-        far = float(np.quantile(distance, FAR_QUANTILE))
-        cuts = np.quantile(distance, shares) if placement == "quantiles" else np.array([far * f**2 for f in shares])
-        edges = _strict_edges(cuts)
-        if not edges:
-            return None
-        names = _spread_words(DISTANCE_WORDS[words], len(edges) + 1)
-        expression = f"abs({quantity.expression} - ({quantity.target!r}))"
-        return _Ladder(expression, edges, names, best=names[0], worst=names[-1])
-    if placement == "quantiles":
-        cuts = np.quantile(values, shares)
-    else:
-        low, high = np.quantile(values, [1 - FAR_QUANTILE, FAR_QUANTILE])
-        cuts = low + (high - low) * np.array(shares)
-    edges = _strict_edges(cuts)
-    if not edges:
-        return None
-    names = _spread_words(LEVEL_WORDS[words], len(edges) + 1)
-    higher_is_better = _correlation_sign(values, physical) >= 0
-    best, worst = (names[-1], names[0]) if higher_is_better else (names[0], names[-1])
-    return _Ladder(quantity.expression, edges, names, best=best, worst=worst)
-
-
-def _strict_edges(edges: np.ndarray) -> list[float]:
-    """Quantile edges as strictly increasing floats (a quantity that takes few values gives repeated quantiles)."""
-    kept: list[float] = []
-    for edge in edges.tolist():
-        if math.isfinite(edge) and (not kept or edge > kept[-1]):
-            kept.append(float(edge))
-    return kept
-
-
-def _spread_words(words: Sequence[str], count: int) -> list[str]:
-    """`count` of the words, spread from the first to the last (fewer bins than words where quantiles repeat)."""
-    if count >= len(words):
-        return list(words)
-    return [words[round(i * (len(words) - 1) / (count - 1))] for i in range(count)]
-
-
-def _correlation_sign(values: np.ndarray, physical: np.ndarray) -> float:
-    if np.ptp(values) == 0 or np.ptp(physical) == 0:
-        return 0.0
-    return float(np.sign(np.corrcoef(values, physical)[0, 1]))
 
 
 def _sentence(quantities: Sequence[Quantity], words: Sequence[str]) -> str:
@@ -307,7 +161,7 @@ def build_candidates(
         raise ProposalError(f"quantities {constant} take one value over every sample: no words can rank by them")
     candidates: list[Candidate] = []
     for words, placement in itertools.product(GRANULARITIES, PLACEMENTS):
-        ladders = [_ladder(q, values[:, i], physical, words, placement) for i, q in enumerate(quantities)]
+        ladders = [ladder(q, values[:, i], physical, words, placement) for i, q in enumerate(quantities)]
         if any(ladder is None for ladder in ladders):
             continue
         fields = [f"{q.field}_words" for q in quantities]
@@ -364,7 +218,7 @@ def _worst_number(values: np.ndarray, quantity: Quantity, physical: np.ndarray) 
     if quantity.target is not None:
         value = values[np.argmax(np.abs(values - quantity.target))]
     else:
-        value = values.min() if _correlation_sign(values, physical) >= 0 else values.max()
+        value = values.min() if correlation_sign(values, physical) >= 0 else values.max()
     return f"{value:.2f}"
 
 

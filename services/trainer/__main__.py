@@ -160,7 +160,7 @@ def _propose(args: argparse.Namespace) -> None:
     from datetime import UTC, datetime
 
     from linguafluid.sim.tasks import derived_task_name, parse_make_argument
-    from linguafluid.spec.proposals import ProposalError, parse_quantity
+    from linguafluid.spec.quantities import ProposalError, parse_quantity
     from linguafluid.trainer.prompts.propose import propose, write_proposals
     from linguafluid.trainer.reward import client_from_config
 

@@ -9,15 +9,12 @@ import math
 import numpy as np
 import pytest
 from linguafluid.spec.correlation import kendall_tau_a, rank_correlations
-from linguafluid.spec.proposals import (
-    GRANULARITIES,
-    PLACEMENTS,
+from linguafluid.spec.proposals import GRANULARITIES, PLACEMENTS, build_candidates, rank
+from linguafluid.spec.quantities import (
     ProposalError,
     Quantity,
-    build_candidates,
     observation_quantities,
     parse_quantity,
-    rank,
     unexplained_by_fit,
     unexplained_by_groups,
 )

@@ -118,7 +118,7 @@ def test_the_committed_acrobot_proposal_is_what_propose_gives(mpnet_embedder_url
     """docs/results/proposals/Acrobot-v1 re-checked from what it records (goal, quantity, defaults), with the
     paper's model: the same winner and template, its shift within what bf16 against fp32 moves a cosine."""
     from linguafluid.client import RewardClient
-    from linguafluid.spec.proposals import Quantity
+    from linguafluid.spec.quantities import Quantity
     from linguafluid.trainer.prompts.propose import propose
 
     committed = Path(__file__).resolve().parents[2] / "docs" / "results" / "proposals" / "Acrobot-v1"
@@ -135,7 +135,8 @@ def test_the_committed_acrobot_proposal_is_what_propose_gives(mpnet_embedder_url
 
 def test_a_proxy_that_ranks_nothing_is_said_in_the_report() -> None:
     import numpy as np
-    from linguafluid.spec.proposals import Quantity, build_candidates
+    from linguafluid.spec.proposals import build_candidates
+    from linguafluid.spec.quantities import Quantity
     from linguafluid.trainer.prompts.propose import ProposalRun, report_markdown
 
     observations = np.random.default_rng(0).normal(size=(50, 2))

@@ -21,7 +21,8 @@ from linguafluid.embedder.errors import ApiError
 from linguafluid.embedder.routes.specs import checked_physical_rewards, checked_states
 from linguafluid.proto.rest import ProposalRecord, ProposalRequest, ProposalResponse
 from linguafluid.spec import TemplateError
-from linguafluid.spec.proposals import ProposalError, Quantity, build_candidates, observation_quantities, rank
+from linguafluid.spec.proposals import build_candidates, rank
+from linguafluid.spec.quantities import ProposalError, Quantity, observation_quantities
 
 router = APIRouter(prefix="/v1/proposals", tags=["reward specs"])
 

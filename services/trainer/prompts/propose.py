@@ -20,16 +20,8 @@ import yaml
 from linguafluid.client import RewardClient
 from linguafluid.sim.tasks import task_for
 from linguafluid.spec.judging import termination_of
-from linguafluid.spec.proposals import (
-    Candidate,
-    ProposalError,
-    ProposalSet,
-    Quantity,
-    build_candidates,
-    observation_quantities,
-    quantity_values,
-    rank,
-)
+from linguafluid.spec.proposals import Candidate, ProposalSet, build_candidates, rank
+from linguafluid.spec.quantities import ProposalError, Quantity, observation_quantities, quantity_values
 from linguafluid.spec.templates import StateTemplate, TemplateError
 from linguafluid.trainer.config import ConfigError, config_of_spec
 from linguafluid.trainer.prompts.sampling import StateSample, rollout_states
