@@ -32,7 +32,8 @@ OUT = ROOT / "docs" / "results" / "cylinder-horizon"
 
 
 def run_case(inflow: float, xi: float, steps: int) -> dict:
-    from linguafluid.sim.envs.cylinder import CONTROL_INTERVAL, GEOMETRIES, WARMUP_END, CylinderWakeEnv
+    from linguafluid.sim.envs.cylinder import CylinderWakeEnv
+    from linguafluid.sim.envs.wake_batch import CONTROL_INTERVAL, GEOMETRIES, WARMUP_END
 
     geometry = replace(GEOMETRIES["v1"], inflow=inflow)
     env = CylinderWakeEnv(geometry=geometry, xi_range=(-4.0, max(20.0, xi)), control_steps=steps)

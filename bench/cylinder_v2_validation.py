@@ -29,7 +29,7 @@ def main() -> None:
     parser.add_argument("--diameter", type=int, default=48)
     parser.add_argument("--inflow", type=float, default=0.01)
     args = parser.parse_args()
-    from linguafluid.sim.envs.cylinder import GEOMETRIES
+    from linguafluid.sim.envs.wake_batch import GEOMETRIES
     from linguafluid.sim.physics.lbm import validation
 
     tau = GEOMETRIES["v2"].tau

@@ -112,7 +112,7 @@ def main() -> None:
     args = parser.parse_args()
     os.environ.setdefault("LF_LBM_CACHE_DIR", tempfile.mkdtemp(prefix="lf-lbm-gpu-"))
     import_linguafluid()
-    from linguafluid.sim.envs.cylinder import GEOMETRIES
+    from linguafluid.sim.envs.wake_batch import GEOMETRIES
     from numba import cuda
 
     if os.environ.get("NUMBA_ENABLE_CUDASIM") == "1":

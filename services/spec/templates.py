@@ -197,12 +197,17 @@ class StateTemplate:
         except ValueError as error:  # a spec that does not fit the value, e.g. {x:d} of a float
             raise TemplateError(f"format {self.format!r}: {error}") from None
 
+    def by_columns(self, rows: int) -> bool:
+        """Whether `describe_many` writes a batch of `rows` states by columns: a template the columns allow, and a
+        batch of COLUMNS_FROM states or more (below that, state by state is as fast). The sentences are the same."""
+        return self._columns is not None and rows >= COLUMNS_FROM
+
     def describe_many(self, observations: Any, infos: Sequence[Mapping[str, Any]] | None = None) -> list[str]:
         """The sentence of each state of a batch (`infos`: one per state, or None for none), equal to `describe` of
         each: by columns where the template allows it, else state by state. A state that cannot be described is a
         TemplateError whose `row` names it."""
         observations = np.asarray(observations, dtype=np.float64)
-        if self._columns is not None and len(observations) >= COLUMNS_FROM:
+        if self._columns is not None and self.by_columns(len(observations)):
             sentences = self._columns.describe(observations, infos)
             if sentences is not None:
                 return sentences

@@ -133,7 +133,7 @@ def test_render_draws_vorticity_and_bodies(env: CylinderWakeEnv) -> None:
 
 
 def test_v1_is_the_geometry_study_choice_with_authority_over_the_whole_range() -> None:
-    from linguafluid.sim.envs.cylinder import GEOMETRIES
+    from linguafluid.sim.envs.wake_batch import GEOMETRIES
     from linguafluid.sim.physics.lbm.flows import WakeGeometry
 
     assert gym.make("LinguaFluid/CylinderWake-v0").unwrapped.geometry == WakeGeometry()  # v0 unchanged

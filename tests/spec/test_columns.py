@@ -137,14 +137,14 @@ def test_a_missing_info_key_is_named_by_its_row() -> None:
     assert error.value.row == COLUMNS_FROM
 
 
-def test_small_batches_go_state_by_state_and_large_ones_by_columns(monkeypatch: pytest.MonkeyPatch) -> None:
-    calls = []
-    original = ARITHMETIC._columns.describe
-    monkeypatch.setattr(ARITHMETIC._columns, "describe", lambda *a: calls.append(len(a[0])) or original(*a))
+def test_small_batches_go_state_by_state_and_large_ones_by_columns() -> None:
     rng = np.random.default_rng(3)
-    for rows in (1, COLUMNS_FROM - 1, COLUMNS_FROM, 100):
+    sizes = (1, COLUMNS_FROM - 1, COLUMNS_FROM, 100)
+    assert [ARITHMETIC.by_columns(rows) for rows in sizes] == [False, False, True, True]
+    for rows in sizes:  # the same sentences either way
         _expect_same(ARITHMETIC, _states(rng, rows, 4), [{"x": 0.5}] * rows)
-    assert calls == [COLUMNS_FROM, 100]
+    by_rows = StateTemplate("{q}", {"q": "sum(obs)"})  # a call the columns do not take: state by state always
+    assert by_rows._columns is None and not by_rows.by_columns(100)
 
 
 def test_sin_cos_and_exp_by_columns_equal_them_state_by_state() -> None:

@@ -91,7 +91,9 @@ def test_remote_semantic_training_evaluation_and_table(tmp_path: Path, embedder_
     for result, folder in zip(results, (run, physical), strict=True):
         assert result["episodes"] == 2 and len(result["returns"]) == 2
         assert -2000 < result["physical_return_mean"] < 0
-        assert -1 <= result["kendall_tau_mean"] <= 1 and -1 <= result["spearman_rho_mean"] <= 1
+        for statistic in ("kendall_tau", "spearman_rho"):  # one per episode, and the mean is theirs
+            assert len(result[statistic]) == 2
+            assert result[f"{statistic}_mean"] == pytest.approx(np.nanmean(result[statistic]), nan_ok=True)
         assert (folder / "eval.json").exists() and (folder / "plots" / "rollout.png").exists()
         assert (folder / "plots" / "final-frame.png").read_bytes().startswith(b"\x89PNG")
     # the first rollout's return, tau and rho again, from outside the trainer: a plain gymnasium rollout of the
