@@ -28,7 +28,7 @@ class Scheme:
     flow: Flow
     links: Links
     regularized: bool
-    k: np.ndarray  # kernels.constants
+    k: np.ndarray  # node_collision.constants
     rates: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]  # omega+, omega-, sigma per column; sigma per row
     kernel_rates: kernels.Rates
     edges: kernels.Edges
