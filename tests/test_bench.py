@@ -3,7 +3,6 @@ breaks the suite instead of the next person who runs `make bench`."""
 
 from __future__ import annotations
 
-import argparse
 import json
 import subprocess
 import sys
@@ -11,8 +10,6 @@ import textwrap
 from pathlib import Path
 
 import pytest
-from linguafluid.spec import RewardSpec
-from linguafluid.trainer.records import EvalRecord
 
 BENCH = Path(__file__).resolve().parents[1] / "bench"
 SCRIPTS = sorted(p for p in BENCH.glob("*.py") if not p.name.startswith("_"))
@@ -28,7 +25,10 @@ RUN_ALL = textwrap.dedent(
         sys.argv = [script, "--help"]
         with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
             try:
-                runpy.run_path(script, run_name="__main__")
+                if script.endswith(".py"):
+                    runpy.run_path(script, run_name="__main__")
+                else:  # a module, as `python -m` runs it from the repository root
+                    runpy.run_module(script, run_name="__main__", alter_sys=True)
             except SystemExit as stop:
                 status = stop.code if isinstance(stop.code, int) else (0 if stop.code is None else 1)
             except BaseException:
@@ -40,12 +40,17 @@ RUN_ALL = textwrap.dedent(
 )
 
 
-@pytest.fixture(scope="module")
-def help_runs() -> dict[str, dict[str, object]]:
-    scripts = [str(script) for script in SCRIPTS]
-    result = subprocess.run([sys.executable, "-c", RUN_ALL, *scripts], capture_output=True, text=True, timeout=300)
+def help_of(scripts: list[str]) -> dict[str, dict[str, object]]:
+    """`--help` of each script (a path) or module (a dotted name), run from the repository root."""
+    command = [sys.executable, "-c", RUN_ALL, *scripts]
+    result = subprocess.run(command, capture_output=True, text=True, timeout=300, cwd=BENCH.parent)
     assert result.returncode == 0, result.stderr[-2000:]
     return json.loads(result.stdout.strip().splitlines()[-1])
+
+
+@pytest.fixture(scope="module")
+def help_runs() -> dict[str, dict[str, object]]:
+    return help_of([str(script) for script in SCRIPTS])
 
 
 def test_the_benchmarks_are_found() -> None:
@@ -59,146 +64,3 @@ def test_benchmark_script_imports_and_parses_its_arguments(
     run = help_runs[str(script)]
     assert run["status"] == 0, str(run["stderr"])[-2000:]
     assert "usage:" in str(run["stdout"])
-
-
-def test_the_open_loop_study_reads_its_cases_and_refuses_malformed_ones() -> None:
-    sys.path.insert(0, str(BENCH))
-    try:
-        from cylinder_open_loop import schedule
-    finally:
-        sys.path.remove(str(BENCH))
-    assert schedule("22") == (22.0, 0, 22.0)
-    assert schedule("10:20,22") == (10.0, 20, 22.0)
-    for bad in ("ten", "10:20", "10:x,22"):
-        with pytest.raises(SystemExit, match="a case is 'xi' or 'xi1:k,xi2'"):
-            schedule(bad)
-
-
-def evaluation(xi0: float, semantic_return: float) -> EvalRecord:
-    """An eval.json record of one deterministic episode from warm-up xi0 (the physical side is not read here)."""
-    overrides = {"xi0": xi0} if xi0 else {}
-    return EvalRecord(
-        run="cylinder__semantic__0__20261216-163344",
-        task="cylinder",
-        reward="semantic",
-        seed=0,
-        timesteps=60000,
-        episodes=1,
-        env_overrides=overrides,
-        physical_return_mean=-25.0,
-        physical_return_std=0.0,
-        semantic_return_mean=semantic_return,
-        kendall_tau_mean=None,
-        spearman_rho_mean=None,
-        kendall_tau_first_rollout=None,
-        spearman_rho_first_rollout=None,
-        rollouts_without_ranking=1,
-        returns=[-25.0],
-        kendall_tau=[None],
-        spearman_rho=[None],
-    )
-
-
-def test_the_episode_ranking_checks_a_policy_against_its_own_evaluation(tmp_path: Path) -> None:
-    sys.path.insert(0, str(BENCH))
-    try:
-        from cylinder_episode_ranking import (
-            SPECS,
-            check_against_evaluation,
-            evaluated_semantic_return,
-            rank_of,
-            reads_only_cp,
-        )
-    finally:
-        sys.path.remove(str(BENCH))
-    evaluation(xi0=0, semantic_return=15.5).write(tmp_path / "eval.json")
-    evaluation(xi0=6, semantic_return=13.0).write(tmp_path / "eval-xi0-6.json")
-    assert evaluated_semantic_return(tmp_path, 0.0) == 15.5
-    assert evaluated_semantic_return(tmp_path, 6.0) == 13.0
-    assert evaluated_semantic_return(tmp_path, 3.0) is None
-    check_against_evaluation(tmp_path, 6.0, 13.0)
-    check_against_evaluation(tmp_path, 3.0, 99.0)  # nothing recorded there: nothing to disagree with
-    with pytest.raises(SystemExit, match=r"semantic return 13\.1000 here, 13\.0000 in its eval"):
-        check_against_evaluation(tmp_path, 6.0, 13.1)
-    assert rank_of(2.0, [1.0, 2.0, 3.0, 4.0]) == 3
-    # the open-loop cases recorded C_P alone: a spec that reads more cannot be scored on them
-    assert all(reads_only_cp(RewardSpec.from_file(path)) for path in SPECS.values())
-    assert not reads_only_cp(RewardSpec.from_file(BENCH.parent / "configs" / "pendulum.yaml"))
-
-
-def test_the_checkpoint_ledger_replaces_a_rescored_row_and_keeps_the_rest(tmp_path: Path) -> None:
-    sys.path.insert(0, str(BENCH))
-    try:
-        from cylinder_checkpoints import clipped, plot_history, policy_steps, record, run_label
-    finally:
-        sys.path.remove(str(BENCH))
-    run = tmp_path / "cylinder__semantic__1__x"
-    run.mkdir()
-    (run / "run.json").write_text(json.dumps({"task": "cylinder", "reward": "semantic", "seed": 1, "timesteps": 60000}))
-    (run / "config.yaml").write_text((BENCH.parent / "configs" / "candidates" / "cylinder-v2-sde.yaml").read_text())
-    assert run_label(run) == "semantic (default), seed 1, gSDE"  # the default reward, explored with gSDE
-    (run / "config.yaml").write_text(
-        (BENCH.parent / "configs" / "candidates" / "cylinder-v2-two-warmups.yaml").read_text()
-    )
-    assert run_label(run) == "semantic (default), seed 1, xi0=[0, 12]"  # trained from two warm-ups
-    assert policy_steps(run, run / "checkpoints" / "rl_model_4800_steps.zip") == 4800
-    assert policy_steps(run, run / "model.zip") == 60000
-    ledger = tmp_path / "scores.json"
-
-    def row(steps: int, xi0: float, value: float) -> dict:
-        return {"run": run.name, "label": "semantic, seed 1", "steps": steps, "xi0": xi0, "return": value}
-
-    ledger.write_text("")  # an empty ledger is an empty list
-    record(ledger, [row(4800, 0.0, -30.0), row(4800, 6.0, -31.0)])
-    record(ledger, [row(4800, 0.0, -29.0), row(9600, 0.0, -27.0)])
-    rows = json.loads(ledger.read_text())
-    assert [(r["steps"], r["xi0"], r["return"]) for r in rows] == [
-        (4800, 0.0, -29.0),
-        (9600, 0.0, -27.0),
-        (4800, 6.0, -31.0),
-    ]
-    # a collapsed episode is drawn on the history's floor and kept, with its value, among the points below it
-    assert clipped([(4800, -29.0), (9600, -123.15)], floor=-60.0) == ([-29.0, -60.0], [(9600, -123.15)])
-    record(ledger, [row(14400, 6.0, -123.15)])
-    plot_history(ledger, tmp_path / "history.png")
-    assert (tmp_path / "history.png").stat().st_size > 10_000
-
-
-def test_the_episode_phases_split_a_trace_into_quarters_and_name_their_policies(tmp_path: Path) -> None:
-    sys.path.insert(0, str(BENCH))
-    try:
-        from cylinder_episode_phases import hold_after, open_loop_trace, phases, resolve, step_series
-    finally:
-        sys.path.remove(str(BENCH))
-    # 10 control steps: rewards 0..-9, xi 10..19 (one control cylinder per step), C_P = -reward / 10
-    trace = {
-        "physical": [-float(k) for k in range(10)],
-        "action": [[10.0 + k] for k in range(10)],
-        "info": [{"C_P": k / 10} for k in range(10)],
-    }
-    parts = phases(step_series(trace))
-    assert [p["reward"] for p in parts] == [-3.0, -12.0, -13.0, -17.0]  # steps 0-2, 3-5, 6-7, 8-9
-    assert [p["xi"] for p in parts] == [11.0, 14.0, 16.5, 18.5]
-    assert sum(p["reward"] for p in parts) == sum(trace["physical"])
-    assert parts[-1]["C_P"] == pytest.approx(0.85)
-    run = tmp_path / "run"
-    (run / "checkpoints").mkdir(parents=True)
-    (run / "checkpoints" / "rl_model_480_steps.zip").write_bytes(b"")
-    (run / "checkpoints" / "rl_model_960_steps.zip").write_bytes(b"")
-    assert resolve(f"{run}@480") == (run, run / "checkpoints" / "rl_model_480_steps.zip")
-    assert resolve(str(run)) == (run, run / "checkpoints" / "rl_model_960_steps.zip")  # unfinished: the latest
-    with pytest.raises(SystemExit, match=r"rl_model_720_steps\.zip: no such checkpoint"):
-        resolve(f"{run}@720")
-    with pytest.raises(SystemExit, match="a policy is RUN or RUN@STEPS"):
-        resolve(f"{run}@latest")
-    # the open-loop study's schedule "10 for 20 steps, then 22", as a trace: its reward is -|C_P|, its xi the schedule
-    schedule = open_loop_trace("10:20,22", 0.0)
-    xi = [step[0] for step in schedule["action"]]
-    assert xi[:20] == [10.0] * 20 and set(xi[20:]) == {22.0}
-    assert schedule["physical"] == [-abs(info["C_P"]) for info in schedule["info"]]
-    assert sum(schedule["physical"]) == pytest.approx(-22.31, abs=0.005)  # its return in cylinder-v2-open-loop.md
-    with pytest.raises(SystemExit, match="no case '21' from xi0 = 0"):
-        open_loop_trace("21", 0.0)
-    assert hold_after("60,20") == (60, 20.0)  # --then: 60 steps of the policy, then xi = 20
-    with pytest.raises(argparse.ArgumentTypeError, match="--then is K,XI"):
-        hold_after("60")

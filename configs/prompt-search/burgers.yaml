@@ -1,4 +1,4 @@
-# Burgers-v0 reward candidates for `prompts --candidates` (bench/prompt_search.py). The paper's binned L2 template,
+# Burgers-v0 reward candidates for `prompts --candidates` (studies/prompt_search.py). The paper's binned L2 template,
 # and variants: numbers alone, words alone, the paper's contrasted with the rest state (zero control, L2 ~ 0.54),
 # a ladder of nine stillness words ordered as all-mpnet-base-v2 ranks them, on a log scale of L2, and two ladders of
 # ten words whose cosines fall about in proportion to L2 (the second, the default, with its rungs lower).

@@ -1,4 +1,4 @@
-# CylinderWake-v1 reward candidates for `prompts --candidates` (bench/prompt_search.py): the paper's binned C_P^2
+# CylinderWake-v1 reward candidates for `prompts --candidates` (studies/prompt_search.py): the paper's binned C_P^2
 # template, the default's drag-amount ladder raw and contrasted with the rest state's sentence (xi = 0: "heavy").
 - name: paper
   goal: "Drag is negligible, well done, C_P^2 = 0.000"

@@ -1,4 +1,4 @@
-# Pendulum-v1 reward candidates for `prompts --candidates` (bench/prompt_search.py runs them all; the table and its
+# Pendulum-v1 reward candidates for `prompts --candidates` (studies/prompt_search.py runs them all; the table and its
 # reading are in docs/results/prompt-search.md). Anchors: a template, a goal, a transform, a model.
 - &paper
   name: paper

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import logging
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -19,6 +19,7 @@ import linguafluid.sim.envs  # noqa: F401  (registers LinguaFluid ids)
 import numpy as np
 from linguafluid.client import RewardClient
 from linguafluid.sim.frames import png
+from linguafluid.sim.trace import RolloutTrace
 from linguafluid.spec.correlation import mean_defined, rank_correlations
 from linguafluid.trainer.config import TaskConfig, load_config
 from linguafluid.trainer.envs import UnitActionWrapper, make_env
@@ -60,29 +61,29 @@ def episode_steps(env: gym.Env, act: Callable[[Any], Any], seed: int) -> Iterato
         done = terminated or truncated
 
 
-def rollout(model: PPO, env: gym.Env, seed: int, frame: Callable[[gym.Env], Any] | None = None) -> dict[str, Any]:
+def rollout(model: PPO, env: gym.Env, seed: int, frame: Callable[[gym.Env], Any] | None = None) -> RolloutTrace:
     """One deterministic episode: observations, actions (in the env's units), physical rewards and the infos
-    after each step; with `frame`, also the picture it draws of the last state (trace["final_frame"])."""
-    trace: dict[str, Any] = {"obs": [], "action": [], "physical": [], "info": [], "terminated": False}
+    after each step; with `frame`, also the picture it draws of the last state (`final_frame`)."""
+    trace = RolloutTrace()
     for step in episode_steps(env, lambda obs: model.predict(obs, deterministic=True)[0], seed):
-        trace["terminated"] = step.terminated
-        trace["obs"].append(step.obs)
+        trace.terminated = step.terminated
+        trace.obs.append(step.obs)
         action = env.action(step.action) if isinstance(env, UnitActionWrapper) else step.action
-        trace["action"].append(np.asarray(action))
-        trace["physical"].append(step.reward)
-        trace["info"].append(step.info)
+        trace.action.append(np.asarray(action))
+        trace.physical.append(step.reward)
+        trace.info.append(step.info)
     if frame is not None:
         try:
-            trace["final_frame"] = frame(env)
+            trace.final_frame = frame(env)
         except Exception as error:  # a picture is a nicety: an env that cannot draw (no pygame, no GL) has none
             log.warning("no final frame: %s: %s", type(error).__name__, error)
     return trace
 
 
-def semantic_rewards(config: TaskConfig, trace: dict[str, Any], client: RewardClient) -> tuple[np.ndarray, list[str]]:
+def semantic_rewards(config: TaskConfig, trace: RolloutTrace, client: RewardClient) -> tuple[np.ndarray, list[str]]:
     """The config's semantic reward of each step of a rollout's trace, and the sentence of each post-step state."""
     template = config.template.build()
-    descriptions = [template.describe(o, i) for o, i in zip(trace["obs"], trace["info"], strict=True)]
+    descriptions = [template.describe(o, i) for o, i in zip(trace.obs, trace.info, strict=True)]
     return client.rewards(config.goal, descriptions, transform=config.reward_transform), descriptions
 
 
@@ -106,21 +107,21 @@ def evaluate(
     client = client_from_config(config.embedder, url=embedder_url)
     count = episodes or config.eval_episodes
     returns, semantic_returns, taus, rhos, terminated = [], [], [], [], []
-    first: dict[str, Any] | None = None
+    first: RolloutTrace | None = None
     draw = config.sim_task.frame  # only the first rollout's last state is drawn
     try:
         for episode in tqdm(range(count), desc=f"evaluating {run_dir.name}", unit="episode", disable=None):
             trace = rollout(model, env, seed_base + episode, draw if first is None else None)
             semantic, descriptions = semantic_rewards(config, trace, client)
-            physical = np.asarray(trace["physical"])
+            physical = np.asarray(trace.physical)
             tau, rho = rank_correlations(semantic, physical)
             returns.append(float(physical.sum()))
-            terminated.append(bool(trace["terminated"]))
+            terminated.append(trace.terminated)
             semantic_returns.append(float(semantic.sum()))
             taus.append(tau)
             rhos.append(rho)
             if first is None:
-                first = {**trace, "semantic": semantic, "descriptions": descriptions}
+                first = replace(trace, semantic=semantic, descriptions=descriptions)
     finally:
         env.close()
         client.close()
@@ -154,7 +155,7 @@ def evaluate(
 
         plots = run_dir / "plots" / name if name else run_dir / "plots"
         plot_rollout(config.task, first, plots)
-        plot_scatter(first["semantic"], np.asarray(first["physical"]), taus[0], rhos[0], plots)
-        if "final_frame" in first:
-            (plots / "final-frame.png").write_bytes(png(first["final_frame"]))
+        plot_scatter(first.semantic, np.asarray(first.physical), taus[0], rhos[0], plots)
+        if first.final_frame is not None:
+            (plots / "final-frame.png").write_bytes(png(first.final_frame))
     return result

@@ -11,6 +11,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
+from linguafluid.sim.trace import RolloutTrace
 
 
 def plot_training_curves(run_dir: Path) -> Path | None:
@@ -45,14 +46,14 @@ def plot_training_curves(run_dir: Path) -> Path | None:
     return _save(figure, run_dir / "plots" / "training.png")
 
 
-def rollout_figure(task: str, trace: dict[str, Any]) -> Any:
+def rollout_figure(task: str, trace: RolloutTrace) -> Any:
     """The task's own panels (from the task registry), then physical and semantic reward per step: the figure."""
     from linguafluid.sim import panels
     from linguafluid.sim.tasks import TASKS
 
-    semantic = np.asarray(trace["semantic"])
-    physical = np.asarray(trace["physical"])
-    steps = np.arange(1, len(physical) + 1)
+    semantic = np.asarray(trace.semantic)
+    physical = np.asarray(trace.physical)
+    steps = trace.steps
     draw = getattr(panels, TASKS[task].rollout_panels if task in TASKS else "rewards_only")
     figure, reward_axis = draw(trace)
     reward_axis.plot(steps, physical, label="physical", color="tab:blue")
@@ -65,7 +66,7 @@ def rollout_figure(task: str, trace: dict[str, Any]) -> Any:
     return figure
 
 
-def plot_rollout(task: str, trace: dict[str, Any], out_dir: Path) -> Path:
+def plot_rollout(task: str, trace: RolloutTrace, out_dir: Path) -> Path:
     """`rollout_figure`, saved as out_dir/rollout.png."""
     return _save(rollout_figure(task, trace), out_dir / "rollout.png")
 

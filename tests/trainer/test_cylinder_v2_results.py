@@ -9,8 +9,9 @@ from pathlib import Path
 
 import pytest
 from linguafluid.trainer.compare import env_id, env_kwargs, reward_label
-from linguafluid.trainer.drag_scores import score_policy
 from linguafluid.trainer.records import EvalRecord, RunRecord
+
+from studies.drag_scores import score_policy
 
 pytestmark = pytest.mark.slow
 

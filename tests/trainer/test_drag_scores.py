@@ -8,9 +8,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 from linguafluid.trainer.config import load_config
-from linguafluid.trainer.drag_scores import HoldAfter, held_action
 from linguafluid.trainer.envs import box_to_unit, make_env, unit_to_box
 from linguafluid.trainer.evaluate import load_policy, rollout
+
+from studies.drag_scores import HoldAfter, held_action
 
 ROOT = Path(__file__).resolve().parents[2]
 PENDULUM_RUN = ROOT / "docs" / "results" / "pendulum__physical__0__20261213-091336"
@@ -22,10 +23,10 @@ def test_a_hold_keeps_the_policys_opening_then_holds_the_action() -> None:
     model = load_policy(PENDULUM_RUN / "model.zip")
     plain = rollout(model, env, seed=0)
     hybrid = rollout(HoldAfter(model, 5, held_action(env, 1.5)), env, seed=0)
-    np.testing.assert_array_equal(np.ravel(hybrid["action"][:5]), np.ravel(plain["action"][:5]))
-    assert {float(a[0]) for a in hybrid["action"][5:]} == {1.5}
-    assert len(hybrid["action"]) == len(plain["action"])  # the whole episode
-    assert not np.allclose(np.ravel(plain["action"][5:]), 1.5)  # the policy itself does not hold 1.5
+    np.testing.assert_array_equal(np.ravel(hybrid.action[:5]), np.ravel(plain.action[:5]))
+    assert {float(a[0]) for a in hybrid.action[5:]} == {1.5}
+    assert len(hybrid.action) == len(plain.action)  # the whole episode
+    assert not np.allclose(np.ravel(plain.action[5:]), 1.5)  # the policy itself does not hold 1.5
 
 
 def test_the_held_action_is_in_the_units_the_policy_acts_in() -> None:

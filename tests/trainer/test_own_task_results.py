@@ -34,5 +34,5 @@ def test_the_committed_evaluation_is_what_the_committed_policy_does(run: Path) -
         trace = rollout(load_policy(run / "model.zip"), env, seed=10_000)
     finally:
         env.close()
-    assert sum(trace["physical"]) == pytest.approx(recorded["returns"][0], abs=1e-6)
-    assert trace["terminated"] == recorded["terminated"][0]
+    assert sum(trace.physical) == pytest.approx(recorded["returns"][0], abs=1e-6)
+    assert trace.terminated == recorded["terminated"][0]

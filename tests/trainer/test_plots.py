@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from linguafluid.sim.tasks import TASKS
+from linguafluid.sim.trace import RolloutTrace
 from linguafluid.trainer.plots import plot_rollout, rollout_figure
 from PIL import Image
 
@@ -17,19 +18,21 @@ def test_rollout_plot_of_a_real_rollout(task: str, tmp_path: Path) -> None:
     and the PNG written is a figure of that size."""
     env = TASKS[task].make()
     obs, info = env.reset(seed=0)
-    trace: dict[str, list] = {"obs": [], "action": [], "physical": [], "info": [], "semantic": []}
-    for step in range(4):
+    trace = RolloutTrace()
+    for _ in range(4):
         action = env.action_space.sample()
         obs, reward, _, _, info = env.step(action)
-        for key, value in (("obs", obs), ("action", action), ("physical", reward), ("info", info)):
-            trace[key].append(value)
-        trace["semantic"].append(0.1 * step - 0.05)
+        trace.obs.append(obs)
+        trace.action.append(np.asarray(action))
+        trace.physical.append(float(reward))
+        trace.info.append(info)
+    trace.semantic = 0.1 * np.arange(4) - 0.05
     env.close()
     figure = rollout_figure(task, trace)
     path = plot_rollout(task, trace, tmp_path)
     lines = {tuple(np.round(line.get_ydata(), 9)) for axis in figure.axes for line in axis.get_lines()}
-    assert tuple(np.round(trace["physical"], 9)) in lines, "the physical reward per step"
-    assert tuple(np.round(trace["semantic"], 9)) in lines, "the semantic reward per step"
+    assert tuple(np.round(trace.physical, 9)) in lines, "the physical reward per step"
+    assert tuple(np.round(trace.semantic, 9)) in lines, "the semantic reward per step"
     assert len(figure.axes) >= 3, "the task's own panels above the two reward axes"
     assert task in figure.get_suptitle()
     width, height = (figure.get_size_inches() * 110).round().astype(int)

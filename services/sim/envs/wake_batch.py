@@ -36,7 +36,7 @@ def cache_dir() -> Path:
 
 
 # The configurations behind the registered ids (Gymnasium's rule: changed dynamics, new version). v1 is the choice
-# of the geometry study (bench/cylinder_geometry.py, docs/results/cylinder-geometry.md: candidate "surface-105"):
+# of the geometry study (studies/cylinder_geometry.py, docs/results/cylinder-geometry.md: candidate "surface-105"):
 # the control cylinder beside the curved upstream surface, 105 deg from the rear axis (75 deg from the front
 # stagnation point, 15 deg before the upper shoulder corner) and D/16 off it, with the regularized collision, which
 # keeps the whole action range stable there (TRT diverges at xi = 6 next to the curved surface).

@@ -7,12 +7,12 @@ the wake still sheds) or the hold (the late C_P, the issue's target).
 
 A policy is RUN (its model.zip, or its latest checkpoint while unfinished) or RUN@STEPS (checkpoint
 checkpoints/rl_model_<STEPS>_steps.zip). With --open-loop CASE..., the open-loop study's episodes of those cases
-("20", "10:20,22"; docs/results/cylinder-v2-open-loop/results.json, `bench/cylinder_open_loop.py`) from the same
+("20", "10:20,22"; docs/results/cylinder-v2-open-loop/results.json, `studies/cylinder_open_loop.py`) from the same
 warm-ups are split the same way, beside the policies. With --then K,XI... each policy also runs a hybrid episode per
 K,XI: its own actions for the first K control steps, then XI held to the end (how much its opening is worth under
 the best constant's hold). Writes a markdown table to --out and the traces to --json.
 
-    python bench/cylinder_episode_phases.py RUN@17280 RUN@32160 --xi0 0 6 --open-loop 20 24 \\
+    python -m studies.cylinder_episode_phases RUN@17280 RUN@32160 --xi0 0 6 --open-loop 20 24 \\
         --out docs/results/cylinder-v2-training/phases.md --json docs/results/cylinder-v2-training/phases.json
 """
 
@@ -23,10 +23,12 @@ import sys
 from pathlib import Path
 
 import numpy as np
-from _results import save_results
-from cylinder_checkpoints import checkpoints, policy_steps, run_label
-from cylinder_open_loop import recorded_cases, schedule
-from linguafluid.trainer.drag_scores import score_policy
+from linguafluid.sim.trace import RolloutTrace
+
+from bench._results import save_results
+from studies.cylinder_checkpoints import checkpoints, policy_steps, run_label
+from studies.cylinder_open_loop import recorded_cases, schedule
+from studies.drag_scores import score_policy
 
 PHASES = 4
 CELLS = (("reward", ".2f"), ("xi", ".1f"), ("C_P", ".3f"))  # per-quarter columns and their format
@@ -46,27 +48,27 @@ def resolve(policy: str) -> tuple[Path, Path]:
     return folder, path
 
 
-def open_loop_trace(case: str, xi0: float) -> dict:
+def open_loop_trace(case: str, xi0: float) -> RolloutTrace:
     """The open-loop study's episode of `case` from warm-up xi0 as a rollout trace: its C_P per step, the physical
     reward -|C_P| and the schedule's xi."""
     found = [recorded for recorded in recorded_cases(xi0) if recorded["case"] == case]
     if not found:
-        raise SystemExit(f"the open-loop study has no case {case!r} from xi0 = {xi0:g} (bench/cylinder_open_loop.py)")
+        raise SystemExit(f"the open-loop study has no case {case!r} from xi0 = {xi0:g} (studies/cylinder_open_loop.py)")
     first, switch, second = schedule(case)
     cp = [float(value) for value in found[0]["C_P"]]
-    return {
-        "physical": [-abs(value) for value in cp],
-        "action": [[first if step < switch else second] for step in range(len(cp))],
-        "info": [{"C_P": value} for value in cp],
-    }
+    return RolloutTrace(
+        physical=[-abs(value) for value in cp],
+        action=[np.array([first if step < switch else second]) for step in range(len(cp))],
+        info=[{"C_P": value} for value in cp],
+    )
 
 
-def step_series(trace: dict) -> dict[str, np.ndarray]:
+def step_series(trace: RolloutTrace) -> dict[str, np.ndarray]:
     """A trace's physical reward, mean xi and C_P per control step."""
     return {
-        "reward": np.asarray(trace["physical"], dtype=float),
-        "xi": np.array([np.ravel(a).mean() for a in trace["action"]]),
-        "C_P": np.array([info["C_P"] for info in trace["info"]], dtype=float),
+        "reward": np.asarray(trace.physical, dtype=float),
+        "xi": np.array([np.ravel(a).mean() for a in trace.action]),
+        "C_P": np.array([info["C_P"] for info in trace.info], dtype=float),
     }
 
 

@@ -11,8 +11,8 @@ Per spec and warm-up: each episode's semantic return beside its physical one, Ke
 the two over the episodes, and where the semantic policy trained on that spec stands in its own reward's ranking.
 Writes docs/results/cylinder-v2-episode-ranking/{results.json, table.md, returns.png, <run>__xi0-<xi0>.png}.
 
-    python bench/cylinder_episode_ranking.py --embedder http://127.0.0.1:8100
-    python bench/cylinder_episode_ranking.py --runs docs/results/cylinder__*__0__2026121* --xi0 0
+    python -m studies.cylinder_episode_ranking --embedder http://127.0.0.1:8100
+    python -m studies.cylinder_episode_ranking --runs docs/results/cylinder__*__0__2026121* --xi0 0
 """
 
 from __future__ import annotations
@@ -24,9 +24,8 @@ from pathlib import Path
 import numpy as np
 from linguafluid.trainer.records import EvalRecord, RunRecord
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _results import save_results
-from cylinder_open_loop import RESULTS, recorded_cases
+from bench._results import save_results
+from studies.cylinder_open_loop import RESULTS, recorded_cases
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "docs" / "results" / "cylinder-v2-episode-ranking"
@@ -50,14 +49,14 @@ def finished_v2_runs() -> list[Path]:
 
 def open_loop_episodes(xi0: float) -> list[dict]:
     if not RESULTS.exists():
-        raise SystemExit(f"{RESULTS}: no open-loop study to rank against (run bench/cylinder_open_loop.py)")
+        raise SystemExit(f"{RESULTS}: no open-loop study to rank against (run studies/cylinder_open_loop.py)")
     cases = recorded_cases(xi0)
     return [{"name": f"xi {c['case']}", "kind": "open loop", "C_P": c["C_P"], "physical": c["return"]} for c in cases]
 
 
 def policy_episode(run: Path, xi0: float) -> dict:
     """One deterministic episode of the run's model.zip from the warm-up xi0."""
-    from linguafluid.trainer.drag_scores import score_policy
+    from studies.drag_scores import score_policy
 
     scores, trace = score_policy(run, run / "model.zip", xi0)
     meta = RunRecord.read(run)
@@ -67,8 +66,8 @@ def policy_episode(run: Path, xi0: float) -> dict:
         "run": run.name,
         "path": str(run.resolve().relative_to(ROOT)) if run.resolve().is_relative_to(ROOT) else str(run.resolve()),
         "reward": meta.reward,
-        "C_P": [float(info["C_P"]) for info in trace["info"]],
-        "xi": [float(np.ravel(a)[0]) for a in trace["action"]],
+        "C_P": [float(info["C_P"]) for info in trace.info],
+        "xi": [float(np.ravel(a)[0]) for a in trace.action],
         "physical": scores["return"],
     }
 

@@ -9,8 +9,8 @@ Prints a table, writes the results (results.json, merged into earlier ones by na
 docs/results/cylinder-geometry/ (C_P against xi per candidate; vorticity at the end of the uncontrolled and the
 best constant-xi episodes).
 
-    python bench/cylinder_geometry.py                   # every candidate, 2 processes
-    python bench/cylinder_geometry.py --only v0,wake-axis --random 3
+    python -m studies.cylinder_geometry                   # every candidate, 2 processes
+    python -m studies.cylinder_geometry --only v0,wake-axis --random 3
 """
 
 from __future__ import annotations
@@ -19,7 +19,6 @@ import argparse
 import json
 import math
 import os
-import sys
 import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor
@@ -28,8 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _results import save_results
+from bench._results import save_results
 
 ROOT = Path(__file__).resolve().parents[1]
 FIGURES = ROOT / "docs" / "results" / "cylinder-geometry"

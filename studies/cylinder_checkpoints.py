@@ -1,9 +1,9 @@
 """Where an unfinished cylinder run stands: one deterministic episode of a checkpoint's policy from each warm-up,
 scored as issue "The drag task for real" scores a finished one, beside the open-loop baselines.
 
-Per checkpoint and warm-up xi0: the scores of `linguafluid.trainer.drag_scores` (the physical return, the late C_P,
+Per checkpoint and warm-up xi0: the scores of `studies.drag_scores` (the physical return, the late C_P,
 the policy's actions in xi and the share of steps at a bound). The baselines
-come from docs/results/cylinder-v2-open-loop/results.json (`bench/cylinder_open_loop.py`): the best constant action
+come from docs/results/cylinder-v2-open-loop/results.json (`studies/cylinder_open_loop.py`): the best constant action
 and the best case of all, from the same warm-up. Appends a markdown table to --out. A finished run (with model.zip)
 is scored on model.zip.
 
@@ -20,7 +20,7 @@ With --plots DIR, per policy and warm-up: C_P and xi over the episode against th
 (<run>__<steps>__xi0-<xi0>.png), and the vorticity at the episode's end beside the uncontrolled wake's, where the
 open-loop study drew it (..._vorticity.png).
 
-    python bench/cylinder_checkpoints.py docs/results/unfinished/cylinder__semantic__0__*/ [--xi0 0 6] [--all]
+    python -m studies.cylinder_checkpoints docs/results/unfinished/cylinder__semantic__0__*/ [--xi0 0 6] [--all]
         [--embedder URL] [--record docs/results/cylinder-v2-training/scores.json --history history.png]
 """
 
@@ -34,18 +34,20 @@ from datetime import date
 from pathlib import Path
 
 import numpy as np
-from cylinder_open_loop import OUT as OPEN_LOOP_DIR
-from cylinder_open_loop import recorded_cases
+from linguafluid.sim.trace import RolloutTrace
 from linguafluid.trainer.compare import env_kwargs, exploration, reward_label
 from linguafluid.trainer.config import load_config
-from linguafluid.trainer.drag_scores import score_policy
 from linguafluid.trainer.evaluate import semantic_rewards
 from linguafluid.trainer.records import RunRecord
 from linguafluid.trainer.reward import client_from_config
 from linguafluid.trainer.train import checkpoint_steps, run_checkpoints
 
+from studies.cylinder_open_loop import OUT as OPEN_LOOP_DIR
+from studies.cylinder_open_loop import recorded_cases
+from studies.drag_scores import score_policy
+
 ROOT = Path(__file__).resolve().parents[1]
-SOURCE = "bench/cylinder_checkpoints.py --record"  # a ledger row scored here, not copied from a note
+SOURCE = "python -m studies.cylinder_checkpoints --record"  # a ledger row scored here, not copied from a note
 HISTORY_FLOOR = -60.0  # the history's return axis ends here: every v2 run from rest and most from xi0 = 6 sit above
 UNCONTROLLED = OPEN_LOOP_DIR / "vorticity"  # 0__xi0-<xi0>.png: xi = 0 throughout, where it was drawn
 
@@ -164,7 +166,7 @@ def plot_history(ledger: Path, out: Path, floor: float = HISTORY_FLOOR) -> None:
     plt.close(figure)
 
 
-def plot(trace: dict, label: str, xi0: float, stem: Path) -> None:
+def plot(trace: RolloutTrace, label: str, xi0: float, stem: Path) -> None:
     """C_P and xi over the episode against the open-loop baselines; the last vorticity beside the uncontrolled."""
     import matplotlib
 
@@ -172,17 +174,17 @@ def plot(trace: dict, label: str, xi0: float, stem: Path) -> None:
     import matplotlib.pyplot as plt
     from PIL import Image
 
-    steps = np.arange(1, len(trace["info"]) + 1)
+    steps = trace.steps
     figure, (cp_axis, xi_axis) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
-    cp = [info["C_P"] for info in trace["info"]]
-    cp_axis.plot(steps, cp, label=f"{label}: {np.sum(trace['physical']):.2f}", color="black")
+    cp = [info["C_P"] for info in trace.info]
+    cp_axis.plot(steps, cp, label=f"{label}: {np.sum(trace.physical):.2f}", color="black")
     for name, case in open_loop_baselines(xi0).items():
         cp_axis.plot(steps[: len(case["C_P"])], case["C_P"], label=f"{name}, xi {case['case']}: {case['return']:.2f}")
     cp_axis.axhline(0.0, color="grey", lw=0.8)
     cp_axis.set_ylabel("C_P (drag > 0)")
     cp_axis.set_title(f"from the warm-up xi0 = {xi0:g} (legend: return)", fontsize=9)
     cp_axis.legend(fontsize=8)
-    xi_axis.plot(steps, np.concatenate([np.ravel(a) for a in trace["action"]]), color="black")
+    xi_axis.plot(steps, np.concatenate([np.ravel(a) for a in trace.action]), color="black")
     xi_axis.set_ylabel("xi (policy)")
     xi_axis.set_xlabel("control step (0.1 D/U)")
     for axis in (cp_axis, xi_axis):
@@ -190,7 +192,7 @@ def plot(trace: dict, label: str, xi0: float, stem: Path) -> None:
     figure.tight_layout()
     figure.savefig(stem.with_suffix(".png"), dpi=110)
     plt.close(figure)
-    pictures = [("this policy", trace["final_frame"])]
+    pictures = [("this policy", trace.final_frame)]
     uncontrolled = UNCONTROLLED / f"0__xi0-{xi0:g}.png"
     if uncontrolled.exists():
         pictures.insert(0, ("uncontrolled (xi = 0)", np.asarray(Image.open(uncontrolled).convert("RGB"))))

@@ -7,8 +7,8 @@ the registered env (120 control steps of 0.1 D/U, reward -|C_P|). Writes docs/re
 {results.json, table.md, cp_over_time.png}, and the last vorticity picture of each case in vorticity/
 (`--vorticity-only` runs cases for those alone, and draws vorticity.png from them).
 
-    python bench/cylinder_open_loop.py                          # the default cases, 2 processes
-    python bench/cylinder_open_loop.py --cases 22 10:20,22 --xi0 0 --processes 1
+    python -m studies.cylinder_open_loop                          # the default cases, 2 processes
+    python -m studies.cylinder_open_loop --cases 22 10:20,22 --xi0 0 --processes 1
 
 A case is "xi" (constant) or "xi1:k,xi2" (xi1 for the first k control steps, then xi2).
 """
@@ -17,15 +17,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _results import save_results
+from bench._results import save_results
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "docs" / "results" / "cylinder-v2-open-loop"

@@ -2,8 +2,8 @@
 local embedder serving both models; reports (table, verdicts, JSON, relationship and profile plots) into
 docs/results/prompt-search/<task>/. The reading of the results is docs/results/prompt-search.md.
 
-    python bench/prompt_search.py                  # every task that has a candidates file
-    python bench/prompt_search.py pendulum --embedder http://127.0.0.1:8100   # reuse a running embedder
+    python -m studies.prompt_search                  # every task that has a candidates file
+    python -m studies.prompt_search pendulum --embedder http://127.0.0.1:8100   # reuse a running embedder
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """The drag task's targets on one deterministic episode of a cylinder policy (issue "The drag task for real").
 
 The physical return, the late C_P (the mean over the last 10 control steps), and the policy's actions in xi: mean,
-range, and the share of steps within 1% of the range of a bound. `bench/cylinder_checkpoints.py` scores
+range, and the share of steps within 1% of the range of a bound. `studies/cylinder_checkpoints.py` scores
 checkpoints with it; the slow test of the committed v2 runs checks the targets with it.
 """
 
@@ -11,6 +11,7 @@ from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
+from linguafluid.sim.trace import RolloutTrace
 from linguafluid.trainer.config import load_config
 from linguafluid.trainer.envs import UnitActionWrapper, box_to_unit, make_env
 from linguafluid.trainer.evaluate import load_policy, rollout
@@ -20,13 +21,13 @@ TAIL = 10  # the issue's "late C_P": the mean over the last 10 control steps
 AT_BOUND = 0.01  # an action within 1% of the range of a bound counts as at it
 
 
-def episode_scores(trace: dict, low: float, high: float) -> dict[str, float]:
+def episode_scores(trace: RolloutTrace, low: float, high: float) -> dict[str, float]:
     """The scores of a rollout's trace (`linguafluid.trainer.evaluate.rollout`) in an env whose xi spans [low, high]."""
-    actions = np.concatenate([np.ravel(a) for a in trace["action"]])
+    actions = np.concatenate([np.ravel(a) for a in trace.action])
     near = AT_BOUND * (high - low)
-    cp = np.array([info["C_P"] for info in trace["info"]])
+    cp = np.array([info["C_P"] for info in trace.info])
     return {
-        "return": float(np.sum(trace["physical"])),
+        "return": float(np.sum(trace.physical)),
         "late_cp": float(cp[-TAIL:].mean()),
         "xi_mean": float(actions.mean()),
         "xi_min": float(actions.min()),

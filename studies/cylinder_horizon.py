@@ -7,8 +7,8 @@ For each (U, xi): C_P after every control step (0.05 D/U), its quarter means, th
 steps, the control cylinder's surface Mach number (xi U / 2 * sqrt(3)), where it diverged if it did, and the wall
 time per control step. Writes docs/results/cylinder-horizon/{results.json, table.md, cp_over_time.png}.
 
-    python bench/cylinder_horizon.py                                   # U 0.04 and 0.02, xi 0 6 10 14 18, 240 steps
-    python bench/cylinder_horizon.py --inflows 0.04 --xis 12 --steps 240 --processes 1
+    python -m studies.cylinder_horizon                                   # U 0.04 and 0.02, xi 0 6 10 14 18, 240 steps
+    python -m studies.cylinder_horizon --inflows 0.04 --xis 12 --steps 240 --processes 1
 """
 
 from __future__ import annotations
@@ -16,7 +16,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import replace
@@ -24,8 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _results import save_results
+from bench._results import save_results
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "docs" / "results" / "cylinder-horizon"

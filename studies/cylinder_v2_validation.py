@@ -7,18 +7,16 @@ U = 0.01 (tau = 0.5029 at Re 500).
 
 Writes docs/results/cylinder-horizon/v2-validation.json.
 
-    python bench/cylinder_v2_validation.py
+    python -m studies.cylinder_v2_validation
 """
 
 from __future__ import annotations
 
 import argparse
-import sys
 import time
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _results import save_results
+from bench._results import save_results
 
 ROOT = Path(__file__).resolve().parents[1]
 ST_REFERENCE = {"strouhal": (0.295, 0.305), "max_drag": (3.22, 3.24)}
