@@ -1,6 +1,6 @@
 """Fairness between clients of one embedder, a real service over HTTP: two heavy clients (API keys of their own,
 each with `--connections` requests of 1,024 long texts in flight) and a light one asking 2 short rewards at a time.
-Prints the light client's latency (p50, p95, max) and the heavy clients' texts a second.
+Prints the light client's latency (p50, p95, max) and the texts the encoder ran a second meanwhile.
 
 With `--against REV`, the same for the embedder of revision REV, the two variants in alternating rounds, each
 round a fresh service process. A revision without LF_EMBEDDER_API_KEYS_FILE serves the three clients as one (they
@@ -61,10 +61,18 @@ def start_embedder(model: str, keys: Path, pythonpath: str | None, scratch: Path
     raise RuntimeError("the embedder did not become ready")
 
 
+def encoded_texts(url: str, key: str) -> float:
+    """Texts the service has run through its encoder so far (`lf_embedder_cache_misses`, every model)."""
+    text = httpx.get(f"{url}/metrics", headers={"Authorization": f"Bearer {key}"}, timeout=10).text
+    return sum(
+        float(line.split()[-1]) for line in text.splitlines() if line.startswith("lf_embedder_cache_misses_total")
+    )
+
+
 def one_round(url: str, seconds: float, connections: int, shared_key: bool) -> dict[str, list[float] | float]:
-    """The light client's round trips (s) while the heavy ones run, and the heavy clients' texts a second."""
+    """The light client's round trips (s) while the heavy ones run, and the texts the encoder ran a second meanwhile
+    (by the service's own counter: a heavy request takes longer than a round)."""
     stop = threading.Event()
-    heavy_texts = [0]
     stamp = time.time_ns()
 
     def heavy(key: str, slot: int) -> None:
@@ -73,11 +81,13 @@ def one_round(url: str, seconds: float, connections: int, shared_key: bool) -> d
             batch = 0
             while not stop.is_set():
                 texts = [f"{key} {slot} {stamp} {batch} {i}: the pendulum swings. " + LONG for i in range(1024)]
-                http.post("/embed", json={"texts": texts}).raise_for_status()
-                heavy_texts[0] += len(texts)
+                try:
+                    http.post("/embed", json={"texts": texts}).raise_for_status()
+                except httpx.TransportError:  # the round is over and the service is gone
+                    return
                 batch += 1
 
-    threads = [
+    threads = [  # daemons: they are left behind, blocked on the service, until the caller kills it
         threading.Thread(target=heavy, args=(key, slot), daemon=True)
         for key in HEAVY_KEYS
         for slot in range(connections)
@@ -87,6 +97,7 @@ def one_round(url: str, seconds: float, connections: int, shared_key: bool) -> d
     time.sleep(2.0)  # the heavy requests are queued and in flight
     trips: list[float] = []
     light_key = HEAVY_KEYS[0] if shared_key else LIGHT_KEY
+    encoded_before = encoded_texts(url, light_key)
     with httpx.Client(base_url=url, timeout=600, headers={"Authorization": f"Bearer {light_key}"}) as http:
         start = time.monotonic()
         while time.monotonic() - start < seconds:
@@ -95,10 +106,9 @@ def one_round(url: str, seconds: float, connections: int, shared_key: bool) -> d
             http.post("/reward", json=body).raise_for_status()
             trips.append(time.perf_counter() - tick)
     elapsed = time.monotonic() - start
-    stop.set()
-    for thread in threads:
-        thread.join(timeout=600)
-    return {"light": trips, "heavy_texts_per_s": heavy_texts[0] / elapsed}
+    encoded = encoded_texts(url, light_key) - encoded_before
+    stop.set()  # the heavy threads stop when their request ends: the caller kills the service
+    return {"light": trips, "heavy_texts_per_s": encoded / elapsed}
 
 
 def main() -> None:
@@ -123,8 +133,8 @@ def main() -> None:
                 try:
                     # an older revision knows one key only: every client shares it, as the stack's clients do
                     result = one_round(url, args.seconds, args.connections, shared_key=name == "old")
-                finally:
-                    process.terminate()
+                finally:  # at once: a graceful stop would first finish the heavy requests in flight
+                    process.kill()
                     process.wait(timeout=60)
                 light[name] += result["light"]  # type: ignore[arg-type]
                 rates[name].append(result["heavy_texts_per_s"])  # type: ignore[arg-type]
@@ -136,7 +146,7 @@ def main() -> None:
         rate = float(np.mean(rates[name]))
         print(
             f"  {name}: light p50 {stats['p50_ms']:.0f} ms, p95 {stats['p95_ms']:.0f} ms, max {worst:.0f} ms "
-            f"({len(light[name])} requests); heavy {rate:.0f} texts/s"
+            f"({len(light[name])} requests); encoder {rate:.0f} texts/s"
         )
         prefix = "" if name == "new" else f"{name}_"
         record |= {f"{prefix}light_p50_ms": stats["p50_ms"], f"{prefix}light_p95_ms": stats["p95_ms"]}
@@ -144,7 +154,7 @@ def main() -> None:
     if "old" in variants:
         print(
             f"  new / old: light p50 {record['light_p50_ms'] / record['old_light_p50_ms']:.2f}, "
-            f"heavy texts/s {record['heavy_texts_per_s'] / record['old_heavy_texts_per_s']:.2f}"
+            f"encoder texts/s {record['heavy_texts_per_s'] / record['old_heavy_texts_per_s']:.2f}"
         )
     save_results(args.json, model=args.model, against=args.against, **record)
 

@@ -9,15 +9,15 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from linguafluid.client import EmbedderUnavailableError, RewardRequestError
-from linguafluid.settings import TrainerSettings
 from linguafluid.spec.templates import TemplateError
 from linguafluid.spec.transforms import TransformError
 from linguafluid.trainer.config import ConfigError, EmbedderClientConfig
+from linguafluid.trainer.options import add_flags
 from linguafluid.trainer.records import RecordError
 from linguafluid.trainer.remote import WorkerError
 
 if TYPE_CHECKING:
-    from linguafluid.trainer.train import TrainOptions
+    from linguafluid.trainer.options import TrainOptions
 
 # Failures of the setting, not of the code: one clear line and exit status 1. Anything else (a numpy or SB3 error)
 # is a bug and keeps its traceback.
@@ -36,25 +36,9 @@ OPERATIONAL_ERRORS = (
 
 
 def _train_options(args: argparse.Namespace) -> TrainOptions:
-    from linguafluid.trainer.train import TrainOptions
+    from linguafluid.trainer.options import from_arguments
 
-    return TrainOptions(
-        config_path=args.config,
-        config=_config_from_spec(args) if getattr(args, "env_id", None) else None,
-        reward=args.reward,
-        timesteps=args.timesteps,
-        seed=args.seed,
-        n_envs=args.envs,
-        local=args.local,
-        connect=args.connect,
-        min_workers=args.min_workers,
-        runs_dir=args.runs or TrainerSettings().runs_dir,
-        resume=getattr(args, "resume", None),
-        progress_bar=not args.no_progress,
-        embedder_url=args.embedder,
-        checkpoint_every=args.checkpoint_every,
-        overlap_steps=args.overlap,
-    )
+    return from_arguments(args, config=_config_from_spec(args) if getattr(args, "env_id", None) else None)
 
 
 def _config_from_spec(args: argparse.Namespace) -> object:
@@ -65,7 +49,7 @@ def _config_from_spec(args: argparse.Namespace) -> object:
     from linguafluid.trainer.reward import client_from_config
 
     if args.spec.startswith("rs-") and not Path(args.spec).exists():
-        with client_from_config(EmbedderClientConfig(), url=args.embedder) as client:
+        with client_from_config(EmbedderClientConfig(), url=args.embedder_url) as client:
             spec = client.spec(args.spec)
     else:
         try:
@@ -110,7 +94,7 @@ def _run(args: argparse.Namespace) -> None:
 
     run_dir = train(_train_options(args))
     plot_training_curves(run_dir)
-    result = evaluate(run_dir, episodes=args.episodes, embedder_url=args.embedder)
+    result = evaluate(run_dir, episodes=args.episodes, embedder_url=args.embedder_url)
     print()
     print("| task | reward | tau | rho | physical return | episodes | timesteps |")
     print("|---|---|---|---|---|---|---|")
@@ -211,8 +195,8 @@ def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(prog="python -m linguafluid.trainer")
     sub = parser.add_subparsers(dest="command", required=True)
 
-    def add_training_arguments(command: argparse.ArgumentParser) -> None:
-        command.add_argument("--config", type=Path, help="configs/<task>.yaml, or a config `prompts propose` wrote")
+    def add_training_arguments(command: argparse.ArgumentParser, name: str) -> None:
+        add_flags(command, name)  # TrainOptions' fields; then where the config comes from, if not --config
         command.add_argument("--env-id", default=None, help="instead of --config: any Gymnasium id, with --spec")
         command.add_argument(
             "--spec", default=None, help="with --env-id: a spec or config file, or a registered spec id (rs-...)"
@@ -220,35 +204,13 @@ def main(argv: list[str] | None = None) -> None:
         command.add_argument(
             "--import", dest="imports", action="append", default=[], metavar="MODULE", help="with --env-id"
         )
-        command.add_argument("--reward", choices=("semantic", "physical"), default="semantic")
-        command.add_argument("--timesteps", type=int, default=None, help="default: the config's")
-        command.add_argument("--seed", type=int, default=0)
-        command.add_argument("--envs", type=int, default=None, help="in-process envs with --local (default: config)")
-        command.add_argument("--local", action="store_true", help="in-process envs instead of Zenoh workers")
-        command.add_argument("--connect", action="append", default=[], metavar="ENDPOINT", help="Zenoh endpoint")
-        command.add_argument("--min-workers", type=int, default=1, help="wait for this many workers")
-        command.add_argument(
-            "--runs", type=Path, default=None, help="folder of run folders (default: $LF_RUNS_DIR or runs)"
-        )
-        command.add_argument("--embedder", default=None, help="embedder URL (default: $LF_EMBEDDER_URL or config)")
-        command.add_argument("--no-progress", action="store_true", help="no progress bar")
-        command.add_argument(
-            "--overlap",
-            action=argparse.BooleanOptionalAction,
-            default=True,
-            help="send each step before the last one's bookkeeping; the same rollouts bit for bit (default: on)",
-        )
-        command.add_argument(
-            "--checkpoint-every", type=int, default=50_000, metavar="STEPS", help="checkpoint period (default 50000)"
-        )
 
     train_cmd = sub.add_parser("train", help="PPO on the semantic or physical reward")
-    add_training_arguments(train_cmd)
-    train_cmd.add_argument("--resume", type=Path, default=None, metavar="RUN", help="continue a run")
+    add_training_arguments(train_cmd, "train")
     train_cmd.set_defaults(handler=_train)
 
     run_cmd = sub.add_parser("run", help="the main job: train, evaluate, print the table row")
-    add_training_arguments(run_cmd)
+    add_training_arguments(run_cmd, "run")
     run_cmd.add_argument("--episodes", type=int, default=None, help="evaluation episodes (default: config's)")
     run_cmd.set_defaults(handler=_run)
 
@@ -327,9 +289,9 @@ def main(argv: list[str] | None = None) -> None:
     if args.command in ("train", "run"):
         if (args.env_id is None) != (args.spec is None):
             parser.error("--env-id and --spec go together: the env, and the reward spec to train it on")
-        if args.config is not None and args.env_id is not None:
+        if args.config_path is not None and args.env_id is not None:
             parser.error("give --config FILE or --env-id ID --spec SPEC, not both")
-        if args.config is None and args.env_id is None and getattr(args, "resume", None) is None:
+        if args.config_path is None and args.env_id is None and getattr(args, "resume", None) is None:
             parser.error(
                 f"{args.command} needs --config FILE or --env-id ID --spec SPEC"
                 + (" (or --resume RUN)" if args.command == "train" else "")

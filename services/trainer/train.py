@@ -10,13 +10,14 @@ from __future__ import annotations
 
 import logging
 import time
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from datetime import UTC, datetime
 from pathlib import Path
 
 import yaml
 from linguafluid.trainer.config import ConfigError, TaskConfig, load_config
 from linguafluid.trainer.envs import make_vec_env
+from linguafluid.trainer.options import TrainOptions
 from linguafluid.trainer.overlap import collect_rollouts_overlapped
 from linguafluid.trainer.progress import ProgressPublisher, progress_message
 from linguafluid.trainer.records import RunRecord
@@ -34,25 +35,6 @@ from stable_baselines3.common.vec_env import VecEnv
 
 log = logging.getLogger("linguafluid.trainer")
 REWARDS = ("semantic", "physical")
-
-
-@dataclass
-class TrainOptions:
-    config_path: Path | None
-    reward: str = "semantic"
-    timesteps: int | None = None
-    seed: int = 0
-    n_envs: int | None = None
-    local: bool = False
-    connect: list[str] | None = None
-    min_workers: int = 1
-    runs_dir: Path = Path("runs")
-    resume: Path | None = None
-    checkpoint_every: int = 50_000
-    progress_bar: bool = True
-    embedder_url: str | None = None
-    overlap_steps: bool = True  # send each step before the last one's bookkeeping (bit-identical rollouts)
-    config: TaskConfig | None = None  # the config itself, where it is not a file (train --env-id ID --spec SPEC)
 
 
 class RolloutLogger(BaseCallback):

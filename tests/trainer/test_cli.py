@@ -32,3 +32,41 @@ def test_programming_errors_keep_their_traceback(tmp_path: Path, monkeypatch) ->
     monkeypatch.setattr(cli, "_compare", bug)
     with pytest.raises(ValueError, match="broadcast"):
         cli.main(["compare", str(tmp_path)])
+
+
+def test_the_training_flags_are_the_options_fields(monkeypatch: pytest.MonkeyPatch, tmp_path: Path, capsys) -> None:
+    """`train` and `run` take one flag per TrainOptions field that has one, and the options they build are what the
+    flags say, each unset one at its field's default (runs_dir: LF_RUNS_DIR)."""
+    from dataclasses import fields
+
+    from linguafluid.trainer.options import TrainOptions
+
+    built: list[TrainOptions] = []
+    monkeypatch.setattr(cli, "_train", lambda args: built.append(cli._train_options(args)))
+    monkeypatch.setenv("LF_RUNS_DIR", str(tmp_path / "elsewhere"))
+    argv = ["--config", "c.yaml", "--seed", "3", "--envs", "2", "--no-overlap", "--no-progress", "--local"]
+    cli.main(["train", *argv, "--connect", "tcp/a:1", "--connect", "tcp/b:2", "--embedder", "http://e:1,http://f:2"])
+    cli.main(["train", "--config", "c.yaml"])
+    given, plain = built
+    assert (given.config_path, given.seed, given.n_envs, given.overlap_steps, given.progress_bar) == (
+        Path("c.yaml"),
+        3,
+        2,
+        False,
+        False,
+    )
+    assert given.local and given.connect == ["tcp/a:1", "tcp/b:2"] and given.embedder_url == "http://e:1,http://f:2"
+    defaults = TrainOptions()
+    for option in fields(TrainOptions):
+        if option.name != "config_path":
+            assert getattr(plain, option.name) == getattr(defaults, option.name), option.name
+    assert plain.runs_dir == tmp_path / "elsewhere"
+    flags = [option.metadata["flag"] for option in fields(TrainOptions) if "flag" in option.metadata]
+    for command in ("train", "run"):
+        with pytest.raises(SystemExit):
+            cli.main([command, "--help"])
+        shown = capsys.readouterr().out
+        assert all(flag in shown for flag in flags if flag != "--resume" or command == "train"), shown
+    with pytest.raises(SystemExit) as refused:  # --resume is train's alone
+        cli.main(["run", "--config", "c.yaml", "--resume", "r"])
+    assert refused.value.code == 2
