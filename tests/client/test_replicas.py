@@ -3,7 +3,6 @@
 
 from __future__ import annotations
 
-import csv
 import logging
 import threading
 from collections.abc import Iterator
@@ -19,6 +18,7 @@ from linguafluid.spec import RewardSpec
 from linguafluid.trainer.train import TrainOptions, train
 
 from tests.conftest import wait_until
+from tests.trainer.test_chaos import raw_cosine_config, rollout_rows
 from tests.trainer.tiny import tiny_config
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -86,27 +86,14 @@ def test_a_killed_replica_fails_over_and_the_spec_is_registered_again(
         assert stranger.url == second.url  # the dead first replica was passed over at once
 
 
-def _rollout_rows(run_dir: Path) -> list[dict[str, str]]:
-    progress = run_dir / "progress.csv"
-    if not progress.exists():
-        return []
-    with progress.open() as file:
-        return list(csv.DictReader(file))
-
-
 @pytest.mark.timeout(900)
 def test_training_finishes_when_a_replica_is_killed(replicas: list[EmbedderProcess], tmp_path: Path) -> None:
     """A semantic run on two replicas (LF_EMBEDDER_URL-style, commas): the first is killed after two rollouts and
     never comes back. The run finishes every rollout, each with raw cosines (no placeholder zero stands in), and
     the second replica scored the rest."""
     first, second = replicas
-    config = yaml.safe_load((ROOT / "configs" / "pendulum.yaml").read_text())
-    config.pop("reward_transform")  # raw cosines, all well above zero: a made-up 0 would show
-    config["embedder"] = {"retry_for_s": 60, "model": "all-MiniLM-L6-v2"}
-    raw = tmp_path / "pendulum-raw.yaml"
-    raw.write_text(yaml.safe_dump(config))
-    options = TrainOptions(
-        config_path=tiny_config(raw, tmp_path, n_steps=ROLLOUT),
+    options = TrainOptions(  # raw cosines, all well above zero: a made-up 0 would show
+        config_path=tiny_config(raw_cosine_config(tmp_path), tmp_path, n_steps=ROLLOUT),
         timesteps=ROLLOUT * ROLLOUTS,
         runs_dir=tmp_path / "runs",
         embedder_url=f"{first.url},{second.url}",
@@ -116,13 +103,13 @@ def test_training_finishes_when_a_replica_is_killed(replicas: list[EmbedderProce
     outcome: dict[str, object] = {}
     trainer = threading.Thread(target=lambda: outcome.update(run=train(options)), daemon=True)
     trainer.start()
-    wait_until(lambda: any(len(_rollout_rows(d)) >= 2 for d in (tmp_path / "runs").glob("*")), 300, "2 rollouts")
+    wait_until(lambda: any(len(rollout_rows(d)) >= 2 for d in (tmp_path / "runs").glob("*")), 300, "2 rollouts")
     first.kill()
     trainer.join(timeout=600)
     assert not trainer.is_alive(), "the trainer hung with one replica left"
     run = outcome["run"]
     assert isinstance(run, Path)
-    rows = _rollout_rows(run)
+    rows = rollout_rows(run)
     assert len(rows) == ROLLOUTS
     rewards = [float(row["rollout/semantic_reward_mean"]) for row in rows]
     assert all(reward > 0.3 for reward in rewards), rewards
