@@ -50,14 +50,28 @@ import gymnasium as gym
 import numpy as np
 from gymnasium.vector import AutoresetMode
 from linguafluid.sim.envs.vector import BatchedVectorEnv, EnvGenerators
-from linguafluid.sim.envs.wake_batch import (  # the batch and the control schedule's defaults
+from linguafluid.sim.envs.wake_batch import (  # the batch and the schedule (importable from here too)
     CONTROL_INTERVAL,
     CONTROL_STEPS,
+    GEOMETRIES,
+    WARMUP_END,
     XI_MAX,
     XI_MIN,
     WakeBatch,
 )
 from linguafluid.sim.physics.lbm.flows import WakeGeometry
+
+__all__ = [
+    "CONTROL_INTERVAL",
+    "CONTROL_STEPS",
+    "GEOMETRIES",
+    "WARMUP_END",
+    "XI_MAX",
+    "XI_MIN",
+    "CylinderWakeEnv",
+    "CylinderWakeVectorEnv",
+    "WakeBatch",
+]
 
 
 class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
