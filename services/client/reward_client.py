@@ -90,8 +90,6 @@ class RewardClient:
             on_unknown_spec=self._register_again,
         )
         self.model = model
-        self.retry_for_s = retry_for_s
-        self.timeout_s = timeout_s
         self.max_texts = max_texts
         self._held: dict[str, RewardSpec] = {}  # specs registered by this client, by id, as the service stored them
         self.served_model: str | None = None  # the model the embedder answered with
@@ -109,6 +107,16 @@ class RewardClient:
     def url(self) -> str:
         """The replica requests go to now."""
         return self._transport.url
+
+    @property
+    def timeout_s(self) -> float:
+        """How long one request may take to be answered."""
+        return self._transport.timeout_s
+
+    @property
+    def retry_for_s(self) -> float:
+        """How long a request is retried before the embedder counts as unavailable."""
+        return self._transport.retry_for_s
 
     @property
     def failovers(self) -> int:
