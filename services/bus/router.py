@@ -3,7 +3,8 @@
 Workers and trainers connect to it (`--connect tcp/<router-host>:7447` or LF_ZENOH_CONNECT) and find each other
 through it: liveliness tokens, queries and state publications all route across. With `LF_ZENOH_USERS_FILE` (the
 users.txt of `linguafluid credentials`) it admits only sessions holding one of its passwords and enforces each
-role's access (`linguafluid.bus.credentials`); `linguafluid up` and docker-compose.yml run it so.
+role's access (`linguafluid.bus.credentials`); with `LF_ZENOH_CONFIG` naming that folder's router.json5 it speaks
+mutual TLS (`tcp/` endpoints taken as `tls/`). `linguafluid up` and docker-compose.yml run it so.
 """
 
 from __future__ import annotations
