@@ -39,7 +39,7 @@ from linguafluid.trainer.compare import env_kwargs, exploration, reward_label
 from linguafluid.trainer.config import load_config
 from linguafluid.trainer.evaluate import semantic_rewards
 from linguafluid.trainer.records import RunRecord
-from linguafluid.trainer.reward import client_from_config
+from linguafluid.trainer.reward import scorer_from_config
 from linguafluid.trainer.train import checkpoint_steps, run_checkpoints
 
 from studies.cylinder_open_loop import OUT as OPEN_LOOP_DIR
@@ -234,7 +234,7 @@ def main() -> None:
     recorded = []
     for run in args.runs:
         config = load_config(run / "config.yaml")
-        client = client_from_config(config.embedder, url=args.embedder) if args.embedder else None
+        scorer = scorer_from_config(config.reward_spec(), config.embedder, url=args.embedder) if args.embedder else None
         label = run_label(run)
         for checkpoint in checkpoints(run, args.all):
             steps_run = policy_steps(run, checkpoint)
@@ -245,8 +245,8 @@ def main() -> None:
                     args.plots.mkdir(parents=True, exist_ok=True)
                     stem = args.plots / f"{run.name}__{steps.replace(',', '')}__xi0-{xi0:g}"
                     plot(trace, f"{steps} steps", xi0, stem)
-                semantic = float(semantic_rewards(config, trace, client)[0].sum()) if client else None
-                semantic_cell = f"{semantic:.2f} | " if client else ""
+                semantic = float(semantic_rewards(trace, scorer)[0].sum()) if scorer else None
+                semantic_cell = f"{semantic:.2f} | " if scorer else ""
                 where = {"run": run.name, "label": label, "steps": steps_run, "xi0": xi0}
                 scored = {"semantic_return": semantic, "scored": date.today().isoformat(), "source": SOURCE}
                 recorded.append(where | row | scored)
@@ -259,8 +259,8 @@ def main() -> None:
                 )
                 lines.append(line)
                 print(line, flush=True)
-        if client is not None:
-            client.close()
+        if scorer is not None:
+            scorer.service.close()
     if args.out is not None and args.runs:
         with args.out.open("a") as file:
             file.write("\n".join(lines) + "\n")

@@ -12,7 +12,6 @@ from __future__ import annotations
 import logging
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -35,8 +34,11 @@ from linguafluid.proto.rest import (
 )
 from linguafluid.settings import read_secret
 from linguafluid.spec import RewardSpec, TransformSpec
+from linguafluid.spec.scorer import SpecLike, as_spec
 
 log = logging.getLogger("linguafluid.client")
+
+__all__ = ["RewardClient", "ScoredStates", "SpecLike", "as_spec"]
 
 MAX_TEXTS_PER_REQUEST = 1024  # the embedder's default LF_EMBEDDER_MAX_TEXTS
 
@@ -49,18 +51,6 @@ class ScoredStates:
     sentences: list[str]
     model: str
     precision: str
-
-
-SpecLike = RewardSpec | Mapping[str, Any] | str | Path
-
-
-def as_spec(spec: RewardSpec | Mapping[str, Any] | str | Path) -> RewardSpec:
-    """A RewardSpec from a spec, a mapping (a spec or a config's reward part) or the path of a YAML/JSON file."""
-    if isinstance(spec, RewardSpec):
-        return spec
-    if isinstance(spec, Mapping):
-        return RewardSpec.from_config(spec)
-    return RewardSpec.from_file(spec)
 
 
 class RewardClient:

@@ -17,74 +17,15 @@ each sentence it is sent back against its own, turning the cache off (with a war
 
 from __future__ import annotations
 
-import logging
-from collections.abc import Mapping
 from typing import Any, SupportsFloat
 
 import gymnasium as gym
 import numpy as np
 from gymnasium.vector import AutoresetMode, VectorEnv, VectorWrapper
-from linguafluid.client.reward_client import RewardClient, SpecLike, as_spec
-from linguafluid.spec import RewardSpec, StateTemplate
+from linguafluid.client.reward_client import RewardClient
+from linguafluid.spec.scorer import SpecLike, SpecScorer, numeric_info, reached_state
 
-log = logging.getLogger("linguafluid.client")
-
-MAX_INFO_ITEMS = 4096  # a numeric info value longer than this is not sent (a field, not a scalar a template reads)
-
-
-def numeric_info(info: Mapping[str, Any]) -> dict[str, float | list[float]]:
-    """The numbers in a step's info, as the spec routes take them (strings, objects and big arrays are left out)."""
-    numbers: dict[str, float | list[float]] = {}
-    for key, value in info.items():
-        if key.startswith("_") or isinstance(value, str | bytes):
-            continue
-        array = np.asarray(value)
-        if array.dtype.kind not in "biuf" or array.size > MAX_INFO_ITEMS:
-            continue
-        numbers[str(key)] = float(array) if array.ndim == 0 else array.astype(np.float64).ravel().tolist()
-    return numbers
-
-
-class SpecScorer:
-    """Scores batches of states with one registered spec, through the sentence cache where it applies."""
-
-    def __init__(self, spec: SpecLike, client: RewardClient, *, cache: bool = True) -> None:
-        self.client = client
-        self.spec, self.spec_id = self._resolve(spec)
-        self.template: StateTemplate = self.spec.template.build()
-        self.cache: dict[str, float] | None = {} if cache else None
-        self.requests = 0
-
-    def _resolve(self, spec: SpecLike) -> tuple[RewardSpec, str]:
-        if isinstance(spec, str) and spec.startswith("rs-") and not spec.endswith((".yaml", ".yml", ".json")):
-            return self.client.spec(spec), spec
-        record = self.client.registered(as_spec(spec))  # the spec as stored: the model that scores it filled in
-        return record.spec, record.id
-
-    def score(self, observations: list[np.ndarray], infos: list[Mapping[str, Any]]) -> tuple[np.ndarray, list[str]]:
-        """(rewards, sentences) of a batch of states, in one request for whatever the cache does not hold."""
-        sent_infos = [numeric_info(info) for info in infos] if self.template.reads_info else None
-        local = self.template.describe_many(np.asarray(observations), infos)
-        if self.cache is not None and all(s in self.cache for s in local):
-            return np.array([self.cache[s] for s in local]), local
-        todo = (
-            range(len(observations)) if self.cache is None else [i for i, s in enumerate(local) if s not in self.cache]
-        )
-        scored = self.client.score(
-            self.spec_id,
-            [np.asarray(observations[i]) for i in todo],
-            [sent_infos[i] for i in todo] if sent_infos is not None else None,
-        )
-        self.requests += 1
-        if self.cache is None:
-            return scored.rewards, scored.sentences
-        for i, sentence, reward in zip(todo, scored.sentences, scored.rewards, strict=True):
-            if sentence != local[i]:
-                log.warning("the service describes a state as %r, this client as %r: cache off", sentence, local[i])
-                self.cache = None
-                return self.score(observations, infos)
-            self.cache[sentence] = float(reward)
-        return np.array([self.cache[s] for s in local]), local
+__all__ = ["SemanticReward", "SemanticRewardVector", "SpecScorer", "numeric_info"]
 
 
 class _ScoredBySpec:
@@ -183,10 +124,10 @@ class SemanticRewardVector(_ScoredBySpec, VectorWrapper):
         return observations, rewards, terminated, truncated, infos
 
     def _final_observation(self, observations: Any, infos: dict, i: int, terminated: Any, truncated: Any) -> Any:
-        done = bool(terminated[i] or truncated[i])
-        if done and self.autoreset_mode == AutoresetMode.SAME_STEP and "final_obs" in infos:
-            return np.asarray(infos["final_obs"][i])
-        return np.asarray(observations[i])
+        same_step = self.autoreset_mode == AutoresetMode.SAME_STEP and "final_obs" in infos
+        return reached_state(
+            observations[i], bool(terminated[i] or truncated[i]), infos["final_obs"][i] if same_step else None
+        )
 
     def close(self, **kwargs: Any) -> None:
         super().close(**kwargs)

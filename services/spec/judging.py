@@ -147,6 +147,33 @@ def verdict_of(failures: dict[str, str]) -> tuple[str, list[str]]:
     return "+".join(failures), list(failures.values())
 
 
+def failures_of(
+    semantic: np.ndarray,
+    *,
+    trap: list[str],
+    excess: float | None,
+    spread: float,
+    tau: float,
+    ranked: str,
+    termination: str | None,
+    terminal: np.ndarray | None,
+) -> dict[str, str]:
+    """Every check, from a reward's figures: the trap's reasons (`trap_reasons`), the goal's excess (None where no
+    goal state was sampled), the spread, tau over "`ranked` states" (NaN: no ranking), the termination check. The
+    one place a verdict's words are chosen, for the lab and the embedder's check route alike."""
+    failures: dict[str, str] = {}
+    if trap:
+        failures["trapped"] = "; ".join(trap)
+    if excess is not None and (reason := misaimed_reason(excess)):
+        failures["misaimed"] = reason
+    if spread < MIN_SPREAD:
+        failures["flat"] = f"the reward hardly varies (std {spread:.2e})"
+    if not math.isnan(tau) and tau < MIN_TAU:
+        failures["weak"] = f"it ranks {ranked} states with tau {tau:.2f} (needs {MIN_TAU})"
+    failures.update(termination_failures(semantic, termination, terminal))
+    return failures
+
+
 @dataclass
 class SampleJudgement:
     """The checks that apply to a set of sample states with their physical rewards."""
@@ -177,7 +204,7 @@ def judge_samples(
 
     tau, rho = rank_correlations(semantic, physical)
     judged = SampleJudgement(kendall_tau=tau, spearman_rho=rho, spread=float(np.std(semantic)), termination=termination)
-    failures: dict[str, str] = {}
+    trap: list[str] = []
     if rest_index is not None:
         judged.rest_share = share_below(semantic, float(semantic[rest_index]))
         judged.rest_physical_share = share_below(physical, float(physical[rest_index]))
@@ -193,16 +220,17 @@ def judge_samples(
             lead(physical, physical_top, float(physical[rest_index])),
             of="the goal" if goal_index is not None else "the best state",
         )
-        if trap:
-            failures["trapped"] = "; ".join(trap)
     if goal_index is not None:
         judged.goal_excess = goal_excess(semantic, float(semantic[goal_index]))
-        if reason := misaimed_reason(judged.goal_excess):
-            failures["misaimed"] = reason
-    if judged.spread < MIN_SPREAD:
-        failures["flat"] = f"the reward hardly varies (std {judged.spread:.2e})"
-    if not math.isnan(tau) and tau < MIN_TAU:
-        failures["weak"] = f"it ranks the states with tau {tau:.2f} (needs {MIN_TAU})"
-    failures.update(termination_failures(semantic, termination, terminal))
+    failures = failures_of(
+        semantic,
+        trap=trap,
+        excess=judged.goal_excess,
+        spread=judged.spread,
+        tau=tau,
+        ranked="the",
+        termination=termination,
+        terminal=terminal,
+    )
     judged.verdict, judged.reasons = verdict_of(failures)
     return judged

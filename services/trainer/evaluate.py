@@ -17,14 +17,14 @@ from typing import Any
 import gymnasium as gym
 import linguafluid.sim.envs  # noqa: F401  (registers LinguaFluid ids)
 import numpy as np
-from linguafluid.client import RewardClient
 from linguafluid.sim.frames import png
 from linguafluid.sim.trace import RolloutTrace
 from linguafluid.spec.correlation import mean_defined, rank_correlations
-from linguafluid.trainer.config import TaskConfig, load_config
+from linguafluid.spec.scorer import SpecScorer
+from linguafluid.trainer.config import load_config
 from linguafluid.trainer.envs import UnitActionWrapper, make_env
 from linguafluid.trainer.records import EvalRecord, RunRecord
-from linguafluid.trainer.reward import client_from_config
+from linguafluid.trainer.reward import scorer_from_config
 from linguafluid.trainer.tables import markdown_row
 from stable_baselines3 import PPO
 from tqdm import tqdm
@@ -80,11 +80,10 @@ def rollout(model: PPO, env: gym.Env, seed: int, frame: Callable[[gym.Env], Any]
     return trace
 
 
-def semantic_rewards(config: TaskConfig, trace: RolloutTrace, client: RewardClient) -> tuple[np.ndarray, list[str]]:
-    """The config's semantic reward of each step of a rollout's trace, and the sentence of each post-step state."""
-    template = config.template.build()
-    descriptions = [template.describe(o, i) for o, i in zip(trace.obs, trace.info, strict=True)]
-    return client.rewards(config.goal, descriptions, transform=config.reward_transform), descriptions
+def semantic_rewards(trace: RolloutTrace, scorer: SpecScorer) -> tuple[np.ndarray, list[str]]:
+    """The spec's reward of each step of a rollout's trace, and the sentence of each post-step state (a
+    gymnasium env's observation after the last step is the terminal state itself)."""
+    return scorer.score(trace.obs, trace.info)
 
 
 def evaluate(
@@ -104,7 +103,7 @@ def evaluate(
     overrides = dict(env_overrides or {})
     env = make_env(config, **config.sim_task.frame_kwargs(config.env.id), **overrides)
     name = "-".join(f"{key}-{value}" for key, value in sorted(overrides.items()))
-    client = client_from_config(config.embedder, url=embedder_url)
+    scorer = scorer_from_config(config.reward_spec(), config.embedder, url=embedder_url)
     count = episodes or config.eval_episodes
     returns, semantic_returns, taus, rhos, terminated = [], [], [], [], []
     first: RolloutTrace | None = None
@@ -112,7 +111,7 @@ def evaluate(
     try:
         for episode in tqdm(range(count), desc=f"evaluating {run_dir.name}", unit="episode", disable=None):
             trace = rollout(model, env, seed_base + episode, draw if first is None else None)
-            semantic, descriptions = semantic_rewards(config, trace, client)
+            semantic, descriptions = semantic_rewards(trace, scorer)
             physical = np.asarray(trace.physical)
             tau, rho = rank_correlations(semantic, physical)
             returns.append(float(physical.sum()))
@@ -124,7 +123,7 @@ def evaluate(
                 first = replace(trace, semantic=semantic, descriptions=descriptions)
     finally:
         env.close()
-        client.close()
+        scorer.service.close()
     record = EvalRecord(
         run=run_dir.name,
         task=config.task,

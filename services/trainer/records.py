@@ -81,6 +81,8 @@ class RunRecord(BaseModel):
     local: bool | None = None  # None: a folder from before the field; resume then keeps the command line's choice
     wall_time_s: float = 0.0
     env_steps_per_s: float | None = None
+    # the share of the session's states whose reward came from the scorer's sentence cache (runs trained before the
+    # one reward path: the embedder's vector cache)
     embedder_cache_hit_rate: float | None = None
     finished: str | None = None  # ISO time the last session ended; None while one runs or after one was cut off
     checkpointed: str | None = None  # ISO time of the last checkpoint's record

@@ -1,21 +1,21 @@
 """Rewards for training: the SB3 VecEnv wrapper that swaps rewards, and the rollout buffer that takes them late.
 
-The physical reward is the env's own (no wrapper); the semantic one describes each env's new state with the task's
-template (`linguafluid.spec`) and asks the embedder, through `linguafluid.client.RewardClient`, for a chunk of
-steps' rewards in one `/reward` call with the config's transform.
+The physical reward is the env's own (no wrapper); the semantic one is the config's reward spec, scored by
+`linguafluid.spec.scorer.SpecScorer` (registered once at the start, states described here, the spec route for the
+sentences its exact cache does not hold): the one reward path evaluation, the prompt lab and the client's wrappers
+use too. This wrapper only adapts it to SB3 and defers it to the end of a rollout.
 """
 
 from __future__ import annotations
 
 from collections import deque
-from collections.abc import Sequence
 from concurrent.futures import Future, ThreadPoolExecutor
 from typing import Any
 
 import numpy as np
 from linguafluid.client import RewardClient
 from linguafluid.settings import TrainerSettings
-from linguafluid.spec import StateTemplate, TransformSpec
+from linguafluid.spec.scorer import SpecLike, SpecScorer, numeric_info, reached_state
 from linguafluid.trainer.config import EmbedderClientConfig
 from stable_baselines3.common.buffers import RolloutBuffer
 from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
@@ -35,50 +35,36 @@ def client_from_config(config: EmbedderClientConfig, url: str | None = None) -> 
     )
 
 
-def describe_batch(
-    template: StateTemplate, observations: np.ndarray, dones: np.ndarray, infos: Sequence[dict[str, Any]]
-) -> list[str]:
-    """One sentence per env about the state each step reached (the terminal one where an episode just ended)."""
-    states = [
-        info["terminal_observation"] if dones[i] and "terminal_observation" in info else observations[i]
-        for i, info in enumerate(infos)
-    ]
-    return template.describe_many(np.asarray(states), infos)
+def scorer_from_config(spec: SpecLike, config: EmbedderClientConfig, url: str | None = None) -> SpecScorer:
+    """`spec` registered with the embedder the config (or `url`, or $LF_EMBEDDER_URL) names, and its scorer."""
+    client = client_from_config(config, url)
+    try:
+        return SpecScorer(spec, client)
+    except BaseException:
+        client.close()
+        raise
 
 
 class SemanticRewardVecEnv(VecEnvWrapper):
-    """Replaces the env's reward by cos(phi(goal), phi(description of the new state)), or a transform of it
-    (one `/reward` request per chunk, whatever the transform).
+    """Replaces the env's reward by its spec's (cos(phi(goal), phi(description of the new state)), or a transform
+    of it), scored by `scorer`.
 
     The physical reward stays in `info["physical_reward"]`, the state's sentence in `info["description"]`, the
     semantic reward in `info["semantic_reward"]`. With `deferred=True` a step returns a placeholder 0 (and
-    `info["semantic_reward"]` is None: it is not known yet) and its descriptions join a queue that a background
-    thread sends to the embedder in chunks of `chunk` descriptions; `DeferredRewardBuffer` adds the real rewards
-    when the rollout ends. PPO needs rewards only then, so embedding overlaps simulation and the policy's forward
-    passes, and the embedder sees large batches instead of one sentence per call.
+    `info["semantic_reward"]` is None: it is not known yet) and its states join a queue that a background thread
+    scores in chunks of `chunk` states; `DeferredRewardBuffer` adds the real rewards when the rollout ends. PPO
+    needs rewards only then, so scoring overlaps simulation and the policy's forward passes, and the embedder sees
+    large batches instead of one state per call. Closing the wrapper closes the scorer's client.
     """
 
-    def __init__(
-        self,
-        venv: VecEnv,
-        template: StateTemplate,
-        goal: str,
-        client: RewardClient,
-        *,
-        deferred: bool,
-        chunk: int = 256,
-        transform: TransformSpec | None = None,
-    ) -> None:
+    def __init__(self, venv: VecEnv, scorer: SpecScorer, *, deferred: bool, chunk: int = 256) -> None:
         super().__init__(venv)
-        self.template = template
-        self.goal = goal
-        self.client = client
-        self.transform = transform or TransformSpec()
+        self.scorer = scorer
         self.deferred = deferred
         self.chunk = max(chunk, self.num_envs)
         self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="reward") if deferred else None
-        self._queued: list[str] = []
-        self._pending: list[Future[np.ndarray]] = []
+        self._queued: list[tuple[np.ndarray, dict[str, Any], str]] = []
+        self._pending: list[Future[tuple[np.ndarray, list[str]]]] = []
         self._steps = 0
         # env 0's latest steps as (sentence, physical reward) until their semantic rewards are known, then in
         # `samples` as (sentence, semantic reward, physical reward): what the dashboard shows of a rollout
@@ -90,19 +76,25 @@ class SemanticRewardVecEnv(VecEnvWrapper):
 
     def step_wait(self) -> Any:
         observations, physical, dones, infos = self.venv.step_wait()
-        descriptions = describe_batch(self.template, observations, dones, infos)
+        states = [
+            reached_state(observations[i], bool(dones[i]), info.get("terminal_observation"))
+            for i, info in enumerate(infos)
+        ]
+        descriptions = self.scorer.describe(states, infos)
+        # what the service reads of each info, taken now: the infos gain this wrapper's keys below
+        sent = [numeric_info(info) for info in infos] if self.scorer.template.reads_info else [{} for _ in infos]
         for info, reward, description in zip(infos, physical, descriptions, strict=True):
             info["physical_reward"] = float(reward)
             info["description"] = description
             info["semantic_reward"] = None
         if self._pool is not None:
             self._recent.append((descriptions[0], float(physical[0])))
-            self._queued.extend(descriptions)
+            self._queued.extend(zip(states, sent, descriptions, strict=True))
             self._steps += 1
             if len(self._queued) >= self.chunk:
                 self._submit()
             return observations, np.zeros_like(physical), dones, infos
-        semantic = self._score(descriptions)
+        semantic, _ = self.scorer.score(states, sent, descriptions)
         for info, reward in zip(infos, semantic, strict=True):
             info["semantic_reward"] = float(reward)
         self._samples.append((descriptions[0], float(semantic[0]), float(physical[0])))
@@ -111,10 +103,8 @@ class SemanticRewardVecEnv(VecEnvWrapper):
     def _submit(self) -> None:
         assert self._pool is not None
         queued, self._queued = self._queued, []
-        self._pending.append(self._pool.submit(self._score, queued))
-
-    def _score(self, descriptions: list[str]) -> np.ndarray:
-        return self.client.rewards(self.goal, descriptions, transform=self.transform)
+        states, infos, descriptions = (list(column) for column in zip(*queued, strict=True))
+        self._pending.append(self._pool.submit(self.scorer.score, states, infos, descriptions))
 
     def drain(self) -> np.ndarray:
         """(steps, n_envs) semantic rewards of every step since the last drain, in order (waits for them)."""
@@ -124,7 +114,7 @@ class SemanticRewardVecEnv(VecEnvWrapper):
         steps, self._steps = self._steps, 0
         if not pending:
             return np.zeros((0, self.num_envs))
-        rewards = np.concatenate([future.result() for future in pending]).reshape(steps, self.num_envs)
+        rewards = np.concatenate([future.result()[0] for future in pending]).reshape(steps, self.num_envs)
         self._keep_samples(rewards)
         return rewards
 
@@ -142,7 +132,7 @@ class SemanticRewardVecEnv(VecEnvWrapper):
     def close(self) -> None:
         if self._pool is not None:
             self._pool.shutdown(wait=True, cancel_futures=True)
-        self.client.close()
+        self.scorer.service.close()
         self.venv.close()
 
 

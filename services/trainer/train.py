@@ -24,8 +24,8 @@ from linguafluid.trainer.records import RunRecord
 from linguafluid.trainer.reward import (
     DeferredRewardBuffer,
     SemanticRewardVecEnv,
-    client_from_config,
     deferred_reward_kwargs,
+    scorer_from_config,
 )
 from linguafluid.trainer.run_log import run_logger
 from stable_baselines3 import PPO
@@ -38,7 +38,7 @@ REWARDS = ("semantic", "physical")
 
 
 class RolloutLogger(BaseCallback):
-    """Records, each rollout, the mean semantic reward per step and the embedder cache hit rate, and logs a progress
+    """Records, each rollout, the mean semantic reward per step and the sentence cache's hit rate, and logs a progress
     line (steps, steps/s, return, ETA): what a person watching `make run` sees while the progress bar is off. With
     a `publisher`, the same figures go out as a TrainerProgress (the dashboard's curves)."""
 
@@ -64,7 +64,7 @@ class RolloutLogger(BaseCallback):
         buffer = self.model.rollout_buffer
         semantic = buffer.semantic_rewards if isinstance(buffer, DeferredRewardBuffer) else None
         parts = []
-        hit_rate = self.wrapper.client.cache_hit_rate if self.wrapper is not None else None
+        hit_rate = self.wrapper.scorer.cache_hit_rate if self.wrapper is not None else None
         if semantic is not None:
             self.logger.record("rollout/semantic_reward_mean", float(semantic.mean()))
         if hit_rate is not None:
@@ -141,10 +141,12 @@ def build_env(config: TaskConfig, options: TrainOptions) -> tuple[VecEnv, Semant
     )
     if options.reward == "physical":
         return venv, None
-    client = client_from_config(config.embedder, url=options.embedder_url)
-    wrapper = SemanticRewardVecEnv(
-        venv, config.template.build(), config.goal, client, deferred=True, transform=config.reward_transform
-    )
+    try:  # the config's spec, registered before the first step
+        scorer = scorer_from_config(config.reward_spec(), config.embedder, url=options.embedder_url)
+    except BaseException:
+        venv.close()
+        raise
+    wrapper = SemanticRewardVecEnv(venv, scorer, deferred=True)
     return wrapper, wrapper
 
 
@@ -268,7 +270,7 @@ class SessionRecorder:
     ) -> None:
         self.run_dir = run_dir
         self.local = local
-        self.client = wrapper.client if wrapper else None
+        self.scorer = wrapper.scorer if wrapper else None
         # the session starts where its checkpoint stands, whatever a later, lost checkpoint's record said
         self.at_start = record.model_copy(update={"timesteps": from_timesteps})
         self.started = time.perf_counter()
@@ -276,7 +278,7 @@ class SessionRecorder:
     def write(self, timesteps: int, ended: bool) -> float:
         """Write the record at `timesteps`; returns the session's wall time so far."""
         wall = time.perf_counter() - self.started
-        hit_rate = self.client.cache_hit_rate if self.client else None
+        hit_rate = self.scorer.cache_hit_rate if self.scorer else None
         record = self.at_start.after_session(timesteps, wall, hit_rate, self.local, ended=ended)
         record.write(self.run_dir)
         if not ended:  # the record at the session's end names its last checkpoint, not the one it started from

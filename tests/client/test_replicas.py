@@ -114,5 +114,6 @@ def test_training_finishes_when_a_replica_is_killed(replicas: list[EmbedderProce
     rewards = [float(row["rollout/semantic_reward_mean"]) for row in rows]
     assert all(reward > 0.3 for reward in rewards), rewards
     metrics = httpx.get(f"{second.url}/metrics", timeout=10).text
-    served = [line for line in metrics.splitlines() if line.startswith('lf_embedder_requests_total{path="/reward"')]
+    scored = 'lf_embedder_requests_total{path="/v1/specs/{id}/rewards"'  # the trainer scores by its config's spec
+    served = [line for line in metrics.splitlines() if line.startswith(scored)]
     assert sum(float(line.split()[-1]) for line in served if 'status="200"' in line) > 0, served

@@ -17,6 +17,7 @@ from linguafluid.client import RewardClient, RewardRequestError
 from linguafluid.local import EmbedderProcess
 from linguafluid.sim.tasks import get_task
 from linguafluid.spec import RewardSpec
+from linguafluid.spec.scorer import SpecScorer
 from linguafluid.trainer.config import load_config
 from linguafluid.trainer.prompts import box_samples
 from linguafluid.trainer.reward import SemanticRewardVecEnv
@@ -51,9 +52,7 @@ def trainer_rewards(task: str, states: list[tuple[np.ndarray, dict]], url: str) 
     """What SemanticRewardVecEnv (synchronous) gives for each state, stepping a replay of them."""
     config = load_config(CONFIGS[task])
     venv = DummyVecEnv([lambda: ReplayEnv([states[-1], *states])])
-    wrapper = SemanticRewardVecEnv(
-        venv, config.template.build(), config.goal, RewardClient(url), deferred=False, transform=config.reward_transform
-    )
+    wrapper = SemanticRewardVecEnv(venv, SpecScorer(config.reward_spec(), RewardClient(url)), deferred=False)
     wrapper.reset()
     rewards, sentences = [], []
     for _ in states:

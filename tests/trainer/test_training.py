@@ -13,6 +13,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 from linguafluid.client import RewardClient
+from linguafluid.spec.scorer import SpecScorer
 from linguafluid.trainer.compare import load_evals, paper_table
 from linguafluid.trainer.config import load_config
 from linguafluid.trainer.envs import make_vec_env
@@ -41,7 +42,7 @@ def collect_one_rollout(embedder_url: str, deferred: bool) -> tuple[PPO, Semanti
     config = load_config(PENDULUM)
     venv = make_vec_env(config, local=True, n_envs=2)
     client = RewardClient(embedder_url)
-    wrapper = SemanticRewardVecEnv(venv, config.template.build(), config.goal, client, deferred=deferred, chunk=64)
+    wrapper = SemanticRewardVecEnv(venv, SpecScorer(config.reward_spec(), client), deferred=deferred, chunk=64)
     buffer = deferred_reward_kwargs(wrapper) if deferred else {}
     model = PPO(
         "MlpPolicy",
@@ -66,7 +67,8 @@ def test_deferred_rewards_equal_synchronous_ones(embedder_url: str) -> None:
     assert np.all(deferred.rollout_buffer.rewards > 0.5)  # real cosines, not placeholders
     assert isinstance(deferred.rollout_buffer, DeferredRewardBuffer)
     # the buffer keeps the rollout's semantic rewards (no time-limit truncation in these 128 steps to add to them)
-    np.testing.assert_array_equal(deferred.rollout_buffer.semantic_rewards, deferred.rollout_buffer.rewards)
+    semantic = deferred.rollout_buffer.semantic_rewards
+    np.testing.assert_array_equal(semantic.astype(np.float32), deferred.rollout_buffer.rewards)  # SB3 keeps float32
     # the dashboard's samples: env 0's last 8 states with their own rewards, the same whether deferred or not
     samples = deferred_wrapper.samples
     assert len(samples) == 8 and samples == synchronous_wrapper.samples
@@ -189,9 +191,7 @@ def test_a_transform_chosen_in_the_config_shapes_the_training_reward(embedder_ur
     transform = config.reward_transform
     venv = make_vec_env(config, local=True, n_envs=2)
     client = RewardClient(embedder_url)
-    wrapper = SemanticRewardVecEnv(
-        venv, config.template.build(), config.goal, client, deferred=False, transform=transform
-    )
+    wrapper = SemanticRewardVecEnv(venv, SpecScorer(config.reward_spec(), client), deferred=False)
     wrapper.seed(0)
     wrapper.reset()
     _, rewards, _, infos = wrapper.step(np.zeros((2, 1), np.float32))

@@ -8,8 +8,9 @@ import base64
 import numpy as np
 from fastapi import APIRouter, Request, Response
 from linguafluid.embedder.clients import client_of
-from linguafluid.embedder.deps import ERROR_RESPONSES, check_texts, embed_texts, get_runtime, get_state
+from linguafluid.embedder.deps import ERROR_RESPONSES, get_runtime, get_state
 from linguafluid.embedder.errors import ApiError
+from linguafluid.embedder.scoring import check_texts, embed_texts
 from linguafluid.proto.rest import (
     EmbedRequest,
     EmbedResponse,
@@ -26,7 +27,7 @@ router = APIRouter()
 async def embed(body: EmbedRequest, request: Request) -> Response:
     state = get_state(request)
     runtime = get_runtime(state, body.model)
-    check_texts(state, body.texts, "texts")
+    check_texts(state.settings, body.texts, "texts")
     vectors, _ = await embed_texts(runtime, body.texts, client_of(request))
     answer = EmbedResponse.model_construct(model=runtime.name, dim=runtime.dim, embeddings=vectors.tolist())
     return Response(answer.model_dump_json(), media_type="application/json")
@@ -46,7 +47,7 @@ async def openai_embeddings(body: OpenAIEmbeddingsRequest, request: Request) -> 
     texts = [body.input] if isinstance(body.input, str) else body.input
     if not texts:
         raise ApiError(422, "invalid_request", "input: at least one text is required")
-    check_texts(state, texts, "input")
+    check_texts(state.settings, texts, "input")
     if body.dimensions is not None and body.dimensions > runtime.dim:
         raise ApiError(
             422,

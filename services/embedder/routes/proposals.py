@@ -7,18 +7,11 @@ from __future__ import annotations
 
 import numpy as np
 from fastapi import APIRouter, Depends, Request, Response
+from linguafluid.embedder.bodies import checked_physical_rewards, checked_states
 from linguafluid.embedder.clients import client_of
-from linguafluid.embedder.deps import (
-    ERROR_RESPONSES,
-    check_texts,
-    documented_body,
-    get_runtime,
-    get_state,
-    json_body,
-    transform_rewards,
-)
+from linguafluid.embedder.deps import ERROR_RESPONSES, documented_body, get_runtime, get_state, json_body
 from linguafluid.embedder.errors import ApiError
-from linguafluid.embedder.routes.specs import checked_physical_rewards, checked_states
+from linguafluid.embedder.scoring import check_texts, score_sentences
 from linguafluid.proto.rest import ProposalRecord, ProposalRequest, ProposalResponse
 from linguafluid.spec import TemplateError
 from linguafluid.spec.proposals import build_candidates, rank
@@ -36,12 +29,12 @@ async def propose(
 ) -> Response:
     state = get_state(request)
     runtime = get_runtime(state, body.model)
-    observations, infos = checked_states(state, body)
+    observations, infos = checked_states(state.settings, body)
     rows = len(observations)
     physical = checked_physical_rewards(body.physical_rewards, rows)
     if body.terminal is not None and len(body.terminal) != rows:
         raise ApiError(422, "invalid_request", f"terminal: {len(body.terminal)} for {rows} observations")
-    check_texts(state, [body.goal], "goal")
+    check_texts(state.settings, [body.goal], "goal")
     quantities = [
         Quantity(q.name, q.expression, None if q.target is None else float(q.target)) for q in body.quantities
     ]
@@ -61,9 +54,9 @@ async def propose(
     rewards = []
     for candidate in proposals.candidates:
         distinct = candidate.sentences
-        check_texts(state, distinct, "sentences")
+        check_texts(state.settings, distinct, "sentences")
         transform = candidate.spec.transform.build()
-        scores, _ = await transform_rewards(runtime, candidate.spec.goal, distinct, transform, client_of(request))
+        scores, _ = await score_sentences(runtime, candidate.spec.goal, distinct, transform, client_of(request))
         by_sentence = dict(zip(distinct, scores.tolist(), strict=True))
         rewards.append(np.array([by_sentence[d] for d in candidate.descriptions]))
     ranked = rank(proposals, rewards)

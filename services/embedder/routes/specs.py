@@ -15,18 +15,12 @@ from typing import Any
 
 import numpy as np
 from fastapi import APIRouter, Depends, Path, Query, Request, Response
+from linguafluid.embedder.bodies import checked_physical_rewards, checked_states
 from linguafluid.embedder.clients import client_of
-from linguafluid.embedder.deps import (
-    ERROR_RESPONSES,
-    check_texts,
-    documented_body,
-    get_runtime,
-    get_state,
-    json_body,
-    transform_rewards,
-)
+from linguafluid.embedder.deps import ERROR_RESPONSES, documented_body, get_runtime, get_state, json_body
 from linguafluid.embedder.errors import ApiError
 from linguafluid.embedder.runtime import ModelRuntime
+from linguafluid.embedder.scoring import check_texts, score_states
 from linguafluid.embedder.specs import QuotaExceededError, RegisteredSpec, RegistryFullError
 from linguafluid.embedder.state import EmbedderState
 from linguafluid.proto.rest import (
@@ -38,7 +32,7 @@ from linguafluid.proto.rest import (
     SpecRewardsRequest,
     SpecRewardsResponse,
 )
-from linguafluid.spec import RewardSpec, TemplateError
+from linguafluid.spec import RewardSpec
 from linguafluid.spec.judging import judge_samples, suggested_shift
 
 router = APIRouter(prefix="/v1/specs", tags=["reward specs"])
@@ -74,8 +68,8 @@ async def register_spec(body: RewardSpec, request: Request) -> Response:
         )
     runtime = get_runtime(state, body.model)
     transform = body.transform.build()
-    check_texts(state, [body.goal], "goal")
-    check_texts(state, list(transform.anchors), "transform")
+    check_texts(state.settings, [body.goal], "goal")
+    check_texts(state.settings, list(transform.anchors), "transform")
     spec = body.model_copy(update={"model": runtime.name})  # the id pins the model that scores it
     try:
         entry, new = state.specs.add(spec, client_of(request))
@@ -112,57 +106,14 @@ async def get_spec(request: Request, spec_id: str = SpecId) -> Response:
     return _json(SpecRecord(id=entry.id, spec=entry.spec))
 
 
-async def _score(
+async def _scored(
     state: EmbedderState, entry: RegisteredSpec, body: SpecRewardsRequest, client: str
 ) -> tuple[ModelRuntime, np.ndarray, list[str]]:
-    """The spec's reward and sentence of each observation, for `client`; 413/422 naming the row for what cannot be
-    scored."""
+    """A spec route's body scored by the core, for `client`."""
     runtime = get_runtime(state, entry.spec.model)
-    observations, infos = checked_states(state, body)
-    try:
-        sentences = entry.template.describe_many(observations, infos)
-    except TemplateError as error:
-        raise ApiError(422, "invalid_request", f"observations[{error.row}]: {error}") from error
-    try:  # each distinct sentence once (a labelled template writes a few dozen); the full list to name the row
-        check_texts(state, list(dict.fromkeys(sentences)), "sentences")
-    except ApiError:
-        check_texts(state, sentences, "sentences")
-        raise
-    rewards, _ = await transform_rewards(runtime, entry.spec.goal, sentences, entry.transform, client)
+    observations, infos = checked_states(state.settings, body)
+    rewards, sentences = await score_states(runtime, state.settings, entry, observations, infos, client)
     return runtime, rewards, sentences
-
-
-def checked_states(
-    state: EmbedderState, body: SpecRewardsRequest
-) -> tuple[np.ndarray, list[dict[str, float | np.ndarray]] | None]:
-    """A body's observations as one float64 array and its infos as a template reads them; 413/422 naming the row
-    for too many states, ragged or non-finite ones, or infos that do not pair with them."""
-    rows = len(body.observations)
-    if rows > state.settings.max_texts:
-        raise ApiError(413, "payload_too_large", f"observations: {rows} states, limit {state.settings.max_texts}")
-    if body.infos is not None and len(body.infos) != rows:
-        raise ApiError(422, "invalid_request", f"infos: {len(body.infos)} infos for {rows} observations")
-    try:
-        observations = np.array(body.observations, dtype=np.float64)
-    except OverflowError:
-        raise ApiError(422, "invalid_request", "observations: a number is too large for a float") from None
-    except ValueError:
-        raise ApiError(422, "invalid_request", "observations: every row must have the same length") from None
-    finite = np.isfinite(observations).all(axis=1)
-    if not finite.all():
-        row = int(np.argmin(finite))
-        raise ApiError(422, "invalid_request", f"observations[{row}]: not finite (NaN or infinite): no reward")
-    infos = [_numbers(info, i) for i, info in enumerate(body.infos)] if body.infos is not None else None
-    return observations, infos
-
-
-def checked_physical_rewards(rewards: list[float | int], rows: int) -> np.ndarray:
-    """A body's own rewards, one finite number per observation; else a 422 saying which rule they break."""
-    if len(rewards) != rows:
-        raise ApiError(422, "invalid_request", f"physical_rewards: {len(rewards)} for {rows} observations")
-    if not all(math.isfinite(r) for r in rewards):
-        raise ApiError(422, "invalid_request", "physical_rewards: every reward must be finite")
-    return np.asarray(rewards, dtype=np.float64)
 
 
 def _spec_action(action: str, request_model: type, response_model: type) -> Any:
@@ -183,23 +134,12 @@ async def spec_rewards(
 ) -> Response:
     state = get_state(request)
     entry = _registered(state, spec_id)
-    runtime, rewards, sentences = await _score(state, entry, body, client_of(request))
+    runtime, rewards, sentences = await _scored(state, entry, body, client_of(request))
     return _json(
         SpecRewardsResponse.model_construct(
             id=entry.id, model=runtime.name, precision=runtime.precision, rewards=rewards.tolist(), sentences=sentences
         )
     )
-
-
-def _numbers(info: dict[str, float | int | list[float | int]], row: int) -> dict[str, float | np.ndarray]:
-    """A step's info as a template reads it: lists become arrays (so `*` is arithmetic, never repetition)."""
-    numbers: dict[str, float | np.ndarray] = {}
-    for key, value in info.items():
-        array = np.asarray(value, dtype=np.float64)
-        if not np.isfinite(array).all():
-            raise ApiError(422, "invalid_request", f"infos[{row}]: {key} is not finite (NaN or infinite): no reward")
-        numbers[key] = array if isinstance(value, list) else float(value)
-    return numbers
 
 
 def _defined(value: float | None) -> float | None:
@@ -221,7 +161,7 @@ async def check_spec(
             raise ApiError(422, "invalid_request", f"{name}: {index} is not a sample (there are {rows})")
     if body.terminal is not None and len(body.terminal) != rows:
         raise ApiError(422, "invalid_request", f"terminal: {len(body.terminal)} flags for {rows} observations")
-    runtime, rewards, sentences = await _score(state, entry, body, client_of(request))
+    runtime, rewards, sentences = await _scored(state, entry, body, client_of(request))
     terminal = np.asarray(body.terminal, dtype=bool) if body.terminal is not None else None
     judged = judge_samples(
         rewards,

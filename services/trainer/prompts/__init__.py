@@ -18,23 +18,24 @@ zero-action and, with `--policy RUN`, trained policies; each state keeps its phy
 The package, one job a module:
 
     sampling     the states: the state box's grid, rollouts of random, zero and trained policies
-    candidates   what is judged: a file of candidates, or the config's reward crossed with templates and goals
+    candidates   what is judged: a file of candidates, or the config's reward crossed with templates and goals;
+                 a judged candidate's figures
     analysis     what the rewards say: rank agreement, flat ranges, the attractor check, profiles
-    judging      a candidate's figures and its verdict
-    lab          scoring every candidate on the same states
+    lab          scoring every candidate on the same states (`linguafluid.spec.scorer`) and judging it
+                 (`linguafluid.spec.judging`, the checks the embedder's check route makes too)
     report       report.md, report.json and the figures
 """
 
 from linguafluid.trainer.prompts.analysis import Analysis, AttractorCheck, Profile, analyse, attractor_check
 from linguafluid.trainer.prompts.candidates import (
+    Candidate,
     CandidateSpec,
     cross_candidates,
     load_candidates,
     load_goals,
     load_templates,
 )
-from linguafluid.trainer.prompts.judging import Candidate, judge
-from linguafluid.trainer.prompts.lab import LAB_TIMEOUT_S, evaluate_candidates
+from linguafluid.trainer.prompts.lab import LAB_TIMEOUT_S, evaluate_candidates, judge
 from linguafluid.trainer.prompts.report import report_markdown, write_report
 from linguafluid.trainer.prompts.sampling import ROLLOUT_POLICIES, StateSample, box_samples, collect_states
 

@@ -6,12 +6,10 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from linguafluid.client import RewardClient
 from linguafluid.sim.state_boxes import StateBox
-from linguafluid.spec import TransformSpec
 from linguafluid.spec.correlation import rank_correlations
 from linguafluid.spec.judging import goal_excess
-from linguafluid.spec.templates import StateTemplate
+from linguafluid.spec.scorer import SpecScorer
 from linguafluid.trainer.prompts.sampling import StateSample
 from scipy.stats import kendalltau, spearmanr
 
@@ -140,19 +138,12 @@ def tau_of(physical: np.ndarray, semantic: np.ndarray) -> float:
     return rank_correlations(semantic, physical)[0] if len(physical) >= 2 else math.nan
 
 
-def coordinate_profiles(
-    box: StateBox,
-    goal: str,
-    template: StateTemplate,
-    transform: TransformSpec,
-    client: RewardClient,
-    points: int = 61,
-) -> list[Profile]:
+def coordinate_profiles(box: StateBox, scorer: SpecScorer, points: int = 61) -> list[Profile]:
+    """The reward along each coordinate of the box through its goal, the others held at the goal's values."""
     profiles = []
     for name, (low, high) in box.ranges.items():
         values = np.linspace(low, high, points)
         states = [box.point({**box.goal, name: float(v)}) for v in values]
-        descriptions = [template.describe(obs, info) for obs, info, _ in states]
-        rewards = client.rewards(goal, descriptions, transform=transform)
+        rewards, _ = scorer.score([obs for obs, _, _ in states], [info for _, info, _ in states])
         profiles.append(Profile(name, values.tolist(), rewards.tolist()))
     return profiles

@@ -1,14 +1,18 @@
 """The candidates a lab judges: (model, goal, template, transform) from a file of candidates, or the config's reward
-crossed with files of templates and goals."""
+crossed with files of templates and goals; and a judged candidate's record (`Candidate`)."""
 
 from __future__ import annotations
 
 import itertools
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
+from typing import Any
 
+import numpy as np
 import yaml
-from linguafluid.spec import TemplateSpec, TransformSpec
+from linguafluid.spec import RewardSpec, TemplateSpec, TransformSpec
 from linguafluid.trainer.config import ConfigError, TaskConfig
+from linguafluid.trainer.prompts.analysis import Analysis, AttractorCheck, Profile
 from pydantic import BaseModel, ConfigDict, ValidationError
 
 
@@ -22,6 +26,10 @@ class CandidateSpec(BaseModel):
     goal: str
     template: TemplateSpec
     reward_transform: TransformSpec = TransformSpec()
+
+    def reward_spec(self) -> RewardSpec:
+        """The spec the lab registers and scores this candidate by."""
+        return RewardSpec(goal=self.goal, template=self.template, transform=self.reward_transform, model=self.model)
 
     @classmethod
     def of_config(cls, config: TaskConfig, name: str = "config", model: str | None = None) -> CandidateSpec:
@@ -82,3 +90,42 @@ def cross_candidates(
         if (spec.model or own.model, spec.goal, spec.template) != (own.model, own.goal, own.template):
             specs.append(spec)
     return specs
+
+
+@dataclass
+class Candidate:
+    spec: CandidateSpec
+    served_model: str
+    analysis: Analysis  # over every sampled state
+    box_tau: float
+    rollout_tau: float
+    attractor: AttractorCheck | None
+    profiles: list[Profile]
+    sentences_per_1e5_steps: float  # distinct sentences in the rollouts, scaled to 1e5 steps
+    verdict: str = "ok"
+    reasons: list[str] = field(default_factory=list)
+    # tau over each rollout policy's states alone ("random", "zero", "trained")
+    policy_tau: dict[str, float] = field(default_factory=dict)
+    physical: np.ndarray = field(repr=False, default_factory=lambda: np.zeros(0))
+    semantic: np.ndarray = field(repr=False, default_factory=lambda: np.zeros(0))
+    termination: str | None = None  # how the env ends an episode early, read off the rollouts (judging.termination_of)
+    terminal: np.ndarray | None = field(repr=False, default=None)  # the samples that ended one
+
+    def summary(self) -> dict[str, Any]:
+        return {
+            "name": self.spec.name,
+            "model": self.served_model,
+            "goal": self.spec.goal,
+            "template": self.spec.template.model_dump(),
+            "reward_transform": self.spec.reward_transform.model_dump(exclude_none=True),
+            "verdict": self.verdict,
+            "termination": self.termination,
+            "reasons": self.reasons,
+            "box_kendall_tau": self.box_tau,
+            "rollout_kendall_tau": self.rollout_tau,
+            "kendall_tau_by_policy": self.policy_tau,
+            "attractor": asdict(self.attractor) if self.attractor else None,
+            "sentences_per_1e5_steps": self.sentences_per_1e5_steps,
+            "analysis": asdict(self.analysis),
+            "profiles": [asdict(p) for p in self.profiles],
+        }

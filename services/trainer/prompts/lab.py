@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
-from linguafluid.spec.judging import termination_of
+from linguafluid.spec.judging import failures_of, termination_of, trap_reasons, verdict_of
+from linguafluid.spec.scorer import SpecScorer
 from linguafluid.trainer.config import TaskConfig
 from linguafluid.trainer.prompts.analysis import analyse, attractor_check, coordinate_profiles, tau_of
-from linguafluid.trainer.prompts.candidates import CandidateSpec
-from linguafluid.trainer.prompts.judging import Candidate, judge
+from linguafluid.trainer.prompts.candidates import Candidate, CandidateSpec
 from linguafluid.trainer.prompts.sampling import StateSample, policies_in
 from linguafluid.trainer.reward import client_from_config
 
@@ -41,26 +43,20 @@ def evaluate_candidates(
     for spec in specs:
         # the lab embeds thousands of new sentences in chunks of 1,024: on a loaded CPU one chunk can take minutes
         timeout = max(config.embedder.timeout_s, LAB_TIMEOUT_S)
-        client = client_from_config(
-            config.embedder.model_copy(update={"model": spec.model, "timeout_s": timeout}), url=embedder_url
-        )
+        client = client_from_config(config.embedder.model_copy(update={"timeout_s": timeout}), url=embedder_url)
         try:
-            template, transform = spec.template.build(), spec.reward_transform
-            descriptions = [template.describe(s.obs, s.info) for s in samples]
-            distinct = sorted(set(descriptions))
-            index = {text: i for i, text in enumerate(distinct)}
-            scores = client.rewards(spec.goal, distinct, transform=transform)
-            semantic = scores[[index[d] for d in descriptions]]
+            scorer = SpecScorer(spec.reward_spec(), client)
+            semantic, descriptions = scorer.score([s.obs for s in samples], [s.info for s in samples])
             analysis = analyse(physical, semantic, flat_fraction=flat_fraction)
             analysis.distinct_sentences = len(set(descriptions))
-            sentences = {template.describe(s.obs, s.info) for s in counted}
+            sentences = set(scorer.describe([s.obs for s in counted], [s.info for s in counted])) if counted else set()
             attractor, profiles = None, []
             if box is not None and grid:
                 attractor = attractor_check(box, grid, semantic[is_grid])
-                profiles = coordinate_profiles(box, spec.goal, template, transform, client)
+                profiles = coordinate_profiles(box, scorer)
             candidate = Candidate(
                 spec=spec,
-                served_model=client.served_model or spec.model or "default",
+                served_model=scorer.spec.model or spec.model or "default",
                 analysis=analysis,
                 box_tau=tau_of(physical[is_grid], semantic[is_grid]),
                 rollout_tau=tau_of(physical[~is_grid], semantic[~is_grid]),
@@ -78,3 +74,28 @@ def evaluate_candidates(
         finally:
             client.close()
     return candidates
+
+
+def judge(candidate: Candidate) -> tuple[str, list[str]]:
+    """`ok`, or the failing checks joined by '+', with one reason each: `linguafluid.spec.judging.failures_of` over
+    the candidate's figures (tau over the box's states where the task declares a box, else over the rollouts')."""
+    a = candidate.attractor
+    trap = (
+        trap_reasons(
+            a.rest_percentile, a.rest_physical_percentile, a.rest_margin, a.physical_margin, "the goal's neighbourhood"
+        )
+        if a is not None
+        else []
+    )
+    boxed = not math.isnan(candidate.box_tau)
+    failures = failures_of(
+        candidate.semantic,
+        trap=trap,
+        excess=a.goal_excess if a is not None else None,
+        spread=candidate.analysis.spread,
+        tau=candidate.box_tau if boxed else candidate.rollout_tau,
+        ranked="the box's" if boxed else "rollout",
+        termination=candidate.termination,
+        terminal=candidate.terminal,
+    )
+    return verdict_of(failures)

@@ -22,6 +22,7 @@ from linguafluid.sim.tasks import task_for
 from linguafluid.spec.judging import termination_of
 from linguafluid.spec.proposals import Candidate, ProposalSet, build_candidates, rank
 from linguafluid.spec.quantities import ProposalError, Quantity, observation_quantities, quantity_values
+from linguafluid.spec.scorer import SpecScorer
 from linguafluid.spec.templates import StateTemplate, TemplateError
 from linguafluid.trainer.config import ConfigError, config_of_spec
 from linguafluid.trainer.prompts.sampling import StateSample, rollout_states
@@ -112,7 +113,7 @@ def propose(
     model: str | None = None,
 ) -> ProposalRun:
     """Sample `env_id`'s states, build the candidates for `goal` and `quantities` (obs[i] where none), score them
-    through `client` (the embedder's `/reward`, with each candidate's transform), judge and rank them.
+    through `client` (each registered, then scored by `linguafluid.spec.scorer`), judge and rank them.
     `termination`: "auto" (read off the rollouts), "failure", "success" or "none"."""
     started = time.perf_counter()
     try:
@@ -148,12 +149,10 @@ def propose(
     )
     embedded: set[str] = set()
     rewards = []
-    for candidate in proposals.candidates:  # one request per candidate: its distinct sentences, its transform
-        distinct = candidate.sentences
-        scores = client.rewards(candidate.spec.goal, distinct, transform=candidate.spec.transform)
-        by_sentence = dict(zip(distinct, scores.tolist(), strict=True))
-        rewards.append(np.array([by_sentence[d] for d in candidate.descriptions]))
-        embedded.update(distinct)
+    for candidate in proposals.candidates:  # each candidate registered and scored: one request, its distinct states
+        scored, _ = SpecScorer(candidate.spec, client).score(observations, infos, candidate.descriptions)
+        rewards.append(scored)
+        embedded.update(candidate.sentences)
     ranked = rank(proposals, rewards)
     return ProposalRun(
         env_id=task.env_id,

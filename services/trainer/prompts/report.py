@@ -7,7 +7,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 
 from linguafluid.trainer.config import TaskConfig
-from linguafluid.trainer.prompts.judging import Candidate
+from linguafluid.trainer.prompts.candidates import Candidate
 from linguafluid.trainer.prompts.sampling import StateSample, policies_in
 from linguafluid.trainer.records import write_json
 
