@@ -127,9 +127,11 @@ services:
       LF_ZENOH_CONFIG: /run/secrets/zenoh-trainer
       LF_EMBEDDER_URL: http://embedder:${LF_EMBEDDER_PORT:-8100}
       LF_EMBEDDER_API_KEY_FILE: /run/secrets/embedder-key
+      LF_BASELINE_RUNS: ${LF_BASELINE_RUNS:-docs/results}  # the committed physical runs `run` prints beside its own
     secrets: [zenoh-trainer, embedder-key]
     volumes:
       - ./runs:/app/runs
+      - ./docs/results:/app/docs/results:ro
     depends_on:
       embedder: {condition: service_healthy}
       sim-pendulum: {condition: service_healthy}

@@ -92,10 +92,12 @@ class ModelStoreSettings(BaseSettings):
 class TrainerSettings(BaseSettings):
     """The trainer's: how it reaches the embedder (`LF_EMBEDDER_URL`, over the config's; `LF_EMBEDDER_API_KEY` or
     the file `LF_EMBEDDER_API_KEY_FILE` names) and
-    where run folders go (`LF_RUNS_DIR`, the default of `--runs`)."""
+    where run folders go (`LF_RUNS_DIR`, the default of `--runs`) and where `run` finds the physical-reward runs it
+    prints beside a new one (`LF_BASELINE_RUNS`, the default of `run --baseline`; unset: the runs folder)."""
 
     model_config = SettingsConfigDict(env_prefix="LF_", extra="ignore")
 
     embedder_url: str | None = None
     embedder_api_key: str | None = Field(default_factory=lambda: read_secret("LF_EMBEDDER_API_KEY"))
     runs_dir: Path = Path("runs")
+    baseline_runs: Path | None = None

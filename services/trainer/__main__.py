@@ -85,7 +85,8 @@ def _evaluate(args: argparse.Namespace) -> None:
 
 
 def _run(args: argparse.Namespace) -> None:
-    """The main job: train, evaluate, plot, and print the table row beside the committed physical baseline."""
+    """The main job: train, evaluate, plot, and print the table row beside the physical-reward runs in --baseline."""
+    from linguafluid.settings import TrainerSettings
     from linguafluid.trainer.compare import committed_baseline, run_kind
     from linguafluid.trainer.evaluate import evaluate
     from linguafluid.trainer.plots import plot_training_curves
@@ -99,7 +100,8 @@ def _run(args: argparse.Namespace) -> None:
     print("| task | reward | tau | rho | physical return | episodes | timesteps |")
     print("|---|---|---|---|---|---|---|")
     print(markdown_row(result))
-    baseline = committed_baseline(result["task"], kind=run_kind(run_dir / "config.yaml"))
+    folder = args.baseline or TrainerSettings().baseline_runs or run_dir.parent
+    baseline = committed_baseline(result["task"], folder, kind=run_kind(run_dir / "config.yaml"))
     if baseline:
         print(f"\nfor comparison, {baseline}")
     print(f"\nrun folder: {run_dir}\nplots: {', '.join(str(p) for p in sorted((run_dir / 'plots').glob('*.png')))}")
@@ -212,6 +214,13 @@ def main(argv: list[str] | None = None) -> None:
     run_cmd = sub.add_parser("run", help="the main job: train, evaluate, print the table row")
     add_training_arguments(run_cmd, "run")
     run_cmd.add_argument("--episodes", type=int, default=None, help="evaluation episodes (default: config's)")
+    run_cmd.add_argument(
+        "--baseline",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="physical-reward runs to print beside the new one (default: $LF_BASELINE_RUNS, else the runs folder)",
+    )
     run_cmd.set_defaults(handler=_run)
 
     evaluate_cmd = sub.add_parser("evaluate", help="seeded rollouts of a trained policy")

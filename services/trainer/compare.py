@@ -24,7 +24,9 @@ from linguafluid.trainer.tables import format_correlation
 
 ROOT = Path(__file__).resolve().parents[2]
 CONFIGS = ROOT / "configs"
-RESULTS = ROOT / "docs" / "results"
+
+
+UNLABELLED = "custom"  # a semantic run whose record names no label (a folder from before labels were kept)
 
 
 def load_evals(run_dirs: list[Path]) -> list[dict[str, Any]]:
@@ -38,8 +40,8 @@ def load_evals(run_dirs: list[Path]) -> list[dict[str, Any]]:
             )
         record = EvalRecord.read(path).model_dump()
         run = RunRecord.read(run_dir) if (run_dir / RUN_RECORD).exists() else None
-        own = run.reward_label if run is not None else None  # fixed when it trained; older runs: from the configs
-        record["reward_label"] = own or reward_label(run_dir / "config.yaml", record["task"])
+        # fixed when it trained (runs/<run>/run.json), never read off the configs as they are now
+        record["reward_label"] = (run.reward_label if run is not None else None) or UNLABELLED
         record["env_id"], record["exploration"], record["env_kwargs"] = run_kind(run_dir / "config.yaml")
         evals.append(record)
     return evals
@@ -149,16 +151,15 @@ def run_kind(config_path: Path) -> tuple[str, str, str]:
     return env_id(config_path), exploration(config_path), env_kwargs(config_path)
 
 
-def committed_baseline(task: str, results: Path = RESULTS, kind: tuple[str, str, str] | None = None) -> str | None:
-    """A line on the physical-reward PPO runs of `task` (of `run_kind` `kind`, where given) committed in
-    docs/results (what a new run is compared with), or None where there are none (an installed package without the
-    repository's docs)."""
+def committed_baseline(task: str, results: Path, kind: tuple[str, str, str] | None = None) -> str | None:
+    """A line on the physical-reward PPO runs of `task` (of `run_kind` `kind`, where given) among the run folders in
+    `results` (what a new run is compared with: `run --baseline`), or None where there are none."""
     folders = sorted(p.parent for p in results.glob(f"{task}__physical__*/eval.json"))
     evals = [e for e in load_evals(folders) if kind is None or (e["env_id"], *_variant(e)) == kind]
     if not evals:
         return None
     steps = sorted({e["timesteps"] for e in evals})
     return (
-        f"physical-reward PPO on {task}, committed in docs/results ({len(evals)} seed{'s' * (len(evals) != 1)}, "
+        f"physical-reward PPO on {task}, in {results} ({len(evals)} seed{'s' * (len(evals) != 1)}, "
         f"{', '.join(f'{s:,}' for s in steps)} steps): {_returns(evals)}"
     )

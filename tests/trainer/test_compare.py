@@ -9,7 +9,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from linguafluid.trainer.compare import committed_baseline, load_evals, paper_table
+from linguafluid.spec import RewardSpec
+from linguafluid.trainer.compare import committed_baseline, load_evals, paper_table, spec_label
+from linguafluid.trainer.records import RunRecord
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -38,6 +40,8 @@ def fake_run(root: Path, name: str, config: str, *, reward: str, seed: int, retu
         "spearman_rho": [0.6] * len(returns),
     }
     (run / "eval.json").write_text(json.dumps(record))
+    label = spec_label(RewardSpec.from_file(run / "config.yaml").id, "pendulum") if reward == "semantic" else None
+    RunRecord(task="pendulum", reward=reward, seed=seed, reward_label=label).write(run)  # as `train` labels it
     return run
 
 
@@ -126,12 +130,10 @@ def test_the_committed_table_is_what_compare_makes_of_the_committed_runs_and_the
 
 def test_a_run_keeps_the_label_it_trained_under_when_the_configs_change(tmp_path: Path) -> None:
     """run.json's reward_label is fixed when the run starts: a config edited (or a default moved) later relabels
-    nothing; a folder from before the field is labelled from the configs as they are."""
-    from linguafluid.trainer.records import RunRecord
-
+    nothing, and a folder whose record names none is "custom", whatever the configs say now."""
     labelled = fake_run(tmp_path, "old-default", "paper/pendulum.yaml", reward="semantic", seed=0, returns=[-150])
     RunRecord(task="pendulum", reward="semantic", seed=0, reward_label="what it was called").write(labelled)
     unlabelled = fake_run(tmp_path, "older", "paper/pendulum.yaml", reward="semantic", seed=1, returns=[-160])
     RunRecord(task="pendulum", reward="semantic", seed=1).write(unlabelled)
     labels = {e["run"]: e["reward_label"] for e in load_evals([labelled, unlabelled])}
-    assert labels == {"old-default": "what it was called", "older": "paper's template"}
+    assert labels == {"old-default": "what it was called", "older": "custom"}
