@@ -53,7 +53,7 @@ class StraightforwardBurgers:
         return np.fft.irfft(v)
 
 
-def rate(step, steps: int, batch: int) -> float:  # type: ignore[no-untyped-def]
+def rate(step, steps: int, batch: int) -> float:
     step()
     start = time.perf_counter()
     for _ in range(steps):

@@ -41,7 +41,7 @@ def fresh_descriptions(n: int) -> list[str]:
     return [f"The state is at angle = {(i % 628) / 100 - 3.14:.2f}, theta_dot = {i / 100 - 80:.2f}" for i in ids]
 
 
-def timed_loop(seconds: float, step) -> tuple[int, float]:  # type: ignore[no-untyped-def]
+def timed_loop(seconds: float, step) -> tuple[int, float]:
     done, start = 0, time.perf_counter()
     while (elapsed := time.perf_counter() - start) < seconds:
         done += step()

@@ -136,8 +136,8 @@ def main() -> None:
                 finally:  # at once: a graceful stop would first finish the heavy requests in flight
                     process.kill()
                     process.wait(timeout=60)
-                light[name] += result["light"]  # type: ignore[arg-type]
-                rates[name].append(result["heavy_texts_per_s"])  # type: ignore[arg-type]
+                light[name] += result["light"]
+                rates[name].append(result["heavy_texts_per_s"])
     print(f"{args.model}: 2 heavy clients x {args.connections} requests of 1,024 long texts, a light one asking 2:")
     record: dict[str, float] = {}
     for name in variants:

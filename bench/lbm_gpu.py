@@ -41,12 +41,12 @@ def import_linguafluid() -> None:
         spec = importlib.util.spec_from_file_location(
             "linguafluid", root / "services" / "__init__.py", submodule_search_locations=[str(root / "services")]
         )
-        module = importlib.util.module_from_spec(spec)  # type: ignore[arg-type]
+        module = importlib.util.module_from_spec(spec)
         sys.modules["linguafluid"] = module
-        spec.loader.exec_module(module)  # type: ignore[union-attr]
+        spec.loader.exec_module(module)
 
 
-def copy_bandwidth(cuda, gigabytes: float = 1.0, repeats: int = 10) -> float:  # type: ignore[no-untyped-def]
+def copy_bandwidth(cuda, gigabytes: float = 1.0, repeats: int = 10) -> float:
     n = int(gigabytes * 2**30 // 4)
     source = cuda.to_device(np.ones(n, dtype=np.float32))
     target = cuda.device_array_like(source)
@@ -73,7 +73,7 @@ def parity() -> tuple[float, float]:
     return float(np.abs(gpu.g[inner] - ref.g[inner]).max()), float(np.abs(forces[0] - forces[1]).max())
 
 
-def lattice_mlups(geometry, n_envs: int, steps: int) -> float:  # type: ignore[no-untyped-def]
+def lattice_mlups(geometry, n_envs: int, steps: int) -> float:
     from linguafluid.sim.physics.lbm import Simulation
 
     sim = Simulation(geometry.flow(), geometry.tau, n_envs=n_envs, backend="cuda", collision=geometry.collision)

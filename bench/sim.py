@@ -29,7 +29,7 @@ from linguafluid.local import free_port
 from stable_baselines3.common.vec_env import DummyVecEnv
 
 
-def drive(env, steps: int) -> tuple[float, list[float]]:  # type: ignore[no-untyped-def]
+def drive(env, steps: int) -> tuple[float, list[float]]:
     rng = np.random.default_rng(0)
     actions = rng.uniform(-2, 2, (steps, env.num_envs, 1)).astype(np.float32)
     env.reset()

@@ -11,7 +11,12 @@ REV the code of that revision too (its worker and its trainer). Variants alterna
 process of its own (this file with `--probe`, so each imports its own revision's code); prints env-steps/s of each
 and its ratio to in-process (the targets: 0.65 or more at 1 env, 1.0 or more at 16).
 
+--against REV without --zenoh: the reward path's cost, old against new. Physical reward, then the semantic reward
+with this tree's trainer and with REV's, alternating (--rounds each), each run a process of its own and
+each semantic run with a cold embedder of its own; prints wall times, their ratios to physical, and new / old.
+
 Usage: python bench/train.py [--timesteps 1000000] [--config configs/pendulum.yaml] [--warm] [--no-compile]
+       python bench/train.py --against REV [--timesteps 100000] [--rounds 2]
        python bench/train.py --zenoh [--timesteps 20000] [--envs 1] [--rounds 2] [--against REV]
 """
 
@@ -19,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import subprocess
 import sys
 import tempfile
@@ -78,10 +84,11 @@ VARIANTS = {
 }
 
 
-def _probe_run(arguments: dict, pythonpath: str | None) -> dict:
-    """`run` in a process of its own, with `pythonpath`'s code."""
+def _probe_run(arguments: dict, pythonpath: str | None, *, on_bus: bool = True) -> dict:
+    """`run` in a process of its own, with `pythonpath`'s code (as a trainer of the bench bus where `on_bus`)."""
     command = [sys.executable, __file__, "--probe", json.dumps(arguments)]
-    result = subprocess.run(command, env=bus.role_env("trainer", pythonpath), capture_output=True, text=True)
+    env = bus.role_env("trainer", pythonpath) if on_bus else {**os.environ, "PYTHONPATH": pythonpath or ""}
+    result = subprocess.run(command, env=env, capture_output=True, text=True)
     if result.returncode != 0:
         raise RuntimeError(f"a training probe failed:\n{result.stderr[-3000:]}")
     return json.loads(result.stdout.strip().splitlines()[-1])
@@ -124,6 +131,41 @@ def zenoh_against_local(config: Path, timesteps: int, envs: int, rounds: int, ag
     return {"timesteps": timesteps, "envs": envs, "against": against, "rates": rates, "ratios": ratios}
 
 
+def semantic_against(config: Path, timesteps: int, rounds: int, against: str, model: str) -> dict:
+    """Physical reward, the semantic reward with this tree's trainer and with `against`'s, alternating, each run a
+    process of its own and each semantic run with an embedder of its own on a cold cache (this tree's embedder: the
+    routes both trainers use are served by it)."""
+    names = ["physical", "semantic", "semantic, old"]
+    records: dict[str, list[dict]] = {name: [] for name in names}
+    with tempfile.TemporaryDirectory() as scratch, revision(against) as old:
+        for round_ in range(rounds):
+            for name in names:
+                arguments = {"config": str(config), "runs": str(Path(scratch) / "runs"), "timesteps": timesteps}
+                arguments |= {"envs": None, "connect": None, "overlap": None, "reward": name.split(",")[0]}
+                code = old if name.endswith("old") else None
+                if name == "physical":
+                    records[name].append(_probe_run(arguments, code, on_bus=False))
+                    continue
+                cache = str(Path(scratch) / f"cache-{round_}-{len(records[name])}-{name[-3:]}")
+                with local_embedder(model, compile="false", cache_dir=cache) as url:
+                    records[name].append(_probe_run({**arguments, "url": url}, code, on_bus=False))
+    print(f"pendulum PPO, {timesteps} steps, {config.name}, semantic reward from {model}: this tree against {against}")
+    for i in range(rounds):
+        base = records["physical"][i]["wall_time_s"]
+        cells = ", ".join(
+            f"{name} {records[name][i]['wall_time_s']:6.1f} s ({records[name][i]['wall_time_s'] / base:.2f}x)"
+            for name in names
+        )
+        print(f"round {i + 1}: {cells}")
+    new = [r["wall_time_s"] for r in records["semantic"]]
+    old_times = [r["wall_time_s"] for r in records["semantic, old"]]
+    ratio = sum(n / o for n, o in zip(new, old_times, strict=True)) / rounds
+    print(f"semantic (this tree) / semantic ({against}): mean {ratio:.2f}")
+    hits = [r.get("embedder_cache_hit_rate") for r in records["semantic"]]
+    print(f"this tree's sentence-cache hit rate per round: {', '.join(f'{h:.1%}' for h in hits if h is not None)}")
+    return {"timesteps": timesteps, "against": against, "model": model, "records": records, "new_over_old": ratio}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--timesteps", type=int, default=DEFAULT_TIMESTEPS, help="default 1e6 (20k with --zenoh)")
@@ -134,8 +176,14 @@ def main() -> None:
     parser.add_argument("--json", type=Path, default=None, help="default: bench/results/train[-zenoh].json")
     parser.add_argument("--zenoh", action="store_true", help="local against one worker through a router")
     parser.add_argument("--envs", type=int, default=1, help="--zenoh: envs in-process and on the worker")
-    parser.add_argument("--rounds", type=int, default=2, help="--zenoh: rounds of every variant")
-    parser.add_argument("--against", default=None, metavar="REV", help="--zenoh: also the code of this git revision")
+    parser.add_argument("--rounds", type=int, default=2, help="--zenoh, --against: rounds of every variant")
+    parser.add_argument(
+        "--against",
+        default=None,
+        metavar="REV",
+        help="also the code of this git revision (its trainer; --zenoh: and worker)",
+    )
+    parser.add_argument("--rounds-semantic", type=int, default=2, help="--against without --zenoh: rounds")
     parser.add_argument("--probe", default=None, help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.probe:
@@ -145,9 +193,9 @@ def main() -> None:
                 run(
                     Path(probe["config"]),
                     Path(probe["runs"]),
-                    "physical",
+                    probe.get("reward", "physical"),
                     probe["timesteps"],
-                    None,
+                    probe.get("url"),
                     connect=probe["connect"],
                     n_envs=probe["envs"],
                     overlap=probe["overlap"],
@@ -159,6 +207,11 @@ def main() -> None:
         timesteps = args.timesteps if args.timesteps != DEFAULT_TIMESTEPS else 20_000
         figures = zenoh_against_local(args.config, timesteps, args.envs, args.rounds, args.against)
         save_results(args.json or ROOT / "bench" / "results" / "train-zenoh.json", config=str(args.config), **figures)
+        return
+    if args.against:
+        timesteps = args.timesteps if args.timesteps != DEFAULT_TIMESTEPS else 100_000
+        figures = semantic_against(args.config, timesteps, args.rounds, args.against, args.model)
+        save_results(args.json or ROOT / "bench" / "results" / "train-against.json", config=str(args.config), **figures)
         return
     args.json = args.json or ROOT / "bench" / "results" / "train.json"
     with tempfile.TemporaryDirectory() as scratch:

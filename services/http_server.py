@@ -21,7 +21,7 @@ HEADER_TIMEOUT_S = 10.0  # a request's head takes milliseconds, a few hundred ov
 class BoundedHttpToolsProtocol(HttpToolsProtocol):
     header_timeout_s = HEADER_TIMEOUT_S
 
-    def connection_made(self, transport: asyncio.Transport) -> None:  # type: ignore[override]
+    def connection_made(self, transport: asyncio.Transport) -> None:
         super().connection_made(transport)
         self._await_head()
 

@@ -60,7 +60,7 @@ class EmbedderProcess:
             self.process = subprocess.Popen([sys.executable, "-m", "linguafluid.embedder"], env=self.env, stderr=stderr)
         finally:
             if self.log:
-                stderr.close()  # type: ignore[union-attr]  # the child holds its own descriptor
+                stderr.close()  # the child holds its own descriptor
         deadline = time.monotonic() + timeout
         while not _ready(self.url):
             if self.process.poll() is not None:

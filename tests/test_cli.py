@@ -87,7 +87,7 @@ def test_up_task_sets_the_trainer_config_and_the_worker_profile(
     with pytest.raises(SystemExit) as stopped:
         main(["up", "--task", "cylinder", "-f", str(ROOT / "docker-compose.yml")])
     assert stopped.value.code == 0 and started["profiles"] == ["cylinder"]
-    trainer = started["services"]["trainer"]  # type: ignore[index]
+    trainer = started["services"]["trainer"]
     assert "configs/cylinder.yaml" in trainer.command
     assert sorted(p.name for p in (tmp_path / "credentials").iterdir()) == sorted(FILES)  # written for the stack
     with pytest.raises(SystemExit) as stopped:
@@ -124,6 +124,6 @@ def test_up_config_trains_any_gymnasium_id_on_the_generic_worker(
         main(["up", "--config", str(config), "-f", str(ROOT / "docker-compose.yml")])
     assert stopped.value.code == 0 and started["profiles"] == ["gym"]
     services = started["services"]
-    assert str(config.resolve()) in services["trainer"].command  # type: ignore[index]
-    worker = services["sim-gym"].command  # type: ignore[index]
+    assert str(config.resolve()) in services["trainer"].command
+    worker = services["sim-gym"].command
     assert worker[worker.index("--env-id") + 1] == "CartPole-v1"

@@ -105,7 +105,7 @@ def test_dockerfiles_install_an_extra_that_exists_and_run_as_non_root(dockerfile
         "its dependencies come from its lock, hash-checked"
     )
     assert re.search(r"^USER (?!root)\w+", text, re.MULTILINE), "images run as a non-root user"
-    command = json.loads(re.search(r"^CMD (\[.*\])$", text, re.MULTILINE).group(1))  # type: ignore[union-attr]
+    command = json.loads(re.search(r"^CMD (\[.*\])$", text, re.MULTILINE).group(1))
     assert importlib.util.find_spec(python_module(command) or "")
 
 

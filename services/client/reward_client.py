@@ -224,7 +224,7 @@ class RewardClient:
             physical_rewards=[float(r) for r in physical_rewards],
             rest_index=rest_index,
             goal_index=goal_index,
-            termination=termination,  # type: ignore[arg-type]
+            termination=termination,
             terminal=[bool(t) for t in terminal] if terminal is not None else None,
         )
         return SpecCheckResponse.model_validate_json(

@@ -17,10 +17,8 @@ def info_to_proto(info: dict[str, Any]) -> pb.Info:
     """Numbers and bools travel as scalars, numpy arrays as tensors; anything else stays on the worker."""
     message = pb.Info()
     for key, value in info.items():
-        if isinstance(value, bool | np.bool_):
+        if isinstance(value, bool | np.bool_ | Number | np.number):
             message.scalars[key] = float(value)
-        elif isinstance(value, Number | np.number):
-            message.scalars[key] = float(value)  # type: ignore[arg-type]
         elif isinstance(value, np.ndarray) and value.dtype.kind in "fiub":
             message.tensors[key].CopyFrom(to_tensor(value))
     return message

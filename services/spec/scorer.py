@@ -67,13 +67,23 @@ def numeric_info(info: Mapping[str, Any]) -> dict[str, float | list[float]]:
 
 
 class ScoredLike(Protocol):
-    rewards: np.ndarray
-    sentences: list[str]
+    """What the service answers for a batch of states (`linguafluid.client.ScoredStates`)."""
+
+    @property
+    def rewards(self) -> np.ndarray: ...
+
+    @property
+    def sentences(self) -> list[str]: ...
 
 
 class RecordLike(Protocol):
-    id: str
-    spec: RewardSpec
+    """A registered spec as the service stored it (`linguafluid.proto.rest.SpecRecord`)."""
+
+    @property
+    def id(self) -> str: ...
+
+    @property
+    def spec(self) -> RewardSpec: ...
 
 
 class SpecService(Protocol):
@@ -84,7 +94,10 @@ class SpecService(Protocol):
     def spec(self, spec_id: str) -> RewardSpec: ...
 
     def score(
-        self, spec_id: str, observations: Sequence[Sequence[float]] | np.ndarray, infos: Sequence[Mapping] | None
+        self,
+        spec_id: str,
+        observations: Sequence[Sequence[float]] | np.ndarray,
+        infos: Sequence[Mapping] | None = None,
     ) -> ScoredLike: ...
 
     def close(self) -> None: ...
@@ -152,7 +165,9 @@ class SpecScorer:
     def _send(self, observations: Sequence[Any] | np.ndarray, infos: Sequence[Mapping[str, Any]], rows: Any) -> Any:
         rows = list(rows)
         sent_infos = [numeric_info(infos[i]) for i in rows] if self.template.reads_info else None
-        scored = self.service.score(self.spec_id, [np.asarray(observations[i]) for i in rows], sent_infos)
+        scored = self.service.score(
+            self.spec_id, np.array([np.asarray(observations[i]).ravel() for i in rows]), sent_infos
+        )
         self.requests += 1
         self.sent += len(rows)
         return scored

@@ -317,7 +317,7 @@ class RemoteVecEnv(OpaqueVecEnv):
             self._liveliness = None
         if self._owns_session and self.session is not None:
             self.session.close()
-            self.session = None  # type: ignore[assignment]
+            self.session = None
 
 
 def _pinned(entry: str) -> tuple[str, str | None]:

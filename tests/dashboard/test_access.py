@@ -21,7 +21,7 @@ KEY = "k3y-for-the-dashboard-tests_0123456789"
 
 
 @pytest.fixture(scope="module")
-def keyed(tmp_path_factory: pytest.TempPathFactory):  # type: ignore[no-untyped-def]
+def keyed(tmp_path_factory: pytest.TempPathFactory):
     key_file = tmp_path_factory.mktemp("dashboard-key") / "dashboard.key"
     key_file.write_text(KEY + "\n")
     with topology({"LF_DASHBOARD_API_KEY_FILE": str(key_file)}) as stack:
@@ -29,7 +29,7 @@ def keyed(tmp_path_factory: pytest.TempPathFactory):  # type: ignore[no-untyped-
 
 
 @pytest.mark.parametrize("path", ["/", "/api/state", "/events", "/frames/w", "/static/plotly.min.js"])
-def test_every_path_but_health_needs_the_key(keyed, path: str) -> None:  # type: ignore[no-untyped-def]
+def test_every_path_but_health_needs_the_key(keyed, path: str) -> None:
     refused = httpx.get(keyed.url + path, timeout=5)
     assert refused.status_code == 401 and "needs its key" in refused.text
     assert "frame-ancestors 'none'" in refused.headers["content-security-policy"]
@@ -38,12 +38,12 @@ def test_every_path_but_health_needs_the_key(keyed, path: str) -> None:  # type:
     assert httpx.get(f"{keyed.url}/health", timeout=5).status_code == 200
 
 
-def test_a_bearer_key_gets_in(keyed) -> None:  # type: ignore[no-untyped-def]
+def test_a_bearer_key_gets_in(keyed) -> None:
     answer = httpx.get(f"{keyed.url}/api/state", headers={"Authorization": f"Bearer {KEY}"}, timeout=5)
     assert answer.status_code == 200 and "workers" in answer.json()
 
 
-def test_the_key_in_the_address_becomes_a_strict_cookie(keyed) -> None:  # type: ignore[no-untyped-def]
+def test_the_key_in_the_address_becomes_a_strict_cookie(keyed) -> None:
     assert httpx.get(f"{keyed.url}/?key=wrong", timeout=5).status_code == 401
     exchange = httpx.get(f"{keyed.url}/?key={KEY}&view=runs", timeout=5)
     assert exchange.status_code == 303 and exchange.headers["location"] == "/?view=runs"  # the key leaves the address
@@ -56,7 +56,7 @@ def test_the_key_in_the_address_becomes_a_strict_cookie(keyed) -> None:  # type:
     assert httpx.get(f"{keyed.url}/api/state", headers=odd, timeout=5).status_code == 200
 
 
-def test_a_browser_gets_in_once_and_sees_the_live_worker(keyed) -> None:  # type: ignore[no-untyped-def]
+def test_a_browser_gets_in_once_and_sees_the_live_worker(keyed) -> None:
     """The cookie carries the page's event stream and its frames: the worker shows up, stepping, with a picture."""
     keyed.start_worker("w-keyed")
     try:
@@ -99,7 +99,7 @@ def test_serving_beyond_loopback_without_a_key_is_refused() -> None:
     assert result.returncode == 2 and "refusing to serve 0.0.0.0 with no key" in result.stderr
 
 
-def test_sockets_that_never_finish_a_request_head_are_closed(keyed) -> None:  # type: ignore[no-untyped-def]
+def test_sockets_that_never_finish_a_request_head_are_closed(keyed) -> None:
     """300 sockets, half silent and half trickling a head that never ends: the server answers others meanwhile
     and closes all 300 once HEADER_TIMEOUT_S has passed (uvicorn alone keeps them open for good)."""
     import socket

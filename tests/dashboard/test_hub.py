@@ -14,7 +14,7 @@ def point(steps: int, value: float = -100.0) -> dict:
     return {"steps": steps, "physical_return": value, "semantic_reward": math.nan}
 
 
-def run_on_loop(scenario, limits: HubLimits | None = None) -> None:  # type: ignore[no-untyped-def]
+def run_on_loop(scenario, limits: HubLimits | None = None) -> None:
     async def main() -> None:
         hub = Hub(flush_s=3600, limits=limits)  # flushed by hand
         hub.start()

@@ -177,7 +177,7 @@ def test_a_stranger_on_the_bus_can_neither_speak_for_a_worker_nor_serve_script()
             reader.close()
 
 
-def tiny_semantic_run(stack, tmp_path: Path, embedder_url: str, **overrides: object) -> TrainOptions:  # type: ignore[no-untyped-def]
+def tiny_semantic_run(stack, tmp_path: Path, embedder_url: str, **overrides: object) -> TrainOptions:
     """A real semantic pendulum run on local envs whose progress goes to the topology's router."""
     options = {
         "config_path": tiny_config(CONFIGS / "pendulum.yaml", tmp_path, n_steps=64),
@@ -190,7 +190,7 @@ def tiny_semantic_run(stack, tmp_path: Path, embedder_url: str, **overrides: obj
         "embedder_url": embedder_url,
         **overrides,
     }
-    return TrainOptions(**options)  # type: ignore[arg-type]
+    return TrainOptions(**options)
 
 
 def test_trainer_progress_and_sentences(tmp_path: Path, embedder_url: str) -> None:

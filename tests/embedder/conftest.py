@@ -13,7 +13,7 @@ MINILM = "all-MiniLM-L6-v2"
 
 
 def ready_client(settings: EmbedderSettings, **factory: object) -> TestClient:
-    client = TestClient(create_app(settings, **factory))  # type: ignore[arg-type]
+    client = TestClient(create_app(settings, **factory))
     client.__enter__()
     wait_until(lambda: client.get("/ready").status_code == 200, 120, "the embedder to load its model")
     return client

@@ -33,7 +33,7 @@ def reference() -> SentenceTransformer:
     return SentenceTransformer(resolve_model(MINILM), device="cpu")
 
 
-def assert_error(response, status: int, type_: str) -> None:  # type: ignore[no-untyped-def]
+def assert_error(response, status: int, type_: str) -> None:
     assert response.status_code == status, response.text
     body = response.json()
     assert set(body) == {"error"} and set(body["error"]) == {"type", "message"}

@@ -27,8 +27,8 @@ class RecordingCompute:
         return [text.upper() for text in texts]
 
 
-def run_with_batcher(compute: RecordingCompute, scenario, **limits):  # type: ignore[no-untyped-def]
-    async def main():  # type: ignore[no-untyped-def]
+def run_with_batcher(compute: RecordingCompute, scenario, **limits):
+    async def main():
         with ThreadPoolExecutor(1, thread_name_prefix="encoder") as executor:
             options = {"max_batch": 64, "max_wait_s": 0.005, "max_queue": 1000, **limits}
             batcher = MicroBatcher(compute, executor=executor, **options)
@@ -44,7 +44,7 @@ def run_with_batcher(compute: RecordingCompute, scenario, **limits):  # type: ig
 def test_concurrent_requests_share_one_forward_pass() -> None:
     compute = RecordingCompute()
 
-    async def scenario(batcher):  # type: ignore[no-untyped-def]
+    async def scenario(batcher):
         return await asyncio.gather(*(batcher.submit([f"text {i}"]) for i in range(8)))
 
     results = run_with_batcher(compute, scenario)
@@ -56,7 +56,7 @@ def test_concurrent_requests_share_one_forward_pass() -> None:
 def test_batches_are_capped_and_duplicates_computed_once() -> None:
     compute = RecordingCompute()
 
-    async def scenario(batcher):  # type: ignore[no-untyped-def]
+    async def scenario(batcher):
         first = batcher.submit([f"t{i}" for i in range(10)])
         second = batcher.submit(["t3", "t3", "new"])
         return await asyncio.gather(first, second)
@@ -71,7 +71,7 @@ def test_batches_are_capped_and_duplicates_computed_once() -> None:
 def test_load_grows_batches_while_a_pass_runs() -> None:
     compute = RecordingCompute(delay=0.05)
 
-    async def scenario(batcher):  # type: ignore[no-untyped-def]
+    async def scenario(batcher):
         first = asyncio.ensure_future(batcher.submit(["a"]))
         await asyncio.sleep(0.02)  # the first pass is running now
         rest = [batcher.submit([f"b{i}"]) for i in range(5)]
@@ -84,7 +84,7 @@ def test_load_grows_batches_while_a_pass_runs() -> None:
 def test_encoder_failure_reaches_every_waiting_request_and_batcher_survives() -> None:
     compute = RecordingCompute(fail=True)
 
-    async def scenario(batcher):  # type: ignore[no-untyped-def]
+    async def scenario(batcher):
         outcomes = await asyncio.gather(batcher.submit(["x"]), batcher.submit(["y"]), return_exceptions=True)
         compute.fail = False
         return outcomes, await batcher.submit(["z"])
@@ -104,7 +104,7 @@ def test_a_text_that_fails_the_encoder_fails_alone_and_its_batch_mates_get_their
 
     compute = FailsOn()
 
-    async def scenario(batcher):  # type: ignore[no-untyped-def]
+    async def scenario(batcher):
         others = [batcher.submit([f"text {i}"]) for i in range(20)]
         return await asyncio.gather(batcher.submit(["poison"]), *others, return_exceptions=True)
 
@@ -118,7 +118,7 @@ def test_a_text_that_fails_the_encoder_fails_alone_and_its_batch_mates_get_their
 def test_queue_limit() -> None:
     compute = RecordingCompute(delay=0.05)
 
-    async def scenario(batcher):  # type: ignore[no-untyped-def]
+    async def scenario(batcher):
         running = asyncio.ensure_future(batcher.submit(["busy"]))
         await asyncio.sleep(0.01)
         waiting = asyncio.ensure_future(batcher.submit(["w1", "w2"]))
@@ -145,7 +145,7 @@ def test_a_dead_batching_loop_fails_its_requests_and_restarts() -> None:
         again = await asyncio.wait_for(batcher.submit(["c"]), timeout=5)
         return str(failed.value), again, batcher.restarts
 
-    message, again, restarts = run_with_batcher(wrong_once, scenario)  # type: ignore[arg-type]
+    message, again, restarts = run_with_batcher(wrong_once, scenario)
     assert "ValueError" in message and again == ["C"] and restarts == 1
 
 
@@ -154,7 +154,7 @@ def test_a_small_request_waits_for_at_most_the_batch_in_flight() -> None:
     after the one in flight, not behind the other's 10."""
     compute = RecordingCompute(delay=0.02)
 
-    async def scenario(batcher):  # type: ignore[no-untyped-def]
+    async def scenario(batcher):
         big = asyncio.ensure_future(batcher.submit([f"big {i}" for i in range(640)]))
         await asyncio.sleep(0.005)  # the first batch of the big request is in flight
         small = await batcher.submit(["small 0", "small 1"])
@@ -173,7 +173,7 @@ def test_clients_take_turns_however_many_requests_each_sends() -> None:
     The third's texts all ride in the first batch after they arrive."""
     compute = RecordingCompute(delay=0.02)
 
-    async def scenario(batcher):  # type: ignore[no-untyped-def]
+    async def scenario(batcher):
         heavy = [
             asyncio.ensure_future(batcher.submit([f"{client} {r}-{i}" for i in range(64)], client))
             for client in ("heavy-a", "heavy-b")
@@ -196,7 +196,7 @@ def test_long_texts_make_smaller_batches() -> None:
     time under 8,192; short ones still fill max_batch; a text longer than the budget goes alone."""
     compute = RecordingCompute()
 
-    async def scenario(batcher):  # type: ignore[no-untyped-def]
+    async def scenario(batcher):
         await batcher.submit(["x" * 1990 + f"{i:04d}" + "y" * 6 for i in range(12)])
         await batcher.submit([f"short {i:03d}" for i in range(128)])
         await batcher.submit(["z" * 9000, "a short one"])

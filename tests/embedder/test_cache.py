@@ -106,7 +106,7 @@ def test_a_failed_write_is_rolled_back_and_the_store_keeps_working(tmp_path: Pat
     store = PersistentEmbeddingStore(tmp_path)
     store.put_many("m", [("kept", vector(1))])
     with pytest.raises(sqlite3.Error):
-        store.put_many("m", [("bad", vector(2)), (["not", "a text"], vector(3))])  # type: ignore[list-item]
+        store.put_many("m", [("bad", vector(2)), (["not", "a text"], vector(3))])
     assert store.get_many("m", ["bad"], dim=8) == {}  # nothing of the failed batch was committed
     store.put_many("m", [("after", vector(3))])  # and the next write goes through
     assert set(store.get_many("m", ["kept", "after"], dim=8)) == {"kept", "after"}

@@ -81,7 +81,7 @@ def request(http: httpx.Client, spec_id: str, client: int, index: int) -> tuple[
     response = http.post(path, json=body)
     if response.status_code == 200 and kind != "openai":
         payload = response.json()
-        assert len(payload["rewards"]) == len(payload["cached"]) == len(body["descriptions"])  # type: ignore[index]
+        assert len(payload["rewards"]) == len(payload["cached"]) == len(body["descriptions"])
         assert all(-1.0 <= r <= 1.0 for r in payload["rewards"])
     return kind, response.status_code, path
 

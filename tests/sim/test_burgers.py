@@ -143,7 +143,7 @@ def test_render_shows_the_space_time_field() -> None:
     assert image.std() > 10  # not a blank picture
 
 
-def test_bench_agrees_with_the_controlgym_transcription(tmp_path) -> None:  # type: ignore[no-untyped-def]
+def test_bench_agrees_with_the_controlgym_transcription(tmp_path) -> None:
     """bench/burgers.py checks our solver against controlgym's step loop (1e-10) before it times anything."""
     import subprocess
     import sys

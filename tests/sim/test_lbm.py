@@ -80,8 +80,8 @@ CASES = {
 @pytest.mark.parametrize(("dtype", "tolerance"), [(np.float64, 1e-12), (np.float32, 1e-5)])
 def test_fused_kernels_match_the_numpy_reference(case: str, dtype: type, tolerance: float, collision: str) -> None:
     flow, tau, spin = CASES[case]()
-    fused = Simulation(flow, tau, dtype=dtype, collision=collision)  # type: ignore[arg-type]
-    reference = Simulation(flow, tau, dtype=dtype, backend="numpy", collision=collision)  # type: ignore[arg-type]
+    fused = Simulation(flow, tau, dtype=dtype, collision=collision)
+    reference = Simulation(flow, tau, dtype=dtype, backend="numpy", collision=collision)
     for _ in range(3):  # several calls: state carried between them (outlet memory, spin ramps) must agree too
         forces = [sim.advance(100, spin=spin, ramp_steps=20) for sim in (fused, reference)]
     interior = np.s_[:, :, 1:-1, 1:-1]
@@ -106,7 +106,7 @@ def test_bad_arguments_are_refused() -> None:
     with pytest.raises(ValueError, match="dtype"):
         Simulation(flow, 0.6, dtype=np.int32)
     with pytest.raises(ValueError, match="backend"):
-        Simulation(flow, 0.6, backend="opencl")  # type: ignore[arg-type]
+        Simulation(flow, 0.6, backend="opencl")
     sim = Simulation(flow, 0.6)
     with pytest.raises(ValueError, match="n_steps"):
         sim.advance(0)
@@ -122,7 +122,7 @@ def test_poiseuille_viscosity_from_the_pressure_gradient() -> None:
 
 @pytest.mark.parametrize("collision", ["trt", "regularized"])
 def test_decaying_shear_wave_gives_the_viscosity_of_tau(collision: str) -> None:
-    measured = validation.shear_wave_viscosity(n=32, collision=collision)  # type: ignore[arg-type]
+    measured = validation.shear_wave_viscosity(n=32, collision=collision)
     assert measured.value == pytest.approx(1.0, abs=0.01)
 
 

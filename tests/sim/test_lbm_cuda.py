@@ -28,8 +28,8 @@ INTERIOR = np.s_[:, :, 1:-1, 1:-1]
 def test_cuda_kernels_match_the_numpy_reference(case: str) -> None:
     flow, tau, spin = CASES[case]()
     collision = "regularized" if case.startswith("wake") else "trt"
-    gpu = Simulation(flow, tau, backend="cuda", collision=collision)  # type: ignore[arg-type]
-    reference = Simulation(flow, tau, backend="numpy", collision=collision)  # type: ignore[arg-type]
+    gpu = Simulation(flow, tau, backend="cuda", collision=collision)
+    reference = Simulation(flow, tau, backend="numpy", collision=collision)
     for _ in range(2):  # state carried between calls on the device (outlet memory, spin ramps) must agree too
         forces = [sim.advance(3, spin=spin, ramp_steps=2) for sim in (gpu, reference)]
     assert np.isfinite(gpu.g).all()

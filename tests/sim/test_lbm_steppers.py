@@ -35,11 +35,11 @@ def test_the_spin_ramp_is_linear_then_holds(ramp_steps: int) -> None:
 def test_each_backend_gets_its_stepper_once() -> None:
     geometry = WakeGeometry()
     for backend, kind in (("numba", steppers.NumbaStepper), ("numpy", steppers.NumpyStepper)):
-        sim = Simulation(geometry.flow(), geometry.tau, backend=backend)  # type: ignore[arg-type]
+        sim = Simulation(geometry.flow(), geometry.tau, backend=backend)
         assert type(sim.stepper) is kind and sim.scheme.k is sim.stepper.scheme.k
         assert not sim.state_on_device
     with pytest.raises(ValueError, match="backend must be one of numba, numpy, cuda"):
-        Simulation(geometry.flow(), geometry.tau, backend="opencl")  # type: ignore[arg-type]
+        Simulation(geometry.flow(), geometry.tau, backend="opencl")
 
 
 def test_the_cuda_port_compiles_every_named_helper() -> None:

@@ -229,7 +229,7 @@ def test_a_flooded_worker_drops_the_oldest_queries_at_once_and_the_trainer_retri
         env.close()
 
 
-def test_a_publication_waits_out_a_busy_moment_before_zenoh_drops_it(tmp_path, monkeypatch) -> None:  # type: ignore[no-untyped-def]
+def test_a_publication_waits_out_a_busy_moment_before_zenoh_drops_it(tmp_path, monkeypatch) -> None:
     """The state stream below loses updates on a loaded machine at Zenoh's 1 ms; every session and a config file's
     alike wait WAIT_BEFORE_DROP_US for a free batch."""
     key = "transport/link/tx/queue/congestion_control/drop/wait_before_drop"
@@ -254,7 +254,7 @@ def test_state_stream_and_sigterm() -> None:
         env = remote(procs, session=session)
         env.reset()
 
-        def wait_for(condition) -> None:  # type: ignore[no-untyped-def]
+        def wait_for(condition) -> None:
             deadline = time.monotonic() + 30  # generous: on a loaded 2-core machine delivery can lag the replies
             while not condition() and time.monotonic() < deadline:
                 time.sleep(0.05)

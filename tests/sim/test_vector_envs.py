@@ -33,7 +33,7 @@ def _assert_same_infos(ours: dict, theirs: dict) -> None:
             np.testing.assert_array_equal(np.asarray(ours[key]), np.asarray(value), err_msg=key)
 
 
-def _compare(env_id: str, num_envs: int, steps: int, mode: AutoresetMode, actions_of, ours=None) -> None:  # type: ignore[no-untyped-def]
+def _compare(env_id: str, num_envs: int, steps: int, mode: AutoresetMode, actions_of, ours=None) -> None:
     if ours is None:
         ours = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode="vector_entry_point", autoreset_mode=mode)
     reference = gym.make_vec(

@@ -76,11 +76,11 @@ def test_the_winner_trains_on_a_generic_worker_and_gets_its_own_table_row(
                 runs_dir=tmp_path,
                 embedder_url=embedder_url,
                 connect=[procs[0].endpoint],
-                **TINY,  # type: ignore[arg-type]
+                **TINY,
             )
         )
     physical = train(
-        TrainOptions(config_path=config, reward="physical", local=True, timesteps=512, runs_dir=tmp_path, **TINY)  # type: ignore[arg-type]
+        TrainOptions(config_path=config, reward="physical", local=True, timesteps=512, runs_dir=tmp_path, **TINY)
     )
     record = json.loads((semantic / "run.json").read_text())
     assert semantic.name.startswith("CartPole-v1__semantic__0__") and not record["local"]

@@ -35,7 +35,7 @@ TINY = {"progress_bar": False, "checkpoint_every": 128}
 def tiny_options(tmp_path: Path, embedder_url: str, **overrides: object) -> TrainOptions:
     config = tiny_config(PENDULUM, tmp_path, n_steps=128)
     options = {"config_path": config, "timesteps": 256, "runs_dir": tmp_path, "embedder_url": embedder_url, **TINY}
-    return TrainOptions(**{**options, **overrides})  # type: ignore[arg-type]
+    return TrainOptions(**{**options, **overrides})
 
 
 def collect_one_rollout(embedder_url: str, deferred: bool) -> tuple[PPO, SemanticRewardVecEnv]:

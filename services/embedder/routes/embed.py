@@ -23,7 +23,7 @@ from linguafluid.proto.rest import (
 router = APIRouter()
 
 
-@router.post("/embed", response_model=EmbedResponse, responses=ERROR_RESPONSES)  # type: ignore[arg-type]
+@router.post("/embed", response_model=EmbedResponse, responses=ERROR_RESPONSES)
 async def embed(body: EmbedRequest, request: Request) -> Response:
     state = get_state(request)
     runtime = get_runtime(state, body.model)
@@ -40,7 +40,7 @@ def shorten(vectors: np.ndarray, dimensions: int) -> np.ndarray:
     return head / np.where(norms > 0, norms, 1.0)
 
 
-@router.post("/v1/embeddings", response_model=OpenAIEmbeddingsResponse, responses=ERROR_RESPONSES)  # type: ignore[arg-type]
+@router.post("/v1/embeddings", response_model=OpenAIEmbeddingsResponse, responses=ERROR_RESPONSES)
 async def openai_embeddings(body: OpenAIEmbeddingsRequest, request: Request) -> Response:
     state = get_state(request)
     runtime = get_runtime(state, body.model)

@@ -22,7 +22,7 @@ router = APIRouter(prefix="/v1/proposals", tags=["reward specs"])
 
 @router.post(
     "", response_model=ProposalResponse, responses=ERROR_RESPONSES, openapi_extra=documented_body(ProposalRequest)
-)  # type: ignore[arg-type]
+)
 async def propose(
     request: Request,
     body: ProposalRequest = Depends(json_body(ProposalRequest)),  # noqa: B008 (FastAPI's dependency idiom)

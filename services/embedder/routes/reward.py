@@ -12,7 +12,7 @@ from linguafluid.spec import TransformSpec
 router = APIRouter()
 
 
-@router.post("/reward", response_model=RewardResponse, responses=ERROR_RESPONSES)  # type: ignore[arg-type]
+@router.post("/reward", response_model=RewardResponse, responses=ERROR_RESPONSES)
 async def reward(body: RewardRequest, request: Request) -> Response:
     state = get_state(request)
     runtime = get_runtime(state, body.model)

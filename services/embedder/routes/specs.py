@@ -57,7 +57,7 @@ def _registered(state: EmbedderState, spec_id: str) -> RegisteredSpec:
     status_code=201,
     response_model=SpecRecord,
     responses={**REGISTER_RESPONSES, 200: {"model": SpecRecord, "description": "already registered"}},
-)  # type: ignore[arg-type]
+)
 async def register_spec(body: RewardSpec, request: Request) -> Response:
     state = get_state(request)
     if not state.ready:
@@ -85,7 +85,7 @@ async def register_spec(body: RewardSpec, request: Request) -> Response:
 SPECS_PAGE = 100  # specs per page of GET /v1/specs, at most
 
 
-@router.get("", response_model=SpecListResponse, responses=ERROR_RESPONSES)  # type: ignore[arg-type]
+@router.get("", response_model=SpecListResponse, responses=ERROR_RESPONSES)
 async def list_specs(
     request: Request,
     limit: int = Query(SPECS_PAGE, ge=1, le=SPECS_PAGE, description="specs on this page"),
@@ -100,7 +100,7 @@ async def list_specs(
     return _json(SpecListResponse(specs=[SpecRecord(id=e.id, spec=e.spec) for e in page], next=following))
 
 
-@router.get("/{spec_id}", response_model=SpecRecord, responses=ERROR_RESPONSES)  # type: ignore[arg-type]
+@router.get("/{spec_id}", response_model=SpecRecord, responses=ERROR_RESPONSES)
 async def get_spec(request: Request, spec_id: str = SpecId) -> Response:
     entry = _registered(get_state(request), spec_id)
     return _json(SpecRecord(id=entry.id, spec=entry.spec))
@@ -121,7 +121,7 @@ def _spec_action(action: str, request_model: type, response_model: type) -> Any:
     return router.post(
         f"/{{spec_id}}/{action}",
         response_model=response_model,
-        responses=ERROR_RESPONSES,  # type: ignore[arg-type]
+        responses=ERROR_RESPONSES,
         openapi_extra=documented_body(request_model),
     )
 

@@ -133,15 +133,15 @@ class BurgersEnv(gym.Env[np.ndarray, np.ndarray]):
         self.action_space = self.batch.action_space
         self.observation_space = self.batch.observation_space
 
-    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):  # type: ignore[override]
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
         return self.batch.reset(0, self.np_random)
 
-    def step(self, action: np.ndarray):  # type: ignore[override]
+    def step(self, action: np.ndarray):
         advanced = self.batch.advance([0], np.asarray(action)[None, :])
         return self.batch.finish(0, advanced[0], self.np_random)
 
-    def render(self) -> np.ndarray | None:  # type: ignore[override]
+    def render(self) -> np.ndarray | None:
         return self.image() if self.render_mode == "rgb_array" else None
 
     def image(self) -> np.ndarray:

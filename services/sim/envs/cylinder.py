@@ -120,16 +120,16 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
     def spin_of(self, xi: float) -> float:
         return self.batch.spin_of(xi)
 
-    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):  # type: ignore[override]
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         """options: {"xi0": value} starts this episode from the warm-up at that rotation rate."""
         super().reset(seed=seed)
         return self.batch.reset(0, self.batch.episode_xi0(options or {}, self.warmups, self.np_random))
 
-    def step(self, action: np.ndarray):  # type: ignore[override]
+    def step(self, action: np.ndarray):
         forces = self.batch.advance({0: self.batch.target(action)})
         return self.batch.finish(0, forces[0])
 
-    def render(self) -> np.ndarray | None:  # type: ignore[override]
+    def render(self) -> np.ndarray | None:
         return self.image() if self.render_mode == "rgb_array" else None
 
     def image(self) -> np.ndarray:

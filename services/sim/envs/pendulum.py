@@ -39,7 +39,7 @@ class PendulumView(EnvView):
 
     @property
     def state(self) -> np.ndarray:
-        return self.vector_env.state[self.env]  # type: ignore[attr-defined]
+        return self.vector_env.state[self.env]
 
 
 class PendulumVectorEnv(BatchedVectorEnv):
@@ -52,7 +52,7 @@ class PendulumVectorEnv(BatchedVectorEnv):
         autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
     ) -> None:
         single = PendulumEnv(g=g)
-        super().__init__(num_envs, single.observation_space, single.action_space, autoreset_mode)  # type: ignore[arg-type]
+        super().__init__(num_envs, single.observation_space, single.action_space, autoreset_mode)
         self.g, self.m, self.l, self.dt = single.g, single.m, single.l, single.dt
         self.max_speed, self.max_torque = single.max_speed, single.max_torque
         self.max_episode_steps = max_episode_steps or int(gym.spec(ENV_ID).max_episode_steps or 200)

@@ -157,7 +157,7 @@ class SequentialVectorEnv(BatchedVectorEnv):
     ) -> None:
         self.envs = [make() for make in env_fns]
         first = self.envs[0]
-        super().__init__(len(self.envs), first.observation_space, first.action_space, autoreset_mode)  # type: ignore[arg-type]
+        super().__init__(len(self.envs), first.observation_space, first.action_space, autoreset_mode)
 
     def reset_env(self, env: int, seed: int | None, options: dict[str, Any]) -> tuple[np.ndarray, dict[str, Any]]:
         return self.envs[env].reset(seed=seed, options=options or None)

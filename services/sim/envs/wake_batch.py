@@ -105,7 +105,7 @@ class WakeBatch:
             n_envs=n_envs,
             dtype=self._dtype,
             collision=g.collision,
-            backend=self._backend,  # type: ignore[arg-type]
+            backend=self._backend,
         )
 
     def check_xi(self, value: float, name: str) -> float:

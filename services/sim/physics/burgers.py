@@ -87,7 +87,7 @@ def etdrk4_coefficients(linear: np.ndarray, h: float, contour_points: int) -> di
     }
 
 
-def _fft_gufuncs():  # type: ignore[no-untyped-def]
+def _fft_gufuncs():
     """numpy's pocketfft gufuncs, the kernels behind np.fft minus its Python wrapper (about 2x per call at n = 384).
 
     The solver makes 400 small transforms per env step, so the wrapper's overhead would dominate; where a numpy
