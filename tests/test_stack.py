@@ -274,6 +274,8 @@ def test_native_stack_trains_and_evaluates(tmp_path: Path) -> None:
     for service in ("zenoh-router", "embedder", "sim-pendulum", "trainer"):
         assert f"\n{service}" in result.stdout, f"no log lines of {service}"
     assert "| pendulum | semantic |" in result.stdout
+    # beside it, the committed physical runs the compose file names (LF_BASELINE_RUNS), read as run folders
+    assert "for comparison, physical-reward PPO on pendulum, in docs/results (3 seeds" in result.stdout
 
 
 def test_the_native_stack_is_locked(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:

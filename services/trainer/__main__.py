@@ -35,7 +35,8 @@ OPERATIONAL_ERRORS = (
 )
 
 
-def _train_options(args: argparse.Namespace) -> TrainOptions:
+def train_options(args: argparse.Namespace) -> TrainOptions:
+    """The TrainOptions a parsed `train` or `run` command line asks for."""
     from linguafluid.trainer.options import from_arguments
 
     return from_arguments(args, config=_config_from_spec(args) if getattr(args, "env_id", None) else None)
@@ -63,7 +64,7 @@ def _train(args: argparse.Namespace) -> None:
     from linguafluid.trainer.plots import plot_training_curves
     from linguafluid.trainer.train import train
 
-    run_dir = train(_train_options(args))
+    run_dir = train(train_options(args))
     plot_training_curves(run_dir)
     print(run_dir)
 
@@ -93,7 +94,7 @@ def _run(args: argparse.Namespace) -> None:
     from linguafluid.trainer.tables import markdown_row
     from linguafluid.trainer.train import train
 
-    run_dir = train(_train_options(args))
+    run_dir = train(train_options(args))
     plot_training_curves(run_dir)
     result = evaluate(run_dir, episodes=args.episodes, embedder_url=args.embedder_url)
     print()
@@ -193,7 +194,9 @@ def _compare(args: argparse.Namespace) -> None:
     print(paper_table(load_evals(args.runs)))
 
 
-def main(argv: list[str] | None = None) -> None:
+def parse_arguments(argv: list[str] | None = None) -> argparse.Namespace:
+    """The command line, parsed and checked (argparse's usage error and exit where it does not hold together);
+    `args.handler(args)` runs it."""
     parser = argparse.ArgumentParser(prog="python -m linguafluid.trainer")
     sub = parser.add_subparsers(dest="command", required=True)
 
@@ -305,6 +308,11 @@ def main(argv: list[str] | None = None) -> None:
                 f"{args.command} needs --config FILE or --env-id ID --spec SPEC"
                 + (" (or --resume RUN)" if args.command == "train" else "")
             )
+    return args
+
+
+def main(argv: list[str] | None = None) -> None:
+    args = parse_arguments(argv)
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
     logging.getLogger("httpx").setLevel(logging.WARNING)  # one line per reward request otherwise
     try:

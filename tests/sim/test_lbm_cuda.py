@@ -7,7 +7,11 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 import pytest
+from linguafluid.sim.envs.cylinder import CylinderWakeEnv
 from linguafluid.sim.physics.lbm import Simulation, flows
+from linguafluid.sim.physics.lbm.flows import WakeGeometry
+
+BACKENDS = ("numba", "cuda")  # numba first: it computes the warm-up both envs start from
 
 
 def _tiny_wake() -> tuple[flows.Flow, float]:
@@ -57,8 +61,20 @@ def test_cuda_batches_probes_and_device_to_device_hand_over() -> None:
     np.testing.assert_allclose(single.advance(2)[0], cpu.advance(2)[0], atol=1e-4)  # and it goes on from there
 
 
-def test_cylinder_env_takes_the_cuda_backend() -> None:
-    env = gym.make("LinguaFluid/CylinderWake-v1", backend="cuda")
-    assert env.unwrapped.sim.backend == "cuda"
+def test_a_cylinder_control_step_on_the_cuda_backend_matches_numbas() -> None:
+    """The env on the device against the env on the CPU: the same warm-up (numba's, computed first and shared),
+    then two control steps at different rates: the same probes, reward and drag (Re = 40: at 8 cells a
+    diameter Re = 500 diverges)."""
+    geometry = WakeGeometry(diameter=8, length=6, height=3, base_x=2, control_diameter=0.34, reynolds=40.0)
+    envs = {backend: CylinderWakeEnv(geometry=geometry, backend=backend, control_interval=0.02) for backend in BACKENDS}
+    starts = [envs[backend].reset(seed=0)[0] for backend in BACKENDS]
+    np.testing.assert_allclose(starts[1], starts[0], rtol=0, atol=1e-3)
+    for xi in (3.0, -2.0):
+        steps = [envs[backend].step(np.array([xi], np.float32)) for backend in BACKENDS]
+        (cpu_obs, cpu_reward, *_, cpu_info), (gpu_obs, gpu_reward, *_, gpu_info) = steps
+        np.testing.assert_allclose(gpu_obs, cpu_obs, rtol=0, atol=1e-3)  # pressure coefficients, from float32 rho
+        assert gpu_reward == pytest.approx(cpu_reward, abs=1e-4) and gpu_info["xi"] == cpu_info["xi"] == xi
+    assert not np.allclose(cpu_obs, starts[0])  # the flow moved
+    assert envs["cuda"].batch.sim.state_on_device
     with pytest.raises(ValueError, match="backend"):
-        gym.make("LinguaFluid/CylinderWake-v1", backend="opencl")
+        gym.make("LinguaFluid/CylinderWake-v2", backend="opencl")

@@ -41,13 +41,11 @@ def test_the_training_flags_are_the_options_fields(monkeypatch: pytest.MonkeyPat
 
     from linguafluid.trainer.options import TrainOptions
 
-    built: list[TrainOptions] = []
-    monkeypatch.setattr(cli, "_train", lambda args: built.append(cli._train_options(args)))
     monkeypatch.setenv("LF_RUNS_DIR", str(tmp_path / "elsewhere"))
     argv = ["--config", "c.yaml", "--seed", "3", "--envs", "2", "--no-overlap", "--no-progress", "--local"]
-    cli.main(["train", *argv, "--connect", "tcp/a:1", "--connect", "tcp/b:2", "--embedder", "http://e:1,http://f:2"])
-    cli.main(["train", "--config", "c.yaml"])
-    given, plain = built
+    endpoints = ["--connect", "tcp/a:1", "--connect", "tcp/b:2", "--embedder", "http://e:1,http://f:2"]
+    given = cli.train_options(cli.parse_arguments(["train", *argv, *endpoints]))
+    plain = cli.train_options(cli.parse_arguments(["train", "--config", "c.yaml"]))
     assert (given.config_path, given.seed, given.n_envs, given.overlap_steps, given.progress_bar) == (
         Path("c.yaml"),
         3,
