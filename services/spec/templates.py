@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import ast
 import bisect
+import functools
 import math
 import re
 import string
@@ -161,9 +162,10 @@ class StateTemplate:
     def from_config(cls, config: Mapping[str, Any]) -> StateTemplate:
         return cls(config["format"], config.get("quantities", {}), config.get("labels"))
 
-    @property
+    @functools.cached_property
     def reads_info(self) -> bool:
-        """Whether any quantity reads the step's `info` (else a sentence is a function of the observation alone)."""
+        """Whether any quantity reads the step's `info` (else a sentence is a function of the observation alone);
+        parsed once: the trainer asks each step."""
         return any("info" in _names(source) for source in self.sources.values())
 
     def _prepared(self, obs: Any) -> Any:
