@@ -132,11 +132,13 @@ class GoalBaselineProjection:
     def apply(self, goal: np.ndarray, anchors: np.ndarray, states: np.ndarray) -> np.ndarray:
         g, b, x = goal.astype(np.float64), anchors[0].astype(np.float64), states.astype(np.float64)
         direction = g - b
-        norm2 = float(direction @ direction)
+        norm2 = float(np.sum(direction * direction))
         if norm2 == 0:
             raise TransformError("the goal and the baseline embed identically: no direction to project on")
         residual = x - g
-        along = (residual @ direction)[:, None] * direction[None, :] / norm2
+        # per-row sums, not `residual @ direction`: a BLAS matrix-vector product may sum a row differently by its
+        # position and the batch's size, and a sentence's reward must not depend on its neighbours
+        along = np.sum(residual * direction, axis=1)[:, None] * direction[None, :] / norm2
         projected = self.alpha * along + (1 - self.alpha) * residual  # (x - g) P, P symmetric
         return 1.0 - 0.5 * np.sum(projected**2, axis=1)
 

@@ -234,20 +234,21 @@ TRANSFORMS = [
 
 @pytest.mark.parametrize("transform", TRANSFORMS, ids=lambda t: t["kind"] + ("+shift" if "shift" in t else ""))
 def test_a_sentence_gets_the_same_reward_bit_for_bit_wherever_it_stands(embedder_url: str, transform: dict) -> None:
-    """The same sentence at row 0 of one batch, row 37 of another among 63 others, and alone: one reward to the bit
-    (a reward that depended on its neighbours, say through a matrix product's blocking, would differ in the last
-    bits), for every transform kind."""
+    """The same sentence alone, and at rows 0, 1, 37 and 200 of batches of 2 to 257: one reward to the bit (a reward
+    that depended on its neighbours, say through a matrix product's blocking, which changes with a batch's size,
+    would differ in the last bits), for every transform kind."""
     goal, sentence = "The pendulum is upright and still", "The pendulum is slightly tilted and swinging"
-    others = [f"The pendulum is tilted and swinging, case {i}" for i in range(63)]
-    batches = [[sentence, *others], [*others[:37], sentence, *others[37:]], [sentence]]
-    rows = [0, 37, 0]
+    others = [f"The pendulum is tilted and swinging, case {i}" for i in range(256)]
+    placed = [(0, 64), (37, 64), (1, 2), (2, 3), (200, 257), (0, 1)]  # (row, batch size)
+    batches = [[*others[:row], sentence, *others[row : size - 1]] for row, size in placed]
+    rows = [row for row, _ in placed]
     with httpx.Client(base_url=embedder_url, timeout=60) as http:
         rewards = [
             http.post("/reward", json={"goal": goal, "descriptions": texts, "transform": transform}).json()["rewards"]
             for texts in batches
         ]
     picked = [answer[row] for answer, row in zip(rewards, rows, strict=True)]
-    assert picked[0] == picked[1] == picked[2], picked
+    assert len(set(picked)) == 1, picked
 
 
 def judged(url: str, config: Path) -> dict:
