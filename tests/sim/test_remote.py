@@ -205,27 +205,37 @@ def test_a_flood_of_huge_payloads_is_refused_unread_and_the_worker_stays_respons
 
 
 def test_a_flooded_worker_drops_the_oldest_queries_at_once_and_the_trainer_retries() -> None:
-    """3,000 step queries sent at once overflow the worker's 64-query channel: the ones it drops end at once with no
-    reply (not after their 10 s timeout), the others are answered; a trainer's step sent into the flood is sent
-    again until it is served, and succeeds."""
+    """A flood of step queries overflows the worker's 64-query channel: the ones it drops end at once with no reply
+    (not after their 10 s timeout), the others are answered; a trainer's step sent into the flood is sent again
+    until it is served, and succeeds. The worker is paused (SIGSTOP) while each flood is sent, so the whole flood
+    meets its channel at once when it resumes, however slowly this machine sends it."""
     with workers("pendulum", [("busy", 1)]) as procs, open_session(connect=[procs[0].endpoint]) as session:
         env = remote(procs, session=session, timeout=10.0)
         env.reset()
         flood = session.declare_querier(keys.operation_key("pendulum", "busy", "step"), timeout=10.0)
         request = pb.StepRequest(seq=0, actions=to_tensor(np.zeros((1, 1), np.float32))).SerializeToString()
-        start = time.monotonic()
-        handlers = [flood.get(payload=request) for _ in range(3000)]
-        env.step_async(np.zeros((1, 1), np.float32))
-        handlers += [flood.get(payload=request) for _ in range(3000)]  # the trainer's query sits in the flood
-        observations, rewards, *_ = env.step_wait()
-        answers = [list(handler) for handler in handlers]
-        seconds = time.monotonic() - start
+        # The trainer's step is dropped unless the worker's loop reaches it before 64 newer queries arrive, which a
+        # loop slower than Zenoh's receiving thread rarely does: a few floods make it certain.
+        for _ in range(5):
+            procs[0].process.send_signal(signal.SIGSTOP)
+            try:
+                handlers = [flood.get(payload=request) for _ in range(500)]
+                env.step_async(np.zeros((1, 1), np.float32))
+                handlers += [flood.get(payload=request) for _ in range(500)]  # the trainer's query sits in the flood
+            finally:
+                procs[0].process.send_signal(signal.SIGCONT)
+            start = time.monotonic()
+            observations, rewards, *_ = env.step_wait()
+            answers = [list(handler) for handler in handlers]
+            seconds = time.monotonic() - start
+            dropped = sum(not replies for replies in answers)
+            assert dropped > 0 and seconds < 10.0, f"{dropped} dropped in {seconds:.1f} s"
+            assert all(replies[0].ok is not None for replies in answers if replies)
+            assert observations.shape == (1, 3) and np.isfinite(rewards).all()
+            if env.overload_retries > 0:
+                break
         flood.undeclare()
-        dropped = sum(not replies for replies in answers)
-        assert dropped > 0 and seconds < 10.0, f"{dropped} dropped in {seconds:.1f} s"
-        assert all(replies[0].ok is not None for replies in answers if replies)
-        assert observations.shape == (1, 3) and np.isfinite(rewards).all()
-        assert env.overload_retries > 0
+        assert env.overload_retries > 0, "the trainer's step was never dropped, so its retry went untested"
         env.close()
 
 
