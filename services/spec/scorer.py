@@ -32,7 +32,7 @@ NOT_STATE = frozenset({"terminal_observation", "final_obs", "final_info", "episo
 CACHE_ENTRIES = 500_000  # sentences kept; beyond, the oldest go (a few hundred bytes each)
 
 
-def as_spec(spec: RewardSpec | Mapping[str, Any] | str | Path) -> RewardSpec:
+def as_spec(spec: SpecLike) -> RewardSpec:
     """A RewardSpec from a spec, a mapping (a spec or a config's reward part) or the path of a YAML/JSON file."""
     if isinstance(spec, RewardSpec):
         return spec
