@@ -8,6 +8,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 
 from linguafluid.local import free_port
+from linguafluid.trainer.remote import RemoteVecEnv
 
 
 class WorkerProcess:
@@ -53,3 +54,8 @@ def workers(task: str, specs: list[tuple[str, int]], extra: list[str] | None = N
             if worker.process.poll() is None:
                 worker.process.kill()
             worker.stop()
+
+
+def remote(procs: list[WorkerProcess], **options: object) -> RemoteVecEnv:
+    """A pendulum RemoteVecEnv over `procs`, waiting for every one of them."""
+    return RemoteVecEnv("pendulum", connect=[p.endpoint for p in procs], min_workers=len(procs), **options)
