@@ -1,5 +1,5 @@
 """A spec route's body as the core takes it: states as one float64 array and infos as a template reads them, the
-client's own rewards as one array; a 413/422 naming the row for anything that cannot be."""
+client's own rewards and episode-ending flags as arrays; a 413/422 naming the row for anything that cannot be."""
 
 from __future__ import annotations
 
@@ -42,6 +42,15 @@ def checked_physical_rewards(rewards: list[float | int], rows: int) -> np.ndarra
     if not all(math.isfinite(r) for r in rewards):
         raise ApiError(422, "invalid_request", "physical_rewards: every reward must be finite")
     return np.asarray(rewards, dtype=np.float64)
+
+
+def checked_terminal(terminal: list[bool] | None, rows: int) -> np.ndarray | None:
+    """A body's episode-ending flags, one per observation, as an array (None where it sends none); else a 422."""
+    if terminal is None:
+        return None
+    if len(terminal) != rows:
+        raise ApiError(422, "invalid_request", f"terminal: {len(terminal)} flags for {rows} observations")
+    return np.asarray(terminal, dtype=bool)
 
 
 def _numbers(info: dict[str, float | int | list[float | int]], row: int) -> dict[str, float | np.ndarray]:

@@ -205,6 +205,9 @@ def test_observations_that_cannot_be_scored_name_their_row(embedder_url: str) ->
                 assert response.status_code in (413, 422) and named in response.text, (named, response.text[:300])
             missing = http.post("/v1/specs/rs-000000000000000000000000/rewards", json={"observations": [[0.0]]})
             assert missing.status_code == 404 and "spec_not_found" in missing.text
+            flags = {"observations": [good.tolist()] * 2, "infos": [l2] * 2, "physical_rewards": [0.0, 1.0]}
+            short = http.post(f"/v1/specs/{spec_id}/check", json={**flags, "terminal": [True]})
+            assert short.status_code == 422 and "terminal: 1 flags for 2 observations" in short.text, short.text
         with pytest.raises(RewardRequestError, match="not finite"):
             client.score(spec_id, [good], [{"observation_l2": math.nan}])
 

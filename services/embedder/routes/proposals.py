@@ -5,9 +5,8 @@ that, under the proposal's `id`."""
 
 from __future__ import annotations
 
-import numpy as np
 from fastapi import APIRouter, Depends, Request, Response
-from linguafluid.embedder.bodies import checked_physical_rewards, checked_states
+from linguafluid.embedder.bodies import checked_physical_rewards, checked_states, checked_terminal
 from linguafluid.embedder.clients import client_of
 from linguafluid.embedder.deps import ERROR_RESPONSES, documented_body, get_runtime, get_state, json_body
 from linguafluid.embedder.errors import ApiError
@@ -32,8 +31,7 @@ async def propose(
     observations, infos = checked_states(state.settings, body)
     rows = len(observations)
     physical = checked_physical_rewards(body.physical_rewards, rows)
-    if body.terminal is not None and len(body.terminal) != rows:
-        raise ApiError(422, "invalid_request", f"terminal: {len(body.terminal)} for {rows} observations")
+    terminal = checked_terminal(body.terminal, rows)
     check_texts(state.settings, [body.goal], "goal")
     quantities = [
         Quantity(q.name, q.expression, None if q.target is None else float(q.target)) for q in body.quantities
@@ -47,18 +45,18 @@ async def propose(
             physical,
             model=runtime.name,
             termination=body.termination,
-            terminal=np.asarray(body.terminal, dtype=bool) if body.terminal is not None else None,
+            terminal=terminal,
         )
     except (ProposalError, TemplateError) as error:
         raise ApiError(422, "invalid_request", f"quantities: {error}") from error
     rewards = []
-    for candidate in proposals.candidates:
-        distinct = candidate.sentences
-        check_texts(state.settings, distinct, "sentences")
+    for candidate in proposals.candidates:  # each distinct sentence checked and embedded once, a reward per sample
+        check_texts(state.settings, candidate.sentences, "sentences")
         transform = candidate.spec.transform.build()
-        scores, _ = await score_sentences(runtime, candidate.spec.goal, distinct, transform, client_of(request))
-        by_sentence = dict(zip(distinct, scores.tolist(), strict=True))
-        rewards.append(np.array([by_sentence[d] for d in candidate.descriptions]))
+        scores, _ = await score_sentences(
+            runtime, candidate.spec.goal, candidate.descriptions, transform, client_of(request)
+        )
+        rewards.append(scores)
     ranked = rank(proposals, rewards)
     answer = ProposalResponse(
         model=runtime.name,

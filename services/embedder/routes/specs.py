@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 from fastapi import APIRouter, Depends, Path, Query, Request, Response
-from linguafluid.embedder.bodies import checked_physical_rewards, checked_states
+from linguafluid.embedder.bodies import checked_physical_rewards, checked_states, checked_terminal
 from linguafluid.embedder.clients import client_of
 from linguafluid.embedder.deps import ERROR_RESPONSES, documented_body, get_runtime, get_state, json_body
 from linguafluid.embedder.errors import ApiError
@@ -159,10 +159,8 @@ async def check_spec(
     for name, index in (("rest_index", body.rest_index), ("goal_index", body.goal_index)):
         if index is not None and index >= rows:
             raise ApiError(422, "invalid_request", f"{name}: {index} is not a sample (there are {rows})")
-    if body.terminal is not None and len(body.terminal) != rows:
-        raise ApiError(422, "invalid_request", f"terminal: {len(body.terminal)} flags for {rows} observations")
+    terminal = checked_terminal(body.terminal, rows)
     runtime, rewards, sentences = await _scored(state, entry, body, client_of(request))
-    terminal = np.asarray(body.terminal, dtype=bool) if body.terminal is not None else None
     judged = judge_samples(
         rewards,
         physical,
