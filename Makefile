@@ -27,12 +27,14 @@ tools:
 	    "chromium runs the dashboard's browser tests)" >&2; exit 1; fi; fi
 
 # torch first and pinned: any unpinned torch request pulls a multi-GB CUDA build on these machines.
-# Then every other dependency at the version and hash locks/dev.txt records, then the project itself.
-$(STAMP): pyproject.toml locks/dev.txt
+# Then every other dependency at the version and hash locks/dev.txt records, controlgym's PDE suite without its
+# stale pins (locks/controlgym.txt), then the project itself.
+$(STAMP): pyproject.toml locks/dev.txt locks/controlgym.txt
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet torch==$(TORCH_VERSION)
 	$(PY) -m pip install --quiet --require-hashes -r locks/dev.txt
+	$(PY) -m pip install --quiet --no-deps --require-hashes -r locks/controlgym.txt  # its stale pins: see the file
 	$(PY) -m pip install --quiet --no-deps -e .
 	touch $(STAMP)
 

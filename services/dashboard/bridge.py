@@ -100,6 +100,9 @@ class ZenohBridge:
         names = _worker_of(sample)
         if message is None or names is None or message.media_type not in ("", PNG_TYPE):
             return
+        if not message.image:  # the worker's env draws no picture
+            self.hub.post(self.hub.no_frame, *names)
+            return
         if not message.image.startswith(PNG_SIGNATURE):
             return
         self.hub.post(self.hub.frame, *names, message.image)

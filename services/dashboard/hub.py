@@ -65,7 +65,7 @@ class WorkerView:
     steps_per_second: float = 0.0
     metric: float = math.nan
     last_return: float = math.nan
-    frame: int = 0  # version of the latest frame (0: none yet)
+    frame: int = 0  # version of the latest frame (0: none yet, -1: its env draws none)
     rate: StepRate = field(default_factory=lambda: StepRate(RATE_WINDOW), repr=False)
     token: bool = False  # its liveliness token is up (else it expires when silent)
     last_seen: float = field(default_factory=time.monotonic, repr=False)
@@ -247,9 +247,18 @@ class Hub:
         view = self._view(task, worker)
         if view is None:
             return
-        view.frame += 1
+        view.frame = max(view.frame, 0) + 1  # after a no_frame (-1) too
         self.frames[worker] = Frame(image, view.frame)
         self._broadcast(Event("frame", {"worker": worker, "version": view.frame}))
+
+    def no_frame(self, task: str, worker: str) -> None:
+        """The worker's env draws no picture: the page says so in the frame's place (version -1)."""
+        view = self._view(task, worker)
+        if view is None or view.frame < 0:
+            return
+        view.frame = -1
+        self.frames.pop(worker, None)
+        self._broadcast(Event("frame", {"worker": worker, "version": -1}))
 
     def progress(
         self, run: str, task: str, reward: str, total_steps: int, point: dict[str, Any], samples: list[dict[str, Any]]

@@ -8,7 +8,10 @@ rewards-only, and its frame is `render()` where the env renders rgb_array."""
 
 from __future__ import annotations
 
+import dataclasses
+import functools
 import importlib
+import inspect
 import re
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -65,7 +68,18 @@ class SimTask:
 
     def make(self, *, env_id: str | None = None, **overrides: Any) -> gym.Env:
         """One env, as `gymnasium.make` builds it (its registration's TimeLimit included)."""
-        return gym.make(self.check_env_id(env_id), **{**self.make_kwargs, **overrides})
+        return gym.make(self._registration(self.check_env_id(env_id)), **{**self.make_kwargs, **overrides})
+
+    def _registration(self, env_id: str) -> str | gym.envs.registration.EnvSpec:
+        """What `gym.make` is given: the id, or for a derived task whose env's `reset` takes no `options` (which
+        every Gymnasium wrapper passes) its spec with the env wrapped to drop them."""
+        if not self.derived:
+            return env_id
+        spec = gym.spec(env_id)
+        creator = env_creator(spec)
+        if inspect.isclass(creator) and _takes_options(creator.reset):
+            return env_id
+        return dataclasses.replace(spec, entry_point=functools.partial(_made_taking_options, creator))
 
     def make_vec(self, num_envs: int, *, env_id: str | None = None, **overrides: Any) -> gym.vector.VectorEnv:
         """num_envs envs in Gymnasium's SAME_STEP autoreset (SB3's convention): on the id's batched solver where
@@ -85,8 +99,9 @@ class SimTask:
                 autoreset_mode=AutoresetMode.SAME_STEP,
                 **kwargs,
             )
+        registration = self._registration(env_id)
         return SequentialVectorEnv(
-            [lambda: gym.make(env_id, **kwargs) for _ in range(num_envs)], autoreset_mode=AutoresetMode.SAME_STEP
+            [lambda: gym.make(registration, **kwargs) for _ in range(num_envs)], autoreset_mode=AutoresetMode.SAME_STEP
         )
 
     def frame_kwargs(self, env_id: str) -> dict[str, Any]:
@@ -94,12 +109,38 @@ class SimTask:
         class lists that mode); ours draw without any."""
         if not self.derived:
             return {}
-        creator = gym.envs.registration.load_env_creator(gym.spec(env_id).entry_point)
-        modes = getattr(creator, "metadata", {}).get("render_modes", ())
+        modes = getattr(env_creator(gym.spec(env_id)), "metadata", {}).get("render_modes", ())
         return {"render_mode": "rgb_array"} if "rgb_array" in modes else {}
 
     def metric(self, reward: float, info: dict[str, Any]) -> float:
         return float(reward if self.physical_metric == "reward" else info[self.physical_metric])
+
+
+def env_creator(spec: gym.envs.registration.EnvSpec) -> Callable[..., gym.Env]:
+    """The class or function a registration makes its env with: Gymnasium takes a "module:attr" string or the
+    callable itself as `entry_point`."""
+    entry = spec.entry_point
+    if entry is None:
+        raise ValueError(f"{spec.id} is registered without an entry point")
+    return entry if callable(entry) else gym.envs.registration.load_env_creator(entry)
+
+
+def _takes_options(reset: Callable[..., Any]) -> bool:
+    parameters = inspect.signature(reset).parameters.values()
+    return any(p.name == "options" or p.kind is inspect.Parameter.VAR_KEYWORD for p in parameters)
+
+
+class _ResetWithoutOptions(gym.Wrapper):
+    """An env whose `reset` takes no `options` (controlgym 1.0's, a user's older env), as Gymnasium's wrappers call
+    it: options are dropped (an env that cannot take them has no use for them), the seed is passed on."""
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
+        return self.env.reset(seed=seed)
+
+
+def _made_taking_options(creator: Callable[..., gym.Env], **kwargs: Any) -> gym.Env:
+    env = creator(**kwargs)
+    return env if _takes_options(env.reset) else _ResetWithoutOptions(env)
 
 
 GYM_PROFILE = "gym"  # the docker-compose.yml profile of the generic worker (`sim-gym`, any Gymnasium id)

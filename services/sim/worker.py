@@ -84,6 +84,7 @@ class SimWorker:
         self._watched = threading.Event()  # set while a frame subscriber matches
         self._states_watched = threading.Event()  # set while a state subscriber matches
         self._frame_stale = True  # the envs changed since the last frame (or a new subscriber has none)
+        self._said_no_frame = False  # the log line about an env that cannot draw, said once
         # the largest request a client of this worker can need: one float64 action vector per env
         self.max_payload = REQUEST_OVERHEAD + 8 * num_envs * int(np.prod(self.batch.action_space.shape))
         self._operations = self._operation_handlers()
@@ -195,21 +196,24 @@ class SimWorker:
         self._next_frame, self._frame_stale = now + self._frame_interval, False
         try:
             image = self.task.frame(self.batch.first_env())
-        except Exception:  # a picture must never stop the serving
-            log.exception("could not draw a frame")
+        except Exception as error:  # a picture must never stop the serving
+            # an env that cannot draw (no render(), no OpenGL) is a fact, not a fault: one line, once; the frame
+            # without an image tells the dashboard so, again a minute later for a dashboard that joins since
+            if not self._said_no_frame:
+                log.warning("no frame for this env (%s: %s)", type(error).__name__, error)
+                log.debug("the frame's failure", exc_info=True)
+                self._said_no_frame = True
             self._next_frame = now + 60.0
+            publisher.put(self._frame_message().SerializeToString())
             return
-        frame = pb.Frame(
-            task=self.task.name,
-            worker=self.worker_id,
-            total_steps=self._total_steps,
-            media_type="image/png",
-            image=frames.png(image),
-            width=image.shape[1],
-            height=image.shape[0],
-            unix_time=time.time(),
-        )
+        frame = self._frame_message()
+        frame.media_type, frame.image = "image/png", frames.png(image)
+        frame.height, frame.width = image.shape[:2]
         publisher.put(frame.SerializeToString())
+
+    def _frame_message(self) -> pb.Frame:
+        """A frame without its picture (alone, it says this worker has none to show)."""
+        return pb.Frame(task=self.task.name, worker=self.worker_id, total_steps=self._total_steps, unix_time=time.time())
 
     def _handle(self, operation: str, payload: bytes) -> tuple[bytes, Callable[[], bytes] | None]:
         handler = self._operations.get(operation)

@@ -180,3 +180,20 @@ def test_an_event_stream_ends_after_its_time_and_frees_its_slot() -> None:
                 lines = list(response.iter_lines())
             assert time.monotonic() - start < 5.0 and any(line.startswith("retry:") for line in lines)
             assert not hub.clients
+
+
+def test_a_worker_whose_env_draws_no_picture_is_shown_as_such_once() -> None:
+    async def scenario(hub: Hub) -> None:
+        browser = hub.connect()
+        hub.worker_alive("CartPole-v1", "w1")
+        hub.frame("CartPole-v1", "w1", b"\x89PNG...")
+        assert browser.queue.get_nowait().data == {"worker": "w1", "version": 1}
+        hub.no_frame("CartPole-v1", "w1")
+        assert browser.queue.get_nowait().data == {"worker": "w1", "version": -1}
+        assert "w1" not in hub.frames and hub.workers["w1"].frame == -1
+        hub.no_frame("CartPole-v1", "w1")  # said again a minute later: no second event
+        assert browser.queue.empty()
+        hub.frame("CartPole-v1", "w1", b"\x89PNG...")  # and a picture after all shows again
+        assert browser.queue.get_nowait().data == {"worker": "w1", "version": 1}
+
+    run_on_loop(scenario)

@@ -18,6 +18,8 @@ CASES = {
     # id: (envs, steps: past at least one episode's end, a random action batch)
     "CartPole-v1": (3, 120, lambda rng, n: rng.integers(0, 2, n).astype(np.int64)),
     "MountainCarContinuous-v0": (2, 1010, lambda rng, n: rng.uniform(-1, 1, (n, 1)).astype(np.float32)),
+    # a PDE from controlgym's suite: sensor noise from its own stream, its 100-step time limit as truncation
+    "controlgym/Burgers-v0": (2, 210, lambda rng, n: rng.uniform(-1, 1, (n, 8)).astype(np.float32)),
 }
 
 

@@ -29,7 +29,8 @@ function workerElement(worker) {
                                 ["return", "last return"], ["metric", "metric"]]) {
       figures.append(element("dt", {}, label), element("dd", {"data-field": key}, "-"));
     }
-    node.append(figures, element("img", {alt: `frame of ${worker.worker}`, hidden: ""}));
+    node.append(figures, element("img", {alt: `frame of ${worker.worker}`, hidden: ""}),
+                element("p", {class: "no-frame", hidden: ""}, "no frame for this env"));
     workersEl.querySelector(".empty")?.remove();
     workersEl.append(node);
   }
@@ -45,7 +46,7 @@ function updateWorker(worker) {
   set("episodes", worker.episodes.toLocaleString());
   set("return", fmt(worker.last_return, 2));
   set("metric", fmt(worker.metric, 4));
-  if (worker.frame > 0) showFrame(worker.worker, worker.frame);
+  if (worker.frame !== 0) showFrame(worker.worker, worker.frame);
 }
 
 function showFrame(worker, version) {
@@ -53,6 +54,12 @@ function showFrame(worker, version) {
   if (!node) return;
   const img = node.querySelector("img");
   if (node.dataset.frame === String(version)) return;  // already shown
+  node.querySelector(".no-frame").hidden = version >= 0;
+  if (version < 0) {  // the worker's env draws no picture
+    img.hidden = true;
+    node.dataset.frame = String(version);
+    return;
+  }
   if (img.dataset.loading === "1") return;  // one request at a time: a slow network skips frames
   img.dataset.loading = "1";
   img.onload = img.onerror = () => { img.dataset.loading = "0"; img.hidden = !img.naturalWidth; };

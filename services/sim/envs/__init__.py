@@ -6,6 +6,7 @@ Each id is registered with its episode length (`max_episode_steps`) and a `vecto
 
 from __future__ import annotations
 
+import importlib.util
 from typing import NamedTuple
 
 from gymnasium.envs.registration import register, registry
@@ -48,6 +49,24 @@ def register_envs() -> None:
                 vector_entry_point=entry.vector_entry_point,
                 kwargs=entry.kwargs,
                 max_episode_steps=entry.max_episode_steps,
+            )
+    register_controlgym_envs()
+
+
+def register_controlgym_envs() -> None:
+    """`controlgym/<Name>-v0` for each of controlgym's PDE envs, where controlgym is installed (nothing of it is
+    imported until an env is made). Their time limit is their own `n_steps` (a make argument), so no TimeLimit."""
+    if importlib.util.find_spec("controlgym") is None:
+        return
+    from linguafluid.sim.envs.controlgym_pde import DEFAULT_SIZES, ID_PREFIX, PDE_ENVS
+
+    for name, pde_id in PDE_ENVS.items():
+        env_id = f"{ID_PREFIX}{name}-v0"
+        if env_id not in registry:
+            register(
+                id=env_id,
+                entry_point="linguafluid.sim.envs.controlgym_pde:ControlgymPDEEnv",
+                kwargs={"pde_id": pde_id, **DEFAULT_SIZES[name]},
             )
 
 
