@@ -213,7 +213,9 @@ class SimWorker:
 
     def _frame_message(self) -> pb.Frame:
         """A frame without its picture (alone, it says this worker has none to show)."""
-        return pb.Frame(task=self.task.name, worker=self.worker_id, total_steps=self._total_steps, unix_time=time.time())
+        return pb.Frame(
+            task=self.task.name, worker=self.worker_id, total_steps=self._total_steps, unix_time=time.time()
+        )
 
     def _handle(self, operation: str, payload: bytes) -> tuple[bytes, Callable[[], bytes] | None]:
         handler = self._operations.get(operation)

@@ -44,7 +44,8 @@ def test_a_worker_serves_an_env_without_render_and_says_so_in_one_line() -> None
         frames: list[pb.Frame] = []
         session: zenoh.Session = open_session(connect=[procs[0].endpoint], wait_s=30.0)
         subscriber = session.declare_subscriber(
-            keys.frame_key(task.name, "t0"), lambda sample: frames.append(pb.Frame.FromString(sample.payload.to_bytes()))
+            keys.frame_key(task.name, "t0"),
+            lambda sample: frames.append(pb.Frame.FromString(sample.payload.to_bytes())),
         )
         remote = RemoteVecEnv(task.name, connect=[procs[0].endpoint], timeout=10.0)
         try:

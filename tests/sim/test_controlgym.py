@@ -3,15 +3,26 @@ bit. Over a worker, a controlgym id equals in-process (tests/sim/test_generic_en
 
 from __future__ import annotations
 
-import controlgym
+import warnings
+
 import gymnasium as gym
 import linguafluid  # noqa: F401  (registers the ids)
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
-from linguafluid.sim.envs.controlgym_pde import DEFAULT_SIZES, PDE_ENVS, env_ids
+from linguafluid.sim.envs.controlgym_pde import DEFAULT_SIZES, PDE_ENVS, env_ids, import_controlgym
 
+controlgym = import_controlgym()
 NAMES = sorted(PDE_ENVS)
+
+
+def test_importing_controlgym_leaves_the_warning_filters_as_they_were() -> None:
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("default")
+        gym.make("controlgym/Wave-v0")  # the first make imports controlgym in a fresh process; here: again
+        warnings.warn("a warning stays a warning", UserWarning, stacklevel=1)
+    assert [str(w.message) for w in caught][-1] == "a warning stays a warning"
+    assert not any(action == "error" and category is Warning for action, _, category, *_ in warnings.filters)
 
 
 def test_every_pde_env_of_controlgym_is_registered() -> None:

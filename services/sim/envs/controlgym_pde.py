@@ -21,6 +21,8 @@ one thread in the process that makes one: its matrices are small, and two thread
 
 from __future__ import annotations
 
+import warnings
+from types import ModuleType
 from typing import Any
 
 import gymnasium as gym
@@ -65,6 +67,14 @@ def env_ids() -> list[str]:
     return [f"{ID_PREFIX}{name}-v0" for name in PDE_ENVS]
 
 
+def import_controlgym() -> ModuleType:
+    """`import controlgym`, without the side effect of its controllers' module: `warnings.filterwarnings("error")`
+    for the whole process, which turns every later warning anywhere (Gymnasium's, SB3's) into an exception."""
+    with warnings.catch_warnings():  # the filters as they were, restored on leaving
+        import controlgym
+    return controlgym
+
+
 def limit_blas_threads() -> None:
     """One BLAS thread in this process: controlgym's steps are many small matrix products and FFTs, which a second
     thread only slows (4x, measured on 2 cores)."""
@@ -79,8 +89,7 @@ class ControlgymPDEEnv(gym.Env[np.ndarray, np.ndarray]):
     metadata: dict[str, Any] = {"render_modes": []}  # noqa: RUF012  (Gymnasium's own attribute)
 
     def __init__(self, pde_id: str, *, action_limit: float | None = DEFAULT_ACTION_LIMIT, **kwargs: Any) -> None:
-        import controlgym
-
+        controlgym = import_controlgym()
         if pde_id not in PDE_ENVS.values():
             raise ValueError(f"controlgym has no PDE env {pde_id!r}; known: {', '.join(PDE_ENVS.values())}")
         if action_limit is not None and not action_limit > 0:
