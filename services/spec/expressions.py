@@ -161,9 +161,14 @@ def _check_constant_parts(body: ast.expr) -> None:
             eval(compile(part, "<constant>", "eval"), _SCOPE)
 
 
-def _float_power(base: Any, exponent: Any) -> float:
-    """`**` in floating point: an overflow raises at once instead of building a huge integer (9**9**9 would hang)."""
-    return math.pow(float(base), float(exponent))
+def _float_power(base: Any, exponent: Any) -> Any:
+    """`**` in floating point: an overflow raises at once instead of building a huge integer (9**9**9 would hang).
+    Over a vector (`obs ** 2`, for `mean(obs ** 2)`) element by element, each by Python's own pow."""
+    if np.ndim(base) == 0 and np.ndim(exponent) == 0:
+        return math.pow(float(base), float(exponent))
+    left, right = np.broadcast_arrays(np.asarray(base, dtype=np.float64), np.asarray(exponent, dtype=np.float64))
+    powers = [math.pow(x, y) for x, y in zip(left.ravel().tolist(), right.ravel().tolist(), strict=True)]
+    return np.array(powers).reshape(left.shape)
 
 
 _SCOPE: dict[str, Any] = {"__builtins__": {}, **_FUNCTIONS, "_pow": _float_power}  # what a quantity can reach

@@ -11,6 +11,7 @@ quantities' distance to their targets stands in for it (`target_distance`), said
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -22,6 +23,7 @@ from linguafluid.sim.tasks import task_for
 from linguafluid.spec.judging import termination_of
 from linguafluid.spec.proposals import Candidate, ProposalSet, build_candidates, rank
 from linguafluid.spec.quantities import ProposalError, Quantity, observation_quantities, quantity_values
+from linguafluid.spec.reward_spec import MAX_SENTENCE_CHARS
 from linguafluid.spec.scorer import SpecScorer
 from linguafluid.spec.templates import StateTemplate, TemplateError
 from linguafluid.trainer.config import ConfigError, config_of_spec
@@ -97,6 +99,30 @@ def target_distance(samples: list[StateSample], quantities: list[Quantity]) -> n
     return -np.sum(np.abs(values - targets) / spread, axis=1)
 
 
+def check_goal(goal: str) -> None:
+    """The goal sentence, checked before any work: one line naming the fault."""
+    if not goal.strip():
+        raise ConfigError("--goal is empty: say in a sentence what the state should be (e.g. 'The pole is upright')")
+    if len(goal) > MAX_SENTENCE_CHARS:
+        raise ConfigError(f"--goal has {len(goal):,} characters; a goal sentence has at most {MAX_SENTENCE_CHARS:,}")
+
+
+def check_quantities_on_one_step(
+    make: Callable[[], Any], quantities: list[Quantity], proxy: str | None, seed: int
+) -> None:
+    """Each quantity (and the proxy) evaluated on the state after one random step, before thousands of steps are
+    rolled out: a malformed expression, an unknown info key or a vector where a number belongs is one line now."""
+    probe = rollout_states(make, 1, policies=("random",), seed=seed)[:1]
+    try:
+        quantity_values(quantities, _observations(probe), [_numeric(s.info) for s in probe])
+    except (ProposalError, TemplateError) as error:
+        raise ConfigError(
+            f"{error} (on the state after one step; docs/own-task.md#quantities has the grammar)"
+        ) from None
+    if proxy is not None:
+        proxy_rewards(probe, proxy, quantities)
+
+
 def propose(
     env_id: str,
     goal: str,
@@ -116,11 +142,13 @@ def propose(
     through `client` (each registered, then scored by `linguafluid.spec.scorer`), judge and rank them.
     `termination`: "auto" (read off the rollouts), "failure", "success" or "none"."""
     started = time.perf_counter()
+    check_goal(goal)
     try:
         task = task_for(None, env_id, imports or [])
     except ValueError as error:
         raise ConfigError(str(error)) from None
     kwargs = dict(env_kwargs or {})
+    check_quantities_on_one_step(lambda: task.make(**kwargs), quantities, proxy, seed)
     samples = rollout_states(lambda: task.make(**kwargs), rollout_steps, policies=("random", "held"), seed=seed)
     all_rewards = np.array([s.physical for s in samples])
     all_terminated = np.array([s.terminated for s in samples])
