@@ -27,14 +27,14 @@ tools:
 	    "chromium runs the dashboard's browser tests)" >&2; exit 1; fi; fi
 
 # torch first and pinned: any unpinned torch request pulls a multi-GB CUDA build on these machines.
-# Then every other dependency at the version and hash locks/dev.txt records, controlgym's PDE suite without its
-# stale pins (locks/controlgym.txt), then the project itself.
-$(STAMP): pyproject.toml locks/dev.txt locks/controlgym.txt
+# Then every other dependency at the version and hash locks/dev.txt records, the two packages installed without
+# their dependencies (locks/without-deps.txt: controlgym's stale pins, rl_zoo3's hyperparameter files), the project.
+$(STAMP): pyproject.toml locks/dev.txt locks/without-deps.txt
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet torch==$(TORCH_VERSION)
 	$(PY) -m pip install --quiet --require-hashes -r locks/dev.txt
-	$(PY) -m pip install --quiet --no-deps --require-hashes -r locks/controlgym.txt  # its stale pins: see the file
+	$(PY) -m pip install --quiet --no-deps --require-hashes -r locks/without-deps.txt  # why: see the file
 	$(PY) -m pip install --quiet --no-deps -e .
 	touch $(STAMP)
 

@@ -43,21 +43,35 @@ def train_options(args: argparse.Namespace) -> TrainOptions:
 
 
 def _config_from_spec(args: argparse.Namespace) -> object:
-    """`--env-id ID --spec SPEC`: a config made of the env and a spec (a YAML or JSON file of a spec or a config, or
-    a registered spec's id, asked of the embedder)."""
+    """`--env-id ID --spec SPEC`: a config made of the env and a spec (a YAML or JSON file of a spec or a config,
+    whose `label` it keeps, or a registered spec's id, asked of the embedder); `--env-id ID` alone: the env with no
+    semantic reward, for `--reward physical`."""
     from linguafluid.spec import RewardSpec
     from linguafluid.trainer.config import config_for_env
     from linguafluid.trainer.reward import client_from_config
 
-    if args.spec.startswith("rs-") and not Path(args.spec).exists():
+    label = None
+    if args.spec is None:
+        spec = None
+    elif args.spec.startswith("rs-") and not Path(args.spec).exists():
         with client_from_config(EmbedderClientConfig(), url=args.embedder_url) as client:
             spec = client.spec(args.spec)
     else:
         try:
             spec = RewardSpec.from_file(args.spec)
+            label = _label_of(Path(args.spec))
         except (OSError, ValueError) as error:
             raise ConfigError(f"--spec {args.spec}: {error}") from None
-    return config_for_env(args.env_id, spec, args.imports)
+    return config_for_env(args.env_id, spec, args.imports, label=label)
+
+
+def _label_of(path: Path) -> str | None:
+    """The `label` a config file (or a spec file) carries, if any."""
+    import yaml
+
+    raw = yaml.safe_load(path.read_text())
+    label = raw.get("label") if isinstance(raw, dict) else None
+    return label if isinstance(label, str) else None
 
 
 def _train(args: argparse.Namespace) -> None:
@@ -72,7 +86,7 @@ def _train(args: argparse.Namespace) -> None:
 def _evaluate(args: argparse.Namespace) -> None:
     from linguafluid.sim.tasks import parse_make_argument
     from linguafluid.trainer.evaluate import evaluate
-    from linguafluid.trainer.tables import markdown_row
+    from linguafluid.trainer.tables import baselines_line, markdown_row
 
     try:
         overrides = dict(parse_make_argument(item) for item in args.env)
@@ -82,6 +96,7 @@ def _evaluate(args: argparse.Namespace) -> None:
     print("| task | reward | tau | rho | physical return | episodes | timesteps |")
     print("|---|---|---|---|---|---|---|")
     print(markdown_row(result))
+    print(baselines_line(result))
     print(f"eval.json and plots in {args.run}")
 
 
@@ -91,7 +106,7 @@ def _run(args: argparse.Namespace) -> None:
     from linguafluid.trainer.compare import committed_baseline, run_kind
     from linguafluid.trainer.evaluate import evaluate
     from linguafluid.trainer.plots import plot_training_curves
-    from linguafluid.trainer.tables import markdown_row
+    from linguafluid.trainer.tables import baselines_line, markdown_row
     from linguafluid.trainer.train import train
 
     run_dir = train(train_options(args))
@@ -101,6 +116,7 @@ def _run(args: argparse.Namespace) -> None:
     print("| task | reward | tau | rho | physical return | episodes | timesteps |")
     print("|---|---|---|---|---|---|---|")
     print(markdown_row(result))
+    print(baselines_line(result))
     folder = args.baseline or TrainerSettings().baseline_runs or run_dir.parent
     baseline = committed_baseline(result["task"], folder, kind=run_kind(run_dir / "config.yaml"))
     if baseline:
@@ -299,8 +315,10 @@ def parse_arguments(argv: list[str] | None = None) -> argparse.Namespace:
     if args.command == "prompts" and args.prompts_command is None and args.config is None:
         prompts_cmd.error("prompts needs --config (judge a config's reward), or `prompts propose` (write them)")
     if args.command in ("train", "run"):
-        if (args.env_id is None) != (args.spec is None):
-            parser.error("--env-id and --spec go together: the env, and the reward spec to train it on")
+        if args.spec is not None and args.env_id is None:
+            parser.error("--spec goes with --env-id: the env, and the reward spec to train it on")
+        if args.env_id is not None and args.spec is None and args.reward != "physical":
+            parser.error("--env-id needs --spec SPEC (the semantic reward), or --reward physical (the env's own)")
         if args.config_path is not None and args.env_id is not None:
             parser.error("give --config FILE or --env-id ID --spec SPEC, not both")
         if args.config_path is None and args.env_id is None and getattr(args, "resume", None) is None:

@@ -94,8 +94,9 @@ def spec_label(spec_id: str, task: str) -> str:
 
 def paper_table(evals: list[dict[str, Any]]) -> str:
     header = (
-        "| task | semantic reward | tau | rho | semantic-PPO return | physical-PPO return | seeds (sem / phys) |\n"
-        "|---|---|---|---|---|---|---|"
+        "| task | semantic reward | tau | rho | semantic-PPO return | physical-PPO return | zero / random action "
+        "| seeds (sem / phys) |\n"
+        "|---|---|---|---|---|---|---|---|"
     )
     rows = []
     for task in sorted({e["task"] for e in evals}):
@@ -130,10 +131,21 @@ def _task_rows(name: str, evals: list[dict[str, Any]]) -> list[str]:
         tau = format_correlation(mean_defined(e["kendall_tau_mean"] for e in correlations))
         rho = format_correlation(mean_defined(e["spearman_rho_mean"] for e in correlations))
         rows.append(
-            f"| {name} | {label} | {tau} | {rho} | {_returns(runs)} | {_returns(physical)} | "
+            f"| {name} | {label} | {tau} | {rho} | {_returns(runs)} | {_returns(physical)} | {_baselines(evals)} | "
             f"{len(runs)} / {len(physical)} |"
         )
     return rows
+
+
+def _baselines(evals: list[dict[str, Any]]) -> str:
+    """The zero- and random-action returns (`evaluate`'s baselines), means over the group's evaluations that have
+    them: one env and its arguments, so any run's are the group's."""
+    taken = [e["baselines"] for e in evals if e.get("baselines")]
+    if not taken:
+        return "-"
+    zero = [b["zero"] for b in taken if "zero" in b]
+    random = np.mean([b["random"] for b in taken])
+    return f"{np.mean(zero):.1f} / {random:.1f}" if zero else f"- / {random:.1f}"
 
 
 def _returns(evals: list[dict[str, Any]]) -> str:

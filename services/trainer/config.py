@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from functools import cached_property
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import yaml
 from linguafluid.spec import RewardSpec, TemplateError, TemplateSpec, TransformSpec
@@ -30,21 +31,32 @@ class EnvConfig(_Strict):
     workers: list[str] = Field(default_factory=list)
 
 
+class NetArch(_Strict):
+    pi: list[int]
+    vf: list[int]
+
+
+Schedule = float | Annotated[str, Field(pattern=r"^lin_[0-9.eE+-]+$")]  # RL-Zoo's "lin_0.001": linear to 0
+
+
 class PPOConfig(_Strict):
     """The paper's PPO: Adam, lr 3e-4, gamma 0.99, GAE 0.95, clip 0.2, 2 x 64 MLPs, 10 epochs, minibatch 64,
-    2048 steps per rollout, entropy 0.01, value coefficient 0.5, max grad norm 0.5."""
+    2048 steps per rollout, entropy 0.01, value coefficient 0.5, max grad norm 0.5. RL-Zoo's settings where it tunes
+    the id (`linguafluid.trainer.zoo`): its linear schedules, policy arguments and `normalize`."""
 
-    learning_rate: float = 3e-4
+    learning_rate: Schedule = 3e-4
     n_steps: int = Field(default=2048, ge=1)
     batch_size: int = Field(default=64, ge=1)
     n_epochs: int = Field(default=10, ge=1)
     gamma: float = Field(default=0.99, gt=0, le=1)
     gae_lambda: float = Field(default=0.95, ge=0, le=1)
-    clip_range: float = Field(default=0.2, gt=0)
+    clip_range: Schedule = 0.2
     ent_coef: float = 0.01
     vf_coef: float = 0.5
     max_grad_norm: float = 0.5
-    net_arch: list[int] = Field(default_factory=lambda: [64, 64])
+    net_arch: list[int] | NetArch = Field(default_factory=lambda: [64, 64])  # one list: the same for pi and vf
+    activation_fn: Literal["tanh", "relu"] = "tanh"
+    ortho_init: bool = True
     # The Gaussian policy's starting log standard deviation (SB3's default 0: std 1, the whole of a [-1, 1] box).
     log_std_init: float = Field(default=0.0, ge=-5.0, le=1.0)
     # Exploration: SB3's default draws the action noise afresh each step. `use_sde` (gSDE) instead draws a noise
@@ -53,14 +65,43 @@ class PPOConfig(_Strict):
     # feel. Under gSDE, log_std_init scales that matrix: the action's std is its product with the features.
     use_sde: bool = False
     sde_sample_freq: int = Field(default=-1, ge=-1)
+    # RL-Zoo's `normalize: true`: SB3's VecNormalize of the observations, and of the rewards where the run trains on
+    # the physical reward (a semantic reward is a cosine of unit scale already, scored after the step); its
+    # statistics are saved beside model.zip (vecnormalize.pkl) and applied wherever the policy acts.
+    normalize: bool = False
 
     def sb3_kwargs(self) -> dict[str, Any]:
-        kwargs = self.model_dump(exclude={"net_arch", "log_std_init"})
+        from torch import nn
+
+        kwargs = self.model_dump(exclude={"net_arch", "log_std_init", "activation_fn", "ortho_init", "normalize"})
+        kwargs["learning_rate"] = schedule(self.learning_rate)
+        kwargs["clip_range"] = schedule(self.clip_range)
+        arch = self.net_arch if isinstance(self.net_arch, NetArch) else NetArch(pi=self.net_arch, vf=self.net_arch)
         kwargs["policy_kwargs"] = {
-            "net_arch": {"pi": list(self.net_arch), "vf": list(self.net_arch)},
+            "net_arch": arch.model_dump(),
             "log_std_init": self.log_std_init,
+            "activation_fn": {"tanh": nn.Tanh, "relu": nn.ReLU}[self.activation_fn],
+            "ortho_init": self.ortho_init,
         }
         return kwargs
+
+
+def schedule(value: float | str) -> float | Callable[[float], float]:
+    """A constant, or RL-Zoo's `lin_X`: X times the remaining progress (1 at the start, 0 at the end), as SB3 takes."""
+    if isinstance(value, float | int):
+        return float(value)
+    start = float(value.removeprefix("lin_"))
+    return LinearSchedule(start)
+
+
+class LinearSchedule:
+    """X * progress_remaining (a class, not a lambda: SB3 saves it with the model)."""
+
+    def __init__(self, start: float) -> None:
+        self.start = start
+
+    def __call__(self, progress_remaining: float) -> float:
+        return progress_remaining * self.start
 
 
 class EmbedderClientConfig(_Strict):
@@ -74,8 +115,9 @@ class TaskConfig(_Strict):
     model_config = ConfigDict(extra="forbid", ignored_types=(cached_property,))
 
     task: str = Field(default="", description="pendulum, burgers, cylinder, or a name; default: derived from env.id")
-    goal: str = Field(min_length=1)
-    template: TemplateSpec
+    # the reward spec's part: both, or neither for a config that trains only on the physical reward
+    goal: str | None = Field(default=None, min_length=1)
+    template: TemplateSpec | None = None
     env: EnvConfig
     ppo: PPOConfig = Field(default_factory=PPOConfig)
     timesteps: int = Field(default=1_000_000, ge=1)
@@ -92,6 +134,16 @@ class TaskConfig(_Strict):
         self.task = self.sim_task.name  # a ValueError names what is unknown and what is known
         return self
 
+    @model_validator(mode="after")
+    def _goal_and_template_go_together(self) -> TaskConfig:
+        if (self.goal is None) != (self.template is None):
+            raise ValueError("goal and template go together: both (a semantic reward), or neither (physical only)")
+        return self
+
+    @property
+    def has_reward_spec(self) -> bool:
+        return self.goal is not None
+
     @cached_property
     def sim_task(self) -> SimTask:
         """The registry's record of this config's task (`linguafluid.sim.tasks.task_for`)."""
@@ -104,7 +156,7 @@ class TaskConfig(_Strict):
         """Describe the task's rest state once, so a quantity that is not a scalar (`obs`) or overflows fails on
         load, not mid-training. Info keys the state box does not model read as 1.0 here."""
         box = self.sim_task.state_box
-        if box is not None:
+        if box is not None and self.template is not None:
             obs, info, _ = box.point(box.rest)
             try:
                 self.template.build().describe(obs, _AnyInfo(info))
@@ -114,6 +166,10 @@ class TaskConfig(_Strict):
 
     def reward_spec(self) -> RewardSpec:
         """The config's reward part as the spec the embedder serves and `linguafluid.client` takes."""
+        if self.goal is None or self.template is None:
+            raise ConfigError(
+                f"the {self.task} config has no semantic reward (goal and template): train it with --reward physical"
+            )
         return RewardSpec(
             goal=self.goal, template=self.template, transform=self.reward_transform, model=self.embedder.model
         )
@@ -149,7 +205,7 @@ def load_config(path: str | Path) -> TaskConfig:
 
 def config_of_spec(
     env_id: str,
-    spec: RewardSpec,
+    spec: RewardSpec | None,
     *,
     imports: list[str] | None = None,
     env_kwargs: dict[str, Any] | None = None,
@@ -165,26 +221,27 @@ def config_of_spec(
         env["imports"] = list(imports)
     if env_kwargs:
         env["kwargs"] = dict(env_kwargs)
-    raw: dict[str, Any] = {
-        **({"label": label} if label else {}),
-        "goal": spec.goal,
-        "template": spec.template.model_dump(),
-        "reward_transform": spec.transform.model_dump(exclude_none=True),
-        "env": env,
-        "ppo": ppo,
-        "timesteps": timesteps,
-    }
-    if spec.model:
-        raw["embedder"] = {"model": spec.model}
-    return raw
+    raw: dict[str, Any] = {"label": label} if label else {}
+    if spec is not None:
+        raw.update(
+            goal=spec.goal,
+            template=spec.template.model_dump(),
+            reward_transform=spec.transform.model_dump(exclude_none=True),
+        )
+        if spec.model:
+            raw["embedder"] = {"model": spec.model}
+    return {**raw, "env": env, "ppo": ppo, "timesteps": timesteps}
 
 
-def config_for_env(env_id: str, spec: RewardSpec, imports: list[str] | None = None) -> TaskConfig:
-    """`train --env-id ID --spec SPEC`: the config of `config_of_spec`, validated."""
+def config_for_env(
+    env_id: str, spec: RewardSpec | None, imports: list[str] | None = None, label: str | None = None
+) -> TaskConfig:
+    """`train --env-id ID [--spec SPEC]`: the config of `config_of_spec`, validated (without a spec, of the env
+    alone: for `--reward physical`)."""
     try:
-        return TaskConfig.model_validate(config_of_spec(env_id, spec, imports=imports))
+        return TaskConfig.model_validate(config_of_spec(env_id, spec, imports=imports, label=label))
     except ValidationError as error:
-        raise ConfigError(f"--env-id {env_id} --spec: {_message(error.errors()[0])}") from None
+        raise ConfigError(f"--env-id {env_id}: {_message(error.errors()[0])}") from None
 
 
 def _message(problem: Any) -> str:

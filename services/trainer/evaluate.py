@@ -1,4 +1,5 @@
-"""`evaluate RUN`: seeded rollouts of a trained policy, scored on the physical metric and the semantic reward.
+"""`evaluate RUN`: seeded rollouts of a trained policy, scored on the physical metric and the semantic reward, with
+the zero-action and random-action returns beside it (`baselines` in eval.json).
 
 Per rollout: the physical episode return, and Kendall tau and Spearman rho between the per-step semantic and
 physical rewards (positive when the semantic reward rises with the physical one). Writes eval.json, eval.md (the
@@ -22,7 +23,8 @@ from linguafluid.sim.trace import RolloutTrace
 from linguafluid.spec.correlation import mean_defined, rank_correlations
 from linguafluid.spec.scorer import SpecScorer
 from linguafluid.trainer.config import load_config
-from linguafluid.trainer.envs import UnitActionWrapper, make_env
+from linguafluid.trainer.envs import UnitActionWrapper, box_to_unit, make_env
+from linguafluid.trainer.normalization import STATISTICS_FILE, NormalizedPolicy
 from linguafluid.trainer.records import EvalRecord, RunRecord
 from linguafluid.trainer.reward import scorer_from_config
 from linguafluid.trainer.tables import markdown_row
@@ -32,10 +34,13 @@ from tqdm import tqdm
 log = logging.getLogger("linguafluid.trainer")
 
 
-def load_policy(path: Path) -> PPO:
+def load_policy(path: Path) -> PPO | NormalizedPolicy:
     """A saved policy, for inference only: whatever rollout buffer it was trained with is replaced by SB3's plain
-    one (files written before the reward source was left out of saves name a buffer class that needs it)."""
-    return PPO.load(path, device="cpu", custom_objects={"rollout_buffer_class": None, "rollout_buffer_kwargs": {}})
+    one (files written before the reward source was left out of saves name a buffer class that needs it). A run
+    that normalized its observations (`ppo.normalize`) has its statistics beside the model: they are applied."""
+    model = PPO.load(path, device="cpu", custom_objects={"rollout_buffer_class": None, "rollout_buffer_kwargs": {}})
+    statistics = path.parent / STATISTICS_FILE
+    return NormalizedPolicy(model, statistics) if statistics.exists() else model
 
 
 @dataclass(frozen=True)
@@ -61,7 +66,9 @@ def episode_steps(env: gym.Env, act: Callable[[Any], Any], seed: int) -> Iterato
         done = terminated or truncated
 
 
-def rollout(model: PPO, env: gym.Env, seed: int, frame: Callable[[gym.Env], Any] | None = None) -> RolloutTrace:
+def rollout(
+    model: PPO | NormalizedPolicy, env: gym.Env, seed: int, frame: Callable[[gym.Env], Any] | None = None
+) -> RolloutTrace:
     """One deterministic episode: observations, actions (in the env's units), physical rewards and the infos
     after each step; with `frame`, also the picture it draws of the last state (`final_frame`)."""
     trace = RolloutTrace()
@@ -78,6 +85,26 @@ def rollout(model: PPO, env: gym.Env, seed: int, frame: Callable[[gym.Env], Any]
         except Exception as error:  # a picture is a nicety: an env that cannot draw (no pygame, no GL) has none
             log.warning("no final frame: %s: %s", type(error).__name__, error)
     return trace
+
+
+BASELINE_EPISODES = 20  # the zero- and random-action returns' episodes (the policy's first seeds)
+
+
+def baseline_returns(env: gym.Env, seed_base: int, episodes: int) -> dict[str, float]:
+    """Mean physical returns of what every user compares a policy with, on the policy's first seeds: `zero`, the
+    zero action (where the action box holds it), and `random`, uniform actions from the action space."""
+    space = env.env_space if isinstance(env, UnitActionWrapper) else env.action_space
+    actors: dict[str, Callable[[Any], Any]] = {}
+    if isinstance(space, gym.spaces.Box) and np.all(space.low <= 0) and np.all(space.high >= 0):
+        zero = np.zeros(space.shape, dtype=space.dtype)
+        zero = box_to_unit(zero, space) if isinstance(env, UnitActionWrapper) else zero
+        actors["zero"] = lambda obs: zero
+    env.action_space.seed(seed_base)
+    actors["random"] = lambda obs: env.action_space.sample()
+    return {
+        name: float(np.mean([sum(s.reward for s in episode_steps(env, act, seed_base + k)) for k in range(episodes)]))
+        for name, act in actors.items()
+    }
 
 
 def semantic_rewards(trace: RolloutTrace, scorer: SpecScorer) -> tuple[np.ndarray, list[str]]:
@@ -103,7 +130,10 @@ def evaluate(
     overrides = dict(env_overrides or {})
     env = make_env(config, **config.sim_task.frame_kwargs(config.env.id), **overrides)
     name = "-".join(f"{key}-{value}" for key, value in sorted(overrides.items()))
-    scorer = scorer_from_config(config.reward_spec(), config.embedder, url=embedder_url)
+    # a config without a semantic reward (`train --env-id ID --reward physical`) is scored on its physical reward only
+    scorer = (
+        scorer_from_config(config.reward_spec(), config.embedder, url=embedder_url) if config.has_reward_spec else None
+    )
     count = episodes or config.eval_episodes
     returns, semantic_returns, taus, rhos, terminated = [], [], [], [], []
     first: RolloutTrace | None = None
@@ -111,9 +141,12 @@ def evaluate(
     try:
         for episode in tqdm(range(count), desc=f"evaluating {run_dir.name}", unit="episode", disable=None):
             trace = rollout(model, env, seed_base + episode, draw if first is None else None)
-            semantic, descriptions = semantic_rewards(trace, scorer)
             physical = np.asarray(trace.physical)
-            tau, rho = rank_correlations(semantic, physical)
+            if scorer is not None:
+                semantic, descriptions = semantic_rewards(trace, scorer)
+                tau, rho = rank_correlations(semantic, physical)
+            else:
+                semantic, descriptions, tau, rho = np.full(len(physical), np.nan), [], np.nan, np.nan
             returns.append(float(physical.sum()))
             terminated.append(trace.terminated)
             semantic_returns.append(float(semantic.sum()))
@@ -121,9 +154,11 @@ def evaluate(
             rhos.append(rho)
             if first is None:
                 first = replace(trace, semantic=semantic, descriptions=descriptions)
+        baselines = baseline_returns(env, seed_base, min(count, BASELINE_EPISODES))
     finally:
         env.close()
-        scorer.service.close()
+        if scorer is not None:
+            scorer.service.close()
     record = EvalRecord(
         run=run_dir.name,
         task=config.task,
@@ -134,7 +169,8 @@ def evaluate(
         env_overrides=overrides,
         physical_return_mean=float(np.mean(returns)),
         physical_return_std=float(np.std(returns)),
-        semantic_return_mean=float(np.mean(semantic_returns)),
+        semantic_return_mean=float(np.mean(semantic_returns)) if scorer is not None else None,
+        baselines=baselines,
         kendall_tau_mean=mean_defined(taus),
         spearman_rho_mean=mean_defined(rhos),
         kendall_tau_first_rollout=taus[0],
@@ -154,7 +190,8 @@ def evaluate(
 
         plots = run_dir / "plots" / name if name else run_dir / "plots"
         plot_rollout(config.task, first, plots)
-        plot_scatter(first.semantic, np.asarray(first.physical), taus[0], rhos[0], plots)
+        if scorer is not None:
+            plot_scatter(first.semantic, np.asarray(first.physical), taus[0], rhos[0], plots)
         if first.final_frame is not None:
             (plots / "final-frame.png").write_bytes(png(first.final_frame))
     return result

@@ -46,7 +46,10 @@ class EvalRecord(BaseModel):
     env_overrides: dict[str, Any] = {}  # e.g. {"xi0": 6.0}: the env made unlike training's
     physical_return_mean: float
     physical_return_std: float
-    semantic_return_mean: float
+    semantic_return_mean: float | None  # None: the run's config has no semantic reward
+    # mean physical returns of the zero action (where the action box holds it) and of random actions, on the
+    # policy's first seeds (`evaluate.BASELINE_EPISODES`); None in evaluations written before they were taken
+    baselines: dict[str, float] | None = None
     kendall_tau_mean: float | None
     spearman_rho_mean: float | None
     kendall_tau_first_rollout: float | None

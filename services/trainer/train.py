@@ -3,6 +3,7 @@
 runs/<task>__<reward>__<seed>__<stamp>/
     config.yaml      the task config as used        run.json     what was run, and how long it took
     model.zip        the final policy               checkpoints/ periodic checkpoints (for --resume)
+    vecnormalize.pkl VecNormalize's statistics, where the config normalizes (ppo.normalize)
     progress.csv     one row a rollout (run_log.py)  events.*     TensorBoard logs
 """
 
@@ -17,6 +18,7 @@ from pathlib import Path
 import yaml
 from linguafluid.trainer.config import ConfigError, TaskConfig, load_config
 from linguafluid.trainer.envs import make_vec_env
+from linguafluid.trainer.normalization import STATISTICS_FILE, normalized_env, save_statistics
 from linguafluid.trainer.options import TrainOptions
 from linguafluid.trainer.overlap import collect_rollouts_overlapped
 from linguafluid.trainer.progress import ProgressPublisher, progress_message
@@ -135,19 +137,23 @@ def new_run_dir(runs_dir: Path, name: str) -> Path:
     raise FileExistsError(f"no free run folder for {name} in {runs_dir}")
 
 
-def build_env(config: TaskConfig, options: TrainOptions) -> tuple[VecEnv, SemanticRewardVecEnv | None]:
+def build_env(config: TaskConfig, options: TrainOptions, run_dir: Path) -> tuple[VecEnv, SemanticRewardVecEnv | None]:
+    """The run's envs: its semantic reward around them (for a semantic run), RL-Zoo's VecNormalize outside."""
     venv = make_vec_env(
         config, local=options.local, n_envs=options.n_envs, connect=options.connect, min_workers=options.min_workers
     )
-    if options.reward == "physical":
-        return venv, None
-    try:  # the config's spec, registered before the first step
-        scorer = scorer_from_config(config.reward_spec(), config.embedder, url=options.embedder_url)
-    except BaseException:
-        venv.close()
-        raise
-    wrapper = SemanticRewardVecEnv(venv, scorer, deferred=True)
-    return wrapper, wrapper
+    wrapper = None
+    if options.reward == "semantic":
+        try:  # the config's spec, registered before the first step
+            scorer = scorer_from_config(config.reward_spec(), config.embedder, url=options.embedder_url)
+        except BaseException:
+            venv.close()
+            raise
+        venv = wrapper = SemanticRewardVecEnv(venv, scorer, deferred=True)
+    if config.ppo.normalize:
+        statistics = run_dir / STATISTICS_FILE if options.resume is not None else None
+        venv = normalized_env(venv, gamma=config.ppo.gamma, rewards=options.reward == "physical", statistics=statistics)
+    return venv, wrapper
 
 
 def train(options: TrainOptions) -> Path:
@@ -167,6 +173,8 @@ def train(options: TrainOptions) -> Path:
             config = load_config(options.config_path)
         else:
             raise ConfigError("train needs a config (--config FILE, or --env-id ID --spec SPEC)")
+        if options.reward == "semantic":
+            config.reward_spec()  # a ConfigError before any folder is made where the config has none
         run_dir = new_run_dir(options.runs_dir, run_name(config, options.reward, options.seed))
         (run_dir / "config.yaml").write_text(yaml.safe_dump(config.model_dump(), sort_keys=False))
         record = RunRecord(
@@ -179,7 +187,7 @@ def train(options: TrainOptions) -> Path:
         )
         record.write(run_dir)
     total = options.timesteps or config.timesteps
-    env, wrapper = build_env(config, options)
+    env, wrapper = build_env(config, options, run_dir)
     publisher = ProgressPublisher.open(run_dir.name, connect=options.connect, local=options.local)
     run_labels = {"run": run_dir.name, "task": config.task, "reward": options.reward}
     ppo_kwargs = config.ppo.sb3_kwargs()
@@ -198,6 +206,7 @@ def train(options: TrainOptions) -> Path:
                 progress_bar=options.progress_bar,
             )
         model.save(run_dir / "model.zip")
+        save_statistics(env, run_dir)
     finally:
         env.close()
         if publisher is not None:
@@ -297,5 +306,6 @@ class RecordedCheckpoints(CheckpointCallback):
     def _on_step(self) -> bool:
         if self.n_calls % self.save_freq == 0:
             super()._on_step()
+            save_statistics(self.training_env, self.session.run_dir)  # the statistics the checkpoint goes on with
             self.session.write(self.num_timesteps, ended=False)
         return True
