@@ -191,10 +191,12 @@ def train(options: TrainOptions) -> Path:
     publisher = ProgressPublisher.open(run_dir.name, connect=options.connect, local=options.local)
     run_labels = {"run": run_dir.name, "task": config.task, "reward": options.reward}
     ppo_kwargs = config.ppo.sb3_kwargs()
+    logger = None
     try:
         model = _load_or_create(run_dir, env, wrapper, options, ppo_kwargs)
         model.overlap_steps = options.overlap_steps
-        model.set_logger(run_logger(run_dir, resumed_at=model.num_timesteps if options.resume is not None else None))
+        logger = run_logger(run_dir, resumed_at=model.num_timesteps if options.resume is not None else None)
+        model.set_logger(logger)
         remaining = total - model.num_timesteps
         session = SessionRecorder(run_dir, record, wrapper, options.local, model.num_timesteps)
         checkpoints = RecordedCheckpoints(max(options.checkpoint_every // env.num_envs, 1), run_dir, session)
@@ -209,6 +211,8 @@ def train(options: TrainOptions) -> Path:
         save_statistics(env, run_dir)
     finally:
         env.close()
+        if logger is not None:  # progress.csv and the TensorBoard events, closed (no ResourceWarning)
+            logger.close()
         if publisher is not None:
             publisher.close()
     wall = session.write(model.num_timesteps, ended=True)

@@ -4,6 +4,8 @@ beside the model and applied where the policy acts, and the zero- and random-act
 
 from __future__ import annotations
 
+import gc
+import warnings
 from pathlib import Path
 
 import gymnasium as gym
@@ -72,7 +74,11 @@ def test_normalize_saves_its_statistics_and_every_loaded_policy_applies_them(tmp
     args = ["train", "--env-id", "MountainCarContinuous-v0", "--reward", "physical", "--local", "--timesteps", "64"]
     options = train_options(parse_arguments([*args, "--runs", str(tmp_path), "--no-progress"]))
     assert options.config.ppo.normalize  # RL-Zoo's
-    run = train(options)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", ResourceWarning)
+        run = train(options)
+        gc.collect()
+    assert not [w for w in caught if issubclass(w.category, ResourceWarning)]  # progress.csv is closed
     assert (run / STATISTICS_FILE).exists()
     policy = load_policy(run / "model.zip")
     assert isinstance(policy, NormalizedPolicy)
