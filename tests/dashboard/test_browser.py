@@ -70,6 +70,15 @@ def test_page_shows_live_worker_frame_curve_and_sentences(tmp_path: Path, embedd
                     timeout=WAIT_MS,
                 )
                 assert page.locator(".run .title").first.inner_text().startswith("pendulum")
+                # each axis title stands clear of its tick labels (the cosine's once overlapped its ticks)
+                for title, ticks in ((".g-ytitle", ".ytick text"), (".g-y2title", ".y2tick text")):
+                    box = page.locator(f".run {title}").first.bounding_box()
+                    assert box is not None
+                    for tick in page.locator(f".run {ticks}").all():
+                        other = tick.bounding_box()
+                        assert other is not None
+                        apart = box["x"] >= other["x"] + other["width"] or other["x"] >= box["x"] + box["width"]
+                        assert apart, (title, box, other)
                 page.wait_for_function("() => document.querySelectorAll('#sentences tbody tr').length > 0")
                 assert page.locator("#sentences tbody tr td").nth(1).inner_text().startswith("The ")
                 # the page works under its own policy: nothing it needs was blocked

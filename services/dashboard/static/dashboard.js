@@ -96,9 +96,11 @@ function drawRun(run) {
   entry.points = run.points.slice();
   entry.element.dataset.points = String(entry.points.length);
   const layout = {
-    margin: {l: 55, r: 55, t: 10, b: 40}, legend: {orientation: "h", y: -0.25},
-    xaxis: {title: {text: "timesteps"}, range: [0, Math.max(run.total_steps, 1)]},
-    yaxis: {title: {text: "return"}}, yaxis2: {overlaying: "y", side: "right", title: {text: "cosine"}},
+    // automargin: each axis title goes beyond its tick labels, however wide they are (they overlapped at 55 px)
+    margin: {l: 10, r: 10, t: 10, b: 10}, legend: {orientation: "h", y: -0.3},
+    xaxis: {title: {text: "timesteps"}, range: [0, Math.max(run.total_steps, 1)], automargin: true},
+    yaxis: {title: {text: "return", standoff: 8}, automargin: true},
+    yaxis2: {overlaying: "y", side: "right", title: {text: "cosine", standoff: 8}, automargin: true, tickformat: ".3f"},
   };
   Plotly.react(entry.element.querySelector(".chart"), traces(entry.points), layout,
                {displayModeBar: false, responsive: true});
