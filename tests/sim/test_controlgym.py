@@ -113,7 +113,7 @@ def test_a_blow_up_is_termination_with_finite_numbers() -> None:
     env.reset(seed=0)
     for _ in range(200):
         observation, reward, terminated, truncated, _ = env.step(np.full(8, 100.0, dtype=np.float32))
-        assert np.all(np.isfinite(observation)) and np.isfinite(reward)
+        assert np.all(np.isfinite(observation)) and np.isfinite(np.float32(reward))
         if terminated:
             break
     assert terminated and not truncated

@@ -8,7 +8,8 @@ controlgym's own class, so the state is controlgym's to the bit (tests/sim/test_
 - the observation is of the state *after* the step (controlgym returns the one before it), with the sensor noise
   drawn from a stream of its own, so controlgym's draws (initial state, process noise) are left as they are;
 - the time limit (`n_steps`) is truncation; a reward outside `reward_limit` or a state that left float32 (a
-  blow-up) is termination (controlgym reports the first as `truncated`, the second not at all);
+  blow-up) is termination (controlgym reports the first as `truncated`, the second not at all); observations and
+  rewards stay finite float32 numbers through a blow-up;
 - the action space is a bounded float32 Box (`action_limit`, 1 by default: controlgym's is unbounded), actions
   clipped to it; observations are float32;
 - `info` carries `energy`, the mean square of the state's distance to its target over the grid, and `effort`, the
@@ -59,6 +60,7 @@ DEFAULT_SIZES: dict[str, dict[str, Any]] = {
     "Wave": {"n_state": 64},
 }
 
+FLOAT32_MAX = float(np.finfo(np.float32).max)
 DEFAULT_ACTION_LIMIT = 1.0  # controlgym's LQR acts within +-0.6 on its linear envs
 ID_PREFIX = "controlgym/"
 
@@ -131,7 +133,8 @@ class ControlgymPDEEnv(gym.Env[np.ndarray, np.ndarray]):
             observation = np.nan_to_num(observation, nan=0.0)  # +-inf become float32's extremes
         terminated = bool(out_of_range) or blown_up or not np.isfinite(reward)
         truncated = not terminated and self.pde.step_count >= self.pde.n_steps
-        reward = float(np.nan_to_num(reward, nan=-np.finfo(np.float32).max))
+        # within float32's range, as the trainers' buffers hold it (beyond, it became -inf and NaN in VecNormalize)
+        reward = float(np.clip(np.nan_to_num(reward, nan=-FLOAT32_MAX), -FLOAT32_MAX, FLOAT32_MAX))
         return observation, reward, terminated, truncated, self._info(applied)
 
     def _observe(self) -> np.ndarray:
