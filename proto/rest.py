@@ -55,10 +55,16 @@ class SpecListResponse(BaseModel):
 
 
 class SpecRewardsRequest(_Request):
-    """Raw states in: one observation per state (a flat list of numbers) and, where the template reads them, infos."""
+    """Raw states in: one observation per state (a flat list of numbers) and, where the template reads them, infos
+    and the actions that reached the states."""
 
     observations: list[list[Number]] = Field(min_length=1)
     infos: list[Info] | None = Field(default=None, description="one per observation, where given")
+    actions: list[list[Number]] | None = Field(
+        default=None,
+        description="one per observation, where the template reads `action`: the action passed to the step that "
+        "reached the state, flat (a Discrete action is [a])",
+    )
 
 
 class SpecRewardsResponse(BaseModel):
@@ -184,7 +190,7 @@ class ErrorResponse(BaseModel):
 
 
 class QuantityRequest(_Request):
-    """A named number of a state (an expression over `obs`/`info` in the template grammar) and, optionally, the
+    """A named number of a state (an expression over `obs`/`info`/`action` in the template grammar) and, optionally, the
     value it should reach."""
 
     name: StrictStr = Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]{0,63}$")

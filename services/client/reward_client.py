@@ -185,16 +185,24 @@ class RewardClient:
             page = SpecListResponse.model_validate_json(self._get(f"/v1/specs?after={page.next}"))
 
     def score(
-        self, spec_id: str, observations: Sequence[Sequence[float]] | np.ndarray, infos: Sequence[Mapping] | None = None
+        self,
+        spec_id: str,
+        observations: Sequence[Sequence[float]] | np.ndarray,
+        infos: Sequence[Mapping] | None = None,
+        actions: Sequence[Any] | np.ndarray | None = None,
     ) -> ScoredStates:
-        """Rewards and sentences of a batch of raw observations (and infos, where the template reads them)."""
+        """Rewards and sentences of a batch of raw observations (and infos and the actions that reached them, where
+        the template reads them)."""
         observations = _rows(observations)
+        action_rows = _rows(actions) if actions is not None else None
         rewards, sentences = [], []
         model = precision = ""
         for start in range(0, len(observations), self.max_texts):
             stop = start + self.max_texts
             body = SpecRewardsRequest(
-                observations=observations[start:stop], infos=list(infos[start:stop]) if infos is not None else None
+                observations=observations[start:stop],
+                infos=list(infos[start:stop]) if infos is not None else None,
+                actions=action_rows[start:stop] if action_rows is not None else None,
             )
             answer = SpecRewardsResponse.model_validate_json(
                 self._post(f"/v1/specs/{spec_id}/rewards", body.model_dump(exclude_none=True))
@@ -211,6 +219,7 @@ class RewardClient:
         physical_rewards: Sequence[float] | np.ndarray,
         *,
         infos: Sequence[Mapping] | None = None,
+        actions: Sequence[Any] | np.ndarray | None = None,
         rest_index: int | None = None,
         goal_index: int | None = None,
         termination: str | None = None,
@@ -221,6 +230,7 @@ class RewardClient:
         body = SpecCheckRequest(
             observations=_rows(observations),
             infos=list(infos) if infos is not None else None,
+            actions=_rows(actions) if actions is not None else None,
             physical_rewards=[float(r) for r in physical_rewards],
             rest_index=rest_index,
             goal_index=goal_index,
@@ -267,6 +277,7 @@ class RewardClient:
         return True
 
 
-def _rows(observations: Sequence[Sequence[float]] | np.ndarray) -> list[list[float]]:
-    """Observations as JSON-ready rows: each flattened to a list of floats (NaN stays NaN: the service refuses it)."""
-    return [np.asarray(row, dtype=np.float64).ravel().tolist() for row in observations]
+def _rows(states: Sequence[Any] | np.ndarray) -> list[list[float]]:
+    """Observations or actions as JSON-ready rows: each flattened to a list of floats (a Discrete action becomes
+    [a]; NaN stays NaN: the service refuses it)."""
+    return [np.asarray(row, dtype=np.float64).ravel().tolist() for row in states]

@@ -68,7 +68,7 @@ class SemanticReward(_ScoredBySpec, gym.Wrapper):
 
     def step(self, action: Any) -> tuple[Any, SupportsFloat, bool, bool, dict[str, Any]]:
         obs, physical, terminated, truncated, info = self.env.step(action)
-        rewards, sentences = self.scorer.score([np.asarray(obs)], [info])
+        rewards, sentences = self.scorer.score([np.asarray(obs)], [info], actions=[action])
         info = {**info, "physical_reward": float(physical), "description": sentences[0]}
         return obs, float(rewards[0]), terminated, truncated, info
 
@@ -115,7 +115,7 @@ class SemanticRewardVector(_ScoredBySpec, VectorWrapper):
         env_infos = [_env_info(infos, i) for i in scored]
         descriptions = [""] * self.num_envs
         if scored:
-            values, sentences = self.scorer.score(states, env_infos)
+            values, sentences = self.scorer.score(states, env_infos, actions=[actions[i] for i in scored])
             rewards[scored] = values
             for i, sentence in zip(scored, sentences, strict=True):
                 descriptions[i] = sentence

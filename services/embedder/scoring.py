@@ -9,6 +9,7 @@ import logging
 
 import numpy as np
 from linguafluid.embedder.batching import QueueFullError
+from linguafluid.embedder.bodies import CheckedStates
 from linguafluid.embedder.errors import ApiError
 from linguafluid.embedder.runtime import ModelRuntime
 from linguafluid.embedder.settings import EmbedderSettings
@@ -78,14 +79,13 @@ async def score_states(
     runtime: ModelRuntime,
     settings: EmbedderSettings,
     entry: RegisteredSpec,
-    observations: np.ndarray,
-    infos: list[dict[str, float | np.ndarray]] | None,
+    states: CheckedStates,
     client: str,
 ) -> tuple[np.ndarray, list[str]]:
     """The spec's reward and sentence of each (checked) state, for `client`; 422 naming the row for a state its
     template cannot describe or whose sentence breaks the text limits."""
     try:
-        sentences = entry.template.describe_many(observations, infos)
+        sentences = entry.template.describe_many(states.observations, states.infos, states.actions)
     except TemplateError as error:
         raise ApiError(422, "invalid_request", f"observations[{error.row}]: {error}") from error
     try:  # each distinct sentence once (a labelled template writes a few dozen); the full list to name the row

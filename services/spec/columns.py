@@ -19,7 +19,7 @@ from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
-from linguafluid.spec.expressions import OperatorToCall
+from linguafluid.spec.expressions import OperatorToCall, reads
 
 
 class NotColumnar(Exception):
@@ -101,11 +101,13 @@ def read_only_by_constant_key(body: ast.expr, name: str, key_type: type) -> bool
 
 
 def columnar(bodies: Mapping[str, ast.expr]) -> bool:
-    """Whether checked expressions read obs only as obs[<int>], info only as info["<key>"], and call no vector
-    function: then each quantity is a function of a few scalars, and columns of them give the same values."""
+    """Whether checked expressions read obs and action only as obs[<int>] and action[<int>], info only as
+    info["<key>"], and call no vector function: then each quantity is a function of a few scalars, and columns of
+    them give the same values."""
     return all(
         not any(isinstance(node, ast.Name) and node.id in _VECTOR_FUNCTIONS for node in ast.walk(body))
         and read_only_by_constant_key(body, "obs", int)
+        and read_only_by_constant_key(body, "action", int)
         and read_only_by_constant_key(body, "info", str)
         for body in bodies.values()
     )
@@ -152,6 +154,7 @@ class ColumnTemplate:
         # a sentence of labels only is one of a few: format each once (numbers are formatted per state, since
         # 0.0 == -0.0 as keys but not as text)
         self.labels_only = all(field in self.labels for field in self.fields)
+        self.reads_action = any(reads(body, "action") for body in bodies.values())
 
     def _info_columns(self, infos: Sequence[Mapping[str, Any]] | None, rows: int) -> dict[str, np.ndarray]:
         if not self.keys:
@@ -169,17 +172,20 @@ class ColumnTemplate:
             columns[key] = np.array(values, dtype=np.float64)
         return columns
 
-    def describe(self, observations: np.ndarray, infos: Sequence[Mapping[str, Any]] | None) -> list[str] | None:
-        if observations.ndim != 2:
-            return None
+    def describe(
+        self, observations: np.ndarray, infos: Sequence[Mapping[str, Any]] | None, actions: np.ndarray | None = None
+    ) -> list[str] | None:
+        if observations.ndim != 2 or (self.reads_action and (actions is None or len(actions) != len(observations))):
+            return None  # no actions to read: the state-by-state path names the quantity that needs them
         rows = len(observations)
         try:
             info = self._info_columns(infos, rows)
             obs = observations.T  # obs[i] is the i-th column
+            action = actions.T if self.reads_action and actions is not None else None
             with np.errstate(all="ignore"):
                 values = {}
                 for name, function in self.quantities.items():
-                    column = np.broadcast_to(np.asarray(function(obs, info), dtype=np.float64), (rows,))
+                    column = np.broadcast_to(np.asarray(function(obs, info, action), dtype=np.float64), (rows,))
                     if not np.isfinite(column).all():
                         return None
                     values[name] = column

@@ -1,5 +1,6 @@
-"""The sandboxed compiler of a template's quantities: an arithmetic expression over the observation `obs` and the
-step's `info` (e.g. `atan2(obs[1], obs[0])`, `info["C_P"] ** 2`), checked node by node against `LIMITS` before it is
+"""The sandboxed compiler of a template's quantities: an arithmetic expression over the observation `obs`, the
+step's `info` and the `action` that reached the state (e.g. `atan2(obs[1], obs[0])`, `info["C_P"] ** 2`,
+`mean(action ** 2)`), checked node by node against `LIMITS` before it is
 compiled, then compiled to a function that can reach only the functions named here and float-only powers. A
 template (`linguafluid.spec.templates`) is built of them.
 """
@@ -54,7 +55,7 @@ _FUNCTIONS: dict[str, Callable[..., float]] = {
     "mean": lambda v: float(np.mean(v)),
     "sum": lambda v: float(np.sum(v)),
 }
-_NAMES = ("obs", "info")
+_NAMES = ("obs", "info", "action")
 _ALLOWED_NODES = (
     ast.Expression,
     ast.BinOp,
@@ -79,10 +80,10 @@ _ALLOWED_NODES = (
 def expression_function(
     body: ast.expr, name: str, source: str, scope: dict[str, Any] | None = None
 ) -> Callable[..., Any]:
-    """`lambda obs, info: <body>`, compiled with only the allowed functions in its globals (no builtins): `_SCOPE`,
-    or the column versions of the same names."""
+    """`lambda obs, info, action: <body>`, compiled with only the allowed functions in its globals (no builtins):
+    `_SCOPE`, or the column versions of the same names."""
     arguments = ast.arguments(
-        posonlyargs=[], args=[ast.arg("obs"), ast.arg("info")], kwonlyargs=[], kw_defaults=[], defaults=[]
+        posonlyargs=[], args=[ast.arg(name) for name in _NAMES], kwonlyargs=[], kw_defaults=[], defaults=[]
     )
     tree = ast.fix_missing_locations(ast.Expression(body=ast.Lambda(args=arguments, body=body)))
     try:
@@ -92,7 +93,7 @@ def expression_function(
 
 
 def checked_expression(name: str, source: str) -> ast.expr:
-    """One quantity's expression, checked (only arithmetic, indexing of obs/info, the functions above; within
+    """One quantity's expression, checked (only arithmetic, indexing of obs/info/action, the functions above; within
     LIMITS; no part that fails for every state) and with `**` in floating point."""
     if not isinstance(source, str):
         raise TemplateError(f"quantity {name!r}: the expression must be a string")
@@ -119,7 +120,8 @@ def checked_expression(name: str, source: str) -> ast.expr:
         if not isinstance(node, _ALLOWED_NODES):
             raise TemplateError(f"quantity {name!r}: {type(node).__name__} is not allowed in {source!r}")
         if isinstance(node, ast.Name) and node.id not in _NAMES and node.id not in _FUNCTIONS:
-            raise TemplateError(f"quantity {name!r}: unknown name {node.id!r} (use obs, info, {', '.join(_FUNCTIONS)})")
+            known = ", ".join((*_NAMES, *_FUNCTIONS))
+            raise TemplateError(f"quantity {name!r}: unknown name {node.id!r} (use {known})")
         if isinstance(node, ast.Call) and not (isinstance(node.func, ast.Name) and node.func.id in _FUNCTIONS):
             raise TemplateError(f"quantity {name!r}: only {', '.join(_FUNCTIONS)} may be called")
     body = OperatorToCall(ast.Pow, "_pow").visit(tree).body
@@ -131,17 +133,30 @@ def checked_expression(name: str, source: str) -> ast.expr:
     return body
 
 
+def reads(body: ast.expr, name: str) -> bool:
+    """Whether a checked expression reads `name` (obs, info or action)."""
+    return any(isinstance(node, ast.Name) and node.id == name for node in ast.walk(body))
+
+
+def no_action_error(name: str) -> TemplateError:
+    return TemplateError(f"quantity {name!r} reads the action, and this state comes without one (send the actions)")
+
+
 def compile_expression(
     name: str, source: str, body: ast.expr | None = None
-) -> Callable[[np.ndarray, Mapping[str, Any]], float]:
+) -> Callable[[np.ndarray, Mapping[str, Any], Any], float]:
     """A safe evaluator for one quantity (`body`: its checked expression, where already made), compiled once:
     calling it costs a few microseconds (eval() per state cost about ten times more); a failure is a TemplateError
-    naming the quantity."""
-    function = expression_function(body if body is not None else checked_expression(name, source), name, source)
+    naming the quantity. Its action may be None where the quantity does not read it."""
+    body = body if body is not None else checked_expression(name, source)
+    function = expression_function(body, name, source)
+    reads_action = reads(body, "action")
 
-    def evaluate(obs: np.ndarray, info: Mapping[str, Any]) -> float:
+    def evaluate(obs: np.ndarray, info: Mapping[str, Any], action: Any = None) -> float:
+        if action is None and reads_action:
+            raise no_action_error(name)
         try:
-            value = function(obs, info)
+            value = function(obs, info, action)
             if not isinstance(value, float | int) and np.ndim(value) != 0:  # plain numbers skip numpy's dispatch
                 raise TypeError(f"the value has shape {np.shape(value)}, not a scalar")
             return float(value)
@@ -152,7 +167,7 @@ def compile_expression(
 
 
 def _check_constant_parts(body: ast.expr) -> None:
-    """Evaluate every part of an expression that reads neither obs nor info (bounded: the expression is small)."""
+    """Evaluate every part of an expression that reads none of obs, info, action (bounded: the expression is small)."""
     for node in ast.walk(body):
         if isinstance(node, ast.BinOp | ast.UnaryOp | ast.Call) and not any(
             isinstance(n, ast.Name) and n.id in _NAMES for n in ast.walk(node)

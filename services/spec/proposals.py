@@ -154,11 +154,13 @@ def build_candidates(
     infos: Sequence[Mapping] | None,
     physical: np.ndarray,
     *,
+    actions: np.ndarray | None = None,
     model: str | None = None,
     termination: str | None = None,
     terminal: np.ndarray | None = None,
 ) -> ProposalSet:
-    """Every candidate spec for these quantities over these samples (not yet scored: see `rank`)."""
+    """Every candidate spec for these quantities over these samples (not yet scored: see `rank`; `actions`: the
+    one that reached each sample, where a quantity reads it)."""
     if not quantities:
         raise ProposalError("no quantities: name at least one (NAME=EXPR[@TARGET])")
     if len(quantities) > MAX_QUANTITIES:
@@ -173,7 +175,9 @@ def build_candidates(
             f"{len(observations)} observations, {len(infos)} infos and {len(physical)} physical rewards: "
             "give the same number, at least 2"
         )
-    values = quantity_values(quantities, observations, infos)
+    if actions is not None:
+        actions = np.asarray(actions, dtype=np.float64).reshape(len(observations), -1)
+    values = quantity_values(quantities, observations, infos, actions)
     constant = [q.name for q, column in zip(quantities, values.T, strict=True) if np.ptp(column) == 0]
     if constant:
         raise ProposalError(f"quantities {constant} take one value over every sample: no words can rank by them")
@@ -204,8 +208,7 @@ def build_candidates(
                     _candidate(
                         f"{words} words by {placement}, {goal_name}, {transform_name}",
                         spec,
-                        observations,
-                        infos,
+                        (observations, infos, actions),
                         physical,
                     )
                 )
@@ -219,7 +222,9 @@ def build_candidates(
     worst_numbers = _sentence(quantities, [_worst_number(values[:, i], q, physical) for i, q in enumerate(quantities)])
     for transform_name, transform in _transforms(worst_numbers):
         spec = RewardSpec(goal=goal, template=numeric, transform=transform, model=model)
-        candidates.append(_candidate(f"numbers, goal, {transform_name}", spec, observations, infos, physical))
+        candidates.append(
+            _candidate(f"numbers, goal, {transform_name}", spec, (observations, infos, actions), physical)
+        )
     return ProposalSet(
         goal=goal,
         quantities=list(quantities),
@@ -241,9 +246,13 @@ def _worst_number(values: np.ndarray, quantity: Quantity, physical: np.ndarray) 
 
 
 def _candidate(
-    name: str, spec: RewardSpec, observations: np.ndarray, infos: Sequence[Mapping], physical: np.ndarray
+    name: str,
+    spec: RewardSpec,
+    states: tuple[np.ndarray, Sequence[Mapping], np.ndarray | None],
+    physical: np.ndarray,
 ) -> Candidate:
-    descriptions = spec.template.build().describe_many(observations, infos)
+    """A candidate spec with each sample's sentence (`states`: observations, infos, actions)."""
+    descriptions = spec.template.build().describe_many(*states)
     return Candidate(name, spec, descriptions, unexplained_by_words=unexplained_by_groups(physical, descriptions))
 
 

@@ -43,7 +43,7 @@ class ProposalError(ValueError):
 
 @dataclass(frozen=True)
 class Quantity:
-    """A named number of a state: `expression` over obs/info, and the value it should reach, if any."""
+    """A named number of a state: `expression` over obs/info/action, and the value it should reach, if any."""
 
     name: str
     expression: str
@@ -79,12 +79,21 @@ def observation_quantities(size: int) -> list[Quantity]:
     return [Quantity(f"obs[{i}]", f"obs[{i}]") for i in range(min(size, MAX_OBSERVATION_QUANTITIES))]
 
 
-def quantity_values(quantities: Sequence[Quantity], observations: np.ndarray, infos: Sequence[Mapping]) -> np.ndarray:
-    """(samples, quantities): each quantity of each sample, through the template grammar's evaluator."""
+def quantity_values(
+    quantities: Sequence[Quantity],
+    observations: np.ndarray,
+    infos: Sequence[Mapping],
+    actions: np.ndarray | None = None,
+) -> np.ndarray:
+    """(samples, quantities): each quantity of each sample, through the template grammar's evaluator (`actions`:
+    one per sample, where a quantity reads the action)."""
     names = [q.field for q in quantities]
     template = StateTemplate(" ".join(f"{{{name}}}" for name in names), {q.field: q.expression for q in quantities})
+    per_row = actions if actions is not None else [None] * len(observations)
     try:
-        rows = [template.values(obs, info) for obs, info in zip(observations, infos, strict=True)]
+        rows = [
+            template.values(obs, info, action) for obs, info, action in zip(observations, infos, per_row, strict=True)
+        ]
     except TemplateError as error:
         raise ProposalError(str(error)) from None
     return np.array([[row[name] for name in names] for row in rows], dtype=np.float64)

@@ -98,6 +98,7 @@ class SpecService(Protocol):
         spec_id: str,
         observations: Sequence[Sequence[float]] | np.ndarray,
         infos: Sequence[Mapping] | None = None,
+        actions: Sequence[Any] | np.ndarray | None = None,
     ) -> ScoredLike: ...
 
     def close(self) -> None: ...
@@ -128,22 +129,29 @@ class SpecScorer:
         """The share of the states scored so far whose reward came from the sentence cache; None before any."""
         return 1.0 - self.sent / self.states if self.states else None
 
-    def describe(self, observations: Sequence[Any] | np.ndarray, infos: Sequence[Mapping[str, Any]]) -> list[str]:
-        """The spec's sentence of each state, written here (what the service writes too)."""
-        return self.template.describe_many(np.asarray(observations), infos)
+    def describe(
+        self,
+        observations: Sequence[Any] | np.ndarray,
+        infos: Sequence[Mapping[str, Any]],
+        actions: Sequence[Any] | np.ndarray | None = None,
+    ) -> list[str]:
+        """The spec's sentence of each state, written here (what the service writes too); `actions`: the one that
+        reached each state, where the template reads it."""
+        return self.template.describe_many(np.asarray(observations), infos, actions)
 
     def score(
         self,
         observations: Sequence[Any] | np.ndarray,
         infos: Sequence[Mapping[str, Any]],
         sentences: list[str] | None = None,
+        actions: Sequence[Any] | np.ndarray | None = None,
     ) -> tuple[np.ndarray, list[str]]:
         """(rewards, sentences) of a batch of states, in one request for the distinct sentences the cache does not
         hold (`sentences`: the states' own, where the caller has described them already)."""
-        local = sentences if sentences is not None else self.describe(observations, infos)
+        local = sentences if sentences is not None else self.describe(observations, infos, actions)
         self.states += len(local)
         if self.cache is None:
-            scored = self._send(observations, infos, range(len(local)))
+            scored = self._send(observations, infos, actions, range(len(local)))
             return scored.rewards, scored.sentences
         first: dict[str, int] = {}  # each sentence the cache lacks, at its first row
         for i, sentence in enumerate(local):
@@ -151,22 +159,33 @@ class SpecScorer:
                 first.setdefault(sentence, i)
         todo = list(first.values())
         if todo:
-            scored = self._send(observations, infos, todo)
+            scored = self._send(observations, infos, actions, todo)
             for i, sentence, reward in zip(todo, scored.sentences, scored.rewards, strict=True):
                 if sentence != local[i]:
                     log.warning("the service describes a state as %r, this client as %r: cache off", sentence, local[i])
                     self.cache = None
                     self.states -= len(local)
-                    return self.score(observations, infos)
+                    return self.score(observations, infos, actions=actions)
                 self._keep(sentence, float(reward))
         cache = self.cache
         return np.array([cache[s] for s in local], dtype=np.float64), local
 
-    def _send(self, observations: Sequence[Any] | np.ndarray, infos: Sequence[Mapping[str, Any]], rows: Any) -> Any:
+    def _send(
+        self,
+        observations: Sequence[Any] | np.ndarray,
+        infos: Sequence[Mapping[str, Any]],
+        actions: Sequence[Any] | np.ndarray | None,
+        rows: Any,
+    ) -> Any:
         rows = list(rows)
         sent_infos = [numeric_info(infos[i]) for i in rows] if self.template.reads_info else None
+        sent_actions = (
+            np.array([np.asarray(actions[i], dtype=np.float64).ravel() for i in rows])
+            if self.template.reads_action and actions is not None
+            else None
+        )
         scored = self.service.score(
-            self.spec_id, np.array([np.asarray(observations[i]).ravel() for i in rows]), sent_infos
+            self.spec_id, np.array([np.asarray(observations[i]).ravel() for i in rows]), sent_infos, sent_actions
         )
         self.requests += 1
         self.sent += len(rows)

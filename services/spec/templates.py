@@ -1,7 +1,8 @@
 """State -> sentence: a small declarative template format, validated up front.
 
-A template names quantities, each an arithmetic expression over the observation `obs` and the step's `info`
-(e.g. `atan2(obs[1], obs[0])`, `info["C_P"] ** 2`), optional binned labels over a quantity, and a format string:
+A template names quantities, each an arithmetic expression over the observation `obs`, the step's `info` and the
+`action` that reached the state (e.g. `atan2(obs[1], obs[0])`, `info["C_P"] ** 2`, `mean(action ** 2)`), optional
+binned labels over a quantity, and a format string:
 
     format: "{level} L2 = {l2:.2f}"
     quantities: {l2: 'info["observation_l2"]'}
@@ -9,7 +10,9 @@ A template names quantities, each an arithmetic expression over the observation 
       level: {of: l2, edges: [0.2, 0.3], names: ["Level A", "Level B", "Level C"]}
 
 Bin i holds edges[i-1] <= x < edges[i]; the first and last bins are open-ended. A NaN or infinite quantity is an
-error, never a sentence: a broken state must not earn a reward.
+error, never a sentence: a broken state must not earn a reward. The action is the one passed to the env's `step`
+(after SB3's clipping to a Box), as float64 numbers, flat (a Discrete action is `action[0]`); a state without one
+(a reset's) cannot be described by a template that reads it.
 
 Templates arrive over the network (the embedder's `POST /v1/specs`), so every part of one is bounded before anything
 is compiled (by `linguafluid.spec.expressions`, the sandboxed compiler) or evaluated (`LIMITS`): expression length
@@ -22,7 +25,6 @@ from __future__ import annotations
 
 import ast
 import bisect
-import functools
 import math
 import re
 import string
@@ -39,6 +41,7 @@ from linguafluid.spec.expressions import (  # the compiler; its errors and limit
     checked_expression,
     compile_expression,
     expression_function,
+    reads,
 )
 
 __all__ = ["COLUMNS_FROM", "LIMITS", "BinnedLabel", "StateTemplate", "TemplateError", "TemplateLimits"]
@@ -147,6 +150,11 @@ class StateTemplate:
         # Where every quantity reads obs only as obs[<int>], obs is read as a list of Python floats: a fifth faster
         # than numpy scalars (the service's batches arrive as lists), with the same float64 arithmetic.
         self._obs_as_list = all(read_only_by_constant_key(body, "obs", int) for body in bodies.values())
+        self._action_as_list = all(read_only_by_constant_key(body, "action", int) for body in bodies.values())
+        # whether a sentence depends on the step's info, and on its action, besides the observation (what the
+        # trainer and the wrappers send; they ask each step)
+        self.reads_info = any(reads(body, "info") for body in bodies.values())
+        self.reads_action = any(reads(body, "action") for body in bodies.values())
         self._columns = (
             ColumnTemplate(
                 format,
@@ -162,12 +170,6 @@ class StateTemplate:
     def from_config(cls, config: Mapping[str, Any]) -> StateTemplate:
         return cls(config["format"], config.get("quantities", {}), config.get("labels"))
 
-    @functools.cached_property
-    def reads_info(self) -> bool:
-        """Whether any quantity reads the step's `info` (else a sentence is a function of the observation alone);
-        parsed once: the trainer asks each step."""
-        return any("info" in _names(source) for source in self.sources.values())
-
     def _prepared(self, obs: Any) -> Any:
         """float64 whatever the observation's dtype: a float32 observation in the trainer and its JSON copy at the
         service go through the same arithmetic and give the same sentence."""
@@ -176,22 +178,31 @@ class StateTemplate:
         obs = np.asarray(obs, dtype=np.float64)
         return obs.tolist() if self._obs_as_list and obs.ndim == 1 else obs
 
-    def values(self, obs: np.ndarray, info: Mapping[str, Any]) -> dict[str, float]:
-        obs = self._prepared(obs)
+    def _prepared_action(self, action: Any) -> Any:
+        """The action as float64 numbers, flat, whatever its dtype and shape (None where it is not read)."""
+        if action is None or not self.reads_action:
+            return None
+        if self._action_as_list and type(action) is list:
+            return action
+        action = np.asarray(action, dtype=np.float64).ravel()
+        return action.tolist() if self._action_as_list else action
+
+    def values(self, obs: np.ndarray, info: Mapping[str, Any], action: Any = None) -> dict[str, float]:
+        obs, action = self._prepared(obs), self._prepared_action(action)
         try:
-            together = self._together(obs, info)
+            together = self._together(obs, info, action)
         except Exception:  # the per-quantity evaluators below say which quantity and why
             together = ()
         if len(together) == len(self.sources) and all(type(v) is float and math.isfinite(v) for v in together):
             return dict(zip(self.sources, together, strict=True))
-        values = {name: evaluate(obs, info) for name, evaluate in self.quantities.items()}
+        values = {name: evaluate(obs, info, action) for name, evaluate in self.quantities.items()}
         for name, value in values.items():
             if not math.isfinite(value):
                 raise TemplateError(f"quantity {name!r} is {value}: the state cannot be described")
         return values
 
-    def describe(self, obs: np.ndarray, info: Mapping[str, Any]) -> str:
-        values: dict[str, Any] = self.values(obs, info)
+    def describe(self, obs: np.ndarray, info: Mapping[str, Any], action: Any = None) -> str:
+        values: dict[str, Any] = self.values(obs, info, action)
         for name, label in self.labels.items():
             values[name] = label.label(values[label.of])
         try:
@@ -204,23 +215,27 @@ class StateTemplate:
         batch of COLUMNS_FROM states or more (below that, state by state is as fast). The sentences are the same."""
         return self._columns is not None and rows >= COLUMNS_FROM
 
-    def describe_many(self, observations: Any, infos: Sequence[Mapping[str, Any]] | None = None) -> list[str]:
-        """The sentence of each state of a batch (`infos`: one per state, or None for none), equal to `describe` of
-        each: by columns where the template allows it, else state by state. A state that cannot be described is a
-        TemplateError whose `row` names it."""
+    def describe_many(
+        self, observations: Any, infos: Sequence[Mapping[str, Any]] | None = None, actions: Any = None
+    ) -> list[str]:
+        """The sentence of each state of a batch (`infos`, `actions`: one per state, or None for none), equal to
+        `describe` of each: by columns where the template allows it, else state by state. A state that cannot be
+        described is a TemplateError whose `row` names it."""
         observations = np.asarray(observations, dtype=np.float64)
-        if self._columns is not None and self.by_columns(len(observations)):
-            sentences = self._columns.describe(observations, infos)
+        rows = len(observations)
+        if actions is not None and self.reads_action:
+            actions = np.asarray(actions, dtype=np.float64).reshape(rows, -1) if rows else None
+        else:
+            actions = None
+        if self._columns is not None and self.by_columns(rows):
+            sentences = self._columns.describe(observations, infos, actions)
             if sentences is not None:
                 return sentences
         sentences: list[str] = []
         for row, observation in enumerate(observations.tolist() if observations.ndim == 2 else observations):
             try:
-                sentences.append(self.describe(observation, infos[row] if infos is not None else {}))
+                action = actions[row] if actions is not None else None
+                sentences.append(self.describe(observation, infos[row] if infos is not None else {}, action))
             except TemplateError as error:
                 raise TemplateError(str(error), row=row) from None
         return sentences
-
-
-def _names(source: str) -> set[str]:
-    return {node.id for node in ast.walk(ast.parse(source, mode="eval")) if isinstance(node, ast.Name)}

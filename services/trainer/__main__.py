@@ -128,6 +128,7 @@ def _prompts(args: argparse.Namespace) -> None:
     from datetime import UTC, datetime
 
     from linguafluid.trainer.config import load_config
+    from linguafluid.trainer.envs import make_env
     from linguafluid.trainer.prompts import (
         ROLLOUT_POLICIES,
         box_samples,
@@ -138,6 +139,7 @@ def _prompts(args: argparse.Namespace) -> None:
         load_goals,
         load_templates,
         write_report,
+        zero_action,
     )
 
     config = load_config(args.config)
@@ -147,7 +149,9 @@ def _prompts(args: argparse.Namespace) -> None:
         models = [m.strip() for m in args.models.split(",")] if args.models else [config.embedder.model]
         specs = cross_candidates(config, models, load_goals(config, args.goals), load_templates(config, args.templates))
     box = config.sim_task.state_box
-    samples = box_samples(box, args.grid) if box is not None and args.grid > 1 else []
+    # the grid's states are taken as reached by the zero action (for a template that reads the action)
+    at_rest = zero_action(make_env(config).action_space) if box is not None and args.grid > 1 else None
+    samples = box_samples(box, args.grid, at_rest) if box is not None and args.grid > 1 else []
     # a task that is not ours has no box: held-random actions reach further, and show how its episodes end
     policies = (*ROLLOUT_POLICIES, "held") if config.sim_task.derived else ROLLOUT_POLICIES
     samples += collect_states(config, args.states, policies=policies, run=args.policy, seed=args.seed)
@@ -218,7 +222,9 @@ def parse_arguments(argv: list[str] | None = None) -> argparse.Namespace:
 
     def add_training_arguments(command: argparse.ArgumentParser, name: str) -> None:
         add_flags(command, name)  # TrainOptions' fields; then where the config comes from, if not --config
-        command.add_argument("--env-id", default=None, help="instead of --config: any Gymnasium id, with --spec")
+        command.add_argument(
+            "--env-id", default=None, help="instead of --config: any Gymnasium id, with --spec or --reward physical"
+        )
         command.add_argument(
             "--spec", default=None, help="with --env-id: a spec or config file, or a registered spec id (rs-...)"
         )
@@ -286,7 +292,7 @@ def parse_arguments(argv: list[str] | None = None) -> argparse.Namespace:
         action="append",
         default=[],
         metavar="NAME=EXPR[@TARGET]",
-        help="a quantity over obs/info in the template grammar, and the value it should reach (repeatable; "
+        help="a quantity over obs/info/action in the template grammar, and the value it should reach (repeatable; "
         "default: obs[i] of each observation component, at most 6)",
     )
     propose_cmd.add_argument("--import", dest="imports", action="append", default=[], metavar="MODULE")

@@ -156,7 +156,8 @@ class TaskConfig(_Strict):
         """Describe the task's rest state once, so a quantity that is not a scalar (`obs`) or overflows fails on
         load, not mid-training. Info keys the state box does not model read as 1.0 here."""
         box = self.sim_task.state_box
-        if box is not None and self.template is not None:
+        # a box's point has no action: a template that reads one is checked on its first step instead
+        if box is not None and self.template is not None and not self.template.build().reads_action:
             obs, info, _ = box.point(box.rest)
             try:
                 self.template.build().describe(obs, _AnyInfo(info))

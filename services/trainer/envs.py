@@ -52,6 +52,15 @@ class UnitActionVecEnv(VecEnvWrapper):
         return self.venv.step_wait()
 
 
+def env_actions(venv: VecEnv, actions: np.ndarray) -> np.ndarray:
+    """`actions` given to `venv` as its envs receive them: mapped by each `UnitActionVecEnv` below it."""
+    while isinstance(venv, VecEnvWrapper):
+        if isinstance(venv, UnitActionVecEnv):
+            actions = unit_to_box(actions, venv.env_space)
+        venv = venv.venv
+    return actions
+
+
 class UnitActionWrapper(gym.ActionWrapper):
     """The single-env form of `UnitActionVecEnv`, for evaluation rollouts."""
 

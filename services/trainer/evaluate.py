@@ -66,6 +66,11 @@ def episode_steps(env: gym.Env, act: Callable[[Any], Any], seed: int) -> Iterato
         done = terminated or truncated
 
 
+def env_action(env: gym.Env, action: Any) -> Any:
+    """An action as the policy gave it, in the env's own units (what a template's `action` reads)."""
+    return env.action(action) if isinstance(env, UnitActionWrapper) else action
+
+
 def rollout(
     model: PPO | NormalizedPolicy, env: gym.Env, seed: int, frame: Callable[[gym.Env], Any] | None = None
 ) -> RolloutTrace:
@@ -75,15 +80,15 @@ def rollout(
     for step in episode_steps(env, lambda obs: model.predict(obs, deterministic=True)[0], seed):
         trace.terminated = step.terminated
         trace.obs.append(step.obs)
-        action = env.action(step.action) if isinstance(env, UnitActionWrapper) else step.action
-        trace.action.append(np.asarray(action))
+        trace.action.append(np.asarray(env_action(env, step.action)))
         trace.physical.append(step.reward)
         trace.info.append(step.info)
     if frame is not None:
         try:
             trace.final_frame = frame(env)
-        except Exception as error:  # a picture is a nicety: an env that cannot draw (no pygame, no GL) has none
-            log.warning("no final frame: %s: %s", type(error).__name__, error)
+        except Exception as error:  # a picture is a nicety: an env that cannot draw (no render(), no GL) has none
+            reason = f"{type(error).__name__}: {error}" if str(error) else type(error).__name__
+            log.info("no frame for this env (%s): the plots show none", reason)
     return trace
 
 
@@ -110,7 +115,7 @@ def baseline_returns(env: gym.Env, seed_base: int, episodes: int) -> dict[str, f
 def semantic_rewards(trace: RolloutTrace, scorer: SpecScorer) -> tuple[np.ndarray, list[str]]:
     """The spec's reward of each step of a rollout's trace, and the sentence of each post-step state (a
     gymnasium env's observation after the last step is the terminal state itself)."""
-    return scorer.score(trace.obs, trace.info)
+    return scorer.score(trace.obs, trace.info, actions=trace.action)
 
 
 def evaluate(

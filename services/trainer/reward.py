@@ -17,6 +17,7 @@ from linguafluid.client import RewardClient
 from linguafluid.settings import TrainerSettings
 from linguafluid.spec.scorer import SpecLike, SpecScorer, numeric_info, reached_state
 from linguafluid.trainer.config import EmbedderClientConfig
+from linguafluid.trainer.envs import env_actions
 from stable_baselines3.common.buffers import RolloutBuffer
 from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
 
@@ -63,7 +64,8 @@ class SemanticRewardVecEnv(VecEnvWrapper):
         self.deferred = deferred
         self.chunk = max(chunk, self.num_envs)
         self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="reward") if deferred else None
-        self._queued: list[tuple[np.ndarray, dict[str, Any], str]] = []
+        self._queued: list[tuple[np.ndarray, dict[str, Any], str, np.ndarray | None]] = []
+        self._actions: np.ndarray | None = None  # this step's, in the envs' units, where the template reads them
         self._pending: list[Future[tuple[np.ndarray, list[str]]]] = []
         self._steps = 0
         # env 0's latest steps as (sentence, physical reward) until their semantic rewards are known, then in
@@ -74,13 +76,19 @@ class SemanticRewardVecEnv(VecEnvWrapper):
     def reset(self) -> Any:
         return self.venv.reset()
 
+    def step_async(self, actions: np.ndarray) -> None:
+        if self.scorer.template.reads_action:
+            self._actions = np.asarray(env_actions(self.venv, actions)).reshape(self.num_envs, -1)
+        self.venv.step_async(actions)
+
     def step_wait(self) -> Any:
         observations, physical, dones, infos = self.venv.step_wait()
         states = [
             reached_state(observations[i], bool(dones[i]), info.get("terminal_observation"))
             for i, info in enumerate(infos)
         ]
-        descriptions = self.scorer.describe(states, infos)
+        actions = self._actions if self.scorer.template.reads_action else None
+        descriptions = self.scorer.describe(states, infos, actions)
         # what the service reads of each info, taken now: the infos gain this wrapper's keys below
         sent = [numeric_info(info) for info in infos] if self.scorer.template.reads_info else [{} for _ in infos]
         for info, reward, description in zip(infos, physical, descriptions, strict=True):
@@ -89,12 +97,13 @@ class SemanticRewardVecEnv(VecEnvWrapper):
             info["semantic_reward"] = None
         if self._pool is not None:
             self._recent.append((descriptions[0], float(physical[0])))
-            self._queued.extend(zip(states, sent, descriptions, strict=True))
+            per_env = list(actions) if actions is not None else [None] * len(states)
+            self._queued.extend(zip(states, sent, descriptions, per_env, strict=True))
             self._steps += 1
             if len(self._queued) >= self.chunk:
                 self._submit()
             return observations, np.zeros_like(physical), dones, infos
-        semantic, _ = self.scorer.score(states, sent, descriptions)
+        semantic, _ = self.scorer.score(states, sent, descriptions, actions)
         for info, reward in zip(infos, semantic, strict=True):
             info["semantic_reward"] = float(reward)
         self._samples.append((descriptions[0], float(semantic[0]), float(physical[0])))
@@ -103,8 +112,10 @@ class SemanticRewardVecEnv(VecEnvWrapper):
     def _submit(self) -> None:
         assert self._pool is not None
         queued, self._queued = self._queued, []
-        states, infos, descriptions = (list(column) for column in zip(*queued, strict=True))
-        self._pending.append(self._pool.submit(self.scorer.score, states, infos, descriptions))
+        states, infos, descriptions, actions = (list(column) for column in zip(*queued, strict=True))
+        if not self.scorer.template.reads_action:
+            actions = None
+        self._pending.append(self._pool.submit(self.scorer.score, states, infos, descriptions, actions))
 
     def drain(self) -> np.ndarray:
         """(steps, n_envs) semantic rewards of every step since the last drain, in order (waits for them)."""

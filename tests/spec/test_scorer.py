@@ -30,21 +30,26 @@ class LengthService:
     def __init__(self, garble: bool = False) -> None:
         self.batches: list[int] = []
         self.infos_sent: list[list[dict]] = []
+        self.actions_sent: list[object] = []
         self.garble = garble
+        self.spec_registered = SPEC
 
     def registered(self, spec: RewardSpec) -> Scored:
         record = type("Record", (), {})()
         record.id, record.spec = spec.id, spec
+        self.spec_registered = spec
         return record
 
     def spec(self, spec_id: str) -> RewardSpec:
         assert spec_id == SPEC.id
         return SPEC
 
-    def score(self, spec_id: str, observations: list, infos: list | None) -> Scored:
+    def score(self, spec_id: str, observations: list, infos: list | None, actions: object = None) -> Scored:
         self.batches.append(len(observations))
         self.infos_sent.append(list(infos or []))
-        sentences = SPEC.template.build().describe_many(np.asarray(observations), infos or [{}] * len(observations))
+        self.actions_sent.append(actions)
+        template = self.spec_registered.template.build()
+        sentences = template.describe_many(np.asarray(observations), infos or [{}] * len(observations), actions)
         if self.garble:
             sentences = [s.upper() for s in sentences]
         return Scored(np.array([float(len(s)) for s in sentences]), sentences)
@@ -93,3 +98,19 @@ def test_the_state_a_step_reached_is_the_last_observation_where_the_step_ended_t
     )
     assert reached_state(first_of_next, False, last)[0] == 0.0  # a step that ended nothing reached its observation
     assert reached_state(first_of_next, True, None)[0] == 0.0  # nothing kept: the observation is the state
+
+
+def test_the_actions_go_to_the_service_only_where_the_template_reads_them() -> None:
+    effort = RewardSpec.model_validate(
+        {"goal": "Calm", "template": {"format": "effort {e:.2f}", "quantities": {"e": "mean(action ** 2)"}}}
+    )
+    service = LengthService()
+    scorer = SpecScorer(effort, service)
+    observations, actions = np.zeros((3, 2)), np.array([[0.5, 0.5], [1.0, 0.0], [0.5, 0.5]], np.float32)
+    rewards, sentences = scorer.score(observations, [{}] * 3, actions=actions)
+    assert sentences == ["effort 0.25", "effort 0.50", "effort 0.25"]
+    assert rewards.tolist() == [11.0, 11.0, 11.0]  # the stand-in's reward: the sentence's length
+    np.testing.assert_array_equal(service.actions_sent[0], [[0.5, 0.5], [1.0, 0.0]])  # one per new sentence
+    plain = LengthService()
+    SpecScorer(SPEC, plain).score(observations, [{"drag": 1.0}] * 3, actions=actions)
+    assert plain.actions_sent == [None]

@@ -160,4 +160,5 @@ def test_train_takes_an_env_id_and_a_spec_without_a_config(
     assert json.loads((run / "run.json").read_text())["spec_id"] == saved.reward_spec().id
     with pytest.raises(SystemExit) as stopped:
         main(["train", "--env-id", "CartPole-v1", *arguments])
-    assert stopped.value.code == 2 and "--env-id and --spec go together" in capsys.readouterr().err
+    error = capsys.readouterr().err
+    assert stopped.value.code == 2 and "--env-id needs --spec SPEC (the semantic reward), or --reward physical" in error

@@ -28,7 +28,7 @@ async def propose(
 ) -> Response:
     state = get_state(request)
     runtime = get_runtime(state, body.model)
-    observations, infos = checked_states(state.settings, body)
+    observations, infos, actions = checked_states(state.settings, body)
     rows = len(observations)
     physical = checked_physical_rewards(body.physical_rewards, rows)
     terminal = checked_terminal(body.terminal, rows)
@@ -43,6 +43,7 @@ async def propose(
             observations,
             infos,
             physical,
+            actions=actions,
             model=runtime.name,
             termination=body.termination,
             terminal=terminal,

@@ -3,7 +3,7 @@
 POST /v1/specs                 register {goal, template, transform, model}: 201 {id, spec}, or 200 if known
 GET  /v1/specs                 every registered spec
 GET  /v1/specs/{id}            one spec
-POST /v1/specs/{id}/rewards    {observations, infos?} -> {rewards, sentences, model, precision}
+POST /v1/specs/{id}/rewards    {observations, infos?, actions?} -> {rewards, sentences, model, precision}
 POST /v1/specs/{id}/check      sample states + physical rewards -> tau, rho, the lab's checks, a verdict
 POST /v1/proposals             quantities, sample states + physical rewards -> ranked candidate specs (proposals.py)
 """
@@ -111,8 +111,9 @@ async def _scored(
 ) -> tuple[ModelRuntime, np.ndarray, list[str]]:
     """A spec route's body scored by the core, for `client`."""
     runtime = get_runtime(state, entry.spec.model)
-    observations, infos = checked_states(state.settings, body)
-    rewards, sentences = await score_states(runtime, state.settings, entry, observations, infos, client)
+    rewards, sentences = await score_states(
+        runtime, state.settings, entry, checked_states(state.settings, body), client
+    )
     return runtime, rewards, sentences
 
 

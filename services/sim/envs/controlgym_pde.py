@@ -22,6 +22,7 @@ one thread in the process that makes one: its matrices are small, and two thread
 
 from __future__ import annotations
 
+import math
 import warnings
 from types import ModuleType
 from typing import Any
@@ -131,10 +132,12 @@ class ControlgymPDEEnv(gym.Env[np.ndarray, np.ndarray]):
         blown_up = not np.isfinite(observation).all()
         if blown_up:
             observation = np.nan_to_num(observation, nan=0.0)  # +-inf become float32's extremes
-        terminated = bool(out_of_range) or blown_up or not np.isfinite(reward)
+        reward = float(reward)
+        terminated = bool(out_of_range) or blown_up or not math.isfinite(reward)
         truncated = not terminated and self.pde.step_count >= self.pde.n_steps
-        # within float32's range, as the trainers' buffers hold it (beyond, it became -inf and NaN in VecNormalize)
-        reward = float(np.clip(np.nan_to_num(reward, nan=-FLOAT32_MAX), -FLOAT32_MAX, FLOAT32_MAX))
+        # within float32's range, as the trainers' buffers hold it (beyond, it became -inf and NaN in VecNormalize);
+        # in plain floats: numpy's nan_to_num and clip on one number cost 14 us, a tenth of a small env's step
+        reward = min(max(-FLOAT32_MAX if math.isnan(reward) else reward, -FLOAT32_MAX), FLOAT32_MAX)
         return observation, reward, terminated, truncated, self._info(applied)
 
     def _observe(self) -> np.ndarray:

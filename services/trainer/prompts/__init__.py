@@ -37,7 +37,13 @@ from linguafluid.trainer.prompts.candidates import (
 )
 from linguafluid.trainer.prompts.lab import LAB_TIMEOUT_S, evaluate_candidates, judge
 from linguafluid.trainer.prompts.report import report_markdown, write_report
-from linguafluid.trainer.prompts.sampling import ROLLOUT_POLICIES, StateSample, box_samples, collect_states
+from linguafluid.trainer.prompts.sampling import (
+    ROLLOUT_POLICIES,
+    StateSample,
+    box_samples,
+    collect_states,
+    zero_action,
+)
 
 __all__ = [
     "LAB_TIMEOUT_S",
@@ -60,4 +66,5 @@ __all__ = [
     "load_templates",
     "report_markdown",
     "write_report",
+    "zero_action",
 ]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from linguafluid.sim.state_boxes import StateBox
@@ -138,12 +139,14 @@ def tau_of(physical: np.ndarray, semantic: np.ndarray) -> float:
     return rank_correlations(semantic, physical)[0] if len(physical) >= 2 else math.nan
 
 
-def coordinate_profiles(box: StateBox, scorer: SpecScorer, points: int = 61) -> list[Profile]:
-    """The reward along each coordinate of the box through its goal, the others held at the goal's values."""
+def coordinate_profiles(box: StateBox, scorer: SpecScorer, action: Any = None, points: int = 61) -> list[Profile]:
+    """The reward along each coordinate of the box through its goal, the others held at the goal's values
+    (`action`: what each state is taken to be reached by, where the template reads it)."""
     profiles = []
     for name, (low, high) in box.ranges.items():
         values = np.linspace(low, high, points)
         states = [box.point({**box.goal, name: float(v)}) for v in values]
-        rewards, _ = scorer.score([obs for obs, _, _ in states], [info for _, info, _ in states])
+        actions = [action] * len(states) if action is not None else None
+        rewards, _ = scorer.score([obs for obs, _, _ in states], [info for _, info, _ in states], actions=actions)
         profiles.append(Profile(name, values.tolist(), rewards.tolist()))
     return profiles

@@ -46,14 +46,20 @@ def evaluate_candidates(
         client = client_from_config(config.embedder.model_copy(update={"timeout_s": timeout}), url=embedder_url)
         try:
             scorer = SpecScorer(spec.reward_spec(), client)
-            semantic, descriptions = scorer.score([s.obs for s in samples], [s.info for s in samples])
+            semantic, descriptions = scorer.score(
+                [s.obs for s in samples], [s.info for s in samples], actions=[s.action for s in samples]
+            )
             analysis = analyse(physical, semantic, flat_fraction=flat_fraction)
             analysis.distinct_sentences = len(set(descriptions))
-            sentences = set(scorer.describe([s.obs for s in counted], [s.info for s in counted])) if counted else set()
+            sentences = (
+                set(scorer.describe([s.obs for s in counted], [s.info for s in counted], [s.action for s in counted]))
+                if counted
+                else set()
+            )
             attractor, profiles = None, []
             if box is not None and grid:
                 attractor = attractor_check(box, grid, semantic[is_grid])
-                profiles = coordinate_profiles(box, scorer)
+                profiles = coordinate_profiles(box, scorer, grid[0].action)
             candidate = Candidate(
                 spec=spec,
                 served_model=scorer.spec.model or spec.model or "default",

@@ -3,7 +3,7 @@ ranked (`linguafluid.spec.proposals`), the winner written as a config ready for 
 
 The states come from seeded rollouts of a random and a held-random policy (`sampling.rollout_states`): all of
 them tell how the env terminates (`judging.termination_of`), an even subsample of them (every terminal state
-kept) is what the candidates are judged on. The proxy reward is the env's own, or an expression over obs/info;
+kept) is what the candidates are judged on. The proxy reward is the env's own, or an expression over obs/info/action;
 where the env's own is constant before termination (Acrobot's -1 a step, CartPole's +1) it ranks nothing, and the
 quantities' distance to their targets stands in for it (`target_distance`), said in the report.
 """
@@ -76,7 +76,7 @@ def proxy_rewards(
     if expression is not None:
         try:
             template = StateTemplate("{proxy}", {"proxy": expression})
-            values = [template.values(s.obs, s.info)["proxy"] for s in samples]
+            values = [template.values(s.obs, s.info, s.action)["proxy"] for s in samples]
         except TemplateError as error:
             raise ConfigError(f"--proxy: {error}") from None
         return np.array(values, dtype=np.float64), f"the expression {expression}"
@@ -93,7 +93,7 @@ def proxy_rewards(
 
 def target_distance(samples: list[StateSample], quantities: list[Quantity]) -> np.ndarray:
     """-sum_i |q_i - target_i| / std(q_i) over the samples: 0 at the targets, lower the farther."""
-    values = quantity_values(quantities, _observations(samples), [_numeric(s.info) for s in samples])
+    values = quantity_values(quantities, _observations(samples), [_numeric(s.info) for s in samples], _actions(samples))
     targets = np.array([q.target for q in quantities], dtype=np.float64)
     spread = np.where(values.std(axis=0) > 0, values.std(axis=0), 1.0)
     return -np.sum(np.abs(values - targets) / spread, axis=1)
@@ -114,7 +114,7 @@ def check_quantities_on_one_step(
     rolled out: a malformed expression, an unknown info key or a vector where a number belongs is one line now."""
     probe = rollout_states(make, 1, policies=("random",), seed=seed)[:1]
     try:
-        quantity_values(quantities, _observations(probe), [_numeric(s.info) for s in probe])
+        quantity_values(quantities, _observations(probe), [_numeric(s.info) for s in probe], _actions(probe))
     except (ProposalError, TemplateError) as error:
         raise ConfigError(
             f"{error} (on the state after one step; docs/own-task.md#quantities has the grammar)"
@@ -160,6 +160,7 @@ def propose(
     judged = sampled_for_judging(samples, states)
     observations = _observations(judged)
     infos = [_numeric(s.info) for s in judged]
+    actions = _actions(judged)
     quantities = quantities or observation_quantities(observations.shape[1])
     try:
         physical, proxy_name = proxy_rewards(judged, proxy, quantities)
@@ -171,6 +172,7 @@ def propose(
         observations,
         infos,
         physical,
+        actions=actions,
         model=model,
         termination=kind,
         terminal=np.array([s.terminated for s in judged]),
@@ -178,7 +180,7 @@ def propose(
     embedded: set[str] = set()
     rewards = []
     for candidate in proposals.candidates:  # each candidate registered and scored: one request, its distinct states
-        scored, _ = SpecScorer(candidate.spec, client).score(observations, infos, candidate.descriptions)
+        scored, _ = SpecScorer(candidate.spec, client).score(observations, infos, candidate.descriptions, actions)
         rewards.append(scored)
         embedded.update(candidate.sentences)
     ranked = rank(proposals, rewards)
@@ -198,6 +200,11 @@ def propose(
 
 def _observations(samples: list[StateSample]) -> np.ndarray:
     return np.array([np.asarray(s.obs, dtype=np.float64).ravel() for s in samples])
+
+
+def _actions(samples: list[StateSample]) -> np.ndarray:
+    """The action that reached each sample, in the env's units, flat (a Discrete action as [a])."""
+    return np.array([np.asarray(s.action, dtype=np.float64).ravel() for s in samples])
 
 
 def _numeric(info: dict[str, Any]) -> dict[str, Any]:

@@ -15,7 +15,7 @@ import numpy as np
 from linguafluid.sim.state_boxes import StateBox
 from linguafluid.trainer.config import TaskConfig
 from linguafluid.trainer.envs import make_env
-from linguafluid.trainer.evaluate import episode_steps, load_policy
+from linguafluid.trainer.evaluate import env_action, episode_steps, load_policy
 from tqdm import tqdm
 
 ROLLOUT_POLICIES = ("random", "zero")
@@ -32,11 +32,13 @@ class StateSample:
     policy: str  # "grid", "random", "zero", "held", "trained"
     point: dict[str, float] | None = None  # the state box coordinates, for grid states
     terminated: bool = False  # this step ended its episode before the time limit
+    action: Any = None  # the action that reached the state, in the env's units (the zero action for grid states)
 
 
-def box_samples(box: StateBox, per_axis: int) -> list[StateSample]:
+def box_samples(box: StateBox, per_axis: int, action: Any = None) -> list[StateSample]:
     """A regular grid of `per_axis` points per coordinate over the box (41 x 41 for the pendulum by default),
-    then the rest state and the goal, in that order (the attractor check reads them there)."""
+    then the rest state and the goal, in that order (the attractor check reads them there); `action`: what each
+    is taken to be reached by, for a template that reads it (the zero action: `zero_action`)."""
     axes = {name: np.linspace(low, high, per_axis) for name, (low, high) in box.ranges.items()}
     points = [
         {name: float(v) for name, v in zip(axes, values, strict=True)} for values in itertools.product(*axes.values())
@@ -44,7 +46,7 @@ def box_samples(box: StateBox, per_axis: int) -> list[StateSample]:
     samples = []
     for point in [*points, dict(box.rest), dict(box.goal)]:
         obs, info, physical = box.point(point)
-        samples.append(StateSample(obs, info, physical, "grid", point))
+        samples.append(StateSample(obs, info, physical, "grid", point, action=action))
     return samples
 
 
@@ -87,7 +89,7 @@ def rollout_states(
 
     actors: dict[str, Callable[[Any], Any]] = {
         "random": lambda obs: space.sample(),
-        "zero": lambda obs: _zero_action(space),
+        "zero": lambda obs: zero_action(space),
         "held": held_random,
     }
     unknown = set(policies) - set(actors)
@@ -108,7 +110,10 @@ def rollout_states(
             while collected < per_policy:
                 held["left"] = 0
                 for step in episode_steps(env, actors[policy], seed + episode):
-                    samples.append(StateSample(step.obs, step.info, step.reward, policy, terminated=step.terminated))
+                    action = env_action(env, step.action)
+                    samples.append(
+                        StateSample(step.obs, step.info, step.reward, policy, terminated=step.terminated, action=action)
+                    )
                     collected += 1
                     bar.update()
                     if collected >= per_policy:
@@ -120,7 +125,7 @@ def rollout_states(
     return samples
 
 
-def _zero_action(space: gym.Space) -> Any:
+def zero_action(space: gym.Space) -> Any:
     """The action that does nothing where there is one: zeros of a Box; a discrete space's first action."""
     if isinstance(space, gym.spaces.Box):
         return np.zeros(space.shape, dtype=space.dtype)
