@@ -106,10 +106,12 @@ services:
     healthcheck: {<<: *sim-health, test: ["CMD", "python", "-m", "linguafluid.sim.health", "--task", "cylinder"]}
     profiles: [cylinder]
 
-  # Any registered Gymnasium id, LF_ENV_ID (its task is named after it): the worker of a config that is not ours.
+  # Any registered Gymnasium id, LF_ENV_ID (its task is named after it): the worker of a config that is not ours;
+  # LF_ENV_IMPORT: the module that registers it, where one must be imported (it must be installed in the image).
   sim-gym:
     <<: *sim
-    command: ["python", "-m", "linguafluid.sim", "--env-id", "${LF_ENV_ID:-CartPole-v1}", "--envs", "1"]
+    command: ["python", "-m", "linguafluid.sim", "--env-id", "${LF_ENV_ID:-CartPole-v1}",
+              "--import", "${LF_ENV_IMPORT:-linguafluid}", "--envs", "1"]
     healthcheck:
       <<: *sim-health
       test: ["CMD", "python", "-m", "linguafluid.sim.health", "--env-id", "${LF_ENV_ID:-CartPole-v1}"]

@@ -94,7 +94,7 @@ def up(argv: list[str]) -> None:
 
 def _config_profile(parser: argparse.ArgumentParser, path: Path) -> list[str]:
     """Point docker-compose.yml's trainer at a config (${LF_CONFIG_DIR}/${LF_TASK}.yaml) and its env's worker at the
-    config's env (LF_ENV_ID, for the generic sim-gym); the profile of the worker that serves it."""
+    config's env (LF_ENV_ID and LF_ENV_IMPORT, for the generic sim-gym); the profile of the worker that serves it."""
     from linguafluid.trainer.config import ConfigError, load_config
 
     try:
@@ -104,8 +104,12 @@ def _config_profile(parser: argparse.ArgumentParser, path: Path) -> list[str]:
     os.environ["LF_CONFIG_DIR"] = str(path.resolve().parent)
     os.environ["LF_TASK"] = path.stem
     os.environ["LF_ENV_ID"] = config.env.id
-    if config.env.imports:
-        parser.error("a config with env.imports runs natively only (linguafluid sim --import MODULE, then train)")
+    if len(config.env.imports) > 1:
+        parser.error(
+            f"env.imports names {len(config.env.imports)} modules; the stack's worker imports one (LF_ENV_IMPORT): "
+            "name the one that registers the env, or run natively (linguafluid sim --import MODULE ..., then train)"
+        )
+    os.environ["LF_ENV_IMPORT"] = config.env.imports[0] if config.env.imports else "linguafluid"
     profile = config.sim_task.compose_profile
     return [profile] if profile else []
 

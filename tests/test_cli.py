@@ -117,7 +117,7 @@ def test_up_config_trains_any_gymnasium_id_on_the_generic_worker(
         "env: {id: CartPole-v1}\n"
     )
     monkeypatch.setattr(linguafluid.stack, "Stack", RecordingStack)
-    for variable in ("LF_TASK", "LF_CONFIG_DIR", "LF_ENV_ID"):
+    for variable in ("LF_TASK", "LF_CONFIG_DIR", "LF_ENV_ID", "LF_ENV_IMPORT"):
         monkeypatch.setenv(variable, "unset")  # recorded, so the values `up` sets are undone after the test
     monkeypatch.setenv("LF_CREDENTIALS_DIR", str(tmp_path / "credentials"))
     with pytest.raises(SystemExit) as stopped:
@@ -127,3 +127,4 @@ def test_up_config_trains_any_gymnasium_id_on_the_generic_worker(
     assert str(config.resolve()) in services["trainer"].command
     worker = services["sim-gym"].command
     assert worker[worker.index("--env-id") + 1] == "CartPole-v1"
+    assert worker[worker.index("--import") + 1] == "linguafluid"  # nothing to import: the package itself

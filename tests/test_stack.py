@@ -122,6 +122,30 @@ def test_native_stack_trains_and_evaluates(tmp_path: Path) -> None:
     assert "for comparison, physical-reward PPO on pendulum, in docs/results (3 seeds" in result.stdout
 
 
+def test_up_trains_a_registration_of_the_users_own_with_a_template_that_reads_the_action(tmp_path: Path) -> None:
+    """A class entry point without render(), registered by a module the worker and the trainer import
+    (env.imports, LF_ENV_IMPORT), over the locked bus; its template reads the action."""
+    config = tmp_path / "drift.yaml"
+    config.write_text(
+        "goal: The point is at the origin and the push is gentle\n"
+        "template:\n"
+        "  format: 'The point is {x:.1f} from the origin and the push is {push:.1f}'\n"
+        "  quantities: {x: 'abs(obs[0])', push: 'abs(action[0])'}\n"
+        "env: {id: Toy/ClassEntry-v0, imports: [tests.sim.toy_envs], n_envs: 1}\n"
+    )
+    env = stack_env(tmp_path, LF_TIMESTEPS="256", LF_EVAL_EPISODES="2")
+    command = [sys.executable, "-m", "linguafluid.cli", "up", "--config", str(config), "--exit-code-from", "trainer"]
+    result = subprocess.run(command, cwd=ROOT, env=env, capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-2000:]
+    (run,) = (tmp_path / "runs").iterdir()
+    evaluation = json.loads((run / "eval.json").read_text())
+    assert evaluation["reward"] == "semantic" and evaluation["episodes"] == 2
+    assert set(evaluation["baselines"]) == {"zero", "random"}
+    assert not json.loads((run / "run.json").read_text())["local"]  # trained on the Zenoh worker
+    assert "\nsim-gym" in result.stdout and "no frame for this env" in result.stdout
+    assert "Traceback" not in result.stdout + result.stderr
+
+
 def test_the_native_stack_is_locked(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """`linguafluid up`'s embedder answers 401 without the key it wrote and 200 with it; its router refuses a
     session without a password and admits the trainer role's; its dashboard asks for its own key."""
