@@ -1,5 +1,5 @@
 """Any registration works: a class or a function as `entry_point`, an env without `render()`, an env whose `reset`
-takes no `options`; through a task record, a real worker process, its frames and the trainer's evaluation."""
+takes no `options`; through a task record, a real worker process, its frames and `prompts propose`."""
 
 from __future__ import annotations
 
@@ -64,3 +64,18 @@ def test_a_worker_serves_an_env_without_render_and_says_so_in_one_line() -> None
         log = procs[0].process.communicate(timeout=20)[1].decode()
     assert frames and frames[0].image == b"" and frames[0].worker == "t0"  # a frame without a picture: none to draw
     assert log.count("no frame for this env") == 1 and "Traceback" not in log, log
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_propose_writes_judged_candidates_for_each_registration(env_id: str, embedder_url: str) -> None:
+    """`prompts propose` on each toy registration, with a quantity that reads the action."""
+    from linguafluid.client import RewardClient
+    from linguafluid.spec.quantities import parse_quantity
+    from linguafluid.trainer.prompts.propose import propose
+
+    quantities = [parse_quantity("distance=abs(obs[0])@0"), parse_quantity("push=abs(action[0])@0")]
+    with RewardClient(embedder_url, timeout_s=120) as client:
+        goal = "The point rests at the origin"
+        run = propose(env_id, goal, quantities, client=client, imports=IMPORT[1:], rollout_steps=400, states=120)
+    assert len(run.ranked) == 39 and run.ranked[0].judgement is not None
+    assert any("push" in sentence for sentence in run.ranked[0].sentences)
