@@ -2,11 +2,13 @@
 where it has one (its linear envs), and physical-reward PPO (SB3, the paper's settings, with RL-Zoo's
 VecNormalize of observations and rewards: controlgym's rewards are tens a step), each on the same unseen seeds.
 
-One process per (id, seed); each writes docs/results/controlgym-baselines/<Name>__seed<k>/{result.json, model.zip,
-vecnormalize.pkl}; `--table` gathers them into table.md. Returns are the env's own (controlgym's reward).
+One process per (id, seed); each writes <out>/<Name>__seed<k>/{result.json, model.zip, vecnormalize.pkl} (out:
+docs/results/controlgym-baselines, or --out); `--table` gathers them into <out>/table.md. Returns are the env's own
+(controlgym's reward).
 
     python -m studies.controlgym_baselines --ids Burgers,Wave --seeds 0 1 --timesteps 40000 --processes 2
-    python -m studies.controlgym_baselines --table
+    python -m studies.controlgym_baselines --timesteps 100000 --out docs/results/controlgym-baselines/100k
+    python -m studies.controlgym_baselines --table [--out DIR]
 """
 
 from __future__ import annotations
@@ -47,7 +49,7 @@ def lqr_policy(env: Any) -> Any:
     return lambda obs: np.clip(controller.select_action(env.unwrapped.state), low, high).astype(np.float32)
 
 
-def run_case(name: str, seed: int, timesteps: int) -> dict[str, Any]:
+def run_case(name: str, seed: int, timesteps: int, out: Path = OUT) -> dict[str, Any]:
     import gymnasium as gym
     import linguafluid  # noqa: F401  (registers the ids)
     import torch
@@ -75,7 +77,7 @@ def run_case(name: str, seed: int, timesteps: int) -> dict[str, Any]:
     result["train_s"] = time.perf_counter() - started
     result["timesteps"] = timesteps
     venv.training = False
-    out = OUT / f"{name}__seed{seed}"
+    out = out / f"{name}__seed{seed}"
     out.mkdir(parents=True, exist_ok=True)
     model.save(out / "model.zip")
     venv.save(out / "vecnormalize.pkl")
@@ -101,13 +103,13 @@ def _cell(values: list[list[float]] | None) -> str:
     return f"{np.mean(means):.1f}{spread}"
 
 
-def table() -> str:
+def table(out: Path = OUT) -> str:
     rows = [
         "| id | physical PPO | zero action | random action | LQR (controlgym's) | seeds | steps | train s/seed |",
         "|---|---|---|---|---|---|---|---|",
     ]
     results: dict[str, list[dict[str, Any]]] = {}
-    for path in sorted(OUT.glob("*/result.json")):
+    for path in sorted(out.glob("*/result.json")):
         record = json.loads(path.read_text())
         results.setdefault(record["env_id"], []).append(record)
     for env_id, runs in sorted(results.items()):
@@ -117,7 +119,7 @@ def table() -> str:
             f"| {len(runs)} | {runs[0]['timesteps']:,} | {np.mean([r['train_s'] for r in runs]):.0f} |"
         )
     text = "\n".join(rows) + "\n"
-    (OUT / "table.md").write_text(text)
+    (out / "table.md").write_text(text)
     return text
 
 
@@ -129,14 +131,15 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1])
     parser.add_argument("--timesteps", type=int, default=40_000)
     parser.add_argument("--processes", type=int, default=2)
+    parser.add_argument("--out", type=Path, default=OUT, help="the results' folder (default: %(default)s)")
     parser.add_argument("--table", action="store_true", help="only gather the results into table.md")
     args = parser.parse_args()
     if not args.table:
         cases = [(name, seed) for name in args.ids.split(",") for seed in args.seeds]
         with ProcessPoolExecutor(args.processes) as pool:
-            for future in [pool.submit(run_case, name, seed, args.timesteps) for name, seed in cases]:
+            for future in [pool.submit(run_case, name, seed, args.timesteps, args.out) for name, seed in cases]:
                 future.result()
-    print(table())
+    print(table(args.out))
 
 
 if __name__ == "__main__":
