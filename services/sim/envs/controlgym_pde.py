@@ -47,7 +47,7 @@ PDE_ENVS: dict[str, str] = {
 
 # 64 grid points (controlgym: 128-256) and at most 10 integration steps per control step (controlgym: 10-1,000),
 # chosen by studies/controlgym_sizes.py: the energy trajectory under zero and random actions against controlgym's
-# own sizes over 60 steps (docs/controlgym.md).
+# own sizes over 60 steps (docs/simulation.md#controlgym).
 DEFAULT_SIZES: dict[str, dict[str, Any]] = {
     "AllenCahn": {"n_state": 64, "integration_time": 0.01},
     "Burgers": {"n_state": 64, "integration_time": 0.01},
