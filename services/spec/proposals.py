@@ -46,6 +46,7 @@ from linguafluid.spec.judging import SampleJudgement, judge_samples, suggested_s
 
 # named quantities and their ladders of words (these names stay importable from here too)
 from linguafluid.spec.quantities import (
+    FIELD_CHARS,
     ProposalError,
     Quantity,
     correlation_sign,
@@ -166,7 +167,7 @@ def build_candidates(
     if len(quantities) > MAX_QUANTITIES:
         raise ProposalError(f"{len(quantities)} quantities, at most {MAX_QUANTITIES}")
     if len({q.field for q in quantities}) != len(quantities):
-        raise ProposalError("quantity names must differ")
+        raise ProposalError(f"quantity names must differ (in their first {FIELD_CHARS} characters)")
     observations = np.asarray(observations, dtype=np.float64)
     infos = list(infos) if infos is not None else [{} for _ in range(len(observations))]
     physical = np.asarray(physical, dtype=np.float64)

@@ -11,7 +11,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from linguafluid.spec.templates import StateTemplate, TemplateError
+from linguafluid.spec.templates import LIMITS, StateTemplate, TemplateError
 
 MAX_OBSERVATION_QUANTITIES = 6  # obs[i] quantities proposed where none are named
 FAR_QUANTILE = 0.95  # the distance to a target that counts as far: robust to a few outlying samples
@@ -35,6 +35,8 @@ LEVEL_WORDS = {
     7: ("extremely low", "very low", "low", "moderate", "high", "very high", "extremely high"),
 }
 _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]{0,63}$")
+# a field's name and the longest suffix a proposal puts on it ("_words_value") within a template's key limit
+FIELD_CHARS = LIMITS.key_chars - len("_words_value")
 
 
 class ProposalError(ValueError):
@@ -51,8 +53,9 @@ class Quantity:
 
     @property
     def field(self) -> str:
-        """Its name as a template's field: `obs[2]` -> `obs_2`."""
-        return re.sub(r"\W", "_", self.name).strip("_")
+        """Its name as a template's field: `obs[2]` -> `obs_2`; its first FIELD_CHARS characters, so that the
+        fields a proposal names after it (`<field>_words_value`) fit a template's key limit."""
+        return re.sub(r"\W", "_", self.name).strip("_")[:FIELD_CHARS]
 
     @property
     def words(self) -> str:

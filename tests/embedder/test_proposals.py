@@ -79,3 +79,19 @@ def test_a_body_that_is_not_json_or_too_large_is_refused(embedder_url: str) -> N
     answer = httpx.post(f"{embedder_url}/v1/proposals", json=rows, timeout=30)
     assert answer.status_code == 413 and "limit 1024" in answer.json()["error"]["message"]
     assert httpx.get(f"{embedder_url}/health", timeout=5).status_code == 200  # and it kept serving
+
+
+def test_every_name_length_the_schema_admits_gets_proposals_not_a_5xx(embedder_url: str, cartpole: dict) -> None:
+    """The request admits names of 1-64 characters; the fields named after them (`<name>_words_value`) must fit a
+    template's 64-character keys; two names alike in their first 52 characters are one 422."""
+    small = {key: value[:120] for key, value in cartpole.items()}
+    with httpx.Client(base_url=embedder_url, timeout=120) as http:
+        for length in (1, 52, 53, 60, 64):
+            quantity = {**POLE, "name": "p" * length}
+            answer = http.post(
+                "/v1/proposals", json={"goal": "The pole stands upright", "quantities": [quantity], **small}
+            )
+            assert answer.status_code == 200, (length, answer.text[:300])
+        twins = [{**POLE, "name": "p" * 60 + suffix} for suffix in ("a", "b")]
+        answer = http.post("/v1/proposals", json={"goal": "The pole stands upright", "quantities": twins, **small})
+        assert answer.status_code == 422 and "first 52 characters" in answer.text
