@@ -60,7 +60,7 @@ def test_each_ids_states_are_controlgyms_own_bit_for_bit(name: str) -> None:
         _, their_reward, *_ = theirs.step(action.astype(np.float32).astype(np.float64))
         np.testing.assert_array_equal(ours.state, theirs.state)
         assert reward == their_reward
-        assert info["energy"] == np.mean((theirs.state - theirs.target_state) ** 2)
+        assert info["energy"] == pytest.approx(np.mean((theirs.state - theirs.target_state) ** 2), rel=1e-12)
     assert truncated and not terminated  # the time limit is truncation, not termination
 
 

@@ -125,7 +125,9 @@ class ControlgymPDEEnv(gym.Env[np.ndarray, np.ndarray]):
         return self._observe(), self._info(np.zeros(self.pde.n_action))
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        applied = np.clip(np.asarray(action, dtype=np.float64).reshape(self.pde.n_action), self._low, self._high)
+        applied = np.minimum(
+            np.maximum(np.asarray(action, dtype=np.float64).reshape(self.pde.n_action), self._low), self._high
+        )
         with np.errstate(over="ignore", invalid="ignore"):  # a blow-up is termination, below
             _, reward, _, out_of_range, _ = self.pde.step(applied)
             observation = self._observe()
@@ -149,6 +151,8 @@ class ControlgymPDEEnv(gym.Env[np.ndarray, np.ndarray]):
         return observation.astype(np.float32)
 
     def _info(self, action: np.ndarray) -> dict[str, Any]:
+        # mean squares as dot products: np.mean costs 5-8 us on vectors this short, a dot product 1
         with np.errstate(over="ignore", invalid="ignore"):
-            energy = float(np.mean((self.pde.state - self.pde.target_state) ** 2))
-        return {"energy": energy, "effort": float(np.mean(action**2))}
+            distance = self.pde.state - self.pde.target_state
+            energy = float(distance @ distance) / distance.size
+        return {"energy": energy, "effort": float(action @ action) / action.size}
