@@ -4,16 +4,18 @@
   observation after the step, its float32 conversions): the adapter's cost, target within 10%;
 - the id served by a worker over Zenoh (`RemoteVecEnv.step`, 1 env, the worker listening and the trainer
   connecting, as the tests run them), against the same env stepped in-process as `train --local` steps it
-  (`LocalVecEnv`) plus the wire: what a worker adds to a step whose physics costs nothing, Pendulum-v1's remote
-  step less its in-process one (bench/remote_step.py measures that wire against a bare Zenoh query). The remote
-  step should cost no more: a controlgym env adds nothing of its own to the wire (its observation is 64 floats).
+  (`LocalVecEnv`) plus the wire: what a worker adds to a step of the same length that touches nothing
+  (`Bench/Busy-v0`, bench/_busy_env.py: a busy wait as long as the id's in-process step, the same spaces and info
+  keys), its remote step less its in-process one. A step of nothing pays less (`--wire zero`): a trainer that
+  waits longer for its reply is woken from a deeper wait, about 0.1 ms on these VMs whatever the env.
 
-    python bench/controlgym_step.py [--ids Burgers,KuramotoSivashinsky] [--steps 300] [--rounds 3]
+    python bench/controlgym_step.py [--ids Burgers,KuramotoSivashinsky] [--steps 300] [--rounds 3] [--wire zero]
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import subprocess
 import sys
 import time
@@ -24,7 +26,9 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _results import latency_ms, save_results
 
-WIRE_ENV = "Pendulum-v1"  # a step that costs microseconds: its remote step is the wire
+HERE = Path(__file__).resolve().parent  # on the wire worker's path too: it imports _busy_env
+
+WIRE_ENV = "Bench/Busy-v0"  # bench/_busy_env.py
 
 
 def timed(step, count: int) -> list[float]:
@@ -54,16 +58,19 @@ def in_process(name: str, steps: int) -> dict[str, list[float]]:
     }
 
 
-def remote_and_local(env_id: str, steps: int, worker: str) -> tuple[list[float], list[float]]:
+def remote_and_local(
+    env_id: str, steps: int, worker: str, make_kwargs: dict | None = None
+) -> tuple[list[float], list[float]]:
     """`RemoteVecEnv.step` on the worker at `worker`, and `LocalVecEnv.step` on the same env in this process."""
     from linguafluid.sim.batch import EnvBatch
     from linguafluid.sim.tasks import task_for
     from linguafluid.trainer.local import LocalVecEnv
     from linguafluid.trainer.remote import RemoteVecEnv
 
-    task = task_for(env_id=env_id)
-    remote = RemoteVecEnv(task.name, connect=[worker], timeout=10.0, env_id=env_id, make_kwargs={})
-    local = LocalVecEnv(EnvBatch(task.make_vec(1)))
+    task = task_for(env_id=env_id, imports=["_busy_env"] if env_id == WIRE_ENV else [])
+    kwargs = make_kwargs or {}
+    remote = RemoteVecEnv(task.name, connect=[worker], timeout=10.0, env_id=env_id, make_kwargs=kwargs)
+    local = LocalVecEnv(EnvBatch(task.make_vec(1, **kwargs)))
     action = np.zeros((1, *remote.action_space.shape), np.float32) + 0.1
     for venv in (remote, local):
         venv.reset()
@@ -74,12 +81,14 @@ def remote_and_local(env_id: str, steps: int, worker: str) -> tuple[list[float],
     return trips
 
 
-def start_worker(env_id: str) -> tuple[subprocess.Popen[bytes], str]:
+def start_worker(env_id: str, *flags: str) -> tuple[subprocess.Popen[bytes], str]:
     from linguafluid.local import free_port
 
     endpoint = f"tcp/127.0.0.1:{free_port()}"
     command = [sys.executable, "-m", "linguafluid.sim", "--env-id", env_id, "--envs", "1", "--listen", endpoint]
-    return subprocess.Popen([*command, "--frame-fps", "0"], stderr=subprocess.DEVNULL), endpoint
+    environment = {**os.environ, "PYTHONPATH": os.pathsep.join([str(HERE), os.environ.get("PYTHONPATH", "")])}
+    process = subprocess.Popen([*command, *flags, "--frame-fps", "0"], stderr=subprocess.DEVNULL, env=environment)
+    return process, endpoint
 
 
 def main() -> None:
@@ -89,43 +98,45 @@ def main() -> None:
     parser.add_argument("--ids", default="Burgers,KuramotoSivashinsky,Wave")
     parser.add_argument("--steps", type=int, default=300)
     parser.add_argument("--rounds", type=int, default=3)
+    parser.add_argument("--wire", choices=("same-length", "zero"), default="same-length", help="the wire's step")
     parser.add_argument("--json", type=Path, default=Path("bench/results/controlgym_step.json"))
     args = parser.parse_args()
     limit_blas_threads()
     results: dict[str, dict[str, float]] = {}
-    wire_worker, wire_endpoint = start_worker(WIRE_ENV)
-    try:
-        for name in args.ids.split(","):
-            env_id = f"controlgym/{name}-v0"
-            worker, endpoint = start_worker(env_id)
-            try:
-                trips: dict[str, list[float]] = {}
-                for _ in range(args.rounds):  # alternating rounds: each kind sees the same machine
-                    rounds = dict(in_process(name, args.steps))
-                    rounds["worker"], rounds["in-process"] = remote_and_local(env_id, args.steps, endpoint)
-                    rounds["wire worker"], rounds["wire in-process"] = remote_and_local(
-                        WIRE_ENV, args.steps, wire_endpoint
-                    )
-                    for kind, values in rounds.items():
-                        trips.setdefault(kind, []).extend(values)
-            finally:
-                worker.kill()
-                worker.wait()
-            p50 = {kind: latency_ms(values)["p50_ms"] for kind, values in trips.items()}
-            wire = p50["wire worker"] - p50["wire in-process"]
-            ratio = p50["our id"] / p50["controlgym's class"]
-            wire_ratio = p50["worker"] / (p50["in-process"] + wire)
-            print(f"{env_id}, p50 ms: " + ", ".join(f"{k} {v:.3f}" for k, v in p50.items()))
-            print(f"  our id / controlgym's class: {ratio:.3f} (target <= 1.10)")
-            print(f"  worker / (in-process + wire {wire:.3f} ms): {wire_ratio:.3f} (target <= 1.0)")
-            results[name] = {
-                **{f"{k} p50 ms": v for k, v in p50.items()},
-                "adapter ratio": ratio,
-                "wire ratio": wire_ratio,
-            }
-    finally:
-        wire_worker.kill()
-        wire_worker.wait()
+    for name in args.ids.split(","):
+        env_id = f"controlgym/{name}-v0"
+        step_ms = 0.0 if args.wire == "zero" else latency_ms(in_process(name, args.steps)["our id"])["p50_ms"]
+        wire_kwargs = {"step_ms": round(step_ms, 3)}
+        worker, endpoint = start_worker(env_id)
+        wire_worker, wire_endpoint = start_worker(WIRE_ENV, "--import", "_busy_env", "--env", f"step_ms={step_ms:.3f}")
+        try:
+            trips: dict[str, list[float]] = {}
+            for _ in range(args.rounds):  # alternating rounds: each kind sees the same machine
+                rounds = dict(in_process(name, args.steps))
+                rounds["worker"], rounds["in-process"] = remote_and_local(env_id, args.steps, endpoint)
+                rounds["wire worker"], rounds["wire in-process"] = remote_and_local(
+                    WIRE_ENV, args.steps, wire_endpoint, wire_kwargs
+                )
+                for kind, values in rounds.items():
+                    trips.setdefault(kind, []).extend(values)
+        finally:
+            for process in (worker, wire_worker):
+                process.kill()
+                process.wait()
+        p50 = {kind: latency_ms(values)["p50_ms"] for kind, values in trips.items()}
+        wire = p50["wire worker"] - p50["wire in-process"]
+        ratio = p50["our id"] / p50["controlgym's class"]
+        wire_ratio = p50["worker"] / (p50["in-process"] + wire)
+        print(f"{env_id}, p50 ms: " + ", ".join(f"{k} {v:.3f}" for k, v in p50.items()))
+        print(f"  our id / controlgym's class: {ratio:.3f} (target <= 1.10)")
+        print(
+            f"  worker / (in-process + wire {wire:.3f} ms at a {step_ms:.2f} ms step): {wire_ratio:.3f} (target <= 1.0)"
+        )
+        results[name] = {
+            **{f"{k} p50 ms": v for k, v in p50.items()},
+            "adapter ratio": ratio,
+            "wire ratio": wire_ratio,
+        }
     save_results(args.json, steps=args.steps, rounds=args.rounds, results=results)
 
 
