@@ -1,11 +1,11 @@
 """`compare RUN...`: the paper's table from evaluated runs.
 
-One row per task, env version and arguments, exploration and semantic reward (the paper's template and our default
+One row per task, env version and arguments, PPO variant and semantic reward (the paper's template and our default
 are separate rows of one task; CylinderWake-v1 and -v2 runs are separate rows, each compared with physical PPO on its
-own env, and so are runs that explored with gSDE, compared with physical PPO that did, and runs whose env took other
-make arguments, such as the cylinder trained from two warm-ups): Kendall tau and Spearman rho between the
-semantic and the physical reward on the semantic runs' rollouts, the physical return of semantic-reward PPO (the
-paper's "R. Reward") and of physical-reward PPO ("T. PPO Reward"). Each return is
+own env, and so are runs that explored with gSDE or normalized with VecNormalize, compared with physical PPO that
+did, and runs whose env took other make arguments, such as the cylinder trained from two warm-ups): Kendall tau
+and Spearman rho between the semantic and the physical reward on the semantic runs' rollouts, the physical return
+of semantic-reward PPO (the paper's "R. Reward") and of physical-reward PPO ("T. PPO Reward"). Each return is
 the mean over seeds of each seed's mean evaluation return, +- the standard deviation across seeds; the per-seed
 means follow, so a reader can check a per-seed target.
 """
@@ -42,7 +42,7 @@ def load_evals(run_dirs: list[Path]) -> list[dict[str, Any]]:
         run = RunRecord.read(run_dir) if (run_dir / RUN_RECORD).exists() else None
         # fixed when it trained (runs/<run>/run.json), never read off the configs as they are now
         record["reward_label"] = (run.reward_label if run is not None else None) or UNLABELLED
-        record["env_id"], record["exploration"], record["env_kwargs"] = run_kind(run_dir / "config.yaml")
+        record["env_id"], record["training"], record["env_kwargs"] = run_kind(run_dir / "config.yaml")
         evals.append(record)
     return evals
 
@@ -63,11 +63,15 @@ def env_kwargs(config_path: Path) -> str:
     return ", ".join(f"{key}={value}" for key, value in sorted(kwargs.items()))
 
 
-def exploration(config_path: Path) -> str:
-    """ "gSDE" where the run explored with state-dependent noise (`ppo.use_sde`), else "" (SB3's per-step noise)."""
+def training(config_path: Path) -> str:
+    """How a run's PPO departs from the plain one: "gSDE exploration" (state-dependent noise, `ppo.use_sde`; else
+    SB3's per-step noise) and "VecNormalize" (`ppo.normalize`: RL-Zoo's normalization), or "" for neither."""
     if not config_path.exists():
         return ""
-    return "gSDE" if ((yaml.safe_load(config_path.read_text()) or {}).get("ppo") or {}).get("use_sde") else ""
+    ppo = (yaml.safe_load(config_path.read_text()) or {}).get("ppo") or {}
+    return ", ".join(
+        name for name, on in (("gSDE exploration", ppo.get("use_sde")), ("VecNormalize", ppo.get("normalize"))) if on
+    )
 
 
 def reward_label(config_path: Path, task: str) -> str:
@@ -106,9 +110,9 @@ def paper_table(evals: list[dict[str, Any]]) -> str:
             # runs that explored differently, or whose env took other make arguments, are compared only with
             # their own kind, physical PPO included
             for kind in sorted({_variant(e) for e in of_env}):
-                explored, kwargs = kind
+                trained, kwargs = kind
                 parts = [env.rsplit("/", 1)[-1] or "unknown env"] if len(envs) > 1 else []
-                parts += [f"{explored} exploration"] if explored else []
+                parts += [trained] if trained else []
                 parts += [f"env {kwargs}"] if kwargs else []
                 name = f"{task} ({', '.join(parts)})" if parts else task
                 rows += _task_rows(name, [e for e in of_env if _variant(e) == kind])
@@ -116,8 +120,8 @@ def paper_table(evals: list[dict[str, Any]]) -> str:
 
 
 def _variant(record: dict[str, Any]) -> tuple[str, str]:
-    """How a run's training departs from the plain one: its exploration and its env's make arguments."""
-    return record.get("exploration", ""), record.get("env_kwargs", "")
+    """How a run's training departs from the plain one: its PPO (`training`) and its env's make arguments."""
+    return record.get("training", ""), record.get("env_kwargs", "")
 
 
 def _task_rows(name: str, evals: list[dict[str, Any]]) -> list[str]:
@@ -159,8 +163,8 @@ def _returns(evals: list[dict[str, Any]]) -> str:
 
 
 def run_kind(config_path: Path) -> tuple[str, str, str]:
-    """(env id, exploration, env arguments) of a run's saved config: runs of one kind share the table's rows."""
-    return env_id(config_path), exploration(config_path), env_kwargs(config_path)
+    """(env id, training, env arguments) of a run's saved config: runs of one kind share the table's rows."""
+    return env_id(config_path), training(config_path), env_kwargs(config_path)
 
 
 def committed_baseline(task: str, results: Path, kind: tuple[str, str, str] | None = None) -> str | None:

@@ -95,10 +95,18 @@ def train_from_two_warm_ups(config: dict) -> None:
     config["env"]["kwargs"] = {"xi0": [0, 12]}
 
 
+def normalize_as_rl_zoo_does(config: dict) -> None:
+    config["ppo"] |= {"normalize": True}
+
+
 @pytest.mark.parametrize(
     ("variant", "row"),
-    [(explore_with_gsde, "| pendulum (gSDE exploration)"), (train_from_two_warm_ups, "| pendulum (env xi0=[0, 12])")],
-    ids=["gSDE", "env kwargs"],
+    [
+        (explore_with_gsde, "| pendulum (gSDE exploration)"),
+        (train_from_two_warm_ups, "| pendulum (env xi0=[0, 12])"),
+        (normalize_as_rl_zoo_does, "| pendulum (VecNormalize)"),
+    ],
+    ids=["gSDE", "env kwargs", "VecNormalize"],
 )
 def test_runs_trained_another_way_are_compared_among_themselves(tmp_path: Path, variant, row: str) -> None:
     """The same reward and env trained with state-dependent exploration, or with other make arguments for the env,
