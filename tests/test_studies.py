@@ -97,7 +97,7 @@ def test_the_checkpoint_ledger_replaces_a_rescored_row_and_keeps_the_rest(tmp_pa
     run.mkdir()
     (run / "run.json").write_text(json.dumps({"task": "cylinder", "reward": "semantic", "seed": 1, "timesteps": 60000}))
     (run / "config.yaml").write_text((ROOT / "configs" / "candidates" / "cylinder-v2-sde.yaml").read_text())
-    assert run_label(run) == "semantic (default), seed 1, gSDE"  # the default reward, explored with gSDE
+    assert run_label(run) == "semantic (default), seed 1, gSDE exploration"  # the default reward, explored with gSDE
     (run / "config.yaml").write_text((ROOT / "configs" / "candidates" / "cylinder-v2-two-warmups.yaml").read_text())
     assert run_label(run) == "semantic (default), seed 1, xi0=[0, 12]"  # trained from two warm-ups
     assert policy_steps(run, run / "checkpoints" / "rl_model_4800_steps.zip") == 4800
