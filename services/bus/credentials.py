@@ -33,6 +33,7 @@ import shlex
 from pathlib import Path
 from typing import Any
 
+from linguafluid.private_files import write_private
 from linguafluid.proto import keys
 
 ROLES = ("worker", "trainer", "observer")
@@ -121,7 +122,7 @@ def write_credentials(directory: Path) -> Path:
     _write_users(directory, {role: secrets.token_urlsafe(24) for role in ROLES})
     _write_authority(directory)
     for name in KEYS:
-        _write_private(directory / name, secrets.token_urlsafe(32))
+        write_private(directory / name, secrets.token_urlsafe(32))
     return directory
 
 
@@ -136,7 +137,7 @@ def ensure_credentials(directory: Path) -> Path:
         _write_authority(directory)
     for name in KEYS:
         if not (directory / name).is_file():
-            _write_private(directory / name, secrets.token_urlsafe(32))
+            write_private(directory / name, secrets.token_urlsafe(32))
     return directory.resolve()
 
 
@@ -159,7 +160,7 @@ def worker_name(user: str | None) -> str | None:
 
 
 def _write_users(directory: Path, passwords: dict[str, str]) -> None:
-    _write_private(directory / "users.txt", "".join(f"{user}:{password}\n" for user, password in passwords.items()))
+    write_private(directory / "users.txt", "".join(f"{user}:{password}\n" for user, password in passwords.items()))
 
 
 def _read_users(users_file: Path) -> dict[str, str]:
@@ -178,8 +179,8 @@ def _write_authority(directory: Path) -> None:
     from linguafluid.bus import certificates
 
     authority = certificates.new_authority()
-    _write_private(directory / "ca.key", authority.key.decode())
-    _write_private(directory / "ca.pem", authority.certificate.decode())
+    write_private(directory / "ca.key", authority.key.decode())
+    write_private(directory / "ca.pem", authority.certificate.decode())
     write_router_certificate(directory)
     for user, password in _read_users(directory / "users.txt").items():
         _write_session_config(directory, user, password, authority)
@@ -193,7 +194,7 @@ def write_router_certificate(directory: Path, router_hosts: list[str] | None = N
     authority = _read_authority(directory)
     router = certificates.issue(authority, "zenoh-router", server_names=certificates.router_names(router_hosts))
     tls = certificates.tls_section(authority.certificate, router, server=True)
-    _write_private(directory / "router.json5", json.dumps({"transport": {"link": {"tls": tls}}}, indent=2))
+    write_private(directory / "router.json5", json.dumps({"transport": {"link": {"tls": tls}}}, indent=2))
 
 
 def _read_authority(directory: Path) -> Any:
@@ -209,15 +210,8 @@ def _write_session_config(directory: Path, user: str, password: str, authority: 
     tls = certificates.tls_section(authority.certificate, certificates.issue(authority, user), server=False)
     config = {"transport": {"auth": {"usrpwd": {"user": user, "password": password}}, "link": {"tls": tls}}}
     path = directory / f"{user}.json5"
-    _write_private(path, json.dumps(config, indent=2))
+    write_private(path, json.dumps(config, indent=2))
     return path
-
-
-def _write_private(path: Path, text: str) -> None:
-    descriptor = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600)
-    with os.fdopen(descriptor, "w") as file:
-        file.write(text)
-    path.chmod(0o600)
 
 
 def default_directory() -> Path:

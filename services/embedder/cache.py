@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from linguafluid.private_files import create_private, private_directory
 
 _ENTRY_OVERHEAD_BYTES = 160  # dict slot, key tuple and ndarray header, measured roughly with sys.getsizeof
 
@@ -103,7 +104,8 @@ class PersistentEmbeddingStore:
         self.max_bytes = max_bytes
         self._lock = threading.Lock()
         try:
-            directory.mkdir(parents=True, exist_ok=True)
+            private_directory(directory)
+            create_private(self.path)  # 0600: sqlite gives its -wal and -shm files the database's mode
             self._db = sqlite3.connect(self.path, check_same_thread=False, isolation_level=None)
             self._open()
         except (OSError, sqlite3.Error) as error:

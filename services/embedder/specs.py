@@ -18,6 +18,7 @@ import threading
 from dataclasses import dataclass
 from pathlib import Path
 
+from linguafluid.private_files import private_directory, write_private
 from linguafluid.spec import RewardSpec, RewardTransform, StateTemplate
 
 log = logging.getLogger("linguafluid.embedder")
@@ -93,7 +94,7 @@ class SpecRegistry:
                 raise RegistryFullError(f"the registry holds its limit of {self.max_specs} specs")
             if client and self.max_per_client is not None and self.held_by(client) >= self.max_per_client:
                 raise QuotaExceededError(f"this client holds its limit of {self.max_per_client} specs")
-            self.directory.mkdir(parents=True, exist_ok=True)
+            private_directory(self.directory)
             path = self.directory / f"{entry.id}.json"
             if client:  # the owner first: a spec file is never left without the count it belongs to
                 _write_atomically(path.with_suffix(".owner"), client)
@@ -104,6 +105,7 @@ class SpecRegistry:
 
 
 def _write_atomically(path: Path, text: str) -> None:
+    """`text` in `path` whole or not at all, readable by this user only (a client's spec is not the host's)."""
     temporary = path.with_suffix(f"{path.suffix}.{os.getpid()}.tmp")
-    temporary.write_text(text)
+    write_private(temporary, text)
     temporary.replace(path)
