@@ -14,16 +14,25 @@ from starlette.types import ASGIApp, Receive, Scope, Send
 ANONYMOUS = ""  # the client of work that no request asked for (warm-up, tests of the core)
 
 
+def bearer_token(headers: list[tuple[bytes, bytes]]) -> bytes | None:
+    """The key of an `Authorization: Bearer <key>` header as the key itself: the scheme in any case, the spaces
+    around the key dropped ("bearer  K" is K); None without such a header."""
+    header = next((value for name, value in headers if name == b"authorization"), b"")
+    scheme, _, token = header.strip().partition(b" ")
+    return (token.strip() or None) if scheme.lower() == b"bearer" else None
+
+
 class ClientIdentity:
-    """Pure-ASGI: records the request's client in its scope state ("key:<digest>" from its bearer token, hashed:
-    the key itself is never kept; or "host:<address>" without one)."""
+    """Pure-ASGI: records the request's client in its scope state ("key:<digest>" from its bearer key, hashed: the
+    key itself is never kept; or "host:<address>" without one). A client is its key however the header spells it,
+    so that one key is one quota and one turn in the micro-batcher."""
 
     def __init__(self, app: ASGIApp) -> None:
         self.app = app
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] == "http":
-            token = next((value for name, value in scope["headers"] if name == b"authorization"), b"")
+            token = bearer_token(scope["headers"])
             if token:
                 client = "key:" + hashlib.sha256(token).hexdigest()[:16]
             else:

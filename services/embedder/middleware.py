@@ -6,6 +6,7 @@ import hmac
 import json
 import time
 
+from linguafluid.embedder.clients import bearer_token
 from linguafluid.embedder.metrics import EmbedderMetrics
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
@@ -66,9 +67,8 @@ class ApiKeyCheck:
         if not self.expected or scope["type"] != "http" or scope["path"] in OPEN_PATHS:
             await self.app(scope, receive, send)
             return
-        header = next((value for name, value in scope["headers"] if name == b"authorization"), b"")
-        scheme, _, token = header.partition(b" ")
-        if scheme.lower() != b"bearer" or not self._known(token.strip()):
+        token = bearer_token(scope["headers"])
+        if token is None or not self._known(token):
             challenge = [(b"www-authenticate", b"Bearer")]
             await _send_error(send, 401, "unauthorized", "missing or wrong API key", challenge)
             return

@@ -60,6 +60,23 @@ def test_each_key_is_admitted_and_holds_its_own_spec_quota(settings: EmbedderSet
         restarted.__exit__(None, None, None)
 
 
+def test_a_key_is_one_client_however_its_header_is_spelled(settings: EmbedderSettings) -> None:
+    """ "Bearer K", "bearer K", "BEARER K" and "Bearer  K" name one key: one quota, not four."""
+    client = ready_client(settings)
+    try:
+        spellings = ["Bearer key-of-a", "bearer key-of-a", "BEARER key-of-a", "Bearer  key-of-a ", " Bearer key-of-a"]
+        answers = [
+            client.post("/v1/specs", json=_spec(f"x is {i}"), headers={"Authorization": spelling})
+            for i, spelling in enumerate(spellings)
+        ]
+        assert [a.status_code for a in answers] == [201, 201, 507, 507, 507]  # the quota of 2, shared
+        body = {"goal": "g", "descriptions": ["d"]}
+        for header in ("Bearer", "Bearer ", "Basic key-of-a", "key-of-a"):  # no key, or not as a bearer key
+            assert client.post("/reward", json=body, headers={"Authorization": header}).status_code == 401, header
+    finally:
+        client.__exit__(None, None, None)
+
+
 def test_cached_flags_are_per_key(settings: EmbedderSettings) -> None:
     client = ready_client(settings)
     try:
