@@ -70,8 +70,9 @@ def progress_pattern() -> str:
 
 
 def parse_worker_key(key: str) -> tuple[str, str]:
-    """(task, worker) from a liveliness or state key."""
+    """(task, worker) from a liveliness or state key; a ValueError for any other key, one whose task or worker is
+    not a name (`check_name`: a wildcard token `lf/sim/pendulum/*` names no worker) included."""
     parts = key.split("/")
     if len(parts) < 4 or "/".join(parts[:2]) != ROOT:
         raise ValueError(f"not a LinguaFluid worker key: {key!r}")
-    return parts[2], parts[3]
+    return check_name("task", parts[2]), check_name("worker", parts[3])

@@ -147,9 +147,13 @@ def open_session(*, wait_s: float = 60.0, **options: Any) -> zenoh.Session:
 
 
 def discover_workers(session: zenoh.Session, task: str, timeout: float = 1.0) -> list[str]:
-    """Ids of the workers of `task` whose liveliness tokens are up now, sorted."""
+    """Ids of the workers of `task` whose liveliness tokens are up now, sorted; a token that names no worker (a
+    wildcard, declared by a session that is not a worker) is skipped with a warning."""
     found = set()
     for reply in session.liveliness().get(keys.workers_pattern(task), timeout=timeout):
         if reply.ok is not None:
-            found.add(keys.parse_worker_key(str(reply.ok.key_expr))[1])
+            try:
+                found.add(keys.parse_worker_key(str(reply.ok.key_expr))[1])
+            except ValueError as error:
+                log.warning("skipped a liveliness token that names no worker: %s", error)
     return sorted(found)

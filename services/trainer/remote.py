@@ -132,7 +132,10 @@ class RemoteVecEnv(OpaqueVecEnv):
             return
         while (sample := self._liveliness.try_recv()) is not None:
             if sample.kind == zenoh.SampleKind.DELETE:
-                self._lost.add(keys.parse_worker_key(str(sample.key_expr))[1])
+                try:
+                    self._lost.add(keys.parse_worker_key(str(sample.key_expr))[1])
+                except ValueError:  # a token that named no worker (a wildcard): no worker of this env was lost
+                    continue
 
     def lost_workers(self) -> list[str]:
         """This env's workers whose liveliness token is gone (they stopped or died), as far as the bus has said."""

@@ -56,6 +56,27 @@ def test_a_dead_worker_is_noticed_through_its_liveliness_token() -> None:
             env.close()
 
 
+def test_a_wildcard_liveliness_token_names_no_worker_and_discovery_skips_it() -> None:
+    """A session that declares `lf/sim/pendulum/*` (and takes it back) is not a worker: the trainer finds the real
+    one, trains on it, and loses nothing when the token goes."""
+    with workers("pendulum", [("real", 2)]) as procs:
+        intruder = open_session(connect=[procs[0].endpoint], wait_s=30.0)
+        token = intruder.liveliness().declare_token(keys.workers_pattern("pendulum"))
+        try:
+            env = remote(procs)
+            try:
+                assert env.workers == ["real"]
+                env.reset()
+                token.undeclare()
+                time.sleep(0.3)
+                env.step(np.zeros((2, 1), np.float32))
+                assert env.lost_workers() == []
+            finally:
+                env.close()
+        finally:
+            intruder.close()
+
+
 def test_hung_worker_is_reported_quickly() -> None:
     with workers("pendulum", [("sleepy", 1)]) as procs:
         env = remote(procs)
