@@ -84,9 +84,9 @@ def test_a_body_that_is_not_json_or_too_large_is_refused(embedder_url: str) -> N
 def test_every_name_length_the_schema_admits_gets_proposals_not_a_5xx(embedder_url: str, cartpole: dict) -> None:
     """The request admits names of 1-64 characters; the fields named after them (`<name>_words_value`) must fit a
     template's 64-character keys; two names alike in their first 52 characters are one 422."""
-    small = {key: value[:120] for key, value in cartpole.items()}
+    small = {key: value[:40] for key, value in cartpole.items()}
     with httpx.Client(base_url=embedder_url, timeout=120) as http:
-        for length in (1, 52, 53, 60, 64):
+        for length in (1, 2, 32, *range(48, 65)):  # the limits, and every length where the suffixes meet them
             quantity = {**POLE, "name": "p" * length}
             answer = http.post(
                 "/v1/proposals", json={"goal": "The pole stands upright", "quantities": [quantity], **small}
