@@ -84,8 +84,8 @@ def policy_steps(run: Path, policy: Path) -> int:
 
 def run_label(run: Path) -> str:
     """ "semantic (default), seed 1" and the like: the semantic reward's template (`compare.reward_label`), and
-    ", gSDE exploration" where the run explored with gSDE, and the env's make arguments where it took any (", xi0=[0, 12]");
-    for the history plot."""
+    ", gSDE exploration" where the run explored with gSDE, and the env's make arguments where it took any
+    (", xi0=[0, 12]"); for the history plot."""
     meta = RunRecord.read(run)
     config = run / "config.yaml"
     reward = meta.reward + (f" ({reward_label(config, meta.task)})" if meta.reward == "semantic" else "")
