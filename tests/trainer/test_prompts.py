@@ -217,3 +217,24 @@ def assert_not_blank(path: Path) -> None:
     pixels = matplotlib.image.imread(path)
     assert pixels.shape[0] > 100 and pixels.shape[1] > 100
     assert pixels[..., :3].std() > 0.05, f"{path} is blank"
+
+
+def test_the_lab_judges_a_template_that_reads_the_action(tmp_path: Path, embedder_url: str) -> None:
+    """The grid's states are taken as reached by the zero action, the rollouts' by their own: the pendulum's default
+    reward with the torque in words, judged over both."""
+    import yaml
+
+    config = yaml.safe_load((ROOT / "configs" / "pendulum.yaml").read_text())
+    template = config["template"]
+    template["format"] += " and the motor {torque}"
+    template["quantities"]["push"] = "abs(action[0])"
+    template["labels"]["torque"] = {"of": "push", "edges": [0.1, 1.0], "names": ["rests", "pushes", "strains"]}
+    path = tmp_path / "pendulum-torque.yaml"
+    path.write_text(yaml.safe_dump(config))
+    command = [sys.executable, "-m", "linguafluid.trainer", "prompts", "--config", str(path), "--states", "200"]
+    options = ["--grid", "5", "--embedder", embedder_url, "--out", str(tmp_path / "out")]
+    result = subprocess.run([*command, *options], capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr[-2000:]
+    (candidate,) = json.loads((tmp_path / "out" / "report.json").read_text())["candidates"]
+    assert candidate["verdict"] and candidate["profiles"], candidate["reasons"]  # the grid's profiles, scored
+    assert candidate["analysis"]["distinct_sentences"] > 10
