@@ -11,6 +11,7 @@ a spec that is already there costs nothing.
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import os
 import re
@@ -60,42 +61,65 @@ class SpecRegistry:
         if not self.directory.is_dir():
             return
         for path in sorted(self.directory.glob("rs-*.json")):
-            try:
-                entry = RegisteredSpec.of(RewardSpec.model_validate_json(path.read_bytes()))
-            except (OSError, ValueError) as error:
-                log.warning("skipping unreadable spec %s: %s", path, error)
-                continue
-            if entry.id != path.stem:
-                log.warning("skipping spec %s: its content hashes to %s", path, entry.id)
-                continue
-            self._specs[entry.id] = entry
-            owner = path.with_suffix(".owner")
-            if owner.is_file():
-                self._owners[entry.id] = owner.read_text().strip()
+            self._read(path)
         log.info("%d reward specs loaded from %s", len(self._specs), self.directory)
 
+    def _read(self, path: Path) -> RegisteredSpec | None:
+        """The spec stored at `path` (and its owner), kept; None for a file that is unreadable or not its id's."""
+        try:
+            entry = RegisteredSpec.of(RewardSpec.model_validate_json(path.read_bytes()))
+        except (OSError, ValueError) as error:
+            log.warning("skipping unreadable spec %s: %s", path, error)
+            return None
+        if entry.id != path.stem:
+            log.warning("skipping spec %s: its content hashes to %s", path, entry.id)
+            return None
+        self._specs[entry.id] = entry
+        self._read_owner(path.with_suffix(".owner"))
+        return entry
+
+    def _read_owner(self, path: Path) -> None:
+        # none (a spec registered without a client), or one being written: counted when it is there
+        with contextlib.suppress(OSError):
+            self._owners[path.stem] = path.read_text().strip()
+
     def get(self, spec_id: str) -> RegisteredSpec | None:
-        return self._specs.get(spec_id) if SPEC_ID.match(spec_id) else None
+        """A registered spec, from memory or, where another replica sharing the folder registered it, from disk."""
+        if not SPEC_ID.match(spec_id):
+            return None
+        entry = self._specs.get(spec_id)
+        if entry is None and (self.directory / f"{spec_id}.json").is_file():
+            with self._lock:
+                entry = self._specs.get(spec_id) or self._read(self.directory / f"{spec_id}.json")
+        return entry
 
     def all(self) -> list[RegisteredSpec]:
         return list(self._specs.values())
 
     def held_by(self, client: str) -> int:
+        """The specs `client` registered first, counted from the owner files on disk: replicas that share the
+        spec folder share each client's count."""
+        if self.directory.is_dir():
+            for path in self.directory.glob("rs-*.owner"):
+                if path.stem not in self._owners:
+                    self._read_owner(path)
         return sum(owner == client for owner in self._owners.values())
 
     def add(self, spec: RewardSpec, client: str = "") -> tuple[RegisteredSpec, bool]:
         """(the registered spec, whether it is new), a new one counted against `client`. Raises RegistryFullError
         (QuotaExceededError for the client's own limit), or OSError if it cannot be stored."""
         entry = RegisteredSpec.of(spec)
+        path = self.directory / f"{entry.id}.json"
         with self._lock:
-            if entry.id in self._specs:
-                return self._specs[entry.id], False
+            # known here, or stored by another replica sharing the folder: its first owner keeps it
+            known = self._specs.get(entry.id) or (self._read(path) if path.is_file() else None)
+            if known is not None:
+                return known, False
             if len(self._specs) >= self.max_specs:
                 raise RegistryFullError(f"the registry holds its limit of {self.max_specs} specs")
             if client and self.max_per_client is not None and self.held_by(client) >= self.max_per_client:
                 raise QuotaExceededError(f"this client holds its limit of {self.max_per_client} specs")
             private_directory(self.directory)
-            path = self.directory / f"{entry.id}.json"
             if client:  # the owner first: a spec file is never left without the count it belongs to
                 _write_atomically(path.with_suffix(".owner"), client)
                 self._owners[entry.id] = client
