@@ -175,7 +175,7 @@ class RewardClient:
         return SpecRecord.model_validate_json(self._get(f"/v1/specs/{spec_id}")).spec
 
     def specs(self) -> dict[str, RewardSpec]:
-        """Every registered spec, by id (the pages of GET /v1/specs, followed to the last)."""
+        """The specs this client registered, by id (the pages of GET /v1/specs, followed to the last)."""
         found: dict[str, RewardSpec] = {}
         page = SpecListResponse.model_validate_json(self._get("/v1/specs"))
         while True:

@@ -96,6 +96,10 @@ class SpecRegistry:
     def all(self) -> list[RegisteredSpec]:
         return list(self._specs.values())
 
+    def owned_by(self, client: str) -> list[RegisteredSpec]:
+        """The specs `client` registered first (what it is shown of the registry: not other clients' specs)."""
+        return [entry for spec_id, entry in self._specs.items() if self._owners.get(spec_id) == client]
+
     def held_by(self, client: str) -> int:
         """The specs `client` registered first, counted from the owner files on disk: replicas that share the
         spec folder share each client's count."""

@@ -77,6 +77,28 @@ def test_a_key_is_one_client_however_its_header_is_spelled(settings: EmbedderSet
         client.__exit__(None, None, None)
 
 
+def test_a_client_lists_its_own_specs_only(settings: EmbedderSettings) -> None:
+    client = ready_client(settings)
+    try:
+        assert _registered(client, "key-of-a", "x is zero") == (201, "")
+        assert _registered(client, "key-of-a", "x is one") == (201, "")
+        assert _registered(client, "key-of-b", "x is two") == (201, "")
+        assert _registered(client, "key-of-b", "x is zero") == (200, "")  # a's, registered again: still a's
+        listed = {
+            key: [record["spec"]["goal"] for record in client.get("/v1/specs", headers=_as(key)).json()["specs"]]
+            for key in KEYS
+        }
+        assert {key: sorted(goals) for key, goals in listed.items()} == {
+            "key-of-a": ["x is one", "x is zero"],
+            "key-of-b": ["x is two"],
+            "key-of-c": [],
+        }
+        a_spec = client.get("/v1/specs", headers=_as("key-of-a")).json()["specs"][0]["id"]
+        assert client.get(f"/v1/specs/{a_spec}", headers=_as("key-of-c")).status_code == 200  # by id, for anyone
+    finally:
+        client.__exit__(None, None, None)
+
+
 def test_cached_flags_are_per_key(settings: EmbedderSettings) -> None:
     client = ready_client(settings)
     try:

@@ -1,7 +1,7 @@
 """Reward specs as a service: register a spec once, then send raw observations and get the rewards that train.
 
 POST /v1/specs                 register {goal, template, transform, model}: 201 {id, spec}, or 200 if known
-GET  /v1/specs                 every registered spec
+GET  /v1/specs                 the specs this client registered
 GET  /v1/specs/{id}            one spec
 POST /v1/specs/{id}/rewards    {observations, infos?, actions?} -> {rewards, sentences, model, precision}
 POST /v1/specs/{id}/check      sample states + physical rewards -> tau, rho, the lab's checks, a verdict
@@ -91,8 +91,9 @@ async def list_specs(
     limit: int = Query(SPECS_PAGE, ge=1, le=SPECS_PAGE, description="specs on this page"),
     after: str | None = Query(None, max_length=64, description="the `next` of the page before"),
 ) -> Response:
-    """The registered specs in id order, a page at a time: follow `next` until it is null."""
-    entries = sorted(get_state(request).specs.all(), key=lambda entry: entry.id)
+    """The specs this client registered, in id order, a page at a time: follow `next` until it is null. Another
+    client's specs are not listed (each stays scoreable by its id)."""
+    entries = sorted(get_state(request).specs.owned_by(client_of(request)), key=lambda entry: entry.id)
     if after is not None:
         entries = [entry for entry in entries if entry.id > after]
     page = entries[:limit]
