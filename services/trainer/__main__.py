@@ -149,9 +149,16 @@ def _prompts(args: argparse.Namespace) -> None:
         models = [m.strip() for m in args.models.split(",")] if args.models else [config.embedder.model]
         specs = cross_candidates(config, models, load_goals(config, args.goals), load_templates(config, args.templates))
     box = config.sim_task.state_box
-    # the grid's states are taken as reached by the zero action (for a template that reads the action)
-    at_rest = zero_action(make_env(config).action_space) if box is not None and args.grid > 1 else None
-    samples = box_samples(box, args.grid, at_rest) if box is not None and args.grid > 1 else []
+    samples = []
+    if box is not None and args.grid > 1:
+        # the grid's states are taken as reached by the zero action, for a template that reads the action (only
+        # then is an env made to learn its action space: the cylinder's costs seconds)
+        at_rest = None
+        if any(spec.reward_spec().template.build().reads_action for spec in specs):
+            env = make_env(config)
+            at_rest = zero_action(env.action_space)
+            env.close()
+        samples = box_samples(box, args.grid, at_rest)
     # a task that is not ours has no box: held-random actions reach further, and show how its episodes end
     policies = (*ROLLOUT_POLICIES, "held") if config.sim_task.derived else ROLLOUT_POLICIES
     samples += collect_states(config, args.states, policies=policies, run=args.policy, seed=args.seed)

@@ -156,11 +156,12 @@ class TaskConfig(_Strict):
         """Describe the task's rest state once, so a quantity that is not a scalar (`obs`) or overflows fails on
         load, not mid-training. Info keys the state box does not model read as 1.0 here."""
         box = self.sim_task.state_box
+        template = self.template.build() if box is not None and self.template is not None else None
         # a box's point has no action: a template that reads one is checked on its first step instead
-        if box is not None and self.template is not None and not self.template.build().reads_action:
+        if template is not None and not template.reads_action:
             obs, info, _ = box.point(box.rest)
             try:
-                self.template.build().describe(obs, _AnyInfo(info))
+                template.describe(obs, _AnyInfo(info))
             except TemplateError as error:
                 raise ValueError(f"template: {error}") from None
         return self

@@ -198,13 +198,17 @@ def propose(
     )
 
 
+def _flat_rows(values: list[Any]) -> np.ndarray:
+    return np.array([np.asarray(value, dtype=np.float64).ravel() for value in values])
+
+
 def _observations(samples: list[StateSample]) -> np.ndarray:
-    return np.array([np.asarray(s.obs, dtype=np.float64).ravel() for s in samples])
+    return _flat_rows([s.obs for s in samples])
 
 
 def _actions(samples: list[StateSample]) -> np.ndarray:
     """The action that reached each sample, in the env's units, flat (a Discrete action as [a])."""
-    return np.array([np.asarray(s.action, dtype=np.float64).ravel() for s in samples])
+    return _flat_rows([s.action for s in samples])
 
 
 def _numeric(info: dict[str, Any]) -> dict[str, Any]:
