@@ -74,6 +74,7 @@ def test_normalize_saves_its_statistics_and_every_loaded_policy_applies_them(tmp
     args = ["train", "--env-id", "MountainCarContinuous-v0", "--reward", "physical", "--local", "--timesteps", "64"]
     options = train_options(parse_arguments([*args, "--runs", str(tmp_path), "--no-progress"]))
     assert options.config.ppo.normalize  # RL-Zoo's
+    gc.collect()  # what earlier tests in this worker left unclosed is theirs: collected before the recording starts
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", ResourceWarning)
         run = train(options)
