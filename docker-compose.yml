@@ -3,7 +3,8 @@
 #
 #   docker compose up                          # router, embedder, workers, a pendulum training run, and the
 #                                              # live dashboard on http://localhost:8200
-#   docker compose up --scale sim-pendulum=4   # four pendulum workers: the trainer finds them by discovery
+#   (more workers of a task: `linguafluid up --scale sim-pendulum=4`, which gives each replica credentials of its
+#   own; compose mounts one secret into every replica of a service, and two workers cannot share a name)
 #   docker compose up --scale embedder=2       # two embedder replicas: the trainer fails over between them
 #   docker compose --profile tools up          # plus TensorBoard on http://localhost:6006
 #   LF_TASK=cylinder docker compose --profile cylinder up   # the LBM cylinder task (likewise burgers)
@@ -14,26 +15,28 @@
 #   docker compose -f docker-compose.yml -f docker-compose.gpu.yml up   # embedder and trainer on a GPU
 #   docker compose -f docker-compose.yml -f docker-compose.multihost.yml up   # router reachable by other hosts
 #
-# Credentials first: `eval "$(linguafluid credentials)"` writes Zenoh passwords and TLS certificates per role (from
-# a CA of its own), an embedder key and a dashboard key once (`linguafluid up` does it itself) and exports
-# LF_CREDENTIALS_DIR. They reach the services as compose secrets (files under /run/secrets), never on a command
+# Credentials first: `eval "$(linguafluid credentials)"` writes Zenoh passwords and TLS certificates per role and
+# per worker service below (from a CA of its own), an embedder key and a dashboard key once (`linguafluid up` does
+# it itself) and exports LF_CREDENTIALS_DIR. They reach the services as compose secrets (files under /run/secrets), never on a command
 # line. The bus is mutual TLS (tls/ endpoints): the router admits only sessions with a certificate from that CA and
-# a password from users.txt, and enforces each role's access; the embedder requires its key, the dashboard its own
+# a password from users.txt, and enforces each role's access (a worker's: its own name's keys of its own task); the
+# embedder requires its key, the dashboard its own
 # (open /?key=<it> once). Ports are published on 127.0.0.1 only; Zenoh's not at all.
 
 
+# Each worker service joins with credentials of its own (worker-<service>.json5: its name, bound to its task) and
+# takes its name from them; its healthcheck joins as the health role, which cannot declare a worker.
 x-sim: &sim
   build: {context: ., dockerfile: services/sim/Dockerfile}
   image: linguafluid-sim
-  environment: &sim-environment
-    LF_ZENOH_CONNECT: tls/zenoh-router:${LF_ZENOH_PORT:-7447}
-    LF_ZENOH_CONFIG: /run/secrets/zenoh-worker
-  secrets: [zenoh-worker]
   depends_on:
     zenoh-router: {condition: service_healthy}
   restart: on-failure
 
-# A worker is healthy once its liveliness token is up on the bus (any worker of its task, with --scale).
+x-sim-environment: &sim-environment
+  LF_ZENOH_CONNECT: tls/zenoh-router:${LF_ZENOH_PORT:-7447}
+
+# A worker is healthy once its liveliness token is up on the bus.
 x-sim-health: &sim-health
   interval: 5s
   timeout: 10s
@@ -48,10 +51,10 @@ services:
     environment:
       LF_ZENOH_USERS_FILE: /run/secrets/zenoh-users
       LF_ZENOH_CONFIG: /run/secrets/zenoh-router  # its TLS certificate, and the CA every session's must chain to
-    secrets: [zenoh-users, zenoh-router]
-    healthcheck:
-      test: ["CMD", "python", "-c",
-             "import socket; socket.create_connection(('localhost', ${LF_ZENOH_PORT:-7447}), timeout=2)"]
+    secrets: [zenoh-users, zenoh-router, zenoh-health]
+    healthcheck:  # a real session, with credentials: a bare TCP connect passes while the router refuses everyone
+      test: ["CMD", "python", "-m", "linguafluid.sim.health", "--router", "--config", "/run/secrets/zenoh-health",
+             "--connect", "tcp/localhost:${LF_ZENOH_PORT:-7447}", "--timeout", "2"]
       interval: 2s
       timeout: 3s
       retries: 30
@@ -86,12 +89,20 @@ services:
   sim-pendulum:
     <<: *sim
     command: ["python", "-m", "linguafluid.sim", "--task", "pendulum", "--envs", "1"]
-    healthcheck: {<<: *sim-health, test: ["CMD", "python", "-m", "linguafluid.sim.health", "--task", "pendulum"]}
+    environment: {<<: *sim-environment, LF_ZENOH_CONFIG: /run/secrets/zenoh-sim-pendulum}
+    secrets: [zenoh-sim-pendulum, zenoh-health]
+    healthcheck:
+      <<: *sim-health
+      test: ["CMD", "python", "-m", "linguafluid.sim.health", "--task", "pendulum", "--config", "/run/secrets/zenoh-health"]
 
   sim-burgers:
     <<: *sim
     command: ["python", "-m", "linguafluid.sim", "--task", "burgers", "--envs", "4"]
-    healthcheck: {<<: *sim-health, test: ["CMD", "python", "-m", "linguafluid.sim.health", "--task", "burgers"]}
+    environment: {<<: *sim-environment, LF_ZENOH_CONFIG: /run/secrets/zenoh-sim-burgers}
+    secrets: [zenoh-sim-burgers, zenoh-health]
+    healthcheck:
+      <<: *sim-health
+      test: ["CMD", "python", "-m", "linguafluid.sim.health", "--task", "burgers", "--config", "/run/secrets/zenoh-health"]
     profiles: [burgers]
 
   sim-cylinder:
@@ -99,22 +110,31 @@ services:
     command: ["python", "-m", "linguafluid.sim", "--task", "cylinder", "--envs", "2"]
     environment:
       <<: *sim-environment
+      LF_ZENOH_CONFIG: /run/secrets/zenoh-sim-cylinder
       LF_LBM_CACHE_DIR: .cache/lbm  # the warm-up flow, computed once per configuration
       NUMBA_NUM_THREADS: "2"  # one env per thread
+    secrets: [zenoh-sim-cylinder, zenoh-health]
     volumes:
       - lbm-cache:/app/.cache
-    healthcheck: {<<: *sim-health, test: ["CMD", "python", "-m", "linguafluid.sim.health", "--task", "cylinder"]}
+    healthcheck:
+      <<: *sim-health
+      test: ["CMD", "python", "-m", "linguafluid.sim.health", "--task", "cylinder", "--config", "/run/secrets/zenoh-health"]
     profiles: [cylinder]
 
   # Any registered Gymnasium id, LF_ENV_ID (its task is named after it): the worker of a config that is not ours;
   # LF_ENV_IMPORT: the module that registers it, where one must be imported (it must be installed in the image).
+  # Its credentials are for CartPole-v1's task: another id needs `linguafluid credentials --worker sim-gym=<task>`
+  # (the id, with '/' as '.'); `linguafluid up --config` writes them itself.
   sim-gym:
     <<: *sim
     command: ["python", "-m", "linguafluid.sim", "--env-id", "${LF_ENV_ID:-CartPole-v1}",
               "--import", "${LF_ENV_IMPORT:-linguafluid}", "--envs", "1"]
+    environment: {<<: *sim-environment, LF_ZENOH_CONFIG: /run/secrets/zenoh-sim-gym}
+    secrets: [zenoh-sim-gym, zenoh-health]
     healthcheck:
       <<: *sim-health
-      test: ["CMD", "python", "-m", "linguafluid.sim.health", "--env-id", "${LF_ENV_ID:-CartPole-v1}"]
+      test: ["CMD", "python", "-m", "linguafluid.sim.health", "--env-id", "${LF_ENV_ID:-CartPole-v1}",
+             "--config", "/run/secrets/zenoh-health"]
     profiles: [gym]
 
   trainer:
@@ -130,6 +150,8 @@ services:
       LF_EMBEDDER_URL: http://embedder:${LF_EMBEDDER_PORT:-8100}
       LF_EMBEDDER_API_KEY_FILE: /run/secrets/embedder-key
       LF_BASELINE_RUNS: ${LF_BASELINE_RUNS:-docs/results}  # the committed physical runs `run` prints beside its own
+      # the workers above: a trainer of one of these tasks uses exactly them (a gym id's: found by discovery)
+      LF_WORKERS: pendulum/sim-pendulum,burgers/sim-burgers,cylinder/sim-cylinder
     secrets: [zenoh-trainer, embedder-key]
     volumes:
       - ./runs:/app/runs
@@ -177,12 +199,16 @@ volumes:
   embedding-cache:
   lbm-cache:
 
-# Written by `linguafluid credentials` (or `linguafluid up`): one Zenoh password and certificate per role, the
-# router's user list and certificate, the embedder's and the dashboard's keys.
+# Written by `linguafluid credentials` (or `linguafluid up`): one Zenoh password and certificate per role and per
+# worker service, the router's user list and certificate, the embedder's and the dashboard's keys.
 secrets:
   zenoh-users: {file: "${LF_CREDENTIALS_DIR:?run linguafluid credentials}/users.txt"}
   zenoh-router: {file: "${LF_CREDENTIALS_DIR:?run linguafluid credentials}/router.json5"}
-  zenoh-worker: {file: "${LF_CREDENTIALS_DIR:?run linguafluid credentials}/worker.json5"}
+  zenoh-health: {file: "${LF_CREDENTIALS_DIR:?run linguafluid credentials}/health.json5"}
+  zenoh-sim-pendulum: {file: "${LF_CREDENTIALS_DIR:?run linguafluid credentials}/worker-sim-pendulum.json5"}
+  zenoh-sim-burgers: {file: "${LF_CREDENTIALS_DIR:?run linguafluid credentials}/worker-sim-burgers.json5"}
+  zenoh-sim-cylinder: {file: "${LF_CREDENTIALS_DIR:?run linguafluid credentials}/worker-sim-cylinder.json5"}
+  zenoh-sim-gym: {file: "${LF_CREDENTIALS_DIR:?run linguafluid credentials}/worker-sim-gym.json5"}
   zenoh-trainer: {file: "${LF_CREDENTIALS_DIR:?run linguafluid credentials}/trainer.json5"}
   zenoh-observer: {file: "${LF_CREDENTIALS_DIR:?run linguafluid credentials}/observer.json5"}
   embedder-key: {file: "${LF_CREDENTIALS_DIR:?run linguafluid credentials}/embedder.key"}

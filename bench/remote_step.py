@@ -7,9 +7,10 @@ access control), side by side in one run:
 - the same with 1 env of Pendulum-v1 served as any Gymnasium id is (a derived task: `gym.make`'s env and its
   wrappers, stepped by SequentialVectorEnv), the cost of the generic path beside our batched pendulum.
 
-With `--against REV`, the same for the code of revision REV (its workers and its RemoteVecEnv), old and new in
-alternating rounds on the same router. With `--plain`, the same for this tree's code on a second router, locked
-by the same passwords and access control over plain TCP instead of mutual TLS: what TLS costs. Each round of each
+With `--against REV`, the same for the code of revision REV (its router, credentials and access control, its
+workers and its RemoteVecEnv: the whole bus as that revision locks it), old and new in alternating rounds. With
+`--plain`, the same for this tree's code on another router, locked by the same kind of passwords and access control
+over plain TCP instead of mutual TLS: what TLS costs. Each round of each
 variant is a probe process of its own (this file with `--probe`), so each imports its own revision. Prints the p50
 and p95 of each kind, the ratios to the bare query, and new / old and TLS / plain. Targets (issue "The wire at
 its own cost"): 1 env <= 1.3x, 16 envs <= 1.6x.
@@ -37,7 +38,7 @@ from _revision import revision
 
 KINDS = ("bare", "1 env", "16 envs", "1 env, generic")
 TARGETS = {"1 env": 1.3, "16 envs": 1.6}
-ECHO_KEY = "lf/sim/bench-echo/echo/step"  # under lf/sim/**, where the worker role may answer
+ECHO_KEY = "lf/sim/bench-echo/echo/step"  # the keys of worker "echo" of task "bench-echo", where it may answer
 ECHO = textwrap.dedent(
     f"""
     import sys, threading
@@ -51,12 +52,27 @@ ECHO = textwrap.dedent(
 )
 
 
+def workers(variant: str) -> dict[str, str]:
+    """The variant's workers (name: task): pendulum with 1 and 16 envs, Pendulum-v1 as a derived task; the echo."""
+    return {
+        f"{variant}-1": "pendulum",
+        f"{variant}-16": "pendulum",
+        f"{variant}-g": "gym-pendulum",
+        "echo": "bench-echo",
+    }
+
+
 def start_workers(router: str, variant: str, pythonpath: str | None) -> list[subprocess.Popen[bytes]]:
-    """The variant's three workers: pendulum with 1 and 16 envs, Pendulum-v1 as a derived task."""
+    """The variant's three workers, each with its own credentials (or, an older revision's, the shared role)."""
     common = ["--connect", router, "--frame-fps", "0"]
     argvs = [["--task", "pendulum", "--envs", str(n), "--id", f"{variant}-{n}", *common] for n in (1, 16)]
     argvs.append(["--task", "gym-pendulum", "--env-id", "Pendulum-v1", "--id", f"{variant}-g", *common])
-    return [bus.spawn("-m", "linguafluid.sim", *argv, pythonpath=pythonpath, router=router) for argv in argvs]
+    return [
+        bus.spawn(
+            "-m", "linguafluid.sim", *argv, pythonpath=pythonpath, router=router, role=bus.worker_role(argv[5], router)
+        )
+        for argv in argvs
+    ]
 
 
 def probe(router: str, variant: str, steps: int) -> dict[str, list[float]]:
@@ -119,20 +135,24 @@ def measure(
     """Round trips in seconds per variant ("new": this tree; "old": `against`; "plain": this tree over plain TCP)
     and kind (routers, echoes and workers started here), the variants' probes alternating round by round."""
     with ExitStack() as stack:
-        routers = {"tls": stack.enter_context(bus.router())}
-        if plain:
-            routers["plain"] = stack.enter_context(bus.router(tls=False))
-        echoes = []
-        for router, processes in routers.values():
-            echoes.append(bus.spawn("-c", ECHO, router, stdout=subprocess.PIPE, router=router))
-            processes.append(echoes[-1])
-        variants = {"new": (routers["tls"][0], None)}
+        codes: dict[str, str | None] = {"new": None}
         if against:
-            variants["old"] = (routers["tls"][0], stack.enter_context(revision(against)))
+            codes["old"] = stack.enter_context(revision(against))
         if plain:
-            variants["plain"] = (routers["plain"][0], None)
-        for variant, (router, pythonpath) in variants.items():
-            routers["plain" if variant == "plain" else "tls"][1].extend(start_workers(router, variant, pythonpath))
+            codes["plain"] = None
+        variants, echoes = {}, []  # variant: (its router's endpoint, its code)
+        for variant, pythonpath in codes.items():  # a router each: its code's access control, TLS or plain
+            tls = variant != "plain"
+            router, processes = stack.enter_context(
+                bus.router(tls=tls, workers=workers(variant), pythonpath=pythonpath)
+            )
+            echoes.append(
+                bus.spawn(
+                    "-c", ECHO, router, stdout=subprocess.PIPE, router=router, role=bus.worker_role("echo", router)
+                )
+            )
+            processes += [echoes[-1], *start_workers(router, variant, pythonpath)]
+            variants[variant] = (router, pythonpath)
         for echo in echoes:
             assert echo.stdout is not None and echo.stdout.readline().strip() == b"ready"
         trips: dict[str, dict[str, list[float]]] = {variant: {kind: [] for kind in KINDS} for variant in variants}

@@ -6,10 +6,10 @@ env-steps/s, the embedder cache hit rate, and the ratios to the physical run.
 
 --zenoh: the transport's cost. Physical reward, in-process (`--local`) against the same training through a Zenoh
 router locked as `make run` locks it, to one worker hosting the run's envs (router and worker started here): with
-each step sent before the last one's bookkeeping (the default) and without (`--no-overlap`), and with --against
-REV the code of that revision too (its worker and its trainer). Variants alternate, --rounds times each, each run a
-process of its own (this file with `--probe`, so each imports its own revision's code); prints env-steps/s of each
-and its ratio to in-process (the targets: 0.65 or more at 1 env, 1.0 or more at 16).
+each step sent before the last one's bookkeeping (the default) and without (`--no-overlap`), and with --against REV
+the code of that revision too (its router and credentials, its worker and its trainer). Variants alternate, --rounds
+times each, each run a process of its own (this file with `--probe`, so each imports its own revision's code);
+prints env-steps/s of each and its ratio to in-process (the targets: 0.65 or more at 1 env, 1.0 or more at 16).
 
 --against REV without --zenoh: the reward path's cost, old against new. Physical reward, then the semantic reward
 with this tree's trainer and with REV's, alternating (--rounds each), each run a process of its own and
@@ -84,10 +84,11 @@ VARIANTS = {
 }
 
 
-def _probe_run(arguments: dict, pythonpath: str | None, *, on_bus: bool = True) -> dict:
-    """`run` in a process of its own, with `pythonpath`'s code (as a trainer of the bench bus where `on_bus`)."""
+def _probe_run(arguments: dict, pythonpath: str | None, *, router: str | None = None) -> dict:
+    """`run` in a process of its own, with `pythonpath`'s code (as a trainer of the bench bus `router`, where
+    given)."""
     command = [sys.executable, __file__, "--probe", json.dumps(arguments)]
-    env = bus.role_env("trainer", pythonpath) if on_bus else {**os.environ, "PYTHONPATH": pythonpath or ""}
+    env = bus.role_env("trainer", pythonpath, router) if router else {**os.environ, "PYTHONPATH": pythonpath or ""}
     result = subprocess.run(command, env=env, capture_output=True, text=True)
     if result.returncode != 0:
         raise RuntimeError(f"a training probe failed:\n{result.stderr[-3000:]}")
@@ -98,15 +99,31 @@ def zenoh_against_local(config: Path, timesteps: int, envs: int, rounds: int, ag
     task = load_config(config).task
     names = [name for name, (_, _, code) in VARIANTS.items() if code == "new" or against]
     rates: dict[str, list[float]] = {name: [] for name in names}
-    with bus.router() as (router, _), tempfile.TemporaryDirectory() as scratch, ExitStack() as stack:
+    with tempfile.TemporaryDirectory() as scratch, ExitStack() as stack:
         paths = {"new": None, "old": stack.enter_context(revision(against)) if against else None}
+        routers = {  # each code's own bus: its router, credentials and access control
+            code: stack.enter_context(bus.router(workers={"bench-train": task}, pythonpath=path))[0]
+            for code, path in paths.items()
+            if code == "new" or against
+        }
         for _ in range(rounds):
             for name in names:
                 remote, overlap, code = VARIANTS[name]
+                router = routers[code]
                 worker = None
                 if remote:  # a worker of the variant's code for this run only: a trainer uses every live worker
                     argv = ["--task", task, "--envs", str(envs), "--id", "bench-train", "--connect", router]
-                    worker = bus.spawn("-m", "linguafluid.sim", *argv, "--frame-fps", "0", pythonpath=paths[code])
+                    role = bus.worker_role("bench-train", router)
+                    worker = bus.spawn(
+                        "-m",
+                        "linguafluid.sim",
+                        *argv,
+                        "--frame-fps",
+                        "0",
+                        pythonpath=paths[code],
+                        role=role,
+                        router=router,
+                    )
                 arguments = {
                     "config": str(config),
                     "runs": str(Path(scratch) / "runs"),
@@ -116,7 +133,7 @@ def zenoh_against_local(config: Path, timesteps: int, envs: int, rounds: int, ag
                     "overlap": overlap,
                 }
                 try:
-                    rates[name].append(_probe_run(arguments, paths[code])["env_steps_per_s"])
+                    rates[name].append(_probe_run(arguments, paths[code], router=router)["env_steps_per_s"])
                 finally:
                     if worker is not None:
                         worker.terminate()
@@ -144,11 +161,11 @@ def semantic_against(config: Path, timesteps: int, rounds: int, against: str, mo
                 arguments |= {"envs": None, "connect": None, "overlap": None, "reward": name.split(",")[0]}
                 code = old if name.endswith("old") else None
                 if name == "physical":
-                    records[name].append(_probe_run(arguments, code, on_bus=False))
+                    records[name].append(_probe_run(arguments, code))
                     continue
                 cache = str(Path(scratch) / f"cache-{round_}-{len(records[name])}-{name[-3:]}")
                 with local_embedder(model, compile="false", cache_dir=cache) as url:
-                    records[name].append(_probe_run({**arguments, "url": url}, code, on_bus=False))
+                    records[name].append(_probe_run({**arguments, "url": url}, code))
     print(f"pendulum PPO, {timesteps} steps, {config.name}, semantic reward from {model}: this tree against {against}")
     for i in range(rounds):
         base = records["physical"][i]["wall_time_s"]

@@ -67,6 +67,21 @@ def should_restart(policy: str, code: int, restarts: int) -> bool:
     return False
 
 
+def served_task(command: list[str]) -> str:
+    """The task a worker's command (`python -m linguafluid.sim --task T | --env-id ID [--import M]`) serves."""
+    from linguafluid.sim.tasks import task_for
+
+    def values(flag: str) -> list[str]:
+        return [command[i + 1] for i, arg in enumerate(command[:-1]) if arg == flag]
+
+    try:
+        return task_for(
+            next(iter(values("--task")), None), next(iter(values("--env-id")), None), values("--import")
+        ).name
+    except ValueError as error:
+        raise StackError(f"worker command {' '.join(command)}: {error}") from None
+
+
 def resolve_executable(program: str) -> str:
     if program in ("python", "python3"):
         return sys.executable
@@ -156,7 +171,11 @@ class Stack:
                 for index, label in enumerate(self.replica_labels(name)):
                     child = Child(label, self.services[name], hostnames, self.cwd, width, index=index, scaled=scaled)
                     if label in own_workers:
-                        child.env["LF_ZENOH_CONFIG"] = str(own_workers[label])
+                        child.env["LF_ZENOH_CONFIG"] = str(own_workers[label][1])
+                    elif own_workers:  # a trainer uses exactly the workers started here (linguafluid.settings)
+                        child.env["LF_WORKERS"] = ",".join(
+                            f"{task}/{label}" for label, (task, _) in own_workers.items()
+                        )
                     child.start()
                     self.children.append(child)
                     self.log(f"started {label} (pid {child.process.pid if child.process else '?'})")
@@ -177,20 +196,22 @@ class Stack:
         count = self.scale.get(name, 1)
         return [name] if count == 1 else [f"{name}-{replica}" for replica in range(1, count + 1)]
 
-    def _workers_of_their_own(self, order: list[str], hostnames: list[str]) -> dict[str, Path]:
-        """Each replica of a service that joins the bus with the shared worker credentials (worker.json5) gets a
-        worker of its own, named after the replica (`sim-pendulum`, or `sim-pendulum-2` when scaled): the router,
-        started after this, allows each only its own keys. (Compose mounts one file for every replica.)"""
-        from linguafluid.bus.credentials import add_worker
+    def _workers_of_their_own(self, order: list[str], hostnames: list[str]) -> dict[str, tuple[str, Path]]:
+        """replica -> (its task, its credentials): each replica of a service that joins the bus with a worker's
+        credentials (worker-<service>.json5) gets its own, named after the replica (`sim-pendulum`, or
+        `sim-pendulum-2` when scaled) and bound to the task its command serves: the router, started after this,
+        allows each only its own keys of that task. (Compose mounts one file for every replica of a service.)"""
+        from linguafluid.bus.credentials import WORKER_USER, add_worker
 
-        own: dict[str, Path] = {}
+        own: dict[str, tuple[str, Path]] = {}
         for name in order:
             service = self.services[name]
             config = Path(native(service.environment.get("LF_ZENOH_CONFIG", ""), service, hostnames))
-            if config.name != "worker.json5" or not config.is_file():
+            if not config.name.startswith(WORKER_USER) or not config.parent.is_dir():
                 continue
+            task = served_task(service.command)
             for label in self.replica_labels(name):
-                own[label] = add_worker(config.parent, label)
+                own[label] = (task, add_worker(config.parent, label, task))
         return own
 
     def _wait_for_dependencies(self, service: Service) -> None:

@@ -14,7 +14,9 @@ from pathlib import Path
 
 import pytest
 import yaml
+from linguafluid.bus.credentials import COMPOSE_WORKERS
 from linguafluid.compose import StackError, interpolate, load_services, parse_environment, select, to_loopback
+from linguafluid.stack import served_task
 
 ROOT = Path(__file__).resolve().parents[1]
 COMPOSE = ROOT / "docker-compose.yml"
@@ -52,11 +54,23 @@ def test_compose_publishes_loopback_only_checks_every_service_and_keeps_secrets_
     assert services["zenoh-router"].secrets == {
         "/run/secrets/zenoh-users": "/credentials/users.txt",
         "/run/secrets/zenoh-router": "/credentials/router.json5",
+        "/run/secrets/zenoh-health": "/credentials/health.json5",
     }
     roles = {name: service.environment.get("LF_ZENOH_CONFIG") for name, service in services.items()}
     assert roles["zenoh-router"] == "/run/secrets/zenoh-router"
-    assert roles["sim-pendulum"] == roles["sim-cylinder"] == "/run/secrets/zenoh-worker"
     assert roles["trainer"] == "/run/secrets/zenoh-trainer" and roles["dashboard"] == "/run/secrets/zenoh-observer"
+    health = ["--config", "/run/secrets/zenoh-health"]
+    assert " ".join(health) in " ".join(services["zenoh-router"].healthcheck), "the router's: a real session"
+    workers = {
+        name: service for name, service in services.items() if python_module(service.command) == "linguafluid.sim"
+    }
+    assert set(workers) == set(COMPOSE_WORKERS), "every worker service has credentials of its own, and only they"
+    for name, service in workers.items():  # each its own file, bound to the task its command serves
+        assert service.secrets[roles[name]] == f"/credentials/worker-{name}.json5", name
+        assert served_task(service.command) == COMPOSE_WORKERS[name], name
+        assert " ".join(health) in " ".join(service.healthcheck), f"{name}: its healthcheck cannot declare a worker"
+    pinned = services["trainer"].environment["LF_WORKERS"].split(",")
+    assert {f"{task}/{name}" for name, task in COMPOSE_WORKERS.items() if name != "sim-gym"} == set(pinned)
     # the bus is TLS: every endpoint the file names (router, workers, trainer, dashboard) says so
     endpoints = re.findall(r"\b[a-z]+/(?:zenoh-router|0\.0\.0\.0):\$\{LF_ZENOH_PORT", COMPOSE.read_text())
     assert len(endpoints) == 4 and all(endpoint.startswith("tls/") for endpoint in endpoints), endpoints

@@ -71,32 +71,79 @@ def test_an_older_release_gains_tls_and_keeps_its_passwords(tmp_path: Path) -> N
     )
 
 
-def test_a_worker_of_its_own_may_declare_only_its_own_keys(tmp_path: Path) -> None:
+def test_a_worker_may_declare_only_its_own_keys_of_its_own_task(tmp_path: Path) -> None:
     directory = creds.write_credentials(tmp_path / "credentials")
-    path = creds.add_worker(directory, "gpu-box-1")
+    path = creds.add_worker(directory, "gpu-box-1", "burgers")
     config = json.loads(path.read_text())
     user = config["transport"]["auth"]["usrpwd"]
-    assert path.name == "worker-gpu-box-1.json5" and user["user"] == "worker-gpu-box-1"
-    assert creds.worker_name(user["user"]) == "gpu-box-1" and creds.worker_name("worker") is None
-    assert f"worker-gpu-box-1:{user['password']}\n" in (directory / "users.txt").read_text()
-    assert _certificate(config["transport"]["link"]["tls"], "connect").subject.rfc4514_string() == "CN=worker-gpu-box-1"
+    assert path.name == "worker-gpu-box-1.json5" and user["user"] == "worker-gpu-box-1@burgers"
+    assert creds.worker_identity(user["user"]) == ("burgers", "gpu-box-1")
+    assert creds.worker_identity("worker") is None and creds.worker_identity("worker-old") is None
+    assert f"worker-gpu-box-1@burgers:{user['password']}\n" in (directory / "users.txt").read_text()
+    certificate = _certificate(config["transport"]["link"]["tls"], "connect")
+    assert certificate.subject.rfc4514_string() == "CN=worker-gpu-box-1@burgers"
     acl = creds.router_auth(str(directory / "users.txt"))["access_control"]
     rules = {rule["id"]: rule for rule in acl["rules"]}
-    mine = [
-        rules[rule_id]
-        for policy in acl["policies"]
-        if policy["subjects"] == ["worker-gpu-box-1"]
-        for rule_id in policy["rules"]
-    ]
-    sent = [rule for rule in mine if "ingress" in rule["flows"] and "declare_queryable" in rule["messages"]]
-    assert sent and all(key.split("/")[3] == "gpu-box-1" for rule in sent for key in rule["key_exprs"])
-    assert {"id": "worker-gpu-box-1", "usernames": ["worker-gpu-box-1"]} in acl["subjects"]
+
+    def sent_by(subject: str) -> list[dict]:
+        grants = [rules[i] for policy in acl["policies"] if policy["subjects"] == [subject] for i in policy["rules"]]
+        return [rule for rule in grants if "ingress" in rule["flows"]]
+
+    sent = sent_by("worker-gpu-box-1@burgers")
+    assert sent and {key for rule in sent for key in rule["key_exprs"]} == {
+        "lf/sim/burgers/gpu-box-1",
+        "lf/sim/burgers/gpu-box-1/**",
+    }
+    assert {"id": "worker-gpu-box-1@burgers", "usernames": ["worker-gpu-box-1@burgers"]} in acl["subjects"]
+    # no role may declare a worker's token or answer its queries: the health role only asks
+    assert "worker" not in creds.ROLES
+    for role in creds.ROLES:
+        declared = {m for rule in sent_by(role) for m in rule["messages"]}
+        assert not declared & {"declare_queryable", "liveliness_token", "reply"}, role
     with pytest.raises(ValueError, match="worker"):
-        creds.add_worker(directory, "a/b")
-    again = creds.add_worker(directory, "gpu-box-1")  # again: a fresh password, still one line for the user
+        creds.add_worker(directory, "a/b", "pendulum")
+    with pytest.raises(ValueError, match="task"):
+        creds.add_worker(directory, "gpu-box-1", "pendulum/*")
+    again = creds.add_worker(directory, "gpu-box-1", "pendulum")  # again: a fresh password and task, one line
     lines = (directory / "users.txt").read_text().splitlines()
-    assert [line.split(":")[0] for line in lines].count("worker-gpu-box-1") == 1
+    assert [line.split(":")[0] for line in lines if "gpu-box-1" in line] == ["worker-gpu-box-1@pendulum"]
     assert json.loads(again.read_text())["transport"]["auth"]["usrpwd"]["password"] != user["password"]
+
+
+def test_compose_workers_are_written_and_an_older_releases_shared_worker_is_removed(
+    tmp_path: Path, caplog: pytest.LogCaptureFixture
+) -> None:
+    directory = creds.write_credentials(tmp_path / "credentials")
+    users = creds._read_users(directory / "users.txt")
+    assert {creds.worker_identity(user) for user in users} - {None} == {
+        (task, name) for name, task in creds.COMPOSE_WORKERS.items()
+    }
+    # as an older release left it: a shared worker user, a worker of no task, no health role
+    (directory / "health.json5").unlink()
+    (directory / "worker-sim-gym.json5").unlink()
+    for old in ("worker", "worker-box"):
+        (directory / f"{old}.json5").write_text("{}")
+    text = (directory / "users.txt").read_text()
+    (directory / "users.txt").write_text(text.replace("health:", "worker:") + "worker-box:secret\n")
+    trainer = (directory / "trainer.json5").read_text()
+    creds.ensure_credentials(directory)
+    users = creds._read_users(directory / "users.txt")
+    assert "worker" not in users and "worker-box" not in users and "health" in users
+    assert not (directory / "worker.json5").exists() and not (directory / "worker-box.json5").exists()
+    assert sorted(p.name for p in directory.iterdir()) == sorted(creds.FILES)
+    assert (directory / "trainer.json5").read_text() == trainer  # the others' passwords stay
+    assert "removed worker:" in caplog.text and "removed worker-box:" in caplog.text
+
+
+def test_a_bare_worker_name_is_one_line_naming_the_new_form(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    with pytest.raises(SystemExit) as exit_info:
+        creds.main(["--dir", str(tmp_path / "credentials"), "--worker", "gpu-box-1"])
+    assert exit_info.value.code == 2
+    error = capsys.readouterr().err.strip().splitlines()[-1]
+    assert "--worker gpu-box-1=TASK" in error
+    assert not (tmp_path / "credentials").exists()  # refused before anything was written
+    creds.main(["--dir", str(tmp_path / "credentials"), "--worker", "gpu-box-1=pendulum"])
+    assert "worker gpu-box-1 of task pendulum" in capsys.readouterr().out
 
 
 def test_router_host_reissues_only_the_routers_certificate(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:

@@ -35,3 +35,13 @@ def test_paths_and_urls(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None
     settings = TrainerSettings()
     assert (settings.embedder_url, settings.embedder_api_key) == ("http://embedder:8100", "k")
     assert settings.runs_dir == tmp_path / "runs"
+
+
+def test_the_workers_a_stack_started_are_the_trainers_of_their_task(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("LF_WORKERS", "pendulum/sim-pendulum-1, pendulum/sim-pendulum-2,controlgym.Burgers-v0/sim-gym")
+    settings = TrainerSettings()
+    assert settings.workers_of("pendulum") == ["sim-pendulum-1", "sim-pendulum-2"]
+    assert settings.workers_of("controlgym.Burgers-v0") == ["sim-gym"]
+    assert settings.workers_of("burgers") == []  # none started for it: the trainer discovers its workers
+    monkeypatch.delenv("LF_WORKERS")
+    assert TrainerSettings().workers_of("pendulum") == []

@@ -193,8 +193,10 @@ def test_a_killed_worker_is_reported_and_restarted(tmp_path: Path) -> None:
             if pid and "serving" in lines[-1] and lines[-1].startswith("sim-pendulum-2"):
                 break
         assert pid, "".join(lines)
-        # a worker of its own, named after its replica (its credentials allow only that name's keys)
+        # a worker of its own, named after its replica (its credentials allow only that name's keys of pendulum)
         assert "worker sim-pendulum-2 serving" in lines[-1], lines[-1]
+        users = (tmp_path / "credentials" / "users.txt").read_text()
+        assert "\nworker-sim-pendulum-2@pendulum:" in users and "\nworker:" not in users
         os.kill(pid, signal.SIGKILL)
         while time.monotonic() < deadline:
             lines.append(up.stdout.readline())

@@ -4,16 +4,18 @@
 
     users.txt        the router's user:password dictionary (Zenoh's usrpwd authentication)
     router.json5     the router's TLS: its server certificate, and the CA that client certificates must chain to
-    worker.json5     sim workers: answer queries, publish states and frames, declare worker tokens (lf/sim/**)
     trainer.json5    trainers: query workers, watch their tokens (lf/sim/**), publish progress (lf/train/**)
     observer.json5   dashboards and `watch`: subscribe and watch tokens, nothing else
+    health.json5     healthchecks: join, and ask whether a worker's token is up; nothing else (it cannot declare)
     ca.pem, ca.key   the bus's certificate authority (ca.key only ever signs more certificates here)
     embedder.key     an API key for the embedder (LF_EMBEDDER_API_KEY_FILE)
     dashboard.key    the dashboard's key (LF_DASHBOARD_API_KEY_FILE): a browser opens /?key=<it> once
 
-and `add_worker(directory, name)` (`linguafluid credentials --worker NAME`) a worker of its own, worker-NAME.json5:
-user `worker-NAME`, whose declarations the router allows only on that worker's keys (lf/sim/<task>/NAME/**), so
-one worker host cannot answer, or be discovered, as another.
+and `add_worker(directory, name, task)` (`linguafluid credentials --worker NAME=TASK`) a worker's own credentials,
+worker-NAME.json5: user `worker-NAME@TASK`, whose declarations the router allows only on that worker's keys of that
+task (lf/sim/TASK/NAME/**), so one worker cannot answer, or be discovered, as another worker or under another task.
+There is no shared worker role: every worker process holds credentials for its one name (`linguafluid credentials`
+writes them for docker-compose.yml's workers; `linguafluid up` for each replica it starts).
 
 Each role's file holds its password, its client certificate and key, and the CA, inline: every session the
 project opens reads the Zenoh config file named by `LF_ZENOH_CONFIG` (`transport.zenoh_config`), so a process gets
@@ -27,6 +29,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
 import os
 import secrets
 import shlex
@@ -36,20 +39,32 @@ from typing import Any
 from linguafluid.private_files import write_private
 from linguafluid.proto import keys
 
-ROLES = ("worker", "trainer", "observer")
+log = logging.getLogger("linguafluid.bus")
+
+ROLES = ("trainer", "observer", "health")
 KEYS = ("embedder.key", "dashboard.key")
 PASSWORD_FILES = ("users.txt", *(f"{role}.json5" for role in ROLES))
 AUTHORITY_FILES = ("ca.pem", "ca.key")
-FILES = (*PASSWORD_FILES, "router.json5", *AUTHORITY_FILES, *KEYS)
-NAMED_WORKER = "worker-"  # the user name of a worker of its own: worker-<its name>
+WORKER_USER = "worker-"  # a worker's user name: worker-<its name>@<its task>
+# docker-compose.yml's workers (service: the task its credentials are for; sim-gym's follows LF_ENV_ID, whose
+# default is CartPole-v1: another id needs `--worker sim-gym=<its task>`)
+COMPOSE_WORKERS = {
+    "sim-pendulum": "pendulum",
+    "sim-burgers": "burgers",
+    "sim-cylinder": "cylinder",
+    "sim-gym": "CartPole-v1",
+}
+FILES = (
+    *PASSWORD_FILES,
+    "router.json5",
+    *AUTHORITY_FILES,
+    *KEYS,
+    *(f"worker-{name}.json5" for name in COMPOSE_WORKERS),
+)
 
 # (role, flow) -> what the router lets that role's sessions send (ingress) and receive (egress), and where.
 _SIM, _TRAIN, _ALL = ["lf/sim/**"], ["lf/train/**"], ["lf/**"]
-_WORKER_EGRESS = [(["query", "declare_subscriber", "liveliness_token"], _SIM)]
 _RULES: dict[tuple[str, str], list[tuple[list[str], list[str]]]] = {
-    # (liveliness_query: a worker's healthcheck asks whether its token is up)
-    ("worker", "ingress"): [(["declare_queryable", "reply", "put", "liveliness_token", "liveliness_query"], _SIM)],
-    ("worker", "egress"): _WORKER_EGRESS,
     ("trainer", "ingress"): [
         (["query", "declare_liveliness_subscriber", "liveliness_query", "declare_subscriber"], _SIM),
         (["put"], _TRAIN),
@@ -61,28 +76,29 @@ _RULES: dict[tuple[str, str], list[tuple[list[str], list[str]]]] = {
     ],
     ("observer", "ingress"): [(["declare_subscriber", "declare_liveliness_subscriber", "liveliness_query"], _ALL)],
     ("observer", "egress"): [(["put", "liveliness_token"], _ALL)],
+    # a healthcheck asks whether a token is up (and hears the answer); it declares nothing
+    ("health", "ingress"): [(["liveliness_query"], _SIM)],
+    ("health", "egress"): [(["liveliness_token"], _SIM)],
 }
 
 
-def _named_worker_rules(name: str) -> dict[tuple[str, str], list[tuple[list[str], list[str]]]]:
-    """A worker of its own: what it sends (answers, states, its token) only on its own keys, under any task; what
-    it hears, and whom it may ask whether a token is up (its healthcheck), as any worker."""
-    own = [f"{keys.ROOT}/*/{name}", f"{keys.ROOT}/*/{name}/**"]
+def _worker_rules(task: str, name: str) -> dict[tuple[str, str], list[tuple[list[str], list[str]]]]:
+    """A worker: what it sends (answers, states, frames, its token) only on its own keys of its own task; what it
+    hears (queries, who subscribes to its frames) on lf/sim/**, as the router routes it only what reaches its keys."""
+    own = [keys.worker_key(task, name), f"{keys.worker_key(task, name)}/**"]
+    user = worker_user(name, task)
     return {
-        (NAMED_WORKER + name, "ingress"): [
-            (["declare_queryable", "reply", "put", "liveliness_token"], own),
-            (["liveliness_query"], _SIM),
-        ],
-        (NAMED_WORKER + name, "egress"): _WORKER_EGRESS,
+        (user, "ingress"): [(["declare_queryable", "reply", "put", "liveliness_token"], own)],
+        (user, "egress"): [(["query", "declare_subscriber", "liveliness_token"], _SIM)],
     }
 
 
-def access_control(named_workers: list[str] | tuple[str, ...] = ()) -> dict[str, Any]:
+def access_control(workers: dict[str, str] | None = None) -> dict[str, Any]:
     """Zenoh's `access_control` section: deny by default, each role allowed what `_RULES` lists, and each worker
-    of its own (user worker-<name>) what `_named_worker_rules` does."""
+    (`workers`: name -> task; user worker-<name>@<task>) what `_worker_rules` does."""
     grants_by_subject = dict(_RULES)
-    for name in named_workers:
-        grants_by_subject.update(_named_worker_rules(name))
+    for name, task in (workers or {}).items():
+        grants_by_subject.update(_worker_rules(task, name))
     rules, policies = [], []
     for (subject, flow), grants in grants_by_subject.items():
         for i, (messages, key_exprs) in enumerate(grants):
@@ -97,7 +113,7 @@ def access_control(named_workers: list[str] | tuple[str, ...] = ()) -> dict[str,
                 }
             )
             policies.append({"rules": [rule_id], "subjects": [subject]})
-    users = [*ROLES, *(NAMED_WORKER + name for name in named_workers)]
+    users = [*ROLES, *(worker_user(name, task) for name, task in (workers or {}).items())]
     return {
         "enabled": True,
         "default_permission": "deny",
@@ -109,9 +125,11 @@ def access_control(named_workers: list[str] | tuple[str, ...] = ()) -> dict[str,
 
 def router_auth(users_file: str) -> dict[str, Any]:
     """What a router adds to its config to admit only the dictionary's users and enforce the roles (with one
-    subject per worker of its own that the dictionary lists)."""
-    named = [user.removeprefix(NAMED_WORKER) for user in _read_users(Path(users_file)) if user.startswith(NAMED_WORKER)]
-    return {"transport/auth/usrpwd": {"dictionary_file": users_file}, "access_control": access_control(named)}
+    subject per worker the dictionary lists; a user of no role, such as an older release's shared `worker`, joins
+    and may do nothing)."""
+    identities = [worker_identity(user) for user in _read_users(Path(users_file))]
+    workers = {identity[1]: identity[0] for identity in identities if identity}
+    return {"transport/auth/usrpwd": {"dictionary_file": users_file}, "access_control": access_control(workers)}
 
 
 def write_credentials(directory: Path) -> Path:
@@ -123,40 +141,105 @@ def write_credentials(directory: Path) -> Path:
     _write_authority(directory)
     for name in KEYS:
         write_private(directory / name, secrets.token_urlsafe(32))
+    _add_compose_workers(directory)
     return directory
 
 
 def ensure_credentials(directory: Path) -> Path:
-    """The credentials in `directory`: all written afresh where a password file is missing. What an older release
-    did not write is added and the passwords stay: a missing key, or the CA and certificates (the role files gain
-    their TLS section)."""
+    """The credentials in `directory`: all written afresh where users.txt or a role's file is missing. What an older
+    release did not write is added and the passwords stay: a role (health), a key, the CA and certificates (the role
+    files gain their TLS section), docker-compose.yml's workers. What it wrote that bound no worker to a task (the
+    shared `worker` user, worker-NAME users of any task) is removed, with a warning naming each."""
     directory = Path(directory)
-    if not all((directory / name).is_file() for name in PASSWORD_FILES):
+    users_file = directory / "users.txt"
+    if not users_file.is_file() or not all((directory / f"{role}.json5").is_file() for role in ROLES[:2]):
         return write_credentials(directory)
+    users = _read_users(users_file)
+    unbound = [user for user in users if user not in ROLES and worker_identity(user) is None]
+    for user in unbound:
+        log.warning("removed %s: it binds no worker to a task (linguafluid credentials --worker NAME=TASK)", user)
+        del users[user]
+        (directory / f"{user}.json5").unlink(missing_ok=True)
+    added = [role for role in ROLES if role not in users or not (directory / f"{role}.json5").is_file()]
+    users.update({role: secrets.token_urlsafe(24) for role in added})
+    if unbound or added:
+        _write_users(directory, users)
     if not all((directory / name).is_file() for name in ("router.json5", *AUTHORITY_FILES)):
         _write_authority(directory)
+    else:
+        for role in added:
+            _write_session_config(directory, role, users[role], _read_authority(directory))
     for name in KEYS:
         if not (directory / name).is_file():
             write_private(directory / name, secrets.token_urlsafe(32))
+    _add_compose_workers(directory)
     return directory.resolve()
 
 
-def add_worker(directory: Path, name: str) -> Path:
-    """worker-<name>.json5 in `directory` (whose credentials it ensures): a worker of its own, with a password and
-    a client certificate of its own; its user joins users.txt, which a router reads when it starts. Written again,
-    it gets a fresh password. Returns the file."""
-    keys.check_name("worker", name)
-    directory = ensure_credentials(directory)
-    user = NAMED_WORKER + name
-    users = {**_read_users(directory / "users.txt"), user: secrets.token_urlsafe(24)}
+def add_worker(directory: Path, name: str, task: str) -> Path:
+    """worker-<name>.json5 in `directory` (whose credentials it ensures): worker `name`'s own password and client
+    certificate, for `task` only; its user joins users.txt, which a router reads when it starts. Written again, it
+    gets a fresh password (and the task given, which replaces the earlier one). Returns the file."""
+    return _add_worker(ensure_credentials(directory), name, task)
+
+
+def _add_worker(directory: Path, name: str, task: str) -> Path:
+    user = worker_user(name, task)
+    users = {
+        other: password
+        for other, password in _read_users(directory / "users.txt").items()
+        if not _same_worker(other, name)
+    }
+    users[user] = secrets.token_urlsafe(24)
     _write_users(directory, users)
-    authority = _read_authority(directory)
-    return _write_session_config(directory, user, users[user], authority)
+    return _write_session_config(directory, user, users[user], _read_authority(directory))
 
 
-def worker_name(user: str | None) -> str | None:
-    """The worker a user is for (worker-<name>: a worker of its own), or None for any other user."""
-    return user.removeprefix(NAMED_WORKER) if user and user.startswith(NAMED_WORKER) else None
+def _same_worker(user: str, name: str) -> bool:
+    identity = worker_identity(user)
+    return identity is not None and identity[1] == name
+
+
+def _add_compose_workers(directory: Path) -> None:
+    """docker-compose.yml's workers, each its own credentials, where they are not written yet."""
+    for name, task in COMPOSE_WORKERS.items():
+        if not (directory / f"worker-{name}.json5").is_file():
+            _add_worker(directory, name, task)
+
+
+def worker_user(name: str, task: str) -> str:
+    """The user name of worker `name` of `task` (both single key chunks: '@' is in neither)."""
+    return f"{WORKER_USER}{keys.check_name('worker', name)}@{keys.check_name('task', task)}"
+
+
+def config_file(user: str) -> str:
+    """The file a user's session config is written to: worker-<name>.json5 for a worker, <user>.json5 for a role."""
+    identity = worker_identity(user)
+    return f"{WORKER_USER}{identity[1]}.json5" if identity else f"{user}.json5"
+
+
+def worker_identity(user: str | None) -> tuple[str, str] | None:
+    """(task, worker name) that a worker's user is for, or None for any other user."""
+    if not user or not user.startswith(WORKER_USER) or "@" not in user:
+        return None
+    name, _, task = user.removeprefix(WORKER_USER).partition("@")
+    try:
+        return keys.check_name("task", task), keys.check_name("worker", name)
+    except ValueError:
+        return None
+
+
+def parse_worker_binding(binding: str) -> tuple[str, str]:
+    """(name, task) from `--worker NAME=TASK`; a ValueError of one line for anything else (a bare NAME included)."""
+    name, separator, task = binding.partition("=")
+    if not separator:
+        raise ValueError(
+            f"--worker {binding}: a worker is bound to its task now; give --worker {binding}=TASK (e.g. "
+            f"--worker {binding}=pendulum; a Gymnasium id's task is its id, with '/' as '.')"
+        )
+    keys.check_name("worker", name)
+    keys.check_name("task", task)
+    return name, task
 
 
 def _write_users(directory: Path, passwords: dict[str, str]) -> None:
@@ -204,12 +287,12 @@ def _read_authority(directory: Path) -> Any:
 
 
 def _write_session_config(directory: Path, user: str, password: str, authority: Any) -> Path:
-    """<user>.json5: the user's password, and a client certificate for it (common name: the user)."""
+    """The user's file (`config_file`): its password, and a client certificate for it (common name: the user)."""
     from linguafluid.bus import certificates
 
     tls = certificates.tls_section(authority.certificate, certificates.issue(authority, user), server=False)
     config = {"transport": {"auth": {"usrpwd": {"user": user, "password": password}}, "link": {"tls": tls}}}
-    path = directory / f"{user}.json5"
+    path = directory / config_file(user)
     write_private(path, json.dumps(config, indent=2))
     return path
 
@@ -233,8 +316,9 @@ def main(argv: list[str] | None = None) -> None:
         "--worker",
         action="append",
         default=[],
-        metavar="NAME",
-        help="also write worker-NAME.json5: a worker of its own, allowed only its own keys (restart the router)",
+        metavar="NAME=TASK",
+        help="also write worker-NAME.json5: worker NAME's own credentials, allowed only its own keys of TASK "
+        "(restart the router)",
     )
     parser.add_argument(
         "--router-host",
@@ -244,15 +328,17 @@ def main(argv: list[str] | None = None) -> None:
         help="a name or address other hosts reach the router by: its certificate is issued again to include it",
     )
     args = parser.parse_args(argv)
+    try:  # before anything is written
+        bindings = [parse_worker_binding(binding) for binding in args.worker]
+    except ValueError as error:
+        parser.error(str(error))
+    logging.basicConfig(level=logging.WARNING, format="# %(levelname)s: %(message)s")  # stderr, beside the export
     directory = args.dir or default_directory()
     directory = write_credentials(directory) if args.renew else ensure_credentials(directory)
     if args.router_host:
         write_router_certificate(directory, args.router_host)
-    for name in args.worker:
-        try:
-            print(f"# wrote {add_worker(directory, name)}", flush=True)
-        except ValueError as error:
-            parser.error(str(error))
+    for name, task in bindings:
+        print(f"# wrote {add_worker(directory, name, task)} (worker {name} of task {task})", flush=True)
     print(f"export LF_CREDENTIALS_DIR={shlex.quote(str(directory))}")
 
 

@@ -11,7 +11,7 @@ import signal
 import socket
 import threading
 
-from linguafluid.bus.credentials import worker_name
+from linguafluid.bus.credentials import worker_identity
 from linguafluid.bus.session import configured_user, open_session
 from linguafluid.sim.tasks import TASKS, parse_make_argument, task_for
 from linguafluid.sim.worker import SimWorker
@@ -68,11 +68,23 @@ def main(argv: list[str] | None = None) -> None:
             parser.error(f"task {task.name!r} has no backend {args.backend!r} (its backends: {known})")
         make_kwargs["backend"] = args.backend
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
-    own_name = worker_name(configured_user())  # credentials of a worker of its own allow only its own keys
+    user = configured_user()
+    identity = worker_identity(user)  # a worker's credentials allow only its own keys, of its own task
+    if identity is None and user is not None:
+        parser.error(
+            f"these credentials (LF_ZENOH_CONFIG) are {user}'s, which cannot serve a worker: give the worker its own "
+            f"(linguafluid credentials --worker NAME={task.name})"
+        )
+    own_task, own_name = identity or (None, None)
     if own_name and args.id not in (None, own_name):
         parser.error(
             f"--id {args.id}: these credentials (LF_ZENOH_CONFIG) are worker {own_name}'s, which may declare only its "
             f"own keys: leave --id out or give --id {own_name}"
+        )
+    if own_task and own_task != task.name:
+        parser.error(
+            f"task {task.name}: these credentials (LF_ZENOH_CONFIG) are worker {own_name}'s of task {own_task}, which "
+            f"may serve only that task: linguafluid credentials --worker {own_name}={task.name} binds it to this one"
         )
     worker_id = args.id or own_name or f"{socket.gethostname()}-{os.getpid()}"
     stop = threading.Event()

@@ -12,6 +12,7 @@ from typing import Any
 import gymnasium as gym
 import linguafluid.sim.envs  # noqa: F401  (registers LinguaFluid ids)
 import numpy as np
+from linguafluid.settings import TrainerSettings
 from linguafluid.sim.batch import EnvBatch
 from linguafluid.trainer.config import TaskConfig
 from linguafluid.trainer.local import LocalVecEnv
@@ -102,7 +103,7 @@ def make_vec_env(
             discovery_timeout=discovery_timeout,
             make_kwargs=config.env.kwargs,
             env_id=config.env.id,
-            workers=config.env.workers or None,
+            workers=config.env.workers or TrainerSettings().workers_of(config.task) or None,
         )
     if config.env.rescale_actions:
         venv = UnitActionVecEnv(venv)

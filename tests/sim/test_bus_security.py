@@ -67,7 +67,8 @@ def bus(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Iterator[tuple[Path,
     """(credentials dir, router endpoint): a router enforcing the credentials over mutual TLS, and pendulum worker w1
     behind it. The endpoint reads tcp/ and is spoken as tls/ by every session whose config carries a certificate."""
     credentials = write_credentials(tmp_path / "credentials")
-    add_worker(credentials, "w2")  # a worker of its own, allowed only its keys (the router reads users.txt at start)
+    for name, task in (("w1", "pendulum"), ("w2", "pendulum"), ("w3", "burgers")):
+        add_worker(credentials, name, task)  # each allowed only its own keys (the router reads users.txt at start)
     endpoint = f"tcp/127.0.0.1:{free_port()}"
     router = subprocess.Popen(
         [sys.executable, "-m", "linguafluid.bus.router", "--listen", endpoint],
@@ -84,11 +85,9 @@ def bus(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Iterator[tuple[Path,
             "pendulum",
             "--envs",
             "1",
-            "--id",
-            "w1",
             *["--connect", endpoint],
         ],
-        env=_env(credentials / "worker.json5"),
+        env=_env(credentials / "worker-w1.json5"),  # named w1 by its credentials
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
     )
@@ -165,6 +164,7 @@ def test_a_session_without_the_password_cannot_join_even_over_tls(bus: tuple[Pat
         trainer, tmp_path / "guessed.json5", lambda c: c["transport"]["auth"]["usrpwd"].update(password="x")
     )
     no_password = _edited(trainer, tmp_path / "no-password.json5", lambda c: c["transport"].pop("auth"))
+    # (the shared `worker` user an older release wrote is gone: its name joins with no password)
     as_worker = _edited(
         trainer, tmp_path / "as-worker.json5", lambda c: c["transport"]["auth"]["usrpwd"].update(user="worker")
     )
@@ -207,20 +207,31 @@ def test_the_bus_speaks_mutual_tls_only(bus: tuple[Path, str], tmp_path: Path) -
     assert not _refused(trainer, tls_endpoint)  # the control: ours joins, by either name
 
 
-@pytest.mark.parametrize("role", ["trainer", "observer", "worker-w2"])
-def test_a_session_outside_the_worker_role_cannot_pose_as_a_worker(
-    bus: tuple[Path, str], tmp_path: Path, role: str
+@pytest.mark.parametrize(
+    ("role", "tokens"),
+    [
+        ("trainer", ["rogue"]),
+        ("observer", ["rogue"]),
+        ("health", ["rogue"]),
+        ("worker-w2", ["rogue", "*"]),  # pendulum's w2: another name, and a wildcard token
+        ("worker-w3", ["w3"]),  # burgers' w3: its own name, under another task
+    ],
+)
+def test_no_session_but_the_workers_own_can_pose_as_a_worker(
+    bus: tuple[Path, str], tmp_path: Path, role: str, tokens: list[str]
 ) -> None:
-    """The impostor scenario of the review: a token for "rogue" and a queryable on w1's keys, here refused by the
-    router's access control, so the trainer sees w1 only and every reward is the pendulum's (-16.3 to 0). A worker
-    of its own (worker-w2) is refused too: it may declare w2's keys only."""
+    """The impostor scenario of the review: tokens (another name's, a wildcard, its own under another task) and a
+    queryable on w1's keys, all refused by the router's access control, so the trainer sees w1 only and every
+    reward is the pendulum's (-16.3 to 0). A worker may declare its own name's keys of its own task only."""
     credentials, endpoint = bus
-    impostor = _impostor(tmp_path, credentials / f"{role}.json5", endpoint, ["rogue"])
+    impostor = _impostor(tmp_path, credentials / f"{role}.json5", endpoint, tokens)
     try:
         env = RemoteVecEnv("pendulum", connect=[endpoint], discovery_timeout=30)
         try:
             time.sleep(1.0)
             assert discover_workers(env.session, "pendulum") == ["w1"]
+            tokens_up = [str(reply.ok.key_expr) for reply in env.session.liveliness().get("lf/sim/**", timeout=2)]
+            assert tokens_up == ["lf/sim/pendulum/w1"], tokens_up
             rewards = _rewards_of_40_steps(env)
             assert rewards.max() <= 0.0 and rewards.min() >= -16.3
             assert _forged_answers(env, endpoint) == 0  # refused at the router: its queryable never gets a query
@@ -234,12 +245,12 @@ def test_a_session_outside_the_worker_role_cannot_pose_as_a_worker(
 def test_a_second_session_answering_as_a_worker_is_refused_by_the_trainer(
     bus: tuple[Path, str], tmp_path: Path
 ) -> None:
-    """An insider with worker credentials passes the ACL. Answering for w1 at discovery makes the trainer refuse
+    """An insider with w1's own credentials passes the ACL. Answering for w1 at discovery makes the trainer refuse
     w1 (two sessions answer as it); answering after discovery, its replies are dropped as foreign."""
     credentials, endpoint = bus
     env = RemoteVecEnv("pendulum", connect=[endpoint], discovery_timeout=30)  # pinned to the real w1
     try:
-        impostor = _impostor(tmp_path, credentials / "worker.json5", endpoint, [])
+        impostor = _impostor(tmp_path, credentials / "worker-w1.json5", endpoint, [])
         try:
             # the control: its forged replies do reach this session (once its queryable has reached the router)
             wait_until(lambda: _forged_answers(env, endpoint) > 0, 20, "the impostor's replies to reach the trainer")
@@ -260,7 +271,7 @@ def test_an_insiders_error_replies_do_not_fail_the_trainer(bus: tuple[Path, str]
     credentials, endpoint = bus
     env = RemoteVecEnv("pendulum", connect=[endpoint], discovery_timeout=30)  # pinned to the real w1
     try:
-        impostor = _impostor(tmp_path, credentials / "worker.json5", endpoint, [], answers="errors")
+        impostor = _impostor(tmp_path, credentials / "worker-w1.json5", endpoint, [], answers="errors")
         try:
             request = pb.StepRequest(seq=1, actions=to_tensor(np.zeros((1, 1), np.float32))).SerializeToString()
 
@@ -312,6 +323,33 @@ def test_sessions_join_while_hundreds_of_idle_sockets_are_held_open(bus: tuple[P
             sock.close()
 
 
+def test_the_health_role_finds_the_worker_and_the_routers_check_opens_a_real_session(
+    bus: tuple[Path, str], tmp_path: Path
+) -> None:
+    """`linguafluid.sim.health --config health.json5`, compose's healthchecks: the worker's is healthy once w1's
+    token is up, the router's once a session joins; with a wrong password the router's check fails, where a bare
+    TCP connect (compose's check before) passes."""
+    import socket
+
+    credentials, endpoint = bus
+    guessed = _edited(
+        credentials / "health.json5",
+        tmp_path / "guessed.json5",
+        lambda c: c["transport"]["auth"]["usrpwd"].update(password="x"),
+    )
+
+    def health(*argv: str, config: Path = credentials / "health.json5") -> subprocess.CompletedProcess[str]:
+        command = [sys.executable, "-m", "linguafluid.sim.health", *argv, "--config", str(config)]
+        return subprocess.run([*command, "--connect", endpoint], capture_output=True, text=True, timeout=60)
+
+    wait_until(lambda: health("--task", "pendulum").returncode == 0, 30, "w1 to be healthy")
+    assert health("--router").returncode == 0
+    refused = health("--router", config=guessed)
+    assert refused.returncode == 1 and "unhealthy" in refused.stderr, refused.stderr
+    host, port = endpoint.removeprefix("tcp/").rsplit(":", 1)
+    socket.create_connection((host, int(port)), timeout=2).close()  # what a bare TCP check would call healthy
+
+
 def test_a_trainer_pins_a_worker_by_name_and_session(bus: tuple[Path, str]) -> None:
     """`workers=["w1@<session id>"]` (a config's env.workers): the right session is used, another is refused."""
     _, endpoint = bus
@@ -324,16 +362,23 @@ def test_a_trainer_pins_a_worker_by_name_and_session(bus: tuple[Path, str]) -> N
         RemoteVecEnv("pendulum", connect=[endpoint], workers=["w1@0123abcd"], discovery_timeout=30)
 
 
-def test_a_worker_of_its_own_serves_under_the_name_its_credentials_are_for(bus: tuple[Path, str]) -> None:
-    """`linguafluid credentials --worker w2` credentials: the worker takes the name w2 by itself and serves; asked
-    to serve as w1 it stops at once with the reason, rather than declaring keys the router drops."""
+def test_a_worker_serves_under_the_name_and_task_its_credentials_are_for(bus: tuple[Path, str]) -> None:
+    """`linguafluid credentials --worker w2=pendulum` credentials: the worker takes the name w2 by itself and
+    serves; asked to serve as w1, or another task, or with a role's credentials, it stops at once with the reason,
+    rather than declaring keys the router drops."""
     credentials, endpoint = bus
-    command = [sys.executable, "-m", "linguafluid.sim", "--task", "pendulum", "--envs", "1", "--connect", endpoint]
-    impostor = subprocess.run(
-        [*command, "--id", "w1"], env=_env(credentials / "worker-w2.json5"), capture_output=True, text=True, timeout=60
-    )
-    assert impostor.returncode == 2 and "are worker w2's" in impostor.stderr, impostor.stderr
-    worker = subprocess.Popen(command, env=_env(credentials / "worker-w2.json5"), stdout=subprocess.DEVNULL)
+    command = [sys.executable, "-m", "linguafluid.sim", "--envs", "1", "--connect", endpoint]
+    pendulum = [*command, "--task", "pendulum"]
+
+    def refusal(argv: list[str], config: str) -> str:
+        run = subprocess.run(argv, env=_env(credentials / config), capture_output=True, text=True, timeout=60)
+        assert run.returncode == 2, run.stderr
+        return run.stderr.strip().splitlines()[-1]
+
+    assert "are worker w2's" in refusal([*pendulum, "--id", "w1"], "worker-w2.json5")
+    assert "of task pendulum" in refusal([*command, "--task", "burgers"], "worker-w2.json5")
+    assert "--worker NAME=pendulum" in refusal(pendulum, "trainer.json5")
+    worker = subprocess.Popen(pendulum, env=_env(credentials / "worker-w2.json5"), stdout=subprocess.DEVNULL)
     try:
         with RemoteVecEnv("pendulum", connect=[endpoint], workers=["w2"], discovery_timeout=30) as env:
             assert discover_workers(env.session, "pendulum") == ["w1", "w2"]
