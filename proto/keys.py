@@ -7,6 +7,8 @@ lf/sim/<task>/<worker>/step         queryable: StepRequest -> StepReply
 lf/sim/<task>/<worker>/state        publication: StateUpdate after every step
 lf/sim/<task>/<worker>/frame        publication: Frame, a picture of the first env, only while subscribed
 lf/train/<run>/progress             publication: TrainerProgress after every rollout
+lf/train/lease/<holder>             liveliness token: a trainer holding leases on workers (linguafluid_pb2's
+                                    ResetRequest.lease): while it is up, they serve that trainer only
 """
 
 from __future__ import annotations
@@ -67,6 +69,14 @@ def progress_key(run: str) -> str:
 
 def progress_pattern() -> str:
     return f"{TRAIN_ROOT}/*/progress"
+
+
+def lease_key(holder: str) -> str:
+    return f"{TRAIN_ROOT}/lease/{check_name('lease holder', holder)}"
+
+
+def leases_pattern() -> str:
+    return f"{TRAIN_ROOT}/lease/*"
 
 
 def parse_worker_key(key: str) -> tuple[str, str]:

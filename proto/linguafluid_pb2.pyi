@@ -93,12 +93,16 @@ class SpecRequest(_message.Message):
     def __init__(self) -> None: ...
 
 class ResetRequest(_message.Message):
-    __slots__ = ("seq", "seeds")
+    __slots__ = ("seq", "seeds", "lease", "holder")
     SEQ_FIELD_NUMBER: _ClassVar[int]
     SEEDS_FIELD_NUMBER: _ClassVar[int]
+    LEASE_FIELD_NUMBER: _ClassVar[int]
+    HOLDER_FIELD_NUMBER: _ClassVar[int]
     seq: int
     seeds: _containers.RepeatedScalarFieldContainer[int]
-    def __init__(self, seq: _Optional[int] = ..., seeds: _Optional[_Iterable[int]] = ...) -> None: ...
+    lease: bytes
+    holder: str
+    def __init__(self, seq: _Optional[int] = ..., seeds: _Optional[_Iterable[int]] = ..., lease: _Optional[bytes] = ..., holder: _Optional[str] = ...) -> None: ...
 
 class ResetReply(_message.Message):
     __slots__ = ("seq", "observations", "infos")
@@ -111,14 +115,16 @@ class ResetReply(_message.Message):
     def __init__(self, seq: _Optional[int] = ..., observations: _Optional[_Union[Tensor, _Mapping]] = ..., infos: _Optional[_Iterable[_Union[Info, _Mapping]]] = ...) -> None: ...
 
 class StepRequest(_message.Message):
-    __slots__ = ("seq", "actions", "compact_reply")
+    __slots__ = ("seq", "actions", "compact_reply", "lease")
     SEQ_FIELD_NUMBER: _ClassVar[int]
     ACTIONS_FIELD_NUMBER: _ClassVar[int]
     COMPACT_REPLY_FIELD_NUMBER: _ClassVar[int]
+    LEASE_FIELD_NUMBER: _ClassVar[int]
     seq: int
     actions: Tensor
     compact_reply: bool
-    def __init__(self, seq: _Optional[int] = ..., actions: _Optional[_Union[Tensor, _Mapping]] = ..., compact_reply: _Optional[bool] = ...) -> None: ...
+    lease: bytes
+    def __init__(self, seq: _Optional[int] = ..., actions: _Optional[_Union[Tensor, _Mapping]] = ..., compact_reply: _Optional[bool] = ..., lease: _Optional[bytes] = ...) -> None: ...
 
 class StepReply(_message.Message):
     __slots__ = ("seq", "observations", "rewards", "terminated", "truncated", "terminal_observations", "infos", "info_envs", "compact")
@@ -151,7 +157,7 @@ class ErrorReply(_message.Message):
     def __init__(self, code: _Optional[str] = ..., message: _Optional[str] = ...) -> None: ...
 
 class StateUpdate(_message.Message):
-    __slots__ = ("task", "worker", "seq", "total_steps", "episodes", "rewards", "physical_metric", "finished_returns", "unix_time")
+    __slots__ = ("task", "worker", "seq", "total_steps", "episodes", "rewards", "physical_metric", "finished_returns", "unix_time", "refused_leased")
     TASK_FIELD_NUMBER: _ClassVar[int]
     WORKER_FIELD_NUMBER: _ClassVar[int]
     SEQ_FIELD_NUMBER: _ClassVar[int]
@@ -161,6 +167,7 @@ class StateUpdate(_message.Message):
     PHYSICAL_METRIC_FIELD_NUMBER: _ClassVar[int]
     FINISHED_RETURNS_FIELD_NUMBER: _ClassVar[int]
     UNIX_TIME_FIELD_NUMBER: _ClassVar[int]
+    REFUSED_LEASED_FIELD_NUMBER: _ClassVar[int]
     task: str
     worker: str
     seq: int
@@ -170,7 +177,8 @@ class StateUpdate(_message.Message):
     physical_metric: Tensor
     finished_returns: _containers.RepeatedScalarFieldContainer[float]
     unix_time: float
-    def __init__(self, task: _Optional[str] = ..., worker: _Optional[str] = ..., seq: _Optional[int] = ..., total_steps: _Optional[int] = ..., episodes: _Optional[int] = ..., rewards: _Optional[_Union[Tensor, _Mapping]] = ..., physical_metric: _Optional[_Union[Tensor, _Mapping]] = ..., finished_returns: _Optional[_Iterable[float]] = ..., unix_time: _Optional[float] = ...) -> None: ...
+    refused_leased: int
+    def __init__(self, task: _Optional[str] = ..., worker: _Optional[str] = ..., seq: _Optional[int] = ..., total_steps: _Optional[int] = ..., episodes: _Optional[int] = ..., rewards: _Optional[_Union[Tensor, _Mapping]] = ..., physical_metric: _Optional[_Union[Tensor, _Mapping]] = ..., finished_returns: _Optional[_Iterable[float]] = ..., unix_time: _Optional[float] = ..., refused_leased: _Optional[int] = ...) -> None: ...
 
 class Frame(_message.Message):
     __slots__ = ("task", "worker", "total_steps", "media_type", "image", "width", "height", "unix_time")

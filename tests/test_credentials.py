@@ -90,16 +90,23 @@ def test_a_worker_may_declare_only_its_own_keys_of_its_own_task(tmp_path: Path) 
         return [rule for rule in grants if "ingress" in rule["flows"]]
 
     sent = sent_by("worker-gpu-box-1@burgers")
-    assert sent and {key for rule in sent for key in rule["key_exprs"]} == {
+    declared = [
+        rule for rule in sent if {"declare_queryable", "reply", "put", "liveliness_token"} & set(rule["messages"])
+    ]
+    assert declared and {key for rule in declared for key in rule["key_exprs"]} == {
         "lf/sim/burgers/gpu-box-1",
         "lf/sim/burgers/gpu-box-1/**",
     }
+    watched = [key for rule in sent if rule not in declared for key in rule["key_exprs"]]
+    assert watched == ["lf/train/lease/*"]  # besides: whether the trainer holding its lease is up
     assert {"id": "worker-gpu-box-1@burgers", "usernames": ["worker-gpu-box-1@burgers"]} in acl["subjects"]
-    # no role may declare a worker's token or answer its queries: the health role only asks
+    # no role may declare a worker's token or answer its queries (a trainer's token is its lease's, on lf/train)
     assert "worker" not in creds.ROLES
     for role in creds.ROLES:
-        declared = {m for rule in sent_by(role) for m in rule["messages"]}
-        assert not declared & {"declare_queryable", "liveliness_token", "reply"}, role
+        declaring = [
+            rule for rule in sent_by(role) if {"declare_queryable", "liveliness_token", "reply"} & set(rule["messages"])
+        ]
+        assert all(key.startswith("lf/train/") for rule in declaring for key in rule["key_exprs"]), role
     with pytest.raises(ValueError, match="worker"):
         creds.add_worker(directory, "a/b", "pendulum")
     with pytest.raises(ValueError, match="task"):

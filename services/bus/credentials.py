@@ -64,10 +64,11 @@ FILES = (
 
 # (role, flow) -> what the router lets that role's sessions send (ingress) and receive (egress), and where.
 _SIM, _TRAIN, _ALL = ["lf/sim/**"], ["lf/train/**"], ["lf/**"]
+_LEASES = [keys.leases_pattern()]  # trainers' lease tokens, which a worker watches
 _RULES: dict[tuple[str, str], list[tuple[list[str], list[str]]]] = {
     ("trainer", "ingress"): [
         (["query", "declare_liveliness_subscriber", "liveliness_query", "declare_subscriber"], _SIM),
-        (["put"], _TRAIN),
+        (["put", "liveliness_token"], _TRAIN),  # progress; the token that keeps its leases on workers
     ],
     # declarations a session receives tell its queriers and publishers that someone answers or listens
     ("trainer", "egress"): [
@@ -84,12 +85,19 @@ _RULES: dict[tuple[str, str], list[tuple[list[str], list[str]]]] = {
 
 def _worker_rules(task: str, name: str) -> dict[tuple[str, str], list[tuple[list[str], list[str]]]]:
     """A worker: what it sends (answers, states, frames, its token) only on its own keys of its own task; what it
-    hears (queries, who subscribes to its frames) on lf/sim/**, as the router routes it only what reaches its keys."""
+    hears (queries, who subscribes to its frames) on lf/sim/**, as the router routes it only what reaches its keys;
+    whether the trainer holding its lease is still up (lf/train/lease/*)."""
     own = [keys.worker_key(task, name), f"{keys.worker_key(task, name)}/**"]
     user = worker_user(name, task)
     return {
-        (user, "ingress"): [(["declare_queryable", "reply", "put", "liveliness_token"], own)],
-        (user, "egress"): [(["query", "declare_subscriber", "liveliness_token"], _SIM)],
+        (user, "ingress"): [
+            (["declare_queryable", "reply", "put", "liveliness_token"], own),
+            (["declare_liveliness_subscriber", "liveliness_query"], _LEASES),
+        ],
+        (user, "egress"): [
+            (["query", "declare_subscriber", "liveliness_token"], _SIM),
+            (["liveliness_token"], _LEASES),
+        ],
     }
 
 

@@ -85,6 +85,14 @@ def action_space_of(spec: pb.EnvSpec) -> spaces.Space:
 ERROR_ENCODING = zenoh.Encoding.APPLICATION_PROTOBUF
 
 
+class BadRequestError(ValueError):
+    """A request a worker refuses: its ErrorReply's code and message."""
+
+    def __init__(self, code: str, message: str) -> None:
+        super().__init__(message)
+        self.code = code
+
+
 def error_bytes(code: str, message: str) -> bytes:
     return pb.ErrorReply(code=code, message=message).SerializeToString()
 

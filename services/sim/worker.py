@@ -12,7 +12,8 @@ matches (Zenoh's matching status): with no dashboard watching, training pays not
 What a peer can make the worker hold is bounded: at most `MAX_PENDING` queries wait, and beyond that the oldest is
 dropped, which finalizes it: its caller gets no reply at once, never a wait for its timeout (RemoteVecEnv reports the
 worker overloaded). A payload longer than the largest request this worker's spec allows is refused (`too_large`)
-before it is parsed.
+before it is parsed. A worker serves one trainer at a time (`linguafluid.sim.lease`): another's resets and steps
+are refused (`leased`), never served.
 """
 
 from __future__ import annotations
@@ -33,7 +34,15 @@ from linguafluid.proto.tensors import from_tensor, to_tensor
 from linguafluid.sim import frames, step_reply
 from linguafluid.sim.actions import action_checker
 from linguafluid.sim.batch import EnvBatch
-from linguafluid.sim.messages import ERROR_ENCODING, add_infos, box_to_proto, error_bytes, set_action_space
+from linguafluid.sim.lease import WorkerLease
+from linguafluid.sim.messages import (
+    ERROR_ENCODING,
+    BadRequestError,
+    add_infos,
+    box_to_proto,
+    error_bytes,
+    set_action_space,
+)
 from linguafluid.sim.tasks import SimTask
 
 log = logging.getLogger("linguafluid.sim")
@@ -41,12 +50,6 @@ log = logging.getLogger("linguafluid.sim")
 MAX_PENDING = 64  # queries waiting for the worker's loop; a trainer keeps one in flight per worker
 IDLE_WAKE_S = 0.5  # at most this long between two looks at `stop` and the frame while no query comes
 REQUEST_OVERHEAD = 4096  # bytes of a request beyond its action numbers (seq, shape, dtype, framing)
-
-
-class BadRequestError(ValueError):
-    def __init__(self, code: str, message: str) -> None:
-        super().__init__(message)
-        self.code = code
 
 
 class SimWorker:
@@ -88,6 +91,7 @@ class SimWorker:
         # the largest request a client of this worker can need: one float64 action vector per env
         self.max_payload = REQUEST_OVERHEAD + 8 * num_envs * int(np.prod(self.batch.action_space.shape))
         self._operations = self._operation_handlers()
+        self._lease: WorkerLease | None = None  # declared by serve()
         self._checked_actions = action_checker(self.batch.action_space, num_envs)
         self.spec = pb.EnvSpec(
             task=task.name,
@@ -114,6 +118,7 @@ class SimWorker:
         state_matching = publisher.declare_matching_listener(self._on_state_matching)
         if publisher.matching_status.matching:
             self._states_watched.set()
+        self._lease = WorkerLease(self.session)
         token = self.session.liveliness().declare_token(keys.worker_key(self.task.name, self.worker_id))
         waker = threading.Thread(target=self._wake_while_idle, args=(stop,), name="lf-worker-waker", daemon=True)
         waker.start()
@@ -128,6 +133,7 @@ class SimWorker:
             stop.set()
             waker.join()
             token.undeclare()
+            self._lease.close()
             matching.undeclare()
             state_matching.undeclare()
             frame_publisher.undeclare()
@@ -163,7 +169,8 @@ class SimWorker:
                     raise BadRequestError("too_large", message)
                 reply, after_reply = self._handle(operation, body.to_bytes() if body is not None else b"")
             except BadRequestError as error:
-                log.warning("rejected %s: %s", operation, error)
+                if error.code != "leased":  # (the lease logs its own refusals, a few of a flood)
+                    log.warning("rejected %s: %s", operation, error)
                 query.reply_err(error_bytes(error.code, str(error)), encoding=ERROR_ENCODING)
                 return
             except Exception as error:  # a bug or an env failure: report it, keep serving
@@ -234,7 +241,13 @@ class SimWorker:
         assert tuple(handlers) == keys.OPERATIONS, "a worker answers exactly the operations keys.py names"
         return handlers
 
+    def _admit(self, lease: bytes, holder: str, *, resetting: bool) -> None:
+        """Refuses another trainer's request while a lease is held; the envs need a reset once a lease has ended."""
+        if self._lease is not None and self._lease.admit(lease, holder, resetting=resetting):
+            self._needs_reset = True
+
     def _reset(self, request: pb.ResetRequest) -> bytes:
+        self._admit(request.lease, request.holder, resetting=True)
         seeds = list(request.seeds) or None
         if seeds is not None and len(seeds) != len(self.batch):
             raise BadRequestError("bad_request", f"{len(seeds)} seeds for {len(self.batch)} envs")
@@ -246,6 +259,7 @@ class SimWorker:
         return reply.SerializeToString()
 
     def _step(self, request: pb.StepRequest) -> tuple[bytes, Callable[[], bytes]]:
+        self._admit(request.lease, "", resetting=False)
         if self._needs_reset:
             raise BadRequestError("bad_request", "step before reset: call reset first")
         actions = self._check_actions(request.actions)
@@ -260,6 +274,7 @@ class SimWorker:
             self._returns[ended] = 0.0
         reply = step_reply.encode(request.seq, result, compact=request.compact_reply)
         total_steps, episodes = self._total_steps, self._episodes
+        refused = self._lease.refused if self._lease is not None else 0
 
         def state_update() -> bytes:
             metric = [self.task.metric(r, info) for r, info in zip(result.rewards, result.infos, strict=True)]
@@ -273,6 +288,7 @@ class SimWorker:
                 physical_metric=to_tensor(np.asarray(metric)),
                 finished_returns=finished,
                 unix_time=time.time(),
+                refused_leased=refused,
             ).SerializeToString()
 
         return reply, state_update

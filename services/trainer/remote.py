@@ -12,6 +12,10 @@ A worker that is overloaded drops the oldest waiting query (the query ends with 
 release, answers `overloaded`: either way the request was not served, and it is sent again with back-off for up to
 `timeout` seconds (`overload_retries` counts them) before the step fails naming the worker.
 
+A trainer leases the workers it uses (`linguafluid.sim.lease`): its resets and steps carry a random secret of its
+own, and its liveliness token lf/train/lease/<holder> keeps the lease while it is up. Another trainer's requests
+to those workers are refused (`leased`), so a run's trajectory is its own; `close()` ends the lease.
+
 No Python callback runs on a Zenoh thread: liveliness changes wait in a channel that each request drains. A callback
 would hold a non-daemon thread that keeps the interpreter from exiting when a script forgets `close()`; with the
 channel, a script that exits (or raises) without closing ends at once. `RemoteVecEnv` is also a context manager.
@@ -21,6 +25,7 @@ from __future__ import annotations
 
 import itertools
 import json
+import secrets
 import time
 from collections.abc import Sequence
 from typing import Any
@@ -80,6 +85,9 @@ class RemoteVecEnv(OpaqueVecEnv):
         self.foreign_replies = 0
         self.overload_retries = 0
         self._liveliness = None
+        self._lease, self._holder = secrets.token_bytes(16), secrets.token_hex(8)
+        # declared before any reset, so that a worker finds it up when it grants the lease
+        self._lease_token: Any = self.session.liveliness().declare_token(keys.lease_key(self._holder))
         pinned_sessions = dict(_pinned(entry) for entry in workers or [])
         try:
             self.workers = self._wait_for_workers(list(pinned_sessions), min_workers, discovery_timeout)
@@ -267,7 +275,9 @@ class RemoteVecEnv(OpaqueVecEnv):
         sent = {}
         for worker in self.workers:
             part = self._slices[worker]
-            payload = pb.ResetRequest(seq=self._seq, seeds=[] if seeds is None else seeds[part]).SerializeToString()
+            request = pb.ResetRequest(seq=self._seq, seeds=[] if seeds is None else seeds[part])
+            request.lease, request.holder = self._lease, self._holder
+            payload = request.SerializeToString()
             sent[worker] = (payload, self._send(worker, keys.RESET, payload))
         observations = np.empty((self.num_envs, *self.observation_space.shape), self.observation_space.dtype)
         for worker, (payload, handler) in sent.items():
@@ -287,7 +297,7 @@ class RemoteVecEnv(OpaqueVecEnv):
         self._check_alive()
         self._seq += 1
         for worker in self.workers:
-            request = pb.StepRequest(seq=self._seq, compact_reply=True)
+            request = pb.StepRequest(seq=self._seq, compact_reply=True, lease=self._lease)
             write_tensor(request.actions, actions[self._slices[worker]])
             payload = request.SerializeToString()
             self._pending[worker] = (payload, self._send(worker, keys.STEP, payload))
@@ -315,9 +325,13 @@ class RemoteVecEnv(OpaqueVecEnv):
         self.close()
 
     def close(self) -> None:
+        """Ends the leases (the workers serve another trainer next) and, where it owns it, the session."""
         if self._liveliness is not None:
             self._liveliness.undeclare()
             self._liveliness = None
+        if self._lease_token is not None:
+            self._lease_token.undeclare()
+            self._lease_token = None
         if self._owns_session and self.session is not None:
             self.session.close()
             self.session = None

@@ -11,6 +11,7 @@ import textwrap
 import time
 from collections.abc import Callable, Iterator
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -18,6 +19,7 @@ import zenoh
 from linguafluid.bus.credentials import add_worker, write_credentials
 from linguafluid.bus.session import discover_workers, open_session
 from linguafluid.local import free_port
+from linguafluid.proto import keys
 from linguafluid.proto import linguafluid_pb2 as pb
 from linguafluid.proto.tensors import from_tensor, to_tensor
 from linguafluid.trainer.remote import RemoteVecEnv, WorkerError
@@ -387,3 +389,129 @@ def test_a_worker_serves_under_the_name_and_task_its_credentials_are_for(bus: tu
     finally:
         worker.terminate()
         worker.wait(timeout=20)
+
+
+# A second trainer in a process of its own: it leases nothing it can, and sends w1 resets and full-torque steps, with a
+# lease and token of its own and with none, until killed; it prints the count of each error code it gets, every 20.
+INTRUDER = textwrap.dedent(
+    """
+    import collections, json, os, sys, time
+    import numpy as np
+    from linguafluid.bus.session import open_session
+    from linguafluid.proto import keys, linguafluid_pb2 as pb
+    from linguafluid.proto.tensors import to_tensor
+    from linguafluid.sim.messages import error_from_bytes
+
+    session = open_session(connect=[sys.argv[1]], wait_s=10)
+    token = session.liveliness().declare_token(keys.lease_key("intruder"))
+    torque = to_tensor(np.full((1, 1), 2.0, np.float32))
+    outcomes = collections.Counter()
+    for i in range(10**9):
+        lease = os.urandom(16) if i % 2 else b""
+        if i % 3 == 0:
+            request, key = pb.ResetRequest(seq=1, lease=lease, holder="intruder"), "reset"
+        else:
+            request, key = pb.StepRequest(seq=1, actions=torque, lease=lease), "step"
+        for reply in session.get(f"lf/sim/pendulum/w1/{key}", payload=request.SerializeToString(), timeout=2):
+            outcomes["served" if reply.ok is not None else error_from_bytes(reply.err.payload.to_bytes()).code] += 1
+        if i % 20 == 19:
+            print(json.dumps(outcomes), flush=True)
+        time.sleep(0.002)
+    """
+)
+
+
+def _trajectory(env: RemoteVecEnv, steps: int = 40) -> np.ndarray:
+    """Observations of a seeded episode under a fixed sequence of actions."""
+    env.seed(7)
+    observations = [env.reset()]
+    for i in range(steps):
+        observations.append(env.step(np.full((1, 1), 1.5 * np.sin(0.3 * i), np.float32))[0])
+    return np.array(observations)
+
+
+def test_a_leased_worker_serves_its_trainer_only_and_the_lease_ends_with_it(
+    bus: tuple[Path, str], tmp_path: Path
+) -> None:
+    """A second trainer's resets and steps (with a lease of its own, and with none) are refused while w1 is leased,
+    so a seeded trajectory is bit-identical with and without it; the worker counts what it refused. The lease ends
+    when its trainer closes (the intruder is served then), and when its trainer's process is killed."""
+    credentials, endpoint = bus
+    with RemoteVecEnv("pendulum", connect=[endpoint], workers=["w1"], discovery_timeout=30) as env:
+        alone = _trajectory(env)
+    script = tmp_path / "intruder.py"
+    script.write_text(INTRUDER)
+    with RemoteVecEnv("pendulum", connect=[endpoint], workers=["w1"], discovery_timeout=30) as env:
+        env.reset()  # leased
+        intruder = subprocess.Popen(
+            [sys.executable, str(script), endpoint],
+            env=_env(credentials / "trainer.json5"),
+            stdout=subprocess.PIPE,
+            text=True,
+        )
+        try:
+            assert intruder.stdout is not None
+            wait_until(lambda: "leased" in json.loads(intruder.stdout.readline()), 30, "the intruder to be refused")
+            states = env.session.declare_subscriber(keys.state_key("pendulum", "w1"), zenoh.handlers.FifoChannel(1024))
+            beside_intruder = _trajectory(env)
+            refused_on_worker = max(sample_refused(states))
+            outcomes = json.loads(intruder.stdout.readline())
+            env.close()
+            # its trainer closed: the lease is over, and the intruder (still running) is served
+            wait_until(lambda: json.loads(intruder.stdout.readline()).get("served", 0) > 0, 30, "the intruder served")
+        finally:
+            intruder.kill()
+            intruder.wait()
+    np.testing.assert_array_equal(beside_intruder, alone)  # bit for bit
+    assert outcomes.get("served", 0) == 0 and outcomes["leased"] > 0, outcomes
+    assert refused_on_worker > 0
+    # a trainer whose process dies holding the lease: its token goes with its session, and the lease with it
+    holder = subprocess.Popen(
+        [sys.executable, "-c", HOLDER, endpoint],
+        env=_env(credentials / "trainer.json5"),
+        stdout=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        assert holder.stdout is not None and holder.stdout.readline().strip() == "leased"
+        with RemoteVecEnv("pendulum", connect=[endpoint], workers=["w1"], discovery_timeout=30) as env:
+            with pytest.raises(WorkerError, match="leased"):
+                env.reset()
+            holder.kill()
+            holder.wait()
+            start = time.monotonic()
+            wait_until(lambda: _resets(env), 10, "the lease of a killed trainer to end")
+            assert time.monotonic() - start < 5.0
+    finally:
+        holder.kill()
+        holder.wait()
+
+
+HOLDER = textwrap.dedent(
+    """
+    import sys, threading
+    from linguafluid.trainer.remote import RemoteVecEnv
+    env = RemoteVecEnv("pendulum", connect=[sys.argv[1]], workers=["w1"], discovery_timeout=30)
+    env.reset()
+    print("leased", flush=True)
+    threading.Event().wait()
+    """
+)
+
+
+def _resets(env: RemoteVecEnv) -> bool:
+    try:
+        env.reset()
+    except WorkerError:
+        return False
+    return True
+
+
+def sample_refused(states: Any) -> list[int]:
+    """The refusals each state update on the channel reports (the worker's count, since it started)."""
+    counts = [0]
+    while (sample := states.try_recv()) is not None:
+        update = pb.StateUpdate()
+        update.ParseFromString(sample.payload.to_bytes())
+        counts.append(update.refused_leased)
+    return counts

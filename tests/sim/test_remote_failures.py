@@ -113,7 +113,8 @@ def test_bad_requests_get_error_replies_and_the_worker_keeps_serving() -> None:
             "truncated bytes": pb.Tensor(data=b"\x00" * 3, shape=[2, 1], dtype="float32"),
         }
         for what, tensor in cases.items():
-            ok, payload = raw_query(session, step_key, pb.StepRequest(seq=1, actions=tensor).SerializeToString())
+            request = pb.StepRequest(seq=1, actions=tensor, lease=env._lease)  # the lease holder's own requests
+            ok, payload = raw_query(session, step_key, request.SerializeToString())
             error = error_from_bytes(payload)
             assert not ok and error.code == "bad_action" and error.message, what
         ok, payload = raw_query(session, step_key, b"\xff\xff not protobuf")
@@ -165,7 +166,8 @@ def test_a_flooded_worker_drops_the_oldest_queries_at_once_and_the_trainer_retri
         env = remote(procs, session=session, timeout=10.0)
         env.reset()
         flood = session.declare_querier(keys.operation_key("pendulum", "busy", "step"), timeout=10.0)
-        request = pb.StepRequest(seq=0, actions=to_tensor(np.zeros((1, 1), np.float32))).SerializeToString()
+        actions = to_tensor(np.zeros((1, 1), np.float32))
+        request = pb.StepRequest(seq=0, actions=actions, lease=env._lease).SerializeToString()  # the holder's
         # The trainer's step is dropped unless the worker's loop reaches it before 64 newer queries arrive, which a
         # loop slower than Zenoh's receiving thread rarely does: a few floods make it certain.
         for _ in range(5):
