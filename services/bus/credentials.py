@@ -101,9 +101,11 @@ def _worker_rules(task: str, name: str) -> dict[tuple[str, str], list[tuple[list
     }
 
 
-def access_control(workers: dict[str, str] | None = None) -> dict[str, Any]:
+def access_control(workers: dict[str, str] | None = None, *, certificates: bool = False) -> dict[str, Any]:
     """Zenoh's `access_control` section: deny by default, each role allowed what `_RULES` lists, and each worker
-    (`workers`: name -> task; user worker-<name>@<task>) what `_worker_rules` does."""
+    (`workers`: name -> task; user worker-<name>@<task>) what `_worker_rules` does. With `certificates` (a router
+    speaking mutual TLS), a session is a user's only where its certificate is that user's too (common name: the
+    user): one role's certificate with another's password matches no subject, and may do nothing."""
     grants_by_subject = dict(_RULES)
     for name, task in (workers or {}).items():
         grants_by_subject.update(_worker_rules(task, name))
@@ -126,18 +128,22 @@ def access_control(workers: dict[str, str] | None = None) -> dict[str, Any]:
         "enabled": True,
         "default_permission": "deny",
         "rules": rules,
-        "subjects": [{"id": user, "usernames": [user]} for user in users],
+        "subjects": [
+            {"id": user, "usernames": [user], **({"cert_common_names": [user]} if certificates else {})}
+            for user in users
+        ],
         "policies": policies,
     }
 
 
-def router_auth(users_file: str) -> dict[str, Any]:
+def router_auth(users_file: str, *, certificates: bool = False) -> dict[str, Any]:
     """What a router adds to its config to admit only the dictionary's users and enforce the roles (with one
     subject per worker the dictionary lists; a user of no role, such as an older release's shared `worker`, joins
     and may do nothing)."""
     identities = [worker_identity(user) for user in _read_users(Path(users_file))]
     workers = {identity[1]: identity[0] for identity in identities if identity}
-    return {"transport/auth/usrpwd": {"dictionary_file": users_file}, "access_control": access_control(workers)}
+    acl = access_control(workers, certificates=certificates)
+    return {"transport/auth/usrpwd": {"dictionary_file": users_file}, "access_control": acl}
 
 
 def write_credentials(directory: Path) -> Path:

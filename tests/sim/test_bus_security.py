@@ -175,6 +175,25 @@ def test_a_session_without_the_password_cannot_join_even_over_tls(bus: tuple[Pat
     assert not _refused(trainer, endpoint)
 
 
+def test_a_certificate_opens_only_its_own_users_role(bus: tuple[Path, str], tmp_path: Path) -> None:
+    """w2's certificate with the trainer's password: the session joins (the password is right) but is nobody's
+    role, so the router lets it do nothing: it finds no worker and cannot step w1; the trainer's own file can."""
+    credentials, endpoint = bus
+    trainer = json.loads((credentials / "trainer.json5").read_text())
+    tls = json.loads((credentials / "worker-w2.json5").read_text())["transport"]["link"]["tls"]
+    mixed = _edited(
+        credentials / "trainer.json5", tmp_path / "mixed.json5", lambda c: c["transport"]["link"].update(tls=tls)
+    )
+    assert json.loads(mixed.read_text())["transport"]["auth"] == trainer["transport"]["auth"]
+    for config, finds in ((credentials / "trainer.json5", ["w1"]), (mixed, [])):
+        os.environ["LF_ZENOH_CONFIG"] = str(config)
+        with open_session(connect=[endpoint], wait_s=10) as session:
+            assert discover_workers(session, "pendulum", timeout=2.0) == (finds or []), config.name
+            request = pb.ResetRequest(seq=1).SerializeToString()
+            replies = list(session.get("lf/sim/pendulum/w1/reset", payload=request, timeout=2))
+            assert any(reply.ok is not None for reply in replies) == bool(finds), config.name
+
+
 def test_the_bus_speaks_mutual_tls_only(bus: tuple[Path, str], tmp_path: Path) -> None:
     """The right password is not enough: plain tcp/ (no certificate), TLS without a client certificate, and a
     client certificate from another CA are all refused; so is a session that trusts another CA (the router's
