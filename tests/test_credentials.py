@@ -101,8 +101,8 @@ def test_a_worker_may_declare_only_its_own_keys_of_its_own_task(tmp_path: Path) 
     assert watched == ["lf/train/lease/*"]  # besides: whether the trainer holding its lease is up
     assert {"id": "worker-gpu-box-1@burgers", "usernames": ["worker-gpu-box-1@burgers"]} in acl["subjects"]
     over_tls = creds.router_auth(str(directory / "users.txt"), certificates=True)["access_control"]
-    user = "worker-gpu-box-1@burgers"  # over mutual TLS a subject is its user's password and certificate at once
-    assert {"id": user, "usernames": [user], "cert_common_names": [user]} in over_tls["subjects"]
+    name = "worker-gpu-box-1@burgers"  # over mutual TLS a subject is its user's password and certificate at once
+    assert {"id": name, "usernames": [name], "cert_common_names": [name]} in over_tls["subjects"]
     # no role may declare a worker's token or answer its queries (a trainer's token is its lease's, on lf/train)
     assert "worker" not in creds.ROLES
     for role in creds.ROLES:
