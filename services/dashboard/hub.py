@@ -39,6 +39,7 @@ class HubLimits:
     sentence_chars: int = 300
     name_chars: int = 128  # a run's, task's or reward's name in a trainer's progress (a run name is ~50)
     frame_bytes: int = 2 * 1024 * 1024  # a PNG; the largest task's is a few hundred KB
+    frames_bytes: int = 64 * 1024 * 1024  # every worker's latest frame together; beyond, the oldest frames go
     browsers: int = 32  # open event streams; beyond, 503
     stream_s: float = 600.0  # an event stream ends after this long; a browser's EventSource reconnects in 2 s
     worker_expiry_s: float = 30.0  # a worker with no liveliness token, silent this long, is forgotten
@@ -109,7 +110,8 @@ class Hub:
         self._snapshot_at = 0.0
         self.workers: dict[str, WorkerView] = {}
         self.runs: dict[str, RunView] = {}
-        self.frames: dict[str, Frame] = {}
+        self.frames: dict[str, Frame] = {}  # the oldest first
+        self._frames_held = 0  # bytes of the frames kept
         self.clients: set[Client] = set()
         self.flush_s = flush_s
         self.dropped_clients = 0
@@ -225,7 +227,7 @@ class Hub:
     def worker_gone(self, worker: str) -> None:
         if self.workers.pop(worker, None) is not None:
             self._snapshot = None
-            self.frames.pop(worker, None)
+            self._drop_frame(worker)
             self._changed.discard(worker)
             self._broadcast(Event("worker-gone", {"worker": worker}))
 
@@ -248,8 +250,17 @@ class Hub:
         if view is None:
             return
         view.frame = max(view.frame, 0) + 1  # after a no_frame (-1) too
+        self._drop_frame(worker)
+        while self.frames and self._frames_held + len(image) > self.limits.frames_bytes:
+            self._drop_frame(next(iter(self.frames)))  # the oldest: its worker's next frame brings it back
         self.frames[worker] = Frame(image, view.frame)
+        self._frames_held += len(image)
         self._broadcast(Event("frame", {"worker": worker, "version": view.frame}))
+
+    def _drop_frame(self, worker: str) -> None:
+        dropped = self.frames.pop(worker, None)
+        if dropped is not None:
+            self._frames_held -= len(dropped.image)
 
     def no_frame(self, task: str, worker: str) -> None:
         """The worker's env draws no picture: the page says so in the frame's place (version -1)."""
@@ -257,7 +268,7 @@ class Hub:
         if view is None or view.frame < 0:
             return
         view.frame = -1
-        self.frames.pop(worker, None)
+        self._drop_frame(worker)
         self._broadcast(Event("frame", {"worker": worker, "version": -1}))
 
     def progress(

@@ -10,7 +10,7 @@ import sys
 
 import httpx
 import pytest
-from linguafluid.dashboard.access import COOKIE
+from linguafluid.dashboard.access import COOKIE, SESSION_SECONDS
 from playwright.sync_api import sync_playwright
 
 from tests.conftest import wait_until
@@ -43,16 +43,31 @@ def test_a_bearer_key_gets_in(keyed) -> None:
     assert answer.status_code == 200 and "workers" in answer.json()
 
 
-def test_the_key_in_the_address_becomes_a_strict_cookie(keyed) -> None:
+def _session(keyed) -> dict[str, str]:
+    """The session cookie `/?key=` sets, as httpx sends cookies."""
+    exchange = httpx.get(f"{keyed.url}/?key={KEY}", timeout=5)
+    name, _, rest = exchange.headers["set-cookie"].partition("=")
+    return {name: rest.split(";")[0]}
+
+
+def test_the_key_in_the_address_becomes_a_strict_session_cookie_that_is_not_the_key(keyed) -> None:
     assert httpx.get(f"{keyed.url}/?key=wrong", timeout=5).status_code == 401
     exchange = httpx.get(f"{keyed.url}/?key={KEY}&view=runs", timeout=5)
     assert exchange.status_code == 303 and exchange.headers["location"] == "/?view=runs"  # the key leaves the address
     cookie = exchange.headers["set-cookie"]
-    assert cookie.startswith(f"{COOKIE}={KEY};") and "HttpOnly" in cookie and "SameSite=Strict" in cookie
-    page = httpx.get(f"{keyed.url}/", cookies={COOKIE: KEY}, timeout=5)
+    name, _, rest = cookie.partition("=")
+    session = rest.split(";")[0]
+    port = keyed.url.rsplit(":", 1)[1]
+    assert name == f"{COOKIE}_{port}" and KEY not in cookie and len(session) >= 43  # 256 random bits
+    assert "HttpOnly" in cookie and "SameSite=Strict" in cookie and f"Max-Age={SESSION_SECONDS}" in cookie
+    page = httpx.get(f"{keyed.url}/", cookies={name: session}, timeout=5)
     assert page.status_code == 200 and "<html" in page.text.lower()
+    assert _session(keyed)[name] != session  # each exchange its own session
+    # the key itself, a made-up session, or ours under another port's name do not get in
+    for refused in ({name: KEY}, {name: session[:-2] + "xx"}, {f"{COOKIE}_1": session}):
+        assert httpx.get(f"{keyed.url}/api/state", cookies=refused, timeout=5).status_code == 401, refused
     # another local app's odd cookie beside ours (cookies are per host, not per port) does not hide ours
-    odd = {"cookie": f'other app="a b; {COOKIE}={KEY}; x'}
+    odd = {"cookie": f'other app="a b; {name}={session}; x'}
     assert httpx.get(f"{keyed.url}/api/state", headers=odd, timeout=5).status_code == 200
 
 
@@ -63,7 +78,7 @@ def test_a_browser_gets_in_once_and_sees_the_live_worker(keyed) -> None:
         wait_until(
             lambda: any(
                 w["worker"] == "w-keyed"
-                for w in httpx.get(f"{keyed.url}/api/state", cookies={COOKIE: KEY}, timeout=5).json()["workers"]
+                for w in httpx.get(f"{keyed.url}/api/state", cookies=_session(keyed), timeout=5).json()["workers"]
             ),
             60,
             "the worker on the dashboard",
@@ -125,3 +140,15 @@ def test_sockets_that_never_finish_a_request_head_are_closed(keyed) -> None:
     finally:
         for sock in held:
             sock.close()
+
+
+def test_sessions_end_after_their_time_and_the_oldest_goes_beyond_the_cap(monkeypatch: pytest.MonkeyPatch) -> None:
+    from linguafluid.dashboard import access
+
+    monkeypatch.setattr(access, "MAX_SESSIONS", 3)
+    gate = access.KeyRequired(app=None, key=KEY)  # type: ignore[arg-type]  (the sessions alone)
+    sessions = [gate._new_session() for _ in range(4)]
+    assert [gate._in_session(s) for s in sessions] == [False, True, True, True]
+    now = access.time.monotonic()
+    monkeypatch.setattr(access.time, "monotonic", lambda: now + access.SESSION_SECONDS + 1)
+    assert not gate._in_session(sessions[-1]) and len(gate._sessions) == 2

@@ -91,7 +91,7 @@ def test_a_restarted_run_starts_its_curve_again_and_nan_goes_out_as_null() -> No
 
 
 def test_what_anyone_on_the_bus_can_publish_is_bounded() -> None:
-    limits = HubLimits(workers=3, runs=2, samples=4, sentence_chars=20, frame_bytes=1000)
+    limits = HubLimits(workers=3, runs=2, samples=4, sentence_chars=20, frame_bytes=1000, frames_bytes=2000)
 
     async def scenario(hub: Hub) -> None:
         for i in range(10):  # 10 workers: 3 are kept, the rest refused
@@ -99,6 +99,12 @@ def test_what_anyone_on_the_bus_can_publish_is_bounded() -> None:
         assert sorted(hub.workers) == ["w0", "w1", "w2"] and hub.refused == 7
         hub.frame("pendulum", "w0", b"\x89PNG" + b"\x00" * 2000)  # larger than a frame may be
         assert "w0" not in hub.frames and hub.refused == 8
+        for _ in range(3):  # frames of 900 bytes from each worker, again and again: at most 2,000 bytes are held
+            for worker in ("w0", "w1", "w2"):
+                hub.frame("pendulum", worker, b"\x89PNG" + b"\x00" * 896)
+                assert worker in hub.frames and hub._frames_held == sum(len(f.image) for f in hub.frames.values())
+                assert hub._frames_held <= 2000
+        assert list(hub.frames) == ["w1", "w2"]  # the oldest gave way; its worker's next frame brings it back
         samples = [{"sentence": "x" * 1000, "semantic_reward": 0.1, "physical_reward": -1.0}] * 50
         for run in ("a", "b", "c"):  # the least recently updated run gives way
             hub.progress(run, "pendulum", "semantic", 10, point(1), samples)
