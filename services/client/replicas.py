@@ -82,6 +82,7 @@ class Replicas:
         registered_again = 0
         while True:
             answered_late = False
+            asked_to_wait = 0.0  # a 429's Retry-After: the seconds this client's budget of texts needs
             try:
                 # json.dumps keeps NaN as NaN (httpx's json= refuses it): the service answers which row it is in
                 content = json.dumps(body).encode() if body is not None else None
@@ -106,6 +107,7 @@ class Replicas:
                         status=response.status_code,
                     )
                 problem = f"HTTP {response.status_code}: {response.text[:200]}"
+                asked_to_wait = _retry_after(response)
             failed_in_a_row += 1
             if len(self.urls) > 1:
                 failed = self.url
@@ -115,6 +117,7 @@ class Replicas:
                 if failed_in_a_row < len(self.urls):
                     continue  # the next replica at once
             failed_in_a_row = 0
+            delay = max(delay, asked_to_wait)
             if time.monotonic() + delay > deadline:
                 raise self._unavailable(path, problem, answered_late)
             log.warning("embedder not answering (%s); retrying in %.1fs", problem, delay)
@@ -144,3 +147,11 @@ class Replicas:
             f"embedder {where} unavailable for {self.retry_for_s:.0f}s (last: {problem}); "
             "is it running? (linguafluid embedder)"
         )
+
+
+def _retry_after(response: httpx.Response) -> float:
+    """A Retry-After in seconds (at most a minute), or 0 where the answer has none that reads as one."""
+    try:
+        return min(max(float(response.headers.get("retry-after", "0")), 0.0), 60.0)
+    except ValueError:
+        return 0.0

@@ -11,7 +11,7 @@ from contextlib import asynccontextmanager
 from fastapi import FastAPI
 from linguafluid.embedder.clients import ClientIdentity
 from linguafluid.embedder.errors import install_error_handlers
-from linguafluid.embedder.middleware import ApiKeyCheck, BodySizeLimit, RequestMetrics
+from linguafluid.embedder.middleware import ApiKeyCheck, BodySizeLimit, CancelOnDisconnect, RequestMetrics
 from linguafluid.embedder.openapi import install_openapi
 from linguafluid.embedder.routes import embed, ops, proposals, reward, specs
 from linguafluid.embedder.settings import EmbedderSettings
@@ -64,6 +64,7 @@ def create_app(
     app.include_router(proposals.router)
     app.include_router(ops.router)
     app.add_middleware(ClientIdentity)  # innermost: the routes and the micro-batcher see who is asking
+    app.add_middleware(CancelOnDisconnect)  # a client that hangs up: its queued texts are not encoded
     app.add_middleware(BodySizeLimit, max_bytes=settings.max_body_bytes)
     app.add_middleware(ApiKeyCheck, api_keys=settings.api_keys())  # before the body limit: no key, no body read
     app.add_middleware(RequestMetrics, metrics=state.metrics)

@@ -13,6 +13,11 @@ flight is bounded in time as well as in texts: long texts make small batches.
 
 A forward pass that fails is split in halves and each half tried again, down to single texts: only the text that
 fails fails, and every other request in its batch gets its vectors.
+
+A client holds at most `max_queue_per_client` waiting texts (beyond, QueueFullError for it alone), so one client
+cannot fill the queue that every client shares. A request that is cancelled (its client hung up: the app's
+`CancelOnDisconnect`) takes its waiting texts out of the queue, but those another request waits for too: nothing
+is encoded for a client that is gone.
 """
 
 from __future__ import annotations
@@ -43,6 +48,8 @@ class MicroBatcher(Generic[Result]):
         max_wait_s: float,
         max_queue: int,
         max_batch_chars: int | None = None,
+        max_queue_per_client: int | None = None,
+        on_abandoned: Callable[[int], None] | None = None,
     ) -> None:
         self._compute = compute
         self._executor = executor
@@ -50,11 +57,16 @@ class MicroBatcher(Generic[Result]):
         self.max_batch_chars = max_batch_chars
         self.max_wait_s = max_wait_s
         self.max_queue = max_queue
+        self.max_queue_per_client = max_queue_per_client or max_queue
         # client -> (request -> its texts in arrival order): clients in turn, and each client's requests in turn
         self._waiting: dict[str, dict[int, deque[str]]] = {}
         self._requests = count()
         self._count = 0  # texts waiting, all clients
+        self._count_by_client: dict[str, int] = {}  # texts waiting, per client
         self._futures: dict[str, asyncio.Future[Result]] = {}  # waiting or in flight
+        self._waiters: dict[str, int] = {}  # requests waiting for each text of _futures
+        self._queued_by: dict[str, tuple[str, int]] = {}  # each waiting text: the (client, request) it queues under
+        self._on_abandoned = on_abandoned  # told how many waiting texts were dropped: every request for them ended
         self._arrived = asyncio.Event()
         self._task: asyncio.Task[None] | None = None
         self._stopping = False
@@ -78,13 +90,17 @@ class MicroBatcher(Generic[Result]):
                 break
             text = queue.popleft()
             batch.append(text)
+            del self._queued_by[text]
             longest = max(longest, len(text))
+            self._count_by_client[client] -= 1
             del requests[request]
             if queue:
                 requests[request] = queue
             del self._waiting[client]
             if requests:
                 self._waiting[client] = requests
+            else:
+                del self._count_by_client[client]
         self._count -= len(batch)
         return batch
 
@@ -104,6 +120,9 @@ class MicroBatcher(Generic[Result]):
             "the micro-batcher stopped (%r); failing %d waiting texts and restarting it", error, len(self._futures)
         )
         self._waiting.clear()
+        self._count_by_client.clear()
+        self._waiters.clear()
+        self._queued_by.clear()
         self._count = 0
         for future in self._futures.values():
             if not future.done():
@@ -125,22 +144,64 @@ class MicroBatcher(Generic[Result]):
         """The results of `texts`, computed in batches shared with other requests; `client` takes turns with the
         other clients waiting."""
         loop = asyncio.get_running_loop()
-        new = [text for text in dict.fromkeys(texts) if text not in self._futures]
+        distinct = list(dict.fromkeys(texts))
+        new = [text for text in distinct if text not in self._futures]
         if self._count + len(new) > self.max_queue:
             raise QueueFullError(f"{self._count} texts already waiting (limit {self.max_queue})")
+        mine = self._count_by_client.get(client, 0)
+        if new and mine + len(new) > self.max_queue_per_client:
+            raise QueueFullError(
+                f"this client already has {mine} texts waiting (limit {self.max_queue_per_client} a client)"
+            )
+        request = next(self._requests)
         for text in new:
             self._futures[text] = loop.create_future()
+            self._queued_by[text] = (client, request)
         if new:
-            self._waiting.setdefault(client, {})[next(self._requests)] = deque(new)
+            self._waiting.setdefault(client, {})[request] = deque(new)
+            self._count_by_client[client] = mine + len(new)
             self._count += len(new)
             self._arrived.set()
+        for text in distinct:
+            self._waiters[text] = self._waiters.get(text, 0) + 1
         futures = [self._futures[text] for text in texts]
         # asyncio.wait does not cancel the shared futures when this request is cancelled (client went away).
-        await asyncio.wait(set(futures))
+        try:
+            await asyncio.wait(set(futures))
+        finally:
+            self._release(distinct)
         errors = [future.exception() for future in futures]  # marks every failure as retrieved
         if first_error := next((error for error in errors if error is not None), None):
             raise first_error
         return [future.result() for future in futures]
+
+    def _release(self, texts: list[str]) -> None:
+        """A request waits no more (answered, or cancelled): of its texts, those no other request waits for and
+        that still wait for the encoder leave the queue, and their futures end."""
+        unwanted: dict[tuple[str, int], set[str]] = {}  # by the (client, request) each is queued under
+        for text in texts:
+            waiters = self._waiters.pop(text, 0) - 1
+            if waiters > 0:
+                self._waiters[text] = waiters
+            elif text in self._queued_by:
+                unwanted.setdefault(self._queued_by.pop(text), set()).add(text)
+        for (client, request), dropped in unwanted.items():
+            requests = self._waiting[client]
+            kept = deque(text for text in requests[request] if text not in dropped)
+            if kept:
+                requests[request] = kept
+            else:
+                del requests[request]
+                if not requests:
+                    del self._waiting[client]
+            for text in dropped:
+                self._futures.pop(text).cancel()
+            self._count -= len(dropped)
+            self._count_by_client[client] -= len(dropped)
+            if not self._count_by_client[client]:
+                del self._count_by_client[client]
+            if self._on_abandoned is not None:
+                self._on_abandoned(len(dropped))
 
     async def _run(self) -> None:
         loop = asyncio.get_running_loop()

@@ -8,6 +8,7 @@ from __future__ import annotations
 import hashlib
 from collections import OrderedDict
 
+from linguafluid.embedder.budget import begin_request
 from starlette.requests import Request
 from starlette.types import ASGIApp, Receive, Scope, Send
 
@@ -38,6 +39,7 @@ class ClientIdentity:
             else:
                 client = "host:" + str((scope.get("client") or ("",))[0])
             scope.setdefault("state", {})["client"] = client
+            begin_request()  # the request's budget admission (budget.py)
         await self.app(scope, receive, send)
 
 

@@ -31,6 +31,12 @@ class EmbedderMetrics:
         self.cache_misses = Counter(
             "lf_embedder_cache_misses", "texts that needed a forward pass", ["model"], registry=self.registry
         )
+        self.abandoned = Counter(
+            "lf_embedder_texts_abandoned",
+            "waiting texts dropped unencoded: every request that asked for them had hung up",
+            ["model"],
+            registry=self.registry,
+        )
         self.queue_depth = Gauge(
             "lf_embedder_queue_depth", "texts waiting for the encoder", ["model"], registry=self.registry
         )

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import asyncio
 import hmac
 import json
 import time
@@ -146,3 +147,44 @@ class RequestMetrics:
         finally:
             self.metrics.latency.labels(path).observe(time.perf_counter() - start)
             self.metrics.requests.labels(path, str(status)).inc()
+
+
+class CancelOnDisconnect:
+    """Cancels a request whose client hangs up before its answer: its waiting texts leave the micro-batcher's queue
+    (`batching.py`) instead of being encoded for nobody. Once the request's body is read, the app asks for nothing
+    more, so the only message left for the connection to deliver is its end, which this waits for beside the app."""
+
+    def __init__(self, app: ASGIApp) -> None:
+        self.app = app
+        self.cancelled = 0  # requests cancelled because their client had gone
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+        body_read = asyncio.Event()
+
+        async def tracked_receive() -> Message:
+            message = await receive()
+            if message["type"] != "http.request" or not message.get("more_body", False):
+                body_read.set()
+            return message
+
+        app = asyncio.ensure_future(self.app(scope, tracked_receive, send))
+
+        async def watch() -> None:
+            await body_read.wait()
+            while (await receive())["type"] != "http.disconnect":
+                pass
+            if not app.done():
+                self.cancelled += 1
+                app.cancel()
+
+        watcher = asyncio.ensure_future(watch())
+        try:
+            await app
+        except asyncio.CancelledError:
+            if not watcher.done():  # cancelled from outside (shutdown), not by a hang-up
+                raise
+        finally:
+            watcher.cancel()

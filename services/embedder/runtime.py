@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from linguafluid.embedder.batching import MicroBatcher
+from linguafluid.embedder.budget import TextBudget
 from linguafluid.embedder.cache import EmbeddingLRU, PersistentEmbeddingStore, StoreHealth
 from linguafluid.embedder.clients import ANONYMOUS, SeenTexts
 from linguafluid.embedder.encoder import SentenceEncoder
@@ -37,6 +38,8 @@ class ModelRuntime:
         max_batch_chars: int,
         max_wait_s: float,
         max_queue: int,
+        max_queue_per_client: int | None = None,
+        budget: TextBudget | None = None,
     ) -> None:
         self.encoder = encoder
         self.name = encoder.info.name
@@ -46,6 +49,7 @@ class ModelRuntime:
         self._store_health = store_health
         self._metrics = metrics
         self._seen = SeenTexts()
+        self._budget = budget  # shared by every model: a client's texts a second, whichever model encodes them
         self.batcher: MicroBatcher[_Computed] = MicroBatcher(
             self._compute,
             executor=executor,
@@ -53,6 +57,8 @@ class ModelRuntime:
             max_batch_chars=max_batch_chars,
             max_wait_s=max_wait_s,
             max_queue=max_queue,
+            max_queue_per_client=max_queue_per_client,
+            on_abandoned=lambda texts: metrics.abandoned.labels(self.name).inc(texts),
         )
 
     @property
@@ -66,7 +72,8 @@ class ModelRuntime:
 
     async def embed(self, texts: list[str], client: str = ANONYMOUS) -> tuple[np.ndarray, list[bool]]:
         """Unit vectors for `texts` (one row each) and, per text, whether it came from a cache and `client` had
-        asked for it before: a flag says nothing about other clients' requests. Clients take turns at the encoder."""
+        asked for it before: a flag says nothing about other clients' requests. Clients take turns at the encoder,
+        and each pays for the texts it sends it from its budget (BudgetExceededError beyond)."""
         vectors: list[np.ndarray | None] = [self._lru.get(self.cache_key, text) for text in texts]
         cached = [vector is not None for vector in vectors]
         missing = [text for text, vector in zip(texts, vectors, strict=True) if vector is None]
@@ -74,6 +81,8 @@ class ModelRuntime:
         if hits:
             self._metrics.cache_hits.labels(self.name, "memory").inc(hits)
         if missing:
+            if self._budget is not None:
+                self._budget.charge(client, len(set(missing)))
             self._metrics.queue_depth.labels(self.name).set(self.batcher.depth + len(missing))
             computed = dict(zip(missing, await self.batcher.submit(missing, client), strict=True))
             self._metrics.queue_depth.labels(self.name).set(self.batcher.depth)

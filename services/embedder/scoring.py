@@ -10,6 +10,7 @@ import logging
 import numpy as np
 from linguafluid.embedder.batching import QueueFullError
 from linguafluid.embedder.bodies import CheckedStates
+from linguafluid.embedder.budget import BudgetExceededError, retry_after_header
 from linguafluid.embedder.errors import ApiError
 from linguafluid.embedder.runtime import ModelRuntime
 from linguafluid.embedder.settings import EmbedderSettings
@@ -53,6 +54,9 @@ async def embed_texts(runtime: ModelRuntime, texts: list[str], client: str) -> t
         return await runtime.embed(texts, client)
     except QueueFullError as error:
         raise ApiError(429, "overloaded", str(error), headers={"Retry-After": "1"}) from error
+    except BudgetExceededError as error:
+        headers = {"Retry-After": retry_after_header(error.retry_after)}
+        raise ApiError(429, "overloaded", str(error), headers=headers) from error
     except Exception as error:
         log.exception("encoder failure on model %s", runtime.name)
         raise ApiError(503, "encoder_failed", f"model {runtime.name} failed: {type(error).__name__}") from error

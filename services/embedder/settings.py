@@ -38,6 +38,10 @@ class EmbedderSettings(BaseSettings):
     max_chars: int = Field(default=2000, ge=1)
     max_body_bytes: int = Field(default=4 * 1024 * 1024, ge=1024)
     max_queue: int = Field(default=8192, ge=1, description="texts waiting for the encoder before 429")
+    max_queue_per_client: int = Field(default=4096, ge=1, description="texts one client may have waiting, before 429")
+    # new texts (those no cache holds) one client may send the encoder a second, on average (`budget.py`): a request
+    # is admitted while the client's balance is not negative (it refills up to max(this, max_texts)); beyond, 429
+    client_texts_per_s: float = Field(default=1000.0, gt=0)
 
     max_batch: int = Field(default=64, ge=1)
     # a forward pass costs about its texts times the longest one (padding): a batch stops at this many padded

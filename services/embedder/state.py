@@ -8,6 +8,7 @@ from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 
 import torch
+from linguafluid.embedder.budget import TextBudget
 from linguafluid.embedder.cache import EmbeddingLRU, PersistentEmbeddingStore, StoreHealth
 from linguafluid.embedder.encoder import SentenceEncoder
 from linguafluid.embedder.metrics import EmbedderMetrics
@@ -43,6 +44,7 @@ class EmbedderState:
         self.store = (
             PersistentEmbeddingStore(settings.cache_dir, settings.disk_cache_bytes) if settings.cache_dir else None
         )
+        self.budget = TextBudget(settings.client_texts_per_s, max(settings.client_texts_per_s, settings.max_texts))
         self.specs = SpecRegistry(settings.spec_directory(), settings.max_specs, settings.max_specs_per_client)
         self._encoder_factory = encoder_factory
 
@@ -80,6 +82,8 @@ class EmbedderState:
                 max_batch_chars=self.settings.max_batch_chars,
                 max_wait_s=self.settings.max_wait_ms / 1000,
                 max_queue=self.settings.max_queue,
+                max_queue_per_client=self.settings.max_queue_per_client,
+                budget=self.budget,
             )
             runtime.batcher.start()
             self.runtimes[runtime.name] = runtime

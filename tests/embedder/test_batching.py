@@ -204,3 +204,47 @@ def test_long_texts_make_smaller_batches() -> None:
     run_with_batcher(compute, scenario, max_batch=64, max_batch_chars=8192)
     sizes = [len(batch) for batch in compute.batches]
     assert sizes == [4, 4, 4, 64, 64, 1, 1], sizes
+
+
+def test_one_client_cannot_fill_the_queue_every_client_shares() -> None:
+    compute = RecordingCompute(delay=0.05)
+
+    async def scenario(batcher):
+        running = asyncio.ensure_future(batcher.submit(["busy"], "a"))
+        await asyncio.sleep(0.01)
+        waiting = asyncio.ensure_future(batcher.submit(["a1", "a2"], "a"))
+        await asyncio.sleep(0)
+        with pytest.raises(QueueFullError, match="this client already has 2"):
+            await batcher.submit(["a3"], "a")
+        others = await batcher.submit(["b1", "b2"], "b")  # another client still has room
+        return await asyncio.gather(running, waiting), others
+
+    assert run_with_batcher(compute, scenario, max_queue=10, max_queue_per_client=2, max_wait_s=0.0) == (
+        [["BUSY"], ["A1", "A2"]],
+        ["B1", "B2"],
+    )
+
+
+def test_a_cancelled_request_takes_its_waiting_texts_out_but_those_another_request_wants() -> None:
+    """A request is cancelled (its client hung up) while a pass runs: of its waiting texts, only the one another
+    request asked for too is encoded; the others leave the queue, counted."""
+    compute = RecordingCompute(delay=0.1)
+    dropped: list[int] = []
+
+    async def scenario(batcher):
+        running = asyncio.ensure_future(batcher.submit(["busy"], "a"))
+        await asyncio.sleep(0.02)  # the pass for "busy" runs
+        gone = asyncio.ensure_future(batcher.submit(["g1", "g2", "shared"], "a"))
+        await asyncio.sleep(0)
+        staying = asyncio.ensure_future(batcher.submit(["shared", "b1"], "b"))
+        await asyncio.sleep(0)
+        assert batcher.depth == 4
+        gone.cancel()
+        await asyncio.gather(gone, return_exceptions=True)
+        assert batcher.depth == 2  # "shared" and "b1"
+        return await asyncio.gather(running, staying)
+
+    options = {"max_wait_s": 0.0, "on_abandoned": dropped.append}
+    assert run_with_batcher(compute, scenario, **options) == [["BUSY"], ["SHARED", "B1"]]
+    encoded = {text for batch in compute.batches for text in batch}
+    assert encoded == {"busy", "shared", "b1"} and dropped == [2]
