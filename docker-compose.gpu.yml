@@ -5,6 +5,8 @@ services:
     build:
       args:
         TORCH_INDEX: https://download.pytorch.org/whl/cu128
+    environment:  # a GPU encodes far more than the CPU default of 1,000 new texts a second per client allows
+      LF_EMBEDDER_CLIENT_TEXTS_PER_S: ${LF_EMBEDDER_CLIENT_TEXTS_PER_S:-20000}
     deploy:
       resources:
         reservations:
