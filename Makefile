@@ -17,14 +17,15 @@ EVAL_EPISODES ?= 20
 setup: $(STAMP) models tools
 
 # Debian's docker-compose validates docker-compose.yml in the tests (no Docker engine is needed for that);
-# Debian's chromium runs the dashboard's browser tests (playwright drives it; no browser is downloaded).
-DEBIAN_TOOLS := docker-compose chromium
+# Debian's chromium runs the dashboard's browser tests (playwright drives it; no browser is downloaded);
+# HAProxy is the Zenoh router's guard (`linguafluid router --guard`, as `make run` and docker-compose.yml run it).
+DEBIAN_TOOLS := docker-compose chromium haproxy
 tools:
 	@missing=""; for tool in $(DEBIAN_TOOLS); do command -v $$tool >/dev/null || missing="$$missing $$tool"; done; \
 	if [ -n "$$missing" ]; then \
 	  if [ "$$(id -u)" = 0 ]; then apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; \
 	  else echo "install the Debian packages$$missing (docker-compose validates docker-compose.yml," \
-	    "chromium runs the dashboard's browser tests)" >&2; exit 1; fi; fi
+	    "chromium runs the dashboard's browser tests, haproxy guards the Zenoh router)" >&2; exit 1; fi; fi
 
 # torch first and pinned: any unpinned torch request pulls a multi-GB CUDA build on these machines.
 # Then every other dependency at the version and hash locks/dev.txt records, the two packages installed without

@@ -47,7 +47,9 @@ services:
   zenoh-router:
     build: {context: ., dockerfile: services/sim/Dockerfile}
     image: linguafluid-sim
-    command: ["python", "-m", "linguafluid.bus.router", "--listen", "tls/0.0.0.0:${LF_ZENOH_PORT:-7447}"]
+    # --guard: HAProxy holds the port and hands the router only TLS clients (linguafluid.bus.guard: Zenoh's own
+    # listener does not hold against a flood of sockets from anyone)
+    command: ["python", "-m", "linguafluid.bus.router", "--listen", "tls/0.0.0.0:${LF_ZENOH_PORT:-7447}", "--guard"]
     environment:
       LF_ZENOH_USERS_FILE: /run/secrets/zenoh-users
       LF_ZENOH_CONFIG: /run/secrets/zenoh-router  # its TLS certificate, and the CA every session's must chain to

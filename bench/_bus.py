@@ -72,11 +72,12 @@ def spawn(
 
 @contextmanager
 def router(
-    *, tls: bool = True, workers: dict[str, str] | None = None, pythonpath: str | None = None
+    *, tls: bool = True, workers: dict[str, str] | None = None, pythonpath: str | None = None, guard: bool = False
 ) -> Iterator[tuple[str, list[subprocess.Popen[bytes]]]]:
     """(its endpoint, the processes to stop with it): a locked router on a free loopback port, over mutual TLS as
     `make run`'s, or (`tls=False`) over plain TCP with the same passwords and access control, with credentials for
-    `workers` ({name: task}), all of `pythonpath`'s code where given. This process's own sessions join as a
+    `workers` ({name: task}), all of `pythonpath`'s code where given, behind its guard (HAProxy) with
+    `guard`. This process's own sessions join as a
     trainer of the router started last. Whatever is appended to the list is terminated on the way out."""
     # named tls/ outright: an older revision's sessions (--against) take the endpoint as is
     endpoint = f"{'tls' if tls else 'tcp'}/127.0.0.1:{free_port()}"
@@ -100,7 +101,7 @@ def router(
         }
         processes = [
             subprocess.Popen(
-                [sys.executable, "-m", "linguafluid.bus.router", "--listen", endpoint],
+                [sys.executable, "-m", "linguafluid.bus.router", "--listen", endpoint, *(["--guard"] if guard else [])],
                 env=router_env,
                 stdout=subprocess.DEVNULL,
                 stderr=subprocess.DEVNULL,

@@ -4,19 +4,26 @@ Workers and trainers connect to it (`--connect tcp/<router-host>:7447` or LF_ZEN
 through it: liveliness tokens, queries and state publications all route across. With `LF_ZENOH_USERS_FILE` (the
 users.txt of `linguafluid credentials`) it admits only sessions holding one of its passwords and enforces each
 role's access (`linguafluid.bus.credentials`); with `LF_ZENOH_CONFIG` naming that folder's router.json5 it speaks
-mutual TLS (`tcp/` endpoints taken as `tls/`). `linguafluid up` and docker-compose.yml run it so.
+mutual TLS (`tcp/` endpoints taken as `tls/`). With `--guard`, HAProxy takes the endpoint and the router listens on a
+loopback port of its own behind it (`linguafluid.bus.guard`: what Zenoh cannot do against a flood of sockets from
+anyone). `linguafluid up` and docker-compose.yml run it so.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import logging
 import os
 import signal
 import threading
 
+from linguafluid.bus.guard import GuardError, guarded
 from linguafluid.bus.session import carries_certificate, configured, open_session, over_tls
+from linguafluid.local import free_port
 from linguafluid.settings import is_loopback
+
+log = logging.getLogger("linguafluid.sim")
 
 
 def _loopback(endpoint: str) -> bool:
@@ -24,9 +31,21 @@ def _loopback(endpoint: str) -> bool:
     return is_loopback(endpoint.split("/", 1)[-1].rsplit(":", 1)[0].strip("[]"))
 
 
+def _host_port(endpoint: str) -> tuple[str, int]:
+    """(host, port) of a tcp/ or tls/ endpoint."""
+    address = endpoint.split("/", 1)[-1].split("#", 1)[0]
+    host, _, port = address.rpartition(":")
+    return host.strip("[]"), int(port)
+
+
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(prog="python -m linguafluid.bus.router", description=__doc__.split("\n")[0])
     parser.add_argument("--listen", action="append", default=[], metavar="ENDPOINT", help="default: tcp/127.0.0.1:7447")
+    parser.add_argument(
+        "--guard",
+        action="store_true",
+        help="HAProxy takes the endpoint (one) and hands the router only TLS clients (linguafluid.bus.guard)",
+    )
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
     stop = threading.Event()
@@ -41,12 +60,30 @@ def main(argv: list[str] | None = None) -> None:
             "worker. Set LF_ZENOH_USERS_FILE (linguafluid credentials writes one), listen on 127.0.0.1, or set "
             "LF_ZENOH_ALLOW_OPEN=true."
         )
-    with open_session(listen=listen, mode="router", users_file=users_file):
+    if args.guard and len(listen) != 1:
+        parser.error("--guard takes one --listen endpoint")
+    public = listen
+    if args.guard:  # the router behind the guard, on loopback only
+        scheme = listen[0].split("/", 1)[0]
+        listen = [f"{scheme}/127.0.0.1:{free_port()}"]
+    with contextlib.ExitStack() as stack:
+        stack.enter_context(open_session(listen=listen, mode="router", users_file=users_file))
         access = "credentials and access control" if users_file else "no authentication: anyone who reaches it may join"
-        if carries_certificate(configured()):
-            listen, access = over_tls(listen), f"mutual TLS, {access}"
-        logging.getLogger("linguafluid.sim").info("zenoh router listening on %s (%s)", ", ".join(listen), access)
-        stop.wait()
+        tls = carries_certificate(configured())
+        if tls:
+            public, access = over_tls(public), f"mutual TLS, {access}"
+        guard = None
+        if args.guard:
+            try:
+                guard = stack.enter_context(guarded(_host_port(public[0]), _host_port(listen[0]), tls=tls))
+            except GuardError as error:
+                parser.exit(2, f"{parser.prog}: error: {error}\n")
+            access += f"; behind its guard, HAProxy: the router itself on {over_tls(listen)[0]}"
+        log.info("zenoh router listening on %s (%s)", ", ".join(public), access)
+        while not stop.wait(1.0):
+            if guard is not None and guard.poll() is not None:
+                log.error("the guard (HAProxy) exited with %s; stopping the router", guard.returncode)
+                raise SystemExit(1)
 
 
 if __name__ == "__main__":
