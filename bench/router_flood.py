@@ -76,52 +76,14 @@ def idle_sockets(host: str, port: int, count: int) -> Iterator[None]:
 
 
 @contextlib.contextmanager
-def reconnecting_sockets(host: str, port: int, count: int) -> Iterator[None]:
+def in_four_threads(each_second: Callable[[], None]) -> Iterator[None]:
+    """`each_second()` over and over in four threads, at most once a second each, until the block ends."""
     stop = threading.Event()
-
-    def loop() -> None:
-        while not stop.is_set():
-            opened = []
-            for _ in range(count // 4):
-                with contextlib.suppress(OSError):
-                    opened.append(socket.create_connection((host, port), timeout=1, source_address=(ATTACKER[0], 0)))
-            stop.wait(1.0)
-            for sock in opened:
-                sock.close()
-
-    threads = [threading.Thread(target=loop, daemon=True) for _ in range(4)]
-    for thread in threads:
-        thread.start()
-    try:
-        yield
-    finally:
-        stop.set()
-        for thread in threads:
-            thread.join()
-
-
-@contextlib.contextmanager
-def hellos_then_gone(host: str, port: int, count: int) -> Iterator[None]:
-    """`count` // 4 a second from each of four threads: a real ClientHello (Python's TLS client), then a hang-up."""
-    import ssl
-
-    stop = threading.Event()
-    context = ssl.create_default_context()
-    context.check_hostname, context.verify_mode = False, ssl.CERT_NONE
 
     def loop() -> None:
         while not stop.is_set():
             started = time.monotonic()
-            for _ in range(count // 4):
-                with (
-                    contextlib.suppress(OSError),
-                    socket.create_connection((host, port), timeout=1, source_address=(ATTACKER[0], 0)) as raw,
-                ):
-                    raw.setblocking(False)
-                    tls = context.wrap_socket(raw, do_handshake_on_connect=False, server_hostname="localhost")
-                    with contextlib.suppress(ssl.SSLWantReadError):
-                        tls.do_handshake()  # sends the ClientHello; the answer is never read
-                    time.sleep(0.005)
+            each_second()
             stop.wait(max(0.0, 1.0 - (time.monotonic() - started)))
 
     threads = [threading.Thread(target=loop, daemon=True) for _ in range(4)]
@@ -133,6 +95,43 @@ def hellos_then_gone(host: str, port: int, count: int) -> Iterator[None]:
         stop.set()
         for thread in threads:
             thread.join()
+
+
+def reconnecting_sockets(host: str, port: int, count: int) -> contextlib.AbstractContextManager[None]:
+    """`count` sockets from four threads, each closed and opened again every second."""
+
+    def each_second() -> None:
+        opened = []
+        for _ in range(count // 4):
+            with contextlib.suppress(OSError):
+                opened.append(socket.create_connection((host, port), timeout=1, source_address=(ATTACKER[0], 0)))
+        time.sleep(0.9)
+        for sock in opened:
+            sock.close()
+
+    return in_four_threads(each_second)
+
+
+def hellos_then_gone(host: str, port: int, count: int) -> contextlib.AbstractContextManager[None]:
+    """`count` // 4 a second from each of four threads: a real ClientHello (Python's TLS client), then a hang-up."""
+    import ssl
+
+    context = ssl.create_default_context()
+    context.check_hostname, context.verify_mode = False, ssl.CERT_NONE
+
+    def each_second() -> None:
+        for _ in range(count // 4):
+            with (
+                contextlib.suppress(OSError),
+                socket.create_connection((host, port), timeout=1, source_address=(ATTACKER[0], 0)) as raw,
+            ):
+                raw.setblocking(False)
+                tls = context.wrap_socket(raw, do_handshake_on_connect=False, server_hostname="localhost")
+                with contextlib.suppress(ssl.SSLWantReadError):
+                    tls.do_handshake()  # sends the ClientHello; the answer is never read
+                time.sleep(0.005)
+
+    return in_four_threads(each_second)
 
 
 def slow_hello(host: str, port: int, limit_s: float = 15.0) -> float | None:
