@@ -189,7 +189,7 @@ def test_a_certificate_opens_only_its_own_users_role(bus: tuple[Path, str], tmp_
         os.environ["LF_ZENOH_CONFIG"] = str(config)
         with open_session(connect=[endpoint], wait_s=10) as session:
             if finds:  # the control: w1 is up (it joins as the fixture starts it)
-                wait_until(lambda: discover_workers(session, "pendulum") == finds, 30, "worker w1")
+                wait_until(lambda: discover_workers(session, "pendulum") == ["w1"], 30, "worker w1")
             assert discover_workers(session, "pendulum", timeout=2.0) == finds, config.name
             request = pb.ResetRequest(seq=1).SerializeToString()
             replies = list(session.get("lf/sim/pendulum/w1/reset", payload=request, timeout=2))
