@@ -6,7 +6,8 @@ env-steps/s, the embedder cache hit rate, and the ratios to the physical run.
 
 --zenoh: the transport's cost. Physical reward, in-process (`--local`) against the same training through a Zenoh
 router locked as `make run` locks it, to one worker hosting the run's envs (router and worker started here): with
-each step sent before the last one's bookkeeping (the default) and without (`--no-overlap`), and with --against REV
+each step sent before the last one's bookkeeping (the default) and without (`--no-overlap`), through the router's
+guard (HAProxy, as `make run` runs it), and with --against REV
 the code of that revision too (its router and credentials, its worker and its trainer). Variants alternate, --rounds
 times each, each run a process of its own (this file with `--probe`, so each imports its own revision's code);
 prints env-steps/s of each and its ratio to in-process (the targets: 0.65 or more at 1 env, 1.0 or more at 16).
@@ -75,11 +76,13 @@ def run(
     return json.loads((train(options) / "run.json").read_text())
 
 
-# variant -> (over Zenoh, overlap, code: "new" is this tree, "old" the --against revision)
+# variant -> (over Zenoh, overlap, code: "new" is this tree, "old" the --against revision, "guard" this tree on a
+# router behind its guard, as `make run` runs it)
 VARIANTS = {
     "local": (False, None, "new"),
     "zenoh": (True, None, "new"),
     "zenoh, no overlap": (True, False, "new"),
+    "zenoh, guard": (True, None, "guard"),
     "zenoh, old": (True, None, "old"),
 }
 
@@ -97,14 +100,16 @@ def _probe_run(arguments: dict, pythonpath: str | None, *, router: str | None = 
 
 def zenoh_against_local(config: Path, timesteps: int, envs: int, rounds: int, against: str | None) -> dict:
     task = load_config(config).task
-    names = [name for name, (_, _, code) in VARIANTS.items() if code == "new" or against]
+    names = [name for name, (_, _, code) in VARIANTS.items() if code != "old" or against]
     rates: dict[str, list[float]] = {name: [] for name in names}
     with tempfile.TemporaryDirectory() as scratch, ExitStack() as stack:
-        paths = {"new": None, "old": stack.enter_context(revision(against)) if against else None}
+        paths = {"new": None, "guard": None, "old": stack.enter_context(revision(against)) if against else None}
         routers = {  # each code's own bus: its router, credentials and access control
-            code: stack.enter_context(bus.router(workers={"bench-train": task}, pythonpath=path))[0]
+            code: stack.enter_context(
+                bus.router(workers={"bench-train": task}, pythonpath=path, guard=code == "guard")
+            )[0]
             for code, path in paths.items()
-            if code == "new" or against
+            if code != "old" or against
         }
         for _ in range(rounds):
             for name in names:
