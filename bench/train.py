@@ -7,10 +7,10 @@ env-steps/s, the embedder cache hit rate, and the ratios to the physical run.
 --zenoh: the transport's cost. Physical reward, in-process (`--local`) against the same training through a Zenoh
 router locked as `make run` locks it, to one worker hosting the run's envs (router and worker started here): with
 each step sent before the last one's bookkeeping (the default) and without (`--no-overlap`), through the router's
-guard (HAProxy, as `make run` runs it), and with --against REV
-the code of that revision too (its router and credentials, its worker and its trainer). Variants alternate, --rounds
-times each, each run a process of its own (this file with `--probe`, so each imports its own revision's code);
-prints env-steps/s of each and its ratio to in-process (the targets: 0.65 or more at 1 env, 1.0 or more at 16).
+guard (HAProxy, as `make run` runs it), and with --against REV the code of that revision too (its router and
+credentials, its worker and its trainer). Variants alternate, --rounds times each, each run a process of its own
+(this file with `--probe`, so each imports its own revision's code); prints env-steps/s of each and its ratio to
+in-process (the targets: 0.65 or more at 1 env, 1.0 or more at 16).
 
 --against REV without --zenoh: the reward path's cost, old against new. Physical reward, then the semantic reward
 with this tree's trainer and with REV's, alternating (--rounds each), each run a process of its own and
