@@ -31,6 +31,15 @@ def chromium() -> str:
     return path
 
 
+# [the axis title's box or null, its tick labels' boxes] in the first run's plot, at one instant
+MEASURE_TITLE_AND_TICKS = """([title, ticks]) => {
+    const run = document.querySelector('.run');
+    const extent = (element) => { const r = element.getBoundingClientRect(); return {x: r.x, width: r.width}; };
+    const box = run.querySelector(title);
+    return [box ? extent(box) : null, [...run.querySelectorAll(ticks)].map(extent)];
+}"""
+
+
 def test_page_shows_live_worker_frame_curve_and_sentences(tmp_path: Path, embedder_url: str) -> None:
     with topology() as stack:
         stack.start_worker("w-browser")
@@ -72,11 +81,10 @@ def test_page_shows_live_worker_frame_curve_and_sentences(tmp_path: Path, embedd
                 assert page.locator(".run .title").first.inner_text().startswith("pendulum")
                 # each axis title stands clear of its tick labels (the cosine's once overlapped its ticks)
                 for title, ticks in ((".g-ytitle", ".ytick text"), (".g-y2title", ".y2tick text")):
-                    box = page.locator(f".run {title}").first.bounding_box()
-                    assert box is not None
-                    for tick in page.locator(f".run {ticks}").all():
-                        other = tick.bounding_box()
-                        assert other is not None
+                    # measured in one go: the plot redraws as points arrive, which detaches the old tick elements
+                    box, others = page.evaluate(MEASURE_TITLE_AND_TICKS, [title, ticks])
+                    assert box is not None and others, (title, box, others)
+                    for other in others:
                         apart = box["x"] >= other["x"] + other["width"] or other["x"] >= box["x"] + box["width"]
                         assert apart, (title, box, other)
                 page.wait_for_function("() => document.querySelectorAll('#sentences tbody tr').length > 0")
