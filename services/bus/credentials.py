@@ -166,7 +166,8 @@ def ensure_credentials(directory: Path) -> Path:
     shared `worker` user, worker-NAME users of any task) is removed, with a warning naming each."""
     directory = Path(directory)
     users_file = directory / "users.txt"
-    if not users_file.is_file() or not all((directory / f"{role}.json5").is_file() for role in ROLES[:2]):
+    # (every release wrote these two; health.json5 is new, and added below)
+    if not users_file.is_file() or not all((directory / f"{role}.json5").is_file() for role in ("trainer", "observer")):
         return write_credentials(directory)
     users = _read_users(users_file)
     unbound = [user for user in users if user not in ROLES and worker_identity(user) is None]

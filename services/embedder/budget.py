@@ -2,11 +2,11 @@
 
 A client (its API key, else its address: `clients.py`) has a balance of texts that refills at `per_second` up to
 `burst`. A request is admitted while the balance is not negative and is charged the texts it sends the encoder
-(those no cache holds), at each pass it makes (`/v1/proposals` makes one per candidate): one admitted request of
-any size goes through whole, and a client that sends more than
-its rate on average waits: 429 with a Retry-After of the seconds its debt takes to clear. `/reward`, `/embed`,
-`/v1/embeddings`, a spec's rewards, `/check` and `/v1/proposals` all draw on the same balance. Work no request asked
-for (the warm-up: `clients.ANONYMOUS`) is not charged.
+(those no cache holds), at each pass it makes (`/v1/proposals` makes one per candidate): one admitted request of any
+size goes through whole, and a client that sends more than its rate on average waits: 429 with a Retry-After of the
+seconds its debt takes to clear. `/reward`, `/embed`, `/v1/embeddings`, a spec's rewards, `/check` and
+`/v1/proposals` all draw on the same balance. Work no request asked for (the warm-up: `clients.ANONYMOUS`) is not
+charged.
 """
 
 from __future__ import annotations

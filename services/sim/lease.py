@@ -77,6 +77,7 @@ class WorkerLease:
                 "bad_request", f"a lease whose holder's token {keys.lease_key(holder)} is not up: declare it first"
             )
         self.holder, self._secret = holder, lease
+        self._up.add(holder)  # (up, as just checked: another's reset then costs no question to the bus)
         log.info("leased to trainer %s", holder)
 
     def _end(self, why: str) -> None:
