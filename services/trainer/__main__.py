@@ -198,6 +198,7 @@ def _propose(args: argparse.Namespace) -> None:
             termination=args.termination,
             proxy=args.proxy,
             model=args.model,
+            policies=args.policies,
         )
     except ProposalError as error:
         raise ConfigError(str(error)) from None
@@ -313,6 +314,15 @@ def parse_arguments(argv: list[str] | None = None) -> argparse.Namespace:
     propose_cmd.add_argument("--proxy", default=None, metavar="EXPR", help="judge against this, not the env's reward")
     propose_cmd.add_argument("--rollout-steps", type=int, default=12000, help="rollout steps sampled (default 12000)")
     propose_cmd.add_argument("--states", type=int, default=600, help="states the candidates are judged on (600)")
+    propose_cmd.add_argument(
+        "--policy",
+        dest="policies",
+        action="append",
+        type=Path,
+        default=[],
+        metavar="RUN",
+        help="a run folder of a policy trained on this env: its states join the rollouts' (repeatable)",
+    )
     propose_cmd.add_argument("--seed", type=int, default=0)
     propose_cmd.add_argument("--model", default=None, help="served model (default: the embedder's)")
     propose_cmd.add_argument("--out", type=Path, default=None, help="default: prompts/<env>__proposals__<stamp>")

@@ -1,8 +1,9 @@
 """`prompts propose`: reward specs for any Gymnasium env from a goal sentence and named quantities, judged and
 ranked (`linguafluid.spec.proposals`), the winner written as a config ready for `train`.
 
-The states come from seeded rollouts of a random and a held-random policy (`sampling.rollout_states`): all of
-them tell how the env terminates (`judging.termination_of`), an even subsample of them (every terminal state
+The states come from seeded rollouts of a random and a held-random policy (`sampling.rollout_states`), and of any
+trained policy given (`policies`: the states a controller reaches, which random play does not): all of them tell
+how the env terminates (`judging.termination_of`), an even subsample of them (every terminal state
 kept) is what the candidates are judged on. The proxy reward is the env's own, or an expression over obs/info/action;
 where the env's own is constant before termination (Acrobot's -1 a step, CartPole's +1) it ranks nothing, and the
 quantities' distance to their targets stands in for it (`target_distance`), said in the report.
@@ -11,8 +12,9 @@ quantities' distance to their targets stands in for it (`target_distance`), said
 from __future__ import annotations
 
 import time
+from collections import Counter
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -26,8 +28,8 @@ from linguafluid.spec.quantities import ProposalError, Quantity, observation_qua
 from linguafluid.spec.reward_spec import MAX_SENTENCE_CHARS
 from linguafluid.spec.scorer import SpecScorer
 from linguafluid.spec.templates import StateTemplate, TemplateError
-from linguafluid.trainer.config import ConfigError, config_of_spec
-from linguafluid.trainer.prompts.sampling import StateSample, rollout_states
+from linguafluid.trainer.config import ConfigError, TaskConfig, config_of_spec, load_config
+from linguafluid.trainer.prompts.sampling import StateSample, collect_states, rollout_states
 from linguafluid.trainer.records import write_json
 
 TERMINATION_CHOICES = ("auto", "failure", "success", "none")
@@ -47,6 +49,7 @@ class ProposalRun:
     termination_source: str  # "detected", "declared" or "never seen"
     seconds: float
     sentences_embedded: int
+    state_sources: dict[str, int] = field(default_factory=dict)  # rollout states by the policy that reached them
 
 
 def sampled_for_judging(samples: list[StateSample], count: int) -> list[StateSample]:
@@ -137,10 +140,13 @@ def propose(
     termination: str = "auto",
     proxy: str | None = None,
     model: str | None = None,
+    policies: list[Path] | None = None,
 ) -> ProposalRun:
     """Sample `env_id`'s states, build the candidates for `goal` and `quantities` (obs[i] where none), score them
     through `client` (each registered, then scored by `linguafluid.spec.scorer`), judge and rank them.
-    `termination`: "auto" (read off the rollouts), "failure", "success" or "none"."""
+    `termination`: "auto" (read off the rollouts), "failure", "success" or "none". `policies`: run folders of
+    policies trained on this env, whose states join the random and held-random ones, an equal share each: words
+    are then placed and judged on the states a trained policy reaches too."""
     started = time.perf_counter()
     check_goal(goal)
     try:
@@ -149,7 +155,11 @@ def propose(
         raise ConfigError(str(error)) from None
     kwargs = dict(env_kwargs or {})
     check_quantities_on_one_step(lambda: task.make(**kwargs), quantities, proxy, seed)
-    samples = rollout_states(lambda: task.make(**kwargs), rollout_steps, policies=("random", "held"), seed=seed)
+    runs = [_trained_on(run, task.env_id) for run in policies or []]
+    share = rollout_steps // (2 + len(runs))  # each policy's states: random, held, and each trained one
+    samples = rollout_states(lambda: task.make(**kwargs), 2 * share, policies=("random", "held"), seed=seed)
+    for run, config in runs:
+        samples += collect_states(config, share, policies=(), run=run, seed=seed)
     all_rewards = np.array([s.physical for s in samples])
     all_terminated = np.array([s.terminated for s in samples])
     detected = termination_of(all_rewards, all_terminated)
@@ -195,7 +205,18 @@ def propose(
         termination_source=source,
         seconds=time.perf_counter() - started,
         sentences_embedded=len(embedded),
+        state_sources=dict(Counter(s.policy for s in samples)),
     )
+
+
+def _trained_on(run: Path, env_id: str) -> tuple[Path, TaskConfig]:
+    """A run folder and its config, checked: a trained policy of `env_id` (one line naming what is wrong)."""
+    if not (run / "model.zip").is_file() or not (run / "config.yaml").is_file():
+        raise ConfigError(f"--policy {run}: not a run folder (no model.zip and config.yaml in it)")
+    config = load_config(run / "config.yaml")
+    if config.env.id != env_id:
+        raise ConfigError(f"--policy {run}: a policy of {config.env.id}, not of {env_id}")
+    return run, config
 
 
 def _flat_rows(values: list[Any]) -> np.ndarray:
@@ -267,6 +288,7 @@ def proposals_summary(run: ProposalRun) -> dict[str, Any]:
         "proxy": run.proxy,
         "terminations_seen": run.terminations_seen,
         "rollout_steps": run.rollout_steps,
+        "state_sources": run.state_sources,
         "judged_states": run.judged_states,
         "unexplained_by_quantities": run.proposals.unexplained_by_quantities,
         "seconds": run.seconds,
@@ -286,8 +308,8 @@ def report_markdown(run: ProposalRun) -> str:
         f"# Proposals for {run.env_id}",
         "",
         f'Goal: "{p.goal}". Quantities: {", ".join(_quantity_text(q) for q in p.quantities)}.',
-        f"{run.rollout_steps} rollout steps (random and held-random actions), {run.terminations_seen} of them ending "
-        f"an episode early; termination {run.termination_source}: the env ends an episode {ending}.",
+        f"{run.rollout_steps} rollout steps ({_sources_text(run.state_sources)}), {run.terminations_seen} of them "
+        f"ending an episode early; termination {run.termination_source}: the env ends an episode {ending}.",
         f"{len(run.ranked)} candidates judged on {run.judged_states} states in {run.seconds:.0f} s "
         f"({run.sentences_embedded} distinct sentences), ranked against {run.proxy}.",
         f"The quantities leave {p.unexplained_by_quantities:.0%} of the proxy reward's variance unexplained "
@@ -316,6 +338,11 @@ def report_markdown(run: ProposalRun) -> str:
     if best.judgement and best.judgement.reasons:
         lines += ["", "Its failed checks:", *(f"- {reason}" for reason in best.judgement.reasons)]
     return "\n".join(lines) + "\n"
+
+
+def _sources_text(sources: dict[str, int]) -> str:
+    names = {"random": "random actions", "held": "held-random actions", "trained": "a trained policy"}
+    return ", ".join(f"{count} by {names.get(policy, policy)}" for policy, count in sources.items())
 
 
 def _figure(value: float | None) -> str:
