@@ -72,13 +72,19 @@ def spawn(
 
 @contextmanager
 def router(
-    *, tls: bool = True, workers: dict[str, str] | None = None, pythonpath: str | None = None, guard: bool = False
+    *,
+    tls: bool = True,
+    workers: dict[str, str] | None = None,
+    pythonpath: str | None = None,
+    guard: bool = False,
+    local_socket: bool = False,
 ) -> Iterator[tuple[str, list[subprocess.Popen[bytes]]]]:
     """(its endpoint, the processes to stop with it): a locked router on a free loopback port, over mutual TLS as
     `make run`'s, or (`tls=False`) over plain TCP with the same passwords and access control, with credentials for
-    `workers` ({name: task}), all of `pythonpath`'s code where given, behind its guard (HAProxy) with
-    `guard`. This process's own sessions join as a
-    trainer of the router started last. Whatever is appended to the list is terminated on the way out."""
+    `workers` ({name: task}), all of `pythonpath`'s code where given, behind its guard (HAProxy) with `guard`;
+    with `local_socket`, also on a unix socket in its credentials folder, and the endpoint given is that socket's
+    (as `linguafluid up` runs it). This process's own sessions join as a trainer of the router started last.
+    Whatever is appended to the list is terminated on the way out."""
     # named tls/ outright: an older revision's sessions (--against) take the endpoint as is
     endpoint = f"{'tls' if tls else 'tcp'}/127.0.0.1:{free_port()}"
     with tempfile.TemporaryDirectory() as scratch:
@@ -92,6 +98,12 @@ def router(
         if not tls:
             _strip_tls(credentials)
         _credentials[endpoint] = credentials
+        extra = ["--guard"] if guard else []
+        given = endpoint
+        if local_socket:
+            extra += ["--local-socket", str(credentials / "router.sock")]
+            given = f"unixsock-stream/{credentials / 'router.sock'}"
+            _credentials[given] = credentials
         saved = {name: os.environ.get(name) for name in ("LF_ZENOH_CONFIG", "LF_ZENOH_USERS_FILE")}
         router_env = {
             **os.environ,
@@ -101,7 +113,7 @@ def router(
         }
         processes = [
             subprocess.Popen(
-                [sys.executable, "-m", "linguafluid.bus.router", "--listen", endpoint, *(["--guard"] if guard else [])],
+                [sys.executable, "-m", "linguafluid.bus.router", "--listen", endpoint, *extra],
                 env=router_env,
                 stdout=subprocess.DEVNULL,
                 stderr=subprocess.DEVNULL,
@@ -110,12 +122,13 @@ def router(
         os.environ.update({"LF_ZENOH_CONFIG": str(credentials / "trainer.json5"), "LF_ZENOH_USERS_FILE": ""})
         time.sleep(1.0)
         try:
-            yield endpoint, processes
+            yield given, processes
         finally:
             for process in processes:
                 process.terminate()
                 process.wait(timeout=20)
-            del _credentials[endpoint]
+            _credentials.pop(endpoint)
+            _credentials.pop(given, None)
             for name, value in saved.items():
                 if value is None:
                     os.environ.pop(name, None)

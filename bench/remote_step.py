@@ -11,7 +11,8 @@ With `--against REV`, the same for the code of revision REV (its router, credent
 workers and its RemoteVecEnv: the whole bus as that revision locks it), old and new in alternating rounds. With
 `--plain`, the same for this tree's code on another router, locked by the same kind of passwords and access control
 over plain TCP instead of mutual TLS: what TLS costs. With `--guard`, the same on a router behind its guard
-(HAProxy, `linguafluid router --guard`, as `make run` runs it): what the guard costs. Each round of each
+(HAProxy, `linguafluid router --guard`), and with `--local`, the same with the workers and the probe on the
+router's local socket (`--local-socket`, as `make run` runs them): what each way in costs. Each round of each
 variant is a probe process of its own (this file with `--probe`), so each imports its own revision. Prints the p50
 and p95 of each kind, the ratios to the bare query, and new / old, TLS / plain and direct / guarded. Targets
 (issue "The wire at its own cost"): 1 env <= 1.3x, 16 envs <= 1.6x.
@@ -131,7 +132,12 @@ def _run_probe(router: str, variant: str, pythonpath: str | None, steps: int) ->
 
 
 def measure(
-    steps: int, rounds: int, against: str | None = None, plain: bool = False, guard: bool = False
+    steps: int,
+    rounds: int,
+    against: str | None = None,
+    plain: bool = False,
+    guard: bool = False,
+    local: bool = False,
 ) -> dict[str, dict[str, list[float]]]:
     """Round trips in seconds per variant ("new": this tree; "old": `against`; "plain": this tree over plain TCP)
     and kind (routers, echoes and workers started here), the variants' probes alternating round by round."""
@@ -143,11 +149,19 @@ def measure(
             codes["plain"] = None
         if guard:
             codes["guard"] = None
+        if local:
+            codes["local"] = None
         variants, echoes = {}, []  # variant: (its router's endpoint, its code)
         for variant, pythonpath in codes.items():  # a router each: its code's access control, TLS or plain
             tls = variant != "plain"
             router, processes = stack.enter_context(
-                bus.router(tls=tls, workers=workers(variant), pythonpath=pythonpath, guard=variant == "guard")
+                bus.router(
+                    tls=tls,
+                    workers=workers(variant),
+                    pythonpath=pythonpath,
+                    guard=variant in ("guard", "local"),
+                    local_socket=variant == "local",
+                )
             )
             echoes.append(
                 bus.spawn(
@@ -182,7 +196,12 @@ def report(trips: dict[str, dict[str, list[float]]], steps: int, rounds: int) ->
             print(f"  {kind:>14}: p50 {p50:.3f} ms, p95 {p95:.3f} ms   {ratio:.2f}x the bare query{target}")
             key = ("" if variant == "new" else f"{variant}_") + kind.replace(", ", "_").replace(" ", "_")
             results |= {f"{key}_p50_ms": p50, f"{key}_p95_ms": p95, f"{key}_ratio": ratio}
-    for other, label in (("old", "new / old"), ("plain", "TLS / plain TCP"), ("guard", "direct / guarded")):
+    for other, label in (
+        ("old", "new / old"),
+        ("plain", "TLS / plain TCP"),
+        ("guard", "direct / guarded"),
+        ("local", "direct / the local socket"),
+    ):
         if other in stats:
             print(f"{label}, p50:")
             for kind in KINDS:
@@ -199,6 +218,7 @@ def main() -> None:
     parser.add_argument("--against", default=None, metavar="REV", help="also the code of this git revision")
     parser.add_argument("--plain", action="store_true", help="also this tree over plain TCP (what TLS costs)")
     parser.add_argument("--guard", action="store_true", help="also this tree behind the router's guard (its cost)")
+    parser.add_argument("--local", action="store_true", help="also this tree on the router's local socket")
     parser.add_argument("--json", type=Path, default=Path("bench/results/remote_step.json"))
     parser.add_argument("--probe", default=None, metavar="ROUTER", help=argparse.SUPPRESS)
     parser.add_argument("--variant", default="new", help=argparse.SUPPRESS)
@@ -206,9 +226,9 @@ def main() -> None:
     if args.probe:
         print(json.dumps(probe(args.probe, args.variant, args.steps)))
         return
-    trips = measure(args.steps, args.rounds, args.against, args.plain, args.guard)
+    trips = measure(args.steps, args.rounds, args.against, args.plain, args.guard, args.local)
     record = report(trips, args.steps, args.rounds)
-    save_results(args.json, against=args.against, plain=args.plain, guard=args.guard, **record)
+    save_results(args.json, against=args.against, plain=args.plain, guard=args.guard, local=args.local, **record)
 
 
 if __name__ == "__main__":

@@ -7,10 +7,10 @@ env-steps/s, the embedder cache hit rate, and the ratios to the physical run.
 --zenoh: the transport's cost. Physical reward, in-process (`--local`) against the same training through a Zenoh
 router locked as `make run` locks it, to one worker hosting the run's envs (router and worker started here): with
 each step sent before the last one's bookkeeping (the default) and without (`--no-overlap`), through the router's
-guard (HAProxy, as `make run` runs it), and with --against REV the code of that revision too (its router and
-credentials, its worker and its trainer). Variants alternate, --rounds times each, each run a process of its own
-(this file with `--probe`, so each imports its own revision's code); prints env-steps/s of each and its ratio to
-in-process (the targets: 0.65 or more at 1 env, 1.0 or more at 16).
+guard (HAProxy), on its local socket (as `make run` runs it), and with --against REV the code of that revision too
+(its router and credentials, its worker and its trainer). Variants alternate, --rounds times each, each run a
+process of its own (this file with `--probe`, so each imports its own revision's code); prints env-steps/s of each
+and its ratio to in-process (the targets: 0.65 or more at 1 env, 1.0 or more at 16).
 
 --against REV without --zenoh: the reward path's cost, old against new. Physical reward, then the semantic reward
 with this tree's trainer and with REV's, alternating (--rounds each), each run a process of its own and
@@ -77,12 +77,13 @@ def run(
 
 
 # variant -> (over Zenoh, overlap, code: "new" is this tree, "old" the --against revision, "guard" this tree on a
-# router behind its guard, as `make run` runs it)
+# router behind its guard, "local" the same with the worker and trainer on its local socket, as `make run` runs it)
 VARIANTS = {
     "local": (False, None, "new"),
     "zenoh": (True, None, "new"),
     "zenoh, no overlap": (True, False, "new"),
     "zenoh, guard": (True, None, "guard"),
+    "zenoh, local socket": (True, None, "local"),
     "zenoh, old": (True, None, "old"),
 }
 
@@ -103,10 +104,16 @@ def zenoh_against_local(config: Path, timesteps: int, envs: int, rounds: int, ag
     names = [name for name, (_, _, code) in VARIANTS.items() if code != "old" or against]
     rates: dict[str, list[float]] = {name: [] for name in names}
     with tempfile.TemporaryDirectory() as scratch, ExitStack() as stack:
-        paths = {"new": None, "guard": None, "old": stack.enter_context(revision(against)) if against else None}
+        paths = {"new": None, "guard": None, "local": None}
+        paths["old"] = stack.enter_context(revision(against)) if against else None
         routers = {  # each code's own bus: its router, credentials and access control
             code: stack.enter_context(
-                bus.router(workers={"bench-train": task}, pythonpath=path, guard=code == "guard")
+                bus.router(
+                    workers={"bench-train": task},
+                    pythonpath=path,
+                    guard=code in ("guard", "local"),
+                    local_socket=code == "local",
+                )
             )[0]
             for code, path in paths.items()
             if code != "old" or against

@@ -19,6 +19,7 @@ import threading
 import time
 from pathlib import Path
 
+from linguafluid.bus.credentials import LOCAL_SOCKET
 from linguafluid.compose import (  # the compose model; these names also stay importable from here
     SECRETS_DIR,
     Scaled,
@@ -174,8 +175,9 @@ class Stack:
                         child.env["LF_ZENOH_CONFIG"] = str(own_workers[label][1])
                     elif own_workers:  # a trainer uses exactly the workers started here (linguafluid.settings)
                         child.env["LF_WORKERS"] = ",".join(
-                            f"{task}/{label}" for label, (task, _) in own_workers.items()
+                            f"{task}/{worker}" for worker, (task, _) in own_workers.items()
                         )
+                    self._on_the_local_socket(child, hostnames)
                     child.start()
                     self.children.append(child)
                     self.log(f"started {label} (pid {child.process.pid if child.process else '?'})")
@@ -213,6 +215,21 @@ class Stack:
             for label in self.replica_labels(name):
                 own[label] = (task, add_worker(config.parent, label, task))
         return own
+
+    def _on_the_local_socket(self, child: Child, hostnames: list[str]) -> None:
+        """Natively every process is on this host: the router also listens on a unix socket in the credentials
+        folder (0700: no other user reaches it), and the workers and the trainer connect there, past the guard's
+        hop and TLS (`linguafluid.bus.router --local-socket`). Containers cannot share it; the healthchecks and the
+        dashboard (which names its endpoint on its command line) keep the router's port."""
+        router = next((s for s in self.services.values() if "LF_ZENOH_USERS_FILE" in s.environment), None)
+        if router is None:
+            return
+        folder = Path(native(router.environment["LF_ZENOH_USERS_FILE"], router, hostnames)).parent
+        socket_path = folder / LOCAL_SOCKET
+        if child.service is router:
+            child.env["LF_ZENOH_LOCAL_SOCKET"] = str(socket_path)
+        elif "LF_ZENOH_CONNECT" in child.service.environment:
+            child.env["LF_ZENOH_CONNECT"] = f"unixsock-stream/{socket_path}"
 
     def _wait_for_dependencies(self, service: Service) -> None:
         for dependency, condition in service.depends_on.items():

@@ -46,6 +46,8 @@ KEYS = ("embedder.key", "dashboard.key")
 PASSWORD_FILES = ("users.txt", *(f"{role}.json5" for role in ROLES))
 AUTHORITY_FILES = ("ca.pem", "ca.key")
 WORKER_USER = "worker-"  # a worker's user name: worker-<its name>@<its task>
+LOCAL = "@local"  # a user's subject over the router's local socket: <user>@local
+LOCAL_SOCKET = "router.sock"  # the router's local socket, in the credentials folder (`router --local-socket`)
 # docker-compose.yml's workers (service: the task its credentials are for; sim-gym's follows LF_ENV_ID, whose
 # default is CartPole-v1: another id needs `--worker sim-gym=<its task>`)
 COMPOSE_WORKERS = {
@@ -101,11 +103,16 @@ def _worker_rules(task: str, name: str) -> dict[tuple[str, str], list[tuple[list
     }
 
 
-def access_control(workers: dict[str, str] | None = None, *, certificates: bool = False) -> dict[str, Any]:
+def access_control(
+    workers: dict[str, str] | None = None, *, certificates: bool = False, local_socket: bool = False
+) -> dict[str, Any]:
     """Zenoh's `access_control` section: deny by default, each role allowed what `_RULES` lists, and each worker
     (`workers`: name -> task; user worker-<name>@<task>) what `_worker_rules` does. With `certificates` (a router
     speaking mutual TLS), a session is a user's only where its certificate is that user's too (common name: the
-    user): one role's certificate with another's password matches no subject, and may do nothing."""
+    user): one role's certificate with another's password matches no subject, and may do nothing. With
+    `local_socket` (the router also listens on a unix socket in the private credentials folder, for this host's own
+    processes: `router --local-socket`), a session over that socket, which carries no certificate, is a user's by
+    its password alone, there and nowhere else (the subject names the link protocol)."""
     grants_by_subject = dict(_RULES)
     for name, task in (workers or {}).items():
         grants_by_subject.update(_worker_rules(task, name))
@@ -122,7 +129,9 @@ def access_control(workers: dict[str, str] | None = None, *, certificates: bool 
                     "key_exprs": key_exprs,
                 }
             )
-            policies.append({"rules": [rule_id], "subjects": [subject]})
+            policies.append(
+                {"rules": [rule_id], "subjects": [subject, *([f"{subject}{LOCAL}"] if local_socket else [])]}
+            )
     users = [*ROLES, *(worker_user(name, task) for name, task in (workers or {}).items())]
     return {
         "enabled": True,
@@ -131,18 +140,23 @@ def access_control(workers: dict[str, str] | None = None, *, certificates: bool 
         "subjects": [
             {"id": user, "usernames": [user], **({"cert_common_names": [user]} if certificates else {})}
             for user in users
+        ]
+        + [
+            {"id": f"{user}{LOCAL}", "usernames": [user], "link_protocols": ["unixsock-stream"]}
+            for user in users
+            if local_socket
         ],
         "policies": policies,
     }
 
 
-def router_auth(users_file: str, *, certificates: bool = False) -> dict[str, Any]:
+def router_auth(users_file: str, *, certificates: bool = False, local_socket: bool = False) -> dict[str, Any]:
     """What a router adds to its config to admit only the dictionary's users and enforce the roles (with one
     subject per worker the dictionary lists; a user of no role, such as an older release's shared `worker`, joins
     and may do nothing)."""
     identities = [worker_identity(user) for user in _read_users(Path(users_file))]
     workers = {identity[1]: identity[0] for identity in identities if identity}
-    acl = access_control(workers, certificates=certificates)
+    acl = access_control(workers, certificates=certificates, local_socket=local_socket)
     return {"transport/auth/usrpwd": {"dictionary_file": users_file}, "access_control": acl}
 
 

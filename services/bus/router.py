@@ -6,7 +6,10 @@ users.txt of `linguafluid credentials`) it admits only sessions holding one of i
 role's access (`linguafluid.bus.credentials`); with `LF_ZENOH_CONFIG` naming that folder's router.json5 it speaks
 mutual TLS (`tcp/` endpoints taken as `tls/`). With `--guard`, HAProxy takes the endpoint and the router listens on a
 loopback port of its own behind it (`linguafluid.bus.guard`: what Zenoh cannot do against a flood of sockets from
-anyone). `linguafluid up` and docker-compose.yml run it so.
+anyone). `linguafluid up` and docker-compose.yml run it so. With `--local-socket PATH` (or LF_ZENOH_LOCAL_SOCKET;
+`linguafluid up` sets it) it also listens on a unix socket in a private folder, for this host's own processes:
+no other user can reach it, and it skips both the guard's hop and TLS (a session there is its user's by its
+password, `credentials.access_control`).
 """
 
 from __future__ import annotations
@@ -16,7 +19,9 @@ import contextlib
 import logging
 import os
 import signal
+import stat
 import threading
+from pathlib import Path
 
 from linguafluid.bus.guard import GuardError, guarded
 from linguafluid.bus.session import carries_certificate, configured, open_session, over_tls
@@ -46,6 +51,13 @@ def main(argv: list[str] | None = None) -> None:
         action="store_true",
         help="HAProxy takes the endpoint (one) and hands the router only TLS clients (linguafluid.bus.guard)",
     )
+    parser.add_argument(
+        "--local-socket",
+        type=Path,
+        default=os.environ.get("LF_ZENOH_LOCAL_SOCKET") or None,
+        metavar="PATH",
+        help="also a unix socket for this host's own processes, in a folder of mode 0700 (LF_ZENOH_LOCAL_SOCKET)",
+    )
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
     stop = threading.Event()
@@ -66,6 +78,12 @@ def main(argv: list[str] | None = None) -> None:
     if args.guard:  # the router behind the guard, on loopback only
         scheme = listen[0].split("/", 1)[0]
         listen = [f"{scheme}/127.0.0.1:{free_port()}"]
+    if args.local_socket is not None:
+        folder = args.local_socket.resolve().parent
+        if not folder.is_dir() or stat.S_IMODE(folder.stat().st_mode) & 0o077:
+            parser.error(f"--local-socket {args.local_socket}: its folder must exist and be private (mode 0700)")
+        args.local_socket.unlink(missing_ok=True)  # a stale one, from a router that did not stop
+        listen = [*listen, f"unixsock-stream/{args.local_socket.resolve()}"]
     with contextlib.ExitStack() as stack:
         stack.enter_context(open_session(listen=listen, mode="router", users_file=users_file))
         access = "credentials and access control" if users_file else "no authentication: anyone who reaches it may join"
@@ -79,6 +97,8 @@ def main(argv: list[str] | None = None) -> None:
             except GuardError as error:
                 parser.exit(2, f"{parser.prog}: error: {error}\n")
             access += f"; behind its guard, HAProxy: the router itself on {over_tls(listen)[0]}"
+        if args.local_socket is not None:
+            access += f"; and on unixsock-stream/{args.local_socket.resolve()} for this host's own processes"
         log.info("zenoh router listening on %s (%s)", ", ".join(public), access)
         while not stop.wait(1.0):
             if guard is not None and guard.poll() is not None:

@@ -79,7 +79,9 @@ def zenoh_config(
     if users_file:
         if not os.path.isfile(users_file):
             raise FileNotFoundError(f"LF_ZENOH_USERS_FILE={users_file}: no such file (see linguafluid credentials)")
-        for key, value in router_auth(users_file, certificates=carries_certificate(config)).items():
+        local_socket = any(endpoint.startswith("unixsock-stream/") for endpoint in listen)
+        auth = router_auth(users_file, certificates=carries_certificate(config), local_socket=local_socket)
+        for key, value in auth.items():
             config.insert_json5(key, json.dumps(value))
     return config
 

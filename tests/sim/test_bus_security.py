@@ -536,3 +536,53 @@ def sample_refused(states: Any) -> list[int]:
         update.ParseFromString(sample.payload.to_bytes())
         counts.append(update.refused_leased)
     return counts
+
+
+def test_the_local_socket_serves_this_hosts_processes_under_the_same_access_control(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """`router --local-socket` (what `linguafluid up` runs): a worker over the socket serves a trainer over TLS and
+    one over the socket alike; over the socket too, the trainer's role cannot pose as a worker, and a wrong
+    password does not join. A folder other users can enter is refused at start."""
+    credentials = write_credentials(tmp_path / "credentials")
+    add_worker(credentials, "w1", "pendulum")
+    endpoint, local = f"tcp/127.0.0.1:{free_port()}", f"unixsock-stream/{credentials / 'router.sock'}"
+    router_env = {**_env(credentials / "router.json5"), "LF_ZENOH_USERS_FILE": str(credentials / "users.txt")}
+    router_command = [sys.executable, "-m", "linguafluid.bus.router", "--listen", endpoint]
+    open_folder = tmp_path / "open"
+    open_folder.mkdir(mode=0o755)
+    refused = subprocess.run(
+        [*router_command, "--local-socket", str(open_folder / "router.sock")],
+        env=router_env,
+        capture_output=True,
+        text=True,
+    )
+    assert refused.returncode == 2 and "must exist and be private" in refused.stderr
+    router = subprocess.Popen(
+        [*router_command, "--local-socket", str(credentials / "router.sock")], env=router_env, stdout=subprocess.DEVNULL
+    )
+    command = [sys.executable, "-m", "linguafluid.sim", "--task", "pendulum", "--envs", "1", "--connect", local]
+    worker = subprocess.Popen(command, env=_env(credentials / "worker-w1.json5"), stdout=subprocess.DEVNULL)
+    try:
+        monkeypatch.setenv("LF_ZENOH_CONFIG", str(credentials / "trainer.json5"))
+        for way in (endpoint, local):
+            with RemoteVecEnv("pendulum", connect=[way], discovery_timeout=30) as env:
+                rewards = _rewards_of_40_steps(env)
+                assert rewards.max() <= 0.0 and rewards.min() >= -16.3, way
+        impostor = _impostor(tmp_path, credentials / "trainer.json5", local, ["rogue"])
+        try:
+            with open_session(connect=[endpoint], wait_s=10) as session:
+                assert discover_workers(session, "pendulum", timeout=2.0) == ["w1"]
+        finally:
+            impostor.kill()
+            impostor.wait()
+        guessed = _edited(
+            credentials / "trainer.json5",
+            tmp_path / "guessed.json5",
+            lambda c: c["transport"]["auth"]["usrpwd"].update(password="x"),
+        )
+        assert _refused(guessed, local) and not _refused(credentials / "trainer.json5", local)
+    finally:
+        for process in (worker, router):
+            process.terminate()
+            process.wait(timeout=20)
