@@ -166,3 +166,22 @@ def test_router_host_reissues_only_the_routers_certificate(tmp_path: Path, capsy
     assert "bus.example.org" in names.get_values_for_type(x509.DNSName)
     assert "10.1.2.3" in {str(ip) for ip in names.get_values_for_type(x509.IPAddress)}
     assert (directory / "trainer.json5").read_text() == trainer
+
+
+def test_a_session_on_the_local_socket_is_its_user_there_only(tmp_path: Path) -> None:
+    """`router --local-socket`: each user has a subject of its own on the unix socket, matched by password and link
+    protocol (no certificate there), beside the certificate-bound one; each policy grants both the same rules."""
+    directory = creds.write_credentials(tmp_path / "credentials")
+    acl = creds.router_auth(str(directory / "users.txt"), certificates=True, local_socket=True)["access_control"]
+    subjects = {subject["id"]: subject for subject in acl["subjects"]}
+    assert subjects["trainer@local"] == {
+        "id": "trainer@local",
+        "usernames": ["trainer"],
+        "link_protocols": ["unixsock-stream"],
+    }
+    assert subjects["trainer"]["cert_common_names"] == ["trainer"] and "link_protocols" not in subjects["trainer"]
+    assert all(
+        policy["subjects"] == [policy["subjects"][0], policy["subjects"][0] + "@local"] for policy in acl["policies"]
+    )
+    plain = creds.router_auth(str(directory / "users.txt"), certificates=True)["access_control"]
+    assert not any(subject["id"].endswith("@local") for subject in plain["subjects"])  # no socket: no such subject
