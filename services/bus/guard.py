@@ -24,6 +24,8 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
+from linguafluid.local import stop_process
+
 HELLO_TIMEOUT_S = 2.0  # a client's whole ClientHello must arrive within this
 PER_SOURCE = 512  # connections one address may hold at once (loopback and a NAT count as one address)
 HELLOS_PER_10_S = 50  # ClientHellos one address may send in 10 s: a session needs one
@@ -102,9 +104,4 @@ def guarded(listen: tuple[str, int], router: tuple[str, int], *, tls: bool = Tru
         try:
             yield process
         finally:
-            process.terminate()
-            try:
-                process.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                process.kill()
-                process.wait()
+            stop_process(process, grace_s=10)

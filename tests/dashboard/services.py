@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import httpx
 import numpy as np
-from linguafluid.local import free_port
+from linguafluid.local import free_port, stop_process
 from linguafluid.trainer.remote import RemoteVecEnv
 
 from tests.conftest import answers_200, wait_until
@@ -27,13 +27,7 @@ def spawn(*args: str, env: dict[str, str] | None = None) -> subprocess.Popen[byt
 
 
 def stop(process: subprocess.Popen[bytes]) -> None:
-    if process.poll() is None:
-        process.terminate()
-        try:
-            process.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            process.kill()
-            process.wait()
+    stop_process(process, grace_s=20)
 
 
 @dataclass
