@@ -47,7 +47,7 @@ def main() -> None:
     print(f"  {run.rollout_steps} rollout steps, {run.sentences_embedded} distinct sentences embedded")
     print(f"  {wall:.1f} s in all (target < 120 s): {1000 * wall / candidates:.0f} ms per candidate, ")
     print(f"  {1000 * wall / max(run.sentences_embedded, 1):.1f} ms per distinct sentence")
-    print(f"  winner: {run.ranked[0].name} ({run.ranked[0].judgement.verdict if run.ranked[0].judgement else '?'})")
+    print(f"  winner: {run.ranked[0].name} ({run.ranked[0].verdict})")
     save_results(
         args.json,
         model=args.model,

@@ -236,4 +236,5 @@ class ProposalResponse(BaseModel):
     unexplained_by_quantities: float = Field(
         description="1 - R^2 of a least-squares fit of the proxy on each quantity and its square"
     )
+    distinct_sentences: int = Field(default=0, description="over every candidate: the sentences embedded, each once")
     proposals: list[ProposalRecord]

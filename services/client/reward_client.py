@@ -23,6 +23,9 @@ from linguafluid.client.replicas import (
 from linguafluid.proto.rest import (
     EmbedRequest,
     EmbedResponse,
+    ProposalRequest,
+    ProposalResponse,
+    QuantityRequest,
     RewardRequest,
     RewardResponse,
     SpecCheckRequest,
@@ -34,7 +37,7 @@ from linguafluid.proto.rest import (
 )
 from linguafluid.settings import read_secret
 from linguafluid.spec import RewardSpec, TransformSpec
-from linguafluid.spec.scorer import SpecLike, as_spec
+from linguafluid.spec.scorer import SpecLike, as_spec, numeric_info
 
 log = logging.getLogger("linguafluid.client")
 
@@ -240,6 +243,35 @@ class RewardClient:
         return SpecCheckResponse.model_validate_json(
             self._post(f"/v1/specs/{spec_id}/check", body.model_dump(exclude_none=True))
         )
+
+    def propose(
+        self,
+        goal: str,
+        quantities: Sequence[Any],
+        observations: Sequence[Sequence[float]] | np.ndarray,
+        physical_rewards: Sequence[float] | np.ndarray,
+        *,
+        infos: Sequence[Mapping] | None = None,
+        actions: Sequence[Any] | np.ndarray | None = None,
+        termination: str | None = None,
+        terminal: Sequence[bool] | None = None,
+        model: str | None = None,
+    ) -> ProposalResponse:
+        """Candidate specs for `goal` from `quantities` (each with `name`, `expression` and `target`; none: obs[i] of
+        each component), judged on sample states against their proxy rewards and ranked, by the service
+        (`POST /v1/proposals`): nothing is registered."""
+        body = ProposalRequest(
+            goal=goal,
+            quantities=[QuantityRequest(name=q.name, expression=q.expression, target=q.target) for q in quantities],
+            observations=_rows(observations),
+            infos=[numeric_info(info) for info in infos] if infos is not None else None,
+            actions=_rows(actions) if actions is not None else None,
+            physical_rewards=[float(r) for r in physical_rewards],
+            termination=termination,
+            terminal=[bool(t) for t in terminal] if terminal is not None else None,
+            model=model or self.model,
+        )
+        return ProposalResponse.model_validate_json(self._post("/v1/proposals", body.model_dump(exclude_none=True)))
 
     # --- transport ----------------------------------------------------------------------------------------------
 

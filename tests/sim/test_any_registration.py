@@ -77,5 +77,5 @@ def test_propose_writes_judged_candidates_for_each_registration(env_id: str, emb
     with RewardClient(embedder_url, timeout_s=120) as client:
         goal = "The point rests at the origin"
         run = propose(env_id, goal, quantities, client=client, imports=IMPORT[1:], rollout_steps=400, states=120)
-    assert len(run.ranked) == 39 and run.ranked[0].judgement is not None
-    assert any("push" in sentence for sentence in run.ranked[0].sentences)
+    assert len(run.ranked) == 39 and [c.rank for c in run.ranked] == list(range(1, 40))
+    assert "push" in run.ranked[0].spec.template.format

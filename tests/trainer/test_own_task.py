@@ -125,9 +125,9 @@ def test_the_committed_acrobot_proposal_is_what_propose_gives(mpnet_embedder_url
     record = json.loads((committed / "proposals.json").read_text())
     with RewardClient(mpnet_embedder_url, timeout_s=600) as client:
         run = propose(record["env_id"], record["goal"], [Quantity(**q) for q in record["quantities"]], client=client)
-    assert (run.judged_states, run.proposals.termination) == (record["judged_states"], record["termination"])
+    assert (run.judged_states, run.termination) == (record["judged_states"], record["termination"])
     best, shipped = run.ranked[0], record["proposals"][0]
-    assert best.name == shipped["name"] and best.judgement is not None and best.judgement.verdict == "ok"
+    assert best.name == shipped["name"] and best.verdict == "ok"
     assert best.spec.template.model_dump() == shipped["spec"]["template"]
     assert abs(best.spec.transform.shift - shipped["spec"]["transform"]["shift"]) < 0.005
     assert load_config(committed / "config.yaml").reward_spec().template == best.spec.template
@@ -135,14 +135,31 @@ def test_the_committed_acrobot_proposal_is_what_propose_gives(mpnet_embedder_url
 
 def test_a_proxy_that_ranks_nothing_is_said_in_the_report() -> None:
     import numpy as np
-    from linguafluid.spec.proposals import build_candidates
+    from linguafluid.proto.rest import ProposalRecord
+    from linguafluid.spec.proposals import build_candidates, rank
     from linguafluid.spec.quantities import Quantity
     from linguafluid.trainer.prompts.propose import ProposalRun, report_markdown
 
     observations = np.random.default_rng(0).normal(size=(50, 2))
-    proposals = build_candidates("g", [Quantity("x", "obs[0]")], observations, None, np.ones(50))
+    quantities = [Quantity("x", "obs[0]")]
+    proposals = build_candidates("g", quantities, observations, None, np.ones(50))
+    scored = rank(proposals, [observations[:, 0] for _ in proposals.candidates])
+    ranked = [ProposalRecord.model_validate(c.summary()) for c in scored]
     run = ProposalRun(
-        "CartPole-v1", "the env's own reward", proposals.candidates, proposals, 50, 50, 0, "never seen", 1.0, 9
+        "CartPole-v1",
+        "the env's own reward",
+        ranked,
+        "g",
+        quantities,
+        None,
+        np.ones(50),
+        0.0,
+        50,
+        50,
+        0,
+        "never seen",
+        1.0,
+        9,
     )
     assert "is the same for every judged state: nothing ranks the candidates" in report_markdown(run)
 

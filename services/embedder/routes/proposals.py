@@ -50,7 +50,7 @@ async def propose(
         )
     except (ProposalError, TemplateError) as error:
         raise ApiError(422, "invalid_request", f"quantities: {error}") from error
-    rewards = []
+    rewards, sentences = [], set()
     for candidate in proposals.candidates:  # each distinct sentence checked and embedded once, a reward per sample
         check_texts(state.settings, candidate.sentences, "sentences")
         transform = candidate.spec.transform.build()
@@ -58,12 +58,14 @@ async def propose(
             runtime, candidate.spec.goal, candidate.descriptions, transform, client_of(request)
         )
         rewards.append(scores)
+        sentences.update(candidate.sentences)
     ranked = rank(proposals, rewards)
     answer = ProposalResponse(
         model=runtime.name,
         precision=runtime.precision,
         termination=body.termination,
         unexplained_by_quantities=proposals.unexplained_by_quantities,
+        distinct_sentences=len(sentences),
         proposals=[ProposalRecord.model_validate(candidate.summary()) for candidate in ranked],
     )
     return Response(answer.model_dump_json(), media_type="application/json")

@@ -1,12 +1,15 @@
 """`prompts propose`: reward specs for any Gymnasium env from a goal sentence and named quantities, judged and
-ranked (`linguafluid.spec.proposals`), the winner written as a config ready for `train`.
+ranked by the embedder (`POST /v1/proposals`, which builds them with `linguafluid.spec.proposals`), the winner
+written as a config ready for `train`.
 
-The states come from seeded rollouts of a random and a held-random policy (`sampling.rollout_states`), and of any
-trained policy given (`policies`: the states a controller reaches, which random play does not): all of them tell
-how the env terminates (`judging.termination_of`), an even subsample of them (every terminal state
-kept) is what the candidates are judged on. The proxy reward is the env's own, or an expression over obs/info/action;
-where the env's own is constant before termination (Acrobot's -1 a step, CartPole's +1) it ranks nothing, and the
-quantities' distance to their targets stands in for it (`target_distance`), said in the report.
+This side does what only it can: it makes the env. The states come from seeded rollouts of a random and a
+held-random policy (`sampling.rollout_states`), and of any trained policy given (`policies`: the states a
+controller reaches, which random play does not): all of them tell how the env terminates
+(`judging.termination_of`), an even subsample of them (every terminal state kept) is what the candidates are judged
+on. The proxy reward is the env's own, or an expression over obs/info/action; where the env's own is constant
+before termination (Acrobot's -1 a step, CartPole's +1) it ranks nothing, and the quantities' distance to their
+targets stands in for it (`target_distance`), said in the report. The service gets the judged states and the proxy,
+and answers the ranked candidates: one path for the command and for any client of `/v1/proposals`.
 """
 
 from __future__ import annotations
@@ -21,12 +24,12 @@ from typing import Any
 import numpy as np
 import yaml
 from linguafluid.client import RewardClient
+from linguafluid.client.replicas import RewardRequestError
+from linguafluid.proto.rest import ProposalRecord
 from linguafluid.sim.tasks import task_for
 from linguafluid.spec.judging import termination_of
-from linguafluid.spec.proposals import Candidate, ProposalSet, build_candidates, rank
 from linguafluid.spec.quantities import ProposalError, Quantity, observation_quantities, quantity_values
 from linguafluid.spec.reward_spec import MAX_SENTENCE_CHARS
-from linguafluid.spec.scorer import SpecScorer
 from linguafluid.spec.templates import StateTemplate, TemplateError
 from linguafluid.trainer.config import ConfigError, TaskConfig, config_of_spec, load_config
 from linguafluid.trainer.prompts.sampling import StateSample, collect_states, rollout_states
@@ -41,8 +44,12 @@ class ProposalRun:
 
     env_id: str
     proxy: str  # what the candidates were ranked against
-    ranked: list[Candidate]
-    proposals: ProposalSet
+    ranked: list[ProposalRecord]  # best first, as the service ranked them
+    goal: str
+    quantities: list[Quantity]
+    termination: str | None  # "failure", "success" or None: how the env ends an episode early
+    physical: np.ndarray  # the proxy reward of each judged state
+    unexplained_by_quantities: float
     rollout_steps: int
     judged_states: int
     terminations_seen: int
@@ -171,40 +178,41 @@ def propose(
     observations = _observations(judged)
     infos = [_numeric(s.info) for s in judged]
     actions = _actions(judged)
+    named = quantities  # sent as given: the service names obs[i] itself where none are
     quantities = quantities or observation_quantities(observations.shape[1])
     try:
         physical, proxy_name = proxy_rewards(judged, proxy, quantities)
     except ProposalError as error:
         raise ConfigError(str(error)) from None
-    proposals = build_candidates(
-        goal,
-        quantities,
-        observations,
-        infos,
-        physical,
-        actions=actions,
-        model=model,
-        termination=kind,
-        terminal=np.array([s.terminated for s in judged]),
-    )
-    embedded: set[str] = set()
-    rewards = []
-    for candidate in proposals.candidates:  # each candidate registered and scored: one request, its distinct states
-        scored, _ = SpecScorer(candidate.spec, client).score(observations, infos, candidate.descriptions, actions)
-        rewards.append(scored)
-        embedded.update(candidate.sentences)
-    ranked = rank(proposals, rewards)
+    try:
+        answer = client.propose(
+            goal,
+            named,
+            observations,
+            physical,
+            infos=infos,
+            actions=actions,
+            termination=kind,
+            terminal=[s.terminated for s in judged],
+            model=model,
+        )
+    except RewardRequestError as error:
+        raise ConfigError(f"the embedder did not judge the proposals: {error}") from None
     return ProposalRun(
         env_id=task.env_id,
         proxy=proxy_name,
-        ranked=ranked,
-        proposals=proposals,
+        ranked=answer.proposals,
+        goal=goal,
+        quantities=quantities,
+        termination=kind,
+        physical=physical,
+        unexplained_by_quantities=answer.unexplained_by_quantities,
         rollout_steps=len(samples),
         judged_states=len(judged),
         terminations_seen=int(all_terminated.sum()),
         termination_source=source,
         seconds=time.perf_counter() - started,
-        sentences_embedded=len(embedded),
+        sentences_embedded=answer.distinct_sentences,
         state_sources=dict(Counter(s.policy for s in samples)),
     )
 
@@ -268,7 +276,7 @@ def write_proposals(
 
 def _write_config(path: Path, run: ProposalRun, imports: list[str], env_kwargs: dict[str, Any], rank: int) -> None:
     candidate = run.ranked[rank - 1]
-    verdict = candidate.judgement.verdict if candidate.judgement else "?"
+    verdict = candidate.verdict
     header = (
         f"# Proposed by `linguafluid prompts propose` for {run.env_id}: rank {rank} of {len(run.ranked)} candidates\n"
         f"# ({candidate.name}; verdict {verdict}).\n"
@@ -281,38 +289,42 @@ def _write_config(path: Path, run: ProposalRun, imports: list[str], env_kwargs: 
 def proposals_summary(run: ProposalRun) -> dict[str, Any]:
     return {
         "env_id": run.env_id,
-        "goal": run.proposals.goal,
-        "quantities": [q.__dict__ for q in run.proposals.quantities],
-        "termination": run.proposals.termination,
+        "goal": run.goal,
+        "quantities": [q.__dict__ for q in run.quantities],
+        "termination": run.termination,
         "termination_source": run.termination_source,
         "proxy": run.proxy,
         "terminations_seen": run.terminations_seen,
         "rollout_steps": run.rollout_steps,
         "state_sources": run.state_sources,
         "judged_states": run.judged_states,
-        "unexplained_by_quantities": run.proposals.unexplained_by_quantities,
+        "unexplained_by_quantities": run.unexplained_by_quantities,
         "seconds": run.seconds,
         "sentences_embedded": run.sentences_embedded,
-        "proposals": [c.summary() for c in run.ranked],
+        "proposals": [_record(c) for c in run.ranked],
     }
 
 
+def _record(candidate: ProposalRecord) -> dict[str, Any]:
+    """A candidate as proposals.json holds it: its spec without the fields it leaves unset."""
+    return {**candidate.model_dump(), "spec": candidate.spec.model_dump(exclude_none=True)}
+
+
 def report_markdown(run: ProposalRun) -> str:
-    p = run.proposals
     ending = {
         "failure": "on failure: no proposal scores below 0 (ending early must not pay)",
         "success": "on success: no proposal scores above 0 before success (waiting must not pay)",
         None: "never, as far as the rollouts show: no sign rule applies",
-    }[p.termination]
+    }[run.termination]
     lines = [
         f"# Proposals for {run.env_id}",
         "",
-        f'Goal: "{p.goal}". Quantities: {", ".join(_quantity_text(q) for q in p.quantities)}.',
+        f'Goal: "{run.goal}". Quantities: {", ".join(_quantity_text(q) for q in run.quantities)}.',
         f"{run.rollout_steps} rollout steps ({_sources_text(run.state_sources)}), {run.terminations_seen} of them "
         f"ending an episode early; termination {run.termination_source}: the env ends an episode {ending}.",
         f"{len(run.ranked)} candidates judged on {run.judged_states} states in {run.seconds:.0f} s "
         f"({run.sentences_embedded} distinct sentences), ranked against {run.proxy}.",
-        f"The quantities leave {p.unexplained_by_quantities:.0%} of the proxy reward's variance unexplained "
+        f"The quantities leave {run.unexplained_by_quantities:.0%} of the proxy reward's variance unexplained "
         "(a least-squares fit on each quantity and its square): what the env charges for beyond them, no words "
         "built on them can reward.",
         "",
@@ -320,14 +332,14 @@ def report_markdown(run: ProposalRun) -> str:
         "|---|---|---|---|---|---|---|---|---|",
     ]
     for candidate in run.ranked:
-        s = candidate.summary()
+        s = candidate.model_dump()
         tau_a, tau, rho = (_figure(s[key]) for key in ("kendall_tau_a", "kendall_tau", "spearman_rho"))
         lines.append(
             f"| {s['rank']} | {s['name']} | {s['verdict']} | {tau_a} | {tau} | {rho} | "
             f"{candidate.spec.transform.shift:+g} | "
             f"{s['distinct_sentences']} | {s['unexplained_by_words']:.0%} |"
         )
-    if np.ptp(p.physical) == 0:
+    if np.ptp(run.physical) == 0:
         lines += [
             "",
             f"**The proxy ({run.proxy}) is the same for every judged state: nothing ranks the candidates.** Name "
@@ -335,8 +347,8 @@ def report_markdown(run: ProposalRun) -> str:
         ]
     best = run.ranked[0]
     lines += ["", f'Winner: {best.name}. Goal "{best.spec.goal}"; format "{best.spec.template.format}".']
-    if best.judgement and best.judgement.reasons:
-        lines += ["", "Its failed checks:", *(f"- {reason}" for reason in best.judgement.reasons)]
+    if best.reasons:
+        lines += ["", "Its failed checks:", *(f"- {reason}" for reason in best.reasons)]
     return "\n".join(lines) + "\n"
 
 

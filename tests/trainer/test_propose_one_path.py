@@ -1,0 +1,69 @@
+"""One path for proposals: `prompts propose` asks the service (`POST /v1/proposals`) for the candidates and their
+judgements, and keeps only the rollouts and the files. Held here against the path it replaced, on a fixed sample:
+the candidates built in this process (`build_candidates`), each registered and scored through `SpecScorer`, ranked
+by `rank`. The same candidates, ids, verdicts and figures, bit for bit, from the real MiniLM model over real HTTP."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from linguafluid.client import RewardClient
+from linguafluid.spec.judging import termination_of
+from linguafluid.spec.proposals import build_candidates, rank
+from linguafluid.spec.quantities import Quantity
+from linguafluid.spec.scorer import SpecScorer
+from linguafluid.trainer.config import ConfigError
+from linguafluid.trainer.prompts.propose import propose
+from linguafluid.trainer.prompts.sampling import rollout_states
+
+ANGLE = [Quantity("angle", "obs[2]", 0.0), Quantity("cart", "obs[0]", 0.0)]
+GOAL = "The pole is upright above the centred cart"
+
+
+def test_the_service_judges_the_candidates_as_the_client_side_path_did(embedder_url: str) -> None:
+    samples = rollout_states(lambda: gym.make("CartPole-v1"), 400, policies=("random", "held"), seed=3)
+    observations = np.array([s.obs for s in samples], dtype=np.float64)
+    actions = np.array([[s.action] for s in samples], dtype=np.float64)
+    physical = -np.abs(observations[:, 2])  # a proxy that ranks: the pole's distance to upright
+    terminal = np.array([s.terminated for s in samples])
+    kind = termination_of(np.array([s.physical for s in samples]), terminal)
+    assert kind == "failure"  # the sign rule is part of what is compared
+    with RewardClient(embedder_url, timeout_s=600) as client:
+        new = client.propose(
+            GOAL, ANGLE, observations, physical, actions=actions, termination=kind, terminal=terminal.tolist()
+        )
+        old_set = build_candidates(
+            GOAL,
+            ANGLE,
+            observations,
+            None,
+            physical,
+            actions=actions,
+            model=new.model,
+            termination=kind,
+            terminal=terminal,
+        )
+        rewards = [
+            SpecScorer(c.spec, client).score(observations, [{}] * len(observations), c.descriptions, actions)[0]
+            for c in old_set.candidates
+        ]
+    old = [c.summary() for c in rank(old_set, rewards)]
+    assert len(new.proposals) == len(old) == 39
+    assert [p.model_dump() | {"spec": p.spec.model_dump(exclude_none=True)} for p in new.proposals] == old
+    assert new.unexplained_by_quantities == old_set.unexplained_by_quantities
+    assert new.distinct_sentences == len({s for c in old_set.candidates for s in c.sentences})
+
+
+def test_propose_writes_what_the_service_ranked(embedder_url: str) -> None:
+    with RewardClient(embedder_url, timeout_s=600) as client:
+        run = propose("CartPole-v1", GOAL, ANGLE, client=client, rollout_steps=600, states=200)
+        calls = client.calls
+    assert [c.rank for c in run.ranked] == list(range(1, len(run.ranked) + 1))
+    assert run.ranked[0].spec.model  # the model the candidates were judged with is named in the winner
+    assert calls == 0  # no reward was scored on this side: the service judged them
+
+
+def test_too_many_states_for_one_proposal_request_is_one_line(embedder_url: str) -> None:
+    with RewardClient(embedder_url, timeout_s=600) as client, pytest.raises(ConfigError, match="limit 1024"):
+        propose("CartPole-v1", GOAL, ANGLE, client=client, rollout_steps=3000, states=1500)
