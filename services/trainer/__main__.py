@@ -18,6 +18,7 @@ from linguafluid.trainer.remote import WorkerError
 
 if TYPE_CHECKING:
     from linguafluid.trainer.options import TrainOptions
+    from linguafluid.trainer.prompts.trials import RefineSettings
 
 # Failures of the setting, not of the code: one clear line and exit status 1. Anything else (a numpy or SB3 error)
 # is a bug and keeps its traceback.
@@ -175,7 +176,9 @@ def _propose(args: argparse.Namespace) -> None:
 
     from linguafluid.sim.tasks import derived_task_name, parse_make_argument
     from linguafluid.spec.quantities import ProposalError, parse_quantity
-    from linguafluid.trainer.prompts.propose import propose, write_proposals
+    from linguafluid.trainer.config import load_config
+    from linguafluid.trainer.prompts.propose import ProposalRun, propose, write_proposals
+    from linguafluid.trainer.prompts.refine import refine
     from linguafluid.trainer.reward import client_from_config
 
     try:
@@ -184,8 +187,9 @@ def _propose(args: argparse.Namespace) -> None:
     except ValueError as error:
         raise ConfigError(str(error)) from None
     client = client_from_config(EmbedderClientConfig(model=args.model, timeout_s=600.0), url=args.embedder)
-    try:
-        run = propose(
+
+    def propose_with(policies: list[Path]) -> ProposalRun:
+        return propose(
             args.env_id,
             args.goal,
             quantities,
@@ -198,22 +202,51 @@ def _propose(args: argparse.Namespace) -> None:
             termination=args.termination,
             proxy=args.proxy,
             model=args.model,
-            policies=args.policies,
+            policies=[*args.policies, *policies],
         )
+
+    stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
+    out = args.out or Path("prompts") / f"{derived_task_name(args.env_id)}__proposals__{stamp}"
+    try:
+        if args.refine:
+            settings = refine_settings(args)
+            refined = refine(
+                propose_with, out, settings, imports=args.imports, env_kwargs=env_kwargs, embedder_url=args.embedder
+            )
+        else:
+            write_proposals(out, propose_with([]), args.imports, env_kwargs, every=args.every)
     except ProposalError as error:
         raise ConfigError(str(error)) from None
     finally:
         client.close()
-    stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
-    out = write_proposals(
-        args.out or Path("prompts") / f"{derived_task_name(run.env_id)}__proposals__{stamp}",
-        run,
-        args.imports,
-        env_kwargs,
-        every=args.every,
-    )
     print((out / "report.md").read_text())
-    print(f"the winner as a config: {out / 'config.yaml'}\nall candidates: {out / 'proposals.json'}")
+    config = load_config(out / "config.yaml")
+    print(f'the winner\'s goal: "{config.goal}"')
+    if args.refine:
+        print(f"the winner as a config: {out / 'config.yaml'} (from {refined.winner.run})")
+        print(f"fitness by round: {out / 'plots' / 'fitness-by-round.png'}; every trial: {out / 'refine.json'}")
+    else:
+        print(f"the winner as a config: {out / 'config.yaml'}\nall candidates: {out / 'proposals.json'}")
+
+
+def refine_settings(args: argparse.Namespace) -> RefineSettings:
+    from linguafluid.trainer.prompts.trials import RefineSettings
+
+    settings = RefineSettings(
+        rounds=args.refine,
+        budget=args.budget,
+        rungs=args.rungs,
+        keep=args.keep,
+        parallel=args.parallel,
+        episodes=args.episodes,
+        seed=args.seed,
+        storage=args.storage,
+    )
+    try:
+        settings.check()
+    except ValueError as error:
+        raise ConfigError(str(error)) from None
+    return settings
 
 
 def _compare(args: argparse.Namespace) -> None:
@@ -328,6 +361,18 @@ def parse_arguments(argv: list[str] | None = None) -> argparse.Namespace:
     propose_cmd.add_argument("--out", type=Path, default=None, help="default: prompts/<env>__proposals__<stamp>")
     propose_cmd.add_argument("--every", action="store_true", help="also every candidate's config, configs/rank-NN")
     propose_cmd.add_argument("--embedder", default=None, help="embedder URL (default: $LF_EMBEDDER_URL or local)")
+    refine_group = propose_cmd.add_argument_group("refinement: candidates judged by short training (Optuna)")
+    refine_group.add_argument(
+        "--refine", type=int, default=0, metavar="ROUNDS", help="rounds of training the leading candidates (0: none)"
+    )
+    refine_group.add_argument("--budget", type=int, default=8192, metavar="STEPS", help="first rung's steps (8192)")
+    refine_group.add_argument("--rungs", type=int, default=3, help="budget, 2x, 4x, ... (3)")
+    refine_group.add_argument("--keep", type=int, default=8, help="candidates trained per round (8)")
+    refine_group.add_argument("--parallel", type=int, default=1, metavar="N", help="trial processes here (1)")
+    refine_group.add_argument("--episodes", type=int, default=10, help="held seeds per fitness (10)")
+    refine_group.add_argument(
+        "--storage", default=None, metavar="URL", help="Optuna storage (default: OUT/trials.journal; an RDB URL)"
+    )
     propose_cmd.set_defaults(handler=_propose)
 
     compare_cmd = sub.add_parser("compare", help="the paper's table from evaluated runs")

@@ -1,0 +1,182 @@
+"""`prompts propose --refine ROUNDS`: reward specs chosen by what short training shows, not by the proxy's ranking.
+
+Round 0 is the proposals `propose` makes today. Each round trains its `keep` best-ranked candidates not trained in
+an earlier round (one seed each, in-process envs) as trials on Optuna (`trials`: successive halving, fitness on held
+seeds), then the next round proposes again with the states of the best policies so far joining the rollouts
+(`--policy`): its ladders are placed, and its candidates judged, where trained policies go. The winner is the trial
+of highest fitness among those trained to the full budget, over every round, written as `config.yaml` as `propose`
+writes it; `report.md` holds each round's table and `plots/fitness-by-round.png` the fitness of each.
+
+Files, in the output folder: round-N/ (that round's proposals, every candidate's config, the trials' run folders),
+trials.journal (the engine's storage, unless `--storage` names another), refine.json, report.md, config.yaml.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+from linguafluid.trainer.prompts.propose import ProposalRun, proposals_summary, write_proposals
+from linguafluid.trainer.prompts.trials import (
+    FITNESS_SEEDS,
+    RefineSettings,
+    TrialResult,
+    best_trials,
+    open_storage,
+    retry_stale_trials,
+    round_results,
+    round_study,
+    run_round_trials,
+)
+from linguafluid.trainer.records import write_json
+
+POLICIES_PER_ROUND = 2  # the best policies so far whose states join the next round's rollouts
+
+
+@dataclass
+class RefineRun:
+    env_id: str
+    goal: str
+    settings: RefineSettings
+    termination: str | None
+    results: list[TrialResult]  # every round's trained candidates
+    winner: TrialResult
+
+    @property
+    def rounds(self) -> list[list[TrialResult]]:
+        return [[r for r in self.results if r.round == i] for i in range(self.settings.rounds)]
+
+
+def refine(
+    propose_round: Callable[[list[Path]], ProposalRun],
+    out: Path,
+    settings: RefineSettings,
+    *,
+    imports: list[str],
+    env_kwargs: dict[str, Any],
+    embedder_url: str | None,
+) -> RefineRun:
+    """Every round of the refinement, resumed from what `out` and the storage hold; `propose_round(policies)`:
+    the proposals for one round, with those run folders' states joining the rollouts."""
+    settings.check()
+    out.mkdir(parents=True, exist_ok=True)
+    storage_url = settings.storage or str(out / "trials.journal")
+    storage = open_storage(storage_url)
+    results: list[TrialResult] = []
+    summary: dict[str, Any] = {}
+    for index in range(settings.rounds):
+        round_dir = out / f"round-{index}"
+        if (round_dir / "proposals.json").is_file():  # proposed before this run stopped: the same candidates
+            summary = json.loads((round_dir / "proposals.json").read_text())
+        else:
+            policies = [Path(r.run) for r in best_trials(results, settings.full_budget)[:POLICIES_PER_ROUND] if r.run]
+            proposed = propose_round(policies)
+            write_proposals(round_dir, proposed, imports, env_kwargs, every=True)
+            summary = proposals_summary(proposed)
+        study = round_study(storage, index, settings)
+        if "queued" not in study.user_attrs:
+            trained = {r.spec_id for r in results}
+            chosen = [c for c in summary["proposals"] if c["id"] not in trained][: settings.keep]
+            for candidate in chosen:
+                study.enqueue_trial({"rank": candidate["rank"]})
+            study.set_user_attr("queued", [c["rank"] for c in chosen])
+            print(f"round {index}: training {len(chosen)} candidates (ranks {[c['rank'] for c in chosen]})", flush=True)
+        elif "://" not in storage_url and (retried := retry_stale_trials(study)):
+            print(f"round {index}: {retried} trials left running by a stopped run, tried again", flush=True)
+        run_round_trials(storage_url, index, round_dir, settings, embedder_url, summary["termination"])
+        results += round_results(study, index, summary["proposals"])
+    best = best_trials(results, settings.full_budget)
+    if not best:
+        raise RuntimeError(f"no candidate was trained to the full budget ({settings.full_budget} steps): see {out}")
+    run = RefineRun(summary["env_id"], summary["goal"], settings, summary["termination"], results, best[0])
+    write_refined(out, run)
+    return run
+
+
+def write_refined(out: Path, run: RefineRun) -> None:
+    """The winner's config as out/config.yaml, refine.json, report.md and the plot of fitness by round."""
+    winner = run.winner
+    config = (out / f"round-{winner.round}" / "configs" / f"rank-{winner.rank:02d}.yaml").read_text()
+    header = (
+        f"# Refined by `linguafluid prompts propose --refine {run.settings.rounds}` for {run.env_id}: round "
+        f"{winner.round}'s rank {winner.rank} ({winner.name}),\n# fitness {winner.fitness:.4g} after "
+        f"{winner.steps} training steps, the best of {len(run.results)} trained candidates.\n"
+    )
+    (out / "config.yaml").write_text(header + config)
+    write_json(
+        out / "refine.json",
+        {
+            "env_id": run.env_id,
+            "goal": run.goal,
+            "termination": run.termination,
+            "fitness": "success share" if run.termination == "success" else "mean return",
+            "settings": asdict(run.settings),
+            "winner": asdict(winner),
+            "trials": [asdict(r) for r in run.results],
+        },
+    )
+    (out / "report.md").write_text(refine_markdown(run))
+    plot_fitness_by_round(run, out / "plots" / "fitness-by-round.png")
+
+
+def refine_markdown(run: RefineRun) -> str:
+    s = run.settings
+    metric = "the share of episodes ended on success" if run.termination == "success" else "the mean return"
+    lines = [
+        f"# Refined proposals for {run.env_id}",
+        "",
+        f'Goal: "{run.goal}". {s.rounds} rounds of at most {s.keep} candidates, each trained {s.budget} steps, '
+        f"then twice as many while in the better half (successive halving), up to {s.full_budget}; fitness: "
+        f"{metric} over {s.episodes} held seeds from {FITNESS_SEEDS:,} (seeds neither training nor `evaluate` uses).",
+        "",
+    ]
+    for index, results in enumerate(run.rounds):
+        lines += [
+            f"## Round {index}",
+            "",
+            "| proxy rank | candidate | steps | fitness | tau on its policy's states | state |",
+            "|---|---|---|---|---|---|",
+        ]
+        for r in results:
+            fitness = "n/a" if r.fitness is None else f"{r.fitness:.4g}"
+            tau = "n/a" if r.tau is None else f"{r.tau:.2f}"
+            lines.append(f"| {r.rank} | {r.name} | {r.steps} | {fitness} | {tau} | {r.state.lower()} |")
+        lines.append("")
+    w = run.winner
+    lines += [
+        f"Winner: round {w.round}'s rank {w.rank}, {w.name} (spec {w.spec_id}): fitness {w.fitness:.4g} after "
+        f"{w.steps} steps. Its config: config.yaml; its run: {w.run}.",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def plot_fitness_by_round(run: RefineRun, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    figure, axes = plt.subplots(figsize=(6, 4))
+    best_so_far, best = [], float("-inf")
+    for index, results in enumerate(run.rounds):
+        full = [r.fitness for r in results if r.steps >= run.settings.full_budget and r.fitness is not None]
+        stopped = [r.fitness for r in results if r.steps < run.settings.full_budget and r.fitness is not None]
+        axes.scatter([index] * len(full), full, color="tab:blue", label="full budget" if index == 0 else None)
+        axes.scatter(
+            [index] * len(stopped), stopped, color="tab:gray", marker="x", label="pruned early" if index == 0 else None
+        )
+        best = max([best, *full])
+        best_so_far.append(best)
+    axes.plot(range(len(best_so_far)), best_so_far, color="tab:orange", label="best so far")
+    axes.set_xlabel("round")
+    axes.set_ylabel("success share" if run.termination == "success" else "mean return (held seeds)")
+    axes.set_xticks(range(run.settings.rounds))
+    axes.set_title(f"{run.env_id}: fitness of the trained candidates")
+    axes.legend()
+    figure.tight_layout()
+    figure.savefig(path, dpi=100)
+    plt.close(figure)

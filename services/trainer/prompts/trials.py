@@ -1,0 +1,271 @@
+"""The trials of `prompts propose --refine` on Optuna: a study per round in one storage, the successive-halving
+pruner, the trial that trains one candidate rung by rung, and the processes that take a round's trials.
+
+Each round's candidates are queued as trials (`enqueue_trial`, the candidate's rank as the trial's one parameter).
+Every trial trains `budget` steps, is scored, and goes on to twice the steps only while Optuna's successive-halving
+pruner (asynchronous successive halving, as in Hyperband/ASHA) keeps it: its fitness is in the better half of the
+trials scored at that rung. The last rung is `budget * 2**(rungs - 1)`. A trial's fitness is the env's own metric
+on held seeds no training used (`FITNESS_SEEDS`): the mean return, or the share of episodes that reach success
+where the env ends on success.
+
+The engine keeps the state: a journal file in the output folder by default (`optuna.storages.JournalStorage`), or
+an RDB URL (`sqlite:///...`, `postgresql://...`) that processes on several machines share, each running the same
+command. `--parallel N` runs N processes on this machine, each taking the round's waiting trials in turn. A journal
+file's trials left running by a stopped run are tried again when it starts again (one machine's file: nothing else
+runs them); an RDB's, once their heartbeat stops (Optuna's `RetryFailedTrialCallback`).
+"""
+
+from __future__ import annotations
+
+import math
+import multiprocessing
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+FITNESS_SEEDS = 50_000  # the fitness episodes' first seed: neither training's (0..) nor evaluate's (10_000..)
+HEARTBEAT_S = 60  # an RDB storage's trial heartbeat: a trial silent for GRACE_S is failed and tried again
+GRACE_S = 300
+
+
+@dataclass(frozen=True)
+class RefineSettings:
+    rounds: int
+    budget: int = 8192  # the first rung's training steps
+    rungs: int = 3  # budget, 2x budget, 4x budget
+    keep: int = 8  # candidates trained per round
+    parallel: int = 1  # trial processes on this machine
+    episodes: int = 10  # held seeds per fitness
+    seed: int = 0  # the training seed of every trial
+    storage: str | None = None  # None: a journal file in the output folder
+
+    @property
+    def full_budget(self) -> int:
+        return self.budget * 2 ** (self.rungs - 1)
+
+    def check(self) -> None:
+        """One line naming what is out of range, before any work."""
+        for name, least in (("rounds", 1), ("budget", 1), ("rungs", 1), ("keep", 1), ("parallel", 1), ("episodes", 1)):
+            if getattr(self, name) < least:
+                raise ValueError(f"--{name.replace('_', '-')} must be at least {least}, not {getattr(self, name)}")
+
+
+@dataclass(frozen=True)
+class TrialResult:
+    """One trained candidate, as the storage holds it."""
+
+    round: int
+    number: int  # the trial's number in its round's study
+    rank: int  # the candidate's rank in its round's proposals
+    name: str
+    spec_id: str
+    state: str  # COMPLETE (trained to the full budget), PRUNED (stopped at a lower rung), FAIL, RUNNING
+    steps: int  # the steps it was trained for
+    fitness: float | None  # at `steps`
+    tau: float | None  # Kendall tau of its reward against the env's on its own policy's held rollouts
+    run: str | None  # its run folder
+    fitness_by_steps: dict[int, float]
+
+
+def open_storage(url: str) -> Any:
+    """The engine's storage: a journal file (a path), or an RDB (a URL with ://) with heartbeats."""
+    import optuna
+
+    if "://" in url:
+        return optuna.storages.RDBStorage(
+            url,
+            heartbeat_interval=HEARTBEAT_S,
+            grace_period=GRACE_S,
+            failed_trial_callback=optuna.storages.RetryFailedTrialCallback(max_retry=2),
+        )
+    from optuna.storages.journal import JournalFileBackend
+
+    return optuna.storages.JournalStorage(JournalFileBackend(url))
+
+
+def round_study(storage: Any, round_index: int, settings: RefineSettings) -> Any:
+    import optuna
+
+    pruner = optuna.pruners.SuccessiveHalvingPruner(min_resource=settings.budget, reduction_factor=2)
+    return optuna.create_study(
+        storage=storage,
+        study_name=f"round-{round_index}",
+        direction="maximize",
+        pruner=pruner,
+        load_if_exists=True,
+    )
+
+
+def retry_stale_trials(study: Any) -> int:
+    """A journal file's trials left running by a stopped run: failed, and their candidates queued again."""
+    from optuna.trial import TrialState
+
+    stale = study.get_trials(deepcopy=False, states=(TrialState.RUNNING,))
+    for trial in stale:
+        study.tell(trial.number, state=TrialState.FAIL)
+        study.enqueue_trial(trial.system_attrs.get("fixed_params", trial.params))
+    return len(stale)
+
+
+def queued_params(study: Any, number: int) -> dict[str, Any]:
+    """The system attributes of trial `number`: `fixed_params` where it came from the queue (the running `Trial`
+    does not show them)."""
+    return study.get_trials(deepcopy=False)[number].system_attrs
+
+
+def fitness_of(result: dict[str, Any], termination: str | None) -> float:
+    """The env's own metric of an evaluation: the share of episodes ended on success where the env ends on
+    success, else the mean return."""
+    if termination == "success":
+        return float(sum(result["terminated"]) / len(result["terminated"]))
+    return float(result["physical_return_mean"])
+
+
+def train_trial(
+    trial: Any, round_dir: Path, settings: RefineSettings, embedder_url: str | None, termination: str | None
+) -> float:
+    """One candidate (the trial's `rank`) trained rung by rung; its fitness reported at each, pruned where the
+    pruner says so (optuna.TrialPruned)."""
+    import optuna
+    from linguafluid.trainer.config import load_config
+    from linguafluid.trainer.evaluate import evaluate
+    from linguafluid.trainer.options import TrainOptions
+    from linguafluid.trainer.train import train
+
+    rank = trial.suggest_int("rank", 1, 10_000)
+    config = load_config(round_dir / "configs" / f"rank-{rank:02d}.yaml")
+    trial.set_user_attr("pid", os.getpid())
+    run_dir: Path | None = None
+    fitness = math.nan
+    for rung in range(settings.rungs):
+        steps = settings.budget * 2**rung
+        options = TrainOptions(
+            config=config if run_dir is None else None,
+            local=True,
+            timesteps=steps,
+            seed=settings.seed,
+            runs_dir=round_dir / "runs",
+            resume=run_dir,
+            checkpoint_every=10**12,  # no checkpoints: a rung resumes from the last one's model.zip
+            progress_bar=False,
+            embedder_url=embedder_url,
+        )
+        run_dir = train(options)
+        trial.set_user_attr("run", str(run_dir))
+        result = evaluate(run_dir, episodes=settings.episodes, embedder_url=embedder_url, seed_base=FITNESS_SEEDS)
+        fitness = fitness_of(result, termination)
+        trial.set_user_attr(f"tau_{steps}", result["kendall_tau_mean"])
+        tau = result["kendall_tau_mean"]
+        print(
+            f"round {round_dir.name.removeprefix('round-')} · rank {rank} ({config.label}) · {steps} steps · "
+            f"fitness {fitness:.3f} · tau on its policy's states {'n/a' if tau is None else f'{tau:.2f}'}",
+            flush=True,
+        )
+        trial.report(fitness, steps)
+        if rung + 1 < settings.rungs and trial.should_prune():
+            raise optuna.TrialPruned()
+    return fitness
+
+
+def work_on_round(
+    storage_url: str,
+    round_index: int,
+    round_dir: Path,
+    settings: RefineSettings,
+    embedder_url: str | None,
+    termination: str | None,
+) -> int:
+    """Take the round's waiting trials one by one until none is left (one trial process); the trials it ran."""
+    import optuna
+    from optuna.trial import TrialState
+
+    if settings.parallel > 1:
+        import torch
+
+        torch.set_num_threads(1)  # one core a process: N processes on N cores
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    study = round_study(open_storage(storage_url), round_index, settings)
+    ran = 0
+    while study.get_trials(deepcopy=False, states=(TrialState.WAITING,)):
+        trial = study.ask()
+        if "fixed_params" not in queued_params(study, trial.number):  # another process took the last waiting one
+            trial.set_user_attr("surplus", True)
+            study.tell(trial, state=TrialState.FAIL)
+            break
+        try:
+            value = train_trial(trial, round_dir, settings, embedder_url, termination)
+        except optuna.TrialPruned:
+            study.tell(trial, state=TrialState.PRUNED)
+        except Exception:
+            study.tell(trial, state=TrialState.FAIL)
+            raise
+        else:
+            study.tell(trial, value)
+        ran += 1
+    return ran
+
+
+def run_round_trials(
+    storage_url: str,
+    round_index: int,
+    round_dir: Path,
+    settings: RefineSettings,
+    embedder_url: str | None,
+    termination: str | None,
+) -> None:
+    """The round's trials on `settings.parallel` processes of this machine (one: in this process)."""
+    arguments = (storage_url, round_index, round_dir, settings, embedder_url, termination)
+    if settings.parallel == 1:
+        work_on_round(*arguments)
+        return
+    context = multiprocessing.get_context("spawn")  # a fresh interpreter each: no forked torch or HTTP state
+    pool = context.Pool(settings.parallel)
+    try:
+        for done in [pool.apply_async(work_on_round, arguments) for _ in range(settings.parallel)]:
+            done.get()
+        pool.close()
+    except BaseException:
+        pool.terminate()
+        raise
+    finally:
+        pool.join()
+
+
+def round_results(study: Any, round_index: int, candidates: list[dict[str, Any]]) -> list[TrialResult]:
+    """The round's trained candidates, from the storage (surplus and retried trials left out)."""
+    results = []
+    for trial in study.get_trials(deepcopy=False):
+        if trial.user_attrs.get("surplus") or "rank" not in trial.params:
+            continue
+        if trial.state.name == "FAIL" and any(
+            other.params.get("rank") == trial.params["rank"] and other.number > trial.number
+            for other in study.get_trials(deepcopy=False)
+        ):
+            continue  # tried again
+        rank = int(trial.params["rank"])
+        candidate = candidates[rank - 1]
+        by_steps = {int(step): float(value) for step, value in trial.intermediate_values.items()}
+        steps = max(by_steps, default=0)
+        results.append(
+            TrialResult(
+                round=round_index,
+                number=trial.number,
+                rank=rank,
+                name=candidate["name"],
+                spec_id=candidate["id"],
+                state=trial.state.name,
+                steps=steps,
+                fitness=by_steps.get(steps),
+                tau=trial.user_attrs.get(f"tau_{steps}"),
+                run=trial.user_attrs.get("run"),
+                fitness_by_steps=by_steps,
+            )
+        )
+    return sorted(results, key=lambda r: r.rank)
+
+
+def best_trials(results: list[TrialResult], full_budget: int) -> list[TrialResult]:
+    """The trials trained to the full budget, best fitness first (ties: the better proxy rank)."""
+    full = [r for r in results if r.steps >= full_budget and r.fitness is not None]
+    return sorted(full, key=lambda r: (-(r.fitness or 0.0), r.round, r.rank))

@@ -1,0 +1,96 @@
+"""`prompts propose --refine`: candidates judged by short training on Optuna, the winner chosen by trained fitness.
+
+CartPole-v1 with a tiny budget, the real MiniLM model over real HTTP, real PPO. The proxy is made to mislead: it
+pays for the pole's tilt (`--proxy abs(obs[2])`), so the candidates it ranks first reward falling. Training shows
+it, and refinement must choose against the ranking. Two trial processes share one journal file; a stopped run
+resumes from the storage."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import optuna
+import pytest
+from linguafluid.trainer.__main__ import main
+from linguafluid.trainer.config import load_config
+from linguafluid.trainer.prompts.trials import open_storage, round_study
+
+pytestmark = pytest.mark.timeout(900)
+
+BUDGET = ["--budget", "1024", "--rungs", "2", "--keep", "4", "--episodes", "5"]
+
+
+def _propose(out: Path, embedder_url: str, *extra: str) -> None:
+    main(
+        [
+            "prompts", "propose", "--env-id", "CartPole-v1", "--goal", "The pole stands upright",
+            "--quantity", "tilt=abs(obs[2])", "--proxy", "abs(obs[2])", "--rollout-steps", "2000", "--states", "300",
+            "--embedder", embedder_url, "--out", str(out), *BUDGET, *extra,
+        ]
+    )  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def refined(tmp_path_factory: pytest.TempPathFactory, embedder_url: str) -> Path:
+    out = tmp_path_factory.mktemp("refine") / "cartpole"
+    _propose(out, embedder_url, "--refine", "1", "--parallel", "2")
+    return out
+
+
+def test_the_winner_is_chosen_by_trained_fitness_not_by_the_proxy(refined: Path) -> None:
+    record = json.loads((refined / "refine.json").read_text())
+    trials = record["trials"]
+    assert len(trials) == 4 and {t["rank"] for t in trials} == {1, 2, 3, 4}
+    full = [t for t in trials if t["steps"] == 2048]
+    assert full and all(t["fitness"] is not None for t in full)
+    winner = record["winner"]
+    assert winner["fitness"] == max(t["fitness"] for t in full)
+    first = next(t for t in trials if t["rank"] == 1)
+    assert first["fitness"] < winner["fitness"] and winner["rank"] != 1  # the proxy's first choice trained worse
+    config = load_config(refined / "config.yaml")
+    assert config.reward_spec().id == winner["spec_id"]
+    assert (refined / "plots" / "fitness-by-round.png").stat().st_size > 0
+    report = (refined / "report.md").read_text()
+    assert "## Round 0" in report and f"| {winner['rank']} | {winner['name']} |" in report
+
+
+def test_two_processes_took_the_trials_from_one_storage(refined: Path) -> None:
+    study = round_study(open_storage(str(refined / "trials.journal")), 0, _settings())
+    processes = {t.user_attrs["pid"] for t in study.trials if "pid" in t.user_attrs}
+    assert len(processes) == 2
+
+
+def test_a_stopped_refine_run_resumes_from_its_storage(refined: Path, embedder_url: str) -> None:
+    """Round 0 is kept as the storage holds it (no trial trained again); a trial left running is tried again."""
+    study = round_study(open_storage(str(refined / "trials.journal")), 0, _settings())
+    before = {t.number: t.state for t in study.trials}
+    _propose(refined, embedder_url, "--refine", "2")
+    study = round_study(open_storage(str(refined / "trials.journal")), 0, _settings())
+    assert {t.number: t.state for t in study.trials} == before
+    record = json.loads((refined / "refine.json").read_text())
+    assert {t["round"] for t in record["trials"]} == {0, 1}
+    assert not {t["spec_id"] for t in record["trials"] if t["round"] == 1} & {
+        t["spec_id"] for t in record["trials"] if t["round"] == 0
+    }  # a candidate trained once is not trained again
+    proposals = json.loads((refined / "round-1" / "proposals.json").read_text())
+    assert proposals["state_sources"].get("trained", 0) > 0  # the best policies' states joined round 1's rollouts
+
+
+def test_a_trial_left_running_by_a_stopped_run_is_tried_again(tmp_path: Path) -> None:
+    from linguafluid.trainer.prompts.trials import retry_stale_trials
+
+    study = round_study(open_storage(str(tmp_path / "trials.journal")), 0, _settings())
+    study.enqueue_trial({"rank": 3})
+    stopped = study.ask()  # what a killed process leaves: a trial running, nobody running it
+    assert stopped.params == {} and study.trials[stopped.number].system_attrs["fixed_params"] == {"rank": 3}
+    assert retry_stale_trials(study) == 1
+    states = [t.state for t in study.trials]
+    assert states == [optuna.trial.TrialState.FAIL, optuna.trial.TrialState.WAITING]
+    assert study.trials[1].system_attrs["fixed_params"] == {"rank": 3}
+
+
+def _settings():  # noqa: ANN202
+    from linguafluid.trainer.prompts.trials import RefineSettings
+
+    return RefineSettings(rounds=1, budget=1024, rungs=2, keep=4)
