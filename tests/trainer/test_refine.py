@@ -14,7 +14,7 @@ import optuna
 import pytest
 from linguafluid.trainer.__main__ import main
 from linguafluid.trainer.config import load_config
-from linguafluid.trainer.prompts.trials import open_storage, round_study
+from linguafluid.trainer.prompts.trials import RefineSettings, open_storage, round_study
 
 pytestmark = pytest.mark.timeout(900)
 
@@ -90,7 +90,5 @@ def test_a_trial_left_running_by_a_stopped_run_is_tried_again(tmp_path: Path) ->
     assert study.trials[1].system_attrs["fixed_params"] == {"rank": 3}
 
 
-def _settings():  # noqa: ANN202
-    from linguafluid.trainer.prompts.trials import RefineSettings
-
+def _settings() -> RefineSettings:
     return RefineSettings(rounds=1, budget=1024, rungs=2, keep=4)
