@@ -18,7 +18,6 @@ from linguafluid.trainer.remote import WorkerError
 
 if TYPE_CHECKING:
     from linguafluid.trainer.options import TrainOptions
-    from linguafluid.trainer.prompts.trials import RefineSettings
 
 # Failures of the setting, not of the code: one clear line and exit status 1. Anything else (a numpy or SB3 error)
 # is a bug and keeps its traceback.
@@ -126,127 +125,15 @@ def _run(args: argparse.Namespace) -> None:
 
 
 def _prompts(args: argparse.Namespace) -> None:
-    from datetime import UTC, datetime
+    from linguafluid.trainer.prompts.commands import judge_command
 
-    from linguafluid.trainer.config import load_config
-    from linguafluid.trainer.envs import make_env
-    from linguafluid.trainer.prompts import (
-        ROLLOUT_POLICIES,
-        box_samples,
-        collect_states,
-        cross_candidates,
-        evaluate_candidates,
-        load_candidates,
-        load_goals,
-        load_templates,
-        write_report,
-        zero_action,
-    )
-
-    config = load_config(args.config)
-    if args.candidates:
-        specs = load_candidates(args.candidates)
-    else:
-        models = [m.strip() for m in args.models.split(",")] if args.models else [config.embedder.model]
-        specs = cross_candidates(config, models, load_goals(config, args.goals), load_templates(config, args.templates))
-    box = config.sim_task.state_box
-    samples = []
-    if box is not None and args.grid > 1:
-        # the grid's states are taken as reached by the zero action, for a template that reads the action (only
-        # then is an env made to learn its action space: the cylinder's costs seconds)
-        at_rest = None
-        if any(spec.reward_spec().template.build().reads_action for spec in specs):
-            env = make_env(config)
-            at_rest = zero_action(env.action_space)
-            env.close()
-        samples = box_samples(box, args.grid, at_rest)
-    # a task that is not ours has no box: held-random actions reach further, and show how its episodes end
-    policies = (*ROLLOUT_POLICIES, "held") if config.sim_task.derived else ROLLOUT_POLICIES
-    samples += collect_states(config, args.states, policies=policies, run=args.policy, seed=args.seed)
-    counted = collect_states(config, args.sentence_steps, seed=args.seed + 1) if args.sentence_steps else None
-    candidates = evaluate_candidates(config, specs, samples, embedder_url=args.embedder, sentence_samples=counted)
-    stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
-    out = write_report(args.out or Path("prompts") / f"{config.task}__{stamp}", config, candidates, samples)
-    print((out / "report.md").read_text())
-    print(f"report, JSON and plots in {out}")
+    judge_command(args)
 
 
 def _propose(args: argparse.Namespace) -> None:
-    from datetime import UTC, datetime
+    from linguafluid.trainer.prompts.commands import propose_command
 
-    from linguafluid.sim.tasks import derived_task_name, parse_make_argument
-    from linguafluid.spec.quantities import ProposalError, parse_quantity
-    from linguafluid.trainer.config import load_config
-    from linguafluid.trainer.prompts.propose import ProposalRun, propose, write_proposals
-    from linguafluid.trainer.prompts.refine import refine
-    from linguafluid.trainer.reward import client_from_config
-
-    try:
-        quantities = [parse_quantity(text) for text in args.quantity]
-        env_kwargs = dict(parse_make_argument(item) for item in args.env)
-    except ValueError as error:
-        raise ConfigError(str(error)) from None
-    client = client_from_config(EmbedderClientConfig(model=args.model, timeout_s=600.0), url=args.embedder)
-
-    def propose_with(policies: list[Path]) -> ProposalRun:
-        return propose(
-            args.env_id,
-            args.goal,
-            quantities,
-            client=client,
-            imports=args.imports,
-            env_kwargs=env_kwargs,
-            rollout_steps=args.rollout_steps,
-            states=args.states,
-            seed=args.seed,
-            termination=args.termination,
-            proxy=args.proxy,
-            model=args.model,
-            policies=[*args.policies, *policies],
-        )
-
-    stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
-    out = args.out or Path("prompts") / f"{derived_task_name(args.env_id)}__proposals__{stamp}"
-    try:
-        if args.refine:
-            settings = refine_settings(args)
-            refined = refine(
-                propose_with, out, settings, imports=args.imports, env_kwargs=env_kwargs, embedder_url=args.embedder
-            )
-        else:
-            write_proposals(out, propose_with([]), args.imports, env_kwargs, every=args.every)
-    except ProposalError as error:
-        raise ConfigError(str(error)) from None
-    finally:
-        client.close()
-    print((out / "report.md").read_text())
-    config = load_config(out / "config.yaml")
-    print(f'the winner\'s goal: "{config.goal}"')
-    if args.refine:
-        print(f"the winner as a config: {out / 'config.yaml'} (from {refined.winner.run})")
-        print(f"fitness by round: {out / 'plots' / 'fitness-by-round.png'}; every trial: {out / 'refine.json'}")
-    else:
-        print(f"the winner as a config: {out / 'config.yaml'}\nall candidates: {out / 'proposals.json'}")
-
-
-def refine_settings(args: argparse.Namespace) -> RefineSettings:
-    from linguafluid.trainer.prompts.trials import RefineSettings
-
-    settings = RefineSettings(
-        rounds=args.refine,
-        budget=args.budget,
-        rungs=args.rungs,
-        keep=args.keep,
-        parallel=args.parallel,
-        episodes=args.episodes,
-        seed=args.seed,
-        storage=args.storage,
-    )
-    try:
-        settings.check()
-    except ValueError as error:
-        raise ConfigError(str(error)) from None
-    return settings
+    propose_command(args)
 
 
 def _compare(args: argparse.Namespace) -> None:
@@ -365,7 +252,9 @@ def parse_arguments(argv: list[str] | None = None) -> argparse.Namespace:
     refine_group.add_argument(
         "--refine", type=int, default=0, metavar="ROUNDS", help="rounds of training the leading candidates (0: none)"
     )
-    refine_group.add_argument("--budget", type=int, default=8192, metavar="STEPS", help="first rung's steps (8192)")
+    refine_group.add_argument(
+        "--budget", type=int, default=None, metavar="STEPS", help="first rung's steps (a 32nd of RL-Zoo's, >= 8192)"
+    )
     refine_group.add_argument("--rungs", type=int, default=3, help="budget, 2x, 4x, ... (3)")
     refine_group.add_argument("--keep", type=int, default=8, help="candidates trained per round (8)")
     refine_group.add_argument("--parallel", type=int, default=1, metavar="N", help="trial processes here (1)")

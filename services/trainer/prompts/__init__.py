@@ -24,6 +24,10 @@ The package, one job a module:
     lab          scoring every candidate on the same states (`linguafluid.spec.scorer`) and judging it
                  (`linguafluid.spec.judging`, the checks the embedder's check route makes too)
     report       report.md, report.json and the figures
+    propose      `prompts propose`: rollouts, the proxy, the service's ranked candidates (POST /v1/proposals), files
+    trials       `--refine`'s trials on Optuna: a study per round, successive halving, fitness on held seeds
+    refine       `--refine`'s rounds: propose, train the leaders, propose again on their states; the winner, report
+    commands     the two commands, from their parsed command lines
 """
 
 from linguafluid.trainer.prompts.analysis import Analysis, AttractorCheck, Profile, analyse, attractor_check

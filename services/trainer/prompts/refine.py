@@ -14,17 +14,20 @@ trials.journal (the engine's storage, unless `--storage` names another), refine.
 from __future__ import annotations
 
 import json
+import math
 from collections.abc import Callable
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Any
 
+from linguafluid.trainer.config import load_config
 from linguafluid.trainer.prompts.propose import ProposalRun, proposals_summary, write_proposals
 from linguafluid.trainer.prompts.trials import (
     FITNESS_SEEDS,
     RefineSettings,
     TrialResult,
     best_trials,
+    default_budget,
     open_storage,
     retry_stale_trials,
     round_results,
@@ -44,6 +47,7 @@ class RefineRun:
     termination: str | None
     results: list[TrialResult]  # every round's trained candidates
     winner: TrialResult
+    order: list[dict[str, Any]]  # every candidate, best first (`final_order`)
 
     @property
     def rounds(self) -> list[list[TrialResult]]:
@@ -72,10 +76,15 @@ def refine(
         if (round_dir / "proposals.json").is_file():  # proposed before this run stopped: the same candidates
             summary = json.loads((round_dir / "proposals.json").read_text())
         else:
-            policies = [Path(r.run) for r in best_trials(results, settings.full_budget)[:POLICIES_PER_ROUND] if r.run]
+            best = best_trials(results, settings.full_budget) if results else []
+            policies = [Path(r.run) for r in best[:POLICIES_PER_ROUND] if r.run]
             proposed = propose_round(policies)
             write_proposals(round_dir, proposed, imports, env_kwargs, every=True)
             summary = proposals_summary(proposed)
+        if settings.budget is None:  # a 32nd of the env's training budget (RL-Zoo's), resolved the same on resume
+            timesteps = load_config(round_dir / "configs" / "rank-01.yaml").timesteps
+            settings = replace(settings, budget=default_budget(timesteps))
+            print(f"budget: {settings.budget} steps a first rung, up to {settings.full_budget}", flush=True)
         study = round_study(storage, index, settings)
         if "queued" not in study.user_attrs:
             trained = {r.spec_id for r in results}
@@ -86,14 +95,33 @@ def refine(
             print(f"round {index}: training {len(chosen)} candidates (ranks {[c['rank'] for c in chosen]})", flush=True)
         elif "://" not in storage_url and (retried := retry_stale_trials(study)):
             print(f"round {index}: {retried} trials left running by a stopped run, tried again", flush=True)
-        run_round_trials(storage_url, index, round_dir, settings, embedder_url, summary["termination"])
+        run_round_trials(storage_url, index, round_dir, settings, embedder_url)
         results += round_results(study, index, summary["proposals"])
     best = best_trials(results, settings.full_budget)
     if not best:
         raise RuntimeError(f"no candidate was trained to the full budget ({settings.full_budget} steps): see {out}")
-    run = RefineRun(summary["env_id"], summary["goal"], settings, summary["termination"], results, best[0])
+    order = final_order(results, summary["proposals"], settings.rounds - 1)
+    run = RefineRun(summary["env_id"], summary["goal"], settings, summary["termination"], results, best[0], order)
     write_refined(out, run)
     return run
+
+
+def final_order(results: list[TrialResult], last: list[dict[str, Any]], last_round: int) -> list[dict[str, Any]]:
+    """Every candidate, best first: the trained ones by the steps they earned, then by fitness; then those of the
+    last round never trained, by the proxy's rank (they were proposed on the trained policies' states)."""
+    trained = sorted(results, key=lambda r: (-r.steps, -(r.fitness if r.fitness is not None else -math.inf), r.rank))
+    order = [
+        {"spec_id": r.spec_id, "round": r.round, "rank": r.rank, "name": r.name, "by": "training"} for r in trained
+    ]
+    seen = {r.spec_id for r in results}
+    for candidate in last:
+        if candidate["id"] not in seen:
+            seen.add(candidate["id"])
+            order.append(
+                {"spec_id": candidate["id"], "round": last_round, "rank": candidate["rank"], "name": candidate["name"],
+                 "by": "proxy"}
+            )  # fmt: skip
+    return order
 
 
 def write_refined(out: Path, run: RefineRun) -> None:
@@ -112,9 +140,10 @@ def write_refined(out: Path, run: RefineRun) -> None:
             "env_id": run.env_id,
             "goal": run.goal,
             "termination": run.termination,
-            "fitness": "success share" if run.termination == "success" else "mean return",
+            "fitness": "mean return",
             "settings": asdict(run.settings),
             "winner": asdict(winner),
+            "order": run.order,
             "trials": [asdict(r) for r in run.results],
         },
     )
@@ -124,26 +153,27 @@ def write_refined(out: Path, run: RefineRun) -> None:
 
 def refine_markdown(run: RefineRun) -> str:
     s = run.settings
-    metric = "the share of episodes ended on success" if run.termination == "success" else "the mean return"
     lines = [
         f"# Refined proposals for {run.env_id}",
         "",
-        f'Goal: "{run.goal}". {s.rounds} rounds of at most {s.keep} candidates, each trained {s.budget} steps, '
-        f"then twice as many while in the better half (successive halving), up to {s.full_budget}; fitness: "
-        f"{metric} over {s.episodes} held seeds from {FITNESS_SEEDS:,} (seeds neither training nor `evaluate` uses).",
+        f'Goal: "{run.goal}". {s.rounds} rounds of at most {s.keep} candidates, each trained {s.first_budget} steps, '
+        f"then twice as many while in the better half (successive halving), up to {s.full_budget}; fitness: the "
+        f"mean return over {s.episodes} held seeds from {FITNESS_SEEDS:,} (seeds neither training nor `evaluate` "
+        "uses).",
         "",
     ]
     for index, results in enumerate(run.rounds):
         lines += [
             f"## Round {index}",
             "",
-            "| proxy rank | candidate | steps | fitness | tau on its policy's states | state |",
-            "|---|---|---|---|---|---|",
+            "| proxy rank | candidate | steps | fitness | episodes ended early | tau on its policy's states | state |",
+            "|---|---|---|---|---|---|---|",
         ]
         for r in results:
             fitness = "n/a" if r.fitness is None else f"{r.fitness:.4g}"
             tau = "n/a" if r.tau is None else f"{r.tau:.2f}"
-            lines.append(f"| {r.rank} | {r.name} | {r.steps} | {fitness} | {tau} | {r.state.lower()} |")
+            ended = "n/a" if r.success is None else f"{r.success:.0%}"
+            lines.append(f"| {r.rank} | {r.name} | {r.steps} | {fitness} | {ended} | {tau} | {r.state.lower()} |")
         lines.append("")
     w = run.winner
     lines += [
@@ -173,7 +203,7 @@ def plot_fitness_by_round(run: RefineRun, path: Path) -> None:
         best_so_far.append(best)
     axes.plot(range(len(best_so_far)), best_so_far, color="tab:orange", label="best so far")
     axes.set_xlabel("round")
-    axes.set_ylabel("success share" if run.termination == "success" else "mean return (held seeds)")
+    axes.set_ylabel("mean return (held seeds)")
     axes.set_xticks(range(run.settings.rounds))
     axes.set_title(f"{run.env_id}: fitness of the trained candidates")
     axes.legend()

@@ -5,8 +5,10 @@ Each round's candidates are queued as trials (`enqueue_trial`, the candidate's r
 Every trial trains `budget` steps, is scored, and goes on to twice the steps only while Optuna's successive-halving
 pruner (asynchronous successive halving, as in Hyperband/ASHA) keeps it: its fitness is in the better half of the
 trials scored at that rung. The last rung is `budget * 2**(rungs - 1)`. A trial's fitness is the env's own metric
-on held seeds no training used (`FITNESS_SEEDS`): the mean return, or the share of episodes that reach success
-where the env ends on success.
+on held seeds no training used (`FITNESS_SEEDS`): the env's own mean return. Where the env ends on success the
+share of episodes that reach it is recorded beside it, but it does not rank: trained Acrobot policies all reach the
+bar, and only the return (fewer steps) tells them apart, while MountainCarContinuous's return pays 100 at the flag
+and so ranks reaching it first anyway.
 
 The engine keeps the state: a journal file in the output folder by default (`optuna.storages.JournalStorage`), or
 an RDB URL (`sqlite:///...`, `postgresql://...`) that processes on several machines share, each running the same
@@ -17,6 +19,7 @@ runs them); an RDB's, once their heartbeat stops (Optuna's `RetryFailedTrialCall
 
 from __future__ import annotations
 
+import logging
 import math
 import multiprocessing
 import os
@@ -32,7 +35,7 @@ GRACE_S = 300
 @dataclass(frozen=True)
 class RefineSettings:
     rounds: int
-    budget: int = 8192  # the first rung's training steps
+    budget: int | None = None  # the first rung's training steps; None: `default_budget` of the env's config
     rungs: int = 3  # budget, 2x budget, 4x budget
     keep: int = 8  # candidates trained per round
     parallel: int = 1  # trial processes on this machine
@@ -41,13 +44,19 @@ class RefineSettings:
     storage: str | None = None  # None: a journal file in the output folder
 
     @property
+    def first_budget(self) -> int:
+        if self.budget is None:
+            raise ValueError("the budget is set from the env's config once round 0 is proposed (default_budget)")
+        return self.budget
+
+    @property
     def full_budget(self) -> int:
-        return self.budget * 2 ** (self.rungs - 1)
+        return self.first_budget * 2 ** (self.rungs - 1)
 
     def check(self) -> None:
         """One line naming what is out of range, before any work."""
         for name, least in (("rounds", 1), ("budget", 1), ("rungs", 1), ("keep", 1), ("parallel", 1), ("episodes", 1)):
-            if getattr(self, name) < least:
+            if getattr(self, name) is not None and getattr(self, name) < least:
                 raise ValueError(f"--{name.replace('_', '-')} must be at least {least}, not {getattr(self, name)}")
 
 
@@ -63,15 +72,26 @@ class TrialResult:
     state: str  # COMPLETE (trained to the full budget), PRUNED (stopped at a lower rung), FAIL, RUNNING
     steps: int  # the steps it was trained for
     fitness: float | None  # at `steps`
+    success: float | None  # the share of the held episodes the env ended early (on success, where it ends so)
     tau: float | None  # Kendall tau of its reward against the env's on its own policy's held rollouts
     run: str | None  # its run folder
     fitness_by_steps: dict[int, float]
+
+
+MIN_BUDGET = 8192
+
+
+def default_budget(timesteps: int) -> int:
+    """The first rung's steps for an env whose full training budget is `timesteps` (RL-Zoo's, where it has the
+    id): a 32nd of it, so the last of 3 rungs trains an 8th, and at least MIN_BUDGET."""
+    return max(MIN_BUDGET, timesteps // 32)
 
 
 def open_storage(url: str) -> Any:
     """The engine's storage: a journal file (a path), or an RDB (a URL with ://) with heartbeats."""
     import optuna
 
+    optuna.logging.set_verbosity(optuna.logging.WARNING)  # its per-trial lines: this package prints its own
     if "://" in url:
         return optuna.storages.RDBStorage(
             url,
@@ -87,7 +107,7 @@ def open_storage(url: str) -> Any:
 def round_study(storage: Any, round_index: int, settings: RefineSettings) -> Any:
     import optuna
 
-    pruner = optuna.pruners.SuccessiveHalvingPruner(min_resource=settings.budget, reduction_factor=2)
+    pruner = optuna.pruners.SuccessiveHalvingPruner(min_resource=settings.first_budget, reduction_factor=2)
     return optuna.create_study(
         storage=storage,
         study_name=f"round-{round_index}",
@@ -114,17 +134,17 @@ def queued_params(study: Any, number: int) -> dict[str, Any]:
     return study.get_trials(deepcopy=False)[number].system_attrs
 
 
-def fitness_of(result: dict[str, Any], termination: str | None) -> float:
-    """The env's own metric of an evaluation: the share of episodes ended on success where the env ends on
-    success, else the mean return."""
-    if termination == "success":
-        return float(sum(result["terminated"]) / len(result["terminated"]))
+def fitness_of(result: dict[str, Any]) -> float:
+    """The env's own metric of an evaluation (`evaluate`'s result): its mean return."""
     return float(result["physical_return_mean"])
 
 
-def train_trial(
-    trial: Any, round_dir: Path, settings: RefineSettings, embedder_url: str | None, termination: str | None
-) -> float:
+def success_share(result: dict[str, Any]) -> float:
+    """The share of an evaluation's episodes that the env ended before its time limit."""
+    return float(sum(result["terminated"]) / len(result["terminated"]))
+
+
+def train_trial(trial: Any, round_dir: Path, settings: RefineSettings, embedder_url: str | None) -> float:
     """One candidate (the trial's `rank`) trained rung by rung; its fitness reported at each, pruned where the
     pruner says so (optuna.TrialPruned)."""
     import optuna
@@ -139,7 +159,7 @@ def train_trial(
     run_dir: Path | None = None
     fitness = math.nan
     for rung in range(settings.rungs):
-        steps = settings.budget * 2**rung
+        steps = settings.first_budget * 2**rung
         options = TrainOptions(
             config=config if run_dir is None else None,
             local=True,
@@ -154,7 +174,8 @@ def train_trial(
         run_dir = train(options)
         trial.set_user_attr("run", str(run_dir))
         result = evaluate(run_dir, episodes=settings.episodes, embedder_url=embedder_url, seed_base=FITNESS_SEEDS)
-        fitness = fitness_of(result, termination)
+        fitness = fitness_of(result)
+        trial.set_user_attr(f"success_{steps}", success_share(result))
         trial.set_user_attr(f"tau_{steps}", result["kendall_tau_mean"])
         tau = result["kendall_tau_mean"]
         print(
@@ -174,18 +195,28 @@ def work_on_round(
     round_dir: Path,
     settings: RefineSettings,
     embedder_url: str | None,
-    termination: str | None,
+    threads: int | None = None,
 ) -> int:
-    """Take the round's waiting trials one by one until none is left (one trial process); the trials it ran."""
+    """Take the round's waiting trials one by one until none is left (one trial process); the trials it ran.
+    `threads`: torch's threads in this process (None: as they are)."""
+    if threads is not None:
+        import torch
+
+        torch.set_num_threads(threads)
+    study = round_study(open_storage(storage_url), round_index, settings)
+    trainer_log = logging.getLogger("linguafluid.trainer")
+    level = trainer_log.level
+    trainer_log.setLevel(logging.WARNING)  # a line a trial's rung, not a line a rollout
+    try:
+        return _take_trials(study, round_dir, settings, embedder_url)
+    finally:
+        trainer_log.setLevel(level)
+
+
+def _take_trials(study: Any, round_dir: Path, settings: RefineSettings, embedder_url: str | None) -> int:
     import optuna
     from optuna.trial import TrialState
 
-    if settings.parallel > 1:
-        import torch
-
-        torch.set_num_threads(1)  # one core a process: N processes on N cores
-    optuna.logging.set_verbosity(optuna.logging.WARNING)
-    study = round_study(open_storage(storage_url), round_index, settings)
     ran = 0
     while study.get_trials(deepcopy=False, states=(TrialState.WAITING,)):
         trial = study.ask()
@@ -194,7 +225,7 @@ def work_on_round(
             study.tell(trial, state=TrialState.FAIL)
             break
         try:
-            value = train_trial(trial, round_dir, settings, embedder_url, termination)
+            value = train_trial(trial, round_dir, settings, embedder_url)
         except optuna.TrialPruned:
             study.tell(trial, state=TrialState.PRUNED)
         except Exception:
@@ -212,13 +243,12 @@ def run_round_trials(
     round_dir: Path,
     settings: RefineSettings,
     embedder_url: str | None,
-    termination: str | None,
 ) -> None:
     """The round's trials on `settings.parallel` processes of this machine (one: in this process)."""
-    arguments = (storage_url, round_index, round_dir, settings, embedder_url, termination)
     if settings.parallel == 1:
-        work_on_round(*arguments)
+        work_on_round(storage_url, round_index, round_dir, settings, embedder_url)
         return
+    arguments = (storage_url, round_index, round_dir, settings, embedder_url, 1)  # a core a process
     context = multiprocessing.get_context("spawn")  # a fresh interpreter each: no forked torch or HTTP state
     pool = context.Pool(settings.parallel)
     try:
@@ -257,6 +287,7 @@ def round_results(study: Any, round_index: int, candidates: list[dict[str, Any]]
                 state=trial.state.name,
                 steps=steps,
                 fitness=by_steps.get(steps),
+                success=trial.user_attrs.get(f"success_{steps}"),
                 tau=trial.user_attrs.get(f"tau_{steps}"),
                 run=trial.user_attrs.get("run"),
                 fitness_by_steps=by_steps,
