@@ -43,16 +43,12 @@ from typing import Any
 import numpy as np
 from linguafluid.spec.correlation import kendall_tau_a
 from linguafluid.spec.judging import SampleJudgement, judge_samples, suggested_shift
-
-# named quantities and their ladders of words (these names stay importable from here too)
 from linguafluid.spec.quantities import (
     FIELD_CHARS,
     ProposalError,
     Quantity,
     correlation_sign,
     ladder,
-    observation_quantities,
-    parse_quantity,
     quantity_values,
     unexplained_by_fit,
     unexplained_by_groups,
@@ -60,21 +56,7 @@ from linguafluid.spec.quantities import (
 from linguafluid.spec.reward_spec import RewardSpec, TemplateSpec
 from linguafluid.spec.transforms import TransformSpec
 
-__all__ = [
-    "GRANULARITIES",
-    "PLACEMENTS",
-    "Candidate",
-    "ProposalError",
-    "ProposalSet",
-    "Quantity",
-    "build_candidates",
-    "observation_quantities",
-    "parse_quantity",
-    "quantity_values",
-    "rank",
-    "unexplained_by_fit",
-    "unexplained_by_groups",
-]
+__all__ = ["GRANULARITIES", "PLACEMENTS", "Candidate", "ProposalSet", "build_candidates", "rank"]
 
 GRANULARITIES = (3, 5, 7)
 MAX_QUANTITIES = 4  # words for more than four quantities make long sentences and thousands of combinations
