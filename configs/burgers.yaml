@@ -9,6 +9,7 @@
 # SBERT. Actions stay in the env's [-10, 10]: rescaling them to [-1, 1] (env.rescale_actions) was measured and hurts
 # both rewards at 1e5 steps (docs/results/burgers-rescaled/).
 task: burgers
+label: "default"  # what the results table calls this reward (runs record it)
 goal: "The fluid is perfectly still"
 template:
   format: "The fluid is {stillness}"

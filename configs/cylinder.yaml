@@ -6,6 +6,7 @@
 # some -0.09). A ninth rung ("enormous", tried first) scored above "heavy" under the contrast and is left out: it
 # would pay for spinning the wrong way.
 task: cylinder
+label: "default"  # what the results table calls this reward (runs record it)
 goal: "The body feels no drag"
 template:
   format: "The body feels {amount} drag"

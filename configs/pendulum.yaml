@@ -9,6 +9,7 @@
 # -144.1 +- 1.3, judged `misaimed`). It writes at most 45 distinct sentences, so after the first few rollouts every
 # reward is a cache hit. Search, probes and seeds: docs/results/prompt-search.md.
 task: pendulum
+label: "default"  # what the results table calls this reward (runs record it)
 goal: "The pendulum is upright and still"
 template:
   format: "The pendulum is {position} and {motion}"

@@ -35,7 +35,7 @@ from pathlib import Path
 
 import numpy as np
 from linguafluid.sim.trace import RolloutTrace
-from linguafluid.trainer.compare import env_kwargs, reward_label, training
+from linguafluid.trainer.compare import UNLABELLED, env_kwargs, training
 from linguafluid.trainer.config import load_config
 from linguafluid.trainer.evaluate import semantic_rewards
 from linguafluid.trainer.records import RunRecord
@@ -83,12 +83,12 @@ def policy_steps(run: Path, policy: Path) -> int:
 
 
 def run_label(run: Path) -> str:
-    """ "semantic (default), seed 1" and the like: the semantic reward's template (`compare.reward_label`), and
+    """ "semantic (default), seed 1" and the like: the semantic reward's label (the run's record), and
     ", gSDE exploration" where the run explored with gSDE, and the env's make arguments where it took any
     (", xi0=[0, 12]"); for the history plot."""
     meta = RunRecord.read(run)
     config = run / "config.yaml"
-    reward = meta.reward + (f" ({reward_label(config, meta.task)})" if meta.reward == "semantic" else "")
+    reward = meta.reward + (f" ({meta.reward_label or UNLABELLED})" if meta.reward == "semantic" else "")
     extras = [extra for extra in (training(config), env_kwargs(config)) if extra]
     return ", ".join([f"{reward}, seed {meta.seed}", *extras])
 

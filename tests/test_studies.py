@@ -95,7 +95,8 @@ def test_the_checkpoint_ledger_replaces_a_rescored_row_and_keeps_the_rest(tmp_pa
 
     run = tmp_path / "cylinder__semantic__1__x"
     run.mkdir()
-    (run / "run.json").write_text(json.dumps({"task": "cylinder", "reward": "semantic", "seed": 1, "timesteps": 60000}))
+    recorded = {"task": "cylinder", "reward": "semantic", "seed": 1, "timesteps": 60000, "reward_label": "default"}
+    (run / "run.json").write_text(json.dumps(recorded))  # the label as `train` records it
     (run / "config.yaml").write_text((ROOT / "configs" / "candidates" / "cylinder-v2-sde.yaml").read_text())
     assert run_label(run) == "semantic (default), seed 1, gSDE exploration"  # the default reward, explored with gSDE
     (run / "config.yaml").write_text((ROOT / "configs" / "candidates" / "cylinder-v2-two-warmups.yaml").read_text())

@@ -1,6 +1,7 @@
 # The cylinder task on LinguaFluid/CylinderWake-v2 with the paper's binned C_P^2 template (configs/paper/cylinder.yaml),
 # for the template comparison on v2; env and PPO as configs/candidates/cylinder-v2.yaml (the default reward's v2 run).
 task: cylinder
+label: "paper's template"  # what the results table calls this reward (runs record it)
 goal: "Drag is negligible, well done, C_P^2 = 0.000"
 template:
   format: "{drag}, C_P^2 = {cp2:.3f}"

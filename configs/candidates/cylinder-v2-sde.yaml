@@ -5,6 +5,7 @@
 # not get there. Per-step noise on a wake that answers to the action held over tens of steps averages out; gSDE's
 # noise, drawn once per 120-step episode and applied to the policy's features, moves the held action itself.
 task: cylinder
+label: "default"  # what the results table calls this reward (runs record it)
 goal: "The body feels no drag"
 template:
   format: "The body feels {amount} drag"

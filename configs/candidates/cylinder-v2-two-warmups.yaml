@@ -3,6 +3,7 @@
 # physical PPO's fall from xi0 = 6 as training goes on (docs/results/cylinder-v2-training.md, "Where in the episode
 # the return is won and lost") comes from training on one warm-up alone.
 task: cylinder
+label: "default"  # what the results table calls this reward (runs record it)
 goal: "The body feels no drag"
 template:
   format: "The body feels {amount} drag"

@@ -3,6 +3,7 @@
 # docs/results/cylinder-horizon.md), with the default cylinder reward (configs/cylinder.yaml). About 0.35 s per
 # control step on one core here: a run of 6e4 steps takes about 6 hours (checkpoint and resume).
 task: cylinder
+label: "default"  # what the results table calls this reward (runs record it)
 goal: "The body feels no drag"
 template:
   format: "The body feels {amount} drag"

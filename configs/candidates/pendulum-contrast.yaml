@@ -4,6 +4,7 @@
 # sentence (+0.203 against +0.170), which the check calls `misaimed`. 3 seeds x 1e6 steps: -144.1 +- 1.3, behind
 # the projection that replaced it (-141.1 +- 3.7) on every seed. docs/results/prompt-search.md.
 task: pendulum
+label: "contrast"  # what the results table calls this reward (runs record it)
 goal: "The pendulum is upright and still"
 template:
   format: "The pendulum is {position} and {motion}"

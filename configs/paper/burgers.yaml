@@ -1,5 +1,6 @@
 # 1D viscous Burgers control (LinguaFluid/Burgers-v0) on the paper's binned L2 template, as the paper writes it.
 task: burgers
+label: "paper's template"  # what the results table calls this reward (runs record it)
 goal: "Level A L2 = 0.00"
 template:
   format: "{level} L2 = {l2:.2f}"

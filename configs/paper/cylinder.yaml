@@ -1,6 +1,7 @@
 # Bluff-body drag control by a rotating cylinder (LinguaFluid/CylinderWake-v1, the lattice-Boltzmann task), on the
 # paper's binned C_P^2 template, as the paper writes it.
 task: cylinder
+label: "paper's template"  # what the results table calls this reward (runs record it)
 goal: "Drag is negligible, well done, C_P^2 = 0.000"
 template:
   format: "{drag}, C_P^2 = {cp2:.3f}"

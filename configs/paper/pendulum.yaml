@@ -1,6 +1,7 @@
 # Gymnasium Pendulum-v1 on the paper's semantic reward, exactly as the paper writes it (reproduction). It trains a
 # policy that hangs still at the bottom: see docs/results/prompt-search.md; configs/pendulum.yaml is the default.
 task: pendulum
+label: "paper's template"  # what the results table calls this reward (runs record it)
 goal: "The state is at angle = 0.00, theta_dot = 0.00"
 template:
   format: "The state is at angle = {theta:.2f}, theta_dot = {theta_dot:.2f}"

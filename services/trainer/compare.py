@@ -17,14 +17,9 @@ from typing import Any
 
 import numpy as np
 import yaml
-from linguafluid.spec import RewardSpec
 from linguafluid.spec.correlation import mean_defined
 from linguafluid.trainer.records import RUN_RECORD, EvalRecord, RunRecord
 from linguafluid.trainer.tables import format_correlation
-
-ROOT = Path(__file__).resolve().parents[2]
-CONFIGS = ROOT / "configs"
-
 
 UNLABELLED = "custom"  # a semantic run whose record names no label (a folder from before labels were kept)
 
@@ -72,28 +67,6 @@ def training(config_path: Path) -> str:
     return ", ".join(
         name for name, on in (("gSDE exploration", ppo.get("use_sde")), ("VecNormalize", ppo.get("normalize"))) if on
     )
-
-
-def reward_label(config_path: Path, task: str) -> str:
-    """The label of a run folder's semantic reward (`spec_label` of its saved config's spec), "custom" without one."""
-    if not config_path.exists():
-        return "custom"
-    return spec_label(RewardSpec.from_file(config_path).id, task)
-
-
-def spec_label(spec_id: str, task: str) -> str:
-    """ "paper's template" or "default" where a spec id (defaults filled in, so a run's saved config and the YAML it
-    came from agree) is that of configs/paper/<task>.yaml or configs/<task>.yaml as they are now, a candidate's name
-    for configs/candidates/<task>-<name>.yaml, else "custom"."""
-    shipped = [
-        ("paper's template", CONFIGS / "paper" / f"{task}.yaml"),
-        ("default", CONFIGS / f"{task}.yaml"),
-        *((path.stem.removeprefix(f"{task}-"), path) for path in sorted(CONFIGS.glob(f"candidates/{task}-*.yaml"))),
-    ]
-    for label, path in shipped:
-        if path.exists() and RewardSpec.from_file(path).id == spec_id:
-            return label
-    return "custom"
 
 
 def paper_table(evals: list[dict[str, Any]]) -> str:

@@ -112,11 +112,11 @@ class RolloutLogger(BaseCallback):
 
 
 def run_label(config: TaskConfig) -> str:
-    """The label a semantic run carries in the results table: its config's `label`, else the shipped config its
-    reward matches ("default", "paper's template", a candidate's name), else "custom"."""
-    from linguafluid.trainer.compare import spec_label
+    """The label a semantic run carries in the results table: its config's `label` (every shipped config has one:
+    "default", "paper's template", a candidate's name; `propose` writes "proposal #N"), else "custom"."""
+    from linguafluid.trainer.compare import UNLABELLED
 
-    return config.label or spec_label(config.reward_spec().id, config.task)
+    return config.label or UNLABELLED
 
 
 def run_name(config: TaskConfig, reward: str, seed: int) -> str:

@@ -9,9 +9,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from linguafluid.spec import RewardSpec
-from linguafluid.trainer.compare import committed_baseline, load_evals, paper_table, spec_label
+from linguafluid.trainer.compare import committed_baseline, load_evals, paper_table
+from linguafluid.trainer.config import load_config
 from linguafluid.trainer.records import RunRecord
+from linguafluid.trainer.train import run_label
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -40,7 +41,7 @@ def fake_run(root: Path, name: str, config: str, *, reward: str, seed: int, retu
         "spearman_rho": [0.6] * len(returns),
     }
     (run / "eval.json").write_text(json.dumps(record))
-    label = spec_label(RewardSpec.from_file(run / "config.yaml").id, "pendulum") if reward == "semantic" else None
+    label = run_label(load_config(run / "config.yaml")) if reward == "semantic" else None
     RunRecord(task="pendulum", reward=reward, seed=seed, reward_label=label).write(run)  # as `train` labels it
     return run
 

@@ -93,3 +93,18 @@ def test_state_dependent_exploration_reaches_sb3() -> None:
     assert model.policy.log_std.shape == (64, 1) and float(model.policy.log_std.mean()) == config.ppo.log_std_init
     default = PPO("MlpPolicy", gym.make("Pendulum-v1"), device="cpu", **load_config(PENDULUM).ppo.sb3_kwargs())
     assert not default.use_sde and not isinstance(default.policy.action_dist, StateDependentNoiseDistribution)
+
+
+SHIPPED = [*CONFIGS, *sorted((ROOT / "configs" / "candidates").glob("*.yaml"))]
+SAME_REWARD_AS = {"default": "{task}.yaml", "paper's template": "paper/{task}.yaml"}
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=lambda p: f"{p.parent.name}/{p.stem}")
+def test_every_shipped_config_carries_its_label(path: Path) -> None:
+    """Labels are data: a run records its config's `label`, and nothing looks configs up by content to name one. A
+    config labelled as a shipped reward has that reward (the label cannot drift from what it names)."""
+    config = load_config(path)
+    assert config.label
+    if config.label in SAME_REWARD_AS:
+        named = load_config(ROOT / "configs" / SAME_REWARD_AS[config.label].format(task=config.task))
+        assert config.reward_spec().id == named.reward_spec().id

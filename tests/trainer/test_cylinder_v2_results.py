@@ -8,7 +8,7 @@ from functools import cache
 from pathlib import Path
 
 import pytest
-from linguafluid.trainer.compare import env_id, env_kwargs, reward_label
+from linguafluid.trainer.compare import env_id, env_kwargs
 from linguafluid.trainer.records import EvalRecord, RunRecord
 
 from studies.drag_scores import score_policy
@@ -60,7 +60,7 @@ def test_semantic_ppo_is_within_ten_percent_of_physical_ppo(xi0: float) -> None:
     by_seed: dict[tuple[int, str], dict[str, float]] = {}  # a pair: one seed, one set of env arguments
     for run in RUNS:
         record = RunRecord.read(run)
-        if record.reward == "semantic" and reward_label(run / "config.yaml", record.task) != "default":
+        if record.reward == "semantic" and record.reward_label != "default":
             continue  # the target is the default reward's; other templates (the paper's) are compared in the table
         pair = by_seed.setdefault((record.seed, env_kwargs(run / "config.yaml")), {})
         pair[record.reward] = scores(run, xi0)["return"]
