@@ -159,3 +159,12 @@ def test_the_episode_phases_split_a_trace_into_quarters_and_name_their_policies(
     assert hold_after("60,20") == (60, 20.0)  # --then: 60 steps of the policy, then xi = 20
     with pytest.raises(argparse.ArgumentTypeError, match="--then is K,XI"):
         hold_after("60")
+
+
+def test_the_ranking_check_spans_the_order_first_and_last_included() -> None:
+    from studies.ranking_check import spanning
+
+    places = spanning(47, 8)
+    assert len(places) == 8 and places[0] == 0 and places[-1] == 46
+    assert all(b - a >= 6 for a, b in zip(places, places[1:], strict=False))  # evenly between
+    assert spanning(5, 8) == [0, 1, 2, 3, 4]  # fewer candidates than asked: all of them
