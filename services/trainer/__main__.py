@@ -204,7 +204,16 @@ def parse_arguments(argv: list[str] | None = None) -> argparse.Namespace:
         default=0,
         help="count distinct sentences over this many rollout steps (e.g. 100000; default: the scored rollouts)",
     )
-    prompts_cmd.add_argument("--policy", type=Path, default=None, metavar="RUN", help="add a trained policy's states")
+    prompts_cmd.add_argument(
+        "--policy",
+        "--states-from",
+        dest="policies",
+        action="append",
+        type=Path,
+        default=[],
+        metavar="RUN",
+        help="add a trained policy's states (a run folder; repeatable)",
+    )
     prompts_cmd.add_argument("--seed", type=int, default=0)
     prompts_cmd.add_argument("--out", type=Path, default=None, help="default: prompts/<task>__<stamp>")
     prompts_cmd.add_argument("--embedder", default=None, help="embedder URL (default: $LF_EMBEDDER_URL or config)")
@@ -236,6 +245,7 @@ def parse_arguments(argv: list[str] | None = None) -> argparse.Namespace:
     propose_cmd.add_argument("--states", type=int, default=600, help="states the candidates are judged on (600)")
     propose_cmd.add_argument(
         "--policy",
+        "--states-from",
         dest="policies",
         action="append",
         type=Path,

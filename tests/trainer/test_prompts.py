@@ -238,3 +238,18 @@ def test_the_lab_judges_a_template_that_reads_the_action(tmp_path: Path, embedde
     (candidate,) = json.loads((tmp_path / "out" / "report.json").read_text())["candidates"]
     assert candidate["verdict"] and candidate["profiles"], candidate["reasons"]  # the grid's profiles, scored
     assert candidate["analysis"]["distinct_sentences"] > 10
+
+
+def test_the_check_takes_states_from_trained_policies(tmp_path: Path, embedder_url: str) -> None:
+    """`prompts --config --states-from RUN` (repeatable, the same as --policy): each run folder's policy adds its
+    states to the check, and the report counts them by policy."""
+    swing_up = ROOT / "docs" / "results" / "pendulum__physical__0__20261213-091336"
+    command = [
+        sys.executable, "-m", "linguafluid.trainer", "prompts", "--config", str(ROOT / "configs" / "pendulum.yaml"),
+        "--states", "300", "--grid", "1", "--states-from", str(swing_up), "--states-from", str(swing_up),
+        "--embedder", embedder_url, "--out", str(tmp_path / "out"),
+    ]  # fmt: skip
+    result = subprocess.run(command, capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr[-2000:]
+    (candidate,) = json.loads((tmp_path / "out" / "report.json").read_text())["candidates"]
+    assert set(candidate["kendall_tau_by_policy"]) == {"random", "zero", "trained"}

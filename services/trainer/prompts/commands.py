@@ -51,7 +51,12 @@ def judge_command(args: argparse.Namespace) -> None:
         samples = box_samples(box, args.grid, at_rest)
     # a task that is not ours has no box: held-random actions reach further, and show how its episodes end
     policies = (*ROLLOUT_POLICIES, "held") if config.sim_task.derived else ROLLOUT_POLICIES
-    samples += collect_states(config, args.states, policies=policies, run=args.policy, seed=args.seed)
+    runs = list(args.policies)  # --policy / --states-from: each trained policy's states, a share like each policy's
+    first = runs[0] if runs else None
+    samples += collect_states(config, args.states, policies=policies, run=first, seed=args.seed)
+    share = args.states // (len(policies) + 1)
+    for run in runs[1:]:
+        samples += collect_states(config, share, policies=(), run=run, seed=args.seed)
     counted = collect_states(config, args.sentence_steps, seed=args.seed + 1) if args.sentence_steps else None
     candidates = evaluate_candidates(config, specs, samples, embedder_url=args.embedder, sentence_samples=counted)
     stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
