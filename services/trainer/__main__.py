@@ -12,7 +12,7 @@ from linguafluid.client import EmbedderUnavailableError, RewardRequestError
 from linguafluid.spec.templates import TemplateError
 from linguafluid.spec.transforms import TransformError
 from linguafluid.trainer.config import ConfigError, EmbedderClientConfig
-from linguafluid.trainer.options import add_flags
+from linguafluid.trainer.options import add_embedder_flag, add_flags
 from linguafluid.trainer.records import RecordError
 from linguafluid.trainer.remote import WorkerError
 
@@ -92,7 +92,7 @@ def _evaluate(args: argparse.Namespace) -> None:
         overrides = dict(parse_make_argument(item) for item in args.env)
     except ValueError as error:
         raise SystemExit(str(error)) from None
-    result = evaluate(args.run, episodes=args.episodes, embedder_url=args.embedder, env_overrides=overrides)
+    result = evaluate(args.run, episodes=args.episodes, embedder_url=args.embedder_url, env_overrides=overrides)
     print("| task | reward | tau | rho | physical return | episodes | timesteps |")
     print("|---|---|---|---|---|---|---|")
     print(markdown_row(result))
@@ -179,7 +179,7 @@ def parse_arguments(argv: list[str] | None = None) -> argparse.Namespace:
     evaluate_cmd = sub.add_parser("evaluate", help="seeded rollouts of a trained policy")
     evaluate_cmd.add_argument("run", type=Path)
     evaluate_cmd.add_argument("--episodes", type=int, default=None, help="default: the config's (100)")
-    evaluate_cmd.add_argument("--embedder", default=None, help="embedder URL (default: the config's)")
+    add_embedder_flag(evaluate_cmd)
     evaluate_cmd.add_argument(
         "--env", action="append", default=[], metavar="KEY=VALUE", help="env make argument, e.g. xi0=6 (repeatable)"
     )
@@ -216,7 +216,7 @@ def parse_arguments(argv: list[str] | None = None) -> argparse.Namespace:
     )
     prompts_cmd.add_argument("--seed", type=int, default=0)
     prompts_cmd.add_argument("--out", type=Path, default=None, help="default: prompts/<task>__<stamp>")
-    prompts_cmd.add_argument("--embedder", default=None, help="embedder URL (default: $LF_EMBEDDER_URL or config)")
+    add_embedder_flag(prompts_cmd)
     prompts_cmd.set_defaults(handler=_prompts)
     prompts_sub = prompts_cmd.add_subparsers(dest="prompts_command")
     propose_cmd = prompts_sub.add_parser(
@@ -257,7 +257,7 @@ def parse_arguments(argv: list[str] | None = None) -> argparse.Namespace:
     propose_cmd.add_argument("--model", default=None, help="served model (default: the embedder's)")
     propose_cmd.add_argument("--out", type=Path, default=None, help="default: prompts/<env>__proposals__<stamp>")
     propose_cmd.add_argument("--every", action="store_true", help="also every candidate's config, configs/rank-NN")
-    propose_cmd.add_argument("--embedder", default=None, help="embedder URL (default: $LF_EMBEDDER_URL or local)")
+    add_embedder_flag(propose_cmd)
     refine_group = propose_cmd.add_argument_group("refinement: candidates judged by short training (Optuna)")
     refine_group.add_argument(
         "--refine", type=int, default=0, metavar="ROUNDS", help="rounds of training the leading candidates (0: none)"

@@ -66,6 +66,13 @@ class TrainOptions:
     config: TaskConfig | None = None  # the config itself, where it is not a file (train --env-id ID --spec SPEC)
 
 
+def add_embedder_flag(parser: argparse.ArgumentParser) -> None:
+    """`--embedder URL` into `embedder_url`, as `train` and `run` take it (TrainOptions' field): every command that
+    talks to the embedder reads the same flag into the same field."""
+    option = next(f for f in fields(TrainOptions) if f.name == "embedder_url")
+    parser.add_argument(option.metadata["flag"], dest=option.name, default=None, help=option.metadata["help"])
+
+
 def add_flags(parser: argparse.ArgumentParser, command: str) -> None:
     """One flag per TrainOptions field that has one (and that `command` takes), its default the field's."""
     for option in fields(TrainOptions):

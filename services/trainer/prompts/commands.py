@@ -58,7 +58,7 @@ def judge_command(args: argparse.Namespace) -> None:
     for run in runs[1:]:
         samples += collect_states(config, share, policies=(), run=run, seed=args.seed)
     counted = collect_states(config, args.sentence_steps, seed=args.seed + 1) if args.sentence_steps else None
-    candidates = evaluate_candidates(config, specs, samples, embedder_url=args.embedder, sentence_samples=counted)
+    candidates = evaluate_candidates(config, specs, samples, embedder_url=args.embedder_url, sentence_samples=counted)
     stamp = datetime.now(UTC).strftime("%Y%m%d-%H%M%S")
     out = write_report(args.out or Path("prompts") / f"{config.task}__{stamp}", config, candidates, samples)
     print((out / "report.md").read_text())
@@ -81,7 +81,7 @@ def propose_command(args: argparse.Namespace) -> None:
         env_kwargs = dict(parse_make_argument(item) for item in args.env)
     except ValueError as error:
         raise ConfigError(str(error)) from None
-    client = client_from_config(EmbedderClientConfig(model=args.model, timeout_s=600.0), url=args.embedder)
+    client = client_from_config(EmbedderClientConfig(model=args.model, timeout_s=600.0), url=args.embedder_url)
 
     def propose_with(policies: list[Path]) -> ProposalRun:
         return propose(
@@ -106,7 +106,7 @@ def propose_command(args: argparse.Namespace) -> None:
         if args.refine:
             settings = refine_settings(args)
             refined = refine(
-                propose_with, out, settings, imports=args.imports, env_kwargs=env_kwargs, embedder_url=args.embedder
+                propose_with, out, settings, imports=args.imports, env_kwargs=env_kwargs, embedder_url=args.embedder_url
             )
         else:
             write_proposals(out, propose_with([]), args.imports, env_kwargs, every=args.every)
