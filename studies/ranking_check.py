@@ -26,6 +26,29 @@ def spanning(size: int, count: int) -> list[int]:
     return sorted({int(i) for i in np.linspace(0, size - 1, min(count, size)).round()})
 
 
+def plot_order_against_training(record: dict, path: Path) -> None:
+    """Each checked candidate's trained return against its place in the order, with tau in the title."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    figure, axes = plt.subplots(figsize=(6, 4))
+    for by, colour in (("training", "tab:blue"), ("proxy", "tab:gray")):
+        shown = [c for c in record["checked"] if c["ordered_by"] == by]
+        axes.errorbar(
+            [c["place"] for c in shown], [c["return_mean"] for c in shown], yerr=[c["return_std"] for c in shown],
+            fmt="o", color=colour, capsize=3, label=f"ordered by {by}",
+        )  # fmt: skip
+    axes.set_xlabel("place in the order (1: best)")
+    axes.set_ylabel(f"return after {record['budget']:,} steps (seed {record['seed']})")
+    axes.set_title(f"{record['env_id']}: Kendall tau {record['kendall_tau']:.2f} (p {record['p_value']:.2f})")
+    axes.legend()
+    figure.tight_layout()
+    figure.savefig(path, dpi=100)
+    plt.close(figure)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--refined", type=Path, required=True, help="a `prompts propose --refine` output folder")
@@ -94,6 +117,7 @@ def main() -> None:
         "checked": checked,
     }
     (args.out / "ranking.json").write_text(json.dumps(record, indent=2) + "\n")
+    plot_order_against_training(record, args.out / "ranking.png")
     (args.out / "trials.journal").unlink(missing_ok=True)  # the engine's state: the record above is the result
     print(json.dumps({k: record[k] for k in ("env_id", "metric", "budget", "kendall_tau", "p_value")}))
     for c in checked:

@@ -118,7 +118,7 @@ def propose_command(args: argparse.Namespace) -> None:
     config = load_config(out / "config.yaml")
     print(f'the winner\'s goal: "{config.goal}"')
     if args.refine:
-        print(f"the winner as a config: {out / 'config.yaml'} (from {refined.winner.run})")
+        print(f"the winner as a config: {out / 'config.yaml'} (from {out / str(refined.winner.run)})")
         print(f"fitness by round: {out / 'plots' / 'fitness-by-round.png'}; every trial: {out / 'refine.json'}")
     else:
         print(f"the winner as a config: {out / 'config.yaml'}\nall candidates: {out / 'proposals.json'}")

@@ -101,9 +101,21 @@ def refine(
     if not best:
         raise RuntimeError(f"no candidate was trained to the full budget ({settings.full_budget} steps): see {out}")
     order = final_order(results, summary["proposals"], settings.rounds - 1)
+    results = [replace(r, run=_relative(r.run, out)) for r in results]  # the folder moves with its runs
+    best = best_trials(results, settings.full_budget)
     run = RefineRun(summary["env_id"], summary["goal"], settings, summary["termination"], results, best[0], order)
     write_refined(out, run)
     return run
+
+
+def _relative(run: str | None, out: Path) -> str | None:
+    """A trial's run folder as a path from the output folder, where it lies below it."""
+    if run is None:
+        return None
+    try:
+        return str(Path(run).resolve().relative_to(out.resolve()))
+    except ValueError:
+        return run
 
 
 def final_order(results: list[TrialResult], last: list[dict[str, Any]], last_round: int) -> list[dict[str, Any]]:
@@ -178,7 +190,7 @@ def refine_markdown(run: RefineRun) -> str:
     w = run.winner
     lines += [
         f"Winner: round {w.round}'s rank {w.rank}, {w.name} (spec {w.spec_id}): fitness {w.fitness:.4g} after "
-        f"{w.steps} steps. Its config: config.yaml; its run: {w.run}.",
+        f"{w.steps} steps. Its config: config.yaml; its run: {w.run} (below this folder).",
     ]
     return "\n".join(lines) + "\n"
 

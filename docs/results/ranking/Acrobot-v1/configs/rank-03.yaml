@@ -1,0 +1,54 @@
+# Proposed by `linguafluid prompts propose` for Acrobot-v1: rank 7 of 39 candidates
+# (5 words by quantiles, own goal, projection; verdict ok).
+# Train it: linguafluid train --config /tmp/lfbench/work/Acrobot-v1/round-1/configs/rank-07.yaml --local
+label: 'proposal #7'
+goal: The tip height is at its target
+template:
+  format: The tip height is {tip_height_words}
+  quantities:
+    tip_height_words_value: abs(-obs[0] - (obs[0]*obs[2] - obs[1]*obs[3]) - (2.0))
+  labels:
+    tip_height_words:
+      of: tip_height_words_value
+      edges:
+      - 2.2296019741748156
+      - 3.4138094186702226
+      - 3.767247819873757
+      - 3.9328937090754543
+      names:
+      - at its target
+      - very near its target
+      - near its target
+      - far from its target
+      - very far from its target
+reward_transform:
+  kind: projection
+  baseline: The tip height is very far from its target
+  alpha: 0.5
+  shift: -1.0009
+embedder:
+  model: all-mpnet-base-v2
+env:
+  id: Acrobot-v1
+  n_envs: 16
+ppo:
+  learning_rate: 0.0003
+  n_steps: 256
+  batch_size: 64
+  n_epochs: 4
+  gamma: 0.99
+  gae_lambda: 0.94
+  clip_range: 0.2
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+  net_arch:
+  - 64
+  - 64
+  activation_fn: tanh
+  ortho_init: true
+  log_std_init: 0.0
+  use_sde: false
+  sde_sample_freq: -1
+  normalize: true
+timesteps: 1000000

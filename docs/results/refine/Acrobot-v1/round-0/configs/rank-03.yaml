@@ -1,0 +1,50 @@
+# Proposed by `linguafluid prompts propose` for Acrobot-v1: rank 3 of 39 candidates
+# (3 words by quantiles, own goal, projection; verdict ok).
+# Train it: linguafluid train --config /tmp/lfbench/work/Acrobot-v1/round-0/configs/rank-03.yaml --local
+label: 'proposal #3'
+goal: The tip height is at its target
+template:
+  format: The tip height is {tip_height_words}
+  quantities:
+    tip_height_words_value: abs(-obs[0] - (obs[0]*obs[2] - obs[1]*obs[3]) - (2.0))
+  labels:
+    tip_height_words:
+      of: tip_height_words_value
+      edges:
+      - 3.687253580973989
+      - 3.922377316637038
+      names:
+      - at its target
+      - near its target
+      - far from its target
+reward_transform:
+  kind: projection
+  baseline: The tip height is far from its target
+  alpha: 0.5
+  shift: -1.0007
+embedder:
+  model: all-mpnet-base-v2
+env:
+  id: Acrobot-v1
+  n_envs: 16
+ppo:
+  learning_rate: 0.0003
+  n_steps: 256
+  batch_size: 64
+  n_epochs: 4
+  gamma: 0.99
+  gae_lambda: 0.94
+  clip_range: 0.2
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+  net_arch:
+  - 64
+  - 64
+  activation_fn: tanh
+  ortho_init: true
+  log_std_init: 0.0
+  use_sde: false
+  sde_sample_freq: -1
+  normalize: true
+timesteps: 1000000

@@ -1,0 +1,57 @@
+# Proposed by `linguafluid prompts propose` for Acrobot-v1: rank 8 of 39 candidates
+# (7 words by quantiles, goal, raw; verdict ok).
+# Train it: linguafluid train --config /tmp/lfbench/work/Acrobot-v1/round-1/configs/rank-08.yaml --local
+label: 'proposal #8'
+goal: The tip of the arm swings high above the bar
+template:
+  format: The tip height is {tip_height_words}
+  quantities:
+    tip_height_words_value: abs(-obs[0] - (obs[0]*obs[2] - obs[1]*obs[3]) - (2.0))
+  labels:
+    tip_height_words:
+      of: tip_height_words_value
+      edges:
+      - 1.9074380960822632
+      - 2.8400924326241292
+      - 3.484621939089643
+      - 3.750184769369722
+      - 3.883499464478503
+      - 3.95097227018959
+      names:
+      - at its target
+      - very near its target
+      - near its target
+      - fairly near its target
+      - fairly far from its target
+      - far from its target
+      - very far from its target
+reward_transform:
+  kind: raw
+  alpha: 0.5
+  shift: -0.4611
+embedder:
+  model: all-mpnet-base-v2
+env:
+  id: Acrobot-v1
+  n_envs: 16
+ppo:
+  learning_rate: 0.0003
+  n_steps: 256
+  batch_size: 64
+  n_epochs: 4
+  gamma: 0.99
+  gae_lambda: 0.94
+  clip_range: 0.2
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+  net_arch:
+  - 64
+  - 64
+  activation_fn: tanh
+  ortho_init: true
+  log_std_init: 0.0
+  use_sde: false
+  sde_sample_freq: -1
+  normalize: true
+timesteps: 1000000
