@@ -49,7 +49,7 @@ def test_the_winner_is_chosen_by_trained_fitness_not_by_the_proxy(refined: Path)
     first = next(t for t in trials if t["rank"] == 1)
     assert first["fitness"] < winner["fitness"] and winner["rank"] != 1  # the proxy's first choice trained worse
     config = load_config(refined / "config.yaml")
-    assert config.reward_spec().id == winner["spec_id"]
+    assert config.reward_spec().id == winner["spec_id"] and config.label == "refined"  # the results table's row
     assert (refined / "plots" / "fitness-by-round.png").stat().st_size > 0
     report = (refined / "report.md").read_text()
     assert "## Round 0" in report and f"| {winner['rank']} | {winner['name']} |" in report

@@ -20,6 +20,7 @@ from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Any
 
+import yaml
 from linguafluid.trainer.config import load_config
 from linguafluid.trainer.prompts.propose import ProposalRun, proposals_summary, write_proposals
 from linguafluid.trainer.prompts.trials import (
@@ -36,6 +37,7 @@ from linguafluid.trainer.prompts.trials import (
 )
 from linguafluid.trainer.records import write_json
 
+REFINED_LABEL = "refined"
 POLICIES_PER_ROUND = 2  # the best policies so far whose states join the next round's rollouts
 
 
@@ -139,13 +141,14 @@ def final_order(results: list[TrialResult], last: list[dict[str, Any]], last_rou
 def write_refined(out: Path, run: RefineRun) -> None:
     """The winner's config as out/config.yaml, refine.json, report.md and the plot of fitness by round."""
     winner = run.winner
-    config = (out / f"round-{winner.round}" / "configs" / f"rank-{winner.rank:02d}.yaml").read_text()
+    config = yaml.safe_load((out / f"round-{winner.round}" / "configs" / f"rank-{winner.rank:02d}.yaml").read_text())
+    config["label"] = REFINED_LABEL  # the results table's row: the refined winner, not round N's proposal #K
     header = (
         f"# Refined by `linguafluid prompts propose --refine {run.settings.rounds}` for {run.env_id}: round "
         f"{winner.round}'s rank {winner.rank} ({winner.name}),\n# fitness {winner.fitness:.4g} after "
         f"{winner.steps} training steps, the best of {len(run.results)} trained candidates.\n"
     )
-    (out / "config.yaml").write_text(header + config)
+    (out / "config.yaml").write_text(header + yaml.safe_dump(config, sort_keys=False, width=120))
     write_json(
         out / "refine.json",
         {
