@@ -4,7 +4,8 @@ evaluated on `evaluate`'s unseen seeds (10,000 and up, which the refinement's fi
 tau between the order and the trained returns is the answer.
 
 Writes <out>/ranking.json (`env_id`, `order`: every spec id, best first; `checked`: the trained candidates with
-their place in the order, return and run folder; tau and its p-value) and the run folders below <out>/runs/.
+their place in the order, return and run folder; tau and its p-value), ranking.png, and the run folders below
+<out>.
 The trials run on the refinement's engine (`linguafluid.trainer.prompts.trials`), `--parallel` processes.
 
     python -m studies.ranking_check --refined prompts/acrobot --out docs/results/ranking/Acrobot-v1 \
@@ -24,6 +25,20 @@ import numpy as np
 def spanning(size: int, count: int) -> list[int]:
     """`count` places of an order of `size`, first and last included, evenly between (all where fewer)."""
     return sorted({int(i) for i in np.linspace(0, size - 1, min(count, size)).round()})
+
+
+def below(run: Path, out: Path) -> Path:
+    """A trained run folder moved from the trials' runs/ (a name git ignores) to directly below `out`, without its
+    per-update log (progress.csv: megabytes for MountainCar's 8-step rollouts) or TensorBoard events."""
+    target = out / run.name
+    if run.resolve() != target.resolve() and run.exists():
+        shutil.move(str(run), str(target))
+    for noise in [target / "progress.csv", *target.glob("events.out.tfevents.*"), target / "checkpoints"]:
+        if noise.is_dir():
+            shutil.rmtree(noise)
+        else:
+            noise.unlink(missing_ok=True)
+    return target
 
 
 def plot_order_against_training(record: dict, path: Path) -> None:
@@ -89,7 +104,7 @@ def main() -> None:
         if trial.state.name != "COMPLETE":
             continue
         rank = trial.params["rank"]
-        run = Path(trial.user_attrs["run"])
+        run = below(Path(trial.user_attrs["run"]), args.out)
         result = evaluate(run, episodes=args.episodes, embedder_url=args.embedder)  # evaluate's seeds: 10,000 and up
         entry = order[places[rank - 1]]
         checked.append(
