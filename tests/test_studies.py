@@ -162,9 +162,11 @@ def test_the_episode_phases_split_a_trace_into_quarters_and_name_their_policies(
 
 
 def test_the_ranking_check_spans_the_order_first_and_last_included() -> None:
+    import itertools
+
     from studies.ranking_check import spanning
 
     places = spanning(47, 8)
     assert len(places) == 8 and places[0] == 0 and places[-1] == 46
-    assert all(b - a >= 6 for a, b in zip(places, places[1:], strict=False))  # evenly between
+    assert all(b - a >= 6 for a, b in itertools.pairwise(places))  # evenly between
     assert spanning(5, 8) == [0, 1, 2, 3, 4]  # fewer candidates than asked: all of them

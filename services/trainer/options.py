@@ -63,6 +63,15 @@ class TrainOptions:
             action=argparse.BooleanOptionalAction,
         ),
     )
+    threads: int | None = field(
+        default=None,
+        metadata=flag(
+            "--threads",
+            "torch's threads (default: torch's, every core); 1 for each of several runs sharing the cores",
+            type=int,
+            metavar="N",
+        ),
+    )
     config: TaskConfig | None = None  # the config itself, where it is not a file (train --env-id ID --spec SPEC)
 
 

@@ -15,6 +15,7 @@ from dataclasses import replace
 from datetime import UTC, datetime
 from pathlib import Path
 
+import torch
 import yaml
 from linguafluid.trainer.config import ConfigError, TaskConfig, load_config
 from linguafluid.trainer.envs import make_vec_env
@@ -160,6 +161,8 @@ def train(options: TrainOptions) -> Path:
     """Train and save; returns the run folder."""
     if options.reward not in REWARDS:
         raise ValueError(f"reward must be one of {REWARDS}, not {options.reward!r}")
+    if options.threads is not None and options.threads < 1:
+        raise ConfigError(f"--threads must be at least 1, not {options.threads}")
     if options.resume is not None:
         run_dir = options.resume
         config = load_config(run_dir / "config.yaml")
@@ -187,6 +190,10 @@ def train(options: TrainOptions) -> Path:
         )
         record.write(run_dir)
     total = options.timesteps or config.timesteps
+    if options.threads is not None:
+        # two runs on two cores with torch's default (every core each) trained MountainCar's 8-step rollouts at
+        # 24 env-steps/s against 600 with one thread each
+        torch.set_num_threads(options.threads)
     env, wrapper = build_env(config, options, run_dir)
     publisher = ProgressPublisher.open(run_dir.name, connect=options.connect, local=options.local)
     run_labels = {"run": run_dir.name, "task": config.task, "reward": options.reward}

@@ -6,6 +6,7 @@ from __future__ import annotations
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -63,3 +64,21 @@ def test_the_command_line_says_it_in_one_line() -> None:
     )
     assert result.returncode == 1
     assert result.stderr.strip().count("\n") == 0 and "--goal is empty" in result.stderr, result.stderr
+
+
+def test_threads_sets_torchs_and_a_bad_count_is_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    import torch
+    from linguafluid.trainer.__main__ import main
+
+    before = torch.get_num_threads()
+    arguments = ["train", "--env-id", "CartPole-v1", "--reward", "physical", "--local", "--timesteps", "64"]
+    arguments += ["--runs", str(tmp_path / "runs"), "--no-progress"]
+    try:
+        main([*arguments, "--threads", "1"])
+        assert torch.get_num_threads() == 1
+        with pytest.raises(SystemExit) as stopped:
+            main([*arguments, "--threads", "0"])
+    finally:
+        torch.set_num_threads(before)
+    assert stopped.value.code == 1 and "--threads must be at least 1, not 0" in capsys.readouterr().err
+    assert len(list((tmp_path / "runs").iterdir())) == 1  # the refused run made no folder
