@@ -142,6 +142,21 @@ def _compare(args: argparse.Namespace) -> None:
     print(paper_table(load_evals(args.runs)))
 
 
+def add_states_from_flag(parser: argparse.ArgumentParser) -> None:
+    """`--states-from RUN` (or `--policy RUN`, its first name), repeatable: trained policies whose states join the
+    rollouts of `prompts --config` and of `prompts propose`."""
+    parser.add_argument(
+        "--policy",
+        "--states-from",
+        dest="policies",
+        action="append",
+        type=Path,
+        default=[],
+        metavar="RUN",
+        help="a run folder of a policy trained on this env: its states join the rollouts' (repeatable)",
+    )
+
+
 def parse_arguments(argv: list[str] | None = None) -> argparse.Namespace:
     """The command line, parsed and checked (argparse's usage error and exit where it does not hold together);
     `args.handler(args)` runs it."""
@@ -204,16 +219,7 @@ def parse_arguments(argv: list[str] | None = None) -> argparse.Namespace:
         default=0,
         help="count distinct sentences over this many rollout steps (e.g. 100000; default: the scored rollouts)",
     )
-    prompts_cmd.add_argument(
-        "--policy",
-        "--states-from",
-        dest="policies",
-        action="append",
-        type=Path,
-        default=[],
-        metavar="RUN",
-        help="add a trained policy's states (a run folder; repeatable)",
-    )
+    add_states_from_flag(prompts_cmd)
     prompts_cmd.add_argument("--seed", type=int, default=0)
     prompts_cmd.add_argument("--out", type=Path, default=None, help="default: prompts/<task>__<stamp>")
     add_embedder_flag(prompts_cmd)
@@ -243,16 +249,7 @@ def parse_arguments(argv: list[str] | None = None) -> argparse.Namespace:
     propose_cmd.add_argument("--proxy", default=None, metavar="EXPR", help="judge against this, not the env's reward")
     propose_cmd.add_argument("--rollout-steps", type=int, default=12000, help="rollout steps sampled (default 12000)")
     propose_cmd.add_argument("--states", type=int, default=600, help="states the candidates are judged on (600)")
-    propose_cmd.add_argument(
-        "--policy",
-        "--states-from",
-        dest="policies",
-        action="append",
-        type=Path,
-        default=[],
-        metavar="RUN",
-        help="a run folder of a policy trained on this env: its states join the rollouts' (repeatable)",
-    )
+    add_states_from_flag(propose_cmd)
     propose_cmd.add_argument("--seed", type=int, default=0)
     propose_cmd.add_argument("--model", default=None, help="served model (default: the embedder's)")
     propose_cmd.add_argument("--out", type=Path, default=None, help="default: prompts/<env>__proposals__<stamp>")
