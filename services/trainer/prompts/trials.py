@@ -179,7 +179,7 @@ def train_trial(trial: Any, round_dir: Path, settings: RefineSettings, embedder_
         trial.set_user_attr(f"tau_{steps}", result["kendall_tau_mean"])
         tau = result["kendall_tau_mean"]
         print(
-            f"round {round_dir.name.removeprefix('round-')} · rank {rank} ({config.label}) · {steps} steps · "
+            f"{round_dir.name} · rank {rank} ({config.label}) · {steps} steps · "
             f"fitness {fitness:.3f} · tau on its policy's states {'n/a' if tau is None else f'{tau:.2f}'}",
             flush=True,
         )
