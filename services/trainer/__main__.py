@@ -267,6 +267,9 @@ def parse_arguments(argv: list[str] | None = None) -> argparse.Namespace:
     refine_group.add_argument("--parallel", type=int, default=1, metavar="N", help="trial processes here (1)")
     refine_group.add_argument("--episodes", type=int, default=10, help="held seeds per fitness (10)")
     refine_group.add_argument(
+        "--seeds", type=int, default=1, help="training seeds per trial, from --seed: fitness is their mean (1)"
+    )
+    refine_group.add_argument(
         "--storage", default=None, metavar="URL", help="Optuna storage (default: OUT/trials.journal; an RDB URL)"
     )
     propose_cmd.set_defaults(handler=_propose)

@@ -77,6 +77,24 @@ def test_a_stopped_refine_run_resumes_from_its_storage(refined: Path, embedder_u
     assert proposals["state_sources"].get("trained", 0) > 0  # the best policies' states joined round 1's rollouts
 
 
+def test_a_trials_fitness_is_the_mean_over_its_seeds(tmp_path: Path, embedder_url: str) -> None:
+    """--seeds 2: each rung trains two seeds (0 and 1) of the candidate, and the fitness it reports is their mean."""
+    out = tmp_path / "seeds"
+    main(
+        [
+            "prompts", "propose", "--env-id", "CartPole-v1", "--goal", "The pole stands upright",
+            "--quantity", "tilt=abs(obs[2])@0", "--rollout-steps", "1000", "--states", "200", "--embedder",
+            embedder_url, "--out", str(out), "--refine", "1", "--budget", "512", "--rungs", "1", "--keep", "1",
+            "--episodes", "3", "--seeds", "2",
+        ]
+    )  # fmt: skip
+    runs = sorted((out / "round-0" / "runs").iterdir())
+    assert [json.loads((run / "run.json").read_text())["seed"] for run in runs] == [0, 1]
+    returns = [json.loads((run / "eval.json").read_text())["physical_return_mean"] for run in runs]
+    (trial,) = json.loads((out / "refine.json").read_text())["trials"]
+    assert trial["fitness"] == pytest.approx(sum(returns) / 2)
+
+
 def test_a_trial_left_running_by_a_stopped_run_is_tried_again(tmp_path: Path) -> None:
     from linguafluid.trainer.prompts.trials import retry_stale_trials
 

@@ -135,6 +135,7 @@ def refine_settings(args: argparse.Namespace) -> RefineSettings:
         parallel=args.parallel,
         episodes=args.episodes,
         seed=args.seed,
+        seeds=args.seeds,
         storage=args.storage,
     )
     try:

@@ -4,11 +4,13 @@ pruner, the trial that trains one candidate rung by rung, and the processes that
 Each round's candidates are queued as trials (`enqueue_trial`, the candidate's rank as the trial's one parameter).
 Every trial trains `budget` steps, is scored, and goes on to twice the steps only while Optuna's successive-halving
 pruner (asynchronous successive halving, as in Hyperband/ASHA) keeps it: its fitness is in the better half of the
-trials scored at that rung. The last rung is `budget * 2**(rungs - 1)`. A trial's fitness is the env's own metric
-on held seeds no training used (`FITNESS_SEEDS`): the env's own mean return. Where the env ends on success the
-share of episodes that reach it is recorded beside it, but it does not rank: trained Acrobot policies all reach the
-bar, and only the return (fewer steps) tells them apart, while MountainCarContinuous's return pays 100 at the flag
-and so ranks reaching it first anyway.
+trials scored at that rung. The last rung is `budget * 2**(rungs - 1)`.
+
+A trial's fitness is the env's own mean return on held seeds no training used (`FITNESS_SEEDS`), averaged over the
+trial's `seeds` training seeds (one by default; on Acrobot one seed's spread hid every difference between the
+candidates). Where the env ends on success the share of episodes that reach it is recorded beside it, but it does
+not rank: trained Acrobot policies all reach the bar, and only the return (fewer steps) tells them apart, while
+MountainCarContinuous's return pays 100 at the flag and so ranks reaching it first anyway.
 
 The engine keeps the state: a journal file in the output folder by default (`optuna.storages.JournalStorage`), or
 an RDB URL (`sqlite:///...`, `postgresql://...`) that processes on several machines share, each running the same
@@ -27,6 +29,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 FITNESS_SEEDS = 50_000  # the fitness episodes' first seed: neither training's (0..) nor evaluate's (10_000..)
 HEARTBEAT_S = 60  # an RDB storage's trial heartbeat: a trial silent for GRACE_S is failed and tried again
 GRACE_S = 300
@@ -40,7 +44,8 @@ class RefineSettings:
     keep: int = 8  # candidates trained per round
     parallel: int = 1  # trial processes on this machine
     episodes: int = 10  # held seeds per fitness
-    seed: int = 0  # the training seed of every trial
+    seed: int = 0  # the first training seed of every trial
+    seeds: int = 1  # training seeds per trial (seed, seed + 1, ...): its fitness is their mean
     storage: str | None = None  # None: a journal file in the output folder
 
     @property
@@ -55,7 +60,8 @@ class RefineSettings:
 
     def check(self) -> None:
         """One line naming what is out of range, before any work."""
-        for name, least in (("rounds", 1), ("budget", 1), ("rungs", 1), ("keep", 1), ("parallel", 1), ("episodes", 1)):
+        checked = ("rounds", "budget", "rungs", "keep", "parallel", "episodes", "seeds")
+        for name, least in ((name, 1) for name in checked):
             if getattr(self, name) is not None and getattr(self, name) < least:
                 raise ValueError(f"--{name.replace('_', '-')} must be at least {least}, not {getattr(self, name)}")
 
@@ -156,30 +162,35 @@ def train_trial(trial: Any, round_dir: Path, settings: RefineSettings, embedder_
     rank = trial.suggest_int("rank", 1, 10_000)
     config = load_config(round_dir / "configs" / f"rank-{rank:02d}.yaml")
     trial.set_user_attr("pid", os.getpid())
-    run_dir: Path | None = None
+    runs: list[Path | None] = [None] * settings.seeds  # each seed's run folder, resumed rung by rung
     fitness = math.nan
     for rung in range(settings.rungs):
         steps = settings.first_budget * 2**rung
-        options = TrainOptions(
-            config=config if run_dir is None else None,
-            local=True,
-            timesteps=steps,
-            seed=settings.seed,
-            runs_dir=round_dir / "runs",
-            resume=run_dir,
-            checkpoint_every=10**12,  # no checkpoints: a rung resumes from the last one's model.zip
-            progress_bar=False,
-            embedder_url=embedder_url,
-        )
-        run_dir = train(options)
-        trial.set_user_attr("run", str(run_dir))
-        result = evaluate(run_dir, episodes=settings.episodes, embedder_url=embedder_url, seed_base=FITNESS_SEEDS)
-        fitness = fitness_of(result)
-        trial.set_user_attr(f"success_{steps}", success_share(result))
-        trial.set_user_attr(f"tau_{steps}", result["kendall_tau_mean"])
-        tau = result["kendall_tau_mean"]
+        results = []
+        for index in range(settings.seeds):
+            options = TrainOptions(
+                config=config if runs[index] is None else None,
+                local=True,
+                timesteps=steps,
+                seed=settings.seed + index,
+                runs_dir=round_dir / "runs",
+                resume=runs[index],
+                checkpoint_every=10**12,  # no checkpoints: a rung resumes from the last one's model.zip
+                progress_bar=False,
+                embedder_url=embedder_url,
+            )
+            runs[index] = train(options)
+            results.append(
+                evaluate(runs[index], episodes=settings.episodes, embedder_url=embedder_url, seed_base=FITNESS_SEEDS)
+            )
+        trial.set_user_attr("run", str(runs[0]))  # the first seed's policy: its states seed the next round
+        fitness = float(np.mean([fitness_of(result) for result in results]))
+        taus = [r["kendall_tau_mean"] for r in results if r["kendall_tau_mean"] is not None]
+        tau = float(np.mean(taus)) if taus else None
+        trial.set_user_attr(f"success_{steps}", float(np.mean([success_share(result) for result in results])))
+        trial.set_user_attr(f"tau_{steps}", tau)
         print(
-            f"{round_dir.name} · rank {rank} ({config.label}) · {steps} steps · "
+            f"{round_dir.name} · rank {rank} ({config.label}) · {steps} steps x {settings.seeds} seeds · "
             f"fitness {fitness:.3f} · tau on its policy's states {'n/a' if tau is None else f'{tau:.2f}'}",
             flush=True,
         )
