@@ -95,6 +95,16 @@ def test_a_trials_fitness_is_the_mean_over_its_seeds(tmp_path: Path, embedder_ur
     assert trial["fitness"] == pytest.approx(sum(returns) / 2)
 
 
+def test_resuming_with_other_trial_settings_is_one_line(
+    refined: Path, embedder_url: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The storage keeps the settings its trials were trained with; asking for another budget is refused."""
+    with pytest.raises(SystemExit) as stopped:
+        _propose(refined, embedder_url, "--refine", "2", "--budget", "2048")
+    error = capsys.readouterr().err
+    assert stopped.value.code == 1 and "holds trials trained with --budget 1024 (not 2048)" in error
+
+
 def test_a_trial_left_running_by_a_stopped_run_is_tried_again(tmp_path: Path) -> None:
     from linguafluid.trainer.prompts.trials import retry_stale_trials
 

@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import Any
 
 import yaml
-from linguafluid.trainer.config import load_config
+from linguafluid.trainer.config import ConfigError, load_config
 from linguafluid.trainer.prompts.propose import ProposalRun, proposals_summary, write_proposals
 from linguafluid.trainer.prompts.trials import (
     FITNESS_SEEDS,
@@ -88,6 +88,7 @@ def refine(
             settings = replace(settings, budget=default_budget(timesteps))
             print(f"budget: {settings.budget} steps a first rung, up to {settings.full_budget}", flush=True)
         study = round_study(storage, index, settings)
+        _same_settings(study, settings, storage_url)
         if "queued" not in study.user_attrs:
             trained = {r.spec_id for r in results}
             chosen = [c for c in summary["proposals"] if c["id"] not in trained][: settings.keep]
@@ -101,13 +102,27 @@ def refine(
         results += round_results(study, index, summary["proposals"])
     best = best_trials(results, settings.full_budget)
     if not best:
-        raise RuntimeError(f"no candidate was trained to the full budget ({settings.full_budget} steps): see {out}")
+        raise ConfigError(f"no candidate was trained to the full budget ({settings.full_budget} steps): see {out}")
     order = final_order(results, summary["proposals"], settings.rounds - 1)
     results = [replace(r, run=_relative(r.run, out)) for r in results]  # the folder moves with its runs
     best = best_trials(results, settings.full_budget)
     run = RefineRun(summary["env_id"], summary["goal"], settings, summary["termination"], results, best[0], order)
     write_refined(out, run)
     return run
+
+
+TRIAL_SETTINGS = ("budget", "rungs", "seed", "seeds", "episodes")  # what a round's trials were trained and scored with
+
+
+def _same_settings(study: Any, settings: RefineSettings, storage: str) -> None:
+    """The round's trials keep the settings they began with: a resumed run that asks for others is one line."""
+    asked = {name: getattr(settings, name) for name in TRIAL_SETTINGS}
+    kept = study.user_attrs.get("settings")
+    if kept is None:
+        study.set_user_attr("settings", asked)
+    elif kept != asked:
+        changed = ", ".join(f"--{k} {kept[k]} (not {asked[k]})" for k in TRIAL_SETTINGS if kept[k] != asked[k])
+        raise ConfigError(f"{storage} holds trials trained with {changed}: resume with those, or give a new --out")
 
 
 def _relative(run: str | None, out: Path) -> str | None:
