@@ -9,7 +9,7 @@ from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 
 from fastapi import FastAPI
-from linguafluid.embedder.clients import ClientIdentity
+from linguafluid.embedder.callers import ClientIdentity
 from linguafluid.embedder.errors import install_error_handlers
 from linguafluid.embedder.middleware import ApiKeyCheck, BodySizeLimit, CancelOnDisconnect, RequestMetrics
 from linguafluid.embedder.openapi import install_openapi

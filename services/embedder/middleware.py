@@ -7,7 +7,7 @@ import hmac
 import json
 import time
 
-from linguafluid.embedder.clients import bearer_token
+from linguafluid.embedder.callers import bearer_token
 from linguafluid.embedder.metrics import EmbedderMetrics
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 

@@ -11,7 +11,7 @@ import numpy as np
 from linguafluid.embedder.batching import MicroBatcher
 from linguafluid.embedder.budget import TextBudget
 from linguafluid.embedder.cache import EmbeddingLRU, PersistentEmbeddingStore, StoreHealth
-from linguafluid.embedder.clients import ANONYMOUS, SeenTexts
+from linguafluid.embedder.callers import ANONYMOUS, SeenTexts
 from linguafluid.embedder.encoder import SentenceEncoder
 from linguafluid.embedder.metrics import EmbedderMetrics
 

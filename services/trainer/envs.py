@@ -15,7 +15,7 @@ import numpy as np
 from linguafluid.settings import TrainerSettings
 from linguafluid.sim.batch import EnvBatch
 from linguafluid.trainer.config import TaskConfig
-from linguafluid.trainer.local import LocalVecEnv
+from linguafluid.trainer.in_process import LocalVecEnv
 from linguafluid.trainer.remote import RemoteVecEnv
 from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper, VecMonitor
 

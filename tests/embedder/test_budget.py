@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 from linguafluid.embedder.budget import BudgetExceededError, TextBudget, begin_request, retry_after_header
-from linguafluid.embedder.clients import ANONYMOUS
+from linguafluid.embedder.callers import ANONYMOUS
 
 
 class Clock:

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from linguafluid.sim.batch import EnvBatch
 from linguafluid.sim.tasks import task_for
-from linguafluid.trainer.local import LocalVecEnv
+from linguafluid.trainer.in_process import LocalVecEnv
 from linguafluid.trainer.remote import RemoteVecEnv, WorkerError
 from stable_baselines3.common.vec_env import DummyVecEnv
 

@@ -17,7 +17,7 @@ from linguafluid.proto import keys
 from linguafluid.proto import linguafluid_pb2 as pb
 from linguafluid.sim.batch import EnvBatch
 from linguafluid.sim.tasks import TASKS
-from linguafluid.trainer.local import LocalVecEnv
+from linguafluid.trainer.in_process import LocalVecEnv
 from linguafluid.trainer.remote import RemoteVecEnv, WorkerError
 from stable_baselines3.common.vec_env import DummyVecEnv
 

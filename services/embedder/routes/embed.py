@@ -7,7 +7,7 @@ import base64
 
 import numpy as np
 from fastapi import APIRouter, Request, Response
-from linguafluid.embedder.clients import client_of
+from linguafluid.embedder.callers import client_of
 from linguafluid.embedder.deps import ERROR_RESPONSES, get_runtime, get_state
 from linguafluid.embedder.errors import ApiError
 from linguafluid.embedder.scoring import check_texts, embed_texts

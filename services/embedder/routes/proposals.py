@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from fastapi import APIRouter, Depends, Request, Response
 from linguafluid.embedder.bodies import checked_physical_rewards, checked_states, checked_terminal
-from linguafluid.embedder.clients import client_of
+from linguafluid.embedder.callers import client_of
 from linguafluid.embedder.deps import ERROR_RESPONSES, documented_body, get_runtime, get_state, json_body
 from linguafluid.embedder.errors import ApiError
 from linguafluid.embedder.scoring import check_texts, score_sentences

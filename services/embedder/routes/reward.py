@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from fastapi import APIRouter, Request, Response
-from linguafluid.embedder.clients import client_of
+from linguafluid.embedder.callers import client_of
 from linguafluid.embedder.deps import ERROR_RESPONSES, get_runtime, get_state
 from linguafluid.embedder.scoring import check_texts, score_sentences
 from linguafluid.proto.rest import RewardRequest, RewardResponse

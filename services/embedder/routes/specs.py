@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 from fastapi import APIRouter, Depends, Path, Query, Request, Response
 from linguafluid.embedder.bodies import checked_physical_rewards, checked_states, checked_terminal
-from linguafluid.embedder.clients import client_of
+from linguafluid.embedder.callers import client_of
 from linguafluid.embedder.deps import ERROR_RESPONSES, documented_body, get_runtime, get_state, json_body
 from linguafluid.embedder.errors import ApiError
 from linguafluid.embedder.runtime import ModelRuntime
