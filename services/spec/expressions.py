@@ -191,7 +191,7 @@ _SCOPE: dict[str, Any] = {"__builtins__": {}, **_FUNCTIONS, "_pow": _float_power
 
 class OperatorToCall(ast.NodeTransformer):
     """Rewrites every `a <operator> b` as `function(a, b)`: how a quantity's powers stay in floating point (`_pow`),
-    and how its remainders are taken element by element over columns (`_mod`, linguafluid.spec.columns)."""
+    and how its remainders are taken element by element over columns (`_mod`, linguafluid.spec.batch_template)."""
 
     def __init__(self, operator: type[ast.operator], function: str) -> None:
         self.operator, self.function = operator, function

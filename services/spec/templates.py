@@ -33,7 +33,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from linguafluid.spec.columns import ColumnTemplate, columnar, read_only_by_constant_key
+from linguafluid.spec.batch_template import ColumnTemplate, columnar, read_only_by_constant_key
 from linguafluid.spec.expressions import (  # the compiler; its errors and limits are the template's too
     LIMITS,
     TemplateError,

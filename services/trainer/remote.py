@@ -38,7 +38,7 @@ from linguafluid.proto import linguafluid_pb2 as pb
 from linguafluid.proto.tensors import from_tensor, write_tensor
 from linguafluid.sim import step_reply
 from linguafluid.sim.messages import ERROR_ENCODING, action_space_of, box_from_proto, error_from_bytes, info_from_proto
-from linguafluid.trainer.opaque import OpaqueVecEnv
+from linguafluid.trainer.vecenv_base import OpaqueVecEnv
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvObs, VecEnvStepReturn
 
 LIVELINESS_EVENTS = 1024  # liveliness changes kept between two requests; the oldest go first beyond it
