@@ -5,6 +5,8 @@ by `rank`. The same candidates, ids, verdicts and figures, bit for bit, from the
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -67,3 +69,37 @@ def test_propose_writes_what_the_service_ranked(embedder_url: str) -> None:
 def test_too_many_states_for_one_proposal_request_is_one_line(embedder_url: str) -> None:
     with RewardClient(embedder_url, timeout_s=600) as client, pytest.raises(ConfigError, match="limit 1024"):
         propose("CartPole-v1", GOAL, ANGLE, client=client, rollout_steps=3000, states=1500)
+
+
+def test_states_that_overflowed_are_left_out_and_counted(embedder_url: str, tmp_path: Path) -> None:
+    """A PDE that random play drives to overflow leaves states with an infinite energy: they are not judged (the
+    service would refuse them), and the report says how many."""
+    from linguafluid.trainer.prompts.propose import report_markdown
+
+    module = tmp_path / "overflowing.py"
+    module.write_text(
+        "import gymnasium as gym, numpy as np\n"
+        "class Overflowing(gym.Env):\n"
+        "    observation_space = gym.spaces.Box(-np.inf, np.inf, (1,))\n"
+        "    action_space = gym.spaces.Box(-1.0, 1.0, (1,))\n"
+        "    def reset(self, seed=None, options=None):\n"
+        "        super().reset(seed=seed); self.t = 0\n"
+        "        return np.zeros(1, np.float32), {'energy': 0.0}\n"
+        "    def step(self, action):\n"
+        "        self.t += 1; energy = float('inf') if self.t % 5 == 0 else float(self.t)\n"
+        "        return np.array([self.t], np.float32), -min(energy, 1e9), False, self.t >= 20, {'energy': energy}\n"
+        "gym.register('test/Overflowing-v0', entry_point=Overflowing)\n"
+    )
+    import sys
+
+    sys.path.insert(0, str(tmp_path))
+    try:
+        with RewardClient(embedder_url, timeout_s=600) as client:
+            run = propose(
+                "test/Overflowing-v0", "The energy is zero", [Quantity("energy", 'info["energy"]', 0.0)],
+                client=client, imports=["overflowing"], rollout_steps=400, states=100,
+            )  # fmt: skip
+    finally:
+        sys.path.remove(str(tmp_path))
+    assert run.non_finite_states == 80  # every fifth step of 400
+    assert "80 rollout states held a NaN or an infinity" in report_markdown(run)

@@ -57,6 +57,7 @@ class ProposalRun:
     seconds: float
     sentences_embedded: int
     state_sources: dict[str, int] = field(default_factory=dict)  # rollout states by the policy that reached them
+    non_finite_states: int = 0  # rollout states left out of judging: a number in them is NaN or infinite
 
 
 def sampled_for_judging(samples: list[StateSample], count: int) -> list[StateSample]:
@@ -174,7 +175,8 @@ def propose(
         kind, source = detected, ("detected" if detected else "never seen")
     else:
         kind, source = (None if termination == "none" else termination), "declared"
-    judged = sampled_for_judging(samples, states)
+    finite = [sample for sample in samples if _finite(sample)]
+    judged = sampled_for_judging(finite, states)
     observations = _observations(judged)
     infos = [_numeric(s.info) for s in judged]
     actions = _actions(judged)
@@ -214,6 +216,7 @@ def propose(
         seconds=time.perf_counter() - started,
         sentences_embedded=answer.distinct_sentences,
         state_sources=dict(Counter(s.policy for s in samples)),
+        non_finite_states=len(samples) - len(finite),
     )
 
 
@@ -225,6 +228,14 @@ def _trained_on(run: Path, env_id: str) -> tuple[Path, TaskConfig]:
     if config.env.id != env_id:
         raise ConfigError(f"--policy {run}: a policy of {config.env.id}, not of {env_id}")
     return run, config
+
+
+def _finite(sample: StateSample) -> bool:
+    """Whether a state's observation, the numbers of its info and its reward are all finite: a PDE that random
+    play drives to overflow (controlgym's Fisher) leaves states no reward can be judged on."""
+    numbers = [np.asarray(sample.obs, dtype=np.float64), np.asarray(sample.physical, dtype=np.float64)]
+    numbers += [np.asarray(value, dtype=np.float64) for value in _numeric(sample.info).values()]
+    return all(np.isfinite(values).all() for values in numbers)
 
 
 def _flat_rows(values: list[Any]) -> np.ndarray:
@@ -297,6 +308,7 @@ def proposals_summary(run: ProposalRun) -> dict[str, Any]:
         "terminations_seen": run.terminations_seen,
         "rollout_steps": run.rollout_steps,
         "state_sources": run.state_sources,
+        "non_finite_states": run.non_finite_states,
         "judged_states": run.judged_states,
         "unexplained_by_quantities": run.unexplained_by_quantities,
         "seconds": run.seconds,
@@ -324,6 +336,11 @@ def report_markdown(run: ProposalRun) -> str:
         f"ending an episode early; termination {run.termination_source}: the env ends an episode {ending}.",
         f"{len(run.ranked)} candidates judged on {run.judged_states} states in {run.seconds:.0f} s "
         f"({run.sentences_embedded} distinct sentences), ranked against {run.proxy}.",
+        *(
+            [f"{run.non_finite_states} rollout states held a NaN or an infinity and were left out of judging."]
+            if run.non_finite_states
+            else []
+        ),
         f"The quantities leave {run.unexplained_by_quantities:.0%} of the proxy reward's variance unexplained "
         "(a least-squares fit on each quantity and its square): what the env charges for beyond them, no words "
         "built on them can reward.",
