@@ -190,7 +190,8 @@ def train_trial(trial: Any, round_dir: Path, settings: RefineSettings, embedder_
         trial.set_user_attr(f"success_{steps}", float(np.mean([success_share(result) for result in results])))
         trial.set_user_attr(f"tau_{steps}", tau)
         print(
-            f"{round_dir.name} · rank {rank} ({config.label}) · {steps} steps x {settings.seeds} seeds · "
+            f"{round_dir.name} · rank {rank} ({config.label}) · {steps} steps"
+            f"{f' x {settings.seeds} seeds' if settings.seeds > 1 else ''} · "
             f"fitness {fitness:.3f} · tau on its policy's states {'n/a' if tau is None else f'{tau:.2f}'}",
             flush=True,
         )
