@@ -115,12 +115,25 @@ def unexplained_by_groups(physical: np.ndarray, groups: Sequence[str]) -> float:
 
 def unexplained_by_fit(physical: np.ndarray, values: np.ndarray) -> float:
     """1 - R^2 of a least-squares fit of `physical` on each quantity and its square."""
+    # R^2 is the same for any scale of the proxy and of each quantity, so both are divided by their largest
+    # magnitude first: a PDE's energy near 1e200 (controlgym's Fisher under random play) squared would overflow
+    physical = _unit_scale(physical)
+    values = np.apply_along_axis(_unit_scale, 0, np.asarray(values, dtype=np.float64).reshape(len(physical), -1))
+    if not (np.isfinite(physical).all() and np.isfinite(values).all()):
+        raise ProposalError("the quantities or the proxy reward are not finite on every sample state")
     total = float(np.sum((physical - physical.mean()) ** 2))
     if total == 0.0:
         return 0.0
     design = np.column_stack([np.ones(len(physical)), values, values**2])
     coefficients, *_ = np.linalg.lstsq(design, physical, rcond=None)
     return float(np.clip(np.sum((physical - design @ coefficients) ** 2) / total, 0.0, 1.0))
+
+
+def _unit_scale(column: np.ndarray) -> np.ndarray:
+    """`column` divided by its largest magnitude (unchanged where that is 0 or not finite)."""
+    column = np.asarray(column, dtype=np.float64)
+    largest = float(np.max(np.abs(column))) if column.size else 0.0
+    return column / largest if 0.0 < largest < np.inf else column
 
 
 @dataclass(frozen=True)

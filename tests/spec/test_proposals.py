@@ -110,3 +110,17 @@ def test_what_words_and_quantities_leave_unexplained() -> None:
 def test_bad_quantities_are_named(quantities: list[Quantity], message: str) -> None:
     with pytest.raises(ProposalError, match=message):
         build_candidates("goal", quantities, OBS, None, PHYSICAL)
+
+
+def test_the_fit_is_the_same_at_any_scale_and_holds_a_pde_that_blew_up() -> None:
+    """1 - R^2 does not depend on the proxy's or the quantities' units; an energy near 1e200 (controlgym's Fisher
+    under random play) squared would overflow, and the fit must not fail on it (the service once answered 500)."""
+    import numpy as np
+    from linguafluid.spec.quantities import unexplained_by_fit
+
+    rng = np.random.default_rng(0)
+    values = rng.normal(size=(200, 2))
+    proxy = -(values[:, 0] ** 2) + 0.1 * rng.normal(size=200)
+    plain = unexplained_by_fit(proxy, values)
+    assert 0.0 < plain < 0.05  # the square of the first quantity explains nearly all of it
+    assert abs(unexplained_by_fit(proxy * 1e150, values * 1e180) - plain) < 1e-12
