@@ -120,3 +120,12 @@ def test_a_trial_left_running_by_a_stopped_run_is_tried_again(tmp_path: Path) ->
 
 def _settings() -> RefineSettings:
     return RefineSettings(rounds=1, budget=1024, rungs=2, keep=4)
+
+
+def test_a_refine_setting_out_of_range_is_one_line_before_any_work(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    with pytest.raises(SystemExit) as stopped:
+        _propose(tmp_path / "out", "http://127.0.0.1:9", "--refine", "1", "--keep", "0")
+    assert stopped.value.code == 1 and "--keep must be at least 1, not 0" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()

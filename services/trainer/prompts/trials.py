@@ -60,10 +60,10 @@ class RefineSettings:
 
     def check(self) -> None:
         """One line naming what is out of range, before any work."""
-        checked = ("rounds", "budget", "rungs", "keep", "parallel", "episodes", "seeds")
-        for name, least in ((name, 1) for name in checked):
-            if getattr(self, name) is not None and getattr(self, name) < least:
-                raise ValueError(f"--{name.replace('_', '-')} must be at least {least}, not {getattr(self, name)}")
+        for name in ("rounds", "budget", "rungs", "keep", "parallel", "episodes", "seeds"):
+            value = getattr(self, name)
+            if value is not None and value < 1:
+                raise ValueError(f"--{name} must be at least 1, not {value}")
 
 
 @dataclass(frozen=True)
@@ -134,7 +134,7 @@ def retry_stale_trials(study: Any) -> int:
     return len(stale)
 
 
-def queued_params(study: Any, number: int) -> dict[str, Any]:
+def system_attrs(study: Any, number: int) -> dict[str, Any]:
     """The system attributes of trial `number`: `fixed_params` where it came from the queue (the running `Trial`
     does not show them)."""
     return study.get_trials(deepcopy=False)[number].system_attrs
@@ -232,7 +232,7 @@ def _take_trials(study: Any, round_dir: Path, settings: RefineSettings, embedder
     ran = 0
     while study.get_trials(deepcopy=False, states=(TrialState.WAITING,)):
         trial = study.ask()
-        if "fixed_params" not in queued_params(study, trial.number):  # another process took the last waiting one
+        if "fixed_params" not in system_attrs(study, trial.number):  # another process took the last waiting one
             trial.set_user_attr("surplus", True)
             study.tell(trial, state=TrialState.FAIL)
             break
