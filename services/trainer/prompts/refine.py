@@ -1,11 +1,12 @@
 """`prompts propose --refine ROUNDS`: reward specs chosen by what short training shows, not by the proxy's ranking.
 
 Round 0 is the proposals `propose` makes today. Each round trains its `keep` best-ranked candidates not trained in
-an earlier round (one seed each, in-process envs) as trials on Optuna (`trials`: successive halving, fitness on held
-seeds), then the next round proposes again with the states of the best policies so far joining the rollouts
-(`--policy`): its ladders are placed, and its candidates judged, where trained policies go. The winner is the trial
-of highest fitness among those trained to the full budget, over every round, written as `config.yaml` as `propose`
-writes it; `report.md` holds each round's table and `plots/fitness-by-round.png` the fitness of each.
+an earlier round (on `seeds` training seeds each, one by default; in-process envs) as trials on Optuna (`trials`:
+successive halving, fitness on held seeds), then the next round proposes again with the states of the best
+policies so far joining the rollouts (`--policy`): its ladders are placed, and its candidates judged, where trained
+policies go. The winner is the trial of highest fitness among those trained to the full budget, over every round,
+written as `config.yaml` as `propose` writes it; `report.md` holds each round's table and
+`plots/fitness-by-round.png` the fitness of each.
 
 Files, in the output folder: round-N/ (that round's proposals, every candidate's config, the trials' run folders),
 trials.journal (the engine's storage, unless `--storage` names another), refine.json, report.md, config.yaml.
@@ -189,7 +190,7 @@ def refine_markdown(run: RefineRun) -> str:
         f'Goal: "{run.goal}". {s.rounds} rounds of at most {s.keep} candidates, each trained {s.first_budget} steps, '
         f"then twice as many while in the better half (successive halving), up to {s.full_budget}; fitness: the "
         f"mean return over {s.episodes} held seeds from {FITNESS_SEEDS:,} (seeds neither training nor `evaluate` "
-        "uses).",
+        f"uses){f', averaged over {s.seeds} training seeds' if s.seeds > 1 else ''}.",
         "",
     ]
     for index, results in enumerate(run.rounds):
