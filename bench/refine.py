@@ -48,8 +48,10 @@ def trials_rate(round_dir: Path, storage: Path, budget: int, parallel: int, url:
     if parallel > 1:
         run_round_trials(str(storage), 0, round_dir, settings, url)
     else:
-        with multiprocessing.get_context("spawn").Pool(1) as pool:
-            pool.apply(work_on_round, (str(storage), 0, round_dir, settings, url, 1))
+        pool = multiprocessing.get_context("spawn").Pool(1)
+        pool.apply(work_on_round, (str(storage), 0, round_dir, settings, url, 1))
+        pool.close()
+        pool.join()
     return 4 * budget / (time.perf_counter() - started)
 
 
