@@ -64,6 +64,13 @@ def test_propose_writes_what_the_service_ranked(embedder_url: str) -> None:
     assert [c.rank for c in run.ranked] == list(range(1, len(run.ranked) + 1))
     assert run.ranked[0].spec.model  # the model the candidates were judged with is named in the winner
     assert calls == 0  # no reward was scored on this side: the service judged them
+    from linguafluid.trainer.prompts.propose import report_markdown
+
+    # here the template's own sentence of the best words wins: the report says so, and names the best candidate
+    # that kept the user's goal
+    yours = next(c for c in run.ranked if c.spec.goal == GOAL)
+    assert run.ranked[0].spec.goal != GOAL and yours.rank > 1
+    assert f"the best candidate with your goal, {yours.name}, ranks {yours.rank}" in report_markdown(run)
 
 
 def test_too_many_states_for_one_proposal_request_is_one_line(embedder_url: str) -> None:

@@ -366,7 +366,25 @@ def report_markdown(run: ProposalRun) -> str:
     lines += ["", f'Winner: {best.name}. Goal "{best.spec.goal}"; format "{best.spec.template.format}".']
     if best.reasons:
         lines += ["", "Its failed checks:", *(f"- {reason}" for reason in best.reasons)]
+    lines += _goal_note(run)
     return "\n".join(lines) + "\n"
+
+
+def _goal_note(run: ProposalRun) -> list[str]:
+    """Why the winner's goal sentence is not the user's, where it is not: the best candidate with the user's goal
+    and what the winner beat it on."""
+    best = run.ranked[0]
+    if best.spec.goal == run.goal:
+        return ["", "The winner keeps your goal sentence."]
+    yours = next((c for c in run.ranked if c.spec.goal == run.goal), None)
+    if yours is None:
+        return ["", f'No candidate kept your goal sentence; the winner\'s is "{best.spec.goal}".']
+    return [
+        "",
+        f'The winner\'s goal is its own words ("{best.spec.goal}"), not yours: the best candidate with your goal, '
+        f"{yours.name}, ranks {yours.rank} (verdict {yours.verdict}, tau-a {_figure(yours.kendall_tau_a)} against "
+        f"the winner's {_figure(best.kendall_tau_a)}). `--every` writes it as configs/rank-{yours.rank:02d}.yaml.",
+    ]
 
 
 def _sources_text(sources: dict[str, int]) -> str:
