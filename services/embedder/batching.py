@@ -4,7 +4,7 @@ A batch starts when the first text arrives and closes when it holds `max_batch` 
 while a forward pass runs, new texts pile up and form the next batch, so load itself grows the batches. Identical
 texts waiting or in flight share one computation.
 
-Waiting texts queue per client (its API key, else its address: `clients.py`) and, within a client, per request. A
+Waiting texts queue per client (its API key, else its address: `callers.py`) and, within a client, per request. A
 batch takes one text from each waiting client in turn, and within a client from each of its requests in turn: a
 request of 1,024 texts holds up a concurrent request of two by at most the batch in flight, and two clients with
 many large requests each hold up a third by no more (per request alone, they would take all but one text of every

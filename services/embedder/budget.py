@@ -1,11 +1,11 @@
 """`TextBudget`: how many new texts one client may send the encoder a second.
 
-A client (its API key, else its address: `clients.py`) has a balance of texts that refills at `per_second` up to
+A client (its API key, else its address: `callers.py`) has a balance of texts that refills at `per_second` up to
 `burst`. A request is admitted while the balance is not negative and is charged the texts it sends the encoder
 (those no cache holds), at each pass it makes (`/v1/proposals` makes one per candidate): one admitted request of any
 size goes through whole, and a client that sends more than its rate on average waits: 429 with a Retry-After of the
 seconds its debt takes to clear. `/reward`, `/embed`, `/v1/embeddings`, a spec's rewards, `/check` and
-`/v1/proposals` all draw on the same balance. Work no request asked for (the warm-up: `clients.ANONYMOUS`) is not
+`/v1/proposals` all draw on the same balance. Work no request asked for (the warm-up: `callers.ANONYMOUS`) is not
 charged.
 """
 
@@ -47,7 +47,7 @@ class TextBudget:
 
     def charge(self, client: str, texts: int) -> None:
         """Charges `client` for `texts` new texts, or raises BudgetExceededError where its balance is negative."""
-        if not client or texts <= 0:  # (clients.ANONYMOUS, "": work no request asked for)
+        if not client or texts <= 0:  # (callers.ANONYMOUS, "": work no request asked for)
             return
         now = self._clock()
         balance, then = self._balances.pop(client, (self.burst, now))
