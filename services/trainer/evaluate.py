@@ -125,10 +125,15 @@ def evaluate(
     embedder_url: str | None = None,
     seed_base: int = 10_000,
     env_overrides: dict[str, Any] | None = None,
+    baselines: bool = True,
+    plots: bool = True,
 ) -> dict[str, Any]:
     """Seeded rollouts of the run's policy. env_overrides (e.g. {"xi0": 6.0}: the cylinder from a warm-up it never
     trained from) change the env's make arguments; such an evaluation is saved as eval-<key>-<value>.json/.md with
-    its plots in plots/<key>-<value>/, next to the plain one."""
+    its plots in plots/<key>-<value>/, next to the plain one. Without `baselines` the zero- and random-action
+    returns are not measured (None in eval.json), and without `plots` none are drawn: a score that only ranks
+    policies (`prompts propose --refine`'s fitness, taken at every rung) needs neither, and they are the same
+    episodes every time."""
     config = load_config(run_dir / "config.yaml")
     meta = RunRecord.read(run_dir)
     model = load_policy(run_dir / "model.zip")
@@ -142,7 +147,7 @@ def evaluate(
     count = episodes or config.eval_episodes
     returns, semantic_returns, taus, rhos, terminated = [], [], [], [], []
     first: RolloutTrace | None = None
-    draw = config.sim_task.frame  # only the first rollout's last state is drawn
+    draw = config.sim_task.frame if plots else None  # only the first rollout's last state is drawn
     try:
         for episode in tqdm(range(count), desc=f"evaluating {run_dir.name}", unit="episode", disable=None):
             trace = rollout(model, env, seed_base + episode, draw if first is None else None)
@@ -159,7 +164,7 @@ def evaluate(
             rhos.append(rho)
             if first is None:
                 first = replace(trace, semantic=semantic, descriptions=descriptions)
-        baselines = baseline_returns(env, seed_base, min(count, BASELINE_EPISODES))
+        measured = baseline_returns(env, seed_base, min(count, BASELINE_EPISODES)) if baselines else None
     finally:
         env.close()
         if scorer is not None:
@@ -175,7 +180,7 @@ def evaluate(
         physical_return_mean=float(np.mean(returns)),
         physical_return_std=float(np.std(returns)),
         semantic_return_mean=float(np.mean(semantic_returns)) if scorer is not None else None,
-        baselines=baselines,
+        baselines=measured,
         kendall_tau_mean=mean_defined(taus),
         spearman_rho_mean=mean_defined(rhos),
         kendall_tau_first_rollout=taus[0],
@@ -190,7 +195,7 @@ def evaluate(
     record.write(run_dir / f"{stem}.json")
     result = record.model_dump()
     (run_dir / f"{stem}.md").write_text(markdown_row(result) + "\n")
-    if first is not None:
+    if first is not None and plots:
         from linguafluid.trainer.plots import plot_rollout, plot_scatter
 
         plots = run_dir / "plots" / name if name else run_dir / "plots"

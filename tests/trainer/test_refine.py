@@ -93,6 +93,9 @@ def test_a_trials_fitness_is_the_mean_over_its_seeds(tmp_path: Path, embedder_ur
     returns = [json.loads((run / "eval.json").read_text())["physical_return_mean"] for run in runs]
     (trial,) = json.loads((out / "refine.json").read_text())["trials"]
     assert trial["fitness"] == pytest.approx(sum(returns) / 2)
+    # a fitness ranks policies: no zero- or random-action episodes, no plots, at every rung
+    assert all(json.loads((run / "eval.json").read_text())["baselines"] is None for run in runs)
+    assert not any((run / "plots" / "rollout.png").exists() for run in runs)
 
 
 def test_resuming_with_other_trial_settings_is_one_line(

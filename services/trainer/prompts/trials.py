@@ -181,7 +181,14 @@ def train_trial(trial: Any, round_dir: Path, settings: RefineSettings, embedder_
             )
             runs[index] = train(options)
             results.append(
-                evaluate(runs[index], episodes=settings.episodes, embedder_url=embedder_url, seed_base=FITNESS_SEEDS)
+                evaluate(
+                    runs[index],
+                    episodes=settings.episodes,
+                    embedder_url=embedder_url,
+                    seed_base=FITNESS_SEEDS,
+                    baselines=False,  # the same zero- and random-action episodes at every rung: not a fitness
+                    plots=False,
+                )
             )
         trial.set_user_attr("run", str(runs[0]))  # the first seed's policy: its states seed the next round
         fitness = float(np.mean([fitness_of(result) for result in results]))
