@@ -150,8 +150,8 @@ def propose(
     model: str | None = None,
     policies: list[Path] | None = None,
 ) -> ProposalRun:
-    """Sample `env_id`'s states, build the candidates for `goal` and `quantities` (obs[i] where none), score them
-    through `client` (each registered, then scored by `linguafluid.spec.scorer`), judge and rank them.
+    """Sample `env_id`'s states and have the service (`client.propose`, `POST /v1/proposals`) build, judge and rank
+    the candidates for `goal` and `quantities` (obs[i] where none) on them; nothing is registered.
     `termination`: "auto" (read off the rollouts), "failure", "success" or "none". `policies`: run folders of
     policies trained on this env, whose states join the random and held-random ones, an equal share each: words
     are then placed and judged on the states a trained policy reaches too."""

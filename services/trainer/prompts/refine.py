@@ -101,12 +101,11 @@ def refine(
             print(f"round {index}: {retried} trials left running by a stopped run, tried again", flush=True)
         run_round_trials(storage_url, index, round_dir, settings, embedder_url)
         results += round_results(study, index, summary["proposals"])
+    results = [replace(r, run=_relative(r.run, out)) for r in results]  # the folder moves with its runs
     best = best_trials(results, settings.full_budget)
     if not best:
         raise ConfigError(f"no candidate was trained to the full budget ({settings.full_budget} steps): see {out}")
     order = final_order(results, summary["proposals"], settings.rounds - 1)
-    results = [replace(r, run=_relative(r.run, out)) for r in results]  # the folder moves with its runs
-    best = best_trials(results, settings.full_budget)
     run = RefineRun(summary["env_id"], summary["goal"], settings, summary["termination"], results, best[0], order)
     write_refined(out, run)
     return run
