@@ -283,14 +283,11 @@ def run_round_trials(
 
 def round_results(study: Any, round_index: int, candidates: list[dict[str, Any]]) -> list[TrialResult]:
     """The round's trained candidates, from the storage (surplus and retried trials left out)."""
+    trials = [t for t in study.get_trials(deepcopy=False) if not t.user_attrs.get("surplus") and "rank" in t.params]
+    latest = {t.params["rank"]: t.number for t in trials}  # trials come in number order: each rank's last one
     results = []
-    for trial in study.get_trials(deepcopy=False):
-        if trial.user_attrs.get("surplus") or "rank" not in trial.params:
-            continue
-        if trial.state.name == "FAIL" and any(
-            other.params.get("rank") == trial.params["rank"] and other.number > trial.number
-            for other in study.get_trials(deepcopy=False)
-        ):
+    for trial in trials:
+        if trial.state.name == "FAIL" and trial.number < latest[trial.params["rank"]]:
             continue  # tried again
         rank = int(trial.params["rank"])
         candidate = candidates[rank - 1]
