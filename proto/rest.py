@@ -9,7 +9,8 @@ from __future__ import annotations
 
 from typing import Literal
 
-from linguafluid.spec import RewardSpec, TransformSpec
+from linguafluid.spec import TransformSpec
+from linguafluid.spec.weighted import SpecBody
 from pydantic import BaseModel, ConfigDict, Field, StrictFloat, StrictInt, StrictStr
 
 
@@ -41,10 +42,10 @@ Info = dict[StrictStr, Number | list[Number]]  # numbers only: what a template m
 
 
 class SpecRecord(BaseModel):
-    """A registered spec and its id (a content hash of the canonical spec)."""
+    """A registered spec, plain or weighted, and its id (a content hash of the canonical spec)."""
 
     id: str
-    spec: RewardSpec
+    spec: SpecBody
 
 
 class SpecListResponse(BaseModel):
@@ -218,7 +219,7 @@ class ProposalRecord(BaseModel):
     rank: int = Field(description="1 = best: ok verdicts first, then fewer failed checks, then Kendall tau-a")
     name: str
     id: str = Field(description="the spec's id: POST /v1/specs with `spec` registers it under this id")
-    spec: RewardSpec
+    spec: SpecBody
     verdict: str
     reasons: list[str]
     kendall_tau: float | None
@@ -227,6 +228,9 @@ class ProposalRecord(BaseModel):
     spread: float
     distinct_sentences: int
     unexplained_by_words: float = Field(description="share of the proxy's variance within states that share a sentence")
+    unexplained_by_parts: float | None = Field(
+        default=None, description="a weighted candidate's: 1 - R^2 of the proxy's fit on its parts' rewards"
+    )
 
 
 class ProposalResponse(BaseModel):

@@ -5,7 +5,7 @@ SB3), plus `gymnasium` for the wrappers.
   with retries, back-off and chunking.
 - `SemanticReward`, `SemanticRewardVector`: gymnasium wrappers that train on a spec's reward (need gymnasium).
 - `ScoredStates`: what `score` returns; `EmbedderUnavailableError`, `RewardRequestError`: what can go wrong.
-- `RewardSpec`: the spec itself (from `linguafluid.spec`).
+- `RewardSpec`, `WeightedSpec`: the spec itself, or a weighted sum of specs (from `linguafluid.spec`).
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from typing import Any
 
 from linguafluid.client.replicas import EmbedderUnavailableError, RewardRequestError
 from linguafluid.client.reward_client import RewardClient, ScoredStates
-from linguafluid.spec import RewardSpec
+from linguafluid.spec import RewardSpec, WeightedSpec
 
 __all__ = [
     "EmbedderUnavailableError",
@@ -24,6 +24,7 @@ __all__ = [
     "ScoredStates",
     "SemanticReward",
     "SemanticRewardVector",
+    "WeightedSpec",
 ]
 
 

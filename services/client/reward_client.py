@@ -36,8 +36,9 @@ from linguafluid.proto.rest import (
     SpecRewardsResponse,
 )
 from linguafluid.settings import read_secret
-from linguafluid.spec import RewardSpec, TransformSpec
+from linguafluid.spec import TransformSpec
 from linguafluid.spec.scorer import SpecLike, as_spec, numeric_info
+from linguafluid.spec.weighted import AnySpec
 
 log = logging.getLogger("linguafluid.client")
 
@@ -84,7 +85,7 @@ class RewardClient:
         )
         self.model = model
         self.max_texts = max_texts
-        self._held: dict[str, RewardSpec] = {}  # specs registered by this client, by id, as the service stored them
+        self._held: dict[str, AnySpec] = {}  # specs registered by this client, by id, as the service stored them
         self.served_model: str | None = None  # the model the embedder answered with
         self.precision: str | None = None  # and the precision it ran at
         self.calls = 0
@@ -174,12 +175,12 @@ class RewardClient:
         self._held[record.id] = record.spec
         return record
 
-    def spec(self, spec_id: str) -> RewardSpec:
+    def spec(self, spec_id: str) -> AnySpec:
         return SpecRecord.model_validate_json(self._get(f"/v1/specs/{spec_id}")).spec
 
-    def specs(self) -> dict[str, RewardSpec]:
+    def specs(self) -> dict[str, AnySpec]:
         """The specs this client registered, by id (the pages of GET /v1/specs, followed to the last)."""
-        found: dict[str, RewardSpec] = {}
+        found: dict[str, AnySpec] = {}
         page = SpecListResponse.model_validate_json(self._get("/v1/specs"))
         while True:
             found.update({record.id: record.spec for record in page.specs})

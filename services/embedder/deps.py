@@ -4,6 +4,7 @@ the model a request names (the API key is checked before them, by `middleware.Ap
 
 from __future__ import annotations
 
+import json
 import logging
 from collections.abc import Awaitable, Callable
 from typing import Any, TypeVar
@@ -14,6 +15,8 @@ from linguafluid.embedder.errors import ApiError
 from linguafluid.embedder.runtime import ModelRuntime
 from linguafluid.embedder.state import EmbedderState
 from linguafluid.proto.rest import ErrorResponse
+from linguafluid.spec import RewardSpec
+from linguafluid.spec.weighted import SPEC_BODY, AnySpec, WeightedSpec
 from pydantic import BaseModel, ValidationError
 
 log = logging.getLogger("linguafluid.embedder")
@@ -39,6 +42,26 @@ def json_body(model: type[Body]) -> Callable[[Request], Awaitable[Body]]:
             raise RequestValidationError(error.errors(include_url=False)) from None
 
     return parse
+
+
+async def spec_body(request: Request) -> AnySpec:
+    """`POST /v1/specs`' body: a weighted spec where it has `parts`, else a plain one, each validated as itself so
+    that an error names the field as the body gave it."""
+    raw = await request.body()
+    try:
+        decoded = json.loads(raw)
+    except ValueError:
+        decoded = None  # pydantic says where the JSON breaks, below
+    model: type[BaseModel] = WeightedSpec if isinstance(decoded, dict) and "parts" in decoded else RewardSpec
+    try:
+        return model.model_validate_json(raw)  # type: ignore[return-value]
+    except ValidationError as error:
+        raise RequestValidationError(error.errors(include_url=False)) from None
+
+
+def documented_spec_body() -> dict[str, Any]:
+    """`openapi_extra` for `POST /v1/specs`: a plain spec or a weighted one."""
+    return {"requestBody": {"content": {"application/json": {"schema": SPEC_BODY.json_schema()}}, "required": True}}
 
 
 def documented_body(model: type[BaseModel]) -> dict[str, Any]:

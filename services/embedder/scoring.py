@@ -16,6 +16,7 @@ from linguafluid.embedder.runtime import ModelRuntime
 from linguafluid.embedder.settings import EmbedderSettings
 from linguafluid.embedder.specs import RegisteredSpec
 from linguafluid.spec import RewardTransform, TemplateError, TransformError
+from linguafluid.spec.weighted import PART_SEPARATOR, weighted_sum
 
 log = logging.getLogger("linguafluid.embedder")
 
@@ -87,7 +88,13 @@ async def score_states(
     client: str,
 ) -> tuple[np.ndarray, list[str]]:
     """The spec's reward and sentence of each (checked) state, for `client`; 422 naming the row for a state its
-    template cannot describe or whose sentence breaks the text limits."""
+    template cannot describe or whose sentence breaks the text limits. A weighted spec's reward is its parts'
+    weighted sum (`weighted_sum`), its sentence the parts' joined (`PART_SEPARATOR`)."""
+    if entry.parts:
+        scored = [await score_states(runtime, settings, part, states, client) for part in entry.parts]
+        rewards = weighted_sum(entry.weights, [part_rewards for part_rewards, _ in scored])
+        return rewards, [PART_SEPARATOR.join(texts) for texts in zip(*(texts for _, texts in scored), strict=True)]
+    assert entry.transform is not None
     try:
         sentences = entry.template.describe_many(states.observations, states.infos, states.actions)
     except TemplateError as error:

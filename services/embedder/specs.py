@@ -20,7 +20,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from linguafluid.private_files import private_directory, write_private
-from linguafluid.spec import RewardSpec, RewardTransform, StateTemplate
+from linguafluid.spec import RewardTransform, StateTemplate
+from linguafluid.spec.weighted import SPEC_BODY, AnySpec, PartsTemplate, WeightedSpec
 
 log = logging.getLogger("linguafluid.embedder")
 
@@ -37,13 +38,22 @@ class QuotaExceededError(RegistryFullError):
 
 @dataclass(frozen=True)
 class RegisteredSpec:
+    """A spec, built: a plain one's template and transform, or a weighted one's parts (each a plain spec, built)
+    and their weights, in the canonical order its rewards are summed in."""
+
     id: str
-    spec: RewardSpec
-    template: StateTemplate
-    transform: RewardTransform
+    spec: AnySpec
+    template: StateTemplate | PartsTemplate
+    transform: RewardTransform | None = None
+    parts: tuple[RegisteredSpec, ...] = ()
+    weights: tuple[float, ...] = ()
 
     @classmethod
-    def of(cls, spec: RewardSpec) -> RegisteredSpec:
+    def of(cls, spec: AnySpec) -> RegisteredSpec:
+        if isinstance(spec, WeightedSpec):
+            parts = tuple(cls.of(part.spec) for part in spec.parts)
+            weights = tuple(part.weight for part in spec.parts)
+            return cls(spec.id, spec, spec.build(), parts=parts, weights=weights)
         return cls(spec.id, spec, spec.template.build(), spec.transform.build())
 
 
@@ -67,7 +77,7 @@ class SpecRegistry:
     def _read(self, path: Path) -> RegisteredSpec | None:
         """The spec stored at `path` (and its owner), kept; None for a file that is unreadable or not its id's."""
         try:
-            entry = RegisteredSpec.of(RewardSpec.model_validate_json(path.read_bytes()))
+            entry = RegisteredSpec.of(SPEC_BODY.validate_json(path.read_bytes()))
         except (OSError, ValueError) as error:
             log.warning("skipping unreadable spec %s: %s", path, error)
             return None
@@ -109,7 +119,7 @@ class SpecRegistry:
                     self._read_owner(path)
         return sum(owner == client for owner in self._owners.values())
 
-    def add(self, spec: RewardSpec, client: str = "") -> tuple[RegisteredSpec, bool]:
+    def add(self, spec: AnySpec, client: str = "") -> tuple[RegisteredSpec, bool]:
         """(the registered spec, whether it is new), a new one counted against `client`. Raises RegistryFullError
         (QuotaExceededError for the client's own limit), or OSError if it cannot be stored."""
         entry = RegisteredSpec.of(spec)

@@ -41,8 +41,10 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from linguafluid.spec.candidate import Candidate
 from linguafluid.spec.correlation import kendall_tau_a
-from linguafluid.spec.judging import SampleJudgement, judge_samples, suggested_shift
+from linguafluid.spec.judging import judge_samples, suggested_shift
+from linguafluid.spec.part_weights import PartGroup, weighted_candidate
 from linguafluid.spec.quantities import (
     FIELD_CHARS,
     ProposalError,
@@ -55,6 +57,7 @@ from linguafluid.spec.quantities import (
 )
 from linguafluid.spec.reward_spec import RewardSpec, TemplateSpec
 from linguafluid.spec.transforms import TransformSpec
+from linguafluid.spec.weighted import shifted
 
 __all__ = ["GRANULARITIES", "PLACEMENTS", "Candidate", "ProposalSet", "build_candidates", "rank"]
 
@@ -62,41 +65,6 @@ GRANULARITIES = (3, 5, 7)
 MAX_QUANTITIES = 4  # words for more than four quantities make long sentences and thousands of combinations
 PROJECTION_ALPHA = 0.5
 PLACEMENTS = ("quantiles", "range")  # how a ladder's edges are placed over the samples
-
-
-@dataclass
-class Candidate:
-    """One proposed spec, and what it was built from and judged with."""
-
-    name: str
-    spec: RewardSpec
-    descriptions: list[str]  # each sample's sentence
-    unexplained_by_words: float  # share of the proxy's variance within states that share a sentence
-    judgement: SampleJudgement | None = None
-    tau_a: float = math.nan  # the ranking's key (correlation.kendall_tau_a)
-    rank: int = 0
-
-    @property
-    def sentences(self) -> list[str]:
-        """The distinct sentences to embed, in first-seen order."""
-        return list(dict.fromkeys(self.descriptions))
-
-    def summary(self) -> dict[str, Any]:
-        judged = self.judgement
-        return {
-            "rank": self.rank,
-            "name": self.name,
-            "id": self.spec.id,
-            "spec": self.spec.model_dump(exclude_none=True),
-            "verdict": judged.verdict if judged else None,
-            "reasons": judged.reasons if judged else [],
-            "kendall_tau": _finite(judged.kendall_tau) if judged else None,
-            "kendall_tau_a": _finite(self.tau_a),
-            "spearman_rho": _finite(judged.spearman_rho) if judged else None,
-            "spread": judged.spread if judged else None,
-            "distinct_sentences": len(self.sentences),
-            "unexplained_by_words": self.unexplained_by_words,
-        }
 
 
 @dataclass
@@ -110,6 +78,7 @@ class ProposalSet:
     termination: str | None
     physical: np.ndarray = field(repr=False)
     terminal: np.ndarray | None = field(repr=False, default=None)
+    groups: list[PartGroup] = field(default_factory=list)  # the one-quantity parts that `rank` weights together
 
 
 def _sentence(quantities: Sequence[Quantity], words: Sequence[str]) -> str:
@@ -165,10 +134,12 @@ def build_candidates(
     if constant:
         raise ProposalError(f"quantities {constant} take one value over every sample: no words can rank by them")
     candidates: list[Candidate] = []
+    placed: list[tuple[str, list[Any]]] = []  # each ladder placement that every quantity has
     for words, placement in itertools.product(GRANULARITIES, PLACEMENTS):
         ladders = [ladder(q, values[:, i], physical, words, placement) for i, q in enumerate(quantities)]
         if any(ladder is None for ladder in ladders):
             continue
+        placed.append((f"{words} words by {placement}", ladders))
         fields = [f"{q.field}_words" for q in quantities]
         template = TemplateSpec.model_validate(
             {
@@ -208,6 +179,12 @@ def build_candidates(
         candidates.append(
             _candidate(f"numbers, goal, {transform_name}", spec, (observations, infos, actions), physical)
         )
+    groups: list[PartGroup] = []
+    if len(quantities) > 1:
+        for (stem, ladders), (goal_name, goal_text) in itertools.product(placed, (("goal", goal), ("own goal", None))):
+            states = (observations, infos, actions)
+            name = f"{stem}, {goal_name}"
+            groups.append(_part_candidates(name, goal_text, quantities, ladders, candidates, states, physical, model))
     return ProposalSet(
         goal=goal,
         quantities=list(quantities),
@@ -216,7 +193,43 @@ def build_candidates(
         termination=termination,
         physical=physical,
         terminal=None if terminal is None else np.asarray(terminal, dtype=bool),
+        groups=groups,
     )
+
+
+def _part_candidates(
+    name: str,
+    goal: str | None,
+    quantities: Sequence[Quantity],
+    ladders: Sequence[Any],
+    candidates: list[Candidate],
+    states: tuple[np.ndarray, Sequence[Mapping], np.ndarray | None],
+    physical: np.ndarray,
+    model: str | None,
+) -> PartGroup:
+    """Each quantity's ladder alone, against `goal` (None: its own best words), contrasted with its worst words:
+    appended to `candidates` (each is a candidate too: the quantity read alone) and grouped, for `rank` to weight
+    together."""
+    members = []
+    for quantity, placed in zip(quantities, ladders, strict=True):
+        field = f"{quantity.field}_words"
+        template = TemplateSpec.model_validate(
+            {
+                "format": _format([quantity], [field]),
+                "quantities": {f"{field}_value": placed.expression},
+                "labels": {field: {"of": f"{field}_value", "edges": placed.edges, "names": placed.names}},
+            }
+        )
+        worst = _sentence([quantity], [placed.worst])
+        spec = RewardSpec(
+            goal=goal or _sentence([quantity], [placed.best]),
+            template=template,
+            transform=TransformSpec(kind="contrast", baseline=worst),
+            model=model,
+        )
+        candidates.append(_candidate(f"{name}, {quantity.name} alone, contrast", spec, states, physical))
+        members.append(len(candidates) - 1)
+    return PartGroup(name, tuple(members), tuple(q.name for q in quantities))
 
 
 def _worst_number(values: np.ndarray, quantity: Quantity, physical: np.ndarray) -> str:
@@ -241,13 +254,22 @@ def _candidate(
 
 def rank(proposals: ProposalSet, rewards: Sequence[np.ndarray]) -> list[Candidate]:
     """Judge each candidate on its rewards (one per sample, in `descriptions`' order, unshifted), shift it where
-    the env's termination asks, and return them best first with `rank` set (1 = best)."""
+    the env's termination asks, and return them best first with `rank` set (1 = best). Each group of one-quantity
+    parts also becomes a weighted candidate, its weights fitted to the proxy (`part_weights`), judged alike."""
+    rewards = list(rewards)
+    if len(rewards) != len(proposals.candidates):
+        raise ValueError(f"{len(rewards)} rewards for {len(proposals.candidates)} candidates")
+    for group in proposals.groups:
+        made = weighted_candidate(group, proposals.candidates, rewards, proposals.physical)
+        if made is not None:
+            proposals.candidates.append(made[0])
+            rewards.append(made[1])
+    proposals.groups = []  # weighted once: a second call ranks the same candidates
     for candidate, semantic in zip(proposals.candidates, rewards, strict=True):
         semantic = np.asarray(semantic, dtype=np.float64)
         shift = _rounded_out(suggested_shift(semantic, proposals.termination, proposals.terminal))
         if shift:
-            transform = candidate.spec.transform.model_copy(update={"shift": shift})
-            candidate.spec = candidate.spec.model_copy(update={"transform": transform})
+            candidate.spec = shifted(candidate.spec, shift)
             semantic = semantic + shift
         candidate.judgement = judge_samples(
             semantic, proposals.physical, termination=proposals.termination, terminal=proposals.terminal
@@ -270,7 +292,3 @@ def _order(candidate: Candidate) -> tuple[bool, int, float]:
     assert judged is not None
     tau = candidate.tau_a if not math.isnan(candidate.tau_a) else -math.inf
     return judged.verdict != "ok", len(judged.reasons), -tau
-
-
-def _finite(value: float) -> float | None:
-    return None if math.isnan(value) else value

@@ -23,6 +23,12 @@ from pydantic import BaseModel, ConfigDict, Field, StrictStr, field_validator, m
 MAX_SENTENCE_CHARS = 2000  # a goal or anchor sentence (the embedder's own text limit applies too)
 
 
+def spec_id_of(canonical: Mapping[str, Any]) -> str:
+    """`rs-` and 24 hex digits of the SHA-256 of a spec's canonical JSON (sorted keys, no spaces)."""
+    text = json.dumps(canonical, sort_keys=True, separators=(",", ":"), ensure_ascii=False)
+    return "rs-" + hashlib.sha256(text.encode()).hexdigest()[:24]
+
+
 class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
@@ -81,9 +87,7 @@ class RewardSpec(_Strict):
 
     @property
     def id(self) -> str:
-        """`rs-` and 24 hex digits of the SHA-256 of the canonical JSON (sorted keys, no spaces)."""
-        text = json.dumps(self.canonical(), sort_keys=True, separators=(",", ":"), ensure_ascii=False)
-        return "rs-" + hashlib.sha256(text.encode()).hexdigest()[:24]
+        return spec_id_of(self.canonical())
 
     @classmethod
     def from_config(cls, config: Mapping[str, Any]) -> RewardSpec:

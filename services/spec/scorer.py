@@ -23,22 +23,22 @@ from typing import Any, Protocol
 import numpy as np
 from linguafluid.spec.reward_spec import RewardSpec
 from linguafluid.spec.templates import StateTemplate
+from linguafluid.spec.weighted import AnySpec, PartsTemplate, WeightedSpec, describer, load_spec
 
 log = logging.getLogger("linguafluid.spec")
 
-SpecLike = RewardSpec | Mapping[str, Any] | str | Path
+SpecLike = RewardSpec | WeightedSpec | Mapping[str, Any] | str | Path
 MAX_INFO_ITEMS = 4096  # a numeric info value longer than this is not sent (a field, not a scalar a template reads)
 NOT_STATE = frozenset({"terminal_observation", "final_obs", "final_info", "episode", "TimeLimit.truncated"})
 CACHE_ENTRIES = 500_000  # sentences kept; beyond, the oldest go (a few hundred bytes each)
 
 
-def as_spec(spec: SpecLike) -> RewardSpec:
-    """A RewardSpec from a spec, a mapping (a spec or a config's reward part) or the path of a YAML/JSON file."""
-    if isinstance(spec, RewardSpec):
+def as_spec(spec: SpecLike) -> AnySpec:
+    """A spec (plain or weighted) from a spec, a mapping (a spec or a config's reward part) or the path of a
+    YAML/JSON file."""
+    if isinstance(spec, RewardSpec | WeightedSpec):
         return spec
-    if isinstance(spec, Mapping):
-        return RewardSpec.from_config(spec)
-    return RewardSpec.from_file(spec)
+    return load_spec(spec)
 
 
 def is_spec_id(spec: object) -> bool:
@@ -83,7 +83,7 @@ class RecordLike(Protocol):
     def id(self) -> str: ...
 
     @property
-    def spec(self) -> RewardSpec: ...
+    def spec(self) -> AnySpec: ...
 
 
 class SpecService(Protocol):
@@ -91,7 +91,7 @@ class SpecService(Protocol):
 
     def registered(self, spec: SpecLike) -> RecordLike: ...
 
-    def spec(self, spec_id: str) -> RewardSpec: ...
+    def spec(self, spec_id: str) -> AnySpec: ...
 
     def score(
         self,
@@ -107,7 +107,9 @@ class SpecService(Protocol):
 class SpecScorer:
     """Scores batches of states with one registered spec, through the exact sentence cache where it applies.
 
-    `spec`: a `RewardSpec`, a mapping or a file (registered on construction), or the id of a registered spec.
+    `spec`: a `RewardSpec` or `WeightedSpec`, a mapping or a file (registered on construction), or the id of a
+    registered spec. A weighted spec is scored by the service as the weighted sum of its parts; its sentence, the
+    parts' joined, fixes that sum, so the cache holds for it as for a plain spec.
     """
 
     def __init__(self, spec: SpecLike, service: SpecService, *, cache: bool = True) -> None:
@@ -118,7 +120,7 @@ class SpecScorer:
         else:
             record = service.registered(as_spec(spec))  # the spec as stored: the model that scores it filled in
             self.spec, self.spec_id = record.spec, record.id
-        self.template: StateTemplate = self.spec.template.build()
+        self.template: StateTemplate | PartsTemplate = describer(self.spec)
         self.cache: dict[str, float] | None = {} if cache else None
         self.requests = 0  # requests sent to the service
         self.states = 0  # states scored

@@ -46,7 +46,7 @@ def _config_from_spec(args: argparse.Namespace) -> object:
     """`--env-id ID --spec SPEC`: a config made of the env and a spec (a YAML or JSON file of a spec or a config,
     whose `label` it keeps, or a registered spec's id, asked of the embedder); `--env-id ID` alone: the env with no
     semantic reward, for `--reward physical`."""
-    from linguafluid.spec import RewardSpec
+    from linguafluid.spec.weighted import load_spec
     from linguafluid.trainer.config import config_for_env
     from linguafluid.trainer.reward import client_from_config
 
@@ -58,7 +58,7 @@ def _config_from_spec(args: argparse.Namespace) -> object:
             spec = client.spec(args.spec)
     else:
         try:
-            spec = RewardSpec.from_file(args.spec)
+            spec = load_spec(args.spec)
             label = _label_of(Path(args.spec))
         except (OSError, ValueError) as error:
             raise ConfigError(f"--spec {args.spec}: {error}") from None

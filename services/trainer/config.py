@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import yaml
-from linguafluid.spec import RewardSpec, TemplateError, TemplateSpec, TransformSpec
+from linguafluid.spec import RewardSpec, SpecPart, TemplateError, TemplateSpec, TransformSpec, WeightedSpec
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 if TYPE_CHECKING:
@@ -111,6 +111,15 @@ class EmbedderClientConfig(_Strict):
     retry_for_s: float = Field(default=60.0, ge=0)
 
 
+class RewardPart(_Strict):
+    """One part of a weighted reward (`reward_parts:`): its weight, and a spec's reward part of its own."""
+
+    weight: float = Field(allow_inf_nan=False)
+    goal: str | None = Field(default=None, min_length=1, description="default: the config's goal")
+    template: TemplateSpec
+    reward_transform: TransformSpec = Field(default_factory=TransformSpec)
+
+
 class TaskConfig(_Strict):
     model_config = ConfigDict(extra="forbid", ignored_types=(cached_property,))
 
@@ -124,6 +133,9 @@ class TaskConfig(_Strict):
     embedder: EmbedderClientConfig = Field(default_factory=EmbedderClientConfig)
     eval_episodes: int = Field(default=100, ge=1)
     reward_transform: TransformSpec = Field(default_factory=TransformSpec)
+    # instead of template and reward_transform: a weighted sum of rewards, each with its own template and transform
+    # (`linguafluid.spec.weighted`); `goal` is each part's where the part names none
+    reward_parts: list[RewardPart] | None = Field(default=None, min_length=2)
     # what the results table calls this reward; default: the shipped config it matches (compare.reward_label)
     label: str | None = Field(default=None, min_length=1, max_length=80)
 
@@ -136,13 +148,29 @@ class TaskConfig(_Strict):
 
     @model_validator(mode="after")
     def _goal_and_template_go_together(self) -> TaskConfig:
-        if (self.goal is None) != (self.template is None):
+        if self.reward_parts is not None:
+            if self.template is not None:
+                raise ValueError("reward_parts replaces template and reward_transform: give one or the other")
+            if self.goal is None and any(part.goal is None for part in self.reward_parts):
+                raise ValueError("reward_parts: a part without a goal takes the config's goal, and there is none")
+            try:
+                self.reward_spec()
+            except ValidationError as error:  # the weighted spec's own checks: a spec twice, a weight of 0
+                raise ValueError(f"reward_parts: {_message(error.errors()[0])}") from None
+        elif (self.goal is None) != (self.template is None):
             raise ValueError("goal and template go together: both (a semantic reward), or neither (physical only)")
         return self
 
     @property
     def has_reward_spec(self) -> bool:
-        return self.goal is not None
+        return self.goal is not None or self.reward_parts is not None
+
+    @property
+    def templates(self) -> list[TemplateSpec]:
+        """Every template that writes this config's sentences: the one, or each part's."""
+        if self.reward_parts is not None:
+            return [part.template for part in self.reward_parts]
+        return [self.template] if self.template is not None else []
 
     @cached_property
     def sim_task(self) -> SimTask:
@@ -156,25 +184,42 @@ class TaskConfig(_Strict):
         """Describe the task's rest state once, so a quantity that is not a scalar (`obs`) or overflows fails on
         load, not mid-training. Info keys the state box does not model read as 1.0 here."""
         box = self.sim_task.state_box
-        template = self.template.build() if box is not None and self.template is not None else None
-        # a box's point has no action: a template that reads one is checked on its first step instead
-        if template is not None and not template.reads_action:
-            obs, info, _ = box.point(box.rest)
-            try:
-                template.describe(obs, _AnyInfo(info))
-            except TemplateError as error:
-                raise ValueError(f"template: {error}") from None
+        if box is None:
+            return self
+        for spec in self.templates:
+            template = spec.build()
+            # a box's point has no action: a template that reads one is checked on its first step instead
+            if not template.reads_action:
+                obs, info, _ = box.point(box.rest)
+                try:
+                    template.describe(obs, _AnyInfo(info))
+                except TemplateError as error:
+                    raise ValueError(f"template: {error}") from None
         return self
 
-    def reward_spec(self) -> RewardSpec:
-        """The config's reward part as the spec the embedder serves and `linguafluid.client` takes."""
+    def reward_spec(self) -> RewardSpec | WeightedSpec:
+        """The config's reward part as the spec the embedder serves and `linguafluid.client` takes: a weighted one
+        where the config has `reward_parts`."""
+        model = self.embedder.model
+        if self.reward_parts is not None:
+            parts = [
+                SpecPart(
+                    weight=part.weight,
+                    spec=RewardSpec(
+                        goal=part.goal or self.goal,
+                        template=part.template,
+                        transform=part.reward_transform,
+                        model=model,
+                    ),
+                )
+                for part in self.reward_parts
+            ]
+            return WeightedSpec(parts=parts)
         if self.goal is None or self.template is None:
             raise ConfigError(
                 f"the {self.task} config has no semantic reward (goal and template): train it with --reward physical"
             )
-        return RewardSpec(
-            goal=self.goal, template=self.template, transform=self.reward_transform, model=self.embedder.model
-        )
+        return RewardSpec(goal=self.goal, template=self.template, transform=self.reward_transform, model=model)
 
 
 class _AnyInfo(dict):
@@ -207,7 +252,7 @@ def load_config(path: str | Path) -> TaskConfig:
 
 def config_of_spec(
     env_id: str,
-    spec: RewardSpec | None,
+    spec: RewardSpec | WeightedSpec | None,
     *,
     imports: list[str] | None = None,
     env_kwargs: dict[str, Any] | None = None,
@@ -224,19 +269,29 @@ def config_of_spec(
     if env_kwargs:
         env["kwargs"] = dict(env_kwargs)
     raw: dict[str, Any] = {"label": label} if label else {}
-    if spec is not None:
+    if isinstance(spec, WeightedSpec):
+        raw["reward_parts"] = [
+            {
+                "weight": part.weight,
+                "goal": part.spec.goal,
+                "template": part.spec.template.model_dump(),
+                "reward_transform": part.spec.transform.model_dump(exclude_none=True),
+            }
+            for part in spec.parts
+        ]
+    elif spec is not None:
         raw.update(
             goal=spec.goal,
             template=spec.template.model_dump(),
             reward_transform=spec.transform.model_dump(exclude_none=True),
         )
-        if spec.model:
-            raw["embedder"] = {"model": spec.model}
+    if spec is not None and spec.model:
+        raw["embedder"] = {"model": spec.model}
     return {**raw, "env": env, "ppo": ppo, "timesteps": timesteps}
 
 
 def config_for_env(
-    env_id: str, spec: RewardSpec | None, imports: list[str] | None = None, label: str | None = None
+    env_id: str, spec: RewardSpec | WeightedSpec | None, imports: list[str] | None = None, label: str | None = None
 ) -> TaskConfig:
     """`train --env-id ID [--spec SPEC]`: the config of `config_of_spec`, validated (without a spec, of the env
     alone: for `--reward physical`)."""

@@ -11,10 +11,12 @@ import gymnasium as gym
 import numpy as np
 import pytest
 from linguafluid.client import RewardClient
+from linguafluid.spec import RewardSpec
 from linguafluid.spec.judging import termination_of
 from linguafluid.spec.proposals import build_candidates, rank
 from linguafluid.spec.quantities import Quantity
 from linguafluid.spec.scorer import SpecScorer
+from linguafluid.spec.weighted import goals_of
 from linguafluid.trainer.config import ConfigError
 from linguafluid.trainer.prompts.propose import propose
 from linguafluid.trainer.prompts.sampling import rollout_states
@@ -51,10 +53,14 @@ def test_the_service_judges_the_candidates_as_the_client_side_path_did(embedder_
             for c in old_set.candidates
         ]
     old = [c.summary() for c in rank(old_set, rewards)]
-    assert len(new.proposals) == len(old) == 39
+    # 39 candidates of both quantities, 24 of one quantity alone (2 quantities x 6 ladders x 2 goals), and those
+    # weighted in pairs where the fit keeps both
+    weighted = sum("weighted parts" in p.name for p in new.proposals)
+    assert len(new.proposals) == len(old) == 39 + 24 + weighted and weighted >= 6
     assert [p.model_dump() | {"spec": p.spec.model_dump(exclude_none=True)} for p in new.proposals] == old
     assert new.unexplained_by_quantities == old_set.unexplained_by_quantities
-    assert new.distinct_sentences == len({s for c in old_set.candidates for s in c.sentences})
+    embedded = [c for c in old_set.candidates if isinstance(c.spec, RewardSpec)]  # a weighted one adds its parts
+    assert new.distinct_sentences == len({s for c in embedded for s in c.sentences})
 
 
 def test_propose_writes_what_the_service_ranked(embedder_url: str) -> None:
@@ -68,8 +74,8 @@ def test_propose_writes_what_the_service_ranked(embedder_url: str) -> None:
 
     # here the template's own sentence of the best words wins: the report says so, and names the best candidate
     # that kept the user's goal
-    yours = next(c for c in run.ranked if c.spec.goal == GOAL)
-    assert run.ranked[0].spec.goal != GOAL and yours.rank > 1
+    yours = next(c for c in run.ranked if goals_of(c.spec) == [GOAL])
+    assert goals_of(run.ranked[0].spec) != [GOAL] and yours.rank > 1
     assert f"the best candidate with your goal, {yours.name}, ranks {yours.rank}" in report_markdown(run)
 
 

@@ -1,6 +1,7 @@
 """Reward specs as a service: register a spec once, then send raw observations and get the rewards that train.
 
-POST /v1/specs                 register {goal, template, transform, model}: 201 {id, spec}, or 200 if known
+POST /v1/specs                 register {goal, template, transform, model}, or {parts: [{weight, spec}]} (a
+                               weighted sum of specs): 201 {id, spec}, or 200 if known
 GET  /v1/specs                 the specs this client registered
 GET  /v1/specs/{id}            one spec
 POST /v1/specs/{id}/rewards    {observations, infos?, actions?} -> {rewards, sentences, model, precision}
@@ -17,7 +18,15 @@ import numpy as np
 from fastapi import APIRouter, Depends, Path, Query, Request, Response
 from linguafluid.embedder.bodies import checked_physical_rewards, checked_states, checked_terminal
 from linguafluid.embedder.callers import client_of
-from linguafluid.embedder.deps import ERROR_RESPONSES, documented_body, get_runtime, get_state, json_body
+from linguafluid.embedder.deps import (
+    ERROR_RESPONSES,
+    documented_body,
+    documented_spec_body,
+    get_runtime,
+    get_state,
+    json_body,
+    spec_body,
+)
 from linguafluid.embedder.errors import ApiError
 from linguafluid.embedder.runtime import ModelRuntime
 from linguafluid.embedder.scoring import check_texts, score_states
@@ -32,8 +41,8 @@ from linguafluid.proto.rest import (
     SpecRewardsRequest,
     SpecRewardsResponse,
 )
-from linguafluid.spec import RewardSpec
 from linguafluid.spec.judging import judge_samples, suggested_shift
+from linguafluid.spec.weighted import AnySpec, WeightedSpec, served_by
 
 router = APIRouter(prefix="/v1/specs", tags=["reward specs"])
 
@@ -57,8 +66,10 @@ def _registered(state: EmbedderState, spec_id: str) -> RegisteredSpec:
     status_code=201,
     response_model=SpecRecord,
     responses={**REGISTER_RESPONSES, 200: {"model": SpecRecord, "description": "already registered"}},
+    openapi_extra=documented_spec_body(),
 )
-async def register_spec(body: RewardSpec, request: Request) -> Response:
+async def register_spec(request: Request, body: AnySpec = Depends(spec_body)) -> Response:  # noqa: B008
+    """A spec, `{goal, template, transform, model}`, or a weighted sum of them, `{parts: [{weight, spec}, ...]}`."""
     state = get_state(request)
     if not state.ready:
         get_runtime(state, None)  # 503 while loading, with the reason
@@ -67,10 +78,13 @@ async def register_spec(body: RewardSpec, request: Request) -> Response:
             422, "invalid_request", f"model: {body.model!r} is not served; served: {', '.join(state.runtimes)}"
         )
     runtime = get_runtime(state, body.model)
-    transform = body.transform.build()
-    check_texts(state.settings, [body.goal], "goal")
-    check_texts(state.settings, list(transform.anchors), "transform")
-    spec = body.model_copy(update={"model": runtime.name})  # the id pins the model that scores it
+    plain = [part.spec for part in body.parts] if isinstance(body, WeightedSpec) else [body]
+    for index, part in enumerate(plain):
+        where = f"parts[{index}].spec." if isinstance(body, WeightedSpec) else ""
+        transform = part.transform.build()
+        check_texts(state.settings, [part.goal], f"{where}goal")
+        check_texts(state.settings, list(transform.anchors), f"{where}transform")
+    spec = served_by(body, runtime.name)  # the id pins the model that scores it
     try:
         entry, new = state.specs.add(spec, client_of(request))
     except QuotaExceededError as error:

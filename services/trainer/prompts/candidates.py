@@ -33,6 +33,15 @@ class CandidateSpec(BaseModel):
 
     @classmethod
     def of_config(cls, config: TaskConfig, name: str = "config", model: str | None = None) -> CandidateSpec:
+        if config.reward_parts is not None or config.goal is None or config.template is None:
+            raise ConfigError(
+                f"the lab judges a config's goal and template; this {config.task} config has "
+                + (
+                    "reward_parts: judge its weighted spec with POST /v1/specs/{id}/check"
+                    if config.reward_parts
+                    else "no semantic reward"
+                )
+            )
         return cls(
             name=name,
             model=model or config.embedder.model,

@@ -7,6 +7,7 @@ import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from linguafluid.spec.weighted import goals_of
 from linguafluid.trainer.config import ConfigError, EmbedderClientConfig
 
 if TYPE_CHECKING:
@@ -116,7 +117,7 @@ def propose_command(args: argparse.Namespace) -> None:
         client.close()
     print((out / "report.md").read_text())
     config = load_config(out / "config.yaml")
-    print(f'the winner\'s goal: "{config.goal}"')
+    print("the winner's goal: " + " and ".join(f'"{goal}"' for goal in goals_of(config.reward_spec())))
     if args.refine:
         print(f"the winner as a config: {out / 'config.yaml'} (from {out / str(refined.winner.run)})")
         print(f"fitness by round: {out / 'plots' / 'fitness-by-round.png'}; every trial: {out / 'refine.json'}")

@@ -31,6 +31,7 @@ from linguafluid.spec.judging import termination_of
 from linguafluid.spec.quantities import ProposalError, Quantity, observation_quantities, quantity_values
 from linguafluid.spec.reward_spec import MAX_SENTENCE_CHARS
 from linguafluid.spec.templates import StateTemplate, TemplateError
+from linguafluid.spec.weighted import goals_of, shift_of, spec_text
 from linguafluid.trainer.config import ConfigError, TaskConfig, config_of_spec, load_config
 from linguafluid.trainer.prompts.sampling import StateSample, collect_states, rollout_states
 from linguafluid.trainer.records import write_json
@@ -353,7 +354,7 @@ def report_markdown(run: ProposalRun) -> str:
         tau_a, tau, rho = (_figure(s[key]) for key in ("kendall_tau_a", "kendall_tau", "spearman_rho"))
         lines.append(
             f"| {s['rank']} | {s['name']} | {s['verdict']} | {tau_a} | {tau} | {rho} | "
-            f"{candidate.spec.transform.shift:+g} | "
+            f"{shift_of(candidate.spec):+g} | "
             f"{s['distinct_sentences']} | {s['unexplained_by_words']:.0%} |"
         )
     if np.ptp(run.physical) == 0:
@@ -363,7 +364,7 @@ def report_markdown(run: ProposalRun) -> str:
             "quantities with targets, or give `--proxy EXPR`.",
         ]
     best = run.ranked[0]
-    lines += ["", f'Winner: {best.name}. Goal "{best.spec.goal}"; format "{best.spec.template.format}".']
+    lines += ["", f"Winner: {best.name}: {spec_text(best.spec)}."]
     if best.reasons:
         lines += ["", "Its failed checks:", *(f"- {reason}" for reason in best.reasons)]
     lines += _goal_note(run)
@@ -374,14 +375,15 @@ def _goal_note(run: ProposalRun) -> list[str]:
     """Why the winner's goal sentence is not the user's, where it is not: the best candidate with the user's goal
     and what the winner beat it on."""
     best = run.ranked[0]
-    if best.spec.goal == run.goal:
+    if goals_of(best.spec) == [run.goal]:
         return ["", "The winner keeps your goal sentence."]
-    yours = next((c for c in run.ranked if c.spec.goal == run.goal), None)
+    theirs = " and ".join(f'"{goal}"' for goal in goals_of(best.spec))
+    yours = next((c for c in run.ranked if goals_of(c.spec) == [run.goal]), None)
     if yours is None:
-        return ["", f'No candidate kept your goal sentence; the winner\'s is "{best.spec.goal}".']
+        return ["", f"No candidate kept your goal sentence; the winner's is {theirs}."]
     return [
         "",
-        f'The winner\'s goal is its own words ("{best.spec.goal}"), not yours: the best candidate with your goal, '
+        f"The winner's goal is its own words ({theirs}), not yours: the best candidate with your goal, "
         f"{yours.name}, ranks {yours.rank} (verdict {yours.verdict}, tau-a {_figure(yours.kendall_tau_a)} against "
         f"the winner's {_figure(best.kendall_tau_a)}). `--every` writes it as configs/rank-{yours.rank:02d}.yaml.",
     ]

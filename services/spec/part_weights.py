@@ -1,0 +1,99 @@
+"""Weighted proposals: one ladder per quantity, each its own part, and weights between them fitted to the proxy.
+
+Words alone cannot say that a flow's energy matters more than the actuators' effort: a sentence naming both gives
+each the same say. Here every quantity's ladder is a spec of its own (a part: "The energy is near its target",
+against its own goal and worst words), and the weights are a least-squares fit of the proxy (the env's own
+reward) on the parts' rewards over the samples, with an intercept and nonnegative weights (a part that
+the fit would charge for is left out), scaled to sum to 1 so the sum stays on the cosines' scale. What the fit
+leaves, 1 - R^2, is the candidate's `unexplained_by_parts`: the share of the proxy no weighting of these words
+can follow.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from linguafluid.spec.candidate import Candidate
+from linguafluid.spec.quantities import unexplained_by_groups
+from linguafluid.spec.reward_spec import RewardSpec
+from linguafluid.spec.weighted import PART_SEPARATOR, SpecPart, WeightedSpec, weighted_sum
+
+WEIGHT_DIGITS = 4  # significant digits of a fitted weight: a spec a person can read and write again
+
+
+@dataclass(frozen=True)
+class PartGroup:
+    """Candidates that are one ladder placement's parts, one quantity each (their indices among the candidates)."""
+
+    name: str  # e.g. "5 words by quantiles"
+    members: tuple[int, ...]
+    quantities: tuple[str, ...]  # each member's quantity, in the same order
+
+
+def fitted_weights(physical: np.ndarray, columns: np.ndarray) -> tuple[np.ndarray, float] | None:
+    """(weights summing to 1, 1 - R^2) of the best least-squares fit of `physical` on an intercept and the columns
+    with nonnegative weights, over every subset of columns (there are at most four); None where no fit gives two
+    columns a positive weight (a single part is a plain candidate already)."""
+    physical = np.asarray(physical, dtype=np.float64)
+    scale = float(np.max(np.abs(physical))) or 1.0
+    physical = physical / scale  # R^2 and the weights' ratios do not change; a PDE's returns would overflow squared
+    total = float(np.sum((physical - physical.mean()) ** 2))
+    if total == 0.0:
+        return None
+    best: tuple[np.ndarray, float] | None = None
+    count = columns.shape[1]
+    for size in range(2, count + 1):
+        for subset in itertools.combinations(range(count), size):
+            design = np.column_stack([np.ones(len(physical)), columns[:, subset]])
+            coefficients, *_ = np.linalg.lstsq(design, physical, rcond=None)
+            weights = coefficients[1:]
+            if not np.all(weights > 0):
+                continue
+            unexplained = float(np.clip(np.sum((physical - design @ coefficients) ** 2) / total, 0.0, 1.0))
+            if best is None or unexplained < best[1]:
+                full = np.zeros(count)
+                full[list(subset)] = weights / weights.sum()
+                best = (full, unexplained)
+    return best
+
+
+def weighted_candidate(
+    group: PartGroup, candidates: Sequence[Candidate], rewards: Sequence[np.ndarray], physical: np.ndarray
+) -> tuple[Candidate, np.ndarray] | None:
+    """The group's parts, weighted by the fit, as one candidate, and its rewards on the samples (the parts' own,
+    unshifted, summed as the service sums them); None where the fit keeps fewer than two parts."""
+    columns = np.column_stack([np.asarray(rewards[i], dtype=np.float64) for i in group.members])
+    fitted = fitted_weights(physical, columns)
+    if fitted is None:
+        return None
+    weights, unexplained = fitted
+    kept = [
+        (float(f"{w:.{WEIGHT_DIGITS}g}"), i, q)
+        for w, i, q in zip(weights, group.members, group.quantities, strict=True)
+        if w > 0
+    ]
+    specs = {candidates[i].spec.id: i for _, i, _ in kept}
+    parts = [SpecPart(weight=w, spec=_plain(candidates[i].spec)) for w, i, _ in kept]
+    spec = WeightedSpec(parts=parts)  # canonical order: the parts sorted by their ids
+    order = [specs[part.spec.id] for part in spec.parts]
+    semantic = weighted_sum([part.weight for part in spec.parts], [rewards[i] for i in order])
+    descriptions = [
+        PART_SEPARATOR.join(texts) for texts in zip(*(candidates[i].descriptions for i in order), strict=True)
+    ]
+    named = ", ".join(f"{q} {w:g}" for w, _, q in kept)
+    candidate = Candidate(
+        f"{group.name}, weighted parts ({named}), contrast",
+        spec,
+        descriptions,
+        unexplained_by_words=unexplained_by_groups(physical, descriptions),
+        unexplained_by_parts=unexplained,
+    )
+    return candidate, semantic
+
+
+def _plain(spec: object) -> RewardSpec:
+    assert isinstance(spec, RewardSpec)
+    return spec
