@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The reward service from curl alone: register the default pendulum reward spec, score five raw observations
 # (cos theta, sin theta, theta_dot) of Gymnasium's Pendulum-v1, and two with the torque that reached them (a spec
-# that reads the action), then have specs proposed for CartPole-v1.
+# that reads the action), score a weighted sum of two specs, then have specs proposed for CartPole-v1.
 #   bash examples/curl/walkthrough.sh [URL]        (default http://127.0.0.1:8100; LF_EMBEDDER_API_KEY if set)
 set -euo pipefail
 URL="${1:-http://127.0.0.1:8100}"
@@ -29,8 +29,17 @@ curl -sS --fail-with-body "${AUTH[@]}" -H 'content-type: application/json' "$URL
   "observations": [[1.0, 0.0, 0.0], [1.0, 0.0, 0.0]], "actions": [[0.0], [1.5]]}'
 echo
 
+# 2c. A weighted spec: the reward above (weight 0.8) plus the speed in plain numbers (0.2), each part with its own
+#     goal and transform. Its rewards are the parts' own, weighted and summed; its sentences, the parts' joined by |.
+weighted=$(curl -sS --fail-with-body "${AUTH[@]}" -H 'content-type: application/json' \
+  -d @"$HERE/pendulum-weighted-spec.json" "$URL/v1/specs")
+weighted_id=$(printf '%s' "$weighted" | sed -E 's/.*"id":"(rs-[0-9a-f]+)".*/\1/')
+curl -sS --fail-with-body "${AUTH[@]}" -H 'content-type: application/json' "$URL/v1/specs/$weighted_id/rewards" -d '{
+  "observations": [[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]]}'
+echo
+
 # 3. Propose specs for a task of your own (CartPole-v1 here): a goal, a quantity with its target, sample states
-#    with your own reward for each. The answer ranks 39 judged candidates; the first one's spec registers as in 1.
+#    with your own reward for each. The answer ranks the judged candidates; the first one's spec registers as in 1.
 proposals=$(curl -sS --fail-with-body "${AUTH[@]}" -H 'content-type: application/json' \
   -d @"$HERE/cartpole-proposal.json" "$URL/v1/proposals")
 echo "${proposals:0:600} ..."   # the answer's start: the top-ranked proposal

@@ -15,10 +15,13 @@ and optionally the value it should reach) and sample states with the env's own (
    a level, the end the proxy reward prefers).
 3. **Transforms.** Raw cosine; contrast with, and goal-baseline projection against, the sentence of the worst
    words (the baseline: what to leave).
-4. **Termination.** Where the env ends episodes on failure or on success, each candidate gets the smallest shift
+4. **Parts.** With two quantities or more, each quantity's ladder alone is a candidate too (against each goal,
+   contrasted with its worst words), and `rank` sums each placement's parts with weights fitted to the proxy
+   (`part_weights`): a weighted spec, judged like the rest.
+5. **Termination.** Where the env ends episodes on failure or on success, each candidate gets the smallest shift
    that passes the `quits` / `stalls` check (`judging.suggested_shift`), so no proposal pays for ending early or
    for waiting.
-5. **Judging and ranking.** Every candidate goes through `judging.judge_samples`; `ok` verdicts first, then fewer
+6. **Judging and ranking.** Every candidate goes through `judging.judge_samples`; `ok` verdicts first, then fewer
    failed checks, then Kendall's tau-a against the proxy reward (ties count against: a coarse ladder that orders
    its few levels rightly but cannot tell most states apart ranks below a finer one).
 
@@ -27,8 +30,8 @@ states that share a sentence, which no reward built on those words can tell apar
 whole, how much the quantities themselves leave (a least-squares fit of the proxy on each quantity and its square):
 an env's reward that charges for what the quantities do not show (effort, an action cost) shows up there.
 
-Pure numpy: the caller scores each candidate's distinct sentences (`Candidate.sentences`) through whatever embeds
-them (the embedder's `/reward` over HTTP, or the service itself for `POST /v1/proposals`) and hands the rewards to
+Pure numpy: the caller scores each candidate's distinct sentences (`Candidate.sentences`; the weighted ones are made
+by `rank` from their parts' rewards) through whatever embeds them (the embedder's `/reward` over HTTP, or the service itself for `POST /v1/proposals`) and hands the rewards to
 `rank`.
 """
 

@@ -289,7 +289,9 @@ def test_the_curl_walkthrough_runs(embedder_url: str) -> None:
     script = ROOT / "examples" / "curl" / "walkthrough.sh"
     done = subprocess.run(["bash", str(script), embedder_url], capture_output=True, text=True, timeout=60)
     assert done.returncode == 0, done.stderr
-    assert '"id":"rs-' in done.stdout and done.stdout.count('"sentences"') == 2
+    assert '"id":"rs-' in done.stdout and done.stdout.count('"sentences"') == 3
+    # the weighted spec's sentence: its parts', in their canonical order (by their ids)
+    assert "The pendulum turns at 0.0 radians a second | The pendulum is upright and still" in done.stdout
     assert "The pendulum is upright and still" in done.stdout  # the first of the five observations
     assert "the motor rests" in done.stdout and "the motor strains" in done.stdout  # read from the actions
 

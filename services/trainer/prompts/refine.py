@@ -157,7 +157,8 @@ def write_refined(out: Path, run: RefineRun) -> None:
     """The winner's config as out/config.yaml, refine.json, report.md and the plot of fitness by round."""
     winner = run.winner
     config = yaml.safe_load((out / f"round-{winner.round}" / "configs" / f"rank-{winner.rank:02d}.yaml").read_text())
-    config["label"] = REFINED_LABEL  # the results table's row: the refined winner, not round N's proposal #K
+    # the results table's row: the refined winner, not round N's proposal #K; a weighted one in a row of its own
+    config["label"] = f"{REFINED_LABEL}, weighted parts" if "reward_parts" in config else REFINED_LABEL
     header = (
         f"# Refined by `linguafluid prompts propose --refine {run.settings.rounds}` for {run.env_id}: round "
         f"{winner.round}'s rank {winner.rank} ({winner.name}),\n# fitness {winner.fitness:.4g} after "
