@@ -30,9 +30,9 @@ states that share a sentence, which no reward built on those words can tell apar
 whole, how much the quantities themselves leave (a least-squares fit of the proxy on each quantity and its square):
 an env's reward that charges for what the quantities do not show (effort, an action cost) shows up there.
 
-Pure numpy: the caller scores each candidate's distinct sentences (`Candidate.sentences`; the weighted ones are made
-by `rank` from their parts' rewards) through whatever embeds them (the embedder's `/reward` over HTTP, or the service itself for `POST /v1/proposals`) and hands the rewards to
-`rank`.
+Pure numpy: the caller scores each candidate's distinct sentences (`Candidate.sentences`) through whatever embeds
+them (the embedder's `/reward` over HTTP, or the service itself for `POST /v1/proposals`) and hands the rewards to
+`rank`, which makes the weighted candidates from their parts' rewards.
 """
 
 from __future__ import annotations
