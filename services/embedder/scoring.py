@@ -15,7 +15,7 @@ from linguafluid.embedder.errors import ApiError
 from linguafluid.embedder.runtime import ModelRuntime
 from linguafluid.embedder.settings import EmbedderSettings
 from linguafluid.embedder.specs import RegisteredSpec
-from linguafluid.spec import RewardTransform, TemplateError, TransformError
+from linguafluid.spec import RewardSpec, RewardTransform, TemplateError, TransformError
 from linguafluid.spec.weighted import PART_SEPARATOR, weighted_sum
 
 log = logging.getLogger("linguafluid.embedder")
@@ -94,7 +94,8 @@ async def score_states(
         scored = [await score_states(runtime, settings, part, states, client) for part in entry.parts]
         rewards = weighted_sum(entry.weights, [part_rewards for part_rewards, _ in scored])
         return rewards, [PART_SEPARATOR.join(texts) for texts in zip(*(texts for _, texts in scored), strict=True)]
-    assert entry.transform is not None
+    spec = entry.spec
+    assert isinstance(spec, RewardSpec) and entry.transform is not None  # a plain spec: RegisteredSpec.of builds both
     try:
         sentences = entry.template.describe_many(states.observations, states.infos, states.actions)
     except TemplateError as error:
@@ -104,5 +105,5 @@ async def score_states(
     except ApiError:
         check_texts(settings, sentences, "sentences")
         raise
-    rewards, _ = await score_sentences(runtime, entry.spec.goal, sentences, entry.transform, client)
+    rewards, _ = await score_sentences(runtime, spec.goal, sentences, entry.transform, client)
     return rewards, sentences

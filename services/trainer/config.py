@@ -206,7 +206,7 @@ class TaskConfig(_Strict):
                 SpecPart(
                     weight=part.weight,
                     spec=RewardSpec(
-                        goal=part.goal or self.goal,
+                        goal=part.goal or self.goal or "",  # "" only where a check above has refused the config
                         template=part.template,
                         transform=part.reward_transform,
                         model=model,

@@ -12,7 +12,7 @@ from linguafluid.embedder.deps import ERROR_RESPONSES, documented_body, get_runt
 from linguafluid.embedder.errors import ApiError
 from linguafluid.embedder.scoring import check_texts, score_sentences
 from linguafluid.proto.rest import ProposalRecord, ProposalRequest, ProposalResponse
-from linguafluid.spec import TemplateError
+from linguafluid.spec import RewardSpec, TemplateError
 from linguafluid.spec.proposals import build_candidates, rank
 from linguafluid.spec.quantities import ProposalError, Quantity, observation_quantities
 
@@ -53,9 +53,10 @@ async def propose(
     rewards, sentences = [], set()
     for candidate in proposals.candidates:  # each distinct sentence checked and embedded once, a reward per sample
         check_texts(state.settings, candidate.sentences, "sentences")
-        transform = candidate.spec.transform.build()
+        spec = candidate.spec
+        assert isinstance(spec, RewardSpec)  # build_candidates writes plain specs; `rank` weights their parts after
         scores, _ = await score_sentences(
-            runtime, candidate.spec.goal, candidate.descriptions, transform, client_of(request)
+            runtime, spec.goal, candidate.descriptions, spec.transform.build(), client_of(request)
         )
         rewards.append(scores)
         sentences.update(candidate.sentences)
