@@ -254,6 +254,12 @@ def parse_arguments(argv: list[str] | None = None) -> argparse.Namespace:
     propose_cmd.add_argument("--model", default=None, help="served model (default: the embedder's)")
     propose_cmd.add_argument("--out", type=Path, default=None, help="default: prompts/<env>__proposals__<stamp>")
     propose_cmd.add_argument("--every", action="store_true", help="also every candidate's config, configs/rank-NN")
+    propose_cmd.add_argument(
+        "--info-numbers",
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help="also candidates over the numbers the info carries that no quantity reads (default: on)",
+    )
     add_embedder_flag(propose_cmd)
     refine_group = propose_cmd.add_argument_group("refinement: candidates judged by short training (Optuna)")
     refine_group.add_argument(

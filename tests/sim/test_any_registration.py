@@ -70,12 +70,21 @@ def test_a_worker_serves_an_env_without_render_and_says_so_in_one_line() -> None
 def test_propose_writes_judged_candidates_for_each_registration(env_id: str, embedder_url: str) -> None:
     """`prompts propose` on each toy registration, with a quantity that reads the action."""
     from linguafluid.client import RewardClient
+    from linguafluid.spec import WeightedSpec
     from linguafluid.spec.quantities import parse_quantity
+    from linguafluid.spec.weighted import spec_text
+    from linguafluid.trainer.prompts.info_numbers import PREFIX
     from linguafluid.trainer.prompts.propose import propose
 
     quantities = [parse_quantity("distance=abs(obs[0])@0"), parse_quantity("push=abs(action[0])@0")]
     with RewardClient(embedder_url, timeout_s=120) as client:
         goal = "The point rests at the origin"
         run = propose(env_id, goal, quantities, client=client, imports=IMPORT[1:], rollout_steps=400, states=120)
-    assert len(run.ranked) == 39 and [c.rank for c in run.ranked] == list(range(1, 40))
-    assert "push" in run.ranked[0].spec.template.format
+    assert [c.rank for c in run.ranked] == list(range(1, len(run.ranked) + 1))
+    # 39 of both quantities, 24 of each alone, those weighted in pairs, and 39 over the info's unnamed distance
+    weighted = sum(isinstance(c.spec, WeightedSpec) for c in run.ranked)
+    assert [q.name for q in run.info_numbers] == ["distance"] and weighted >= 1
+    assert len(run.ranked) == 39 + 24 + weighted + 39
+    named = [c for c in run.ranked if not c.name.startswith(PREFIX)]
+    assert "distance" in spec_text(named[0].spec)  # the reward is -x^2: what ranks first reads x
+    assert any("push" in spec_text(c.spec) for c in named)  # and candidates reading the action were judged

@@ -138,7 +138,8 @@ def test_a_proxy_that_ranks_nothing_is_said_in_the_report() -> None:
     from linguafluid.proto.rest import ProposalRecord
     from linguafluid.spec.proposals import build_candidates, rank
     from linguafluid.spec.quantities import Quantity
-    from linguafluid.trainer.prompts.propose import ProposalRun, report_markdown
+    from linguafluid.trainer.prompts.proposal_files import report_markdown
+    from linguafluid.trainer.prompts.propose import ProposalRun
 
     observations = np.random.default_rng(0).normal(size=(50, 2))
     quantities = [Quantity("x", "obs[0]")]

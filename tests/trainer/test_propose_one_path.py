@@ -70,7 +70,7 @@ def test_propose_writes_what_the_service_ranked(embedder_url: str) -> None:
     assert [c.rank for c in run.ranked] == list(range(1, len(run.ranked) + 1))
     assert run.ranked[0].spec.model  # the model the candidates were judged with is named in the winner
     assert calls == 0  # no reward was scored on this side: the service judged them
-    from linguafluid.trainer.prompts.propose import report_markdown
+    from linguafluid.trainer.prompts.proposal_files import report_markdown
 
     # here the template's own sentence of the best words wins: the report says so, and names the best candidate
     # that kept the user's goal
@@ -87,7 +87,7 @@ def test_too_many_states_for_one_proposal_request_is_one_line(embedder_url: str)
 def test_states_that_overflowed_are_left_out_and_counted(embedder_url: str, tmp_path: Path) -> None:
     """A PDE that random play drives to overflow leaves states with an infinite energy: they are not judged (the
     service would refuse them), and the report says how many."""
-    from linguafluid.trainer.prompts.propose import report_markdown
+    from linguafluid.trainer.prompts.proposal_files import report_markdown
 
     module = tmp_path / "overflowing.py"
     module.write_text(

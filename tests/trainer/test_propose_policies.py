@@ -11,7 +11,8 @@ import pytest
 from linguafluid.client import RewardClient
 from linguafluid.spec.quantities import Quantity
 from linguafluid.trainer.config import ConfigError, load_config
-from linguafluid.trainer.prompts.propose import propose, report_markdown
+from linguafluid.trainer.prompts.proposal_files import report_markdown
+from linguafluid.trainer.prompts.propose import propose
 from linguafluid.trainer.prompts.sampling import collect_states, rollout_states
 
 RESULTS = Path(__file__).resolve().parents[2] / "docs" / "results"

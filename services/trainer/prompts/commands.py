@@ -73,7 +73,8 @@ def propose_command(args: argparse.Namespace) -> None:
     from linguafluid.sim.tasks import derived_task_name, parse_make_argument
     from linguafluid.spec.quantities import ProposalError, parse_quantity
     from linguafluid.trainer.config import load_config
-    from linguafluid.trainer.prompts.propose import ProposalRun, propose, write_proposals
+    from linguafluid.trainer.prompts.proposal_files import write_proposals
+    from linguafluid.trainer.prompts.propose import ProposalRun, propose
     from linguafluid.trainer.prompts.refine import refine
     from linguafluid.trainer.reward import client_from_config
 
@@ -98,6 +99,7 @@ def propose_command(args: argparse.Namespace) -> None:
             termination=args.termination,
             proxy=args.proxy,
             model=args.model,
+            info_numbers=args.info_numbers,
             policies=[*args.policies, *policies],
         )
 

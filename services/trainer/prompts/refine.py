@@ -23,7 +23,8 @@ from typing import Any
 
 import yaml
 from linguafluid.trainer.config import ConfigError, load_config
-from linguafluid.trainer.prompts.propose import ProposalRun, proposals_summary, write_proposals
+from linguafluid.trainer.prompts.proposal_files import proposals_summary, write_proposals
+from linguafluid.trainer.prompts.propose import ProposalRun
 from linguafluid.trainer.prompts.trials import (
     FITNESS_SEEDS,
     RefineSettings,
