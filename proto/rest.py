@@ -231,6 +231,11 @@ class ProposalRecord(BaseModel):
     unexplained_by_parts: float | None = Field(
         default=None, description="a weighted candidate's: 1 - R^2 of the proxy's fit on its parts' rewards"
     )
+    kind: Literal["words", "numbers", "part", "weighted"] = Field(
+        default="words",
+        description="what it reads: every quantity's words in one sentence, their plain numbers, one quantity's "
+        "words alone, or parts summed with fitted weights",
+    )
 
 
 class ProposalResponse(BaseModel):

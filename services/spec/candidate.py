@@ -9,6 +9,10 @@ from typing import Any
 from linguafluid.spec.judging import SampleJudgement
 from linguafluid.spec.weighted import AnySpec
 
+# words: a sentence of every quantity's words; numbers: every quantity's plain number; part: one quantity's words
+# alone; weighted: parts summed with fitted weights
+KINDS = ("words", "numbers", "part", "weighted")
+
 
 @dataclass
 class Candidate:
@@ -23,6 +27,7 @@ class Candidate:
     judgement: SampleJudgement | None = None
     tau_a: float = math.nan  # the ranking's key (correlation.kendall_tau_a)
     rank: int = 0
+    kind: str = "words"  # KINDS: what the candidate reads, for a choice that spans them (refinement's trials)
 
     @property
     def sentences(self) -> list[str]:
@@ -45,6 +50,7 @@ class Candidate:
             "distinct_sentences": len(self.sentences),
             "unexplained_by_words": self.unexplained_by_words,
             "unexplained_by_parts": self.unexplained_by_parts,
+            "kind": self.kind,
         }
 
 

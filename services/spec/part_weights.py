@@ -90,6 +90,7 @@ def weighted_candidate(
         descriptions,
         unexplained_by_words=unexplained_by_groups(physical, descriptions),
         unexplained_by_parts=unexplained,
+        kind="weighted",
     )
     return candidate, semantic
 

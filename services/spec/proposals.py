@@ -180,7 +180,7 @@ def build_candidates(
     for transform_name, transform in _transforms(worst_numbers):
         spec = RewardSpec(goal=goal, template=numeric, transform=transform, model=model)
         candidates.append(
-            _candidate(f"numbers, goal, {transform_name}", spec, (observations, infos, actions), physical)
+            _candidate(f"numbers, goal, {transform_name}", spec, (observations, infos, actions), physical, "numbers")
         )
     groups: list[PartGroup] = []
     if len(quantities) > 1:
@@ -230,7 +230,7 @@ def _part_candidates(
             transform=TransformSpec(kind="contrast", baseline=worst),
             model=model,
         )
-        candidates.append(_candidate(f"{name}, {quantity.name} alone, contrast", spec, states, physical))
+        candidates.append(_candidate(f"{name}, {quantity.name} alone, contrast", spec, states, physical, "part"))
         members.append(len(candidates) - 1)
     return PartGroup(name, tuple(members), tuple(q.name for q in quantities))
 
@@ -249,10 +249,12 @@ def _candidate(
     spec: RewardSpec,
     states: tuple[np.ndarray, Sequence[Mapping], np.ndarray | None],
     physical: np.ndarray,
+    kind: str = "words",
 ) -> Candidate:
     """A candidate spec with each sample's sentence (`states`: observations, infos, actions)."""
     descriptions = spec.template.build().describe_many(*states)
-    return Candidate(name, spec, descriptions, unexplained_by_words=unexplained_by_groups(physical, descriptions))
+    unexplained = unexplained_by_groups(physical, descriptions)
+    return Candidate(name, spec, descriptions, unexplained_by_words=unexplained, kind=kind)
 
 
 def rank(proposals: ProposalSet, rewards: Sequence[np.ndarray]) -> list[Candidate]:

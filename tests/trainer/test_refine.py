@@ -14,6 +14,7 @@ import optuna
 import pytest
 from linguafluid.trainer.__main__ import main
 from linguafluid.trainer.config import load_config
+from linguafluid.trainer.prompts.refine import family, spanning_choice
 from linguafluid.trainer.prompts.trials import RefineSettings, open_storage, round_study
 
 pytestmark = pytest.mark.timeout(900)
@@ -41,7 +42,10 @@ def refined(tmp_path_factory: pytest.TempPathFactory, embedder_url: str) -> Path
 def test_the_winner_is_chosen_by_trained_fitness_not_by_the_proxy(refined: Path) -> None:
     record = json.loads((refined / "refine.json").read_text())
     trials = record["trials"]
-    assert len(trials) == 4 and {t["rank"] for t in trials} == {1, 2, 3, 4}
+    proposals = json.loads((refined / "round-0" / "proposals.json").read_text())["proposals"]
+    spanned = {p["rank"] for p in spanning_choice(proposals, 4)}
+    assert len(trials) == 4 and {t["rank"] for t in trials} == spanned
+    assert {family(p) for p in proposals if p["rank"] in spanned} == {"words", "numbers"}  # both kinds trained
     full = [t for t in trials if t["steps"] == 2048]
     assert full and all(t["fitness"] is not None for t in full)
     winner = record["winner"]
@@ -132,3 +136,15 @@ def test_a_refine_setting_out_of_range_is_one_line_before_any_work(
         _propose(tmp_path / "out", "http://127.0.0.1:9", "--refine", "1", "--keep", "0")
     assert stopped.value.code == 1 and "--keep must be at least 1, not 0" in capsys.readouterr().err
     assert not (tmp_path / "out").exists()
+
+
+def test_the_trials_span_what_the_candidates_read() -> None:
+    """The best-ranked of each family first, then each one's second, in rank order; fewer families than `keep`
+    fill from the best of each in turn."""
+    kinds = ["weighted"] * 5 + ["words", "part", "weighted", "words", "numbers", "part"]
+    proposals = [{"rank": r, "name": f"c{r}", "kind": k} for r, k in enumerate(kinds, start=1)]
+    proposals.append({"rank": 12, "name": "info numbers: c12", "kind": "words"})
+    chosen = [p["rank"] for p in spanning_choice(proposals, 8)]
+    assert chosen == [1, 2, 6, 7, 9, 10, 11, 12]  # each family's first (1, 6, 7, 10, 12), then seconds by rank
+    assert [p["rank"] for p in spanning_choice(proposals, 3)] == [1, 6, 7]
+    assert len(spanning_choice(proposals[:5], 8)) == 5  # one family, fewer than keep: all of them

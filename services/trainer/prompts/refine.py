@@ -1,12 +1,12 @@
 """`prompts propose --refine ROUNDS`: reward specs chosen by what short training shows, not by the proxy's ranking.
 
-Round 0 is the proposals `propose` makes today. Each round trains its `keep` best-ranked candidates not trained in
-an earlier round (on `seeds` training seeds each, one by default; in-process envs) as trials on Optuna (`trials`:
-successive halving, fitness on held seeds), then the next round proposes again with the states of the best
-policies so far joining the rollouts (`--policy`): its ladders are placed, and its candidates judged, where trained
-policies go. The winner is the trial of highest fitness among those trained to the full budget, over every round,
-written as `config.yaml` as `propose` writes it; `report.md` holds each round's table and
-`plots/fitness-by-round.png` the fitness of each.
+Round 0 is the proposals `propose` makes today. Each round trains `keep` candidates not trained in an earlier
+round, the best-ranked of each family of what they read first (`spanning_choice`), on `seeds` training seeds each
+(one by default; in-process envs), as trials on Optuna (`trials`: successive halving, fitness on held seeds). The
+next round proposes again with the states of the best policies so far joining the rollouts (`--policy`): its
+ladders are placed, and its candidates judged, where trained policies go. The winner is the trial of highest
+fitness among those trained to the full budget, over every round, written as `config.yaml` as `propose` writes it;
+`report.md` holds each round's table and `plots/fitness-by-round.png` the fitness of each.
 
 Files, in the output folder: round-N/ (that round's proposals, every candidate's config, the trials' run folders),
 trials.journal (the engine's storage, unless `--storage` names another), refine.json, report.md, config.yaml.
@@ -23,6 +23,7 @@ from typing import Any
 
 import yaml
 from linguafluid.trainer.config import ConfigError, load_config
+from linguafluid.trainer.prompts.info_numbers import PREFIX as INFO_PREFIX
 from linguafluid.trainer.prompts.proposal_files import proposals_summary, write_proposals
 from linguafluid.trainer.prompts.propose import ProposalRun
 from linguafluid.trainer.prompts.trials import (
@@ -93,7 +94,7 @@ def refine(
         _same_settings(study, settings, storage_url)
         if "queued" not in study.user_attrs:
             trained = {r.spec_id for r in results}
-            chosen = [c for c in summary["proposals"] if c["id"] not in trained][: settings.keep]
+            chosen = spanning_choice([c for c in summary["proposals"] if c["id"] not in trained], settings.keep)
             for candidate in chosen:
                 study.enqueue_trial({"rank": candidate["rank"]})
             study.set_user_attr("queued", [c["rank"] for c in chosen])
@@ -110,6 +111,29 @@ def refine(
     run = RefineRun(summary["env_id"], summary["goal"], settings, summary["termination"], results, best[0], order)
     write_refined(out, run)
     return run
+
+
+def family(candidate: dict[str, Any]) -> str:
+    """What a proposal reads, as `spanning_choice` tells candidates apart: its kind, and whether it reads the info's
+    unnamed numbers."""
+    return ("info numbers, " if candidate["name"].startswith(INFO_PREFIX) else "") + candidate.get("kind", "words")
+
+
+def spanning_choice(proposals: list[dict[str, Any]], keep: int) -> list[dict[str, Any]]:
+    """`keep` of the ranked proposals, spanning what they read: the best-ranked of each family first (weighted parts,
+    one sentence of words, plain numbers, one quantity alone, the info's numbers), then each family's second, and
+    so on, returned in rank order. The proxy ranks within a family well enough; between families (a weighted sum
+    fitted to the proxy on random play against a sentence of both quantities) it is what training must decide."""
+    by_family: dict[str, list[dict[str, Any]]] = {}
+    for proposal in sorted(proposals, key=lambda p: p["rank"]):
+        by_family.setdefault(family(proposal), []).append(proposal)
+    chosen: list[dict[str, Any]] = []
+    depth = 0
+    while len(chosen) < keep and any(len(members) > depth for members in by_family.values()):
+        tier = [members[depth] for members in by_family.values() if len(members) > depth]
+        chosen += sorted(tier, key=lambda p: p["rank"])[: keep - len(chosen)]
+        depth += 1
+    return sorted(chosen, key=lambda p: p["rank"])
 
 
 TRIAL_SETTINGS = ("budget", "rungs", "seed", "seeds", "episodes")  # what a round's trials were trained and scored with
