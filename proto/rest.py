@@ -231,10 +231,10 @@ class ProposalRecord(BaseModel):
     unexplained_by_parts: float | None = Field(
         default=None, description="a weighted candidate's: 1 - R^2 of the proxy's fit on its parts' rewards"
     )
-    kind: Literal["words", "numbers", "part", "weighted"] = Field(
+    kind: Literal["words", "numbers", "part", "weighted", "equal"] = Field(
         default="words",
         description="what it reads: every quantity's words in one sentence, their plain numbers, one quantity's "
-        "words alone, or parts summed with fitted weights",
+        "words alone, or parts summed with fitted weights or with equal ones",
     )
 
 

@@ -10,8 +10,8 @@ from linguafluid.spec.judging import SampleJudgement
 from linguafluid.spec.weighted import AnySpec
 
 # words: a sentence of every quantity's words; numbers: every quantity's plain number; part: one quantity's words
-# alone; weighted: parts summed with fitted weights
-KINDS = ("words", "numbers", "part", "weighted")
+# alone; weighted: parts summed with fitted weights; equal: parts summed with equal weights
+KINDS = ("words", "numbers", "part", "weighted", "equal")
 
 
 @dataclass

@@ -1,4 +1,5 @@
-"""Weighted proposals: one ladder per quantity, each its own part, and weights between them fitted to the proxy.
+"""Weighted proposals: one ladder per quantity, each its own part, and the parts summed, with weights fitted to
+the proxy and with equal weights.
 
 Words alone cannot say that a flow's energy matters more than the actuators' effort: a sentence naming both gives
 each the same say. Here every quantity's ladder is a spec of its own (a part: "The energy is near its target",
@@ -6,7 +7,7 @@ against its own goal and worst words), and the weights are a least-squares fit o
 reward) on the parts' rewards over the samples, with an intercept and nonnegative weights (a part that
 the fit would charge for is left out), scaled to sum to 1 so the sum stays on the cosines' scale. What the fit
 leaves, 1 - R^2, is the candidate's `unexplained_by_parts`: the share of the proxy no weighting of these words
-can follow.
+can follow. The equal sum stands beside the fitted one: the fit knows only the samples (`weighted_candidates`).
 """
 
 from __future__ import annotations
@@ -60,16 +61,34 @@ def fitted_weights(physical: np.ndarray, columns: np.ndarray) -> tuple[np.ndarra
     return best
 
 
-def weighted_candidate(
+def weighted_candidates(
     group: PartGroup, candidates: Sequence[Candidate], rewards: Sequence[np.ndarray], physical: np.ndarray
-) -> tuple[Candidate, np.ndarray] | None:
-    """The group's parts, weighted by the fit, as one candidate, and its rewards on the samples (the parts' own,
-    unshifted, summed as the service sums them); None where the fit keeps fewer than two parts."""
+) -> list[tuple[Candidate, np.ndarray]]:
+    """The group's parts summed as candidates, each with its rewards on the samples (the parts' own, unshifted,
+    summed as the service sums them): weighted by the fit (where it keeps two parts or more), and weighted equally.
+    The fit follows the proxy on the samples it was given; where those are random play it can miss what matters
+    where a controller goes (on controlgym's Burgers it gave the effort a twentieth where training did best with a
+    third to a half), so the equal sum stands beside it for refinement to try."""
     columns = np.column_stack([np.asarray(rewards[i], dtype=np.float64) for i in group.members])
+    made = []
     fitted = fitted_weights(physical, columns)
-    if fitted is None:
-        return None
-    weights, unexplained = fitted
+    if fitted is not None:
+        weights, unexplained = fitted
+        made.append(_summed(group, candidates, rewards, physical, weights, unexplained, "weighted"))
+    equal = np.full(len(group.members), 1.0 / len(group.members))
+    made.append(_summed(group, candidates, rewards, physical, equal, _unexplained_by_sum(physical, columns), "equal"))
+    return made
+
+
+def _summed(
+    group: PartGroup,
+    candidates: Sequence[Candidate],
+    rewards: Sequence[np.ndarray],
+    physical: np.ndarray,
+    weights: np.ndarray,
+    unexplained: float,
+    kind: str,
+) -> tuple[Candidate, np.ndarray]:
     kept = [
         (float(f"{w:.{WEIGHT_DIGITS}g}"), i, q)
         for w, i, q in zip(weights, group.members, group.quantities, strict=True)
@@ -83,16 +102,29 @@ def weighted_candidate(
     descriptions = [
         PART_SEPARATOR.join(texts) for texts in zip(*(candidates[i].descriptions for i in order), strict=True)
     ]
-    named = ", ".join(f"{q} {w:g}" for w, _, q in kept)
+    named = ", ".join(f"{q} {w:g}" for w, _, q in kept) if kind == "weighted" else ", ".join(q for _, _, q in kept)
+    title = f"weighted parts ({named})" if kind == "weighted" else f"equal parts ({named})"
     candidate = Candidate(
-        f"{group.name}, weighted parts ({named}), contrast",
+        f"{group.name}, {title}, contrast",
         spec,
         descriptions,
         unexplained_by_words=unexplained_by_groups(physical, descriptions),
         unexplained_by_parts=unexplained,
-        kind="weighted",
+        kind=kind,
     )
     return candidate, semantic
+
+
+def _unexplained_by_sum(physical: np.ndarray, columns: np.ndarray) -> float:
+    """1 - R^2 of the proxy's least-squares fit on an intercept and the columns' plain sum."""
+    physical = np.asarray(physical, dtype=np.float64)
+    physical = physical / (float(np.max(np.abs(physical))) or 1.0)
+    total = float(np.sum((physical - physical.mean()) ** 2))
+    if total == 0.0:
+        return 0.0
+    design = np.column_stack([np.ones(len(physical)), columns.sum(axis=1)])
+    coefficients, *_ = np.linalg.lstsq(design, physical, rcond=None)
+    return float(np.clip(np.sum((physical - design @ coefficients) ** 2) / total, 0.0, 1.0))
 
 
 def _plain(spec: object) -> RewardSpec:

@@ -47,7 +47,7 @@ import numpy as np
 from linguafluid.spec.candidate import Candidate
 from linguafluid.spec.correlation import kendall_tau_a
 from linguafluid.spec.judging import judge_samples, suggested_shift
-from linguafluid.spec.part_weights import PartGroup, weighted_candidate
+from linguafluid.spec.part_weights import PartGroup, weighted_candidates
 from linguafluid.spec.quantities import (
     FIELD_CHARS,
     ProposalError,
@@ -265,10 +265,9 @@ def rank(proposals: ProposalSet, rewards: Sequence[np.ndarray]) -> list[Candidat
     if len(rewards) != len(proposals.candidates):
         raise ValueError(f"{len(rewards)} rewards for {len(proposals.candidates)} candidates")
     for group in proposals.groups:
-        made = weighted_candidate(group, proposals.candidates, rewards, proposals.physical)
-        if made is not None:
-            proposals.candidates.append(made[0])
-            rewards.append(made[1])
+        for candidate, semantic in weighted_candidates(group, proposals.candidates, rewards, proposals.physical):
+            proposals.candidates.append(candidate)
+            rewards.append(semantic)
     proposals.groups = []  # weighted once: a second call ranks the same candidates
     for candidate, semantic in zip(proposals.candidates, rewards, strict=True):
         semantic = np.asarray(semantic, dtype=np.float64)

@@ -45,8 +45,10 @@ def test_rank_weights_each_placements_parts_into_one_candidate() -> None:
     rewards = [_nearness(c, observations) for c in proposals.candidates]
     before = len(proposals.candidates)
     ranked = rank(proposals, rewards)
-    weighted = [c for c in ranked if isinstance(c.spec, WeightedSpec)]
-    assert len(ranked) == before + len(weighted) and len(weighted) == 12
+    weighted = [c for c in ranked if c.kind == "weighted"]
+    equal = [c for c in ranked if c.kind == "equal"]
+    assert len(ranked) == before + len(weighted) + len(equal) and len(weighted) == len(equal) == 12
+    assert all({p.weight for p in c.spec.parts} == {0.5} for c in equal if isinstance(c.spec, WeightedSpec))
     for candidate in weighted:
         energy, effort = (part.weight for part in sorted(candidate.spec.parts, key=_reads_effort))
         assert energy > effort  # the proxy charges three times as much for energy
@@ -54,6 +56,7 @@ def test_rank_weights_each_placements_parts_into_one_candidate() -> None:
         assert all(PART_SEPARATOR in text for text in candidate.descriptions)
         assert shift_of(candidate.spec) == 0.0  # no termination, no shift
     assert ranked[0].tau_a >= max(c.tau_a for c in ranked if " alone, " in c.name)  # the sum beats either part
+    assert max(c.tau_a for c in weighted) > max(c.tau_a for c in equal)  # the fit follows the proxy better
     assert all(c.unexplained_by_parts is None for c in ranked if isinstance(c.spec, RewardSpec))
 
 
@@ -64,7 +67,7 @@ def test_a_termination_shift_moves_every_part() -> None:
     proposals = build_candidates("Upright", quantities, observations, None, physical, termination="failure")
     rewards = [_nearness(c, observations) - 0.5 for c in proposals.candidates]  # below 0 somewhere: ending pays
     weighted = [c for c in rank(proposals, rewards) if isinstance(c.spec, WeightedSpec)]
-    assert weighted
+    assert {c.kind for c in weighted} == {"weighted", "equal"}
     for candidate in weighted:
         shifts = {part.spec.transform.shift for part in candidate.spec.parts}
         assert len(shifts) == 1 and shifts.pop() > 0  # the same shift on each part: the sum moves by it

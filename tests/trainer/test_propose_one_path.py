@@ -53,10 +53,11 @@ def test_the_service_judges_the_candidates_as_the_client_side_path_did(embedder_
             for c in old_set.candidates
         ]
     old = [c.summary() for c in rank(old_set, rewards)]
-    # 39 candidates of both quantities, 24 of one quantity alone (2 quantities x 6 ladders x 2 goals), and those
-    # weighted in pairs where the fit keeps both
-    weighted = sum("weighted parts" in p.name for p in new.proposals)
-    assert len(new.proposals) == len(old) == 39 + 24 + weighted and weighted >= 6
+    # 39 candidates of both quantities, 24 of one quantity alone (2 quantities x 6 ladders x 2 goals), those
+    # weighted in pairs where the fit keeps both, and the 12 pairs weighted equally
+    weighted = sum(p.kind == "weighted" for p in new.proposals)
+    assert sum(p.kind == "equal" for p in new.proposals) == 12 and weighted >= 6
+    assert len(new.proposals) == len(old) == 39 + 24 + weighted + 12
     assert [p.model_dump() | {"spec": p.spec.model_dump(exclude_none=True)} for p in new.proposals] == old
     assert new.unexplained_by_quantities == old_set.unexplained_by_quantities
     embedded = [c for c in old_set.candidates if isinstance(c.spec, RewardSpec)]  # a weighted one adds its parts
