@@ -1,0 +1,67 @@
+# Refined by `linguafluid prompts propose --refine 1` for InvertedDoublePendulum-v5: round 0's rank 6 (5 words by quantiles, own goal, projection),
+# fitness 679.9 after 125000 training steps, the best of 8 trained candidates.
+label: refined
+goal: The tip error is at its target and the swing is at its target
+template:
+  format: The tip error is {tip_error_words} and the swing is {swing_words}
+  quantities:
+    tip_error_words_value: abs(-info["distance_penalty"] - (0.0))
+    swing_words_value: abs(-info["velocity_penalty"] - (0.0))
+  labels:
+    tip_error_words:
+      of: tip_error_words_value
+      edges:
+      - 0.652493766144534
+      - 0.7268248455473557
+      - 0.9246133741986096
+      - 1.1154767986488612
+      names:
+      - at its target
+      - very near its target
+      - near its target
+      - far from its target
+      - very far from its target
+    swing_words:
+      of: swing_words_value
+      edges:
+      - 0.05145037074610892
+      - 0.09566983112142864
+      - 0.13413496749235493
+      - 0.1761552623965216
+      names:
+      - at its target
+      - very near its target
+      - near its target
+      - far from its target
+      - very far from its target
+reward_transform:
+  kind: projection
+  baseline: The tip error is very far from its target and the swing is very far from its target
+  alpha: 0.5
+  shift: 0.0
+embedder:
+  model: all-mpnet-base-v2
+env:
+  id: InvertedDoublePendulum-v5
+  n_envs: 1
+ppo:
+  learning_rate: 0.000155454
+  n_steps: 128
+  batch_size: 512
+  n_epochs: 10
+  gamma: 0.98
+  gae_lambda: 0.8
+  clip_range: 0.4
+  ent_coef: 1.05057e-06
+  vf_coef: 0.695929
+  max_grad_norm: 0.5
+  net_arch:
+  - 64
+  - 64
+  activation_fn: tanh
+  ortho_init: true
+  log_std_init: 0.0
+  use_sde: false
+  sde_sample_freq: -1
+  normalize: true
+timesteps: 1000000
