@@ -139,12 +139,12 @@ def test_a_refine_setting_out_of_range_is_one_line_before_any_work(
 
 
 def test_the_trials_span_what_the_candidates_read() -> None:
-    """The best-ranked of each family first, then each one's second, in rank order; fewer families than `keep`
-    fill from the best of each in turn."""
+    """The best-ranked of each family first, then each one's second, each tier in rank order (the order the trials
+    run in); fewer families than `keep` fill from the best of each in turn."""
     kinds = ["weighted"] * 5 + ["words", "part", "weighted", "words", "numbers", "part"]
     proposals = [{"rank": r, "name": f"c{r}", "kind": k} for r, k in enumerate(kinds, start=1)]
     proposals.append({"rank": 12, "name": "info numbers: c12", "kind": "words"})
     chosen = [p["rank"] for p in spanning_choice(proposals, 8)]
-    assert chosen == [1, 2, 6, 7, 9, 10, 11, 12]  # each family's first (1, 6, 7, 10, 12), then seconds by rank
+    assert chosen == [1, 6, 7, 10, 12, 2, 9, 11]  # each family's first (1, 6, 7, 10, 12), then seconds by rank
     assert [p["rank"] for p in spanning_choice(proposals, 3)] == [1, 6, 7]
     assert len(spanning_choice(proposals[:5], 8)) == 5  # one family, fewer than keep: all of them

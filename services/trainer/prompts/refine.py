@@ -122,8 +122,10 @@ def family(candidate: dict[str, Any]) -> str:
 def spanning_choice(proposals: list[dict[str, Any]], keep: int) -> list[dict[str, Any]]:
     """`keep` of the ranked proposals, spanning what they read: the best-ranked of each family first (weighted parts,
     one sentence of words, plain numbers, one quantity alone, the info's numbers), then each family's second, and
-    so on, returned in rank order. The proxy ranks within a family well enough; between families (a weighted sum
-    fitted to the proxy on random play against a sentence of both quantities) it is what training must decide."""
+    so on, in that order (by rank within each tier): the trials run in it, and under asynchronous successive
+    halving the first trials go furthest, so they are each family's best. The proxy ranks within a family well
+    enough; between families (a weighted sum fitted to the proxy on random play against a sentence of both
+    quantities) it is what training must decide."""
     by_family: dict[str, list[dict[str, Any]]] = {}
     for proposal in sorted(proposals, key=lambda p: p["rank"]):
         by_family.setdefault(family(proposal), []).append(proposal)
@@ -133,7 +135,7 @@ def spanning_choice(proposals: list[dict[str, Any]], keep: int) -> list[dict[str
         tier = [members[depth] for members in by_family.values() if len(members) > depth]
         chosen += sorted(tier, key=lambda p: p["rank"])[: keep - len(chosen)]
         depth += 1
-    return sorted(chosen, key=lambda p: p["rank"])
+    return chosen
 
 
 TRIAL_SETTINGS = ("budget", "rungs", "seed", "seeds", "episodes")  # what a round's trials were trained and scored with
