@@ -29,7 +29,7 @@ WEIGHT_DIGITS = 4  # significant digits of a fitted weight: a spec a person can 
 class PartGroup:
     """Candidates that are one ladder placement's parts, one quantity each (their indices among the candidates)."""
 
-    name: str  # e.g. "5 words by quantiles"
+    name: str  # e.g. "5 words by quantiles, own goal"
     members: tuple[int, ...]
     quantities: tuple[str, ...]  # each member's quantity, in the same order
 
@@ -38,22 +38,16 @@ def fitted_weights(physical: np.ndarray, columns: np.ndarray) -> tuple[np.ndarra
     """(weights summing to 1, 1 - R^2) of the best least-squares fit of `physical` on an intercept and the columns
     with nonnegative weights, over every subset of columns (there are at most four); None where no fit gives two
     columns a positive weight (a single part is a plain candidate already)."""
-    physical = np.asarray(physical, dtype=np.float64)
-    scale = float(np.max(np.abs(physical))) or 1.0
-    physical = physical / scale  # R^2 and the weights' ratios do not change; a PDE's returns would overflow squared
-    total = float(np.sum((physical - physical.mean()) ** 2))
-    if total == 0.0:
+    if np.ptp(physical) == 0:
         return None
     best: tuple[np.ndarray, float] | None = None
     count = columns.shape[1]
     for size in range(2, count + 1):
         for subset in itertools.combinations(range(count), size):
-            design = np.column_stack([np.ones(len(physical)), columns[:, subset]])
-            coefficients, *_ = np.linalg.lstsq(design, physical, rcond=None)
+            coefficients, unexplained = _fit(physical, columns[:, subset])
             weights = coefficients[1:]
             if not np.all(weights > 0):
                 continue
-            unexplained = float(np.clip(np.sum((physical - design @ coefficients) ** 2) / total, 0.0, 1.0))
             if best is None or unexplained < best[1]:
                 full = np.zeros(count)
                 full[list(subset)] = weights / weights.sum()
@@ -117,14 +111,19 @@ def _summed(
 
 def _unexplained_by_sum(physical: np.ndarray, columns: np.ndarray) -> float:
     """1 - R^2 of the proxy's least-squares fit on an intercept and the columns' plain sum."""
+    return 0.0 if np.ptp(physical) == 0 else _fit(physical, columns.sum(axis=1, keepdims=True))[1]
+
+
+def _fit(physical: np.ndarray, columns: np.ndarray) -> tuple[np.ndarray, float]:
+    """(intercept and coefficients, 1 - R^2) of the least-squares fit of a proxy that varies on the columns. The
+    proxy is divided by its largest magnitude first: R^2 and the coefficients' ratios do not change, and a PDE's
+    returns would overflow squared."""
     physical = np.asarray(physical, dtype=np.float64)
-    physical = physical / (float(np.max(np.abs(physical))) or 1.0)
-    total = float(np.sum((physical - physical.mean()) ** 2))
-    if total == 0.0:
-        return 0.0
-    design = np.column_stack([np.ones(len(physical)), columns.sum(axis=1)])
+    physical = physical / float(np.max(np.abs(physical)))
+    design = np.column_stack([np.ones(len(physical)), columns])
     coefficients, *_ = np.linalg.lstsq(design, physical, rcond=None)
-    return float(np.clip(np.sum((physical - design @ coefficients) ** 2) / total, 0.0, 1.0))
+    total = float(np.sum((physical - physical.mean()) ** 2))
+    return coefficients, float(np.clip(np.sum((physical - design @ coefficients) ** 2) / total, 0.0, 1.0))
 
 
 def _plain(spec: object) -> RewardSpec:

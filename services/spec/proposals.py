@@ -16,8 +16,8 @@ and optionally the value it should reach) and sample states with the env's own (
 3. **Transforms.** Raw cosine; contrast with, and goal-baseline projection against, the sentence of the worst
    words (the baseline: what to leave).
 4. **Parts.** With two quantities or more, each quantity's ladder alone is a candidate too (against each goal,
-   contrasted with its worst words), and `rank` sums each placement's parts with weights fitted to the proxy
-   (`part_weights`): a weighted spec, judged like the rest.
+   contrasted with its worst words), and `rank` sums each placement's parts, with weights fitted to the proxy and
+   with equal ones (`part_weights`): weighted specs, judged like the rest.
 5. **Termination.** Where the env ends episodes on failure or on success, each candidate gets the smallest shift
    that passes the `quits` / `stalls` check (`judging.suggested_shift`), so no proposal pays for ending early or
    for waiting.
