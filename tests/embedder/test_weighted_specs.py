@@ -195,3 +195,14 @@ def test_a_config_with_parts_and_a_template_is_refused() -> None:
     with pytest.raises(ValueError, match="there is none"):
         TaskConfig.model_validate(raw)
     assert load_config(PENDULUM).reward_parts is None
+
+
+def test_the_prompt_lab_refuses_a_weighted_config_in_one_line() -> None:
+    from linguafluid.trainer.config import ConfigError
+    from linguafluid.trainer.prompts.candidates import CandidateSpec
+
+    raw = yaml.safe_load(PENDULUM.read_text())
+    raw.pop("reward_transform")
+    raw["reward_parts"] = [{"weight": 0.8, "template": raw.pop("template")}, {"weight": 0.2, "template": SPEED}]
+    with pytest.raises(ConfigError, match=r"reward_parts: judge its weighted spec with POST /v1/specs/\{id\}/check"):
+        CandidateSpec.of_config(TaskConfig.model_validate(raw))
