@@ -14,7 +14,7 @@ import optuna
 import pytest
 from linguafluid.trainer.__main__ import main
 from linguafluid.trainer.config import load_config
-from linguafluid.trainer.prompts.refine import family, spanning_choice
+from linguafluid.trainer.prompts.refine import family, refined_label, spanning_choice
 from linguafluid.trainer.prompts.trials import RefineSettings, open_storage, round_study
 
 pytestmark = pytest.mark.timeout(900)
@@ -148,3 +148,12 @@ def test_the_trials_span_what_the_candidates_read() -> None:
     assert chosen == [1, 6, 7, 10, 12, 2, 9, 11]  # each family's first (1, 6, 7, 10, 12), then seconds by rank
     assert [p["rank"] for p in spanning_choice(proposals, 3)] == [1, 6, 7]
     assert len(spanning_choice(proposals[:5], 8)) == 5  # one family, fewer than keep: all of them
+
+
+def test_a_refined_sum_of_parts_gets_a_row_of_its_own() -> None:
+    part = {"template": {"format": "{x:.1f}", "quantities": {"x": "obs[0]"}}}
+    assert refined_label({"goal": "g"}) == "refined"
+    assert (
+        refined_label({"reward_parts": [{**part, "weight": 0.9}, {**part, "weight": 0.1}]}) == "refined, weighted parts"
+    )
+    assert refined_label({"reward_parts": [{**part, "weight": 0.5}, {**part, "weight": 0.5}]}) == "refined, equal parts"

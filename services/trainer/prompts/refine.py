@@ -180,12 +180,21 @@ def final_order(results: list[TrialResult], last: list[dict[str, Any]], last_rou
     return order
 
 
+def refined_label(config: dict[str, Any]) -> str:
+    """The results table's row of a refined winner (not round N's "proposal #K"): a sum of parts in a row of its own,
+    weighted by a fit or equally."""
+    parts = config.get("reward_parts")
+    if not parts:
+        return REFINED_LABEL
+    equal = len({part["weight"] for part in parts}) == 1
+    return f"{REFINED_LABEL}, {'equal' if equal else 'weighted'} parts"
+
+
 def write_refined(out: Path, run: RefineRun) -> None:
     """The winner's config as out/config.yaml, refine.json, report.md and the plot of fitness by round."""
     winner = run.winner
     config = yaml.safe_load((out / f"round-{winner.round}" / "configs" / f"rank-{winner.rank:02d}.yaml").read_text())
-    # the results table's row: the refined winner, not round N's proposal #K; a weighted one in a row of its own
-    config["label"] = f"{REFINED_LABEL}, weighted parts" if "reward_parts" in config else REFINED_LABEL
+    config["label"] = refined_label(config)
     header = (
         f"# Refined by `linguafluid prompts propose --refine {run.settings.rounds}` for {run.env_id}: round "
         f"{winner.round}'s rank {winner.rank} ({winner.name}),\n# fitness {winner.fitness:.4g} after "
