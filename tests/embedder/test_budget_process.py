@@ -37,9 +37,12 @@ def test_a_client_past_its_budget_waits_on_every_route_and_another_is_served(bud
     stamp = time.time_ns()
     with _client(budgeted, "a") as a, _client(budgeted, "b") as b:
         burst = [f"{stamp} text {i} of a burst" for i in range(1024)]
+        started = time.monotonic()
         assert a.post("/embed", json={"texts": burst}).status_code == 200  # a whole burst (balance 0)
-        assert a.post("/embed", json={"texts": [f"{stamp} one more {i}" for i in range(100)]}).status_code == 200
-        # 100 texts in debt at 10 a second: every route that encodes refuses A for up to 10 s
+        # the balance refilled while the burst was encoded (seconds on a busy machine): 100 texts more than that
+        more = 100 + int(RATE * (time.monotonic() - started))
+        assert a.post("/embed", json={"texts": [f"{stamp} one more {i}" for i in range(more)]}).status_code == 200
+        # about 100 texts in debt at 10 a second: every route that encodes refuses A for up to 10 s
         refusals = [
             a.post("/embed", json={"texts": [f"{stamp} new"]}),
             a.post("/reward", json={"goal": f"{stamp} goal", "descriptions": [f"{stamp} x"]}),
