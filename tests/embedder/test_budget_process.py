@@ -37,12 +37,8 @@ def test_a_client_past_its_budget_waits_on_every_route_and_another_is_served(bud
     stamp = time.time_ns()
     with _client(budgeted, "a") as a, _client(budgeted, "b") as b:
         burst = [f"{stamp} text {i} of a burst" for i in range(1024)]
-        started = time.monotonic()
-        assert a.post("/embed", json={"texts": burst}).status_code == 200  # a whole burst (balance 0)
-        # the balance refilled while the burst was encoded (seconds on a busy machine): 100 texts more than that
-        more = 100 + int(RATE * (time.monotonic() - started))
-        assert a.post("/embed", json={"texts": [f"{stamp} one more {i}" for i in range(more)]}).status_code == 200
-        # about 100 texts in debt at 10 a second: every route that encodes refuses A for up to 10 s
+        _into_debt(a, stamp, burst)
+        # 40 to 100 texts in debt at 10 a second: every route that encodes refuses A for 4 to 10 s
         refusals = [
             a.post("/embed", json={"texts": [f"{stamp} new"]}),
             a.post("/reward", json={"goal": f"{stamp} goal", "descriptions": [f"{stamp} x"]}),
@@ -64,6 +60,24 @@ def test_a_client_past_its_budget_waits_on_every_route_and_another_is_served(bud
         assert b.post("/reward", json={"goal": f"{stamp} goal", "descriptions": [f"{stamp} b"]}).status_code == 200
         time.sleep(int(refusals[0].headers["Retry-After"]) + 0.5)
         assert a.post("/embed", json={"texts": [f"{stamp} new"]}).status_code == 200
+
+
+def _into_debt(client: httpx.Client, stamp: int, burst: list[str], at_least_s: int = 5) -> None:
+    """Spends the client's balance (the burst), then sends 100 new texts at a time until the service refuses it for
+    `at_least_s` seconds or more. The balance refills while each request is encoded, for as long as this machine
+    takes, so a fixed count of texts leaves no fixed debt: the service's own Retry-After says when it is deep enough.
+    A request is admitted at a balance of 0 or more, so the debt stays at most 100 texts (10 s)."""
+    assert client.post("/embed", json={"texts": burst}).status_code == 200
+    for attempt in range(20):
+        probe = client.post("/embed", json={"texts": [f"{stamp} probe {attempt}"]})
+        if probe.status_code == 429:
+            retry_after = int(probe.headers["Retry-After"])
+            if retry_after >= at_least_s:
+                return
+            time.sleep(retry_after)  # a shallow debt clears, so that the next 100 texts are admitted
+        more = client.post("/embed", json={"texts": [f"{stamp} more {attempt}.{i}" for i in range(100)]})
+        assert more.status_code in (200, 429), more.text
+    raise AssertionError("the service never refused this client for long enough")
 
 
 def test_the_waiting_texts_of_a_client_that_hangs_up_are_dropped(budgeted: str) -> None:
@@ -93,8 +107,7 @@ def test_the_python_client_waits_out_the_retry_after_and_gets_its_vectors(budget
 
     stamp = time.time_ns()
     with _client(budgeted, "c") as c:
-        assert c.post("/embed", json={"texts": [f"{stamp} debt {i}" for i in range(1024)]}).status_code == 200
-        assert c.post("/embed", json={"texts": [f"{stamp} more {i}" for i in range(50)]}).status_code == 200
+        _into_debt(c, stamp, [f"{stamp} debt {i}" for i in range(1024)])
     refused = _refusals(budgeted)
     with RewardClient(budgeted, api_key=KEYS["c"], retry_for_s=30) as client:
         start = time.monotonic()
