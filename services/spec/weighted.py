@@ -76,11 +76,6 @@ class WeightedSpec(BaseModel):
         """The parts' goal sentences, each once."""
         return list(dict.fromkeys(part.spec.goal for part in self.parts))
 
-    def served_by(self, model: str) -> WeightedSpec:
-        """The same spec with every part scored by `model` (what registration pins)."""
-        parts = [part.model_copy(update={"spec": part.spec.model_copy(update={"model": model})}) for part in self.parts]
-        return WeightedSpec(parts=parts)
-
     def canonical(self) -> dict[str, Any]:
         return {"parts": [{"weight": part.weight, "spec": part.spec.canonical()} for part in self.parts]}
 
@@ -110,7 +105,8 @@ SPEC_BODY: TypeAdapter[AnySpec] = TypeAdapter(SpecBody)
 def served_by(spec: AnySpec, model: str) -> AnySpec:
     """`spec` pinned to the model that scores it."""
     if isinstance(spec, WeightedSpec):
-        return spec.served_by(model)
+        parts = [part.model_copy(update={"spec": served_by(part.spec, model)}) for part in spec.parts]
+        return WeightedSpec(parts=parts)
     return spec.model_copy(update={"model": model})
 
 
@@ -170,7 +166,7 @@ def weighted_from_config(config: Mapping[str, Any]) -> WeightedSpec:
         if not isinstance(part, Mapping):
             raise ValueError("reward_parts: each part is a mapping {weight, goal?, template, reward_transform?}")
         spec = {
-            "goal": part.get("goal", config.get("goal")),
+            "goal": part["goal"] if part.get("goal") is not None else config.get("goal"),
             "template": part.get("template"),
             "transform": part.get("reward_transform") or {},
             "model": model,

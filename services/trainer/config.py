@@ -8,7 +8,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import yaml
-from linguafluid.spec import RewardSpec, SpecPart, TemplateError, TemplateSpec, TransformSpec, WeightedSpec
+from linguafluid.spec import RewardSpec, TemplateError, TemplateSpec, TransformSpec, WeightedSpec
+from linguafluid.spec.weighted import weighted_from_config
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 if TYPE_CHECKING:
@@ -200,26 +201,17 @@ class TaskConfig(_Strict):
     def reward_spec(self) -> RewardSpec | WeightedSpec:
         """The config's reward part as the spec the embedder serves and `linguafluid.client` takes: a weighted one
         where the config has `reward_parts`."""
-        model = self.embedder.model
-        if self.reward_parts is not None:
-            parts = [
-                SpecPart(
-                    weight=part.weight,
-                    spec=RewardSpec(
-                        goal=part.goal or self.goal or "",  # "" only where a check above has refused the config
-                        template=part.template,
-                        transform=part.reward_transform,
-                        model=model,
-                    ),
-                )
-                for part in self.reward_parts
-            ]
-            return WeightedSpec(parts=parts)
+        if self.reward_parts is not None:  # the parts' defaults (the config's goal and model) live in one place
+            return weighted_from_config(
+                self.model_dump(mode="json", include={"goal", "reward_parts", "embedder"}, exclude_none=True)
+            )
         if self.goal is None or self.template is None:
             raise ConfigError(
                 f"the {self.task} config has no semantic reward (goal and template): train it with --reward physical"
             )
-        return RewardSpec(goal=self.goal, template=self.template, transform=self.reward_transform, model=model)
+        return RewardSpec(
+            goal=self.goal, template=self.template, transform=self.reward_transform, model=self.embedder.model
+        )
 
 
 class _AnyInfo(dict):

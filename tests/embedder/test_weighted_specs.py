@@ -17,7 +17,7 @@ from linguafluid.embedder.specs import SpecRegistry
 from linguafluid.spec import RewardSpec, WeightedSpec
 from linguafluid.spec.quantities import Quantity
 from linguafluid.spec.scorer import SpecScorer
-from linguafluid.spec.weighted import PART_SEPARATOR, load_spec
+from linguafluid.spec.weighted import PART_SEPARATOR, load_spec, served_by
 from linguafluid.trainer.config import TaskConfig, load_config
 from linguafluid.trainer.reward import SemanticRewardVecEnv
 from stable_baselines3.common.vec_env import DummyVecEnv
@@ -63,7 +63,7 @@ def test_the_id_is_canonical_and_pins_the_model(embedder_url: str) -> None:
     assert len({forwards.id, weighted(0.7, 0.3).id, angle.id, speed.id}) == 4
     with RewardClient(embedder_url) as client:
         record = client.registered(backwards)
-        assert record.id == forwards.served_by("all-MiniLM-L6-v2").id
+        assert record.id == served_by(forwards, "all-MiniLM-L6-v2").id
         assert client.registered(forwards).id == record.id  # idempotent
         assert isinstance(client.spec(record.id), WeightedSpec)
         assert record.id in client.specs()
@@ -178,7 +178,7 @@ def test_a_bad_weighted_spec_is_refused_naming_what_is_wrong(embedder_url: str, 
 
 
 def test_a_stored_weighted_spec_survives_a_restart(tmp_path: Path) -> None:
-    spec = weighted().served_by("all-MiniLM-L6-v2")
+    spec = served_by(weighted(), "all-MiniLM-L6-v2")
     entry, new = SpecRegistry(tmp_path, max_specs=10).add(spec, "someone")
     assert new and entry.weights == (spec.parts[0].weight, spec.parts[1].weight)
     again = SpecRegistry(tmp_path, max_specs=10).get(spec.id)
