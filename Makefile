@@ -12,9 +12,9 @@ CONFIG ?=
 TIMESTEPS ?= 160000
 EVAL_EPISODES ?= 20
 
-.PHONY: setup models tools test test-all test-busy lint lock run bench validate clean
+.PHONY: setup link models tools test test-all test-busy lint typecheck lock run bench validate clean
 
-setup: $(STAMP) models tools
+setup: $(STAMP) link models tools
 
 # Debian's docker-compose validates docker-compose.yml in the tests (no Docker engine is needed for that);
 # Debian's chromium runs the dashboard's browser tests (playwright drives it; no browser is downloaded);
@@ -28,16 +28,30 @@ tools:
 	    "chromium runs the dashboard's browser tests, haproxy guards the Zenoh router)" >&2; exit 1; fi; fi
 
 # torch first and pinned: any unpinned torch request pulls a multi-GB CUDA build on these machines.
-# Then every other dependency at the version and hash locks/dev.txt records, the two packages installed without
-# their dependencies (locks/without-deps.txt: controlgym's stale pins, rl_zoo3's hyperparameter files), the project.
+# Then every other dependency at the version and hash locks/dev.txt records, and the two packages installed without
+# their dependencies (locks/without-deps.txt: controlgym's stale pins, rl_zoo3's hyperparameter files); `link`
+# installs the project itself.
 $(STAMP): pyproject.toml locks/dev.txt locks/without-deps.txt
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet torch==$(TORCH_VERSION)
 	$(PY) -m pip install --quiet --require-hashes -r locks/dev.txt
 	$(PY) -m pip install --quiet --no-deps --require-hashes -r locks/without-deps.txt  # why: see the file
-	$(PY) -m pip install --quiet --no-deps -e .
+	rm -f $(PACKAGE_FILES)  # (pyproject.toml may name other packages: link again)
 	touch $(STAMP)
+
+# The project as a strict editable install: build/__editable__.linguafluid-*/linguafluid/ holds a link to each file
+# of services/ and proto/, a folder that mypy, pyright and editors follow (setuptools' default editable install maps
+# the package through an import hook, which no static tool runs). A link per file: a module added or removed needs
+# the tree laid out again, which this does when the list of files has changed (an edit to a file needs nothing).
+PACKAGE_FILES := $(VENV)/.package-files
+link: $(STAMP)
+	@find services proto -type f ! -path '*/__pycache__/*' | LC_ALL=C sort > $(PACKAGE_FILES).now
+	@cmp -s $(PACKAGE_FILES).now $(PACKAGE_FILES) || { \
+	  echo "linking the package's files (a strict editable install)"; \
+	  out=$$($(PY) -m pip install --quiet --no-deps -e . --config-settings editable_mode=strict 2>&1) \
+	    || { echo "$$out"; exit 1; }; }  # (setuptools' warnings about the dashboard's static files: only on failure)
+	@mv $(PACKAGE_FILES).now $(PACKAGE_FILES)
 
 # The locks: one per image (locks/<service>.txt) and one for development, every package pinned with its hashes
 # by uv; torch stays out of them (pinned above, its CPU build). Run after changing pyproject.toml's dependencies.
@@ -62,7 +76,14 @@ TEST_WORKERS ?= 2
 test: setup
 	$(PY) -m ruff check .
 	$(PY) -m ruff format --check .
+	$(MAKE) --no-print-directory typecheck
 	$(PY) -m pytest -q -n $(TEST_WORKERS) --dist loadgroup
+
+# mypy over services/ and proto/ as the package they install (pyproject.toml's [tool.mypy]); it reports the files
+# under their own paths, not the links'.
+typecheck: link
+	@set -o pipefail; $(VENV)/bin/mypy -p linguafluid 2>&1 \
+	  | sed -e 's|^build/__editable__[^/]*/linguafluid/proto/|proto/|' -e 's|^build/__editable__[^/]*/linguafluid/|services/|' 
 
 # `make test` while two busy loops hold both cores: the suite must not depend on an idle machine.
 test-busy: setup
@@ -97,4 +118,4 @@ validate: setup
 	$(PY) bench/lbm_validation.py
 
 clean:
-	rm -rf $(VENV) .pytest_cache .ruff_cache
+	rm -rf $(VENV) build .pytest_cache .ruff_cache .mypy_cache

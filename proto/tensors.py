@@ -3,13 +3,15 @@
 from __future__ import annotations
 
 import math
+from typing import Literal
 
 import numpy as np
 from linguafluid.proto import linguafluid_pb2 as pb
 
 ALLOWED_DTYPES = frozenset({"float32", "float64", "int64", "int32", "bool", "uint8"})
 # dtype -> name by dict lookup: `dtype.name` costs several microseconds, and every step sends a few tensors
-_NAMES = {np.dtype(name).newbyteorder(order): name for name in ALLOWED_DTYPES for order in "<>="}
+_ORDERS: tuple[Literal["<", ">", "="], ...] = ("<", ">", "=")
+_NAMES = {np.dtype(name).newbyteorder(order): name for name in ALLOWED_DTYPES for order in _ORDERS}
 
 
 def to_tensor(array: np.ndarray) -> pb.Tensor:

@@ -20,8 +20,10 @@ HEADER_TIMEOUT_S = 10.0  # a request's head takes milliseconds, a few hundred ov
 
 class BoundedHttpToolsProtocol(HttpToolsProtocol):
     header_timeout_s = HEADER_TIMEOUT_S
+    _head_deadline: asyncio.TimerHandle | None = None
 
-    def connection_made(self, transport: asyncio.Transport) -> None:
+    # (uvicorn's own signature, narrower than asyncio's BaseProtocol: it serves stream transports only)
+    def connection_made(self, transport: asyncio.Transport) -> None:  # type: ignore[override]
         super().connection_made(transport)
         self._await_head()
 
@@ -43,9 +45,8 @@ class BoundedHttpToolsProtocol(HttpToolsProtocol):
         self._head_deadline = self.loop.call_later(self.header_timeout_s, self._head_too_slow)
 
     def _head_arrived(self) -> None:
-        deadline = getattr(self, "_head_deadline", None)
-        if deadline is not None:
-            deadline.cancel()
+        if self._head_deadline is not None:
+            self._head_deadline.cancel()
             self._head_deadline = None
 
     def _head_too_slow(self) -> None:

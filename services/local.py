@@ -67,12 +67,13 @@ class EmbedderProcess:
 
     def start(self, timeout: float = 300.0) -> str:
         """Start the service and return its URL once /ready answers 200."""
-        stderr = self.log.open("ab") if self.log else subprocess.DEVNULL
+        log = self.log.open("ab") if self.log else None
         try:
-            self.process = subprocess.Popen([sys.executable, "-m", "linguafluid.embedder"], env=self.env, stderr=stderr)
+            command = [sys.executable, "-m", "linguafluid.embedder"]
+            self.process = subprocess.Popen(command, env=self.env, stderr=log or subprocess.DEVNULL)
         finally:
-            if self.log:
-                stderr.close()  # the child holds its own descriptor
+            if log is not None:
+                log.close()  # the child holds its own descriptor
         deadline = time.monotonic() + timeout
         while not _ready(self.url):
             if self.process.poll() is not None:
@@ -103,7 +104,7 @@ class EmbedderProcess:
 def local_embedder(models: str, *, timeout: float = 300.0, **settings: str) -> Iterator[str]:
     """`python -m linguafluid.embedder` serving `models` on a free loopback port; yields its URL once /ready answers
     200 and stops it (SIGTERM) afterwards. settings: other LF_EMBEDDER_* variables, e.g. compile="true"."""
-    service = EmbedderProcess(models, **settings)
+    service = EmbedderProcess(models, port=None, log=None, **settings)
     try:
         yield service.start(timeout)
     finally:

@@ -56,6 +56,10 @@ def issue(authority: Pair, name: str, *, server_names: list[str] | None = None) 
     """A certificate for `name` signed by `authority`: a server's for `server_names` (DNS names or IP addresses) when
     given, else a client's."""
     authority_key = serialization.load_pem_private_key(authority.key, password=None)
+    if not isinstance(authority_key, ec.EllipticCurvePrivateKey):
+        raise ValueError(
+            f"the authority's key is a {type(authority_key).__name__}, not the elliptic-curve key it makes"
+        )
     authority_certificate = x509.load_pem_x509_certificate(authority.certificate)
     key = ec.generate_private_key(ec.SECP256R1())
     usage = ExtendedKeyUsageOID.SERVER_AUTH if server_names else ExtendedKeyUsageOID.CLIENT_AUTH

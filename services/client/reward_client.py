@@ -12,7 +12,7 @@ from __future__ import annotations
 import logging
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 from linguafluid.client.replicas import (
@@ -205,7 +205,7 @@ class RewardClient:
             stop = start + self.max_texts
             body = SpecRewardsRequest(
                 observations=observations[start:stop],
-                infos=list(infos[start:stop]) if infos is not None else None,
+                infos=[dict(info) for info in infos[start:stop]] if infos is not None else None,
                 actions=action_rows[start:stop] if action_rows is not None else None,
             )
             answer = SpecRewardsResponse.model_validate_json(
@@ -226,14 +226,14 @@ class RewardClient:
         actions: Sequence[Any] | np.ndarray | None = None,
         rest_index: int | None = None,
         goal_index: int | None = None,
-        termination: str | None = None,
+        termination: Literal["failure", "success"] | None = None,
         terminal: Sequence[bool] | None = None,
     ) -> SpecCheckResponse:
         """Judge a spec on sample states against their physical rewards: tau, rho, the lab's checks, a verdict
         (`termination`: "failure" or "success" where the env ends episodes early; `terminal`: which samples did)."""
         body = SpecCheckRequest(
             observations=_rows(observations),
-            infos=list(infos) if infos is not None else None,
+            infos=[dict(info) for info in infos] if infos is not None else None,
             actions=_rows(actions) if actions is not None else None,
             physical_rewards=[float(r) for r in physical_rewards],
             rest_index=rest_index,
@@ -254,7 +254,7 @@ class RewardClient:
         *,
         infos: Sequence[Mapping] | None = None,
         actions: Sequence[Any] | np.ndarray | None = None,
-        termination: str | None = None,
+        termination: Literal["failure", "success"] | None = None,
         terminal: Sequence[bool] | None = None,
         model: str | None = None,
     ) -> ProposalResponse:

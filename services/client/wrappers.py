@@ -102,7 +102,8 @@ class SemanticRewardVector(_ScoredBySpec, VectorWrapper):
 
     def reset(self, *, seed: int | list[int] | None = None, options: dict[str, Any] | None = None) -> Any:
         self._resetting[:] = False
-        return self.env.reset(seed=seed, options=options)
+        # (a seed per env, as Gymnasium's vector envs take them; its annotation says one int)
+        return self.env.reset(seed=seed, options=options)  # type: ignore[arg-type]
 
     def step(self, actions: Any) -> Any:
         observations, physical, terminated, truncated, infos = self.env.step(actions)

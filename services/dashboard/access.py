@@ -53,7 +53,7 @@ class KeyRequired:
     def _in_session(self, offered: str | None) -> bool:
         # dict lookups by the id: the ids are 256 random bits, which a timing probe cannot guess byte by byte
         ends = self._sessions.get(offered) if offered else None
-        if ends is None:
+        if offered is None or ends is None:
             return False
         if ends < time.monotonic():
             del self._sessions[offered]

@@ -16,6 +16,7 @@ from __future__ import annotations
 import logging
 from functools import cache
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 import torch
@@ -71,13 +72,15 @@ class SentenceEncoder:
             import torch._inductor.config as inductor_config
 
             inductor_config.freezing = True
-            transformer = self.model[0].auto_model
+            transformer = cast(torch.nn.Module, self.model[0].auto_model)  # (the Hugging Face model inside)
             transformer.forward = torch.compile(transformer.forward, dynamic=True)
             for warmup in (["warm-up"], ["warm-up", "a second, longer warm-up sentence"]):
                 self.encode(warmup)
         dim = self.model.get_embedding_dimension()
         if dim is None:
             raise ValueError(f"model {source!r} does not report an embedding dimension")
+        if self.model.max_seq_length is None:
+            raise ValueError(f"model {source!r} does not report its longest input in tokens")
         self.info = EncoderInfo(
             name=name,
             source=source,

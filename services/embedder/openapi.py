@@ -71,4 +71,4 @@ def install_openapi(app: FastAPI, settings: EmbedderSettings) -> None:
             app.openapi_schema = schema
         return app.openapi_schema
 
-    app.openapi = openapi
+    app.openapi = openapi  # type: ignore[method-assign]  # FastAPI's documented way to customise the schema

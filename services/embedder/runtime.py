@@ -6,6 +6,7 @@ import logging
 import sqlite3
 from concurrent.futures import Executor
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 from linguafluid.embedder.batching import MicroBatcher
@@ -94,7 +95,7 @@ class ModelRuntime:
                     self._lru.put(self.cache_key, text, result.vector)
             self._metrics.cache_entries.labels(self.name).set(len(self._lru))
         asked_before = self._seen.mark(client, texts)
-        return np.stack(vectors), [c and b for c, b in zip(cached, asked_before, strict=True)]
+        return np.stack(cast(list[np.ndarray], vectors)), [c and b for c, b in zip(cached, asked_before, strict=True)]
 
     def _compute(self, texts: list[str]) -> list[_Computed]:
         """Runs in the encoder thread: disk store first, then one forward pass for what is left. A store that fails

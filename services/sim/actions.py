@@ -69,6 +69,9 @@ def _box_checker(space: spaces.Box, num_envs: int) -> Callable[[np.ndarray], np.
 def _integer_checker(
     space: spaces.Discrete | spaces.MultiDiscrete, num_envs: int
 ) -> Callable[[np.ndarray], np.ndarray]:
+    low: np.ndarray | np.int64
+    high: np.ndarray | np.int64
+    shape: tuple[int, ...]
     if isinstance(space, spaces.Discrete):
         low, high, shape = np.int64(space.start), np.int64(space.start + space.n - 1), ()
     else:

@@ -14,6 +14,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 from gymnasium.vector import AutoresetMode
+from linguafluid.sim.envs.vector import BatchedVectorEnv
 
 
 @dataclass
@@ -41,8 +42,8 @@ def env_infos(infos: dict[str, Any], num_envs: int) -> list[dict[str, Any]]:
 
 def sb3_infos(
     infos: list[dict[str, Any]],
-    terminated: Sequence[bool],
-    truncated: Sequence[bool],
+    terminated: Sequence[bool] | np.ndarray,
+    truncated: Sequence[bool] | np.ndarray,
     terminal_observations: np.ndarray,
 ) -> tuple[np.ndarray, list[dict[str, Any]]]:
     """SB3's dones and infos from one step of N envs, as DummyVecEnv writes them: `TimeLimit.truncated`, and the
@@ -79,10 +80,16 @@ class EnvBatch:
     def first_env(self) -> Any:
         """The first env as a single env, for pictures: SequentialVectorEnv's own, or a batched env's view of it."""
         envs = getattr(self.vector_env, "envs", None)
-        return envs[0] if envs is not None else self.vector_env.unwrapped.env_view(0)
+        if envs is not None:
+            return envs[0]
+        batched = self.vector_env.unwrapped
+        if not isinstance(batched, BatchedVectorEnv):
+            raise TypeError(f"{type(batched).__name__} has neither single envs nor views of them")
+        return batched.env_view(0)
 
     def reset(self, seeds: list[int] | None = None) -> tuple[np.ndarray, list[dict[str, Any]]]:
-        observations, infos = self.vector_env.reset(seed=seeds)
+        # (a seed per env, as Gymnasium's vector envs take them; its annotation says one int)
+        observations, infos = self.vector_env.reset(seed=seeds)  # type: ignore[arg-type]
         return observations, env_infos(infos, len(self))
 
     def step(self, actions: np.ndarray) -> BatchStep:

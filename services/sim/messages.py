@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from numbers import Number
+from numbers import Real
 from typing import Any
 
 import numpy as np
@@ -17,7 +17,7 @@ def info_to_proto(info: dict[str, Any]) -> pb.Info:
     """Numbers and bools travel as scalars, numpy arrays as tensors; anything else stays on the worker."""
     message = pb.Info()
     for key, value in info.items():
-        if isinstance(value, bool | np.bool_ | Number | np.number):
+        if isinstance(value, bool | np.bool_ | Real | np.integer | np.floating):  # (a complex number stays)
             message.scalars[key] = float(value)
         elif isinstance(value, np.ndarray) and value.dtype.kind in "fiub":
             message.tensors[key].CopyFrom(to_tensor(value))

@@ -77,7 +77,8 @@ class SimTask:
             return env_id
         spec = gym.spec(env_id)
         creator = env_creator(spec)
-        if inspect.isclass(creator) and _takes_options(creator.reset):
+        reset = getattr(creator, "reset", None) if inspect.isclass(creator) else None
+        if reset is not None and _takes_options(reset):
             return env_id
         return dataclasses.replace(spec, entry_point=functools.partial(_made_taking_options, creator))
 
@@ -116,7 +117,7 @@ class SimTask:
         return float(reward if self.physical_metric == "reward" else info[self.physical_metric])
 
 
-def env_creator(spec: gym.envs.registration.EnvSpec) -> Callable[..., gym.Env]:
+def env_creator(spec: gym.envs.registration.EnvSpec) -> Callable[..., Any]:
     """The class or function a registration makes its env with: Gymnasium takes a "module:attr" string or the
     callable itself as `entry_point`."""
     entry = spec.entry_point

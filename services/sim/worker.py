@@ -89,10 +89,10 @@ class SimWorker:
         self._frame_stale = True  # the envs changed since the last frame (or a new subscriber has none)
         self._said_no_frame = False  # the log line about an env that cannot draw, said once
         # the largest request a client of this worker can need: one float64 action vector per env
-        self.max_payload = REQUEST_OVERHEAD + 8 * num_envs * int(np.prod(self.batch.action_space.shape))
+        self._checked_actions = action_checker(self.batch.action_space, num_envs)  # (refuses a space it cannot send)
+        self.max_payload = REQUEST_OVERHEAD + 8 * num_envs * int(np.prod(self.batch.action_space.shape or ()))
         self._operations = self._operation_handlers()
         self._lease: WorkerLease | None = None  # declared by serve()
-        self._checked_actions = action_checker(self.batch.action_space, num_envs)
         self.spec = pb.EnvSpec(
             task=task.name,
             env_id=self.env_id,
@@ -113,10 +113,11 @@ class SimWorker:
         publisher = self.session.declare_publisher(keys.state_key(self.task.name, self.worker_id))
         frame_publisher = self.session.declare_publisher(keys.frame_key(self.task.name, self.worker_id))
         matching = frame_publisher.declare_matching_listener(self._on_matching)
-        if frame_publisher.matching_status.matching:
+        # (zenoh's annotations say matching_status is a bool; it is a MatchingStatus)
+        if frame_publisher.matching_status.matching:  # type: ignore[attr-defined]
             self._watched.set()
         state_matching = publisher.declare_matching_listener(self._on_state_matching)
-        if publisher.matching_status.matching:
+        if publisher.matching_status.matching:  # type: ignore[attr-defined]
             self._states_watched.set()
         self._lease = WorkerLease(self.session)
         token = self.session.liveliness().declare_token(keys.worker_key(self.task.name, self.worker_id))

@@ -84,9 +84,11 @@ _VECTOR_FUNCTIONS = {"norm", "mean", "sum"}
 def _constant_index(node: ast.expr) -> int | str | None:
     """The key of obs[<int>] (negative ones too) or info["<key>"], else None."""
     if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub) and isinstance(node.operand, ast.Constant):
-        return -node.operand.value if type(node.operand.value) is int else None
-    if isinstance(node, ast.Constant) and type(node.value) in (int, str):
-        return node.value
+        value = node.operand.value
+        return -value if type(value) is int else None  # (not a bool)
+    if isinstance(node, ast.Constant):
+        value = node.value
+        return value if type(value) is int or type(value) is str else None
     return None
 
 
@@ -142,10 +144,13 @@ class ColumnTemplate:
         }
         self.keys = sorted(
             {
-                node.slice.value
+                str(node.slice.value)
                 for body in bodies.values()
                 for node in ast.walk(body)
-                if isinstance(node, ast.Subscript) and isinstance(node.value, ast.Name) and node.value.id == "info"
+                if isinstance(node, ast.Subscript)
+                and isinstance(node.value, ast.Name)
+                and node.value.id == "info"
+                and isinstance(node.slice, ast.Constant)  # (the grammar admits no other key)
             }
         )
         self.labels = {name: (of, np.array(edges), names) for name, (of, edges, names) in labels.items()}

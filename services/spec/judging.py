@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Literal
 
 import numpy as np
 
@@ -81,10 +82,11 @@ def misaimed_reason(excess: float) -> str | None:
     )
 
 
-TERMINATIONS = ("failure", "success")  # how an env ends an episode before its time limit; None: it never does
+Termination = Literal["failure", "success"]  # how an env ends an episode before its time limit; None: it never does
+TERMINATIONS: tuple[Termination, ...] = ("failure", "success")
 
 
-def termination_of(rewards: np.ndarray, terminated: np.ndarray) -> str | None:
+def termination_of(rewards: np.ndarray, terminated: np.ndarray) -> Termination | None:
     """How an env terminates, from the env's own rewards and `terminated` flags of rollout steps: None where no
     episode terminated; "failure" where the steps before a termination pay on average (an alive bonus: ending is
     losing), "success" where they cost (ending is winning) or, at an average of 0, where the ending step pays more

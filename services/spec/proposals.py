@@ -139,8 +139,9 @@ def build_candidates(
     candidates: list[Candidate] = []
     placed: list[tuple[str, list[Any]]] = []  # each ladder placement that every quantity has
     for words, placement in itertools.product(GRANULARITIES, PLACEMENTS):
-        ladders = [ladder(q, values[:, i], physical, words, placement) for i, q in enumerate(quantities)]
-        if any(ladder is None for ladder in ladders):
+        placements = [ladder(q, values[:, i], physical, words, placement) for i, q in enumerate(quantities)]
+        ladders = [placed_ladder for placed_ladder in placements if placed_ladder is not None]
+        if len(ladders) < len(placements):
             continue
         placed.append((f"{words} words by {placement}", ladders))
         fields = [f"{q.field}_words" for q in quantities]

@@ -228,9 +228,9 @@ class StateTemplate:
         else:
             actions = None
         if self._columns is not None and self.by_columns(rows):
-            sentences = self._columns.describe(observations, infos, actions)
-            if sentences is not None:
-                return sentences
+            by_columns = self._columns.describe(observations, infos, actions)
+            if by_columns is not None:
+                return by_columns
         sentences: list[str] = []
         for row, observation in enumerate(observations.tolist() if observations.ndim == 2 else observations):
             try:

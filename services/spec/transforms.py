@@ -101,7 +101,7 @@ class RawCosine:
 
 class MinMaxBetweenAnchors:
     def __init__(self, best: str, worst: str) -> None:
-        self.anchors = (best, worst)
+        self.anchors: tuple[str, ...] = (best, worst)
         self.name = "minmax"
 
     def apply(self, goal: np.ndarray, anchors: np.ndarray, states: np.ndarray) -> np.ndarray:
@@ -114,7 +114,7 @@ class MinMaxBetweenAnchors:
 
 class ContrastWithAntiGoal:
     def __init__(self, anti_goal: str) -> None:
-        self.anchors = (anti_goal,)
+        self.anchors: tuple[str, ...] = (anti_goal,)
         self.name = "contrast"
 
     def apply(self, goal: np.ndarray, anchors: np.ndarray, states: np.ndarray) -> np.ndarray:
@@ -125,7 +125,7 @@ class ContrastWithAntiGoal:
 
 class GoalBaselineProjection:
     def __init__(self, baseline: str, alpha: float) -> None:
-        self.anchors = (baseline,)
+        self.anchors: tuple[str, ...] = (baseline,)
         self.alpha = alpha
         self.name = f"projection(alpha={alpha:g})"
 

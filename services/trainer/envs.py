@@ -36,12 +36,18 @@ def box_to_unit(action: np.ndarray, space: gym.spaces.Box) -> np.ndarray:
     return (2.0 * (box - space.low) / (space.high - space.low) - 1.0).astype(np.float32)
 
 
+def action_box(space: gym.spaces.Space[Any]) -> gym.spaces.Box:
+    if not isinstance(space, gym.spaces.Box):
+        raise TypeError(f"actions in [-1, 1] stand for a Box of actions, not a {type(space).__name__}")
+    return space
+
+
 class UnitActionVecEnv(VecEnvWrapper):
     """Presents the action box as [-1, 1]^n and maps each action back to the env's own box."""
 
     def __init__(self, venv: VecEnv) -> None:
-        self.env_space = venv.action_space
-        super().__init__(venv, action_space=unit_box(venv.action_space))
+        self.env_space = action_box(venv.action_space)
+        super().__init__(venv, action_space=unit_box(self.env_space))
 
     def step_async(self, actions: np.ndarray) -> None:
         self.venv.step_async(unit_to_box(actions, self.env_space))
@@ -67,8 +73,8 @@ class UnitActionWrapper(gym.ActionWrapper):
 
     def __init__(self, env: gym.Env) -> None:
         super().__init__(env)
-        self.env_space = env.action_space
-        self.action_space = unit_box(env.action_space)
+        self.env_space = action_box(env.action_space)
+        self.action_space = unit_box(self.env_space)
 
     def action(self, action: np.ndarray) -> np.ndarray:
         return unit_to_box(action, self.env_space)

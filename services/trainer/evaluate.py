@@ -188,8 +188,8 @@ def evaluate(
         rollouts_without_ranking=int(np.isnan(taus).sum()),
         returns=returns,
         terminated=terminated,
-        kendall_tau=taus,
-        spearman_rho=rhos,
+        kendall_tau=[*taus],
+        spearman_rho=[*rhos],
     )
     stem = f"eval-{name}" if name else "eval"
     record.write(run_dir / f"{stem}.json")
@@ -198,10 +198,10 @@ def evaluate(
     if first is not None and plots:
         from linguafluid.trainer.plots import plot_rollout, plot_scatter
 
-        plots = run_dir / "plots" / name if name else run_dir / "plots"
-        plot_rollout(config.task, first, plots)
-        if scorer is not None:
-            plot_scatter(first.semantic, np.asarray(first.physical), taus[0], rhos[0], plots)
+        plot_dir = run_dir / "plots" / name if name else run_dir / "plots"
+        plot_rollout(config.task, first, plot_dir)
+        if scorer is not None and first.semantic is not None:
+            plot_scatter(first.semantic, np.asarray(first.physical), taus[0], rhos[0], plot_dir)
         if first.final_frame is not None:
-            (plots / "final-frame.png").write_bytes(png(first.final_frame))
+            (plot_dir / "final-frame.png").write_bytes(png(first.final_frame))
     return result

@@ -104,11 +104,12 @@ def collect_rollouts_overlapped(
                 with th.no_grad():
                     terminal_value = model.policy.predict_values(terminal_obs)[0]
                 rewards[idx] += model.gamma * terminal_value
-        rollout_buffer.add(model._last_obs, actions, rewards, model._last_episode_starts, values, log_probs)
-        model._last_obs = new_obs
+        # (the two ignores are SB3's own, in the collect_rollouts this follows: a Box env's observations are arrays)
+        rollout_buffer.add(model._last_obs, actions, rewards, model._last_episode_starts, values, log_probs)  # type: ignore[arg-type]
+        model._last_obs = new_obs  # type: ignore[assignment]
         model._last_episode_starts = dones
     with th.no_grad():
-        values = model.policy.predict_values(obs_as_tensor(new_obs, model.device))
+        values = model.policy.predict_values(obs_as_tensor(new_obs, model.device))  # type: ignore[arg-type]
     rollout_buffer.compute_returns_and_advantage(last_values=values, dones=dones)
     callback.update_locals(locals())
     callback.on_rollout_end()

@@ -32,6 +32,7 @@ from typing import Any
 
 import numpy as np
 import zenoh
+from gymnasium import spaces
 from linguafluid.bus.session import discover_workers, open_session
 from linguafluid.proto import keys
 from linguafluid.proto import linguafluid_pb2 as pb
@@ -79,7 +80,7 @@ class RemoteVecEnv(OpaqueVecEnv):
         self.task = keys.check_name("task", task)
         self.timeout = timeout
         self._owns_session = session is None
-        self.session = session or open_session(connect=connect or [], wait_s=discovery_timeout)
+        self.session: zenoh.Session | None = session or open_session(connect=connect or [], wait_s=discovery_timeout)
         self._lost: set[str] = set()  # workers whose liveliness token went away
         self._repliers: dict[str, zenoh.ZenohId] = {}  # worker -> the session that answers for it
         self.foreign_replies = 0
@@ -87,12 +88,14 @@ class RemoteVecEnv(OpaqueVecEnv):
         self._liveliness = None
         self._lease, self._holder = secrets.token_bytes(16), secrets.token_hex(8)
         # declared before any reset, so that a worker finds it up when it grants the lease
-        self._lease_token: Any = self.session.liveliness().declare_token(keys.lease_key(self._holder))
+        self._lease_token: Any = self._live_session().liveliness().declare_token(keys.lease_key(self._holder))
         pinned_sessions = dict(_pinned(entry) for entry in workers or [])
         try:
             self.workers = self._wait_for_workers(list(pinned_sessions), min_workers, discovery_timeout)
-            self._liveliness = self.session.liveliness().declare_subscriber(
-                keys.workers_pattern(self.task), zenoh.handlers.RingChannel(LIVELINESS_EVENTS)
+            self._liveliness = (
+                self._live_session()
+                .liveliness()
+                .declare_subscriber(keys.workers_pattern(self.task), zenoh.handlers.RingChannel(LIVELINESS_EVENTS))
             )
             self.specs = {w: self._fetch_spec(w, discovery_timeout) for w in self.workers}
             for worker, session_id in pinned_sessions.items():
@@ -111,7 +114,7 @@ class RemoteVecEnv(OpaqueVecEnv):
         # Pre-declared queriers: about 2x cheaper per request than session.get on the hot path. Every queryable on
         # the key is asked and every reply kept (no consolidation), so a foreign reply cannot hide the worker's own.
         self._queriers = {
-            (worker, operation): self.session.declare_querier(
+            (worker, operation): self._live_session().declare_querier(
                 keys.operation_key(self.task, worker, operation),
                 timeout=timeout,
                 express=True,
@@ -173,10 +176,15 @@ class RemoteVecEnv(OpaqueVecEnv):
                     f"hosts {spec.env_id} made with {served}, but this run needs {wanted}: start it with {flags}",
                 )
 
+    def _live_session(self) -> zenoh.Session:
+        if self.session is None:
+            raise RuntimeError("this RemoteVecEnv is closed")
+        return self.session
+
     def _wait_for_workers(self, wanted: list[str], min_workers: int, timeout: float) -> list[str]:
         deadline = time.monotonic() + timeout
         while True:
-            live = discover_workers(self.session, self.task, timeout=min(1.0, timeout))
+            live = discover_workers(self._live_session(), self.task, timeout=min(1.0, timeout))
             if wanted and set(wanted) <= set(live):
                 return wanted
             if not wanted and len(live) >= max(min_workers, 1):
@@ -192,7 +200,7 @@ class RemoteVecEnv(OpaqueVecEnv):
     def _fetch_spec(self, worker: str, timeout: float) -> pb.EnvSpec:
         """The worker's spec, from the one session that answers for it: two answering is an error naming both."""
         replies = list(
-            self.session.get(
+            self._live_session().get(
                 keys.operation_key(self.task, worker, keys.SPEC),
                 timeout=min(timeout, 5.0),
                 target=zenoh.QueryTarget.ALL,
@@ -279,7 +287,9 @@ class RemoteVecEnv(OpaqueVecEnv):
             request.lease, request.holder = self._lease, self._holder
             payload = request.SerializeToString()
             sent[worker] = (payload, self._send(worker, keys.RESET, payload))
-        observations = np.empty((self.num_envs, *self.observation_space.shape), self.observation_space.dtype)
+        box = self.observation_space
+        assert isinstance(box, spaces.Box)  # (box_from_proto's)
+        observations = np.empty((self.num_envs, *box.shape), box.dtype)
         for worker, (payload, handler) in sent.items():
             reply = self._gather(worker, keys.RESET, payload, handler, pb.ResetReply)
             self._check_seq(worker, reply)

@@ -83,6 +83,7 @@ class SemanticRewardVecEnv(VecEnvWrapper):
 
     def step_wait(self) -> Any:
         observations, physical, dones, infos = self.venv.step_wait()
+        assert isinstance(observations, np.ndarray)  # (a Box's: the template reads each row)
         states = [
             reached_state(observations[i], bool(dones[i]), info.get("terminal_observation"))
             for i, info in enumerate(infos)
@@ -113,9 +114,8 @@ class SemanticRewardVecEnv(VecEnvWrapper):
         assert self._pool is not None
         queued, self._queued = self._queued, []
         states, infos, descriptions, actions = (list(column) for column in zip(*queued, strict=True))
-        if not self.scorer.template.reads_action:
-            actions = None
-        self._pending.append(self._pool.submit(self.scorer.score, states, infos, descriptions, actions))
+        read = actions if self.scorer.template.reads_action else None
+        self._pending.append(self._pool.submit(self.scorer.score, states, infos, descriptions, read))
 
     def drain(self) -> np.ndarray:
         """(steps, n_envs) semantic rewards of every step since the last drain, in order (waits for them)."""

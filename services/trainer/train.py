@@ -64,7 +64,9 @@ class RolloutLogger(BaseCallback):
         return True
 
     def _on_rollout_end(self) -> None:
-        buffer = self.model.rollout_buffer
+        model = self.model
+        assert isinstance(model, PPO)  # (the trainer's algorithm: the one with a rollout buffer of n_steps)
+        buffer = model.rollout_buffer
         semantic = buffer.semantic_rewards if isinstance(buffer, DeferredRewardBuffer) else None
         parts = []
         hit_rate = self.wrapper.scorer.cache_hit_rate if self.wrapper is not None else None
@@ -75,7 +77,7 @@ class RolloutLogger(BaseCallback):
             parts.append(f"cache hits {hit_rate:.0%}")
         steps = self.model.num_timesteps
         if self._first_step is None:
-            self._first_step = steps - self.model.n_steps * self.training_env.num_envs
+            self._first_step = steps - model.n_steps * self.training_env.num_envs
         rate = (steps - self._first_step) / max(time.perf_counter() - self._started, 1e-9)
         returns = [info["r"] for info in self.model.ep_info_buffer] if self.model.ep_info_buffer else []
         if returns:

@@ -17,7 +17,7 @@ class OpaqueVecEnv(VecEnv):
         seeds = self._seeds
         if any(s is None for s in seeds) and not all(s is None for s in seeds):
             raise ValueError("seed every env or none")
-        return None if seeds[0] is None else [int(s) for s in seeds]
+        return None if seeds[0] is None else [int(s) for s in seeds if s is not None]
 
     def get_attr(self, attr_name: str, indices: Any = None) -> list[Any]:
         if attr_name == "render_mode":

@@ -5,7 +5,7 @@
 
 from __future__ import annotations
 
-from typing import Any, ClassVar
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -111,7 +111,7 @@ class BurgersEnv(gym.Env[np.ndarray, np.ndarray]):
     - info: `state` (the full field), `observation_l2`, `field_l2` (root-mean-square of the field), `time`.
     """
 
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": 20}
+    metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 20}  # noqa: RUF012  (Gymnasium's own attribute)
 
     def __init__(
         self,
@@ -152,7 +152,7 @@ class BurgersVectorEnv(BatchedVectorEnv):
     """`num_envs` Burgers envs stepped by one batched solver call; equal, bit for bit, to as many BurgersEnv seeded
     alike. Gymnasium's `vector_entry_point` of `LinguaFluid/Burgers-v0`."""
 
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": 20}
+    metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 20}  # noqa: RUF012  (Gymnasium's own attribute)
 
     def __init__(
         self,

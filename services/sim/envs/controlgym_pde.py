@@ -119,7 +119,9 @@ class ControlgymPDEEnv(gym.Env[np.ndarray, np.ndarray]):
         super().reset(seed=seed)
         if seed is not None or self._sensor_rng is None:
             self.pde.rng = self.np_random  # controlgym draws from Gymnasium's generator: one stream, one seed
-            self._sensor_rng = np.random.Generator(np.random.PCG64(self.np_random.bit_generator.seed_seq.spawn(1)[0]))
+            seed_sequence = self.np_random.bit_generator.seed_seq
+            assert isinstance(seed_sequence, np.random.SeedSequence)  # (Gymnasium seeds PCG64 with one)
+            self._sensor_rng = np.random.Generator(np.random.PCG64(seed_sequence.spawn(1)[0]))
         state = (options or {}).get("state")
         self.pde.reset(state=None if state is None else np.asarray(state, dtype=np.float64))
         return self._observe(), self._info(np.zeros(self.pde.n_action))

@@ -44,7 +44,7 @@ rho U^3 D; slightly negative at small |xi|, where the shear layer itself turns t
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any, ClassVar
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -60,6 +60,7 @@ from linguafluid.sim.envs.wake_batch import (  # the batch and the schedule (imp
     WakeBatch,
 )
 from linguafluid.sim.physics.lbm.flows import WakeGeometry
+from linguafluid.sim.physics.lbm.simulation import Backend
 
 __all__ = [
     "CONTROL_INTERVAL",
@@ -75,7 +76,7 @@ __all__ = [
 
 
 class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": 20}
+    metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 20}  # noqa: RUF012  (Gymnasium's own attribute)
     _warmups = WakeBatch._warmups  # the shared in-memory warm-up cache (tests clear it)
 
     def __init__(
@@ -84,7 +85,7 @@ class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
         xi0: float | Sequence[float] = 0.0,
         geometry: WakeGeometry | str = "v0",
         dtype: str = "float32",
-        backend: str = "numba",
+        backend: Backend = "numba",
         render_mode: str | None = None,
         xi_range: tuple[float, float] = (XI_MIN, XI_MAX),
         control_steps: int = CONTROL_STEPS,
@@ -140,7 +141,7 @@ class CylinderWakeVectorEnv(BatchedVectorEnv):
     """`num_envs` cylinder envs in one Simulation, each step one solver call (numba runs one env per thread).
     Equal, bit for bit, to as many CylinderWakeEnv seeded alike; Gymnasium's `vector_entry_point` of the ids."""
 
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": 20}
+    metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 20}  # noqa: RUF012  (Gymnasium's own attribute)
 
     def __init__(
         self,
@@ -149,7 +150,7 @@ class CylinderWakeVectorEnv(BatchedVectorEnv):
         xi0: float | Sequence[float] = 0.0,
         geometry: WakeGeometry | str = "v0",
         dtype: str = "float32",
-        backend: str = "numba",
+        backend: Backend = "numba",
         render_mode: str | None = None,
         xi_range: tuple[float, float] = (XI_MIN, XI_MAX),
         control_steps: int = CONTROL_STEPS,

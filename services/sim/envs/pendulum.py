@@ -37,6 +37,8 @@ def pendulum_vector_env(
 class PendulumView(EnvView):
     """One pendulum of the batch, as the dashboard's picture reads a single env (`unwrapped.state`)."""
 
+    vector_env: PendulumVectorEnv
+
     @property
     def state(self) -> np.ndarray:
         return self.vector_env.state[self.env]

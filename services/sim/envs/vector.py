@@ -13,7 +13,7 @@ class adds Gymnasium 1.x's vector conventions on top:
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any
+from typing import Any, SupportsFloat
 
 import gymnasium as gym
 import numpy as np
@@ -21,7 +21,7 @@ from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
-Step = tuple[np.ndarray, float, bool, bool, dict[str, Any]]
+Step = tuple[np.ndarray, SupportsFloat, bool, bool, dict[str, Any]]  # what Env.step returns
 
 
 class EnvView:
@@ -56,8 +56,8 @@ class BatchedVectorEnv(gym.vector.VectorEnv):
     def __init__(
         self,
         num_envs: int,
-        single_observation_space: gym.spaces.Box,
-        single_action_space: gym.spaces.Box,
+        single_observation_space: gym.spaces.Space[Any],
+        single_action_space: gym.spaces.Space[Any],
         autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
     ) -> None:
         if num_envs < 1:
@@ -65,6 +65,10 @@ class BatchedVectorEnv(gym.vector.VectorEnv):
         mode = AutoresetMode(autoreset_mode)
         if mode is AutoresetMode.DISABLED:
             raise ValueError("autoreset_mode must be NEXT_STEP or SAME_STEP")
+        if single_observation_space.shape is None:
+            raise ValueError(
+                f"observations of a {type(single_observation_space).__name__} cannot be stacked in one array"
+            )
         self.num_envs = num_envs
         self.single_observation_space = single_observation_space
         self.single_action_space = single_action_space
@@ -72,7 +76,7 @@ class BatchedVectorEnv(gym.vector.VectorEnv):
         self.action_space = batch_space(single_action_space, num_envs)
         self.metadata = {**getattr(type(self), "metadata", {}), "autoreset_mode": mode}
         self.autoreset_mode = mode
-        self._observations = np.zeros(self.observation_space.shape, dtype=single_observation_space.dtype)
+        self._observations = np.zeros((num_envs, *single_observation_space.shape), dtype=single_observation_space.dtype)
         self._ended = np.zeros(num_envs, dtype=bool)
         self._everyone = np.ones(num_envs, dtype=bool)  # the stepping mask of a SAME_STEP step
         self._everyone.flags.writeable = False
@@ -119,7 +123,8 @@ class BatchedVectorEnv(gym.vector.VectorEnv):
         # SAME_STEP has no env waiting for its reset: every env steps (a per-step cost, kept to Python bools)
         restarting = [False] * self.num_envs if same_step else self._ended.tolist()
         stepped = self.step_envs(actions, self._everyone if same_step else ~self._ended)
-        rewards, terminated, truncated = [0.0] * self.num_envs, [False] * self.num_envs, [False] * self.num_envs
+        rewards: list[SupportsFloat] = [0.0] * self.num_envs
+        terminated, truncated = [False] * self.num_envs, [False] * self.num_envs
         infos: dict[str, Any] = {}
         for env in range(self.num_envs):
             if restarting[env]:

@@ -16,6 +16,7 @@ from gymnasium import spaces
 from linguafluid.settings import LbmSettings
 from linguafluid.sim.physics.lbm import Simulation, SimulationState
 from linguafluid.sim.physics.lbm.flows import WakeGeometry
+from linguafluid.sim.physics.lbm.simulation import Backend
 from linguafluid.sim.render import colormap_image
 from tqdm import tqdm
 
@@ -62,7 +63,7 @@ class WakeBatch:
         *,
         geometry: WakeGeometry | str,
         dtype: str,
-        backend: str,
+        backend: Backend,
         xi_range: tuple[float, float],
         control_steps: int,
         control_interval: float,

@@ -67,6 +67,8 @@ def load_candidates(path: Path) -> list[CandidateSpec]:
 
 def load_templates(config: TaskConfig, path: Path | None) -> dict[str, TemplateSpec]:
     if path is None:
+        if config.template is None:
+            raise ConfigError(f"the {config.task} config has no template to vary: give one, or --templates FILE")
         return {"config": config.template}
     raw = yaml.safe_load(path.read_text())
     if not isinstance(raw, dict) or not raw:
@@ -79,6 +81,8 @@ def load_templates(config: TaskConfig, path: Path | None) -> dict[str, TemplateS
 
 def load_goals(config: TaskConfig, path: Path | None) -> list[str]:
     if path is None:
+        if config.goal is None:
+            raise ConfigError(f"the {config.task} config has no goal sentence: give one, or --goals FILE")
         return [config.goal]
     goals = [line.strip() for line in path.read_text().splitlines() if line.strip() and not line.startswith("#")]
     if not goals:

@@ -19,14 +19,14 @@ from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 from linguafluid.client import RewardClient
 from linguafluid.client.replicas import RewardRequestError
 from linguafluid.proto.rest import ProposalRecord, ProposalResponse
 from linguafluid.sim.tasks import task_for
-from linguafluid.spec.judging import termination_of
+from linguafluid.spec.judging import Termination, termination_of
 from linguafluid.spec.quantities import ProposalError, Quantity, observation_quantities, quantity_values
 from linguafluid.spec.reward_spec import MAX_SENTENCE_CHARS
 from linguafluid.spec.templates import StateTemplate, TemplateError
@@ -46,7 +46,7 @@ class ProposalRun:
     ranked: list[ProposalRecord]  # best first, as the service ranked them
     goal: str
     quantities: list[Quantity]
-    termination: str | None  # "failure", "success" or None: how the env ends an episode early
+    termination: Termination | None  # how the env ends an episode early (None: it never did)
     physical: np.ndarray  # the proxy reward of each judged state
     unexplained_by_quantities: float
     rollout_steps: int
@@ -146,7 +146,7 @@ def propose(
     rollout_steps: int = 12000,
     states: int = 600,
     seed: int = 0,
-    termination: str = "auto",
+    termination: Literal["auto", "failure", "success", "none"] = "auto",
     proxy: str | None = None,
     model: str | None = None,
     policies: list[Path] | None = None,
@@ -177,7 +177,7 @@ def propose(
     if termination == "auto":
         kind, source = detected, ("detected" if detected else "never seen")
     else:
-        kind, source = (None if termination == "none" else termination), "declared"
+        kind, source = (termination if termination != "none" else None), "declared"
     finite = [sample for sample in samples if _finite(sample)]
     judged = sampled_for_judging(finite, states)
     observations = _observations(judged)

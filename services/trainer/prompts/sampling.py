@@ -131,7 +131,7 @@ def zero_action(space: gym.Space) -> Any:
         return np.zeros(space.shape, dtype=space.dtype)
     if isinstance(space, gym.spaces.Discrete):
         return space.start
-    return np.asarray(space.start if hasattr(space, "start") else np.zeros(space.shape), dtype=space.dtype)
+    return np.asarray(space.start if hasattr(space, "start") else np.zeros(space.shape or ()), dtype=space.dtype)
 
 
 def policies_in(samples: list[StateSample]) -> list[str]:

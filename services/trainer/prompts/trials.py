@@ -179,10 +179,10 @@ def train_trial(trial: Any, round_dir: Path, settings: RefineSettings, embedder_
                 progress_bar=False,
                 embedder_url=embedder_url,
             )
-            runs[index] = train(options)
+            run = runs[index] = train(options)
             results.append(
                 evaluate(
-                    runs[index],
+                    run,
                     episodes=settings.episodes,
                     embedder_url=embedder_url,
                     seed_base=FITNESS_SEEDS,

@@ -31,7 +31,8 @@ class YEdges(IntEnum):
 
 
 class Body(Protocol):
-    center: tuple[float, float]
+    @property
+    def center(self) -> tuple[float, float]: ...  # read-only: the bodies are frozen dataclasses
 
     def contains(self, x: np.ndarray, y: np.ndarray) -> np.ndarray: ...
 

@@ -9,11 +9,14 @@ BGK is at the edge of blowing up. Lambda = 3/16 puts halfway bounce-back walls e
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 
 from .equilibrium import equilibrium, moments
 from .lattice import CS2, CX, CY, OPPOSITE, W
+
+Collision = Literal["trt", "regularized"]  # the two schemes
 
 
 @dataclass(frozen=True)

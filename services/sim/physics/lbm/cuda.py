@@ -40,9 +40,10 @@ def _device(function: Any, namespace: dict[str, Any]) -> Any:
 def _device_helpers() -> dict[str, Any]:
     """kernels.DEVICE_HELPERS as device functions, by name; each clone sees the device versions of those before it,
     and the atomic add_force."""
-    namespace: dict[str, Any] = {kernels.add_force.__name__: _add_force_atomic}
+    # (numba's Dispatcher forwards __name__ to its function; its annotations do not say so)
+    namespace: dict[str, Any] = {kernels.add_force.__name__: _add_force_atomic}  # type: ignore[attr-defined]
     for helper in kernels.DEVICE_HELPERS:
-        namespace[helper.__name__] = _device(helper, namespace)
+        namespace[helper.__name__] = _device(helper, namespace)  # type: ignore[union-attr]
     return namespace
 
 

@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .lattice import CX, CY, W
 
 
-def equilibrium(delta_rho: np.ndarray, ux: np.ndarray, uy: np.ndarray) -> np.ndarray:
+def equilibrium(delta_rho: ArrayLike, ux: ArrayLike, uy: ArrayLike) -> np.ndarray:
     """g_eq_i = f_eq_i - w_i = w_i [delta_rho + rho (3 c.u + 4.5 (c.u)^2 - 1.5 u^2)]; shape (9, *field shape)."""
     delta_rho, ux, uy = np.broadcast_arrays(*(np.asarray(a) for a in (delta_rho, ux, uy)))
     dtype = np.result_type(delta_rho, ux, uy)

@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .boundary import Body, Disk, HalfDisk, XEdges, YEdges
+from .collision import Collision
 from .lattice import tau_from_viscosity
 from .sponge import Sponge
 
@@ -57,7 +58,7 @@ class WakeGeometry:
     control_gap: float = 1 / 16  # gap between the base and the control cylinder, over D
     control_at: tuple[float, float] | None = None  # the control cylinder's centre from the body's centre, in D
     curved_side: str = "upstream"  # the semi-cylinder's curved side: "upstream" or "downstream"
-    collision: str = "trt"  # "trt" or "regularized" (collision.py): the scheme is part of the set-up
+    collision: Collision = "trt"  # "trt" or "regularized" (collision.py): the scheme is part of the set-up
     # absorbing layers, in D: inlet, outlet, top and bottom; their tau and far-field relaxation rate
     sponge_widths: tuple[float, float, float] = (1.0, 2.0, 0.5)
     sponge_tau: float = 0.6

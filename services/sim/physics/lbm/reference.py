@@ -68,8 +68,8 @@ def step(
     fill_ghosts(g, outlet, flow)
     ny, nx = flow.ny, flow.nx
     pulled = np.empty((9, ny, nx), dtype=g.dtype)
-    for i in range(9):
-        pulled[i] = g[i, 1 - CY[i] : ny + 1 - CY[i], 1 - CX[i] : nx + 1 - CX[i]]
+    for d in range(9):
+        pulled[d] = g[d, 1 - CY[d] : ny + 1 - CY[d], 1 - CX[d] : nx + 1 - CX[d]]
     forces = np.zeros((len(flow.bodies), 3))
     if links.n_links:
         per_node = np.diff(links.start)

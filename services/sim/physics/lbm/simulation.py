@@ -15,7 +15,7 @@ import numpy as np
 
 from . import kernels, node_collision
 from .boundary import build_links
-from .collision import TRT
+from .collision import TRT, Collision
 from .equilibrium import equilibrium, moments
 from .flows import Flow
 from .sponge import column_rates, far_field, rate_segments, row_sigma
@@ -23,7 +23,6 @@ from .steppers import STEPPERS, Scheme
 
 Backend = Literal["numba", "numpy", "cuda"]
 BACKENDS = tuple(STEPPERS)
-Collision = Literal["trt", "regularized"]
 
 
 @dataclass

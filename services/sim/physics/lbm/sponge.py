@@ -13,6 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import DTypeLike
 
 from .collision import TRT
 from .equilibrium import equilibrium
@@ -61,7 +62,9 @@ def row_sigma(sponge: Sponge | None, ny: int) -> np.ndarray:
     return sponge.strength * depth
 
 
-def column_rates(trt: TRT, nx: int, sponge: Sponge | None, dtype: type) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def column_rates(
+    trt: TRT, nx: int, sponge: Sponge | None, dtype: DTypeLike
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """omega+, omega- and sigma for each padded column 0..nx+1 (the fluid is 1..nx)."""
     depth, sigma = column_profiles(sponge, nx)
     tau = trt.tau + (0.0 if sponge is None else max(sponge.tau - trt.tau, 0.0)) * depth
@@ -82,7 +85,7 @@ def rate_segments(*per_column: np.ndarray) -> tuple[np.ndarray, ...]:
     return (start, end, *(values[start] for values in per_column))
 
 
-def far_field(sponge: Sponge | None, dtype: type) -> np.ndarray:
+def far_field(sponge: Sponge | None, dtype: DTypeLike) -> np.ndarray:
     """The 9 shifted equilibrium populations the layers relax to."""
     velocity = 0.0 if sponge is None else sponge.far_velocity
     return equilibrium(np.zeros(1), np.full(1, velocity), np.zeros(1))[:, 0].astype(dtype)
