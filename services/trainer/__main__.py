@@ -278,6 +278,13 @@ def parse_arguments(argv: list[str] | None = None) -> argparse.Namespace:
     refine_group.add_argument(
         "--storage", default=None, metavar="URL", help="Optuna storage (default: OUT/trials.journal; an RDB URL)"
     )
+    refine_group.add_argument(
+        "--halving",
+        choices=("async", "sync"),
+        default="async",
+        help="async: a trial goes on once in the better half so far (Optuna's pruner); sync: once its whole rung is"
+        " scored, whatever the order of the queue (async)",
+    )
     propose_cmd.set_defaults(handler=_propose)
 
     compare_cmd = sub.add_parser("compare", help="the paper's table from evaluated runs")

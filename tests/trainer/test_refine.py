@@ -157,3 +157,32 @@ def test_a_refined_sum_of_parts_gets_a_row_of_its_own() -> None:
         refined_label({"reward_parts": [{**part, "weight": 0.9}, {**part, "weight": 0.1}]}) == "refined, weighted parts"
     )
     assert refined_label({"reward_parts": [{**part, "weight": 0.5}, {**part, "weight": 0.5}]}) == "refined, equal parts"
+
+
+def test_synchronous_halving_promotes_the_better_half_of_a_whole_rung(tmp_path: Path, embedder_url: str) -> None:
+    """`--halving sync`: every rung-0 trial is scored before any trial of rung 1 starts, and the two of the four
+    with the best rung-0 fitness (not the first two queued) go on to the full budget, from their rung-0 runs."""
+    out = tmp_path / "sync"
+    _propose(out, embedder_url, "--refine", "1", "--parallel", "2", "--halving", "sync")
+    study = round_study(open_storage(str(out / "trials.journal")), 0, _settings())
+    trials = [t for t in study.get_trials(deepcopy=False) if t.state.name == "COMPLETE"]
+    first, second = ([t for t in trials if t.params["rung"] == rung] for rung in (0, 1))
+    assert len(first) == 4 and len(second) == 2
+    assert min(t.datetime_start for t in second) >= max(t.datetime_complete for t in first)
+    by_fitness = sorted(first, key=lambda t: (-t.value, t.params["rank"]))
+    assert {t.params["rank"] for t in second} == {t.params["rank"] for t in by_fitness[:2]}
+    for trial in second:  # went on training the rung-0 run folder, to twice its steps
+        before = next(t for t in first if t.params["rank"] == trial.params["rank"])
+        assert trial.user_attrs["runs"] == before.user_attrs["runs"] and list(trial.intermediate_values) == [2048]
+    record = json.loads((out / "refine.json").read_text())
+    states = {t["rank"]: (t["state"], t["steps"]) for t in record["trials"]}
+    assert states == {t.params["rank"]: ("COMPLETE", 2048) if t in by_fitness[:2] else ("PRUNED", 1024) for t in first}
+    assert record["winner"]["fitness"] == max(t.value for t in second)
+
+
+def test_the_better_half_of_a_rung_does_not_depend_on_the_order_it_was_scored_in() -> None:
+    from linguafluid.trainer.prompts.halving import promoted
+
+    scored = {7: -20.0, 1: -50.0, 4: -10.0, 2: -20.0, 9: -30.0}
+    assert promoted(scored) == promoted(dict(reversed(scored.items()))) == [2, 4]  # a tie: the better proxy rank
+    assert promoted({3: 1.0}) == [3]  # one candidate goes on alone

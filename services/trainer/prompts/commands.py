@@ -140,6 +140,7 @@ def refine_settings(args: argparse.Namespace) -> RefineSettings:
         seed=args.seed,
         seeds=args.seeds,
         storage=args.storage,
+        halving=args.halving,
     )
     try:
         settings.check()

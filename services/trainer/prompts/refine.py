@@ -26,15 +26,13 @@ from linguafluid.trainer.config import ConfigError, load_config
 from linguafluid.trainer.prompts.info_numbers import PREFIX as INFO_PREFIX
 from linguafluid.trainer.prompts.proposal_files import proposals_summary, write_proposals
 from linguafluid.trainer.prompts.propose import ProposalRun
+from linguafluid.trainer.prompts.trial_results import TrialResult, best_trials, round_results
 from linguafluid.trainer.prompts.trials import (
     FITNESS_SEEDS,
     RefineSettings,
-    TrialResult,
-    best_trials,
     default_budget,
     open_storage,
     retry_stale_trials,
-    round_results,
     round_study,
     run_round_trials,
 )
@@ -95,8 +93,9 @@ def refine(
         if "queued" not in study.user_attrs:
             trained = {r.spec_id for r in results}
             chosen = spanning_choice([c for c in summary["proposals"] if c["id"] not in trained], settings.keep)
+            first_rung = {"rung": 0} if settings.halving == "sync" else {}  # (async: a trial goes through every rung)
             for candidate in chosen:
-                study.enqueue_trial({"rank": candidate["rank"]})
+                study.enqueue_trial({"rank": candidate["rank"], **first_rung})
             study.set_user_attr("queued", [c["rank"] for c in chosen])
             print(f"round {index}: training {len(chosen)} candidates (ranks {[c['rank'] for c in chosen]})", flush=True)
         elif "://" not in storage_url and (retried := retry_stale_trials(study)):
@@ -138,7 +137,14 @@ def spanning_choice(proposals: list[dict[str, Any]], keep: int) -> list[dict[str
     return chosen
 
 
-TRIAL_SETTINGS = ("budget", "rungs", "seed", "seeds", "episodes")  # what a round's trials were trained and scored with
+TRIAL_SETTINGS = (
+    "budget",
+    "rungs",
+    "seed",
+    "seeds",
+    "episodes",
+    "halving",
+)  # what a round's trials were trained and scored with
 
 
 def _same_settings(study: Any, settings: RefineSettings, storage: str) -> None:
@@ -147,7 +153,7 @@ def _same_settings(study: Any, settings: RefineSettings, storage: str) -> None:
     kept = study.user_attrs.get("settings")
     if kept is None:
         study.set_user_attr("settings", asked)
-    elif kept != asked:
+    elif (kept := {"halving": "async", **kept}) != asked:  # (a storage from before --halving: its trials were async)
         changed = ", ".join(f"--{k} {kept[k]} (not {asked[k]})" for k in TRIAL_SETTINGS if kept[k] != asked[k])
         raise ConfigError(f"{storage} holds trials trained with {changed}: resume with those, or give a new --out")
 

@@ -27,7 +27,7 @@ import multiprocessing
 import os
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
@@ -47,6 +47,9 @@ class RefineSettings:
     seed: int = 0  # the first training seed of every trial
     seeds: int = 1  # training seeds per trial (seed, seed + 1, ...): its fitness is their mean
     storage: str | None = None  # None: a journal file in the output folder
+    # "async": Optuna's pruner promotes a trial once it is in the better half of those scored so far at its rung;
+    # "sync": a rung's trials are all scored before the better half goes on (`halving`), whatever their order
+    halving: Literal["async", "sync"] = "async"
 
     @property
     def first_budget(self) -> int:
@@ -64,24 +67,8 @@ class RefineSettings:
             value = getattr(self, name)
             if value is not None and value < 1:
                 raise ValueError(f"--{name} must be at least 1, not {value}")
-
-
-@dataclass(frozen=True)
-class TrialResult:
-    """One trained candidate, as the storage holds it."""
-
-    round: int
-    number: int  # the trial's number in its round's study
-    rank: int  # the candidate's rank in its round's proposals
-    name: str
-    spec_id: str
-    state: str  # COMPLETE (trained to the full budget), PRUNED (stopped at a lower rung), FAIL, RUNNING
-    steps: int  # the steps it was trained for
-    fitness: float | None  # at `steps`
-    success: float | None  # the share of the held episodes the env ended early (on success, where it ends so)
-    tau: float | None  # Kendall tau of its reward against the env's on its own policy's held rollouts
-    run: str | None  # its run folder
-    fitness_by_steps: dict[int, float]
+        if self.halving not in ("async", "sync"):
+            raise ValueError(f"--halving is async or sync, not {self.halving!r}")
 
 
 MIN_BUDGET = 8192
@@ -150,9 +137,12 @@ def success_share(result: dict[str, Any]) -> float:
     return float(sum(result["terminated"]) / len(result["terminated"]))
 
 
-def train_trial(trial: Any, round_dir: Path, settings: RefineSettings, embedder_url: str | None) -> float:
+def train_trial(
+    trial: Any, round_dir: Path, settings: RefineSettings, embedder_url: str | None, study: Any = None
+) -> float:
     """One candidate (the trial's `rank`) trained rung by rung; its fitness reported at each, pruned where the
-    pruner says so (optuna.TrialPruned)."""
+    pruner says so (optuna.TrialPruned). Under `--halving sync` a trial is one rung (its `rung`), going on from the
+    candidate's run folders of the rung before (looked up in `study`)."""
     import optuna
     from linguafluid.trainer.config import load_config
     from linguafluid.trainer.evaluate import evaluate
@@ -163,8 +153,14 @@ def train_trial(trial: Any, round_dir: Path, settings: RefineSettings, embedder_
     config = load_config(round_dir / "configs" / f"rank-{rank:02d}.yaml")
     trial.set_user_attr("pid", os.getpid())
     runs: list[Path | None] = [None] * settings.seeds  # each seed's run folder, resumed rung by rung
+    rungs: list[int] = list(range(settings.rungs))
+    if settings.halving == "sync":
+        from linguafluid.trainer.prompts.halving import earlier_runs
+
+        rungs = [trial.suggest_int("rung", 0, settings.rungs - 1)]
+        runs = [Path(run) for run in earlier_runs(study, rank, rungs[0]) or []] or runs
     fitness = math.nan
-    for rung in range(settings.rungs):
+    for rung in rungs:
         steps = settings.first_budget * 2**rung
         results = []
         for index in range(settings.seeds):
@@ -191,6 +187,7 @@ def train_trial(trial: Any, round_dir: Path, settings: RefineSettings, embedder_
                 )
             )
         trial.set_user_attr("run", str(runs[0]))  # the first seed's policy: its states seed the next round
+        trial.set_user_attr("runs", [str(run) for run in runs])
         fitness = float(np.mean([fitness_of(result) for result in results]))
         taus = [r["kendall_tau_mean"] for r in results if r["kendall_tau_mean"] is not None]
         tau = float(np.mean(taus)) if taus else None
@@ -203,7 +200,7 @@ def train_trial(trial: Any, round_dir: Path, settings: RefineSettings, embedder_
             flush=True,
         )
         trial.report(fitness, steps)
-        if rung + 1 < settings.rungs and trial.should_prune():
+        if settings.halving == "async" and rung + 1 < settings.rungs and trial.should_prune():
             raise optuna.TrialPruned()
     return fitness
 
@@ -244,7 +241,7 @@ def _take_trials(study: Any, round_dir: Path, settings: RefineSettings, embedder
             study.tell(trial, state=TrialState.FAIL)
             break
         try:
-            value = train_trial(trial, round_dir, settings, embedder_url)
+            value = train_trial(trial, round_dir, settings, embedder_url, study)
         except optuna.TrialPruned:
             study.tell(trial, state=TrialState.PRUNED)
         except Exception:
@@ -263,7 +260,23 @@ def run_round_trials(
     settings: RefineSettings,
     embedder_url: str | None,
 ) -> None:
-    """The round's trials on `settings.parallel` processes of this machine (one: in this process)."""
+    """The round's trials on `settings.parallel` processes of this machine (one: in this process); under `--halving
+    sync`, rung by rung, each rung's better half queued once the rung is scored."""
+    if settings.halving == "sync":
+        from linguafluid.trainer.prompts.halving import next_rung_ranks, queue_rung
+
+        study = round_study(open_storage(storage_url), round_index, settings)
+        for rung in range(settings.rungs):
+            if rung > 0 and (queued := queue_rung(study, rung, next_rung_ranks(study, rung - 1))):
+                print(f"{round_dir.name}: rung {rung}, ranks {queued} go on", flush=True)
+            _run_trial_processes(storage_url, round_index, round_dir, settings, embedder_url)
+        return
+    _run_trial_processes(storage_url, round_index, round_dir, settings, embedder_url)
+
+
+def _run_trial_processes(
+    storage_url: str, round_index: int, round_dir: Path, settings: RefineSettings, embedder_url: str | None
+) -> None:
     if settings.parallel == 1:
         work_on_round(storage_url, round_index, round_dir, settings, embedder_url)
         return
@@ -279,40 +292,3 @@ def run_round_trials(
         raise
     finally:
         pool.join()
-
-
-def round_results(study: Any, round_index: int, candidates: list[dict[str, Any]]) -> list[TrialResult]:
-    """The round's trained candidates, from the storage (surplus and retried trials left out)."""
-    trials = [t for t in study.get_trials(deepcopy=False) if not t.user_attrs.get("surplus") and "rank" in t.params]
-    latest = {t.params["rank"]: t.number for t in trials}  # trials come in number order: each rank's last one
-    results = []
-    for trial in trials:
-        if trial.state.name == "FAIL" and trial.number < latest[trial.params["rank"]]:
-            continue  # tried again
-        rank = int(trial.params["rank"])
-        candidate = candidates[rank - 1]
-        by_steps = {int(step): float(value) for step, value in trial.intermediate_values.items()}
-        steps = max(by_steps, default=0)
-        results.append(
-            TrialResult(
-                round=round_index,
-                number=trial.number,
-                rank=rank,
-                name=candidate["name"],
-                spec_id=candidate["id"],
-                state=trial.state.name,
-                steps=steps,
-                fitness=by_steps.get(steps),
-                success=trial.user_attrs.get(f"success_{steps}"),
-                tau=trial.user_attrs.get(f"tau_{steps}"),
-                run=trial.user_attrs.get("run"),
-                fitness_by_steps=by_steps,
-            )
-        )
-    return sorted(results, key=lambda r: r.rank)
-
-
-def best_trials(results: list[TrialResult], full_budget: int) -> list[TrialResult]:
-    """The trials trained to the full budget, best fitness first (ties: the better proxy rank)."""
-    full = [r for r in results if r.steps >= full_budget and r.fitness is not None]
-    return sorted(full, key=lambda r: (-(r.fitness or 0.0), r.round, r.rank))
