@@ -4,7 +4,8 @@ pruner, the trial that trains one candidate rung by rung, and the processes that
 Each round's candidates are queued as trials (`enqueue_trial`, the candidate's rank as the trial's one parameter).
 Every trial trains `budget` steps, is scored, and goes on to twice the steps only while Optuna's successive-halving
 pruner (asynchronous successive halving, as in Hyperband/ASHA) keeps it: its fitness is in the better half of the
-trials scored at that rung. The last rung is `budget * 2**(rungs - 1)`.
+trials scored at that rung. The last rung is `budget * 2**(rungs - 1)`. Under `--halving sync` a trial is one rung
+of one candidate, and a rung's better half is queued only once the rung is scored (`halving.py`).
 
 A trial's fitness is the env's own mean return on held seeds no training used (`FITNESS_SEEDS`), averaged over the
 trial's `seeds` training seeds (one by default; on Acrobot one seed's spread hid every difference between the
