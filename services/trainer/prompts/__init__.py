@@ -26,6 +26,8 @@ The package, one job a module:
     report       report.md, report.json and the figures
     propose      `prompts propose`: rollouts, the proxy, the service's ranked candidates (POST /v1/proposals), files
     trials       `--refine`'s trials on Optuna: a study per round, successive halving, fitness on held seeds
+    halving      `--halving sync`: a rung's better half goes on once the whole rung is scored
+    trial_results  the trials of a round read back from the storage, one result per candidate
     refine       `--refine`'s rounds: propose, train the leaders, propose again on their states; the winner, report
     commands     the two commands, from their parsed command lines
 """

@@ -39,6 +39,10 @@ from linguafluid.trainer.prompts.trials import (
 from linguafluid.trainer.records import write_json
 
 REFINED_LABEL = "refined"
+HALVING_WORDS = {
+    "async": "successive halving, asynchronous: of those scored at that rung so far",
+    "sync": "successive halving, synchronous: of the whole rung, once it is scored",
+}
 POLICIES_PER_ROUND = 2  # the best policies so far whose states join the next round's rollouts
 
 
@@ -230,9 +234,9 @@ def refine_markdown(run: RefineRun) -> str:
         f"# Refined proposals for {run.env_id}",
         "",
         f'Goal: "{run.goal}". {s.rounds} rounds of at most {s.keep} candidates, each trained {s.first_budget} steps, '
-        f"then twice as many while in the better half (successive halving), up to {s.full_budget}; fitness: the "
-        f"mean return over {s.episodes} held seeds from {FITNESS_SEEDS:,} (seeds neither training nor `evaluate` "
-        f"uses){f', averaged over {s.seeds} training seeds' if s.seeds > 1 else ''}.",
+        f"then twice as many while in the better half ({HALVING_WORDS[s.halving]}), up to {s.full_budget}; "
+        f"fitness: the mean return over {s.episodes} held seeds from {FITNESS_SEEDS:,} (seeds neither training nor "
+        f"`evaluate` uses){f', averaged over {s.seeds} training seeds' if s.seeds > 1 else ''}.",
         "",
     ]
     for index, results in enumerate(run.rounds):

@@ -1,0 +1,58 @@
+# Proposed by `linguafluid prompts propose` for controlgym/Burgers-v0: rank 96 of 126 candidates
+# (7 words by range, own goal, effort alone, contrast; verdict weak).
+# Train it: linguafluid train --config runs/burgers-p2/refine/round-0/configs/rank-96.yaml --local
+label: 'proposal #96'
+goal: The effort is at its target
+template:
+  format: The effort is {effort_words}
+  quantities:
+    effort_words_value: abs(mean(action ** 2) - (0.0))
+  labels:
+    effort_words:
+      of: effort_words_value
+      edges:
+      - 0.01041570769823317
+      - 0.04166283079293268
+      - 0.09374136928409854
+      - 0.16665132317173073
+      - 0.2603926924558293
+      - 0.37496547713639417
+      names:
+      - at its target
+      - very near its target
+      - near its target
+      - fairly near its target
+      - fairly far from its target
+      - far from its target
+      - very far from its target
+reward_transform:
+  kind: contrast
+  baseline: The effort is very far from its target
+  alpha: 0.5
+  shift: 0.0
+embedder:
+  model: all-mpnet-base-v2
+env:
+  id: controlgym/Burgers-v0
+  n_envs: 1
+ppo:
+  learning_rate: 0.0003
+  n_steps: 2048
+  batch_size: 64
+  n_epochs: 10
+  gamma: 0.99
+  gae_lambda: 0.95
+  clip_range: 0.2
+  ent_coef: 0.01
+  vf_coef: 0.5
+  max_grad_norm: 0.5
+  net_arch:
+  - 64
+  - 64
+  activation_fn: tanh
+  ortho_init: true
+  log_std_init: 0.0
+  use_sde: false
+  sde_sample_freq: -1
+  normalize: false
+timesteps: 1000000
