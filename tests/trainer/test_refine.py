@@ -157,6 +157,8 @@ def test_a_refined_sum_of_parts_gets_a_row_of_its_own() -> None:
         refined_label({"reward_parts": [{**part, "weight": 0.9}, {**part, "weight": 0.1}]}) == "refined, weighted parts"
     )
     assert refined_label({"reward_parts": [{**part, "weight": 0.5}, {**part, "weight": 0.5}]}) == "refined, equal parts"
+    chosen_otherwise = RefineSettings(rounds=1, seeds=2, halving="sync")
+    assert refined_label({"goal": "g"}, chosen_otherwise) == "refined, 2 seeds a trial, synchronous halving"
 
 
 def test_synchronous_halving_promotes_the_better_half_of_a_whole_rung(tmp_path: Path, embedder_url: str) -> None:

@@ -190,21 +190,25 @@ def final_order(results: list[TrialResult], last: list[dict[str, Any]], last_rou
     return order
 
 
-def refined_label(config: dict[str, Any]) -> str:
+def refined_label(config: dict[str, Any], settings: RefineSettings | None = None) -> str:
     """The results table's row of a refined winner (not round N's "proposal #K"): a sum of parts in a row of its own,
-    weighted by a fit or equally."""
-    parts = config.get("reward_parts")
-    if not parts:
-        return REFINED_LABEL
-    equal = len({part["weight"] for part in parts}) == 1
-    return f"{REFINED_LABEL}, {'equal' if equal else 'weighted'} parts"
+    weighted by a fit or equally, and so is a winner chosen on several training seeds a trial or by synchronous
+    halving (another choice of the same task's candidates)."""
+    words = [REFINED_LABEL]
+    if parts := config.get("reward_parts"):
+        words.append(f"{'equal' if len({part['weight'] for part in parts}) == 1 else 'weighted'} parts")
+    if settings is not None and settings.seeds > 1:
+        words.append(f"{settings.seeds} seeds a trial")
+    if settings is not None and settings.halving == "sync":
+        words.append("synchronous halving")
+    return ", ".join(words)
 
 
 def write_refined(out: Path, run: RefineRun) -> None:
     """The winner's config as out/config.yaml, refine.json, report.md and the plot of fitness by round."""
     winner = run.winner
     config = yaml.safe_load((out / f"round-{winner.round}" / "configs" / f"rank-{winner.rank:02d}.yaml").read_text())
-    config["label"] = refined_label(config)
+    config["label"] = refined_label(config, run.settings)
     header = (
         f"# Refined by `linguafluid prompts propose --refine {run.settings.rounds}` for {run.env_id}: round "
         f"{winner.round}'s rank {winner.rank} ({winner.name}),\n# fitness {winner.fitness:.4g} after "

@@ -1,6 +1,6 @@
 # Refined by `linguafluid prompts propose --refine 1` for controlgym/Burgers-v0: round 0's rank 1 (3 words by quantiles, own goal, weighted parts (energy 0.9421, effort 0.05791), contrast),
 # fitness -245.9 after 49152 training steps, the best of 8 trained candidates.
-label: refined, weighted parts
+label: refined, weighted parts, synchronous halving
 reward_parts:
 - weight: 0.9421
   goal: The energy is at its target
