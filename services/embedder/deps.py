@@ -52,9 +52,11 @@ async def spec_body(request: Request) -> AnySpec:
         decoded = json.loads(raw)
     except ValueError:
         decoded = None  # pydantic says where the JSON breaks, below
-    model: type[BaseModel] = WeightedSpec if isinstance(decoded, dict) and "parts" in decoded else RewardSpec
+    model: type[WeightedSpec] | type[RewardSpec] = (
+        WeightedSpec if isinstance(decoded, dict) and "parts" in decoded else RewardSpec
+    )
     try:
-        return model.model_validate_json(raw)  # type: ignore[return-value]
+        return model.model_validate_json(raw)
     except ValidationError as error:
         raise RequestValidationError(error.errors(include_url=False)) from None
 

@@ -104,7 +104,7 @@ def collect_rollouts_overlapped(
                 with th.no_grad():
                     terminal_value = model.policy.predict_values(terminal_obs)[0]
                 rewards[idx] += model.gamma * terminal_value
-        # (the two ignores are SB3's own, in the collect_rollouts this follows: a Box env's observations are arrays)
+        # (the three ignores are SB3's own, in the collect_rollouts this follows: a Box env's observations are arrays)
         rollout_buffer.add(model._last_obs, actions, rewards, model._last_episode_starts, values, log_probs)  # type: ignore[arg-type]
         model._last_obs = new_obs  # type: ignore[assignment]
         model._last_episode_starts = dones
