@@ -1,0 +1,40 @@
+# Proposed by `linguafluid prompts propose` for MountainCarContinuous-v0: rank 37 of 39 candidates
+# (numbers, goal, raw; verdict weak).
+# Train it: linguafluid train --config runs/mcc-s2/refine/round-0/configs/rank-37.yaml --local
+label: 'proposal #37'
+goal: The car has the energy to reach the flag on top of the right hill
+template:
+  format: The energy is {energy_number:.2f}
+  quantities:
+    energy_number: 500*obs[1]**2 + 0.8333*sin(3*obs[0])
+  labels: {}
+reward_transform:
+  kind: raw
+  alpha: 0.5
+  shift: -0.2753
+embedder:
+  model: all-mpnet-base-v2
+env:
+  id: MountainCarContinuous-v0
+  n_envs: 1
+ppo:
+  learning_rate: 7.77e-05
+  n_steps: 8
+  batch_size: 256
+  n_epochs: 10
+  gamma: 0.9999
+  gae_lambda: 0.9
+  clip_range: 0.1
+  ent_coef: 0.00429
+  vf_coef: 0.19
+  max_grad_norm: 5.0
+  net_arch:
+  - 64
+  - 64
+  activation_fn: tanh
+  ortho_init: false
+  log_std_init: -3.29
+  use_sde: true
+  sde_sample_freq: -1
+  normalize: true
+timesteps: 20000
