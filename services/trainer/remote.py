@@ -80,7 +80,8 @@ class RemoteVecEnv(OpaqueVecEnv):
         self.task = keys.check_name("task", task)
         self.timeout = timeout
         self._owns_session = session is None
-        self.session: zenoh.Session | None = session or open_session(connect=connect or [], wait_s=discovery_timeout)
+        session = session or open_session(connect=connect or [], wait_s=discovery_timeout)
+        self.session: zenoh.Session | None = session  # None once closed
         self._lost: set[str] = set()  # workers whose liveliness token went away
         self._repliers: dict[str, zenoh.ZenohId] = {}  # worker -> the session that answers for it
         self.foreign_replies = 0
@@ -88,14 +89,12 @@ class RemoteVecEnv(OpaqueVecEnv):
         self._liveliness = None
         self._lease, self._holder = secrets.token_bytes(16), secrets.token_hex(8)
         # declared before any reset, so that a worker finds it up when it grants the lease
-        self._lease_token: Any = self._live_session().liveliness().declare_token(keys.lease_key(self._holder))
+        self._lease_token: Any = session.liveliness().declare_token(keys.lease_key(self._holder))
         pinned_sessions = dict(_pinned(entry) for entry in workers or [])
         try:
             self.workers = self._wait_for_workers(list(pinned_sessions), min_workers, discovery_timeout)
-            self._liveliness = (
-                self._live_session()
-                .liveliness()
-                .declare_subscriber(keys.workers_pattern(self.task), zenoh.handlers.RingChannel(LIVELINESS_EVENTS))
+            self._liveliness = session.liveliness().declare_subscriber(
+                keys.workers_pattern(self.task), zenoh.handlers.RingChannel(LIVELINESS_EVENTS)
             )
             self.specs = {w: self._fetch_spec(w, discovery_timeout) for w in self.workers}
             for worker, session_id in pinned_sessions.items():
@@ -114,7 +113,7 @@ class RemoteVecEnv(OpaqueVecEnv):
         # Pre-declared queriers: about 2x cheaper per request than session.get on the hot path. Every queryable on
         # the key is asked and every reply kept (no consolidation), so a foreign reply cannot hide the worker's own.
         self._queriers = {
-            (worker, operation): self._live_session().declare_querier(
+            (worker, operation): session.declare_querier(
                 keys.operation_key(self.task, worker, operation),
                 timeout=timeout,
                 express=True,
