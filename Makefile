@@ -83,7 +83,7 @@ test: setup
 # under their own paths, not the links'.
 typecheck: link
 	@set -o pipefail; $(VENV)/bin/mypy -p linguafluid 2>&1 \
-	  | sed -e 's|^build/__editable__[^/]*/linguafluid/proto/|proto/|' -e 's|^build/__editable__[^/]*/linguafluid/|services/|' 
+	  | sed -e 's|^build/__editable__[^/]*/linguafluid/proto/|proto/|' -e 's|^build/__editable__[^/]*/linguafluid/|services/|'
 
 # `make test` while two busy loops hold both cores: the suite must not depend on an idle machine.
 test-busy: setup

@@ -9,8 +9,9 @@ last rung's run folders to the rung's steps and is scored, and only once all of 
 (`promoted`; ties: the better proxy rank) go on to the next rung. The order of the queue changes nothing.
 
 The engine is the same: the trials are Optuna's, queued (`enqueue_trial` with the candidate's `rank` and the
-`rung`), taken by `--parallel` processes from one storage, and a stopped run resumes from it (a rung's queued trials
-are queued once). What it costs: a rung's processes wait for its slowest trial.
+`rung`; the first rung's ranks are the round's "queued" ones), taken by `--parallel` processes from one storage,
+and a stopped run resumes from it (a rung's trials are queued once). What it costs: a rung's processes wait for its
+slowest trial.
 """
 
 from __future__ import annotations
@@ -27,16 +28,16 @@ def promoted(fitness_by_rank: dict[int, float]) -> list[int]:
     return sorted(best_first[: max(1, len(best_first) // 2)])
 
 
-def rung_trials(study: Any, rung: int, states: tuple[TrialState, ...] = (TrialState.COMPLETE,)) -> list[Any]:
-    """The trials of `rung` (the `rung` parameter, or the queued one while a trial waits) in those states."""
+def rung_trials(study: Any, rung: int, states: tuple[TrialState, ...] | None = (TrialState.COMPLETE,)) -> list[Any]:
+    """The trials of `rung` (the `rung` parameter, or the queued one while a trial waits) in those states (None:
+    in any)."""
     return [t for t in study.get_trials(deepcopy=False, states=states) if _params(t).get("rung") == rung]
 
 
 def queue_rung(study: Any, rung: int, ranks: list[int]) -> list[int]:
     """Queues one trial per rank at `rung`, except for ranks queued there already (a resumed run); the ranks
     queued now."""
-    every_state = (TrialState.WAITING, TrialState.RUNNING, TrialState.COMPLETE, TrialState.FAIL, TrialState.PRUNED)
-    there = {_params(t)["rank"] for t in rung_trials(study, rung, every_state)}
+    there = {_params(t)["rank"] for t in rung_trials(study, rung, states=None)}
     added = [rank for rank in ranks if rank not in there]
     for rank in added:
         study.enqueue_trial({"rank": rank, "rung": rung})

@@ -97,9 +97,9 @@ def refine(
         if "queued" not in study.user_attrs:
             trained = {r.spec_id for r in results}
             chosen = spanning_choice([c for c in summary["proposals"] if c["id"] not in trained], settings.keep)
-            first_rung = {"rung": 0} if settings.halving == "sync" else {}  # (async: a trial goes through every rung)
-            for candidate in chosen:
-                study.enqueue_trial({"rank": candidate["rank"], **first_rung})
+            if settings.halving == "async":  # (sync: run_round_trials queues each rung, the first from "queued")
+                for candidate in chosen:
+                    study.enqueue_trial({"rank": candidate["rank"]})
             study.set_user_attr("queued", [c["rank"] for c in chosen])
             print(f"round {index}: training {len(chosen)} candidates (ranks {[c['rank'] for c in chosen]})", flush=True)
         elif "://" not in storage_url and (retried := retry_stale_trials(study)):

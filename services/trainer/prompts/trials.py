@@ -268,7 +268,8 @@ def run_round_trials(
 
         study = round_study(open_storage(storage_url), round_index, settings)
         for rung in range(settings.rungs):
-            if rung > 0 and (queued := queue_rung(study, rung, next_rung_ranks(study, rung - 1))):
+            ranks = list(study.user_attrs["queued"]) if rung == 0 else next_rung_ranks(study, rung - 1)
+            if (queued := queue_rung(study, rung, ranks)) and rung > 0:
                 print(f"{round_dir.name}: rung {rung}, ranks {queued} go on", flush=True)
             _run_trial_processes(storage_url, round_index, round_dir, settings, embedder_url)
         return
