@@ -90,7 +90,7 @@ services:
 
   sim-pendulum:
     <<: *sim
-    command: ["python", "-m", "linguafluid.sim", "--task", "pendulum", "--envs", "1"]
+    command: ["python", "-m", "linguafluid.sim", "--task", "pendulum"]  # its envs: the task record's worker_envs
     environment: {<<: *sim-environment, LF_ZENOH_CONFIG: /run/secrets/zenoh-sim-pendulum}
     secrets: [zenoh-sim-pendulum, zenoh-health]
     healthcheck:
@@ -99,7 +99,7 @@ services:
 
   sim-burgers:
     <<: *sim
-    command: ["python", "-m", "linguafluid.sim", "--task", "burgers", "--envs", "4"]
+    command: ["python", "-m", "linguafluid.sim", "--task", "burgers"]  # its envs: the task record's worker_envs
     environment: {<<: *sim-environment, LF_ZENOH_CONFIG: /run/secrets/zenoh-sim-burgers}
     secrets: [zenoh-sim-burgers, zenoh-health]
     healthcheck:
@@ -109,7 +109,7 @@ services:
 
   sim-cylinder:
     <<: *sim
-    command: ["python", "-m", "linguafluid.sim", "--task", "cylinder", "--envs", "2"]
+    command: ["python", "-m", "linguafluid.sim", "--task", "cylinder"]  # its envs: the task record's worker_envs
     environment:
       <<: *sim-environment
       LF_ZENOH_CONFIG: /run/secrets/zenoh-sim-cylinder

@@ -112,7 +112,7 @@ def main() -> None:
     args = parser.parse_args()
     os.environ.setdefault("LF_LBM_CACHE_DIR", tempfile.mkdtemp(prefix="lf-lbm-gpu-"))
     import_linguafluid()
-    from linguafluid.sim.envs.wake_batch import GEOMETRIES
+    from linguafluid.sim.tasks.cylinder import geometry
     from numba import cuda
 
     if os.environ.get("NUMBA_ENABLE_CUDASIM") == "1":
@@ -135,7 +135,7 @@ def main() -> None:
         bound = bandwidth * 1e9 / BYTES_PER_UPDATE / 1e6
         record.update(copy_gb_s=bandwidth, bound_mlups=bound)
         print(f"copy bandwidth (device to device): {bandwidth:.0f} GB/s -> bound {bound:,.0f} MLUPS", flush=True)
-        geometry = GEOMETRIES["v1"]
+        geometry = geometry("v1")
         record["grid"] = list(geometry.shape)
         record["mlups"], record["share_of_bound"] = {}, {}
         for n in args.envs:

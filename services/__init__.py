@@ -13,7 +13,7 @@ def _register_gymnasium_ids() -> None:
         import gymnasium  # noqa: F401
     except ImportError:  # the embedder's image has no Gymnasium
         return
-    from linguafluid.sim.envs import register_envs
+    from linguafluid.sim.tasks import register_envs
 
     register_envs()
 

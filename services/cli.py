@@ -46,6 +46,7 @@ def _scale(text: str) -> tuple[str, int]:
 
 
 def up(argv: list[str]) -> None:
+    from linguafluid.compose import load_services, worker_of
     from linguafluid.stack import Stack, StackError
 
     parser = argparse.ArgumentParser(prog="linguafluid up", description=COMMANDS["up"][1])
@@ -54,7 +55,9 @@ def up(argv: list[str]) -> None:
     parser.add_argument("--scale", type=_scale, action="append", default=[], metavar="SERVICE=N")
     parser.add_argument("--profile", action="append", default=[], help="also start services of this profile")
     parser.add_argument(
-        "--task", default=None, help="the task to train (sets LF_TASK, adds its worker's profile); default: pendulum"
+        "--task",
+        default=None,
+        help="the task to train (sets LF_TASK, adds its worker's profile); default: the compose file's LF_TASK default",
     )
     parser.add_argument(
         "--config",
@@ -67,16 +70,16 @@ def up(argv: list[str]) -> None:
     args = parser.parse_args(argv)
     if args.task is not None and args.config is not None:
         parser.error("give --task or --config, not both")
+    worker_task: str | None = None  # the task whose worker's profile is added (None: the generic worker's)
     if args.task is not None:
         from linguafluid.sim.tasks import TASKS
 
         if args.task not in TASKS:
             parser.error(f"unknown task {args.task!r}; known: {', '.join(TASKS)}; for any other env: --config FILE")
         os.environ["LF_TASK"] = args.task  # docker-compose.yml's trainer reads configs/${LF_TASK}.yaml
-        profile = TASKS[args.task].compose_profile
-        args.profile += [profile] if profile else []
+        worker_task = args.task
     if args.config is not None:
-        args.profile += _config_profile(parser, args.config)
+        worker_task = _point_at_config(parser, args.config)
     from linguafluid.bus.credentials import default_directory, ensure_credentials
 
     # docker-compose.yml mounts the Zenoh passwords and the keys from here: made on first use, kept after
@@ -84,6 +87,8 @@ def up(argv: list[str]) -> None:
     os.environ["LF_CREDENTIALS_DIR"] = str(credentials)
     print(f"linguafluid up: the dashboard's key is in {credentials / 'dashboard.key'} (open /?key=<it> once)")
     try:
+        if args.task is not None or args.config is not None:  # the compose file's worker of the task, its profile
+            args.profile += worker_of(load_services(args.file), worker_task).profiles
         stack = Stack(args.file, scale=dict(args.scale), profiles=args.profile)
         code = stack.up(args.services, exit_code_from=args.exit_code_from, abort_on_exit=args.abort_on_container_exit)
     except (StackError, FileNotFoundError) as error:
@@ -92,9 +97,10 @@ def up(argv: list[str]) -> None:
     raise SystemExit(code)
 
 
-def _config_profile(parser: argparse.ArgumentParser, path: Path) -> list[str]:
+def _point_at_config(parser: argparse.ArgumentParser, path: Path) -> str | None:
     """Point docker-compose.yml's trainer at a config (${LF_CONFIG_DIR}/${LF_TASK}.yaml) and its env's worker at the
-    config's env (LF_ENV_ID and LF_ENV_IMPORT, for the generic sim-gym); the profile of the worker that serves it."""
+    config's env (LF_ENV_ID and LF_ENV_IMPORT, for the generic sim-gym); the task whose worker serves it (None: the
+    generic worker's, for an env that is none of ours)."""
     from linguafluid.trainer.config import ConfigError, load_config
 
     try:
@@ -110,8 +116,7 @@ def _config_profile(parser: argparse.ArgumentParser, path: Path) -> list[str]:
             "name the one that registers the env, or run natively (linguafluid sim --import MODULE ..., then train)"
         )
     os.environ["LF_ENV_IMPORT"] = config.env.imports[0] if config.env.imports else "linguafluid"
-    profile = config.sim_task.compose_profile
-    return [profile] if profile else []
+    return None if config.sim_task.derived else config.sim_task.name
 
 
 def _usage() -> str:

@@ -190,6 +190,19 @@ def load_services(path: Path, environ: dict[str, str] | None = None) -> dict[str
     return services
 
 
+def worker_of(services: dict[str, Service], task: str | None) -> Service:
+    """The compose file's worker of `task`, the service whose command runs `linguafluid.sim --task <task>`; for
+    None (a Gymnasium id that is none of ours), the generic worker (`--env-id`)."""
+    flag, value = ("--env-id", None) if task is None else ("--task", task)
+    for service in services.values():
+        command = service.command or []
+        serves = "linguafluid.sim" in command and flag in command[:-1]
+        if serves and (value is None or command[command.index(flag) + 1] == value):
+            return service
+    wanted = f"`--task {task}`" if task is not None else "`--env-id` (the generic worker)"
+    raise StackError(f"no service runs linguafluid.sim with {wanted}")
+
+
 def _container_port(entry: Any, service: str) -> int:
     """The container side of a `ports` entry: "127.0.0.1:8100-8101:8100", "8100:8100/tcp", {target: 8100}."""
     text = str(entry.get("target", "")) if isinstance(entry, dict) else str(entry)

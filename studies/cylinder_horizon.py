@@ -31,9 +31,10 @@ OUT = ROOT / "docs" / "results" / "cylinder-horizon"
 
 def run_case(inflow: float, xi: float, steps: int) -> dict:
     from linguafluid.sim.envs.cylinder import CylinderWakeEnv
-    from linguafluid.sim.envs.wake_batch import CONTROL_INTERVAL, GEOMETRIES, WARMUP_END
+    from linguafluid.sim.envs.wake_batch import CONTROL_INTERVAL, WARMUP_END
+    from linguafluid.sim.tasks.cylinder import geometry as registered_geometry
 
-    geometry = replace(GEOMETRIES["v1"], inflow=inflow)
+    geometry = replace(registered_geometry("v1"), inflow=inflow)
     env = CylinderWakeEnv(geometry=geometry, xi_range=(-4.0, max(20.0, xi)), control_steps=steps)
     env.reset()
     series: list[float] = []

@@ -60,7 +60,7 @@ def picture_name(case: str, xi0: float) -> str:
 def run_case(case: str, xi0: float) -> dict:
     """One episode; its last vorticity picture goes to OUT/vorticity/."""
     import gymnasium as gym
-    import linguafluid.sim.envs  # noqa: F401  (registers the ids)
+    import linguafluid  # noqa: F401  (importing it registers the ids)
     from PIL import Image
 
     first, switch, second = schedule(case)

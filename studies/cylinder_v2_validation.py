@@ -27,10 +27,10 @@ def main() -> None:
     parser.add_argument("--diameter", type=int, default=48)
     parser.add_argument("--inflow", type=float, default=0.01)
     args = parser.parse_args()
-    from linguafluid.sim.envs.wake_batch import GEOMETRIES
     from linguafluid.sim.physics.lbm import validation
+    from linguafluid.sim.tasks.cylinder import geometry
 
-    tau = GEOMETRIES["v2"].tau
+    tau = geometry("v2").tau
     record: dict = {"tau": tau}
     for collision in ("regularized", "trt"):
         started = time.perf_counter()

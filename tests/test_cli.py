@@ -56,7 +56,7 @@ def test_every_command_has_help(command: str, capsys: pytest.CaptureFixture[str]
 def test_commands_reach_their_modules(capsys: pytest.CaptureFixture[str]) -> None:
     with pytest.raises(SystemExit):
         main(["sim", "--task", "nope"])
-    assert "unknown task 'nope'; known: pendulum" in capsys.readouterr().err  # the worker's own parser
+    assert "unknown task 'nope'; known: burgers, cylinder, pendulum" in capsys.readouterr().err  # the worker's own parser
     with pytest.raises(SystemExit) as stopped:
         main(["compare", "/no/such/run"])
     assert stopped.value.code == 1 and "has no eval.json" in capsys.readouterr().err  # the trainer's error line
@@ -69,7 +69,7 @@ def test_up_task_sets_the_trainer_config_and_the_worker_profile(
     monkeypatch: pytest.MonkeyPatch, capsys, tmp_path: Path
 ) -> None:
     import linguafluid.stack
-    from linguafluid.bus.credentials import FILES
+    from linguafluid.bus.credentials import credential_files
 
     started: dict[str, object] = {}
 
@@ -89,7 +89,8 @@ def test_up_task_sets_the_trainer_config_and_the_worker_profile(
     assert stopped.value.code == 0 and started["profiles"] == ["cylinder"]
     trainer = started["services"]["trainer"]
     assert "configs/cylinder.yaml" in trainer.command
-    assert sorted(p.name for p in (tmp_path / "credentials").iterdir()) == sorted(FILES)  # written for the stack
+    written = sorted(p.name for p in (tmp_path / "credentials").iterdir())
+    assert written == sorted(credential_files())  # written for the stack
     with pytest.raises(SystemExit) as stopped:
         main(["up", "--task", "juggling"])
     assert stopped.value.code == 2 and "unknown task 'juggling'" in capsys.readouterr().err

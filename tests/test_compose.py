@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 import yaml
-from linguafluid.bus.credentials import COMPOSE_WORKERS
+from linguafluid.bus.credentials import compose_workers
 from linguafluid.compose import StackError, interpolate, load_services, parse_environment, select, to_loopback
 from linguafluid.stack import served_task
 
@@ -64,13 +64,13 @@ def test_compose_publishes_loopback_only_checks_every_service_and_keeps_secrets_
     workers = {
         name: service for name, service in services.items() if python_module(service.command) == "linguafluid.sim"
     }
-    assert set(workers) == set(COMPOSE_WORKERS), "every worker service has credentials of its own, and only they"
+    assert set(workers) == set(compose_workers()), "every worker service has credentials of its own, and only they"
     for name, service in workers.items():  # each its own file, bound to the task its command serves
         assert service.secrets[roles[name]] == f"/credentials/worker-{name}.json5", name
-        assert served_task(service.command) == COMPOSE_WORKERS[name], name
+        assert served_task(service.command) == compose_workers()[name], name
         assert " ".join(health) in " ".join(service.healthcheck), f"{name}: its healthcheck cannot declare a worker"
     pinned = services["trainer"].environment["LF_WORKERS"].split(",")
-    assert {f"{task}/{name}" for name, task in COMPOSE_WORKERS.items() if name != "sim-gym"} == set(pinned)
+    assert {f"{task}/{name}" for name, task in compose_workers().items() if name != "sim-gym"} == set(pinned)
     # the bus is TLS: every endpoint the file names (router, workers, trainer, dashboard) says so
     endpoints = re.findall(r"\b[a-z]+/(?:zenoh-router|0\.0\.0\.0):\$\{LF_ZENOH_PORT", COMPOSE.read_text())
     assert len(endpoints) == 4 and all(endpoint.startswith("tls/") for endpoint in endpoints), endpoints

@@ -29,7 +29,7 @@ def _usages(certificate: x509.Certificate) -> list:
 
 def test_every_file_is_private_and_every_certificate_chains_to_the_bus_ca(tmp_path: Path) -> None:
     directory = creds.write_credentials(tmp_path / "credentials")
-    assert sorted(p.name for p in directory.iterdir()) == sorted(creds.FILES)
+    assert sorted(p.name for p in directory.iterdir()) == sorted(creds.credential_files())
     assert stat.S_IMODE(directory.stat().st_mode) == 0o700
     assert all(stat.S_IMODE(p.stat().st_mode) == 0o600 for p in directory.iterdir())
     authority = x509.load_pem_x509_certificate((directory / "ca.pem").read_bytes())
@@ -63,7 +63,7 @@ def test_an_older_release_gains_tls_and_keeps_its_passwords(tmp_path: Path) -> N
         (directory / f"{role}.json5").write_text(json.dumps(config))
     creds.ensure_credentials(directory)
     assert (directory / "users.txt").read_text() == passwords
-    assert sorted(p.name for p in directory.iterdir()) == sorted(creds.FILES)
+    assert sorted(p.name for p in directory.iterdir()) == sorted(creds.credential_files())
     trainer = json.loads((directory / "trainer.json5").read_text())
     assert f"trainer:{trainer['transport']['auth']['usrpwd']['password']}\n" in passwords
     _certificate(trainer["transport"]["link"]["tls"], "connect").verify_directly_issued_by(
@@ -126,7 +126,7 @@ def test_compose_workers_are_written_and_an_older_releases_shared_worker_is_remo
     directory = creds.write_credentials(tmp_path / "credentials")
     users = creds._read_users(directory / "users.txt")
     assert {creds.worker_identity(user) for user in users} - {None} == {
-        (task, name) for name, task in creds.COMPOSE_WORKERS.items()
+        (task, name) for name, task in creds.compose_workers().items()
     }
     # as an older release left it: a shared worker user, a worker of no task, no health role
     (directory / "health.json5").unlink()
@@ -140,7 +140,7 @@ def test_compose_workers_are_written_and_an_older_releases_shared_worker_is_remo
     users = creds._read_users(directory / "users.txt")
     assert "worker" not in users and "worker-box" not in users and "health" in users
     assert not (directory / "worker.json5").exists() and not (directory / "worker-box.json5").exists()
-    assert sorted(p.name for p in directory.iterdir()) == sorted(creds.FILES)
+    assert sorted(p.name for p in directory.iterdir()) == sorted(creds.credential_files())
     assert (directory / "trainer.json5").read_text() == trainer  # the others' passwords stay
     assert "removed worker:" in caplog.text and "removed worker-box:" in caplog.text
 

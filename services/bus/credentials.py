@@ -48,21 +48,28 @@ AUTHORITY_FILES = ("ca.pem", "ca.key")
 WORKER_USER = "worker-"  # a worker's user name: worker-<its name>@<its task>
 LOCAL = "@local"  # a user's subject over the router's local socket: <user>@local
 LOCAL_SOCKET = "router.sock"  # the router's local socket, in the credentials folder (`router --local-socket`)
-# docker-compose.yml's workers (service: the task its credentials are for; sim-gym's follows LF_ENV_ID, whose
-# default is CartPole-v1: another id needs `--worker sim-gym=<its task>`)
-COMPOSE_WORKERS = {
-    "sim-pendulum": "pendulum",
-    "sim-burgers": "burgers",
-    "sim-cylinder": "cylinder",
-    "sim-gym": "CartPole-v1",
-}
-FILES = (
-    *PASSWORD_FILES,
-    "router.json5",
-    *AUTHORITY_FILES,
-    *KEYS,
-    *(f"worker-{name}.json5" for name in COMPOSE_WORKERS),
-)
+GENERIC_WORKER = ("sim-gym", "CartPole-v1")  # docker-compose.yml's worker of any Gymnasium id, and its default id
+
+
+def compose_workers() -> dict[str, str]:
+    """docker-compose.yml's workers, each service with the task its credentials are for: `sim-<task>` for each task
+    we ship (tests/test_compose.py holds the file to it), and the generic sim-gym, whose task follows LF_ENV_ID
+    (default CartPole-v1: another id needs `--worker sim-gym=<its task>`)."""
+    from linguafluid.sim.tasks import SHIPPED  # here, not at import: the router's and dashboard's images need no sim
+
+    return {**{f"sim-{name}": name for name in SHIPPED}, GENERIC_WORKER[0]: GENERIC_WORKER[1]}
+
+
+def credential_files() -> tuple[str, ...]:
+    """Every file `linguafluid credentials` writes into its folder."""
+    return (
+        *PASSWORD_FILES,
+        "router.json5",
+        *AUTHORITY_FILES,
+        *KEYS,
+        *(f"worker-{name}.json5" for name in compose_workers()),
+    )
+
 
 # (role, flow) -> what the router lets that role's sessions send (ingress) and receive (egress), and where.
 _SIM, _TRAIN, _ALL = ["lf/sim/**"], ["lf/train/**"], ["lf/**"]
@@ -231,7 +238,7 @@ def _same_worker(user: str, name: str) -> bool:
 
 def _add_compose_workers(directory: Path) -> None:
     """docker-compose.yml's workers, each its own credentials, where they are not written yet."""
-    for name, task in COMPOSE_WORKERS.items():
+    for name, task in compose_workers().items():
         if not (directory / f"worker-{name}.json5").is_file():
             _add_worker(directory, name, task)
 
@@ -264,7 +271,7 @@ def parse_worker_binding(binding: str) -> tuple[str, str]:
     if not separator:
         raise ValueError(
             f"--worker {binding}: a worker is bound to its task now; give --worker {binding}=TASK (e.g. "
-            f"--worker {binding}=pendulum; a Gymnasium id's task is its id, with '/' as '.')"
+            f"--worker {binding}={GENERIC_WORKER[1]}; a Gymnasium id's task is its id, with '/' as '.')"
         )
     keys.check_name("worker", name)
     keys.check_name("task", task)

@@ -25,7 +25,7 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument(
         "--env-id",
         default=None,
-        help="any registered Gymnasium id (CartPole-v1), or a version of the task's env (LinguaFluid/CylinderWake-v2)",
+        help="any registered Gymnasium id (CartPole-v1), or another version of the task's env (its record lists them)",
     )
     parser.add_argument(
         "--import",
@@ -43,7 +43,11 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--connect", action="append", default=[], metavar="ENDPOINT", help="e.g. tcp/router:7447")
     parser.add_argument("--mode", choices=("peer", "client"), default=None, help="zenoh mode (default peer)")
     parser.add_argument(
-        "--backend", default=None, help="the task's compute backend, where it has several (cylinder: numba, cuda)"
+        "--backend",
+        default=None,
+        help="the task's compute backend, where it has several ("
+        + "; ".join(f"{task.name}: {', '.join(task.backends)}" for task in TASKS.values() if task.backends)
+        + "; the first is the default)",
     )
     parser.add_argument(
         "--frame-fps", type=float, default=4.0, help="most frames a second while a dashboard watches (0: none)"

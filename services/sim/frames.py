@@ -1,5 +1,6 @@
-"""Pictures of a worker's env for the dashboard: RGB arrays per task (the registry names each task's function)
-and their PNG encoding. Drawn with numpy alone: a frame costs milliseconds, not a matplotlib figure."""
+"""Pictures of a worker's env for the dashboard: the default frames a task's record names (the env's own `image()`,
+or for a derived task its `render()`) and their PNG encoding. A task with a picture of its own draws it in its
+module (the pendulum's), with numpy alone: a frame costs milliseconds, not a matplotlib figure."""
 
 from __future__ import annotations
 
@@ -9,27 +10,6 @@ from typing import Any
 
 import numpy as np
 from PIL import Image
-
-PENDULUM_SIZE = 160
-
-
-def pendulum(env: Any) -> np.ndarray:
-    """The pendulum as Gymnasium's Pendulum-v1 defines it (theta = 0 upright, counter-clockwise positive): a dark
-    rod from the pivot, a red bob, and a grey ring where the bob can be."""
-    theta = float(env.unwrapped.state[0])
-    n = PENDULUM_SIZE
-    y, x = np.mgrid[0:n, 0:n].astype(np.float64)
-    centre, length = n / 2, 0.4 * n
-    tip = np.array([centre - length * np.sin(theta), centre - length * np.cos(theta)])  # (x, y), y down
-    image = np.full((n, n, 3), 255, dtype=np.uint8)
-    ring = np.abs(np.hypot(x - centre, y - centre) - length) < 0.8
-    image[ring] = (210, 210, 210)
-    along = np.clip(((x - centre) * (tip[0] - centre) + (y - centre) * (tip[1] - centre)) / length**2, 0.0, 1.0)
-    rod = np.hypot(x - centre - along * (tip[0] - centre), y - centre - along * (tip[1] - centre)) < 3.0
-    image[rod] = (60, 60, 60)
-    image[np.hypot(x - tip[0], y - tip[1]) < 9.0] = (200, 40, 40)
-    image[np.hypot(x - centre, y - centre) < 3.5] = (0, 0, 0)
-    return image
 
 
 def field(env: Any) -> np.ndarray:

@@ -124,7 +124,9 @@ class RewardPart(_Strict):
 class TaskConfig(_Strict):
     model_config = ConfigDict(extra="forbid", ignored_types=(cached_property,))
 
-    task: str = Field(default="", description="pendulum, burgers, cylinder, or a name; default: derived from env.id")
+    task: str = Field(
+        default="", description="a task of the registry (linguafluid.sim.tasks) or a name; default: derived from env.id"
+    )
     # the reward spec's part: both, or neither for a config that trains only on the physical reward
     goal: str | None = Field(default=None, min_length=1)
     template: TemplateSpec | None = None

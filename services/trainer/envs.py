@@ -10,7 +10,6 @@ from __future__ import annotations
 from typing import Any
 
 import gymnasium as gym
-import linguafluid.sim.envs  # noqa: F401  (registers LinguaFluid ids)
 import numpy as np
 from linguafluid.settings import TrainerSettings
 from linguafluid.sim.batch import EnvBatch

@@ -54,8 +54,8 @@ def rollout_figure(task: str, trace: RolloutTrace) -> Any:
     semantic = np.asarray(trace.semantic)
     physical = np.asarray(trace.physical)
     steps = trace.steps
-    draw = getattr(panels, TASKS[task].rollout_panels if task in TASKS else "rewards_only")
-    figure, reward_axis = draw(trace)
+    own = TASKS[task].rollout_panels if task in TASKS else None
+    figure, reward_axis = (own or panels.rewards_only)(trace)
     reward_axis.plot(steps, physical, label="physical", color="tab:blue")
     reward_axis.set_ylabel("physical reward", color="tab:blue")
     twin = reward_axis.twinx()

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import gymnasium as gym
-import linguafluid.sim.envs  # noqa: F401  (registers the ids)
+import linguafluid  # noqa: F401  (importing it registers the ids)
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env

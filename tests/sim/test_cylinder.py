@@ -133,12 +133,12 @@ def test_render_draws_vorticity_and_bodies(env: CylinderWakeEnv) -> None:
 
 
 def test_v1_is_the_geometry_study_choice_with_authority_over_the_whole_range() -> None:
-    from linguafluid.sim.envs.wake_batch import GEOMETRIES
     from linguafluid.sim.physics.lbm.flows import WakeGeometry
+    from linguafluid.sim.tasks.cylinder import geometry
 
     assert gym.make("LinguaFluid/CylinderWake-v0").unwrapped.geometry == WakeGeometry()  # v0 unchanged
     env = gym.make("LinguaFluid/CylinderWake-v1").unwrapped
-    assert env.geometry == GEOMETRIES["v1"] and env.geometry.collision == "regularized"
+    assert env.geometry == geometry("v1") and env.geometry.collision == "regularized"
     tail = {}
     for xi in (0.0, XI_MAX):  # XI_MAX: TRT diverges there at this placement; the regularized collision holds
         env.reset()

@@ -5,8 +5,7 @@ from __future__ import annotations
 import gymnasium as gym
 import pytest
 from gymnasium.utils.env_checker import check_env
-from linguafluid.sim.envs import ENV_IDS
-from linguafluid.sim.tasks import TASKS
+from linguafluid.sim.tasks import ENV_IDS, TASKS
 
 
 @pytest.mark.parametrize("env_id", sorted({*ENV_IDS, *(task.env_id for task in TASKS.values())}))

@@ -21,9 +21,9 @@ def test_pendulum_frame_puts_the_bob_where_the_angle_says() -> None:
     env = TASKS["pendulum"].make()
     env.reset(seed=0)
     env.unwrapped.state = np.array([0.0, 0.0])  # upright
-    upright = red_pixels(frames.pendulum(env))
+    upright = red_pixels(TASKS["pendulum"].frame(env))
     env.unwrapped.state = np.array([np.pi / 2, 0.0])  # counter-clockwise from upright: the bob to the left
-    left = red_pixels(frames.pendulum(env))
+    left = red_pixels(TASKS["pendulum"].frame(env))
     half = upright.shape[0] // 2
     assert upright[:half].sum() > 100 and upright[half:].sum() == 0
     assert left[:, :half].sum() > 100 and left[:, half:].sum() == 0

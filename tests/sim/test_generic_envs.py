@@ -79,7 +79,7 @@ def test_discrete_actions_outside_the_space_are_refused_by_name() -> None:
     [
         (["--env-id", "NoSuchEnv-v0"], "unknown env id 'NoSuchEnv-v0'"),
         (["--env-id", "CartPole-v1", "--import", "no_such_module"], "cannot import module 'no_such_module'"),
-        (["--task", "nosuchtask"], "unknown task 'nosuchtask'; known: pendulum, burgers, cylinder"),
+        (["--task", "nosuchtask"], "unknown task 'nosuchtask'; known: burgers, cylinder, pendulum"),
     ],
 )
 def test_an_unknown_id_task_or_module_is_one_line_of_error(arguments: list[str], message: str) -> None:

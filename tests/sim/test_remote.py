@@ -201,7 +201,7 @@ def test_workers_build_the_envs_the_config_asks_for() -> None:
 
 def test_worker_cli_rejects_bad_arguments() -> None:
     result = subprocess.run([sys.executable, "-m", "linguafluid.sim", "--task", "nope"], capture_output=True, text=True)
-    assert result.returncode == 2 and "unknown task 'nope'; known: pendulum, burgers, cylinder" in result.stderr
+    assert result.returncode == 2 and "unknown task 'nope'; known: burgers, cylinder, pendulum" in result.stderr
     other = ["--task", "pendulum", "--env-id", "LinguaFluid/Burgers-v0"]
     result = subprocess.run([sys.executable, "-m", "linguafluid.sim", *other], capture_output=True, text=True)
     assert result.returncode == 2 and "task 'pendulum' runs Pendulum-v1, not 'LinguaFluid/Burgers-v0'" in result.stderr

@@ -5,16 +5,15 @@ included, in both of Gymnasium's autoreset modes."""
 from __future__ import annotations
 
 import gymnasium as gym
-import linguafluid.sim.envs  # noqa: F401  (registers the ids)
+import linguafluid  # noqa: F401  (importing it registers the ids)
 import numpy as np
 import pytest
 from gymnasium.vector import AutoresetMode
-from linguafluid.sim.envs import ENV_IDS
 from linguafluid.sim.envs.burgers import BurgersVectorEnv
 from linguafluid.sim.envs.cylinder import CylinderWakeVectorEnv
 from linguafluid.sim.envs.pendulum import PendulumVectorEnv, pendulum_vector_env
 from linguafluid.sim.envs.vector import SequentialVectorEnv
-from linguafluid.sim.tasks import get_task
+from linguafluid.sim.tasks import ENV_IDS, get_task
 
 
 def _assert_same_infos(ours: dict, theirs: dict) -> None:

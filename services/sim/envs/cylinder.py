@@ -2,8 +2,9 @@
 beside it.
 
 v1 (the cylinder task's env) differs from v0, described below, only in where the control cylinder sits and in the
-collision operator: see GEOMETRIES and docs/results/cylinder-geometry.md. v2 is v1's placement at a quarter of the
-lattice velocity, with 120 control steps of 0.1 D/U and xi in [-4, 24] (docs/results/cylinder-horizon.md).
+collision operator: see the task's GEOMETRIES (`linguafluid.sim.tasks.cylinder`) and
+docs/results/cylinder-geometry.md. v2 is v1's placement at a quarter of the lattice velocity, with 120 control
+steps of 0.1 D/U and xi in [-4, 24] (docs/results/cylinder-horizon.md).
 
 `WakeBatch` holds the physics of n envs in one Simulation: `CylinderWakeEnv` is it at n = 1, and
 `CylinderWakeVectorEnv` (the ids' `vector_entry_point`) steps all its envs in one solver call.
@@ -53,7 +54,6 @@ from linguafluid.sim.envs.vector import BatchedVectorEnv, EnvGenerators
 from linguafluid.sim.envs.wake_batch import (  # the batch and the schedule (importable from here too)
     CONTROL_INTERVAL,
     CONTROL_STEPS,
-    GEOMETRIES,
     WARMUP_END,
     XI_MAX,
     XI_MIN,
@@ -65,7 +65,6 @@ from linguafluid.sim.physics.lbm.simulation import Backend
 __all__ = [
     "CONTROL_INTERVAL",
     "CONTROL_STEPS",
-    "GEOMETRIES",
     "WARMUP_END",
     "XI_MAX",
     "XI_MIN",

@@ -1,6 +1,7 @@
 """The physics of n `LinguaFluid/CylinderWake` envs in one lattice-Boltzmann Simulation (`WakeBatch`), the
-configurations behind the registered ids (`GEOMETRIES`), the control schedule's constants, and the warm-up flow's
-cache on disk: what `linguafluid.sim.envs.cylinder`'s two envs share. The task itself is described there.
+control schedule's constants, and the warm-up flow's cache on disk: what `linguafluid.sim.envs.cylinder`'s two envs
+share. The env is described there; the geometries behind the registered ids are the task's
+(`linguafluid.sim.tasks.cylinder.GEOMETRIES`).
 """
 
 from __future__ import annotations
@@ -36,21 +37,6 @@ def cache_dir() -> Path:
     return LbmSettings().cache_dir
 
 
-# The configurations behind the registered ids (Gymnasium's rule: changed dynamics, new version). v1 is the choice
-# of the geometry study (studies/cylinder_geometry.py, docs/results/cylinder-geometry.md: candidate "surface-105"):
-# the control cylinder beside the curved upstream surface, 105 deg from the rear axis (75 deg from the front
-# stagnation point, 15 deg before the upper shoulder corner) and D/16 off it, with the regularized collision, which
-# keeps the whole action range stable there (TRT diverges at xi = 6 next to the curved surface).
-# v2 is v1's placement at a quarter of the lattice inflow velocity: the control range it needs (xi up to 24, where
-# C_P crosses zero) moves the control surface at up to 12 U, and at U = 0.04 that is Mach 0.8; at U = 0.01 it is
-# Mach 0.21, where C_P agrees with U = 0.005 up to xi = 24 (docs/results/cylinder-horizon.md).
-GEOMETRIES: dict[str, WakeGeometry] = {
-    "v0": WakeGeometry(),
-    "v1": WakeGeometry(control_at=(-0.1779, 0.6641), collision="regularized"),
-    "v2": WakeGeometry(control_at=(-0.1779, 0.6641), collision="regularized", inflow=0.01),
-}
-
-
 class WakeBatch:
     """n envs of the cylinder task in one Simulation: the physics and the per-env bookkeeping that
     CylinderWakeEnv (n = 1) and CylinderWakeVectorEnv (n envs, one solver call per step) share."""
@@ -69,9 +55,9 @@ class WakeBatch:
         control_interval: float,
     ) -> None:
         if isinstance(geometry, str):
-            if geometry not in GEOMETRIES:
-                raise ValueError(f"unknown geometry {geometry!r}; known: {', '.join(GEOMETRIES)}")
-            geometry = GEOMETRIES[geometry]
+            from linguafluid.sim.tasks.cylinder import geometry as registered_geometry
+
+            geometry = registered_geometry(geometry)
         self.geometry = geometry
         self.xi_min, self.xi_max = (float(v) for v in xi_range)
         if not (np.isfinite(self.xi_min) and np.isfinite(self.xi_max) and self.xi_min < 0 < self.xi_max):

@@ -1,31 +1,38 @@
-"""The task registry: one record per task, read by everything else that needs to know a task (the worker, the
-trainer's env builder and plots, the prompt lab, `linguafluid up --task`); tests/test_registry.py checks that the
-configs and docker-compose.yml agree with it.
-
-Our three tasks are records in `TASKS`. Any other registered Gymnasium id gets a derived record (`task_for`): the
-env's own reward is its physical metric, its states are sampled from seeded rollouts, its plot panels are
-rewards-only, and its frame is `render()` where the env renders rgb_array."""
+"""What a task is: one `SimTask` record (env id, physical metric, the ids it registers, state box, panels, frame,
+worker envs), and how it makes its envs. Each task we ship declares its record in a module of its own,
+`linguafluid.sim.tasks.<name>`; the registry there (`linguafluid.sim.tasks`) collects them, and derives a record
+for any other registered Gymnasium id (`task_for`)."""
 
 from __future__ import annotations
 
 import dataclasses
 import functools
-import importlib
 import inspect
-import re
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import gymnasium as gym
-import linguafluid.sim.envs  # noqa: F401  (registers LinguaFluid ids)
-import yaml
+from gymnasium.envs.registration import register, registry
 from gymnasium.vector import AutoresetMode
-from linguafluid.proto.keys import check_name
-from linguafluid.sim import frames, state_boxes
-from linguafluid.sim.envs.pendulum import pendulum_vector_env
+from linguafluid.sim import frames
 from linguafluid.sim.envs.vector import SequentialVectorEnv
 from linguafluid.sim.state_boxes import StateBox
+
+if TYPE_CHECKING:  # matplotlib is imported only where a plot is drawn, never by a worker
+    from linguafluid.sim.panels import Panels
+    from linguafluid.sim.trace import RolloutTrace
+
+
+class Registration(NamedTuple):
+    """One Gymnasium id a task registers: its env and batched vector env ("module:attr", imported when an env is
+    made; without one, `make_vec` steps single envs one after another), the make arguments of this version, and
+    its episode length (Gymnasium's TimeLimit)."""
+
+    entry_point: str
+    vector_entry_point: str | None = None
+    kwargs: Mapping[str, object] | None = None
+    max_episode_steps: int | None = None
 
 
 @dataclass(frozen=True)
@@ -35,15 +42,15 @@ class SimTask:
     # key of the physical metric in the env's info; "reward" means the env's own reward is the metric
     physical_metric: str
     make_kwargs: dict[str, Any] = field(default_factory=dict)
+    # the Gymnasium ids this task registers (env_id among them, where it is not Gymnasium's own); the others are
+    # versions a config or a worker may name instead of env_id
+    registrations: Mapping[str, Registration] = field(default_factory=dict)
     state_box: StateBox | None = None  # the prompt lab's sampler, rest state and goal
-    # its evaluation plot's panels: a function of `linguafluid.sim.panels`, by name (matplotlib is imported only
-    # where a plot is drawn, never by a worker)
-    rollout_panels: str = "rewards_only"
+    # its evaluation plot's panels: what the state and the policy did, over the empty reward axis it returns
+    # (None: the reward panel alone)
+    rollout_panels: Callable[[RolloutTrace], Panels] | None = None
     frame: Callable[[gym.Env], Any] = frames.field  # the dashboard's live picture of an env (RGB array)
-    worker_envs: int = 1  # envs per worker by default (docker-compose.yml's `--envs`)
-    compose_profile: str | None = None  # the docker-compose.yml profile of its worker (None: always started)
-    # other registered versions of the task's env that a config or a worker may name instead of env_id
-    other_versions: tuple[str, ...] = ()
+    worker_envs: int = 1  # envs per worker by default (the worker's `--envs`)
     # the batched vector env of env_id where its registration names none (Gymnasium's own ids): (num_envs, *,
     # autoreset_mode, **make_kwargs) -> VectorEnv
     vector_env: Callable[..., gym.vector.VectorEnv] | None = None
@@ -54,15 +61,28 @@ class SimTask:
     derived: bool = False  # not one of ours: a record made from a Gymnasium id by `task_for`
 
     @property
-    def compose_service(self) -> str:
-        return f"sim-{self.name}"
+    def versions(self) -> tuple[str, ...]:
+        """Every env id this task runs: env_id first, then the other versions it registers."""
+        return (self.env_id, *(env_id for env_id in self.registrations if env_id != self.env_id))
+
+    def register(self) -> None:
+        """Register this task's ids with Gymnasium (idempotent); entry points only, no env module is imported."""
+        for env_id, entry in self.registrations.items():
+            if env_id not in registry:
+                register(
+                    id=env_id,
+                    entry_point=entry.entry_point,
+                    vector_entry_point=entry.vector_entry_point,
+                    kwargs=dict(entry.kwargs or {}),
+                    max_episode_steps=entry.max_episode_steps,
+                )
 
     def check_env_id(self, env_id: str | None) -> str:
         """env_id if it is a version of this task's env (None: the task's default)."""
         if env_id is None:
             return self.env_id
-        if env_id not in (self.env_id, *self.other_versions):
-            known = ", ".join((self.env_id, *self.other_versions))
+        if env_id not in self.versions:
+            known = ", ".join(self.versions)
             raise ValueError(f"task {self.name!r} runs {known}, not {env_id!r}")
         return env_id
 
@@ -142,110 +162,3 @@ class _ResetWithoutOptions(gym.Wrapper):
 def _made_taking_options(creator: Callable[..., gym.Env], **kwargs: Any) -> gym.Env:
     env = creator(**kwargs)
     return env if _takes_options(env.reset) else _ResetWithoutOptions(env)
-
-
-GYM_PROFILE = "gym"  # the docker-compose.yml profile of the generic worker (`sim-gym`, any Gymnasium id)
-
-TASKS: dict[str, SimTask] = {
-    task.name: task
-    for task in (
-        SimTask(
-            "pendulum",
-            "Pendulum-v1",
-            physical_metric="reward",
-            state_box=state_boxes.PENDULUM,
-            rollout_panels="pendulum",
-            frame=frames.pendulum,
-            vector_env=pendulum_vector_env,
-        ),
-        SimTask(
-            "burgers",
-            "LinguaFluid/Burgers-v0",
-            physical_metric="observation_l2",
-            state_box=state_boxes.BURGERS,
-            rollout_panels="burgers",
-            worker_envs=4,
-            compose_profile="burgers",
-        ),
-        SimTask(
-            "cylinder",
-            "LinguaFluid/CylinderWake-v1",
-            physical_metric="C_P",
-            state_box=state_boxes.CYLINDER,
-            rollout_panels="cylinder",
-            worker_envs=2,  # one per core, one solver call per step (CylinderWakeVectorEnv)
-            backends=("numba", "cuda"),
-            other_versions=("LinguaFluid/CylinderWake-v0", "LinguaFluid/CylinderWake-v2"),
-            compose_profile="cylinder",
-        ),
-    )
-}
-
-
-def parse_make_argument(text: str) -> tuple[str, Any]:
-    """`KEY=VALUE` with VALUE read as YAML (6 -> int, 6.5 -> float, true -> bool, else a string): one env make
-    argument, as the worker's and the trainer's `--env` flags take it."""
-    key, sep, value = text.partition("=")
-    if not sep or not key.isidentifier():
-        raise ValueError(f"--env takes KEY=VALUE (e.g. xi0=6), got {text!r}")
-    return key, yaml.safe_load(value)
-
-
-def get_task(name: str) -> SimTask:
-    try:
-        return TASKS[name]
-    except KeyError:
-        raise ValueError(f"unknown task {name!r}; known: {', '.join(TASKS)}") from None
-
-
-def import_modules(modules: Sequence[str]) -> None:
-    """Import each module for its side effects (a package that registers Gymnasium ids); a ValueError names one
-    that cannot be imported."""
-    for module in modules:
-        try:
-            importlib.import_module(module)
-        except ImportError as error:
-            raise ValueError(f"cannot import module {module!r} (env imports): {error}") from None
-
-
-def derived_task_name(env_id: str) -> str:
-    """A Gymnasium id as a task name, one Zenoh key chunk: CartPole-v1 stays, ALE/Pong-v5 becomes ALE.Pong-v5."""
-    return re.sub(r"[^A-Za-z0-9_.-]", "_", env_id.replace("/", "."))
-
-
-def _versions(task: SimTask) -> tuple[str, ...]:
-    return (task.env_id, *task.other_versions)
-
-
-def task_for(task: str | None = None, env_id: str | None = None, imports: Sequence[str] = ()) -> SimTask:
-    """The record that runs `env_id` (under the name `task`, where given): one of ours by name or by any of its env
-    versions, else one derived from the Gymnasium registration of `env_id`, after importing `imports`. A ValueError
-    of one line names what is unknown and what is known."""
-    if task is not None and task in TASKS:
-        TASKS[task].check_env_id(env_id)
-        return TASKS[task]
-    if env_id is None:
-        raise ValueError(
-            f"unknown task {task!r}; known: {', '.join(TASKS)}, or any registered Gymnasium id (--env-id ID)"
-        )
-    import_modules(imports)
-    ours = [known for known in TASKS.values() if env_id in _versions(known)]
-    if ours and task is None:
-        return ours[0]
-    try:
-        registered = gym.spec(env_id)
-    except gym.error.Error as error:
-        raise ValueError(
-            f"unknown env id {env_id!r}: {error} Known tasks: {', '.join(TASKS)}; any id Gymnasium registers works "
-            f"(add the module that registers it to env.imports / --import)"
-        ) from None
-    name = check_name("task", task) if task is not None else derived_task_name(registered.id)
-    return SimTask(
-        name,
-        registered.id,
-        physical_metric="reward",
-        frame=frames.rendered,
-        compose_profile=GYM_PROFILE,
-        imports=tuple(imports),
-        derived=True,
-    )
