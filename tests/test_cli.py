@@ -56,7 +56,8 @@ def test_every_command_has_help(command: str, capsys: pytest.CaptureFixture[str]
 def test_commands_reach_their_modules(capsys: pytest.CaptureFixture[str]) -> None:
     with pytest.raises(SystemExit):
         main(["sim", "--task", "nope"])
-    assert "unknown task 'nope'; known: burgers, cylinder, pendulum" in capsys.readouterr().err  # the worker's own parser
+    # the worker's own parser
+    assert "unknown task 'nope'; known: burgers, cylinder, pendulum" in capsys.readouterr().err
     with pytest.raises(SystemExit) as stopped:
         main(["compare", "/no/such/run"])
     assert stopped.value.code == 1 and "has no eval.json" in capsys.readouterr().err  # the trainer's error line
