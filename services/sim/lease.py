@@ -21,7 +21,7 @@ import time
 
 import zenoh
 from linguafluid.proto import keys
-from linguafluid.sim.messages import BadRequestError
+from linguafluid.proto.messages import BadRequestError
 
 log = logging.getLogger("linguafluid.sim")
 

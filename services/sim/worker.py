@@ -28,14 +28,9 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 import zenoh
-from linguafluid.proto import keys
+from linguafluid.proto import keys, step_reply
 from linguafluid.proto import linguafluid_pb2 as pb
-from linguafluid.proto.tensors import from_tensor, to_tensor
-from linguafluid.sim import frames, step_reply
-from linguafluid.sim.actions import action_checker
-from linguafluid.sim.batch import EnvBatch
-from linguafluid.sim.lease import WorkerLease
-from linguafluid.sim.messages import (
+from linguafluid.proto.messages import (
     ERROR_ENCODING,
     BadRequestError,
     add_infos,
@@ -43,6 +38,11 @@ from linguafluid.sim.messages import (
     error_bytes,
     set_action_space,
 )
+from linguafluid.proto.tensors import from_tensor, to_tensor
+from linguafluid.sim import frames
+from linguafluid.sim.actions import action_checker
+from linguafluid.sim.batch import EnvBatch
+from linguafluid.sim.lease import WorkerLease
 from linguafluid.sim.tasks import SimTask
 
 log = logging.getLogger("linguafluid.sim")

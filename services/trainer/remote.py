@@ -34,11 +34,17 @@ import numpy as np
 import zenoh
 from gymnasium import spaces
 from linguafluid.bus.session import discover_workers, open_session
-from linguafluid.proto import keys
+from linguafluid.proto import keys, step_reply
 from linguafluid.proto import linguafluid_pb2 as pb
+from linguafluid.proto.messages import (
+    ERROR_ENCODING,
+    action_space_of,
+    box_from_proto,
+    error_from_bytes,
+    info_from_proto,
+)
 from linguafluid.proto.tensors import from_tensor, write_tensor
-from linguafluid.sim import step_reply
-from linguafluid.sim.messages import ERROR_ENCODING, action_space_of, box_from_proto, error_from_bytes, info_from_proto
+from linguafluid.sim.batch import sb3_infos
 from linguafluid.trainer.vecenv_base import OpaqueVecEnv
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvObs, VecEnvStepReturn
 
@@ -318,9 +324,11 @@ class RemoteVecEnv(OpaqueVecEnv):
             reply = self._gather(worker, keys.STEP, payload, handler, pb.StepReply)
             self._check_seq(worker, reply)
             try:
-                parts.append(step_reply.decode(reply, self.specs[worker].num_envs))
+                step = step_reply.decode(reply, self.specs[worker].num_envs)
             except ValueError as error:
                 raise WorkerError(worker, f"a malformed step reply: {error}") from None
+            dones, infos = sb3_infos(step.infos, step.terminated, step.truncated, step.terminal_observations)
+            parts.append((step.observations, step.rewards, dones, infos))  # as SB3's DummyVecEnv gives them
         if len(parts) == 1:  # one worker: its arrays as they are
             observations, rewards, dones, infos = parts[0]
             return observations, rewards.astype(np.float32), dones, infos  # float32, as DummyVecEnv stores them

@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 from linguafluid.proto import keys
 from linguafluid.proto import linguafluid_pb2 as pb
+from linguafluid.proto.messages import add_infos, info_from_proto
 from linguafluid.proto.tensors import from_tensor, to_tensor
-from linguafluid.sim.messages import add_infos, info_from_proto
 
 PROTO_DIR = Path(__file__).resolve().parents[2] / "proto"
 

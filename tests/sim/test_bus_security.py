@@ -421,7 +421,7 @@ INTRUDER = textwrap.dedent(
     from linguafluid.bus.session import open_session
     from linguafluid.proto import keys, linguafluid_pb2 as pb
     from linguafluid.proto.tensors import to_tensor
-    from linguafluid.sim.messages import error_from_bytes
+    from linguafluid.proto.messages import error_from_bytes
 
     session = open_session(connect=[sys.argv[1]], wait_s=10)
     token = session.liveliness().declare_token(keys.lease_key("intruder"))

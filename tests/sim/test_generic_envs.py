@@ -105,8 +105,8 @@ def test_an_unknown_id_task_or_module_is_one_line_of_error(arguments: list[str],
 )
 def test_action_spaces_travel_in_the_spec_and_their_actions_are_checked(space: gym.spaces.Space) -> None:
     from linguafluid.proto import linguafluid_pb2 as pb
+    from linguafluid.proto.messages import action_space_of, set_action_space
     from linguafluid.sim.actions import BadActionError, action_checker
-    from linguafluid.sim.messages import action_space_of, set_action_space
 
     spec = pb.EnvSpec()
     set_action_space(spec, space)
@@ -127,7 +127,7 @@ def test_action_spaces_travel_in_the_spec_and_their_actions_are_checked(space: g
 
 def test_a_space_that_cannot_be_served_is_named() -> None:
     from linguafluid.proto import linguafluid_pb2 as pb
-    from linguafluid.sim.messages import set_action_space
+    from linguafluid.proto.messages import set_action_space
 
     with pytest.raises(TypeError, match="a Dict action space cannot be served"):
         set_action_space(pb.EnvSpec(), gym.spaces.Dict({"a": gym.spaces.Discrete(2)}))

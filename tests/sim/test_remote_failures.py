@@ -14,8 +14,8 @@ import zenoh
 from linguafluid.bus.session import MAX_MESSAGE_BYTES, open_session
 from linguafluid.proto import keys
 from linguafluid.proto import linguafluid_pb2 as pb
+from linguafluid.proto.messages import ERROR_ENCODING, error_from_bytes
 from linguafluid.proto.tensors import to_tensor
-from linguafluid.sim.messages import ERROR_ENCODING, error_from_bytes
 from linguafluid.trainer.remote import WorkerError
 
 from tests.sim.workers import remote, workers

@@ -8,16 +8,35 @@ an older worker ignores the flag and answers dense, which `decode` reads just as
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, NamedTuple, Protocol
 
 import numpy as np
 from linguafluid.proto import linguafluid_pb2 as pb
+from linguafluid.proto.messages import add_infos, info_from_proto, info_to_proto
 from linguafluid.proto.tensors import from_tensor, write_tensor
-from linguafluid.sim.batch import BatchStep, sb3_infos
-from linguafluid.sim.messages import add_infos, info_from_proto, info_to_proto
 
 
-def encode(seq: int, result: BatchStep, *, compact: bool) -> bytes:
+class StepResult(Protocol):
+    """One step of N envs, as a worker's batch gives it (`linguafluid.sim.batch.BatchStep`)."""
+
+    observations: np.ndarray
+    rewards: np.ndarray
+    terminated: np.ndarray
+    truncated: np.ndarray
+    terminal_observations: np.ndarray  # rows meaningful where an episode ended
+    infos: list[dict[str, Any]]
+
+
+class DecodedStep(NamedTuple):
+    observations: np.ndarray  # writable: the caller's own
+    rewards: np.ndarray
+    terminated: Any  # a sequence of N bools
+    truncated: Any
+    terminal_observations: Any  # the rows of every env (dense), or {env: row} of the envs that ended (compact)
+    infos: list[dict[str, Any]]
+
+
+def encode(seq: int, result: StepResult, *, compact: bool) -> bytes:
     """The serialized StepReply of one batch step, built in place in one message."""
     terminated, truncated = result.terminated.tolist(), result.truncated.tolist()
     reply = pb.StepReply(seq=seq, terminated=terminated, truncated=truncated, compact=compact)
@@ -36,9 +55,9 @@ def encode(seq: int, result: BatchStep, *, compact: bool) -> bytes:
     return reply.SerializeToString()
 
 
-def decode(reply: pb.StepReply, num_envs: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[dict[str, Any]]]:
-    """(observations, rewards, dones, infos) as SB3's DummyVecEnv gives them, from either layout; ValueError where
-    the reply does not describe `num_envs` envs."""
+def decode(reply: pb.StepReply, num_envs: int) -> DecodedStep:
+    """The step of `num_envs` envs a reply describes, from either layout; ValueError where it does not describe
+    `num_envs` envs."""
     terminated, truncated = reply.terminated, reply.truncated
     if len(terminated) != num_envs or len(truncated) != num_envs:
         raise ValueError(f"a step reply for {len(terminated)} envs, expected {num_envs}")
@@ -57,5 +76,4 @@ def decode(reply: pb.StepReply, num_envs: int) -> tuple[np.ndarray, np.ndarray, 
         terminal = dict(zip(ended, from_tensor(reply.terminal_observations), strict=True)) if ended else {}
     if len(infos) != num_envs:
         raise ValueError(f"a step reply with {len(infos)} infos for {num_envs} envs")
-    dones, infos = sb3_infos(infos, terminated, truncated, terminal)
-    return observations, rewards, dones, infos
+    return DecodedStep(observations, rewards, terminated, truncated, terminal, infos)

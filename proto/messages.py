@@ -1,4 +1,5 @@
-"""Env data <-> proto messages: infos, spaces, error replies."""
+"""The sim wire codec: env data <-> the messages of proto/linguafluid.proto (infos, spaces, error replies). The
+worker encodes with it and the trainer decodes; a worker in another language writes the same messages."""
 
 from __future__ import annotations
 
