@@ -64,8 +64,8 @@ def remote_and_local(
     """`RemoteVecEnv.step` on the worker at `worker`, and `LocalVecEnv.step` on the same env in this process."""
     from linguafluid.sim.batch import EnvBatch
     from linguafluid.sim.tasks import task_for
-    from linguafluid.trainer.in_process import LocalVecEnv
-    from linguafluid.trainer.remote import RemoteVecEnv
+    from linguafluid.trainer.vecenvs.in_process import LocalVecEnv
+    from linguafluid.trainer.vecenvs.remote import RemoteVecEnv
 
     task = task_for(env_id=env_id, imports=["_busy_env"] if env_id == WIRE_ENV else [])
     kwargs = make_kwargs or {}

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
-from linguafluid.trainer.remote import RemoteVecEnv
+from linguafluid.trainer.vecenvs.remote import RemoteVecEnv
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import remote_step

@@ -13,8 +13,9 @@ import gymnasium as gym
 import numpy as np
 from linguafluid.sim.trace import RolloutTrace
 from linguafluid.trainer.config import load_config
-from linguafluid.trainer.envs import UnitActionWrapper, box_to_unit, make_env
+from linguafluid.trainer.envs import make_env
 from linguafluid.trainer.evaluate import load_policy, rollout
+from linguafluid.trainer.vecenvs.unit_actions import UnitActionWrapper, box_to_unit
 from stable_baselines3 import PPO
 
 TAIL = 10  # the "late C_P": the mean over the last 10 control steps

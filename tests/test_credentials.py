@@ -12,6 +12,7 @@ import pytest
 from cryptography import x509
 from cryptography.exceptions import InvalidSignature
 from cryptography.x509.oid import ExtendedKeyUsageOID
+from linguafluid.bus import access
 from linguafluid.bus import credentials as creds
 
 
@@ -82,7 +83,7 @@ def test_a_worker_may_declare_only_its_own_keys_of_its_own_task(tmp_path: Path) 
     assert f"worker-gpu-box-1@burgers:{user['password']}\n" in (directory / "users.txt").read_text()
     certificate = _certificate(config["transport"]["link"]["tls"], "connect")
     assert certificate.subject.rfc4514_string() == "CN=worker-gpu-box-1@burgers"
-    acl = creds.router_auth(str(directory / "users.txt"))["access_control"]
+    acl = access.router_auth(str(directory / "users.txt"))["access_control"]
     rules = {rule["id"]: rule for rule in acl["rules"]}
 
     def sent_by(subject: str) -> list[dict]:
@@ -100,7 +101,7 @@ def test_a_worker_may_declare_only_its_own_keys_of_its_own_task(tmp_path: Path) 
     watched = [key for rule in sent if rule not in declared for key in rule["key_exprs"]]
     assert watched == ["lf/train/lease/*"]  # besides: whether the trainer holding its lease is up
     assert {"id": "worker-gpu-box-1@burgers", "usernames": ["worker-gpu-box-1@burgers"]} in acl["subjects"]
-    over_tls = creds.router_auth(str(directory / "users.txt"), certificates=True)["access_control"]
+    over_tls = access.router_auth(str(directory / "users.txt"), certificates=True)["access_control"]
     name = "worker-gpu-box-1@burgers"  # over mutual TLS a subject is its user's password and certificate at once
     assert {"id": name, "usernames": [name], "cert_common_names": [name]} in over_tls["subjects"]
     # no role may declare a worker's token or answer its queries (a trainer's token is its lease's, on lf/train)
@@ -124,7 +125,7 @@ def test_compose_workers_are_written_and_an_older_releases_shared_worker_is_remo
     tmp_path: Path, caplog: pytest.LogCaptureFixture
 ) -> None:
     directory = creds.write_credentials(tmp_path / "credentials")
-    users = creds._read_users(directory / "users.txt")
+    users = creds.read_users(directory / "users.txt")
     assert {creds.worker_identity(user) for user in users} - {None} == {
         (task, name) for name, task in creds.compose_workers().items()
     }
@@ -137,7 +138,7 @@ def test_compose_workers_are_written_and_an_older_releases_shared_worker_is_remo
     (directory / "users.txt").write_text(text.replace("health:", "worker:") + "worker-box:secret\n")
     trainer = (directory / "trainer.json5").read_text()
     creds.ensure_credentials(directory)
-    users = creds._read_users(directory / "users.txt")
+    users = creds.read_users(directory / "users.txt")
     assert "worker" not in users and "worker-box" not in users and "health" in users
     assert not (directory / "worker.json5").exists() and not (directory / "worker-box.json5").exists()
     assert sorted(p.name for p in directory.iterdir()) == sorted(creds.credential_files())
@@ -172,7 +173,7 @@ def test_a_session_on_the_local_socket_is_its_user_there_only(tmp_path: Path) ->
     """`router --local-socket`: each user has a subject of its own on the unix socket, matched by password and link
     protocol (no certificate there), beside the certificate-bound one; each policy grants both the same rules."""
     directory = creds.write_credentials(tmp_path / "credentials")
-    acl = creds.router_auth(str(directory / "users.txt"), certificates=True, local_socket=True)["access_control"]
+    acl = access.router_auth(str(directory / "users.txt"), certificates=True, local_socket=True)["access_control"]
     subjects = {subject["id"]: subject for subject in acl["subjects"]}
     assert subjects["trainer@local"] == {
         "id": "trainer@local",
@@ -183,5 +184,5 @@ def test_a_session_on_the_local_socket_is_its_user_there_only(tmp_path: Path) ->
     assert all(
         policy["subjects"] == [policy["subjects"][0], policy["subjects"][0] + "@local"] for policy in acl["policies"]
     )
-    plain = creds.router_auth(str(directory / "users.txt"), certificates=True)["access_control"]
+    plain = access.router_auth(str(directory / "users.txt"), certificates=True)["access_control"]
     assert not any(subject["id"].endswith("@local") for subject in plain["subjects"])  # no socket: no such subject

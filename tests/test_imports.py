@@ -38,7 +38,7 @@ print(" ".join(name for name in blocked if name in sys.modules))
         ("linguafluid.dashboard.__main__", (*HEAVY_BUT_ZENOH, *SIMULATION, "linguafluid.trainer")),
         ("linguafluid.bus.session", (*HEAVY_BUT_ZENOH, *SIMULATION)),
         ("linguafluid.sim.__main__", ("torch", "stable_baselines3", "sentence_transformers", "matplotlib", "fastapi")),
-        ("linguafluid.trainer.remote", ("sentence_transformers", "fastapi", "matplotlib")),
+        ("linguafluid.trainer.vecenvs.remote", ("sentence_transformers", "fastapi", "matplotlib")),
     ],
 )
 def test_a_module_imports_without_what_it_does_not_need(module: str, blocked: tuple[str, ...]) -> None:

@@ -31,3 +31,16 @@ def test_no_import_hook_maps_the_package() -> None:
     hooks = [type(finder).__module__ for finder in sys.meta_path if "linguafluid" in type(finder).__module__]
     assert not hooks, hooks
     assert not any("__editable___linguafluid" in name for name in sys.modules)
+
+
+def test_every_package_folder_is_listed_for_the_wheel() -> None:
+    """setuptools builds the wheel from the `packages` list: a package folder missing from it would ship without
+    its modules (the editable install links only what the list names, so a missing one fails here first)."""
+    import tomllib
+
+    listed = set(tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
+    folders = {
+        ".".join(["linguafluid", *init.parent.relative_to(ROOT / "services").parts])
+        for init in (ROOT / "services").rglob("__init__.py")
+    } | {"linguafluid.proto"}
+    assert folders - listed == set(), f"add them to [tool.setuptools] packages in pyproject.toml: {folders - listed}"

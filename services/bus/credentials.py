@@ -1,4 +1,5 @@
-"""Zenoh credentials and access control for a LinguaFluid bus: who may join, over what, and what each role may do.
+"""Zenoh credentials for a LinguaFluid bus: who may join, and over what (what each role may do there:
+`linguafluid.bus.access`).
 
 `write_credentials(directory)` makes, with a fresh random password per role and a fresh certificate authority:
 
@@ -21,8 +22,9 @@ Each role's file holds its password, its client certificate and key, and the CA,
 project opens reads the Zenoh config file named by `LF_ZENOH_CONFIG` (`transport.zenoh_config`), so a process gets
 its role, and mutual TLS, by that one variable (`linguafluid.bus.session` speaks `tls/` where a config carries a
 certificate). A router given the dictionary (`LF_ZENOH_USERS_FILE`) admits only sessions with a password from it,
-and enforces `access_control()`, deny by default: a trainer or a dashboard cannot declare a worker's token or
-answer a worker's queries, so it cannot pose as a worker. Files are written 0600 in a 0700 directory.
+and enforces `linguafluid.bus.access.access_control()`, deny by default: a trainer or a dashboard cannot declare a
+worker's token or answer a worker's queries, so it cannot pose as a worker. Files are written 0600 in a 0700
+directory.
 """
 
 from __future__ import annotations
@@ -71,102 +73,6 @@ def credential_files() -> tuple[str, ...]:
     )
 
 
-# (role, flow) -> what the router lets that role's sessions send (ingress) and receive (egress), and where.
-_SIM, _TRAIN, _ALL = ["lf/sim/**"], ["lf/train/**"], ["lf/**"]
-_LEASES = [keys.leases_pattern()]  # trainers' lease tokens, which a worker watches
-_RULES: dict[tuple[str, str], list[tuple[list[str], list[str]]]] = {
-    ("trainer", "ingress"): [
-        (["query", "declare_liveliness_subscriber", "liveliness_query", "declare_subscriber"], _SIM),
-        (["put", "liveliness_token"], _TRAIN),  # progress; the token that keeps its leases on workers
-    ],
-    # declarations a session receives tell its queriers and publishers that someone answers or listens
-    ("trainer", "egress"): [
-        (["reply", "liveliness_token", "put", "declare_queryable"], _SIM),
-        (["declare_subscriber"], _TRAIN),
-    ],
-    ("observer", "ingress"): [(["declare_subscriber", "declare_liveliness_subscriber", "liveliness_query"], _ALL)],
-    ("observer", "egress"): [(["put", "liveliness_token"], _ALL)],
-    # a healthcheck asks whether a token is up (and hears the answer); it declares nothing
-    ("health", "ingress"): [(["liveliness_query"], _SIM)],
-    ("health", "egress"): [(["liveliness_token"], _SIM)],
-}
-
-
-def _worker_rules(task: str, name: str) -> dict[tuple[str, str], list[tuple[list[str], list[str]]]]:
-    """A worker: what it sends (answers, states, frames, its token) only on its own keys of its own task; what it
-    hears (queries, who subscribes to its frames) on lf/sim/**, as the router routes it only what reaches its keys;
-    whether the trainer holding its lease is still up (lf/train/lease/*)."""
-    own = [keys.worker_key(task, name), f"{keys.worker_key(task, name)}/**"]
-    user = worker_user(name, task)
-    return {
-        (user, "ingress"): [
-            (["declare_queryable", "reply", "put", "liveliness_token"], own),
-            (["declare_liveliness_subscriber", "liveliness_query"], _LEASES),
-        ],
-        (user, "egress"): [
-            (["query", "declare_subscriber", "liveliness_token"], _SIM),
-            (["liveliness_token"], _LEASES),
-        ],
-    }
-
-
-def access_control(
-    workers: dict[str, str] | None = None, *, certificates: bool = False, local_socket: bool = False
-) -> dict[str, Any]:
-    """Zenoh's `access_control` section: deny by default, each role allowed what `_RULES` lists, and each worker
-    (`workers`: name -> task; user worker-<name>@<task>) what `_worker_rules` does. With `certificates` (a router
-    speaking mutual TLS), a session is a user's only where its certificate is that user's too (common name: the
-    user): one role's certificate with another's password matches no subject, and may do nothing. With
-    `local_socket` (the router also listens on a unix socket in the private credentials folder, for this host's own
-    processes: `router --local-socket`), a session over that socket, which carries no certificate, is a user's by
-    its password alone, there and nowhere else (the subject names the link protocol)."""
-    grants_by_subject = dict(_RULES)
-    for name, task in (workers or {}).items():
-        grants_by_subject.update(_worker_rules(task, name))
-    rules, policies = [], []
-    for (subject, flow), grants in grants_by_subject.items():
-        for i, (messages, key_exprs) in enumerate(grants):
-            rule_id = f"{subject}-{flow}-{i}"
-            rules.append(
-                {
-                    "id": rule_id,
-                    "messages": messages,
-                    "flows": [flow],
-                    "permission": "allow",
-                    "key_exprs": key_exprs,
-                }
-            )
-            policies.append(
-                {"rules": [rule_id], "subjects": [subject, *([f"{subject}{LOCAL}"] if local_socket else [])]}
-            )
-    users = [*ROLES, *(worker_user(name, task) for name, task in (workers or {}).items())]
-    return {
-        "enabled": True,
-        "default_permission": "deny",
-        "rules": rules,
-        "subjects": [
-            {"id": user, "usernames": [user], **({"cert_common_names": [user]} if certificates else {})}
-            for user in users
-        ]
-        + [
-            {"id": f"{user}{LOCAL}", "usernames": [user], "link_protocols": ["unixsock-stream"]}
-            for user in users
-            if local_socket
-        ],
-        "policies": policies,
-    }
-
-
-def router_auth(users_file: str, *, certificates: bool = False, local_socket: bool = False) -> dict[str, Any]:
-    """What a router adds to its config to admit only the dictionary's users and enforce the roles (with one
-    subject per worker the dictionary lists; a user of no role, such as an older release's shared `worker`, joins
-    and may do nothing)."""
-    identities = [worker_identity(user) for user in _read_users(Path(users_file))]
-    workers = {identity[1]: identity[0] for identity in identities if identity}
-    acl = access_control(workers, certificates=certificates, local_socket=local_socket)
-    return {"transport/auth/usrpwd": {"dictionary_file": users_file}, "access_control": acl}
-
-
 def write_credentials(directory: Path) -> Path:
     """Fresh credentials in `directory` (made 0700 if new); any already there are replaced. Returns it."""
     directory = Path(directory).resolve()
@@ -190,7 +96,7 @@ def ensure_credentials(directory: Path) -> Path:
     # (every release wrote these two; health.json5 is new, and added below)
     if not users_file.is_file() or not all((directory / f"{role}.json5").is_file() for role in ("trainer", "observer")):
         return write_credentials(directory)
-    users = _read_users(users_file)
+    users = read_users(users_file)
     unbound = [user for user in users if user not in ROLES and worker_identity(user) is None]
     for user in unbound:
         log.warning("removed %s: it binds no worker to a task (linguafluid credentials --worker NAME=TASK)", user)
@@ -223,7 +129,7 @@ def _add_worker(directory: Path, name: str, task: str) -> Path:
     user = worker_user(name, task)
     users = {
         other: password
-        for other, password in _read_users(directory / "users.txt").items()
+        for other, password in read_users(directory / "users.txt").items()
         if not _same_worker(other, name)
     }
     users[user] = secrets.token_urlsafe(24)
@@ -282,7 +188,7 @@ def _write_users(directory: Path, passwords: dict[str, str]) -> None:
     write_private(directory / "users.txt", "".join(f"{user}:{password}\n" for user, password in passwords.items()))
 
 
-def _read_users(users_file: Path) -> dict[str, str]:
+def read_users(users_file: Path) -> dict[str, str]:
     users = {}
     for line in users_file.read_text().splitlines():
         user, separator, password = line.partition(":")
@@ -301,7 +207,7 @@ def _write_authority(directory: Path) -> None:
     write_private(directory / "ca.key", authority.key.decode())
     write_private(directory / "ca.pem", authority.certificate.decode())
     write_router_certificate(directory)
-    for user, password in _read_users(directory / "users.txt").items():
+    for user, password in read_users(directory / "users.txt").items():
         _write_session_config(directory, user, password, authority)
 
 

@@ -3,13 +3,13 @@
 Workers and trainers connect to it (`--connect tcp/<router-host>:7447` or LF_ZENOH_CONNECT) and find each other
 through it: liveliness tokens, queries and state publications all route across. With `LF_ZENOH_USERS_FILE` (the
 users.txt of `linguafluid credentials`) it admits only sessions holding one of its passwords and enforces each
-role's access (`linguafluid.bus.credentials`); with `LF_ZENOH_CONFIG` naming that folder's router.json5 it speaks
+role's access (`linguafluid.bus.access`); with `LF_ZENOH_CONFIG` naming that folder's router.json5 it speaks
 mutual TLS (`tcp/` endpoints taken as `tls/`). With `--guard`, HAProxy takes the endpoint and the router listens on a
 loopback port of its own behind it (`linguafluid.bus.guard`: what Zenoh cannot do against a flood of sockets from
 anyone). `linguafluid up` and docker-compose.yml run it so. With `--local-socket PATH` (or LF_ZENOH_LOCAL_SOCKET;
 `linguafluid up` sets it) it also listens on a unix socket in a private folder, for this host's own processes:
 no other user can reach it, and it skips both the guard's hop and TLS (a session there is its user's by its
-password, `credentials.access_control`).
+password, `linguafluid.bus.access.access_control`).
 """
 
 from __future__ import annotations

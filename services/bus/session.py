@@ -11,7 +11,7 @@ import time
 from typing import Any
 
 import zenoh
-from linguafluid.bus.credentials import router_auth
+from linguafluid.bus.access import router_auth
 from linguafluid.proto import keys
 from linguafluid.settings import ZenohSettings
 
@@ -52,7 +52,7 @@ def zenoh_config(
     one that listens or connects to several workers directly (a client keeps one connection only).
 
     `users_file` (a router's): admit only sessions with a password from this user:password dictionary, and
-    enforce LinguaFluid's roles (`credentials.access_control`).
+    enforce LinguaFluid's roles (`linguafluid.bus.access.access_control`).
 
     A config file with a certificate (every role's file from `linguafluid credentials`) makes the session speak
     TLS: `tcp/host:port` endpoints become `tls/host:port`, so LF_ZENOH_CONNECT and the commands' --connect read

@@ -14,7 +14,7 @@ from linguafluid.spec.transforms import TransformError
 from linguafluid.trainer.config import ConfigError, EmbedderClientConfig
 from linguafluid.trainer.options import add_embedder_flag, add_flags
 from linguafluid.trainer.records import RecordError
-from linguafluid.trainer.remote import WorkerError
+from linguafluid.trainer.vecenvs.remote import WorkerError
 
 if TYPE_CHECKING:
     from linguafluid.trainer.options import TrainOptions

@@ -22,11 +22,12 @@ from linguafluid.sim.trace import RolloutTrace
 from linguafluid.spec.correlation import mean_defined, rank_correlations
 from linguafluid.spec.scorer import SpecScorer
 from linguafluid.trainer.config import load_config
-from linguafluid.trainer.envs import UnitActionWrapper, box_to_unit, make_env
+from linguafluid.trainer.envs import make_env
 from linguafluid.trainer.normalization import STATISTICS_FILE, NormalizedPolicy
 from linguafluid.trainer.records import EvalRecord, RunRecord
 from linguafluid.trainer.reward import scorer_from_config
 from linguafluid.trainer.tables import markdown_row
+from linguafluid.trainer.vecenvs.unit_actions import UnitActionWrapper, box_to_unit
 from stable_baselines3 import PPO
 from tqdm import tqdm
 

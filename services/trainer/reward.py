@@ -17,7 +17,7 @@ from linguafluid.client import RewardClient
 from linguafluid.settings import TrainerSettings
 from linguafluid.spec.scorer import SpecLike, SpecScorer, numeric_info, reached_state
 from linguafluid.trainer.config import EmbedderClientConfig
-from linguafluid.trainer.envs import env_actions
+from linguafluid.trainer.vecenvs.unit_actions import env_actions
 from stable_baselines3.common.buffers import RolloutBuffer
 from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
 

@@ -16,8 +16,8 @@ from linguafluid.client import RewardClient, SemanticReward, SemanticRewardVecto
 from linguafluid.spec import RewardSpec
 from linguafluid.spec.scorer import SpecScorer
 from linguafluid.spec.templates import StateTemplate, TemplateError
-from linguafluid.trainer.envs import UnitActionVecEnv, unit_to_box
 from linguafluid.trainer.reward import SemanticRewardVecEnv
+from linguafluid.trainer.vecenvs.unit_actions import UnitActionVecEnv, unit_to_box
 from stable_baselines3.common.vec_env import DummyVecEnv
 
 EFFORT = {

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import httpx
 import numpy as np
 from linguafluid.local import free_port, stop_process
-from linguafluid.trainer.remote import RemoteVecEnv
+from linguafluid.trainer.vecenvs.remote import RemoteVecEnv
 
 from tests.conftest import answers_200, wait_until
 

@@ -12,7 +12,7 @@ from linguafluid.bus.session import open_session
 from linguafluid.proto import keys
 from linguafluid.proto import linguafluid_pb2 as pb
 from linguafluid.sim.tasks import task_for
-from linguafluid.trainer.remote import RemoteVecEnv
+from linguafluid.trainer.vecenvs.remote import RemoteVecEnv
 
 import tests.sim.toy_envs  # noqa: F401  (registers the toy ids)
 from tests.sim.workers import workers

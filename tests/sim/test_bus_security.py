@@ -22,7 +22,7 @@ from linguafluid.local import free_port
 from linguafluid.proto import keys
 from linguafluid.proto import linguafluid_pb2 as pb
 from linguafluid.proto.tensors import from_tensor, to_tensor
-from linguafluid.trainer.remote import RemoteVecEnv, WorkerError
+from linguafluid.trainer.vecenvs.remote import RemoteVecEnv, WorkerError
 
 from tests.conftest import wait_until
 
@@ -377,7 +377,7 @@ def test_a_trainer_pins_a_worker_by_name_and_session(bus: tuple[Path, str]) -> N
     """`workers=["w1@<session id>"]` (a config's env.workers): the right session is used, another is refused."""
     _, endpoint = bus
     with RemoteVecEnv("pendulum", connect=[endpoint], discovery_timeout=30) as discovered:
-        session_id = str(discovered._repliers["w1"])
+        session_id = str(discovered._replies.repliers["w1"])
     with RemoteVecEnv("pendulum", connect=[endpoint], workers=[f"w1@{session_id}"], discovery_timeout=30) as env:
         env.reset()
         assert env.step(np.zeros((1, 1), np.float32))[0].shape == (1, 3)
@@ -511,7 +511,7 @@ def test_a_leased_worker_serves_its_trainer_only_and_the_lease_ends_with_it(
 HOLDER = textwrap.dedent(
     """
     import sys, threading
-    from linguafluid.trainer.remote import RemoteVecEnv
+    from linguafluid.trainer.vecenvs.remote import RemoteVecEnv
     env = RemoteVecEnv("pendulum", connect=[sys.argv[1]], workers=["w1"], discovery_timeout=30)
     env.reset()
     print("leased", flush=True)

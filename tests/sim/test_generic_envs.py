@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 from linguafluid.sim.batch import EnvBatch
 from linguafluid.sim.tasks import task_for
-from linguafluid.trainer.in_process import LocalVecEnv
-from linguafluid.trainer.remote import RemoteVecEnv, WorkerError
+from linguafluid.trainer.vecenvs.in_process import LocalVecEnv
+from linguafluid.trainer.vecenvs.remote import RemoteVecEnv, WorkerError
 from stable_baselines3.common.vec_env import DummyVecEnv
 
 from tests.sim.workers import workers

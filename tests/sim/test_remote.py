@@ -17,8 +17,8 @@ from linguafluid.proto import keys
 from linguafluid.proto import linguafluid_pb2 as pb
 from linguafluid.sim.batch import EnvBatch
 from linguafluid.sim.tasks import TASKS
-from linguafluid.trainer.in_process import LocalVecEnv
-from linguafluid.trainer.remote import RemoteVecEnv, WorkerError
+from linguafluid.trainer.vecenvs.in_process import LocalVecEnv
+from linguafluid.trainer.vecenvs.remote import RemoteVecEnv, WorkerError
 from stable_baselines3.common.vec_env import DummyVecEnv
 
 from tests.sim.workers import WorkerProcess, remote, workers
@@ -245,7 +245,7 @@ def test_a_script_that_forgets_close_still_exits(ending: str) -> None:
     Zenoh callback thread holds it), well within the timeout."""
     script = (
         "import sys\n"
-        "from linguafluid.trainer.remote import RemoteVecEnv\n"
+        "from linguafluid.trainer.vecenvs.remote import RemoteVecEnv\n"
         "env = RemoteVecEnv('pendulum', connect=[sys.argv[1]], timeout=5.0)\n"
         "env.reset()\n"
         "print('reset', flush=True)\n"

@@ -16,7 +16,7 @@ from linguafluid.proto import keys
 from linguafluid.proto import linguafluid_pb2 as pb
 from linguafluid.proto.messages import ERROR_ENCODING, error_from_bytes
 from linguafluid.proto.tensors import to_tensor
-from linguafluid.trainer.remote import WorkerError
+from linguafluid.trainer.vecenvs.remote import WorkerError
 
 from tests.sim.workers import remote, workers
 

@@ -8,7 +8,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 
 from linguafluid.local import free_port
-from linguafluid.trainer.remote import RemoteVecEnv
+from linguafluid.trainer.vecenvs.remote import RemoteVecEnv
 
 
 class WorkerProcess:

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 from linguafluid.trainer import __main__ as cli
-from linguafluid.trainer.remote import WorkerError
+from linguafluid.trainer.vecenvs.remote import WorkerError
 
 
 def test_operational_failures_are_one_line(tmp_path: Path, capsys, monkeypatch) -> None:

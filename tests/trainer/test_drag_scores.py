@@ -8,8 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 from linguafluid.trainer.config import load_config
-from linguafluid.trainer.envs import box_to_unit, make_env, unit_to_box
+from linguafluid.trainer.envs import make_env
 from linguafluid.trainer.evaluate import load_policy, rollout
+from linguafluid.trainer.vecenvs.unit_actions import box_to_unit, unit_to_box
 
 from studies.drag_scores import HoldAfter, held_action
 

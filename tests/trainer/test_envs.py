@@ -6,7 +6,8 @@ from pathlib import Path
 
 import numpy as np
 from linguafluid.trainer.config import load_config
-from linguafluid.trainer.envs import UnitActionWrapper, make_env, make_vec_env, unit_to_box
+from linguafluid.trainer.envs import make_env, make_vec_env
+from linguafluid.trainer.vecenvs.unit_actions import UnitActionWrapper, unit_to_box
 
 ROOT = Path(__file__).resolve().parents[2]
 PLAIN = load_config(ROOT / "configs" / "burgers.yaml")

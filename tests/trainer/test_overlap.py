@@ -8,8 +8,8 @@ import gymnasium as gym
 import numpy as np
 import pytest
 import torch as th
-from linguafluid.trainer.remote import RemoteVecEnv
 from linguafluid.trainer.train import TrainingPPO
+from linguafluid.trainer.vecenvs.remote import RemoteVecEnv
 from stable_baselines3.common.vec_env import DummyVecEnv, VecEnv, VecMonitor
 
 from tests.sim.workers import workers

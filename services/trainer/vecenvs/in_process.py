@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 from linguafluid.sim.batch import EnvBatch, sb3_infos
-from linguafluid.trainer.vecenv_base import OpaqueVecEnv
+from linguafluid.trainer.vecenvs.base import OpaqueVecEnv
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvObs, VecEnvStepReturn
 
 
