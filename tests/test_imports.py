@@ -11,6 +11,7 @@ import pytest
 
 HEAVY = ("torch", "stable_baselines3", "gymnasium", "sentence_transformers", "zenoh")
 HEAVY_BUT_ZENOH = tuple(name for name in HEAVY if name != "zenoh")
+HEAVY_BUT_GYMNASIUM = tuple(name for name in HEAVY if name != "gymnasium")
 # the simulation stack, which the dashboard installs without (its extra takes the bus, not the sim)
 SIMULATION = ("numba", "scipy", "matplotlib", "mujoco", "pygame", "linguafluid.sim")
 
@@ -32,7 +33,9 @@ print(" ".join(name for name in blocked if name in sys.modules))
     [
         ("linguafluid.spec", HEAVY),
         ("linguafluid.client", HEAVY),
-        ("linguafluid.client.wrappers", ("torch", "stable_baselines3", "sentence_transformers", "zenoh")),
+        # the light install (`pip install linguafluid gymnasium`): importing it registers every task's ids, which
+        # reads the task records, and none of them may need what that install lacks
+        ("linguafluid.client.wrappers", (*HEAVY_BUT_GYMNASIUM, "PIL", "numba", "scipy", "matplotlib", "pygame")),
         ("linguafluid.embedder.app", ("stable_baselines3", "gymnasium", "zenoh")),
         ("linguafluid.dashboard.app", (*HEAVY_BUT_ZENOH, *SIMULATION, "linguafluid.trainer")),
         ("linguafluid.dashboard.__main__", (*HEAVY_BUT_ZENOH, *SIMULATION, "linguafluid.trainer")),

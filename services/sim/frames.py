@@ -9,7 +9,6 @@ import os
 from typing import Any
 
 import numpy as np
-from PIL import Image
 
 
 def field(env: Any) -> np.ndarray:
@@ -18,6 +17,8 @@ def field(env: Any) -> np.ndarray:
 
 
 def png(image: np.ndarray) -> bytes:
+    from PIL import Image  # here: the task records name these frames, and `import linguafluid` reads the records
+
     buffer = io.BytesIO()
     Image.fromarray(np.ascontiguousarray(image, dtype=np.uint8)).save(buffer, format="PNG", compress_level=1)
     return buffer.getvalue()
