@@ -1,6 +1,7 @@
 """The `LF_*` settings that more than one service reads, as typed pydantic-settings objects (the embedder's own
-live in `linguafluid.embedder.settings`). Each is read when it is needed, so a variable set after import counts;
-a bad value fails there with the variable's name. The README's settings table lists them all."""
+live in `linguafluid.embedder.settings`; the trainer's are its options' variables, `linguafluid.trainer.options`).
+Each is read when it is needed, so a variable set after import counts; a bad value fails there with the variable's
+name. The README's settings table lists them all."""
 
 from __future__ import annotations
 
@@ -87,25 +88,3 @@ class ModelStoreSettings(BaseSettings):
         if self.model_dir is not None:
             return self.model_dir
         return (self.xdg_cache_home or Path.home() / ".cache") / "linguafluid" / "models"
-
-
-class TrainerSettings(BaseSettings):
-    """The trainer's: how it reaches the embedder (`LF_EMBEDDER_URL`, over the config's; `LF_EMBEDDER_API_KEY` or
-    the file `LF_EMBEDDER_API_KEY_FILE` names) and
-    where run folders go (`LF_RUNS_DIR`, the default of `--runs`) and where `run` finds the physical-reward runs it
-    prints beside a new one (`LF_BASELINE_RUNS`, the default of `run --baseline`; unset: the runs folder); the
-    workers a stack started (`LF_WORKERS`: TASK/NAME,...; `linguafluid up` and docker-compose.yml set it), which a
-    trainer of one of those tasks uses exactly, where its config pins none (env.workers)."""
-
-    model_config = SettingsConfigDict(env_prefix="LF_", extra="ignore")
-
-    embedder_url: str | None = None
-    embedder_api_key: str | None = Field(default_factory=lambda: read_secret("LF_EMBEDDER_API_KEY"))
-    runs_dir: Path = Path("runs")
-    baseline_runs: Path | None = None
-    workers: str = ""
-
-    def workers_of(self, task: str) -> list[str]:
-        """The workers of `task` in LF_WORKERS (none: discover them)."""
-        pairs = (item.strip().rpartition("/") for item in self.workers.split(",") if item.strip())
-        return [name for of_task, _, name in pairs if of_task == task]

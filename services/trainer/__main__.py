@@ -102,22 +102,22 @@ def _evaluate(args: argparse.Namespace) -> None:
 
 def _run(args: argparse.Namespace) -> None:
     """The main job: train, evaluate, plot, and print the table row beside the physical-reward runs in --baseline."""
-    from linguafluid.settings import TrainerSettings
     from linguafluid.trainer.compare import committed_baseline, run_kind
     from linguafluid.trainer.evaluate import evaluate
     from linguafluid.trainer.plots import plot_training_curves
     from linguafluid.trainer.tables import baselines_line, markdown_row
     from linguafluid.trainer.train import train
 
-    run_dir = train(train_options(args))
+    options = train_options(args)
+    run_dir = train(options)
     plot_training_curves(run_dir)
-    result = evaluate(run_dir, episodes=args.episodes, embedder_url=args.embedder_url)
+    result = evaluate(run_dir, episodes=args.episodes, embedder_url=options.embedder_url)
     print()
     print("| task | reward | tau | rho | physical return | episodes | timesteps |")
     print("|---|---|---|---|---|---|---|")
     print(markdown_row(result))
     print(baselines_line(result))
-    folder = args.baseline or TrainerSettings().baseline_runs or run_dir.parent
+    folder = options.baseline_runs or run_dir.parent
     baseline = committed_baseline(result["task"], folder, kind=run_kind(run_dir / "config.yaml"))
     if baseline:
         print(f"\nfor comparison, {baseline}")
@@ -182,13 +182,6 @@ def parse_arguments(argv: list[str] | None = None) -> argparse.Namespace:
     run_cmd = sub.add_parser("run", help="the main job: train, evaluate, print the table row")
     add_training_arguments(run_cmd, "run")
     run_cmd.add_argument("--episodes", type=int, default=None, help="evaluation episodes (default: config's)")
-    run_cmd.add_argument(
-        "--baseline",
-        type=Path,
-        default=None,
-        metavar="DIR",
-        help="physical-reward runs to print beside the new one (default: $LF_BASELINE_RUNS, else the runs folder)",
-    )
     run_cmd.set_defaults(handler=_run)
 
     evaluate_cmd = sub.add_parser("evaluate", help="seeded rollouts of a trained policy")

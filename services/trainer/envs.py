@@ -6,7 +6,6 @@ from __future__ import annotations
 from typing import Any
 
 import gymnasium as gym
-from linguafluid.settings import TrainerSettings
 from linguafluid.sim.batch import EnvBatch
 from linguafluid.trainer.config import TaskConfig
 from linguafluid.trainer.vecenvs.in_process import LocalVecEnv
@@ -29,6 +28,7 @@ def make_vec_env(
     connect: list[str] | None = None,
     min_workers: int = 1,
     discovery_timeout: float = 60.0,
+    stack_workers: list[str] | None = None,
 ) -> VecEnv:
     """The task's envs (`SimTask.make_vec`: in-process, or served by its Zenoh workers), VecMonitor on top, so
     episode statistics are those of the env's own (physical) reward."""
@@ -44,7 +44,7 @@ def make_vec_env(
             discovery_timeout=discovery_timeout,
             make_kwargs=config.env.kwargs,
             env_id=config.env.id,
-            workers=config.env.workers or TrainerSettings().workers_of(config.task) or None,
+            workers=config.env.workers or stack_workers or None,
         )
     if config.env.rescale_actions:
         venv = UnitActionVecEnv(venv)

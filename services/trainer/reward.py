@@ -14,7 +14,6 @@ from typing import Any
 
 import numpy as np
 from linguafluid.client import RewardClient
-from linguafluid.settings import TrainerSettings
 from linguafluid.spec.scorer import SpecLike, SpecScorer, numeric_info, reached_state
 from linguafluid.trainer.config import EmbedderClientConfig
 from linguafluid.trainer.vecenvs.unit_actions import env_actions
@@ -25,12 +24,15 @@ SAMPLES_KEPT = 8  # sentences of a rollout kept for the dashboard
 
 
 def client_from_config(config: EmbedderClientConfig, url: str | None = None) -> RewardClient:
-    """URL: the argument, else $LF_EMBEDDER_URL, else the config's; API key from $LF_EMBEDDER_API_KEY."""
-    settings = TrainerSettings()
+    """URL: the argument (a command's `--embedder`), else $LF_EMBEDDER_URL, else the config's; API key from
+    $LF_EMBEDDER_API_KEY (or its _FILE): the trainer's options as the environment sets them."""
+    from linguafluid.trainer.options import TrainOptions
+
+    environment = TrainOptions.from_environment()
     return RewardClient(
-        url or settings.embedder_url or config.url,
+        url or environment.embedder_url or config.url,
         model=config.model,
-        api_key=settings.embedder_api_key,
+        api_key=environment.embedder_api_key,
         timeout_s=config.timeout_s,
         retry_for_s=config.retry_for_s,
     )

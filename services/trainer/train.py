@@ -143,7 +143,12 @@ def new_run_dir(runs_dir: Path, name: str) -> Path:
 def build_env(config: TaskConfig, options: TrainOptions, run_dir: Path) -> tuple[VecEnv, SemanticRewardVecEnv | None]:
     """The run's envs: its semantic reward around them (for a semantic run), RL-Zoo's VecNormalize outside."""
     venv = make_vec_env(
-        config, local=options.local, n_envs=options.n_envs, connect=options.connect, min_workers=options.min_workers
+        config,
+        local=options.local,
+        n_envs=options.n_envs,
+        connect=options.connect,
+        min_workers=options.min_workers,
+        stack_workers=options.workers_of(config.task),
     )
     wrapper = None
     if options.reward == "semantic":

@@ -54,17 +54,22 @@ def test_the_training_flags_are_the_options_fields(monkeypatch: pytest.MonkeyPat
         False,
     )
     assert given.local and given.connect == ["tcp/a:1", "tcp/b:2"] and given.embedder_url == "http://e:1,http://f:2"
-    defaults = TrainOptions()
+    defaults = TrainOptions.from_environment()  # each field's variable, else its default
+    assert defaults.runs_dir == tmp_path / "elsewhere" and TrainOptions().runs_dir == Path("runs")
     for option in fields(TrainOptions):
         if option.name != "config_path":
             assert getattr(plain, option.name) == getattr(defaults, option.name), option.name
     assert plain.runs_dir == tmp_path / "elsewhere"
-    flags = [option.metadata["flag"] for option in fields(TrainOptions) if "flag" in option.metadata]
+    flags = [
+        (option.metadata["flag"], option.metadata["argparse"].get("only"))
+        for option in fields(TrainOptions)
+        if "flag" in option.metadata
+    ]
     for command in ("train", "run"):
         with pytest.raises(SystemExit):
             cli.main([command, "--help"])
         shown = capsys.readouterr().out
-        assert all(flag in shown for flag in flags if flag != "--resume" or command == "train"), shown
+        assert all(flag in shown for flag, only in flags if only in (None, command)), shown
     with pytest.raises(SystemExit) as refused:  # --resume is train's alone
         cli.main(["run", "--config", "c.yaml", "--resume", "r"])
     assert refused.value.code == 2
