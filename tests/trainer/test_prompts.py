@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from linguafluid.client import RewardClient
-from linguafluid.sim.state_boxes import PENDULUM
+from linguafluid.sim.tasks.pendulum import STATE_BOX as PENDULUM
 from linguafluid.spec import TemplateSpec
 from linguafluid.trainer.config import load_config
 from linguafluid.trainer.prompts import (
