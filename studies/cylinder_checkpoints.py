@@ -35,12 +35,12 @@ from pathlib import Path
 
 import numpy as np
 from linguafluid.sim.trace import RolloutTrace
+from linguafluid.trainer.checkpoints import checkpoint_steps, run_checkpoints
 from linguafluid.trainer.compare import UNLABELLED, env_kwargs, training
 from linguafluid.trainer.config import load_config
 from linguafluid.trainer.evaluate import semantic_rewards
 from linguafluid.trainer.records import RunRecord
 from linguafluid.trainer.reward import scorer_from_config
-from linguafluid.trainer.train import checkpoint_steps, run_checkpoints
 
 from studies.cylinder_open_loop import OUT as OPEN_LOOP_DIR
 from studies.cylinder_open_loop import recorded_cases

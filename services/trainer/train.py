@@ -10,108 +10,30 @@ runs/<task>__<reward>__<seed>__<stamp>/
 from __future__ import annotations
 
 import logging
-import time
 from dataclasses import replace
 from datetime import UTC, datetime
 from pathlib import Path
 
 import torch
 import yaml
+from linguafluid.trainer.checkpoints import RecordedCheckpoints, SessionRecorder, latest_checkpoint
 from linguafluid.trainer.config import ConfigError, TaskConfig, load_config
 from linguafluid.trainer.envs import make_vec_env
 from linguafluid.trainer.normalization import STATISTICS_FILE, normalized_env, save_statistics
 from linguafluid.trainer.options import TrainOptions
 from linguafluid.trainer.overlap import collect_rollouts_overlapped
-from linguafluid.trainer.progress import ProgressPublisher, progress_message
+from linguafluid.trainer.progress import ProgressPublisher
 from linguafluid.trainer.records import RunRecord
-from linguafluid.trainer.reward import (
-    DeferredRewardBuffer,
-    SemanticRewardVecEnv,
-    deferred_reward_kwargs,
-    scorer_from_config,
-)
+from linguafluid.trainer.reward import SemanticRewardVecEnv, deferred_reward_kwargs, scorer_from_config
+from linguafluid.trainer.rollout_logger import RolloutLogger
 from linguafluid.trainer.run_log import run_logger
 from stable_baselines3 import PPO
 from stable_baselines3.common.buffers import RolloutBuffer
-from stable_baselines3.common.callbacks import BaseCallback, CallbackList, CheckpointCallback
+from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 from stable_baselines3.common.vec_env import VecEnv
 
 log = logging.getLogger("linguafluid.trainer")
 REWARDS = ("semantic", "physical")
-
-
-class RolloutLogger(BaseCallback):
-    """Records, each rollout, the mean semantic reward per step and the sentence cache's hit rate, and logs a progress
-    line (steps, steps/s, return, ETA): what a person watching `make run` sees while the progress bar is off. With
-    a `publisher`, the same figures go out as a TrainerProgress (the dashboard's curves)."""
-
-    def __init__(
-        self,
-        wrapper: SemanticRewardVecEnv | None,
-        total: int,
-        publisher: ProgressPublisher | None = None,
-        run: dict[str, str] | None = None,
-    ) -> None:
-        super().__init__()
-        self.wrapper = wrapper
-        self.total = total
-        self.publisher = publisher
-        self.run = run or {}
-        self._started = time.perf_counter()
-        self._first_step: int | None = None
-
-    def _on_step(self) -> bool:
-        return True
-
-    def _on_rollout_end(self) -> None:
-        model = self.model
-        assert isinstance(model, PPO)  # (the trainer's algorithm: the one with a rollout buffer of n_steps)
-        buffer = model.rollout_buffer
-        semantic = buffer.semantic_rewards if isinstance(buffer, DeferredRewardBuffer) else None
-        parts = []
-        hit_rate = self.wrapper.scorer.cache_hit_rate if self.wrapper is not None else None
-        if semantic is not None:
-            self.logger.record("rollout/semantic_reward_mean", float(semantic.mean()))
-        if hit_rate is not None:
-            self.logger.record("embedder/cache_hit_rate", hit_rate)
-            parts.append(f"cache hits {hit_rate:.0%}")
-        steps = self.model.num_timesteps
-        if self._first_step is None:
-            self._first_step = steps - model.n_steps * self.training_env.num_envs
-        rate = (steps - self._first_step) / max(time.perf_counter() - self._started, 1e-9)
-        returns = [info["r"] for info in self.model.ep_info_buffer] if self.model.ep_info_buffer else []
-        if returns:
-            parts.insert(0, f"return {sum(returns) / len(returns):.1f} (last {len(returns)} episodes)")
-        if semantic is not None:
-            parts.insert(1, f"semantic reward {float(semantic.mean()):.3f}/step")
-        if self.publisher is not None:
-            self.publisher.publish(
-                progress_message(
-                    run=self.run.get("run", ""),
-                    task=self.run.get("task", ""),
-                    reward=self.run.get("reward", ""),
-                    steps=steps,
-                    total_steps=self.total,
-                    steps_per_second=rate,
-                    returns=returns,
-                    semantic_reward=None if semantic is None else float(semantic.mean()),
-                    # SB3 records the update's figures after this callback, and dumps them at the next rollout
-                    explained_variance=self.logger.name_to_value.get("train/explained_variance"),
-                    cache_hit_rate=hit_rate,
-                    samples=self.wrapper.samples if self.wrapper is not None else (),
-                )
-            )
-        # PPO collects whole rollouts, so the last one can end past the total: nothing is left then, not "-0 min"
-        eta = max(self.total - steps, 0) / rate if rate > 0 else float("inf")
-        log.info(
-            "step %d/%d (%.0f%%), %.0f steps/s, %s, ETA %s",
-            steps,
-            self.total,
-            100 * steps / self.total,
-            rate,
-            ", ".join(parts) or "no episode finished yet",
-            f"{eta / 60:.0f} min" if eta != float("inf") else "?",
-        )
 
 
 def run_label(config: TaskConfig) -> str:
@@ -262,68 +184,3 @@ def _load_or_create(
         log.info("resuming %s from %s at %d timesteps", run_dir, checkpoint.name, model.num_timesteps)
         return model
     return TrainingPPO("MlpPolicy", env, seed=options.seed, device="cpu", verbose=0, **buffer, **ppo_kwargs)
-
-
-def checkpoint_steps(checkpoint: Path) -> int:
-    """The training steps a checkpoint was saved at, read off its name (rl_model_<steps>_steps.zip)."""
-    return int(checkpoint.stem.split("_")[-2])
-
-
-def run_checkpoints(run_dir: Path) -> list[Path]:
-    """A run's checkpoints, oldest first (by step count)."""
-    return sorted((run_dir / "checkpoints").glob("rl_model_*_steps.zip"), key=checkpoint_steps)
-
-
-def latest_checkpoint(run_dir: Path) -> Path:
-    """The newest checkpoint of a run (by step count), else its final model."""
-    checkpoints = run_checkpoints(run_dir)
-    if checkpoints:
-        return checkpoints[-1]
-    if (run_dir / "model.zip").exists():
-        return run_dir / "model.zip"
-    raise FileNotFoundError(f"{run_dir} has no checkpoint to resume from")
-
-
-class SessionRecorder:
-    """run.json for one training session: the record the session started from, plus the session so far."""
-
-    def __init__(
-        self,
-        run_dir: Path,
-        record: RunRecord,
-        wrapper: SemanticRewardVecEnv | None,
-        local: bool,
-        from_timesteps: int,
-    ) -> None:
-        self.run_dir = run_dir
-        self.local = local
-        self.scorer = wrapper.scorer if wrapper else None
-        # the session starts where its checkpoint stands, whatever a later, lost checkpoint's record said
-        self.at_start = record.model_copy(update={"timesteps": from_timesteps})
-        self.started = time.perf_counter()
-
-    def write(self, timesteps: int, ended: bool) -> float:
-        """Write the record at `timesteps`; returns the session's wall time so far."""
-        wall = time.perf_counter() - self.started
-        hit_rate = self.scorer.cache_hit_rate if self.scorer else None
-        record = self.at_start.after_session(timesteps, wall, hit_rate, self.local, ended=ended)
-        record.write(self.run_dir)
-        if not ended:  # the record at the session's end names its last checkpoint, not the one it started from
-            self.at_start = self.at_start.model_copy(update={"checkpointed": record.checkpointed})
-        return wall
-
-
-class RecordedCheckpoints(CheckpointCallback):
-    """Checkpoints in the run's checkpoints/ folder, each followed by run.json's record up to it: a session cut off
-    later resumes from that checkpoint with the record saying how far it got."""
-
-    def __init__(self, save_freq: int, run_dir: Path, session: SessionRecorder) -> None:
-        super().__init__(save_freq=save_freq, save_path=str(run_dir / "checkpoints"))
-        self.session = session
-
-    def _on_step(self) -> bool:
-        if self.n_calls % self.save_freq == 0:
-            super()._on_step()
-            save_statistics(self.training_env, self.session.run_dir)  # the statistics the checkpoint goes on with
-            self.session.write(self.num_timesteps, ended=False)
-        return True

@@ -146,7 +146,7 @@ def test_resume_continues_from_the_last_checkpoint(tmp_path: Path, embedder_url:
 def test_a_session_cut_off_between_checkpoints_leaves_the_record_of_the_last_one(
     tmp_path: Path, embedder_url: str, monkeypatch
 ) -> None:
-    from linguafluid.trainer.train import RolloutLogger
+    from linguafluid.trainer.rollout_logger import RolloutLogger
 
     def stop_at_300(self: RolloutLogger) -> bool:
         if self.model.num_timesteps >= 300:  # between the checkpoints at 256 and 384
