@@ -65,7 +65,7 @@ def test_a_torn_cache_file_is_recomputed(lbm_cache_dir: str) -> None:
     # The reference is computed here too: a file that an earlier test's worker process wrote once differed from
     # this process's own warm-up in the last float32 bits, and the claim is about recomputing, not about that.
     env = CylinderWakeEnv()
-    cached = Path(lbm_cache_dir) / f"cylinder-wake-{env.batch._warmup_key(0.0)}.npz"
+    cached = Path(lbm_cache_dir) / f"cylinder-wake-{env.batch.warmup_key(0.0)}.npz"
     cached.unlink(missing_ok=True)
     CylinderWakeEnv._warmups.clear()
     reference, _ = env.reset()

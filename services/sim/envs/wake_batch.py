@@ -1,20 +1,17 @@
-"""The physics of n `LinguaFluid/CylinderWake` envs in one lattice-Boltzmann Simulation (`WakeBatch`), the
-control schedule's constants, and the warm-up flow's cache on disk: what `linguafluid.sim.envs.cylinder`'s two envs
-share. The env is described there; the geometries behind the registered ids are the task's
-(`linguafluid.sim.tasks.cylinder.GEOMETRIES`).
+"""The physics of n `LinguaFluid/CylinderWake` envs in one lattice-Boltzmann Simulation (`WakeBatch`) and the
+control schedule's constants: what `linguafluid.sim.envs.cylinder`'s two envs share. The env is described there;
+its warm-up flows are kept by `linguafluid.sim.envs.warmup_store`, and the geometries behind the registered ids
+are the task's (`linguafluid.sim.tasks.cylinder.GEOMETRIES`).
 """
 
 from __future__ import annotations
 
-import hashlib
-import os
 from collections.abc import Sequence
-from pathlib import Path
-from typing import Any, ClassVar
+from typing import Any
 
 import numpy as np
 from gymnasium import spaces
-from linguafluid.settings import LbmSettings
+from linguafluid.sim.envs.warmup_store import WarmupStore, warmup_key
 from linguafluid.sim.physics.lbm import Simulation, SimulationState
 from linguafluid.sim.physics.lbm.flows import WakeGeometry
 from linguafluid.sim.physics.lbm.simulation import Backend
@@ -30,18 +27,11 @@ SPIN_UP = 0.5  # D/U over which the warm-up spin ramps up from rest
 ACTION_RAMP = 0.01  # D/U over which a new xi is reached
 PROBE_X = (0.5, 1.0, 1.5, 2.0, 3.0)  # D behind the base
 PROBE_Y = (-0.75, -0.25, 0.25, 0.75)  # D about the axis
-CACHE_VERSION = 1  # bump when the scheme changes what a warm-up computes
-
-
-def cache_dir() -> Path:
-    return LbmSettings().cache_dir
 
 
 class WakeBatch:
     """n envs of the cylinder task in one Simulation: the physics and the per-env bookkeeping that
     CylinderWakeEnv (n = 1) and CylinderWakeVectorEnv (n envs, one solver call per step) share."""
-
-    _warmups: ClassVar[dict[str, SimulationState]] = {}  # in-memory copies of the on-disk cache
 
     def __init__(
         self,
@@ -119,30 +109,13 @@ class WakeBatch:
         return -xi * self.geometry.inflow / (2 * self.geometry.control.radius)
 
     # --- warm-up -------------------------------------------------------------------------------------------
-    def _warmup_key(self, xi0: float) -> str:
-        text = f"v{CACHE_VERSION} {self.geometry!r} xi0={xi0!r} {self.sim.dtype} end={WARMUP_END} spin_up={SPIN_UP}"
-        return hashlib.sha256(text.encode()).hexdigest()[:16]
+    def warmup_key(self, xi0: float) -> str:
+        return warmup_key(f"{self.geometry!r} xi0={xi0!r} {self.sim.dtype} end={WARMUP_END} spin_up={SPIN_UP}")
 
     def warmup(self, xi0: float) -> SimulationState:
-        key = self._warmup_key(xi0)
-        if key in self._warmups:
-            return self._warmups[key]
-        path = cache_dir() / f"cylinder-wake-{key}.npz"
-        state = None
-        if path.exists():
-            try:
-                with np.load(path) as data:
-                    state = SimulationState(g=data["g"], outlet=data["outlet"], time=int(data["time"]))
-            except (OSError, ValueError, KeyError):
-                state = None  # a torn or foreign file: compute it again
-        if state is None or state.g.shape != self.sim.grid_shape or state.g.dtype != self.sim.dtype:
-            state = self._compute_warmup(xi0)
-            path.parent.mkdir(parents=True, exist_ok=True)
-            partial = path.with_suffix(f".{os.getpid()}.tmp.npz")
-            np.savez(partial, g=state.g, outlet=state.outlet, time=state.time)
-            os.replace(partial, path)  # atomic: concurrent workers never read half a file
-        self._warmups[key] = state
-        return state
+        return WarmupStore.get(
+            self.warmup_key(xi0), lambda: self._compute_warmup(xi0), self.sim.grid_shape, self.sim.dtype
+        )
 
     def _compute_warmup(self, xi0: float) -> SimulationState:
         """On a simulation of one env (this batch's own when it has one env): the same for every batch size."""
