@@ -8,7 +8,8 @@ an older worker ignores the flag and answers dense, which `decode` reads just as
 
 from __future__ import annotations
 
-from typing import Any, NamedTuple, Protocol
+from dataclasses import dataclass
+from typing import Any, NamedTuple
 
 import numpy as np
 from linguafluid.proto import linguafluid_pb2 as pb
@@ -16,8 +17,10 @@ from linguafluid.proto.messages import add_infos, info_from_proto, info_to_proto
 from linguafluid.proto.tensors import from_tensor, write_tensor
 
 
-class StepResult(Protocol):
-    """One step of N envs, as a worker's batch gives it (`linguafluid.sim.batch.BatchStep`)."""
+@dataclass
+class BatchStep:
+    """One step of N envs, as a worker's batch gives it (`linguafluid.sim.batch.EnvBatch.step`) and `encode` writes
+    it."""
 
     observations: np.ndarray
     rewards: np.ndarray
@@ -36,7 +39,7 @@ class DecodedStep(NamedTuple):
     infos: list[dict[str, Any]]
 
 
-def encode(seq: int, result: StepResult, *, compact: bool) -> bytes:
+def encode(seq: int, result: BatchStep, *, compact: bool) -> bytes:
     """The serialized StepReply of one batch step, built in place in one message."""
     terminated, truncated = result.terminated.tolist(), result.truncated.tolist()
     reply = pb.StepReply(seq=seq, terminated=terminated, truncated=truncated, compact=compact)

@@ -5,6 +5,7 @@ written as one module, and nothing else, is served, trained and plotted by the c
 from __future__ import annotations
 
 import ast
+import json
 import re
 import subprocess
 import sys
@@ -273,8 +274,8 @@ print(task.state_box.point({"x": -2.0})[2])
 
 
 def test_a_task_of_one_module_trains_on_its_worker_and_plots_its_panels(toy_task: Path, embedder_url: str) -> None:
-    """Its worker (`linguafluid sim --task toy`, a real Zenoh session), semantic PPO on it (the real embedder), and
-    the evaluation's plot with the module's own panels."""
+    """Its worker (`linguafluid sim --task toy`, a real Zenoh session), semantic PPO on it (the real embedder), the
+    evaluation's plot with the module's own panels, and the prompt lab over its state box."""
     with workers("toy", [("t0", 2)]) as procs:
         trained = _linguafluid(
             "train", "--config", str(toy_task / "toy.yaml"), "--connect", procs[0].endpoint, "--embedder",
@@ -287,6 +288,16 @@ def test_a_task_of_one_module_trains_on_its_worker_and_plots_its_panels(toy_task
     assert evaluated.returncode == 0, evaluated.stderr[-3000:]
     assert (run / "plots" / "rollout.png").stat().st_size > 1000
     assert (toy_task / "panels.txt").read_text().split() == ["20"]  # its panels drew the 20-step rollout
+    # the prompt lab judges its reward over the module's state box (its coordinate, rest state and goal)
+    judged = _linguafluid(
+        "prompts", "--config", str(toy_task / "toy.yaml"), "--embedder", embedder_url, "--states", "100",
+        "--grid", "9", "--out", str(toy_task / "prompts"),
+    )  # fmt: skip
+    assert judged.returncode == 0, judged.stderr[-3000:]
+    report = json.loads((toy_task / "prompts" / "report.json").read_text())
+    (candidate,) = report["candidates"]
+    assert report["task"] == "toy" and [profile["coordinate"] for profile in candidate["profiles"]] == ["x"]
+    assert candidate["box_kendall_tau"] is not None and "rest_reward" in candidate["attractor"]
 
 
 def test_a_task_module_without_a_record_is_refused_by_name(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:

@@ -8,23 +8,13 @@ workers serve: the reset observation in place, the terminal observation and the 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 from gymnasium.vector import AutoresetMode
+from linguafluid.proto.step_reply import BatchStep
 from linguafluid.sim.envs.vector import BatchedVectorEnv
-
-
-@dataclass
-class BatchStep:
-    observations: np.ndarray
-    rewards: np.ndarray
-    terminated: np.ndarray
-    truncated: np.ndarray
-    terminal_observations: np.ndarray  # rows meaningful where an episode ended
-    infos: list[dict[str, Any]]
 
 
 def env_infos(infos: dict[str, Any], num_envs: int) -> list[dict[str, Any]]:
