@@ -4,22 +4,22 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from linguafluid.sim.physics.lbm import Simulation, kernels, node_collision, steppers
+from linguafluid.sim.physics.lbm import Simulation, kernel_collision, kernels, steppers
 from linguafluid.sim.physics.lbm.flows import WakeGeometry
 
 
 def test_the_constants_table_lays_out_every_entry_once_and_in_order() -> None:
     far = np.linspace(0.1, 0.9, 9)
-    k = node_collision.constants(np.dtype(np.float64), far, regularized=True)
-    assert len(k) == node_collision.K_SIZE == sum(length for _, length, _ in node_collision.K_LAYOUT)
-    covered = np.zeros(node_collision.K_SIZE, dtype=int)
-    for name, length, _ in node_collision.K_LAYOUT:
-        covered[node_collision.K_OFFSET[name] : node_collision.K_OFFSET[name] + length] += 1
-    assert covered.tolist() == [1] * node_collision.K_SIZE
-    np.testing.assert_array_equal(k[node_collision.K_FAR : node_collision.K_FAR + 9], far)
-    assert k[node_collision.K_REGULARIZED] == 1.0 and k[node_collision.K_THREE] == 3.0
-    assert k[node_collision.K_QUARTER] == 0.25
-    np.testing.assert_array_equal(k[node_collision.K_CY : node_collision.K_CY + 9], [0, 0, 1, 0, -1, 1, 1, -1, -1])
+    k = kernel_collision.constants(np.dtype(np.float64), far, regularized=True)
+    assert len(k) == kernel_collision.K_SIZE == sum(length for _, length, _ in kernel_collision.K_LAYOUT)
+    covered = np.zeros(kernel_collision.K_SIZE, dtype=int)
+    for name, length, _ in kernel_collision.K_LAYOUT:
+        covered[kernel_collision.K_OFFSET[name] : kernel_collision.K_OFFSET[name] + length] += 1
+    assert covered.tolist() == [1] * kernel_collision.K_SIZE
+    np.testing.assert_array_equal(k[kernel_collision.K_FAR : kernel_collision.K_FAR + 9], far)
+    assert k[kernel_collision.K_REGULARIZED] == 1.0 and k[kernel_collision.K_THREE] == 3.0
+    assert k[kernel_collision.K_QUARTER] == 0.25
+    np.testing.assert_array_equal(k[kernel_collision.K_CY : kernel_collision.K_CY + 9], [0, 0, 1, 0, -1, 1, 1, -1, -1])
 
 
 @pytest.mark.parametrize("ramp_steps", [0, 1, 12])

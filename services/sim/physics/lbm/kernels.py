@@ -16,10 +16,9 @@ import numba
 import numpy as np
 
 from .boundary import XEdges, YEdges
-from .lattice import CX, CY, MIRROR_Y, OPPOSITE, W
 
 # the constants vector's offsets and one node's collision, which the kernels below call
-from .node_collision import (
+from .kernel_collision import (
     K_CX,
     K_CY,
     K_FAR,
@@ -34,6 +33,7 @@ from .node_collision import (
     scalars,
     spin_at,
 )
+from .lattice import CX, CY, MIRROR_Y, OPPOSITE, W
 
 # edge kinds as plain ints for numba (the CHANNEL and WALL cases are the `else` branches)
 _X_PERIODIC, _X_WALL = int(XEdges.PERIODIC), int(XEdges.WALL)

@@ -13,7 +13,7 @@ from typing import Literal
 
 import numpy as np
 
-from . import kernels, node_collision
+from . import kernel_collision, kernels
 from .boundary import build_links
 from .collision import TRT, Collision
 from .equilibrium import equilibrium, moments
@@ -70,7 +70,7 @@ class Simulation:
             flow=flow,
             links=self.links,
             regularized=regularized,
-            k=node_collision.constants(self.dtype, far_field(flow.sponge, self.dtype), regularized),
+            k=kernel_collision.constants(self.dtype, far_field(flow.sponge, self.dtype), regularized),
             rates=rates,
             kernel_rates=kernels.Rates(*rates, *rate_segments(omega_p, omega_m, sigma_x)),
             edges=kernels.Edges(

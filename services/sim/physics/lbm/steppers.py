@@ -1,6 +1,6 @@
 """How a Simulation advances its batch: one stepper per backend, chosen once when the Simulation is built.
 
-- `NumpyStepper`: the numpy reference (reference.py), env by env and step by step: the scheme's definition.
+- `NumpyStepper`: the numpy reference (numpy_step.py), env by env and step by step: the scheme's definition.
 - `NumbaStepper`: the fused CPU kernels (kernels.py), one env per thread.
 - `CudaStepper`: the CUDA kernels (cuda.py). The state stays on the device between calls; the host arrays are
   brought up to date only when they are read, and sent back before the next advance when they were written.
@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from . import kernels, reference
+from . import kernels, numpy_step
 from .boundary import Links
 from .flows import Flow
 
@@ -28,7 +28,7 @@ class Scheme:
     flow: Flow
     links: Links
     regularized: bool
-    k: np.ndarray  # node_collision.constants
+    k: np.ndarray  # kernel_collision.constants
     rates: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]  # omega+, omega-, sigma per column; sigma per row
     kernel_rates: kernels.Rates
     edges: kernels.Edges
@@ -72,7 +72,7 @@ class NumpyStepper(HostStepper):
         for e in range(len(self.g)):
             for step in range(n_steps):
                 kernels.spin_at(spin_from[e], spin_to[e], kernels.ramp_blend(step, ramp_steps), spin)
-                self.g[e], step_forces = reference.step(
+                self.g[e], step_forces = numpy_step.step(
                     self.g[e], self.outlet[e], s.flow, s.links, s.rates, spin, regularized=s.regularized
                 )
                 forces[e] += step_forces
