@@ -23,7 +23,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
-from linguafluid.figures import StepRate, finite_or_null
+from linguafluid.reporting import StepRate, finite_or_null
 
 CLIENT_QUEUE = 64  # events a browser may fall behind before it is dropped
 CURVE_POINTS = 2000  # points kept per run (a run publishes one per rollout)

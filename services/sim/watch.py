@@ -15,10 +15,10 @@ from dataclasses import dataclass, field
 import numpy as np
 import zenoh
 from linguafluid.bus.session import open_session
-from linguafluid.figures import StepRate
 from linguafluid.proto import keys
 from linguafluid.proto import linguafluid_pb2 as pb
 from linguafluid.proto.tensors import from_tensor
+from linguafluid.reporting import StepRate
 
 
 @dataclass

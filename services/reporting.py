@@ -1,5 +1,6 @@
-"""Figures as the trainer, the workers' watchers and the dashboard report them: strict-JSON numbers and step rates.
-One module all of them import, so the dashboard needs nothing of the trainer's or the watcher's internals."""
+"""Numbers as the trainer, the workers' watchers and the dashboard report them: strict-JSON numbers (a NaN or an
+infinity as null) and step rates. One module all of them import, so the dashboard needs nothing of the trainer's
+or the watcher's internals."""
 
 from __future__ import annotations
 
