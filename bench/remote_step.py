@@ -80,7 +80,7 @@ def start_workers(router: str, variant: str, pythonpath: str | None) -> list[sub
 def probe(router: str, variant: str, steps: int) -> dict[str, list[float]]:
     """In a probe process: round trips in seconds of each kind, against the variant's workers."""
     from linguafluid.bus.session import open_session
-    from linguafluid.trainer.vecenvs.remote import RemoteVecEnv
+    from linguafluid.trainer.remote import RemoteVecEnv  # the documented path, which every revision has
 
     session = open_session(connect=[router], wait_s=30)
     envs = {
