@@ -49,3 +49,11 @@ def test_a_module_imports_without_what_it_does_not_need(module: str, blocked: tu
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr[-1500:]
     assert done.stdout.strip() == ""
+
+
+def test_the_documented_import_path_of_the_remote_vecenv_holds() -> None:
+    """docs/simulation.md gives users `linguafluid.trainer.remote.RemoteVecEnv`: the one re-export module keeps it."""
+    from linguafluid.trainer import remote
+    from linguafluid.trainer.vecenvs import remote as vecenvs_remote
+
+    assert remote.RemoteVecEnv is vecenvs_remote.RemoteVecEnv and remote.WorkerError is vecenvs_remote.WorkerError
