@@ -46,7 +46,7 @@ def _scale(text: str) -> tuple[str, int]:
 
 
 def up(argv: list[str]) -> None:
-    from linguafluid.compose import load_services, worker_of
+    from linguafluid.compose import worker_of
     from linguafluid.stack import Stack, StackError
 
     parser = argparse.ArgumentParser(prog="linguafluid up", description=COMMANDS["up"][1])
@@ -87,9 +87,9 @@ def up(argv: list[str]) -> None:
     os.environ["LF_CREDENTIALS_DIR"] = str(credentials)
     print(f"linguafluid up: the dashboard's key is in {credentials / 'dashboard.key'} (open /?key=<it> once)")
     try:
-        if args.task is not None or args.config is not None:  # the compose file's worker of the task, its profile
-            args.profile += worker_of(load_services(args.file), worker_task).profiles
         stack = Stack(args.file, scale=dict(args.scale), profiles=args.profile)
+        if args.task is not None or args.config is not None:  # the compose file's worker of the task, its profile
+            stack.profiles += worker_of(stack.services, worker_task).profiles
         code = stack.up(args.services, exit_code_from=args.exit_code_from, abort_on_exit=args.abort_on_container_exit)
     except (StackError, FileNotFoundError) as error:
         print(f"linguafluid up: error: {error}", file=sys.stderr)

@@ -190,14 +190,19 @@ def load_services(path: Path, environ: dict[str, str] | None = None) -> dict[str
     return services
 
 
+def flag_values(command: list[str], flag: str) -> list[str]:
+    """The values a command gives `flag` (`--import A --import B` -> [A, B]), in order."""
+    return [command[i + 1] for i, arg in enumerate(command[:-1]) if arg == flag]
+
+
 def worker_of(services: dict[str, Service], task: str | None) -> Service:
     """The compose file's worker of `task`, the service whose command runs `linguafluid.sim --task <task>`; for
     None (a Gymnasium id that is none of ours), the generic worker (`--env-id`)."""
-    flag, value = ("--env-id", None) if task is None else ("--task", task)
     for service in services.values():
         command = service.command or []
-        serves = "linguafluid.sim" in command and flag in command[:-1]
-        if serves and (value is None or command[command.index(flag) + 1] == value):
+        if "linguafluid.sim" not in command:
+            continue
+        if (flag_values(command, "--task") == [task]) if task is not None else flag_values(command, "--env-id"):
             return service
     wanted = f"`--task {task}`" if task is not None else "`--env-id` (the generic worker)"
     raise StackError(f"no service runs linguafluid.sim with {wanted}")

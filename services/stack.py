@@ -25,6 +25,7 @@ from linguafluid.compose import (  # the compose model; these names also stay im
     Scaled,
     Service,
     StackError,
+    flag_values,
     interpolate,
     load_services,
     native,
@@ -72,12 +73,11 @@ def served_task(command: list[str]) -> str:
     """The task a worker's command (`python -m linguafluid.sim --task T | --env-id ID [--import M]`) serves."""
     from linguafluid.sim.tasks import task_for
 
-    def values(flag: str) -> list[str]:
-        return [command[i + 1] for i, arg in enumerate(command[:-1]) if arg == flag]
-
     try:
         return task_for(
-            next(iter(values("--task")), None), next(iter(values("--env-id")), None), values("--import")
+            next(iter(flag_values(command, "--task")), None),
+            next(iter(flag_values(command, "--env-id")), None),
+            flag_values(command, "--import"),
         ).name
     except ValueError as error:
         raise StackError(f"worker command {' '.join(command)}: {error}") from None

@@ -78,6 +78,7 @@ def test_up_task_sets_the_trainer_config_and_the_worker_profile(
         def __init__(self, compose_file: Path, *, scale: dict, profiles: list[str]) -> None:
             started["profiles"] = profiles
             started["services"] = linguafluid.stack.load_services(compose_file)  # interpolated now, as Stack does
+            self.profiles, self.services = profiles, started["services"]  # what `up` reads of a Stack
 
         def up(self, services: list[str], **_: object) -> int:
             return 0
@@ -108,6 +109,7 @@ def test_up_config_trains_any_gymnasium_id_on_the_generic_worker(
         def __init__(self, compose_file: Path, *, scale: dict, profiles: list[str]) -> None:
             started["profiles"] = profiles
             started["services"] = linguafluid.stack.load_services(compose_file)
+            self.profiles, self.services = profiles, started["services"]  # what `up` reads of a Stack
 
         def up(self, services: list[str], **_: object) -> int:
             return 0
