@@ -50,6 +50,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 from gymnasium.vector import AutoresetMode
+from linguafluid.sim.envs import warmup_store
 from linguafluid.sim.envs.vector import BatchedVectorEnv, EnvGenerators
 from linguafluid.sim.envs.wake_batch import (  # the batch and the schedule (importable from here too)
     CONTROL_INTERVAL,
@@ -59,7 +60,6 @@ from linguafluid.sim.envs.wake_batch import (  # the batch and the schedule (imp
     XI_MIN,
     WakeBatch,
 )
-from linguafluid.sim.envs.warmup_store import WarmupStore
 from linguafluid.sim.physics.lbm.flows import WakeGeometry
 from linguafluid.sim.physics.lbm.simulation import Backend
 
@@ -77,7 +77,7 @@ __all__ = [
 
 class CylinderWakeEnv(gym.Env[np.ndarray, np.ndarray]):
     metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 20}  # noqa: RUF012  (Gymnasium's own attribute)
-    _warmups = WarmupStore.memory  # the shared in-memory warm-up cache (tests clear it)
+    _warmups = warmup_store.MEMORY  # the shared in-memory warm-up cache (tests clear it)
 
     def __init__(
         self,

@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 from gymnasium import spaces
-from linguafluid.sim.envs.warmup_store import WarmupStore, warmup_key
+from linguafluid.sim.envs import warmup_store
 from linguafluid.sim.physics.lbm import Simulation, SimulationState
 from linguafluid.sim.physics.lbm.flows import WakeGeometry
 from linguafluid.sim.physics.lbm.simulation import Backend
@@ -110,12 +110,13 @@ class WakeBatch:
 
     # --- warm-up -------------------------------------------------------------------------------------------
     def warmup_key(self, xi0: float) -> str:
-        return warmup_key(f"{self.geometry!r} xi0={xi0!r} {self.sim.dtype} end={WARMUP_END} spin_up={SPIN_UP}")
+        return warmup_store.warmup_key(
+            f"{self.geometry!r} xi0={xi0!r} {self.sim.dtype} end={WARMUP_END} spin_up={SPIN_UP}"
+        )
 
     def warmup(self, xi0: float) -> SimulationState:
-        return WarmupStore.get(
-            self.warmup_key(xi0), lambda: self._compute_warmup(xi0), self.sim.grid_shape, self.sim.dtype
-        )
+        key = self.warmup_key(xi0)
+        return warmup_store.warmup(key, lambda: self._compute_warmup(xi0), self.sim.grid_shape, self.sim.dtype)
 
     def _compute_warmup(self, xi0: float) -> SimulationState:
         """On a simulation of one env (this batch's own when it has one env): the same for every batch size."""

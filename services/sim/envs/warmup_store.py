@@ -8,7 +8,6 @@ import hashlib
 import os
 from collections.abc import Callable
 from pathlib import Path
-from typing import ClassVar
 
 import numpy as np
 from linguafluid.settings import LbmSettings
@@ -30,30 +29,29 @@ def warmup_path(key: str) -> Path:
     return cache_dir() / f"cylinder-wake-{key}.npz"
 
 
-class WarmupStore:
-    memory: ClassVar[dict[str, SimulationState]] = {}  # in-memory copies of the files, shared in a process
+MEMORY: dict[str, SimulationState] = {}  # in-memory copies of the files, shared in a process
 
-    @classmethod
-    def get(
-        cls, key: str, compute: Callable[[], SimulationState], shape: tuple[int, ...], dtype: np.dtype
-    ) -> SimulationState:
-        """The warm-up named `key`: from memory, else from its file where that holds a state of this `shape` and
-        `dtype`, else `compute()`d and written."""
-        if key in cls.memory:
-            return cls.memory[key]
-        path = warmup_path(key)
-        state = None
-        if path.exists():
-            try:
-                with np.load(path) as data:
-                    state = SimulationState(g=data["g"], outlet=data["outlet"], time=int(data["time"]))
-            except (OSError, ValueError, KeyError):
-                state = None  # a torn or foreign file: compute it again
-        if state is None or state.g.shape != shape or state.g.dtype != dtype:
-            state = compute()
-            path.parent.mkdir(parents=True, exist_ok=True)
-            partial = path.with_suffix(f".{os.getpid()}.tmp.npz")
-            np.savez(partial, g=state.g, outlet=state.outlet, time=state.time)
-            os.replace(partial, path)  # atomic: concurrent workers never read half a file
-        cls.memory[key] = state
-        return state
+
+def warmup(
+    key: str, compute: Callable[[], SimulationState], shape: tuple[int, ...], dtype: np.dtype
+) -> SimulationState:
+    """The warm-up named `key`: from memory, else from its file where that holds a state of this `shape` and
+    `dtype`, else `compute()`d and written."""
+    if key in MEMORY:
+        return MEMORY[key]
+    path = warmup_path(key)
+    state = None
+    if path.exists():
+        try:
+            with np.load(path) as data:
+                state = SimulationState(g=data["g"], outlet=data["outlet"], time=int(data["time"]))
+        except (OSError, ValueError, KeyError):
+            state = None  # a torn or foreign file: compute it again
+    if state is None or state.g.shape != shape or state.g.dtype != dtype:
+        state = compute()
+        path.parent.mkdir(parents=True, exist_ok=True)
+        partial = path.with_suffix(f".{os.getpid()}.tmp.npz")
+        np.savez(partial, g=state.g, outlet=state.outlet, time=state.time)
+        os.replace(partial, path)  # atomic: concurrent workers never read half a file
+    MEMORY[key] = state
+    return state
