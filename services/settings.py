@@ -41,8 +41,8 @@ def is_loopback(host: str) -> bool:
         return False
 
 
-def split_endpoints(value: str | None) -> list[str]:
-    """`tcp/a:7447,tcp/b:7447` -> both; blank entries dropped."""
+def comma_list(value: str | None) -> list[str]:
+    """A comma-separated list (`tcp/a:7447,tcp/b:7447` -> both), each entry stripped, blank ones dropped."""
     return [part.strip() for part in (value or "").split(",") if part.strip()]
 
 
@@ -60,11 +60,11 @@ class ZenohSettings(BaseSettings):
 
     @property
     def connect_endpoints(self) -> list[str]:
-        return split_endpoints(self.connect)
+        return comma_list(self.connect)
 
     @property
     def listen_endpoints(self) -> list[str]:
-        return split_endpoints(self.listen)
+        return comma_list(self.listen)
 
 
 class LbmSettings(BaseSettings):

@@ -17,7 +17,7 @@ from dataclasses import MISSING, Field, dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
-from linguafluid.settings import read_secret
+from linguafluid.settings import comma_list, read_secret
 from linguafluid.trainer.config import TaskConfig
 
 
@@ -108,7 +108,7 @@ class TrainOptions:
 
     def workers_of(self, task: str) -> list[str]:
         """The workers of `task` in LF_WORKERS (none: discover them)."""
-        pairs = (item.strip().rpartition("/") for item in self.workers.split(",") if item.strip())
+        pairs = (item.rpartition("/") for item in comma_list(self.workers))
         return [name for of_task, _, name in pairs if of_task == task]
 
     @classmethod

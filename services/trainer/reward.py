@@ -16,6 +16,7 @@ import numpy as np
 from linguafluid.client import RewardClient
 from linguafluid.spec.scorer import SpecLike, SpecScorer, numeric_info, reached_state
 from linguafluid.trainer.config import EmbedderClientConfig
+from linguafluid.trainer.options import TrainOptions
 from linguafluid.trainer.vecenvs.unit_actions import env_actions
 from stable_baselines3.common.buffers import RolloutBuffer
 from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
@@ -26,8 +27,6 @@ SAMPLES_KEPT = 8  # sentences of a rollout kept for the dashboard
 def client_from_config(config: EmbedderClientConfig, url: str | None = None) -> RewardClient:
     """URL: the argument (a command's `--embedder`), else $LF_EMBEDDER_URL, else the config's; API key from
     $LF_EMBEDDER_API_KEY (or its _FILE): the trainer's options as the environment sets them."""
-    from linguafluid.trainer.options import TrainOptions
-
     environment = TrainOptions.from_environment()
     return RewardClient(
         url or environment.embedder_url or config.url,

@@ -19,6 +19,7 @@ from typing import Any
 import gymnasium as gym
 import yaml
 from linguafluid.proto.keys import check_name
+from linguafluid.settings import comma_list
 from linguafluid.sim import frames
 from linguafluid.sim.envs import register_controlgym_envs
 from linguafluid.sim.task_record import Registration, SimTask, env_creator
@@ -65,7 +66,7 @@ def _collect(module_names: Sequence[str]) -> dict[str, SimTask]:
 
 def user_task_modules() -> list[str]:
     """The modules named in LF_TASK_MODULES: tasks of the user's own, beside ours."""
-    return [name.strip() for name in os.environ.get(TASK_MODULES_VARIABLE, "").split(",") if name.strip()]
+    return comma_list(os.environ.get(TASK_MODULES_VARIABLE))
 
 
 # ours: every module of this package (a new task is a new module here, and nothing else)
